@@ -1,0 +1,165 @@
+// harmonic_nav_plan as a user runs it: exit codes, messages, --info figures, JSON statuses.
+// The binary comes from the environment (ctest sets HARMONIC_NAV_CLI).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+Run runCli(const std::string& args) {
+  const char* cli = std::getenv("HARMONIC_NAV_CLI");
+  Run r;
+  if (!cli) {
+    r.err = "HARMONIC_NAV_CLI is not set";
+    return r;
+  }
+  const std::string base = ::testing::TempDir() + "hn_cli_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string cmd = std::string(cli) + " " + args + " >" + base + ".out 2>" + base + ".err";
+  const int status = std::system(cmd.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+const std::string kSrc = HARMONIC_NAV_SOURCE_DIR;
+const std::string kArena = kSrc + "/maps/lse_arena/lse_arena.yaml";
+const std::string kWillow = kSrc + "/maps/willow_full/willow-full-0.05.yaml";
+const std::string kDen = kSrc + "/test/data/movingai/den520d.map";
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::getenv("HARMONIC_NAV_CLI")) GTEST_SKIP() << "HARMONIC_NAV_CLI not set (run through ctest)";
+  }
+};
+
+TEST_F(Cli, NoArgumentsIsAUsageError) {
+  const Run r = runCli("");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--map FILE is required"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("usage:"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, UnknownOptionIsNamed) {
+  const Run r = runCli("--map " + kArena + " --frobnicate 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown option --frobnicate"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadNumbersAreUsageErrors) {
+  Run r = runCli("--map " + kArena + " --start 1,abc --goal 1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
+  r = runCli("--map " + kArena + " --start 1,1 --goal 2,2 --robot-radius -0.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("robot_radius"), std::string::npos) << r.err;
+  r = runCli("--map " + kArena + " --start 1,1,0,4 --goal 2,2");
+  EXPECT_EQ(r.code, 2);
+  r = runCli("--map " + kArena + " --start 1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--goal"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MissingMapFileIsNamed) {
+  const Run r = runCli("--map /nonexistent/where.yaml --info");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/where.yaml"), std::string::npos) << r.err;
+}
+
+// Counts computed independently from the PGM bytes with map_server's formula
+// p = (255 - v) / 255, free p < 0.196, occupied p > 0.65 (numpy, see docs/maps.md):
+//   lse_arena 80 x 60: 4455 free, 345 occupied, 0 unknown
+//   willow-full-0.05 1165 x 945: 549308 free, 13459 occupied, 538158 unknown
+TEST_F(Cli, InfoOfRosMapsMatchesMapServerFormula) {
+  Run r = runCli("--map " + kArena + " --info");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 80);
+  EXPECT_EQ(j["height"], 60);
+  EXPECT_DOUBLE_EQ(j["resolution"].get<double>(), 0.05);
+  EXPECT_EQ(j["origin"], nlohmann::json::array({0.0, 0.0, 0.0}));
+  EXPECT_EQ(j["free"], 4455);
+  EXPECT_EQ(j["occupied"], 345);
+  EXPECT_EQ(j["unknown"], 0);
+
+  r = runCli("--map " + kWillow + " --info");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 1165);
+  EXPECT_EQ(j["height"], 945);
+  EXPECT_EQ(j["free"], 549308);
+  EXPECT_EQ(j["occupied"], 13459);
+  EXPECT_EQ(j["unknown"], 538158);
+}
+
+// den520d: 256 wide x 257 high, 28,178 passable (shared/maps/SOURCES.md).
+TEST_F(Cli, InfoOfMovingAiMap) {
+  const Run r = runCli("--map " + kDen + " --info");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 256);
+  EXPECT_EQ(j["height"], 257);
+  EXPECT_EQ(j["free"], 28178);
+  EXPECT_EQ(j["occupied"], 256 * 257 - 28178);
+  EXPECT_EQ(j["unknown"], 0);
+  EXPECT_EQ(j["format"], "movingai");
+}
+
+TEST_F(Cli, StartOutsideTheMapIsInvalidStart) {
+  const Run r = runCli("--map " + kArena + " --start 9,1 --goal 1,1 --json -");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "invalid_start");
+  EXPECT_NE(j["reason"].get<std::string>().find("outside the map"), std::string::npos) << j.dump();
+}
+
+TEST_F(Cli, GoalInAWallIsInvalidGoal) {
+  // Cell (0, 0) of the arena is its outer wall (a black border).
+  const Run r = runCli("--map " + kArena + " --cells --start 29,18 --goal 0,0 --json -");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "invalid_goal");
+  EXPECT_NE(j["reason"].get<std::string>().find("obstacle"), std::string::npos) << j.dump();
+}
+
+TEST_F(Cli, GoalInInflatedSpaceIsInvalidGoalWithClearance) {
+  // Cell (2, 10) is free in the map but 0.1 m or less from the wall: inside a 0.2 m robot's
+  // grown obstacles.
+  const Run r = runCli("--map " + kArena + " --cells --start 29,18 --goal 2,10 --json -");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "invalid_goal");
+  EXPECT_NE(j["reason"].get<std::string>().find("clearance"), std::string::npos) << j.dump();
+}
+
+TEST_F(Cli, PictureIsAPng) {
+  const std::string png = ::testing::TempDir() + "hn_cli_map.png";
+  std::remove(png.c_str());
+  const Run r = runCli("--map " + kArena + " --out " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string bytes = slurp(png);
+  ASSERT_GT(bytes.size(), 8u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+}  // namespace
