@@ -1,9 +1,28 @@
 // Configuration space: obstacles grown by the robot radius plus an uncertainty tolerance, and a
 // costmap_2d-compatible graded cost grid, both from the exact Euclidean distance transform.
 //
-// API contract (implemented by the C-space module; see docs/ and test/core/test_cspace.cpp):
+// Rules (d = distance in metres from a cell centre to the nearest obstacle cell centre, computed
+// as sqrt(dx^2 + dy^2) * resolution with integer dx, dy in cells, exactly as costmap_2d's
+// inflation layer does with its cached hypot(dx, dy) and `distance * resolution_`):
+//   - obstacle cells: OccupancyGrid value >= occupied_threshold, plus unknown (-1, any negative
+//     value) cells when unknown == UnknownPolicy::kObstacle.
+//   - grow radius r = robot_radius + tolerance. A cell is blocked (cspace::kObstacle) when
+//     d <= r, the bound included: its centre lies within r of an obstacle cell's centre. This is
+//     costmap_2d's inscribed rule (`distance * resolution_ <= inscribed_radius_` gives 253) with
+//     inscribed_radius = r.
+//   - cost: 254 on obstacle cells (d == 0); 253 when 0 < d <= r; (unsigned char)(252 *
+//     exp(-cost_scaling_factor * (d - r))) when r < d <= inflation_radius; 0 beyond. Unknown
+//     cells kept unknown (UnknownPolicy::kUnknown) cost 255 unless d <= r, where they are 253 and
+//     blocked, as costmap_2d writes the inflated cost over NO_INFORMATION only from
+//     INSCRIBED_INFLATED_OBSTACLE up (inflate_unknown false).
+//   - Differences from costmap_2d: costmap_2d stops inflating at ceil(inflation_radius /
+//     resolution) cells, so cells a fraction of a cell beyond inflation_radius may get a small
+//     cost there; here the cost is 0 for every d > inflation_radius. costmap_2d propagates from
+//     obstacles by a breadth-first wave, which can pick a source that is not the nearest; here the
+//     distance is the exact nearest one.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -47,11 +66,35 @@ struct CSpaceOptions {
   void validate() const;
 };
 
+/// Outcome of buildCSpace (invalid options or maps throw std::invalid_argument instead).
+enum class CSpaceStatus {
+  kOk,           ///< at least one free cell
+  kEmptyMap,     ///< the map has no cells
+  kNoFreeSpace,  ///< every cell is blocked or unknown
+};
+const char* toString(CSpaceStatus s);
+
+/// Cell counts and timing of a C-space build.
+struct CSpaceSummary {
+  std::size_t cells = 0;
+  std::size_t obstacle_cells = 0;  ///< map cells that are obstacles (cost 254)
+  std::size_t blocked = 0;         ///< cspace::kObstacle cells (obstacles and grown margin)
+  std::size_t unknown = 0;         ///< cspace::kUnknown cells
+  std::size_t free = 0;            ///< cspace::kFree cells
+  double build_ms = 0.0;           ///< wall time of buildCSpace
+};
+
 struct CSpace {
   Grid<std::uint8_t> cls;       ///< cspace::kFree / kObstacle / kUnknown per cell
   Grid<float> clearance;        ///< [m] distance from the cell centre to the nearest obstacle cell
+                                ///< (+infinity when the map has none)
   Grid<std::uint8_t> cost;      ///< costmap_2d costs: 0 .. 252 graded, 253 inscribed, 254, 255
   double grow_radius = 0.0;     ///< robot_radius + tolerance [m]
+  CSpaceStatus status = CSpaceStatus::kEmptyMap;
+  CSpaceSummary counts;
+
+  /// One line: status, counts, grow radius and time.
+  std::string summary() const;
 
   bool isFree(const Cell& c) const { return cls.inBounds(c) && cls[c] == cspace::kFree; }
   bool isFree(int x, int y) const { return cls.inBounds(x, y) && cls(x, y) == cspace::kFree; }
@@ -60,7 +103,9 @@ struct CSpace {
 /// Builds the C-space of an occupancy grid.
 CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options = CSpaceOptions());
 
-/// costmap_2d's inflation cost for a cell at distance `d` [m] from the nearest obstacle.
+/// costmap_2d's inflation cost for a cell at distance `d` [m] from the nearest obstacle:
+/// 254 when d == 0, 253 when d <= inscribed_radius, 0 when d > inflation_radius (or d is NaN),
+/// else (unsigned char)(252 * exp(-cost_scaling_factor * (d - inscribed_radius))).
 std::uint8_t inflationCost(double d, double inscribed_radius, double inflation_radius,
                            double cost_scaling_factor);
 

@@ -1,0 +1,205 @@
+// Configuration space and costmap_2d-compatible inflation costs (rules in cspace.hpp).
+#include "harmonic_nav/core/cspace.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace harmonic_nav {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+void requireFiniteNonNegative(double v, const char* field) {
+  if (!std::isfinite(v) || v < 0.0)
+    throw std::invalid_argument(std::string("CSpaceOptions.") + field +
+                                " must be a finite number >= 0 (got " + num(v) + ")");
+}
+
+// Largest table of per-squared-distance results; beyond it every cell is computed directly.
+constexpr double kMaxTable = double(1 << 22);
+
+}  // namespace
+
+const char* toString(UnknownPolicy p) {
+  switch (p) {
+    case UnknownPolicy::kFree:
+      return "free";
+    case UnknownPolicy::kObstacle:
+      return "obstacle";
+    case UnknownPolicy::kUnknown:
+      return "unknown";
+  }
+  return "?";
+}
+
+UnknownPolicy unknownPolicyFromString(const std::string& s) {
+  if (s == "free") return UnknownPolicy::kFree;
+  if (s == "obstacle") return UnknownPolicy::kObstacle;
+  if (s == "unknown") return UnknownPolicy::kUnknown;
+  throw std::invalid_argument("unknown-cell policy must be 'free', 'obstacle' or 'unknown' (got '" + s +
+                              "')");
+}
+
+const char* toString(CSpaceStatus s) {
+  switch (s) {
+    case CSpaceStatus::kOk:
+      return "ok";
+    case CSpaceStatus::kEmptyMap:
+      return "empty_map";
+    case CSpaceStatus::kNoFreeSpace:
+      return "no_free_space";
+  }
+  return "?";
+}
+
+void CSpaceOptions::validate() const {
+  requireFiniteNonNegative(robot_radius, "robot_radius");
+  requireFiniteNonNegative(tolerance, "tolerance");
+  requireFiniteNonNegative(inflation_radius, "inflation_radius");
+  requireFiniteNonNegative(cost_scaling_factor, "cost_scaling_factor");
+  if (inflation_radius < robot_radius)
+    throw std::invalid_argument("CSpaceOptions.inflation_radius (" + num(inflation_radius) +
+                                ") must be >= robot_radius (" + num(robot_radius) + ")");
+  if (occupied_threshold < 1 || occupied_threshold > 100)
+    throw std::invalid_argument("CSpaceOptions.occupied_threshold must be in 1..100 (got " +
+                                std::to_string(occupied_threshold) + ")");
+  if (unknown != UnknownPolicy::kFree && unknown != UnknownPolicy::kObstacle &&
+      unknown != UnknownPolicy::kUnknown)
+    throw std::invalid_argument("CSpaceOptions.unknown is not a valid UnknownPolicy (" +
+                                std::to_string(static_cast<int>(unknown)) + ")");
+}
+
+std::uint8_t inflationCost(double d, double inscribed_radius, double inflation_radius,
+                           double cost_scaling_factor) {
+  if (d == 0.0) return cost::kLethal;
+  if (d <= inscribed_radius) return cost::kInscribed;
+  if (!(d <= inflation_radius)) return cost::kFree;  // beyond, or NaN
+  const double factor = std::exp(-1.0 * cost_scaling_factor * (d - inscribed_radius));
+  return static_cast<std::uint8_t>((cost::kInscribed - 1) * factor);
+}
+
+std::string CSpace::summary() const {
+  std::ostringstream os;
+  os << "cspace " << toString(status) << ": " << cls.width() << "x" << cls.height() << " cells, "
+     << counts.obstacle_cells << " obstacle, " << counts.blocked << " blocked (grow radius "
+     << grow_radius << " m), " << counts.unknown << " unknown, " << counts.free << " free, "
+     << counts.build_ms << " ms";
+  return os.str();
+}
+
+CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  options.validate();
+  const GridInfo& info = map.info();
+  info.validate();
+
+  CSpace cs;
+  cs.grow_radius = options.robot_radius + options.tolerance;
+  cs.cls = Grid<std::uint8_t>(info, cspace::kFree);
+  cs.clearance = Grid<float>(info, 0.0f);
+  cs.cost = Grid<std::uint8_t>(info, cost::kFree);
+  cs.counts.cells = info.size();
+  if (info.size() == 0) {
+    cs.status = CSpaceStatus::kEmptyMap;
+    cs.counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return cs;
+  }
+
+  const double res = info.resolution;
+  const double grow = cs.grow_radius;
+  const double infl = options.inflation_radius;
+  const double scale = options.cost_scaling_factor;
+  const int thr = options.occupied_threshold;
+  const UnknownPolicy policy = options.unknown;
+  const std::int8_t* m = map.data().data();
+
+  // Per squared distance (integer cells^2) the cost and whether the cell is blocked, for every
+  // squared distance up to the reach of the larger radius; beyond it a cell is free with cost 0.
+  const double reach_cells = std::max(grow, infl) / res;
+  const double table_max = std::floor(reach_cells * reach_cells) + 2.0;
+  const bool use_table = table_max <= kMaxTable;
+  std::vector<std::uint8_t> t_cost, t_blocked;
+  if (use_table) {
+    const std::size_t n = static_cast<std::size_t>(table_max) + 1;
+    t_cost.resize(n);
+    t_blocked.resize(n);
+    for (std::size_t sq = 0; sq < n; ++sq) {
+      const double d = std::sqrt(static_cast<double>(sq)) * res;
+      t_cost[sq] = inflationCost(d, grow, infl, scale);
+      t_blocked[sq] = d <= grow ? 1 : 0;
+    }
+  }
+  const std::size_t t_n = t_cost.size();
+
+  std::uint8_t* cls = cs.cls.data().data();
+  float* clear = cs.clearance.data().data();
+  std::uint8_t* cost_out = cs.cost.data().data();
+
+  auto is_seed = [m, thr, policy](std::size_t i) {
+    const std::int8_t v = m[i];
+    return v >= thr || (v < 0 && policy == UnknownPolicy::kObstacle);
+  };
+  const bool keep_unknown = policy == UnknownPolicy::kUnknown;
+  squaredDistanceTransform(info, is_seed, [&](std::size_t i, double sq) {
+    const double d = std::sqrt(sq) * res;
+    clear[i] = static_cast<float>(d);
+    std::uint8_t c;
+    bool blocked;
+    if (use_table) {
+      if (sq < static_cast<double>(t_n)) {
+        const std::size_t s = static_cast<std::size_t>(sq);
+        c = t_cost[s];
+        blocked = t_blocked[s] != 0;
+      } else {
+        c = cost::kFree;
+        blocked = false;
+      }
+    } else {
+      c = inflationCost(d, grow, infl, scale);
+      blocked = d <= grow;
+    }
+    if (keep_unknown && m[i] < 0) {
+      // costmap_2d keeps NO_INFORMATION unless the inflated cost reaches INSCRIBED.
+      if (blocked) {
+        cls[i] = cspace::kObstacle;
+        cost_out[i] = cost::kInscribed;
+      } else {
+        cls[i] = cspace::kUnknown;
+        cost_out[i] = cost::kUnknown;
+      }
+      return;
+    }
+    cls[i] = blocked ? cspace::kObstacle : cspace::kFree;
+    cost_out[i] = c;
+  });
+
+  for (std::size_t i = 0; i < info.size(); ++i) {
+    switch (cls[i]) {
+      case cspace::kObstacle:
+        ++cs.counts.blocked;
+        break;
+      case cspace::kUnknown:
+        ++cs.counts.unknown;
+        break;
+      default:
+        ++cs.counts.free;
+    }
+    if (cost_out[i] == cost::kLethal) ++cs.counts.obstacle_cells;
+  }
+  cs.status = cs.counts.free > 0 ? CSpaceStatus::kOk : CSpaceStatus::kNoFreeSpace;
+  cs.counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return cs;
+}
+
+}  // namespace harmonic_nav
