@@ -4,6 +4,7 @@
 // Errors throw harmonic_nav::InputError naming the file, the key or line, and the bad value.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,11 +40,30 @@ struct MapMetadata {
 
 /// An 8-bit image as decoded from the file: rows top first, `channels` bytes per pixel
 /// (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA).
+///
+/// decodeImage() lays the pixels out exactly as SDL_image 1.2 (map_server's loader) hands
+/// them to map_server, because map_server averages the raw bytes of each pixel:
+///  - PNG grey (any bit depth)         -> 1 channel, the grey value (1/2/4-bit scaled to 0..255)
+///  - PNG grey+alpha                   -> 4 channels (grey, grey, grey, alpha): SDL expands it
+///                                        to RGBA, so the grey counts three times in an average
+///  - PNG RGB                          -> 3 channels (no alpha; a tRNS colour key is ignored)
+///  - PNG RGBA                         -> 4 channels
+///  - PNG palette                      -> 1 channel holding the palette INDEX (not its colour;
+///                                        `palette` gives the colours), unless the tRNS chunk
+///                                        has more than one transparent entry or a partly
+///                                        transparent one: then 4 channels RGBA
+///  - 16-bit PNG samples               -> the high byte (libpng's png_set_strip_16, as SDL)
+///  - PGM (P2/P5), PPM (P3/P6)         -> 1 or 3 channels; maxval != 255 scaled v*255/maxval,
+///                                        truncated (SDL_image's formula; SDL itself rejects
+///                                        maxval > 255, harmonic_nav accepts up to 65535)
+/// Images built by hand may also use 2 channels (grey+alpha).
 struct Image8 {
   int width = 0;
   int height = 0;
   int channels = 1;
   std::vector<std::uint8_t> pixels;  ///< height * width * channels
+  /// RGB triples of a PNG palette when `pixels` are palette indices (channels 1); else empty.
+  std::vector<std::uint8_t> palette;
 
   bool hasAlpha() const { return channels == 2 || channels == 4; }
   const std::uint8_t* pixel(int x, int row) const {
@@ -51,20 +71,38 @@ struct Image8 {
   }
 };
 
-/// Decodes PGM (P2 or P5, maxval up to 65535; 16-bit values are scaled to 8 bits) or PNG
-/// (grey, grey+alpha, palette, RGB, RGBA; 16-bit scaled to 8) by the file's signature.
-/// `name` is used in error messages.
-Image8 decodeImage(const std::uint8_t* data, std::size_t size, const std::string& name);
+/// The largest image decodeImage() accepts by default [pixels] (16384 x 16384).
+constexpr std::size_t kDefaultMaxImagePixels = std::size_t(1) << 28;
+
+/// Decodes PGM (P2 or P5, maxval up to 65535; 16-bit values are scaled to 8 bits), PPM (P3,
+/// P6) or PNG (grey, grey+alpha, palette, RGB, RGBA; 16-bit reduced to 8) by the file's
+/// signature, with SDL_image's channel layout (see Image8). `name` is used in error messages;
+/// an image of more than `max_pixels` pixels is refused (InputError).
+Image8 decodeImage(const std::uint8_t* data, std::size_t size, const std::string& name,
+                   std::size_t max_pixels = kDefaultMaxImagePixels);
 /// Reads and decodes an image file.
 Image8 readImage(const std::string& path);
 
-/// map_server's thresholding of an image into an occupancy grid: row 0 of the grid is the
-/// image's bottom row. The grid's resolution and origin come from `meta`.
+/// map_server's thresholding of an image into an occupancy grid (image_loader.cpp of ROS 1
+/// noetic, byte for byte): row 0 of the grid is the image's bottom row. The grid's resolution
+/// and origin come from `meta`. Per pixel, with n = channels:
+///  - average over all n bytes in trinary mode or when the image has no alpha channel
+///    (n = 1 or 3), over the first n - 1 bytes otherwise (scale/raw with n = 2 or 4);
+///  - alpha = 1 for n = 1, else the LAST byte -- also for RGB images, where map_server takes
+///    the blue byte as "alpha" (scale mode: a mid-grey pixel whose blue is 0 becomes -1);
+///  - negate: avg = 255 - avg; raw: value = (unsigned char)avg, stored as int8 like
+///    nav_msgs' int8[] data, so raw values 128..255 read back as -128..-1;
+///  - p = (255 - avg) / 255; p > occupied_thresh -> 100; p < free_thresh -> 0; else -1 in
+///    trinary mode or when alpha < 1, else (unsigned char)(1 + 98 * ratio),
+///    ratio = (p - free_thresh) / (occupied_thresh - free_thresh).
+/// Throws InputError (naming `name`) when the image is empty or malformed.
 OccupancyGrid imageToOccupancy(const Image8& image, const MapMetadata& meta,
                                const std::string& name = "");
 
-/// Parses map_server YAML text. `base_dir` resolves a relative image path; `name` is the
-/// file name used in error messages.
+/// Parses map_server YAML text; `name` is the file name used in error messages. Required
+/// keys (as map_server requires them): image, resolution, origin, negate, occupied_thresh,
+/// free_thresh; optional: mode (default trinary). `negate` accepts 0/1 and true/false. The
+/// image path is kept as written (loadMap resolves it against the YAML's folder).
 MapMetadata parseMapYaml(const std::string& text, const std::string& name);
 
 /// A loaded map_server map.
