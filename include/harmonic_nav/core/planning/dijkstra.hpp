@@ -1,0 +1,468 @@
+// Grid Dijkstra and A*, and Dijkstra on a general weighted graph.
+//
+// GridSearch holds a traversability mask (and optionally a graded penalty grid) in a padded
+// layout (one blocked cell around the map, so the inner loop has no bounds checks) and answers
+// queries:
+//   GridSearch gs(mask);                          // or GridSearch(mask, &penalty)
+//   GridPlan p = gs.dijkstra(start, goal, opt);   // optimal, early exit at the goal
+//   GridPlan q = gs.astar(start, goal, opt);      // optimal, admissible octile heuristic
+//   gs.potential(goal);  gs.descend(start);        // navfn style: whole-map field, then path
+//
+// Move costs: length (1 or sqrt 2, no corner cutting) * (1 + (pen[a] + pen[b]) / 2), pen >= 0.
+// Every move costs at least 1, so Dijkstra uses Dinitz's bucket queue with bucket width 1:
+// every cell in the lowest non-empty bucket [k, k+1) is final (a cell reached from it gets at
+// least k + 1), so cells are settled in O(1) each and the result is exact, not approximate.
+// A* uses a binary heap (the heuristic makes reduced costs as small as 0, so the bucket
+// argument does not apply). The two agree on every MovingAI scenario (test_dijkstra).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "harmonic_nav/core/planning/common.hpp"
+
+namespace harmonic_nav {
+namespace planning {
+
+struct GridSearchOptions {
+  Connectivity connectivity = Connectivity::kEight;
+  /// [m] navfn's default_tolerance: when the goal is blocked or unreachable, plan to the
+  /// reachable traversable cell nearest to the goal within this radius. 0 = the goal only.
+  double goal_tolerance = 0.0;
+  /// When the start cell is blocked (robot inside inflated space), treat it as traversable for
+  /// this query, so the robot may leave it (navfn clears the start cell the same way).
+  bool clear_start = false;
+
+  void validate() const {
+    if (connectivity != Connectivity::kFour && connectivity != Connectivity::kEight)
+      throw std::invalid_argument("GridSearchOptions.connectivity must be 4 or 8");
+    if (!(goal_tolerance >= 0.0) || !std::isfinite(goal_tolerance))
+      throw std::invalid_argument("GridSearchOptions.goal_tolerance must be finite and >= 0 [m] (got " +
+                                  std::to_string(goal_tolerance) + ")");
+  }
+};
+
+class GridSearch {
+ public:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  explicit GridSearch(const Grid<std::uint8_t>& mask, const Grid<float>* penalty = nullptr)
+      : info_(mask.info()), w_(mask.width()), h_(mask.height()), pw_(w_ + 2) {
+    if (penalty && !penalty->info().sameFrame(info_) &&
+        !(penalty->width() == w_ && penalty->height() == h_))
+      throw std::invalid_argument("GridSearch: penalty grid size differs from the mask");
+    const std::size_t n = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 2);
+    mask_.assign(n, 0);
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) mask_[pad(x, y)] = mask(x, y) ? 1 : 0;
+    max_weight_ = kSqrt2;
+    if (penalty) {
+      half_pen_.assign(n, 0.0f);
+      float maxp = 0.0f;
+      for (int y = 0; y < h_; ++y)
+        for (int x = 0; x < w_; ++x) {
+          const float p = (*penalty)(x, y);
+          if (!(p >= 0.0f) || !std::isfinite(p))
+            throw std::invalid_argument("GridSearch: penalty must be finite and >= 0 (cell " +
+                                        std::to_string(x) + ", " + std::to_string(y) + ")");
+          half_pen_[pad(x, y)] = 0.5f * p;
+          maxp = std::max(maxp, p);
+        }
+      max_weight_ = kSqrt2 * (1.0 + static_cast<double>(maxp));
+    }
+    dist_.assign(n, kInf);
+    const int o[8] = {1, pw_, -1, -pw_, pw_ + 1, pw_ - 1, -pw_ - 1, -pw_ + 1};
+    for (int k = 0; k < 8; ++k) off_[k] = o[k];
+  }
+
+  const GridInfo& info() const { return info_; }
+  bool traversable(const Cell& c) const { return info_.inBounds(c) && mask_[pad(c.x, c.y)]; }
+
+  /// Optimal path by Dijkstra from start, stopping when the goal is settled.
+  /// expansions = cells settled.
+  GridPlan dijkstra(const Cell& start, const Cell& goal, const GridSearchOptions& opt = {}) {
+    return query(start, goal, opt, false);
+  }
+  /// Optimal path by A* with the octile (8) / Manhattan (4) heuristic. expansions = cells closed.
+  GridPlan astar(const Cell& start, const Cell& goal, const GridSearchOptions& opt = {}) {
+    return query(start, goal, opt, true);
+  }
+
+  /// Whole-map Dijkstra field from `source` (cost to reach `source`, infinite where not
+  /// connected). Returns the number of cells settled. Read it with distance() / field().
+  std::size_t potential(const Cell& source, Connectivity conn = Connectivity::kEight) {
+    if (!traversable(source)) {
+      std::fill(dist_.begin(), dist_.end(), kInf);
+      return 0;
+    }
+    return runDijkstra(pad(source.x, source.y), -1, conn);
+  }
+
+  /// The cost field of the last search (dijkstra(): from the start; potential(): from the
+  /// source). Infinite where not reached.
+  double distance(const Cell& c) const { return info_.inBounds(c) ? dist_[pad(c.x, c.y)] : kInf; }
+  Grid<double> field() const {
+    Grid<double> g(info_, kInf);
+    for (int y = 0; y < h_; ++y)
+      for (int x = 0; x < w_; ++x) g(x, y) = dist_[pad(x, y)];
+    return g;
+  }
+
+  /// Path from `from` down the last field to its source: at each cell the neighbour n that
+  /// minimises field(n) + cost(n, c), which is the exact Bellman predecessor. Empty when `from`
+  /// is not reached.
+  std::vector<Cell> descend(const Cell& from, Connectivity conn = Connectivity::kEight) const {
+    std::vector<Cell> out;
+    if (!info_.inBounds(from)) return out;
+    std::int64_t c = pad(from.x, from.y);
+    if (!(dist_[c] < kInf)) return out;
+    out.push_back(from);
+    const int nk = conn == Connectivity::kFour ? 4 : 8;
+    const std::size_t limit = static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_) + 1;
+    while (dist_[c] > 0.0 && out.size() <= limit) {
+      double best = dist_[c];
+      std::int64_t bn = -1;
+      for (int k = 0; k < nk; ++k) {
+        const std::int64_t n = c + off_[k];
+        if (!mask_[n] || !(dist_[n] < dist_[c])) continue;
+        if (k >= 4 && !(mask_[c + off_[kDiagA[k - 4]]] && mask_[c + off_[kDiagB[k - 4]]])) continue;
+        const double v = dist_[n] + weight(c, n, k);
+        if (bn < 0 || v < best) {
+          best = v;
+          bn = n;
+        }
+      }
+      if (bn < 0) break;  // cannot happen on an exact field; guards against a broken one
+      c = bn;
+      out.push_back(unpad(c));
+    }
+    if (dist_[c] > 0.0) out.clear();
+    return out;
+  }
+
+ private:
+  // Orthogonal pair of each diagonal (offset order E, N, W, S, NE, NW, SW, SE).
+  static constexpr int kDiagA[4] = {0, 2, 2, 0};  // NE: E, NW: W, SW: W, SE: E
+  static constexpr int kDiagB[4] = {1, 1, 3, 3};  // NE: N, NW: N, SW: S, SE: S
+
+  std::int64_t pad(int x, int y) const {
+    return static_cast<std::int64_t>(y + 1) * pw_ + (x + 1);
+  }
+  Cell unpad(std::int64_t p) const {
+    return Cell{static_cast<int>(p % pw_) - 1, static_cast<int>(p / pw_) - 1};
+  }
+  double weight(std::int64_t a, std::int64_t b, int k) const {
+    const double len = k < 4 ? 1.0 : kSqrt2;
+    if (half_pen_.empty()) return len;
+    return len * (1.0 + static_cast<double>(half_pen_[a]) + static_cast<double>(half_pen_[b]));
+  }
+
+  // Dinitz bucket Dijkstra from src; stops when `target` (padded index, or -1) is settled.
+  std::size_t runDijkstra(std::int64_t src, std::int64_t target, Connectivity conn) {
+    std::fill(dist_.begin(), dist_.end(), kInf);
+    const int nb = static_cast<int>(std::floor(max_weight_)) + 2;
+    if (static_cast<int>(buckets_.size()) < nb) buckets_.resize(nb);
+    for (auto& b : buckets_) b.clear();
+    std::vector<std::uint8_t>& settled = settled_;
+    settled.assign(dist_.size(), 0);
+    dist_[src] = 0.0;
+    buckets_[0].push_back(static_cast<std::int32_t>(src));
+    std::size_t pending = 1, count = 0;
+    const int nk = conn == Connectivity::kFour ? 4 : 8;
+    const bool uniform = half_pen_.empty();
+    std::int64_t k = 0;
+    while (pending > 0) {
+      std::vector<std::int32_t>& bucket = buckets_[static_cast<std::size_t>(k % nb)];
+      for (std::size_t i = 0; i < bucket.size(); ++i) {
+        const std::int64_t c = bucket[i];
+        --pending;
+        if (settled[c]) continue;
+        settled[c] = 1;
+        ++count;
+        if (c == target) {
+          for (auto& b : buckets_) b.clear();
+          return count;
+        }
+        const double dc = dist_[c];
+        const std::uint8_t* m = mask_.data() + c;
+        for (int j = 0; j < nk; ++j) {
+          const std::int64_t n = c + off_[j];
+          if (!mask_[n] || settled[n]) continue;
+          if (j >= 4 && !(m[off_[kDiagA[j - 4]]] && m[off_[kDiagB[j - 4]]])) continue;
+          const double nd = dc + (uniform ? (j < 4 ? 1.0 : kSqrt2) : weight(c, n, j));
+          if (nd < dist_[n]) {
+            dist_[n] = nd;
+            buckets_[static_cast<std::size_t>(static_cast<std::int64_t>(nd) % nb)].push_back(
+                static_cast<std::int32_t>(n));
+            ++pending;
+          }
+        }
+      }
+      bucket.clear();
+      ++k;
+    }
+    return count;
+  }
+
+  struct HeapItem {
+    double f, g;
+    std::int32_t idx;
+    bool operator<(const HeapItem& o) const {  // max-heap order reversed: smallest f first,
+      if (f != o.f) return f > o.f;             // then the largest g (deeper first)
+      return g < o.g;
+    }
+  };
+
+  // A* from src to target; parents_ records the tree.
+  std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn) {
+    std::fill(dist_.begin(), dist_.end(), kInf);
+    settled_.assign(dist_.size(), 0);
+    parent_.assign(dist_.size(), -1);
+    const Cell t = unpad(target);
+    const bool four = conn == Connectivity::kFour;
+    auto h = [&](std::int64_t p) {
+      const Cell c = unpad(p);
+      const double dx = std::abs(c.x - t.x), dy = std::abs(c.y - t.y);
+      if (four) return dx + dy;
+      return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+    };
+    std::priority_queue<HeapItem> open;
+    dist_[src] = 0.0;
+    open.push({h(src), 0.0, static_cast<std::int32_t>(src)});
+    std::size_t count = 0;
+    const int nk = four ? 4 : 8;
+    while (!open.empty()) {
+      const HeapItem it = open.top();
+      open.pop();
+      const std::int64_t c = it.idx;
+      if (settled_[c] || it.g > dist_[c]) continue;
+      settled_[c] = 1;
+      ++count;
+      if (c == target) break;
+      for (int j = 0; j < nk; ++j) {
+        const std::int64_t n = c + off_[j];
+        if (!mask_[n] || settled_[n]) continue;
+        if (j >= 4 && !(mask_[c + off_[kDiagA[j - 4]]] && mask_[c + off_[kDiagB[j - 4]]])) continue;
+        const double nd = dist_[c] + weight(c, n, j);
+        if (nd < dist_[n]) {
+          dist_[n] = nd;
+          parent_[n] = static_cast<std::int32_t>(c);
+          open.push({nd + h(n), nd, static_cast<std::int32_t>(n)});
+        }
+      }
+    }
+    return count;
+  }
+
+  GridPlan query(const Cell& start, const Cell& goal, const GridSearchOptions& opt, bool use_astar) {
+    opt.validate();
+    const auto t0 = std::chrono::steady_clock::now();
+    GridPlan r;
+    r.goal_used = goal;
+    auto finish = [&](PlanStatus s, std::string why) {
+      r.status = s;
+      r.summary = std::move(why);
+      r.time_ms = msSince(t0);
+      return r;
+    };
+    if (!info_.inBounds(start))
+      return finish(PlanStatus::kInvalidStart, "start (" + std::to_string(start.x) + ", " +
+                                                   std::to_string(start.y) + ") is outside the grid");
+    if (!info_.inBounds(goal))
+      return finish(PlanStatus::kInvalidGoal, "goal (" + std::to_string(goal.x) + ", " +
+                                                  std::to_string(goal.y) + ") is outside the grid");
+    const std::int64_t ps = pad(start.x, start.y);
+    bool cleared = false;
+    if (!mask_[ps]) {
+      if (!opt.clear_start)
+        return finish(PlanStatus::kInvalidStart, "start cell is blocked (clear_start is off)");
+      mask_[ps] = 1;
+      cleared = true;
+    }
+    const std::int64_t pg = pad(goal.x, goal.y);
+    const bool goal_free = mask_[pg] != 0;
+    const double tol_cells = opt.goal_tolerance / info_.resolution;
+    if (!goal_free && !(tol_cells > 0.0)) {
+      if (cleared) mask_[ps] = 0;
+      return finish(PlanStatus::kInvalidGoal, "goal cell is blocked (goal_tolerance is 0)");
+    }
+    // A search that misses the goal has covered the start's whole component with final costs,
+    // so the nearest cell within the tolerance can be picked from its field. A* needs a goal
+    // cell to aim at; with a blocked goal Dijkstra runs instead.
+    bool reached = false;
+    if (use_astar && goal_free) {
+      r.expansions = runAStar(ps, pg, opt.connectivity);
+    } else {
+      use_astar = false;
+      r.expansions = runDijkstra(ps, goal_free ? pg : -1, opt.connectivity);
+    }
+    reached = goal_free && dist_[pg] < kInf;
+    std::int64_t end = reached ? pg : -1;
+    if (!reached && tol_cells > 0.0) {
+      // navfn's default_tolerance: the reachable cell nearest to the goal within the radius.
+      const int rr = static_cast<int>(std::ceil(tol_cells));
+      double best_d2 = kInf, best_cost = kInf;
+      for (int dy = -rr; dy <= rr; ++dy)
+        for (int dx = -rr; dx <= rr; ++dx) {
+          const int x = goal.x + dx, y = goal.y + dy;
+          const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
+          if (!info_.inBounds(x, y) || d2 > tol_cells * tol_cells) continue;
+          const std::int64_t p = pad(x, y);
+          if (!(dist_[p] < kInf) || !mask_[p]) continue;
+          if (d2 < best_d2 || (d2 == best_d2 && dist_[p] < best_cost)) {
+            best_d2 = d2;
+            best_cost = dist_[p];
+            end = p;
+          }
+        }
+    }
+    if (end < 0) {
+      if (cleared) mask_[ps] = 0;
+      if (!goal_free)
+        return finish(PlanStatus::kInvalidGoal,
+                      "goal cell is blocked and no reachable traversable cell lies within the tolerance");
+      return finish(PlanStatus::kUnreachable, std::string("goal not connected to the start (") +
+                                                  std::to_string(r.expansions) + " cells searched)");
+    }
+    r.goal_used = unpad(end);
+    if (use_astar) {
+      for (std::int64_t p = end; p >= 0; p = parent_[p]) r.cells.push_back(unpad(p));
+      std::reverse(r.cells.begin(), r.cells.end());
+    } else {
+      r.cells = descend(r.goal_used, opt.connectivity);
+      std::reverse(r.cells.begin(), r.cells.end());
+    }
+    if (cleared) mask_[ps] = 0;
+    r.cost = dist_[end];
+    r.length = pathLength(r.cells);
+    r.length_m = r.length * info_.resolution;
+    r.status = PlanStatus::kFound;
+    r.time_ms = msSince(t0);
+    r.summary = std::string(use_astar ? "A*" : "Dijkstra") + ": found, " +
+                std::to_string(r.cells.size()) + " cells, length " + std::to_string(r.length_m) +
+                " m, " + std::to_string(r.expansions) + " expansions, " + std::to_string(r.time_ms) +
+                " ms" + (r.goal_used != goal ? " (goal moved within tolerance)" : "") +
+                (cleared ? " (start cell cleared)" : "");
+    return r;
+  }
+
+  GridInfo info_;
+  int w_, h_, pw_;
+  std::vector<std::uint8_t> mask_;
+  std::vector<float> half_pen_;
+  double max_weight_ = kSqrt2;
+  std::vector<double> dist_;
+  std::vector<std::uint8_t> settled_;
+  std::vector<std::int32_t> parent_;
+  std::vector<std::vector<std::int32_t>> buckets_;
+  std::int64_t off_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+};
+
+// --------------------------------------------------------------------------------------------
+// General weighted graph (coarse grids, quadtree leaves, roadmaps).
+
+/// A directed graph with non-negative edge weights; addEdge(a, b, w, true) adds both ways.
+class WeightedGraph {
+ public:
+  struct Edge {
+    int to;
+    double weight;
+  };
+  explicit WeightedGraph(int nodes = 0) : adj_(static_cast<std::size_t>(nodes)) {}
+  int addNode() {
+    adj_.emplace_back();
+    return static_cast<int>(adj_.size()) - 1;
+  }
+  void addEdge(int a, int b, double weight, bool both_ways = true) {
+    if (a < 0 || b < 0 || a >= size() || b >= size())
+      throw std::out_of_range("WeightedGraph::addEdge: node " + std::to_string(a) + " or " +
+                              std::to_string(b) + " not in 0.." + std::to_string(size() - 1));
+    if (!(weight >= 0.0) || !std::isfinite(weight))
+      throw std::invalid_argument("WeightedGraph::addEdge: weight must be finite and >= 0 (got " +
+                                  std::to_string(weight) + ")");
+    adj_[static_cast<std::size_t>(a)].push_back({b, weight});
+    if (both_ways) adj_[static_cast<std::size_t>(b)].push_back({a, weight});
+  }
+  int size() const { return static_cast<int>(adj_.size()); }
+  const std::vector<Edge>& edges(int a) const { return adj_[static_cast<std::size_t>(a)]; }
+
+ private:
+  std::vector<std::vector<Edge>> adj_;
+};
+
+struct GraphPath {
+  PlanStatus status = PlanStatus::kUnreachable;
+  std::string summary;
+  std::vector<int> nodes;   ///< source ... target
+  double cost = 0.0;
+  std::size_t expansions = 0;
+  std::vector<double> dist;  ///< cost from the source to every node (infinity: not reached)
+};
+
+/// Dijkstra (binary heap) from `source`; stops when `target` is settled (target < 0: whole
+/// graph).
+inline GraphPath graphDijkstra(const WeightedGraph& g, int source, int target = -1) {
+  GraphPath r;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (source < 0 || source >= g.size()) {
+    r.status = PlanStatus::kInvalidStart;
+    r.summary = "source node " + std::to_string(source) + " not in the graph";
+    return r;
+  }
+  if (target >= g.size()) {
+    r.status = PlanStatus::kInvalidGoal;
+    r.summary = "target node " + std::to_string(target) + " not in the graph";
+    return r;
+  }
+  r.dist.assign(static_cast<std::size_t>(g.size()), inf);
+  std::vector<int> parent(static_cast<std::size_t>(g.size()), -1);
+  std::vector<std::uint8_t> done(static_cast<std::size_t>(g.size()), 0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  r.dist[static_cast<std::size_t>(source)] = 0.0;
+  open.push({0.0, source});
+  while (!open.empty()) {
+    const auto [d, u] = open.top();
+    open.pop();
+    if (done[static_cast<std::size_t>(u)]) continue;
+    done[static_cast<std::size_t>(u)] = 1;
+    ++r.expansions;
+    if (u == target) break;
+    for (const auto& e : g.edges(u)) {
+      const double nd = d + e.weight;
+      if (nd < r.dist[static_cast<std::size_t>(e.to)]) {
+        r.dist[static_cast<std::size_t>(e.to)] = nd;
+        parent[static_cast<std::size_t>(e.to)] = u;
+        open.push({nd, e.to});
+      }
+    }
+  }
+  if (target < 0) {
+    r.status = PlanStatus::kFound;
+    r.summary = "settled " + std::to_string(r.expansions) + " nodes";
+    return r;
+  }
+  if (!(r.dist[static_cast<std::size_t>(target)] < inf)) {
+    r.status = PlanStatus::kUnreachable;
+    r.summary = "target not connected to the source";
+    return r;
+  }
+  for (int v = target; v >= 0; v = parent[static_cast<std::size_t>(v)]) r.nodes.push_back(v);
+  std::reverse(r.nodes.begin(), r.nodes.end());
+  r.cost = r.dist[static_cast<std::size_t>(target)];
+  r.status = PlanStatus::kFound;
+  r.summary = "found, " + std::to_string(r.nodes.size()) + " nodes, cost " + std::to_string(r.cost);
+  return r;
+}
+
+}  // namespace planning
+}  // namespace harmonic_nav
