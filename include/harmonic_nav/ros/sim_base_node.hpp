@@ -1,0 +1,73 @@
+// The simulated robot base node: harmonic_nav::sim::SimBase behind ROS topics.
+//
+//   in:  cmd_vel (geometry_msgs/Twist), map (nav_msgs/OccupancyGrid, latched),
+//        initialpose (geometry_msgs/PoseWithCovarianceStamped, rviz's 2D Pose Estimate)
+//   out: odom (nav_msgs/Odometry), tf odom -> base_link and map -> odom, static tf
+//        base_link -> laser, scan (sensor_msgs/LaserScan), collision (std_msgs/Bool, latched),
+//        ~ground_truth (nav_msgs/Odometry in the map frame), ~footprint (PolygonStamped)
+//   services: ~clear_collision, ~relocalize (std_srvs/Trigger)
+// All names are relative, so a second robot runs the same node in another namespace (with
+// ~tf_prefix set and `map` remapped to the shared /map).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include "harmonic_nav/core/sim/sim_base.hpp"
+
+namespace harmonic_nav_ros {
+
+/// Node-level settings (the simulation's own options are harmonic_nav::sim::SimBaseOptions).
+struct SimBaseNodeOptions {
+  double rate = 50.0;           ///< [Hz] integration, odom and tf rate, > 0
+  double scan_rate = 10.0;      ///< [Hz] laser rate (0: no scan)
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string laser_frame = "base_laser";
+  std::string tf_prefix;        ///< prepended with '/' to odom, base and laser frames ("robot1")
+  bool publish_map_to_odom = true;  ///< publish map -> odom (off when a localiser does it)
+  harmonic_nav::Pose2D initial_pose;  ///< ~initial_pose_x, ~initial_pose_y, ~initial_pose_a (amcl's names)
+  void validate() const;
+};
+
+class SimBaseNode {
+ public:
+  /// Reads all parameters from `pnh`; throws std::invalid_argument naming a bad one.
+  SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  const harmonic_nav::sim::SimBase& sim() const { return *sim_; }
+
+ private:
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
+  bool onClearCollision(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onRelocalize(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  void onStep(const ros::TimerEvent& e);
+  void onScan(const ros::TimerEvent& e);
+  void publishState(const ros::Time& stamp);
+  void publishCollision(bool in_collision);
+  std::string frame(const std::string& name) const;
+
+  ros::NodeHandle nh_, pnh_;
+  SimBaseNodeOptions node_options_;
+  std::unique_ptr<harmonic_nav::sim::SimBase> sim_;
+  ros::Subscriber map_sub_, cmd_sub_, pose_sub_;
+  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_;
+  ros::ServiceServer clear_srv_, reloc_srv_;
+  ros::Timer step_timer_, scan_timer_;
+  tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  bool collision_published_ = false, collision_state_ = false;
+};
+
+}  // namespace harmonic_nav_ros

@@ -1,0 +1,136 @@
+#include "harmonic_nav/ros/params.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
+#include <vector>
+
+#include <XmlRpcValue.h>
+
+namespace harmonic_nav_ros {
+
+using namespace harmonic_nav::sim;
+
+void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value) {
+  int v = static_cast<int>(value);
+  nh.param(name, v, v);
+  if (v < 0) throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0");
+  value = static_cast<std::uint32_t>(v);
+}
+
+void readParams(const ros::NodeHandle& nh, KinematicsOptions& o) {
+  std::string drive = toString(o.model);
+  readParam(nh, "drive", drive);
+  o.model = driveModelFromString(drive);
+  readParam(nh, "max_vel_x", o.max_vel_x);
+  readParam(nh, "min_vel_x", o.min_vel_x);
+  readParam(nh, "max_vel_y", o.max_vel_y);
+  readParam(nh, "max_vel_theta", o.max_vel_theta);
+  readParam(nh, "acc_lim_x", o.acc_lim_x);
+  readParam(nh, "acc_lim_y", o.acc_lim_y);
+  readParam(nh, "acc_lim_theta", o.acc_lim_theta);
+}
+
+namespace {
+double toDouble(XmlRpc::XmlRpcValue& v, const std::string& where) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+  throw std::invalid_argument(where + " must be a number");
+}
+}  // namespace
+
+std::vector<Point2D> parseFootprintString(const std::string& s) {
+  // Numbers in order, brackets and commas as separators: "[[0.2, 0.1], [-0.2, 0.1], ...]".
+  std::vector<double> nums;
+  std::size_t i = 0;
+  int depth = 0, max_depth = 0;
+  while (i < s.size()) {
+    const char c = s[i];
+    if (c == '[') {
+      max_depth = std::max(max_depth, ++depth);
+      ++i;
+    } else if (c == ']') {
+      if (--depth < 0) throw std::invalid_argument("footprint: unbalanced ']' in '" + s + "'");
+      ++i;
+    } else if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(s.substr(i), &used);
+      } catch (const std::exception&) {
+        throw std::invalid_argument("footprint: cannot read a number at '" + s.substr(i) + "'");
+      }
+      nums.push_back(v);
+      i += used;
+    }
+  }
+  if (depth != 0 || max_depth != 2 || nums.size() % 2 != 0)
+    throw std::invalid_argument("footprint must look like [[x, y], [x, y], ...] (got '" + s + "')");
+  std::vector<Point2D> out;
+  for (std::size_t k = 0; k < nums.size(); k += 2) out.push_back(Point2D{nums[k], nums[k + 1]});
+  return out;
+}
+
+void readParams(const ros::NodeHandle& nh, Footprint& f) {
+  readParam(nh, "robot_radius", f.radius);
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam("footprint", v)) return;
+  const std::string where = nh.resolveName("footprint");
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    f.polygon = parseFootprintString(static_cast<std::string>(v));
+  } else if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+    f.polygon.clear();
+    for (int i = 0; i < v.size(); ++i) {
+      XmlRpc::XmlRpcValue& p = v[i];
+      if (p.getType() != XmlRpc::XmlRpcValue::TypeArray || p.size() != 2)
+        throw std::invalid_argument(where + "[" + std::to_string(i) + "] must be a pair [x, y]");
+      f.polygon.push_back(Point2D{toDouble(p[0], where), toDouble(p[1], where)});
+    }
+  } else {
+    throw std::invalid_argument(where + " must be a list [[x, y], ...] or such a string");
+  }
+}
+
+void readParams(const ros::NodeHandle& nh, BlockingOptions& o) {
+  readParam(nh, "occupied_threshold", o.occupied_threshold);
+  readParam(nh, "unknown_is_obstacle", o.unknown_is_obstacle);
+}
+
+void readParams(const ros::NodeHandle& nh, LaserOptions& o) {
+  readParam(nh, "angle_min", o.angle_min);
+  readParam(nh, "angle_max", o.angle_max);
+  readParam(nh, "num_beams", o.num_beams);
+  readParam(nh, "range_min", o.range_min);
+  readParam(nh, "range_max", o.range_max);
+  readParam(nh, "noise_stddev", o.noise_stddev);
+}
+
+void readParams(const ros::NodeHandle& nh, DriftOptions& o) {
+  readParam(nh, "linear_scale_error", o.linear_scale_error);
+  readParam(nh, "angular_scale_error", o.angular_scale_error);
+  readParam(nh, "angular_bias", o.angular_bias);
+  readParam(nh, "linear_noise", o.linear_noise);
+  readParam(nh, "angular_noise", o.angular_noise);
+  readParam(nh, "seed", o.seed);
+}
+
+void readParams(const ros::NodeHandle& nh, SimBaseOptions& o) {
+  readParams(nh, o.kinematics);
+  readParams(nh, o.footprint);
+  readParams(nh, o.collision.blocking);
+  readParam(nh, "outside_is_obstacle", o.collision.outside_is_obstacle);
+  o.laser.blocking = o.collision.blocking;
+  readParams(ros::NodeHandle(nh, "scan"), o.laser);
+  readParams(ros::NodeHandle(nh, "drift"), o.drift);
+  readParam(nh, "laser_x", o.laser_pose.x);
+  readParam(nh, "laser_y", o.laser_pose.y);
+  readParam(nh, "laser_yaw", o.laser_pose.yaw);
+  readParam(nh, "cmd_timeout", o.cmd_timeout);
+  readParam(nh, "relocalization_period", o.relocalization_period);
+  readParam(nh, "latch_collision", o.latch_collision);
+  o.validate();
+}
+
+}  // namespace harmonic_nav_ros

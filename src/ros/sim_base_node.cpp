@@ -1,0 +1,165 @@
+#include "harmonic_nav/ros/sim_base_node.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Bool.h>
+
+#include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/params.hpp"
+
+namespace harmonic_nav_ros {
+
+using harmonic_nav::Pose2D;
+using namespace harmonic_nav::sim;
+
+void SimBaseNodeOptions::validate() const {
+  if (!(rate > 0.0) || !std::isfinite(rate))
+    throw std::invalid_argument("SimBaseNodeOptions.rate must be > 0 (got " + std::to_string(rate) + ")");
+  if (!(scan_rate >= 0.0) || !std::isfinite(scan_rate))
+    throw std::invalid_argument("SimBaseNodeOptions.scan_rate must be >= 0 (got " + std::to_string(scan_rate) + ")");
+  if (map_frame.empty() || odom_frame.empty() || base_frame.empty() || laser_frame.empty())
+    throw std::invalid_argument("SimBaseNodeOptions: frame names must not be empty");
+  if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) || !std::isfinite(initial_pose.yaw))
+    throw std::invalid_argument("SimBaseNodeOptions.initial_pose must be finite");
+}
+
+SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  SimBaseNodeOptions& n = node_options_;
+  readParam(pnh_, "rate", n.rate);
+  readParam(pnh_, "scan_rate", n.scan_rate);
+  readParam(pnh_, "map_frame", n.map_frame);
+  readParam(pnh_, "odom_frame", n.odom_frame);
+  readParam(pnh_, "base_frame", n.base_frame);
+  readParam(pnh_, "laser_frame", n.laser_frame);
+  readParam(pnh_, "tf_prefix", n.tf_prefix);
+  readParam(pnh_, "publish_map_to_odom", n.publish_map_to_odom);
+  readParam(pnh_, "initial_pose_x", n.initial_pose.x);
+  readParam(pnh_, "initial_pose_y", n.initial_pose.y);
+  readParam(pnh_, "initial_pose_a", n.initial_pose.yaw);
+  n.validate();
+  SimBaseOptions o;
+  readParams(pnh_, o);
+  sim_ = std::make_unique<SimBase>(o, n.initial_pose);
+
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+  truth_pub_ = pnh_.advertise<nav_msgs::Odometry>("ground_truth", 10);
+  scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
+  collision_pub_ = nh_.advertise<std_msgs::Bool>("collision", 1, true);
+  footprint_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("footprint", 1, true);
+  map_sub_ = nh_.subscribe("map", 1, &SimBaseNode::onMap, this);
+  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this, ros::TransportHints().tcpNoDelay());
+  pose_sub_ = nh_.subscribe("initialpose", 1, &SimBaseNode::onInitialPose, this);
+  clear_srv_ = pnh_.advertiseService("clear_collision", &SimBaseNode::onClearCollision, this);
+  reloc_srv_ = pnh_.advertiseService("relocalize", &SimBaseNode::onRelocalize, this);
+
+  static_tf_.sendTransform(
+      toRosTransformStamped(o.laser_pose, frame(n.base_frame), frame(n.laser_frame), ros::Time::now()));
+  footprint_pub_.publish(toRos(o.footprint, frame(n.base_frame), ros::Time::now()));
+  publishCollision(false);
+  step_timer_ = nh_.createTimer(ros::Duration(1.0 / n.rate), &SimBaseNode::onStep, this);
+  if (n.scan_rate > 0.0) scan_timer_ = nh_.createTimer(ros::Duration(1.0 / n.scan_rate), &SimBaseNode::onScan, this);
+  ROS_INFO_STREAM("sim_base: " << toString(o.kinematics.model) << " drive at (" << n.initial_pose.x << ", "
+                               << n.initial_pose.y << ", " << n.initial_pose.yaw << "), footprint "
+                               << (o.footprint.isPolygon() ? "polygon" : "disc r=" + std::to_string(o.footprint.radius))
+                               << ", waiting for a map on " << map_sub_.getTopic());
+}
+
+std::string SimBaseNode::frame(const std::string& name) const {
+  if (node_options_.tf_prefix.empty() || name == node_options_.map_frame) return name;
+  return node_options_.tf_prefix + "/" + name;
+}
+
+void SimBaseNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  try {
+    sim_->setMap(fromRos(*msg));
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("sim_base: ignoring a bad map: " << e.what());
+    return;
+  }
+  const CollisionResult c = sim_->checkAt(sim_->truePose());
+  ROS_INFO_STREAM("sim_base: map " << msg->info.width << " x " << msg->info.height << "; robot "
+                                   << (c.collides() ? "IN COLLISION: " + c.summary() : "free"));
+}
+
+void SimBaseNode::onCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
+  sim_->command(fromRos(*msg), ros::Time::now().toSec());
+}
+
+void SimBaseNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != node_options_.map_frame)
+    ROS_WARN_STREAM("sim_base: initialpose in frame '" << msg->header.frame_id << "', read as '"
+                                                       << node_options_.map_frame << "'");
+  const Pose2D p = fromRos(msg->pose.pose);
+  const CollisionResult c = sim_->reset(p);
+  publishCollision(false);
+  ROS_INFO_STREAM("sim_base: moved to (" << p.x << ", " << p.y << ", " << p.yaw << ")"
+                                         << (c.collides() ? ", which is in collision: " + c.summary() : ""));
+  publishState(ros::Time::now());
+}
+
+bool SimBaseNode::onClearCollision(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  sim_->clearCollision();
+  publishCollision(false);
+  res.success = true;
+  res.message = "collision cleared after " + std::to_string(sim_->collisionCount()) + " collision(s)";
+  return true;
+}
+
+bool SimBaseNode::onRelocalize(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  sim_->relocalize();
+  res.success = true;
+  res.message = "map -> odom corrected";
+  return true;
+}
+
+void SimBaseNode::publishCollision(bool in_collision) {
+  if (collision_published_ && collision_state_ == in_collision) return;
+  std_msgs::Bool b;
+  b.data = in_collision;
+  collision_pub_.publish(b);
+  collision_published_ = true;
+  collision_state_ = in_collision;
+}
+
+void SimBaseNode::onStep(const ros::TimerEvent&) {
+  const ros::Time now = ros::Time::now();
+  const StepResult r = sim_->step(now.toSec());
+  if (r.status == StepStatus::kCollision) {
+    const Pose2D& p = sim_->truePose();
+    ROS_WARN_STREAM("sim_base: COLLISION at (" << p.x << ", " << p.y << ", " << p.yaw << "): " << r.summary()
+                                               << "; the base stopped");
+    publishCollision(true);
+  }
+  publishState(now);
+}
+
+void SimBaseNode::publishState(const ros::Time& stamp) {
+  const SimBaseNodeOptions& n = node_options_;
+  const std::string odom = frame(n.odom_frame), base = frame(n.base_frame);
+  nav_msgs::Odometry od;
+  od.header.stamp = stamp;
+  od.header.frame_id = odom;
+  od.child_frame_id = base;
+  od.pose.pose = toRos(sim_->odomPose());
+  od.twist.twist = toRos(sim_->velocity());
+  odom_pub_.publish(od);
+  nav_msgs::Odometry gt = od;
+  gt.header.frame_id = n.map_frame;
+  gt.pose.pose = toRos(sim_->truePose());
+  truth_pub_.publish(gt);
+  tf_.sendTransform(toRosTransformStamped(sim_->odomPose(), odom, base, stamp));
+  if (n.publish_map_to_odom) tf_.sendTransform(toRosTransformStamped(sim_->mapToOdom(), n.map_frame, odom, stamp));
+}
+
+void SimBaseNode::onScan(const ros::TimerEvent&) {
+  if (!sim_->hasMap() || scan_pub_.getNumSubscribers() == 0) return;
+  const ros::Time now = ros::Time::now();
+  const ScanResult s = sim_->scan();
+  scan_pub_.publish(toRos(s, sim_->options().laser, frame(node_options_.laser_frame), now,
+                          1.0 / node_options_.scan_rate));
+}
+
+}  // namespace harmonic_nav_ros
