@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,26 @@ inline double pathLength(const std::vector<Cell>& cells) {
   for (std::size_t i = 1; i < cells.size(); ++i)
     len += stepLength(cells[i].x - cells[i - 1].x, cells[i].y - cells[i - 1].y);
   return len;
+}
+
+/// Number of orthogonal and diagonal moves of an 8-connected cell path (other steps ignored).
+struct MoveCounts {
+  std::size_t orthogonal = 0;
+  std::size_t diagonal = 0;
+  /// The length with sqrt(2) replaced by `sqrt2` (the older MovingAI files were computed with
+  /// 1.41421, see docs/global_planning.md).
+  double length(double sqrt2 = kSqrt2) const {
+    return static_cast<double>(orthogonal) + static_cast<double>(diagonal) * sqrt2;
+  }
+};
+inline MoveCounts countMoves(const std::vector<Cell>& cells) {
+  MoveCounts m;
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const int ax = std::abs(cells[i].x - cells[i - 1].x), ay = std::abs(cells[i].y - cells[i - 1].y);
+    if (ax + ay == 1) ++m.orthogonal;
+    else if (ax == 1 && ay == 1) ++m.diagonal;
+  }
+  return m;
 }
 
 /// Checks a cell path against the mask: consecutive cells are allowed moves. Returns an empty
