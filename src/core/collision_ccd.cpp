@@ -1,6 +1,6 @@
 // The only place where libccd's C API is used. 2D shapes become thin prisms: libccd works in
-// 3D, so each shape is extruded to z in [-h, h]. h is chosen larger than any planar
-// penetration of the pair, so that EPA and MPR never prefer the (depth 2h) z direction.
+// 3D, so each shape is extruded along z (A to [-h, h], B to [-h/2, h/2]). h is larger than any planar
+// penetration of the pair, so that EPA and MPR never prefer the z direction.
 #include <ccd/ccd.h>
 
 #include <algorithm>
@@ -57,7 +57,7 @@ void prismSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   const Vec2 q = p.T.apply(p.shape->support(p.T.inverseRotate(d)));
   out->v[0] = q.x();
   out->v[1] = q.y();
-  out->v[2] = dir->v[2] >= 0.0 ? p.h : -p.h;
+  out->v[2] = dir->v[2] >= 0.0 ? p.h : -p.h;  // h differs between A and B (see makePrisms)
 }
 
 void prismCentre(const void* obj, ccd_vec3_t* out) {
@@ -77,6 +77,9 @@ void makePrisms(const PlacedShape& a, const PlacedShape& b, Prism& pa, Prism& pb
   if (a.shape == nullptr || b.shape == nullptr) throw std::invalid_argument("collision query: shape is null");
   validatePose(a.pose, "collision query: pose of shape A");
   validatePose(b.pose, "collision query: pose of shape B");
+  // A spans z in [-h, h] and B in [-h/2, h/2]: with equal heights every support point taken
+  // with dir.z == 0 would lie at z = 0, the origin's level, and EPA then stops on a face
+  // through the origin (depth 0, "touching"). The z penetration, 1.5 h, exceeds any planar one.
   const double h = 2.0 * (a.shape->boundingRadius() + b.shape->boundingRadius()) + 1.0;
   pa.shape = a.shape;
   pa.T = Transform2D(a.pose);
@@ -85,7 +88,7 @@ void makePrisms(const PlacedShape& a, const PlacedShape& b, Prism& pa, Prism& pb
   pb.shape = b.shape;
   pb.T = Transform2D(b.pose);
   pb.centre = pb.T.apply(coreCentre(*b.shape));
-  pb.h = h;
+  pb.h = 0.5 * h;
 }
 
 void initCcd(ccd_t& ccd, const CcdOptions& o) {
@@ -103,6 +106,7 @@ void initCcd(ccd_t& ccd, const CcdOptions& o) {
 }  // namespace
 
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options) {
+  options.validate();
   Prism pa, pb;
   makePrisms(a, b, pa, pb);
   ccd_t ccd;
@@ -126,6 +130,8 @@ CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, Algorithm 
 }
 
 Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options) {
+  options.validate();
+  if (options.algorithm == Algorithm::kGJK) return penetrationEpa2D(a, b);
   Prism pa, pb;
   makePrisms(a, b, pa, pb);
   ccd_t ccd;
@@ -134,8 +140,7 @@ Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOpt
   ccd_vec3_t dir, pos;
   ccdVec3Set(&dir, 0, 0, 0);
   ccdVec3Set(&pos, 0, 0, 0);
-  const int rc = options.algorithm == Algorithm::kGJK ? ccdGJKPenetration(&pa, &pb, &ccd, &depth, &dir, &pos)
-                                                       : ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos);
+  const int rc = ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos);
   Penetration r;
   r.algorithm = options.algorithm;
   if (rc == -2) throw std::runtime_error("collision: libccd ran out of memory in the penetration query");

@@ -1,6 +1,7 @@
 // Collision queries between convex 2D shapes (shapes.hpp):
 //   intersect()   -- GJK or MPR through libccd (2D shapes as thin prisms),
-//   penetration() -- depth, direction and contact point by GJK+EPA or by MPR through libccd,
+//   penetration() -- depth, direction and contact point by MPR through libccd, or by the
+//                    project's own 2D GJK+EPA (libccd 2.1's EPA fails on thin prisms),
 //   distance()    -- separation distance and closest points by the project's own 2D GJK
 //                    (libccd 2.1 has no distance query; tests check it against libccd's
 //                    intersection verdict and an exact polygon-polygon distance oracle).
@@ -73,9 +74,18 @@ struct Separation {
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, Algorithm algorithm = Algorithm::kGJK);
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options);
 
-/// Penetration depth and direction by GJK+EPA or MPR (libccd). MPR's depth is an upper
-/// bound of the true (minimum) depth along the centre-to-centre portal; EPA's converges to it.
+/// Penetration depth and direction.
+///  - Algorithm::kMPR: libccd's ccdMPRPenetration. MPR's depth is the depth along the portal
+///    through the centres: a valid separating translation, >= the minimum depth.
+///  - Algorithm::kGJK: the project's own 2D GJK + EPA on the shapes' cores (plus the radii),
+///    which converges to the minimum translation distance. libccd 2.1's ccdGJKPenetration
+///    (EPA) is not used: on the thin prisms it returned depths up to 0.36 m too small for about
+///    3% of random polygon pairs (test/core/test_collision.cpp, docs/collision.md); FCL ships
+///    a patched copy of that EPA for the same reason.
 Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options = CcdOptions());
+
+/// The project's 2D GJK + EPA penetration (what penetration() uses for Algorithm::kGJK).
+Penetration penetrationEpa2D(const PlacedShape& a, const PlacedShape& b, const DistanceOptions& options = DistanceOptions());
 
 /// Separation distance and closest points by the project's own 2D GJK on the shapes' cores,
 /// reduced by their radii (exact for discs and capsules as well as polygons).
