@@ -1,0 +1,40 @@
+<!-- Map server + simulated base (+ rviz). Usage:
+       scripts/run roslaunch harmonic_nav sim.launch [map:=/path/map.yaml] [rviz:=false]
+         [x:=1.0 y:=0.7 yaw:=0.0] [drift:=true] [second_robot:=true] -->
+<launch>
+  <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
+  <arg name="rviz" default="true"/>
+  <arg name="x" default="1.0"/>
+  <arg name="y" default="0.7"/>
+  <arg name="yaw" default="0.0"/>
+  <!-- Odometry drift with a re-localisation every 5 s (launch/sim_drift.yaml). -->
+  <arg name="drift" default="false"/>
+  <!-- A second robot in namespace robot2 (frames robot2/odom, robot2/base_link). -->
+  <arg name="second_robot" default="false"/>
+
+  <node pkg="harmonic_nav" type="map_server" name="map_server" args="$(arg map)">
+    <param name="frame_id" value="map"/>
+  </node>
+
+  <node pkg="harmonic_nav" type="sim_base" name="sim_base" output="screen">
+    <rosparam file="$(find harmonic_nav)/launch/sim_base.yaml" command="load"/>
+    <rosparam if="$(arg drift)" file="$(find harmonic_nav)/launch/sim_drift.yaml" command="load"/>
+    <param name="initial_pose_x" value="$(arg x)"/>
+    <param name="initial_pose_y" value="$(arg y)"/>
+    <param name="initial_pose_a" value="$(arg yaw)"/>
+  </node>
+
+  <group if="$(arg second_robot)" ns="robot2">
+    <node pkg="harmonic_nav" type="sim_base" name="sim_base" output="screen">
+      <rosparam file="$(find harmonic_nav)/launch/sim_base.yaml" command="load"/>
+      <param name="tf_prefix" value="robot2"/>
+      <param name="initial_pose_x" value="3.0"/>
+      <param name="initial_pose_y" value="0.7"/>
+      <param name="initial_pose_a" value="3.14159"/>
+      <remap from="map" to="/map"/>
+    </node>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find harmonic_nav)/rviz/harmonic_nav.rviz"/>
+</launch>
