@@ -208,11 +208,20 @@ MovingAiMap loadMovingAiMap(const std::string& path) {
 // ------------------------------------------------------------------------------------------
 
 bool Scenario::lengthMatches(double length) const {
-  if (!std::isfinite(length)) return false;
-  // Half a unit of the last printed digit (e.g. 0.005 for "3836.26", 5e-9 for 8 decimals),
+  if (!std::isfinite(length) || !std::isfinite(optimal_length)) return false;
+  const double v = std::fabs(optimal_length);
+  const int d = std::max(0, std::min(decimals, 300));
+  double unit = std::pow(10.0, -d);  // the last printed digit
+  if (v > 0.0) {
+    // Older files print with %g, 6 significant digits, trailing zeros dropped ("2", "3892.6"):
+    // a number showing fewer than 6 significant digits is good to the 6th.
+    const int exponent = static_cast<int>(std::floor(std::log10(v)));
+    const int significant = d + exponent + 1;
+    if (significant < 6) unit = std::pow(10.0, exponent - 5);
+  }
+  // Half a unit of that digit (0.005 for "3836.26", 5e-6 for "5.65685", 5e-9 for 8 decimals),
   // or 1e-6 relative, whichever is larger; a hair more for the double rounding of both.
-  const double half_unit = 0.5 * std::pow(10.0, -std::min(decimals, 300));
-  const double tol = std::max(half_unit, 1e-6 * std::fabs(optimal_length)) * (1.0 + 1e-9) + 1e-12;
+  const double tol = std::max(0.5 * unit, 1e-6 * v) * (1.0 + 1e-9) + 1e-12;
   return std::fabs(length - optimal_length) <= tol;
 }
 

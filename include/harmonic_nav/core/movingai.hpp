@@ -45,8 +45,11 @@ struct Scenario {
 
   Cell startCell() const { return Cell{start_x, map_height - 1 - start_y}; }
   Cell goalCell() const { return Cell{goal_x, map_height - 1 - goal_y}; }
-  /// Whether `length` equals the optimal length within the file's own precision: the older
-  /// files print about 6 significant digits, the newer 8 decimals.
+  /// Whether `length` equals the optimal length within the file's own precision: half a unit
+  /// of the last significant digit, counting at least 6 significant digits (the older files
+  /// print with %g, so "2" means 2.00000 and "3892.6" 3892.60), or 1e-6 relative, whichever
+  /// is larger. Older files: 0.005 for "3836.26", 5e-6 for "5.65685"; newer (8 decimals): 1e-6
+  /// relative.
   bool lengthMatches(double length) const;
 };
 
