@@ -151,37 +151,38 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
     return v >= thr || (v < 0 && policy == UnknownPolicy::kObstacle);
   };
   const bool keep_unknown = policy == UnknownPolicy::kUnknown;
-  squaredDistanceTransform(info, is_seed, [&](std::size_t i, double sq) {
-    const double d = std::sqrt(sq) * res;
-    clear[i] = static_cast<float>(d);
-    std::uint8_t c;
-    bool blocked;
-    if (use_table) {
-      if (sq < static_cast<double>(t_n)) {
-        const std::size_t s = static_cast<std::size_t>(sq);
-        c = t_cost[s];
-        blocked = t_blocked[s] != 0;
+  const std::size_t W = static_cast<std::size_t>(info.width);
+  squaredDistanceTransform(info, is_seed, [&](int y, const double* sq_row) {
+    const std::size_t base = static_cast<std::size_t>(y) * W;
+    for (std::size_t x = 0; x < W; ++x) {
+      const std::size_t i = base + x;
+      const double sq = sq_row[x];
+      const double d = std::sqrt(sq) * res;
+      clear[i] = static_cast<float>(d);
+      std::uint8_t c;
+      bool blocked;
+      if (use_table) {
+        if (sq < static_cast<double>(t_n)) {
+          const std::size_t s = static_cast<std::size_t>(sq);
+          c = t_cost[s];
+          blocked = t_blocked[s] != 0;
+        } else {
+          c = cost::kFree;
+          blocked = false;
+        }
       } else {
-        c = cost::kFree;
-        blocked = false;
+        c = inflationCost(d, grow, infl, scale);
+        blocked = d <= grow;
       }
-    } else {
-      c = inflationCost(d, grow, infl, scale);
-      blocked = d <= grow;
-    }
-    if (keep_unknown && m[i] < 0) {
-      // costmap_2d keeps NO_INFORMATION unless the inflated cost reaches INSCRIBED.
-      if (blocked) {
-        cls[i] = cspace::kObstacle;
-        cost_out[i] = cost::kInscribed;
-      } else {
-        cls[i] = cspace::kUnknown;
-        cost_out[i] = cost::kUnknown;
+      if (keep_unknown && m[i] < 0) {
+        // costmap_2d keeps NO_INFORMATION unless the inflated cost reaches INSCRIBED.
+        cls[i] = blocked ? cspace::kObstacle : cspace::kUnknown;
+        cost_out[i] = blocked ? cost::kInscribed : cost::kUnknown;
+        continue;
       }
-      return;
+      cls[i] = blocked ? cspace::kObstacle : cspace::kFree;
+      cost_out[i] = c;
     }
-    cls[i] = blocked ? cspace::kObstacle : cspace::kFree;
-    cost_out[i] = c;
   });
 
   for (std::size_t i = 0; i < info.size(); ++i) {

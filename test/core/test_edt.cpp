@@ -166,13 +166,15 @@ TEST(Edt, SquaredTransformIsExactInteger) {
   std::vector<int> seen(info.size(), 0);
   harmonic_nav::squaredDistanceTransform(
       info, [&](std::size_t i) { return mask[i] != 0; },
-      [&](std::size_t i, double s) {
-        sq[i] = s;
-        ++seen[i];
+      [&](int y, const double* row) {
+        for (int x = 0; x < info.width; ++x) {
+          sq[info.index(x, y)] = row[x];
+          ++seen[info.index(x, y)];
+        }
       });
   for (std::size_t i = 0; i < info.size(); ++i) {
     const Cell c = info.cellOf(i);
-    ASSERT_EQ(seen[i], 1) << "sink called once per cell";
+    ASSERT_EQ(seen[i], 1) << "sink called once per row";
     ASSERT_EQ(sq[i], static_cast<double>(bruteSquared(info, obstacles, c.x, c.y)));
   }
 }

@@ -21,17 +21,20 @@
 // forward and a backward scan; these scans run row by row over contiguous memory. (2) Along
 // every row: the lower envelope of the parabolas (x - q)^2 + g(q)^2 over the columns q with an
 // obstacle in their column (FH's algorithm DT(f) with the intersection s of two parabolas),
-// then a left-to-right read-out. All line buffers are allocated once per call.
+// then a left-to-right read-out. Intersections are compared exactly by integer
+// cross-multiplication (no division, no rounding). Line buffers are allocated once per call.
 //
-// The lower-level squaredDistanceTransform() hands each cell's exact squared distance in
-// cells^2 to a sink instead of storing it, so that callers (the C-space builder) can turn it
-// into whatever they need in the same pass.
+// The lower-level squaredDistanceTransform() hands each row of exact squared distances in
+// cells^2 to a sink instead of storing them, so that callers (the C-space builder) can turn
+// them into whatever they need in the same pass.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -65,6 +68,20 @@ inline bool callObstacle(IsObstacle& f, std::size_t idx, int x, int y) {
   }
 }
 
+/// Line and column buffers of squaredDistanceTransform, reused between calls of one thread.
+/// The caller's row sink must not call squaredDistanceTransform itself.
+struct Workspace {
+  std::vector<std::int32_t> g;
+  std::vector<double> out;
+  std::vector<int> v;
+  std::vector<std::int64_t> F, zn, zd;
+  std::vector<std::uint8_t> mask;
+};
+inline Workspace& workspace() {
+  thread_local Workspace ws;
+  return ws;
+}
+
 inline void checkInfo(const GridInfo& info) {
   info.validate();
   if (info.width > kMaxSide || info.height > kMaxSide)
@@ -80,50 +97,61 @@ inline void checkInfo(const GridInfo& info) {
 
 /// The exact squared Euclidean distance transform in cells^2.
 ///
-/// Calls `sink(std::size_t index, double squared_cells)` once for every cell, row by row from
-/// row 0, each row left to right. `squared_cells` is the exact integer dx^2 + dy^2 to the
-/// nearest obstacle cell (0 on obstacles), or +infinity when the grid has no obstacle. When
-/// `nearest` is not null it is resized to the grid's frame and receives the row-major index of a
-/// nearest obstacle cell (edt::kNoObstacle when there is none); it is complete when this
-/// function returns (not while the sink runs).
-template <class IsObstacle, class Sink>
-void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Sink&& sink,
+/// Calls `row_sink(int y, const double* squared)` once for every row y = 0 .. height-1, in
+/// that order; squared[x] (x = 0 .. width-1) is the exact integer dx^2 + dy^2 from cell (x, y)
+/// to its nearest obstacle cell (0 on obstacles), or +infinity when the grid has no obstacle.
+/// The buffer is only valid during the call. When `nearest` is not null it is resized to the
+/// grid's frame and receives the row-major index of a nearest obstacle cell (edt::kNoObstacle
+/// when there is none); row y of it is complete when row_sink is called for row y.
+template <class IsObstacle, class RowSink>
+void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, RowSink&& row_sink,
                               Grid<std::int32_t>* nearest = nullptr) {
   edt::detail::checkInfo(info);
   const int w = info.width, h = info.height;
   if (nearest != nullptr) *nearest = Grid<std::int32_t>(info, edt::kNoObstacle);
   if (w == 0 || h == 0) return;
   const std::size_t W = static_cast<std::size_t>(w);
+  // Buffers are kept per thread between calls: a fresh multi-megabyte allocation per call costs
+  // as much in page faults as a third of the transform.
+  edt::detail::Workspace& ws = edt::detail::workspace();
+  if (ws.g.size() < info.size()) ws.g.resize(info.size());
+  if (ws.out.size() < W) ws.out.resize(W);
+  if (ws.v.size() < W) {
+    ws.v.resize(W);
+    ws.F.resize(W);
+    ws.zn.resize(W);
+    ws.zd.resize(W);
+  }
+  double* out = ws.out.data();
 
   // Pass 1, columns: g(x, y) = |y - y'| to the nearest obstacle (x, y') of column x, or a value
-  // >= kBig when column x has none. Forward scan (rows upwards) then backward scan.
+  // >= kBig when column x has none. Forward scan (rows upwards) then backward scan, each row
+  // by row over contiguous memory.
   constexpr std::int32_t kBig = std::int32_t{1} << 30;
-  std::vector<std::int32_t> g(info.size());
-  std::vector<std::uint8_t> mask;  // obstacle mask, kept only to recover nearest rows
-  if (nearest != nullptr) mask.resize(info.size());
+  std::int32_t* const g = ws.g.data();  // every value of the grid's extent is written below
+  // Obstacle mask, kept only to recover the rows of nearest obstacles.
+  if (nearest != nullptr && ws.mask.size() < info.size()) ws.mask.resize(info.size());
+  std::uint8_t* const mask = ws.mask.data();
   bool any_obstacle = false;
-  {
-    std::int32_t* row = g.data();
-    const std::int32_t* prev = nullptr;
-    for (int y = 0; y < h; ++y, row += w) {
-      const std::size_t base = static_cast<std::size_t>(y) * W;
-      for (int x = 0; x < w; ++x) {
-        const bool obs = edt::detail::callObstacle(is_obstacle, base + static_cast<std::size_t>(x), x, y);
-        if (nearest != nullptr) mask[base + static_cast<std::size_t>(x)] = obs ? 1 : 0;
-        any_obstacle = any_obstacle || obs;
-        const std::int32_t up = prev != nullptr ? prev[x] + 1 : kBig;
-        row[x] = obs ? 0 : (up < kBig ? up : kBig);
-      }
-      prev = row;
+  for (int y = 0; y < h; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * W;
+    std::int32_t* row = g + base;
+    const std::int32_t* prev = y > 0 ? row - w : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const bool obs = edt::detail::callObstacle(is_obstacle, base + static_cast<std::size_t>(x), x, y);
+      if (nearest != nullptr) mask[base + static_cast<std::size_t>(x)] = obs ? 1 : 0;
+      any_obstacle = any_obstacle || obs;
+      const std::int32_t up = prev != nullptr ? prev[x] + 1 : kBig;
+      row[x] = obs ? 0 : (up < kBig ? up : kBig);
     }
   }
   if (!any_obstacle) {
-    const double inf = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < info.size(); ++i) sink(i, inf);
+    std::fill(out, out + W, std::numeric_limits<double>::infinity());
+    for (int y = 0; y < h; ++y) row_sink(y, static_cast<const double*>(out));
     return;
   }
   for (int y = h - 2; y >= 0; --y) {
-    std::int32_t* row = g.data() + static_cast<std::size_t>(y) * W;
+    std::int32_t* row = g + static_cast<std::size_t>(y) * W;
     const std::int32_t* above = row + w;
     for (int x = 0; x < w; ++x) {
       const std::int32_t cand = above[x] + 1;
@@ -131,28 +159,36 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Si
     }
   }
 
-  // Pass 2, rows: lower envelope of the parabolas p_q(x) = (x - q)^2 + g(q)^2, q over the
-  // columns with a finite g. Stored as v (apex column), F = g(q)^2 + q^2, and z (where the
-  // parabola starts to be the lowest). With integer inputs the intersections are rationals with
-  // denominators <= 2w, so double arithmetic decides every comparison against an integer x
-  // correctly (a tie at an integer x means both parabolas give the same value there).
-  std::vector<int> v(W);
-  std::vector<double> F(W);
-  std::vector<double> z(W + 1);
-  const double inf = std::numeric_limits<double>::infinity();
+  // Pass 2, rows: FH's lower envelope of the parabolas p_q(x) = (x - q)^2 + g(q)^2 over the
+  // columns q with a finite g. Kept as v (apex column), F = g(q)^2 + q^2 and the abscissa
+  // z = zn / zd from which the parabola is the lowest, zn = F_q - F_prev, zd = 2 (q - prev) > 0.
+  // Comparisons of these rationals are made by cross-multiplication in int64, exactly (|zn| <
+  // 2^32, zd <= 2^16), with no division.
+  int* const v = ws.v.data();
+  std::int64_t* const F = ws.F.data();
+  std::int64_t* const zn = ws.zn.data();
+  std::int64_t* const zd = ws.zd.data();
   for (int y = 0; y < h; ++y) {
     const std::size_t base = static_cast<std::size_t>(y) * W;
-    const std::int32_t* row = g.data() + base;
+    const std::int32_t* row = g + base;
     int k = -1;
     for (int q = 0; q < w; ++q) {
-      const std::int32_t gq = row[q];
+      const std::int64_t gq = row[q];
       if (gq >= kBig) continue;
-      const double dq = static_cast<double>(q);
-      const double Fq = static_cast<double>(gq) * static_cast<double>(gq) + dq * dq;
-      double s = -inf;
-      while (k >= 0) {
-        s = (Fq - F[static_cast<std::size_t>(k)]) / (2.0 * (dq - static_cast<double>(v[static_cast<std::size_t>(k)])));
-        if (s <= z[static_cast<std::size_t>(k)])
+      const std::int64_t Fq = gq * gq + static_cast<std::int64_t>(q) * q;
+      if (k < 0) {
+        k = 0;
+        v[0] = q;
+        F[0] = Fq;
+        continue;
+      }
+      std::int64_t n, d;
+      for (;;) {
+        const std::size_t K = static_cast<std::size_t>(k);
+        n = Fq - F[K];
+        d = 2 * static_cast<std::int64_t>(q - v[K]);
+        // s = n / d <= z[k] = zn[k] / zd[k]: parabola k is nowhere the lowest any more.
+        if (k > 0 && n * zd[K] <= zn[K] * d)
           --k;
         else
           break;
@@ -161,18 +197,18 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Si
       const std::size_t K = static_cast<std::size_t>(k);
       v[K] = q;
       F[K] = Fq;
-      z[K] = k == 0 ? -inf : s;
+      zn[K] = n;
+      zd[K] = d;
     }
     // k >= 0 here: every row meets every column, and some column has an obstacle.
-    z[static_cast<std::size_t>(k) + 1] = inf;
-    std::size_t j = 0;
+    int j = 0;
     for (int x = 0; x < w; ++x) {
-      const double dx = static_cast<double>(x);
-      while (z[j + 1] < dx) ++j;
-      const int q = v[j];
-      const double ddx = static_cast<double>(x - q);
-      const double gq = static_cast<double>(row[q]);
-      sink(base + static_cast<std::size_t>(x), ddx * ddx + gq * gq);
+      // Advance while parabola j + 1 starts at or before x (z[j+1] < x; ties give equal values).
+      while (j < k && zn[static_cast<std::size_t>(j) + 1] < static_cast<std::int64_t>(x) * zd[static_cast<std::size_t>(j) + 1]) ++j;
+      const int q = v[static_cast<std::size_t>(j)];
+      const std::int64_t ddx = x - q;
+      const std::int64_t gq = row[q];
+      out[static_cast<std::size_t>(x)] = static_cast<double>(ddx * ddx + gq * gq);
       if (nearest != nullptr) {
         // The nearest obstacle of column q seen from row y lies at row y - g or y + g.
         const int gy = row[q];
@@ -184,6 +220,7 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Si
             static_cast<std::int32_t>(static_cast<std::size_t>(ny) * W + static_cast<std::size_t>(q));
       }
     }
+    row_sink(y, static_cast<const double*>(out));
   }
 }
 
@@ -192,13 +229,33 @@ template <class IsObstacle>
 Grid<float> euclideanDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle,
                                        Grid<std::int32_t>* nearest = nullptr) {
   edt::detail::checkInfo(info);
-  Grid<float> out(info, 0.0f);
-  float* d = out.data().data();
+  Grid<float> result(info, 0.0f);
+  float* d = result.data().data();
   const double res = info.resolution;
+  const std::size_t W = static_cast<std::size_t>(info.width);
+  // float(sqrt(sq) * res) looked up for the small squared distances that most cells have (a
+  // table lookup is cheaper than a double square root), computed for the others.
+  const double max_sq = info.empty() ? 0.0
+                                     : static_cast<double>(info.width - 1) * (info.width - 1) +
+                                           static_cast<double>(info.height - 1) * (info.height - 1);
+  const std::size_t table_n = static_cast<std::size_t>(
+      std::min({max_sq + 1.0, 65536.0, static_cast<double>(info.size() / 8)}));
+  std::vector<float> table(table_n);
+  for (std::size_t i = 0; i < table_n; ++i)
+    table[i] = static_cast<float>(std::sqrt(static_cast<double>(i)) * res);
+  const float* tab = table.data();
+  const double tab_n = static_cast<double>(table_n);
   squaredDistanceTransform(
       info, std::forward<IsObstacle>(is_obstacle),
-      [d, res](std::size_t i, double sq) { d[i] = static_cast<float>(std::sqrt(sq) * res); }, nearest);
-  return out;
+      [d, res, W, tab, tab_n](int y, const double* sq) {
+        float* row = d + static_cast<std::size_t>(y) * W;
+        for (std::size_t x = 0; x < W; ++x) {
+          const double s = sq[x];
+          row[x] = s < tab_n ? tab[static_cast<std::size_t>(s)] : static_cast<float>(std::sqrt(s) * res);
+        }
+      },
+      nearest);
+  return result;
 }
 
 /// Convenience: the transform of an occupancy grid, obstacles where value >= occupied_threshold.
