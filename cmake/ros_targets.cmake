@@ -27,7 +27,7 @@ install(TARGETS harmonic_nav_core harmonic_nav_ros
 install(TARGETS harmonic_nav_plan ${HARMONIC_NAV_TOOLS} ${HARMONIC_NAV_NODES}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/harmonic_nav/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch maps rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # rostests: test/ros/*.test (scripts/test runs each with rostest and collects the results).
 if(CATKIN_ENABLE_TESTING)
@@ -35,5 +35,16 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB HARMONIC_NAV_ROSTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/ros/*.test)
   foreach(t ${HARMONIC_NAV_ROSTESTS})
     add_rostest(${t})
+  endforeach()
+
+  # GoogleTest programs of the ROS layer: test/ros/test_<name>.cpp, built with the package (so
+  # that a test/ros/*.test can run them as test nodes) and run by rostest like any other test.
+  find_package(GTest REQUIRED)
+  file(GLOB HARMONIC_NAV_ROS_GTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/ros/test_*.cpp)
+  foreach(src ${HARMONIC_NAV_ROS_GTESTS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${HARMONIC_NAV_WARNINGS})
+    target_link_libraries(${name} PRIVATE harmonic_nav_ros GTest::gtest)
   endforeach()
 endif()

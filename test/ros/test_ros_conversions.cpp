@@ -1,0 +1,228 @@
+// The ROS layer's conversions, against tf2 (yaw, transform composition) and nav_msgs'
+// documented layout; and parameter reading into the core's options (needs a master: rostest
+// ros_conversions.test starts one; run alone, those tests are skipped).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/LinearMath/Transform.h>
+#include <tf2/utils.h>
+
+#include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/params.hpp"
+
+using namespace harmonic_nav_ros;
+using harmonic_nav::Cell;
+using harmonic_nav::GridInfo;
+using harmonic_nav::OccupancyGrid;
+using harmonic_nav::Pose2D;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+tf2::Quaternion toTf(const geometry_msgs::Quaternion& q) { return tf2::Quaternion(q.x, q.y, q.z, q.w); }
+}  // namespace
+
+TEST(Conversions, YawAgreesWithTf2) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  for (int i = 0; i < 200; ++i) {
+    const double yaw = u(rng);
+    const geometry_msgs::Quaternion q = yawToQuaternion(yaw);
+    tf2::Quaternion t;
+    t.setRPY(0.0, 0.0, yaw);
+    EXPECT_NEAR(std::abs(toTf(q).dot(t)), 1.0, 1e-12);  // same rotation (up to sign)
+    EXPECT_NEAR(harmonic_nav::sim::wrapAngle(quaternionToYaw(q) - yaw), 0.0, 1e-12);
+    // With roll and pitch, the yaw is tf2::getYaw's.
+    tf2::Quaternion rp;
+    rp.setRPY(0.3 * u(rng) / kPi, 0.3 * u(rng) / kPi, yaw);
+    geometry_msgs::Quaternion m;
+    m.x = rp.x();
+    m.y = rp.y();
+    m.z = rp.z();
+    m.w = rp.w();
+    EXPECT_NEAR(harmonic_nav::sim::wrapAngle(quaternionToYaw(m) - tf2::getYaw(rp)), 0.0, 1e-9);
+  }
+  geometry_msgs::Quaternion zero;
+  zero.w = 0.0;
+  EXPECT_EQ(quaternionToYaw(zero), 0.0);
+}
+
+TEST(Conversions, TransformsComposeAsTf2Does) {
+  const Pose2D a{1.0, -2.0, 0.7}, b{0.3, 0.4, -2.0};
+  tf2::Transform ta, tb;
+  const geometry_msgs::Transform ma = toRosTransform(a), mb = toRosTransform(b);
+  ta.setOrigin(tf2::Vector3(ma.translation.x, ma.translation.y, ma.translation.z));
+  ta.setRotation(toTf(ma.rotation));
+  tb.setOrigin(tf2::Vector3(mb.translation.x, mb.translation.y, mb.translation.z));
+  tb.setRotation(toTf(mb.rotation));
+  const tf2::Transform tc = ta * tb;
+  const Pose2D c = harmonic_nav::sim::compose(a, b);
+  EXPECT_NEAR(tc.getOrigin().x(), c.x, 1e-12);
+  EXPECT_NEAR(tc.getOrigin().y(), c.y, 1e-12);
+  EXPECT_NEAR(harmonic_nav::sim::wrapAngle(tf2::getYaw(tc.getRotation()) - c.yaw), 0.0, 1e-12);
+  const Pose2D back = fromRos(ma);
+  EXPECT_DOUBLE_EQ(back.x, a.x);
+  EXPECT_NEAR(back.yaw, a.yaw, 1e-15);
+  const geometry_msgs::TransformStamped ts = toRosTransformStamped(a, "map", "odom", ros::Time(5, 0));
+  EXPECT_EQ(ts.header.frame_id, "map");
+  EXPECT_EQ(ts.child_frame_id, "odom");
+  EXPECT_EQ(ts.header.stamp, ros::Time(5, 0));
+}
+
+TEST(Conversions, OccupancyGridKeepsLayoutFrameAndValues) {
+  GridInfo info;
+  info.width = 7;
+  info.height = 3;
+  info.resolution = 0.05;
+  info.origin = {-1.5, 2.25, 0.0};
+  OccupancyGrid g(info, harmonic_nav::occupancy::kFree);
+  g(6, 0) = 100;
+  g(0, 2) = -1;
+  g(3, 1) = 42;
+  const nav_msgs::OccupancyGrid m = toRos(g, "map", ros::Time(7, 0));
+  EXPECT_EQ(m.header.frame_id, "map");
+  EXPECT_EQ(m.info.width, 7u);
+  EXPECT_EQ(m.info.height, 3u);
+  EXPECT_FLOAT_EQ(m.info.resolution, 0.05f);
+  EXPECT_EQ(m.info.origin.position.x, -1.5);
+  EXPECT_EQ(m.info.origin.position.y, 2.25);
+  ASSERT_EQ(m.data.size(), 21u);
+  // nav_msgs/OccupancyGrid: row-major, starting with (0, 0).
+  EXPECT_EQ(m.data[0 * 7 + 6], 100);
+  EXPECT_EQ(m.data[2 * 7 + 0], -1);
+  EXPECT_EQ(m.data[1 * 7 + 3], 42);
+  const OccupancyGrid r = fromRos(m);
+  EXPECT_EQ(r.data(), g.data());
+  EXPECT_EQ(r.resolution(), 0.05);  // float32 on the wire, the YAML's decimal value back
+  EXPECT_TRUE(r.info().sameFrame(g.info()));
+  // The cell of a world point is costmap_2d's worldToMap: floor((w - origin) / resolution).
+  Cell c;
+  ASSERT_TRUE(r.info().worldToCell(-1.5 + 0.05 * 3.2, 2.25 + 0.05 * 1.7, c));
+  EXPECT_EQ(c, (Cell{3, 1}));
+  // Bad sizes are refused.
+  nav_msgs::OccupancyGrid bad = m;
+  bad.data.pop_back();
+  EXPECT_THROW(fromRos(bad), std::invalid_argument);
+  bad = m;
+  bad.info.resolution = 0.0f;
+  EXPECT_THROW(fromRos(bad), std::invalid_argument);
+}
+
+TEST(Conversions, OddResolutionsSurviveTheFloatRoundTrip) {
+  for (double res : {0.05, 0.025, 0.1, 0.3, 1.0, 0.0123456, 2.5}) {
+    nav_msgs::MapMetaData m;
+    m.width = 2;
+    m.height = 2;
+    m.resolution = static_cast<float>(res);
+    m.origin.orientation.w = 1.0;
+    EXPECT_EQ(fromRos(m).resolution, res) << res;
+  }
+}
+
+TEST(Conversions, PathsTwistsFootprintsAndScans) {
+  const std::vector<Pose2D> path = {{0, 0, 0}, {1, 0.5, 0.3}, {2, 1, -1.0}};
+  const nav_msgs::Path m = toRos(path, "map", ros::Time(3, 0));
+  ASSERT_EQ(m.poses.size(), 3u);
+  EXPECT_EQ(m.poses[1].header.frame_id, "map");
+  const std::vector<Pose2D> back = fromRos(m);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    EXPECT_DOUBLE_EQ(back[i].x, path[i].x);
+    EXPECT_NEAR(back[i].yaw, path[i].yaw, 1e-15);
+  }
+  geometry_msgs::Twist t;
+  t.linear.x = 0.3;
+  t.linear.y = -0.1;
+  t.linear.z = 9.0;
+  t.angular.z = 0.5;
+  const harmonic_nav::sim::Twist2D v = fromRos(t);
+  EXPECT_EQ(v.vx, 0.3);
+  EXPECT_EQ(v.vy, -0.1);
+  EXPECT_EQ(v.wz, 0.5);
+  EXPECT_EQ(toRos(v).linear.z, 0.0);
+  harmonic_nav::sim::Footprint f;
+  f.radius = 0.25;
+  const geometry_msgs::PolygonStamped disc = toRos(f, "base_link", ros::Time());
+  ASSERT_EQ(disc.polygon.points.size(), 32u);
+  for (const auto& p : disc.polygon.points) EXPECT_NEAR(std::hypot(p.x, p.y), 0.25, 1e-6);
+  f.polygon = {{0.2, 0.1}, {-0.2, 0.1}, {-0.2, -0.1}, {0.2, -0.1}};
+  EXPECT_EQ(toRos(f, "base_link", ros::Time()).polygon.points.size(), 4u);
+  harmonic_nav::sim::LaserOptions lo;
+  lo.angle_min = -1.0;
+  lo.angle_max = 1.0;
+  lo.num_beams = 5;
+  harmonic_nav::sim::ScanResult s;
+  s.ranges = {1, 2, 3, 4, 5};
+  const sensor_msgs::LaserScan scan = toRos(s, lo, "laser", ros::Time(1, 0), 0.1);
+  EXPECT_FLOAT_EQ(scan.angle_increment, 0.5f);
+  // sensor_msgs/LaserScan: the last beam is at angle_min + (n - 1) * angle_increment = angle_max.
+  EXPECT_FLOAT_EQ(scan.angle_min + 4 * scan.angle_increment, scan.angle_max);
+  EXPECT_EQ(scan.ranges, s.ranges);
+  EXPECT_FLOAT_EQ(scan.scan_time, 0.1f);
+}
+
+TEST(Params, FootprintStringAsCostmap2dWritesIt) {
+  const auto p = parseFootprintString("[[0.2, 0.1], [-0.2, 0.1], [-0.2,-0.1],[0.2 ,-0.1]]");
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[2].x, -0.2);
+  EXPECT_EQ(p[2].y, -0.1);
+  EXPECT_THROW(parseFootprintString("[[0.2, 0.1], [-0.2]]"), std::invalid_argument);
+  EXPECT_THROW(parseFootprintString("[0.2, 0.1]"), std::invalid_argument);
+  EXPECT_THROW(parseFootprintString("[[0.2, x]]"), std::invalid_argument);
+}
+
+TEST(Params, UnsetParametersKeepTheStructsDefaults) {
+  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  ros::NodeHandle pnh("~");
+  pnh.setParam("max_vel_x", 0.8);
+  pnh.setParam("drive", std::string("holonomic"));
+  pnh.setParam("scan/num_beams", 90);
+  pnh.setParam("drift/seed", 42);
+  pnh.setParam("footprint", std::string("[[0.3, 0.2], [-0.3, 0.2], [-0.3, -0.2], [0.3, -0.2]]"));
+  harmonic_nav::sim::SimBaseOptions o;
+  readParams(pnh, o);
+  const harmonic_nav::sim::SimBaseOptions d;
+  EXPECT_EQ(o.kinematics.max_vel_x, 0.8);
+  EXPECT_EQ(o.kinematics.model, harmonic_nav::sim::DriveModel::kHolonomic);
+  EXPECT_EQ(o.laser.num_beams, 90);
+  EXPECT_EQ(o.drift.seed, 42u);
+  ASSERT_EQ(o.footprint.polygon.size(), 4u);
+  // Everything else as the core's struct says.
+  EXPECT_EQ(o.kinematics.acc_lim_x, d.kinematics.acc_lim_x);
+  EXPECT_EQ(o.kinematics.max_vel_theta, d.kinematics.max_vel_theta);
+  EXPECT_EQ(o.laser.range_max, d.laser.range_max);
+  EXPECT_EQ(o.cmd_timeout, d.cmd_timeout);
+  EXPECT_EQ(o.collision.blocking.occupied_threshold, d.collision.blocking.occupied_threshold);
+  // A bad value is named.
+  pnh.setParam("acc_lim_theta", -1.0);
+  try {
+    readParams(pnh, o);
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("acc_lim_theta"), std::string::npos) << e.what();
+  }
+  pnh.deleteParam("acc_lim_theta");
+  // A footprint given as a YAML list.
+  XmlRpc::XmlRpcValue list;
+  list.setSize(3);
+  for (int i = 0; i < 3; ++i) {
+    list[i].setSize(2);
+    list[i][0] = std::cos(2 * kPi * i / 3) * 0.3;
+    list[i][1] = std::sin(2 * kPi * i / 3) * 0.3;
+  }
+  pnh.setParam("footprint", list);
+  harmonic_nav::sim::SimBaseOptions o2;
+  readParams(pnh, o2);
+  ASSERT_EQ(o2.footprint.polygon.size(), 3u);
+  EXPECT_NEAR(o2.footprint.circumscribedRadius(), 0.3, 1e-12);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_ros_conversions", ros::init_options::NoSigintHandler);
+  return RUN_ALL_TESTS();
+}
