@@ -191,14 +191,17 @@ class SimBase {
     r.velocity = v;
     if (options_.relocalization_period > 0.0 && now - last_reloc_ >= options_.relocalization_period) {
       relocalize();
-      last_reloc_ = now;
       r.relocalized = true;
     }
     return r;
   }
 
-  /// Corrects map -> odom so that the estimate equals the true pose again.
-  void relocalize() { map_to_odom_ = compose(true_pose_, inverse(odom_pose_)); }
+  /// Corrects map -> odom so that the estimate equals the true pose again; the next periodic
+  /// re-localisation is due one period later.
+  void relocalize() {
+    map_to_odom_ = compose(true_pose_, inverse(odom_pose_));
+    last_reloc_ = time_;
+  }
 
   /// Releases a latched collision (the base may move again).
   void clearCollision() { collided_ = false; }
