@@ -3,6 +3,7 @@
 // run by bench/opencv_edt.py on the same binary image.
 //
 // usage: bench_edt [--runs N] [--python PATH] [--no-opencv] [--maps DIR] [--movingai DIR]
+//                  [--only NAME]
 //   defaults: 21 runs, /usr/bin/python3, maps/ and test/data/movingai/ of the source tree.
 //
 // Prints one row per map: size, median ms (wall clock and thread CPU) and Mcells/s of (a) the
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
   bool opencv = true;
   std::string src = HARMONIC_NAV_SOURCE_DIR;
   std::string maps_dir = src + "/maps", mai_dir = src + "/test/data/movingai";
+  std::string only;  // run only the maps whose name contains this
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -123,8 +125,9 @@ int main(int argc, char** argv) {
     else if (a == "--no-opencv") opencv = false;
     else if (a == "--maps") maps_dir = next();
     else if (a == "--movingai") mai_dir = next();
+    else if (a == "--only") only = next();
     else {
-      std::cerr << "usage: bench_edt [--runs N] [--python PATH] [--no-opencv] [--maps DIR] [--movingai DIR]\n";
+      std::cerr << "usage: bench_edt [--runs N] [--python PATH] [--no-opencv] [--maps DIR] [--movingai DIR] [--only NAME]\n";
       return 2;
     }
   }
@@ -164,6 +167,7 @@ int main(int argc, char** argv) {
   const std::string tmp = (fs::temp_directory_path() / ("bench_edt_" + std::to_string(::getpid()))).string();
   volatile double sink = 0.0;
   for (const Case& c : cases) {
+    if (!only.empty() && c.name.find(only) == std::string::npos) continue;
     const GridInfo& info = c.grid.info();
     std::vector<std::uint8_t> mask(info.size());
     for (std::size_t i = 0; i < info.size(); ++i) mask[i] = c.grid[i] >= 65 ? 1 : 0;

@@ -110,6 +110,25 @@ TEST(Edt, LargerRandomGridsMatchBruteForce) {
   checkAgainstBruteForce(200, 200, 0.2, 13, 0.025);
 }
 
+TEST(Edt, TallGridUsesWideColumnDistances) {
+  // Heights from 32766 up store column distances in int32 instead of int16: check both sides of
+  // the switch on a 2-column grid with a few obstacles against the brute force.
+  for (int h : {32765, 32766, harmonic_nav::edt::kMaxSide}) {
+    const GridInfo info = makeInfo(2, h, 1.0);
+    std::vector<std::uint8_t> mask(info.size(), 0);
+    mask[info.index(0, 5)] = 1;
+    mask[info.index(1, h - 2)] = 1;
+    mask[info.index(0, h / 2)] = 1;
+    const auto obstacles = obstacleCells(info, mask);
+    Grid<std::int32_t> nearest;
+    const auto dist = harmonic_nav::euclideanDistanceTransform(
+        info, [&](std::size_t i) { return mask[i] != 0; }, &nearest);
+    for (int y = 0; y < h; y += 7)
+      for (int x = 0; x < 2; ++x) expectCell(info, obstacles, dist, nearest, x, y, "tall " + std::to_string(h));
+    expectCell(info, obstacles, dist, nearest, 0, h - 1, "tall top");
+  }
+}
+
 TEST(Edt, NoObstacleGivesInfinityEverywhere) {
   const GridInfo info = makeInfo(13, 9, 0.05);
   Grid<std::int32_t> nearest;
