@@ -221,6 +221,11 @@ class PnmReader {
                              std::to_string(n_ - pos_) + " bytes left");
     }
     img.pixels.resize(samples);
+    if (!ascii && maxval == 255) {  // the common case: the bytes are the pixels
+      std::memcpy(img.pixels.data(), d_ + pos_, samples);
+      pos_ += samples;
+      return img;
+    }
     for (std::size_t i = 0; i < samples; ++i) {
       unsigned long v = 0;
       if (ascii) {
@@ -363,8 +368,18 @@ Image8 readImage(const std::string& path) {
     throw InputError(path, "", std::string("cannot open image file: ") +
                                    (err ? std::strerror(err) : "unknown error"));
   }
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                  std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size >= 0) {
+    in.seekg(0, std::ios::beg);
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(bytes.data()), size);
+    if (in.gcount() != size) throw InputError(path, "", "read error (file shrank while reading)");
+  } else {  // not seekable (a pipe): read it as a stream
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw InputError(path, "", "read error");
   return decodeImage(bytes.data(), bytes.size(), path);
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "harmonic_nav/core/map_io.hpp"
 
@@ -112,33 +113,51 @@ OccupancyGrid imageToOccupancy(const Image8& image, const MapMetadata& meta,
   const bool has_amask = n == 2 || n == 4;
   const int avg_channels = (meta.mode == MapMode::kTrinary || !has_amask) ? n : n - 1;
   const double occ_th = meta.occupied_thresh, free_th = meta.free_thresh;
+  // The value depends only on the channel sum and on whether alpha < 1, so it is tabulated
+  // once per sum with map_server's own expression.
+  auto cell = [&](int color_sum, bool alpha_below_one) -> std::int8_t {
+    double color_avg = color_sum / static_cast<double>(avg_channels);
+    if (meta.negate) color_avg = 255 - color_avg;
+    unsigned char value = 0;
+    if (meta.mode == MapMode::kRaw) {
+      value = static_cast<unsigned char>(color_avg);
+    } else {
+      const double occ = (255 - color_avg) / 255.0;
+      if (occ > occ_th) {
+        value = 100;
+      } else if (occ < free_th) {
+        value = 0;
+      } else if (meta.mode == MapMode::kTrinary || alpha_below_one) {
+        value = static_cast<unsigned char>(-1);
+      } else {
+        const double ratio = (occ - free_th) / (occ_th - free_th);
+        value = static_cast<unsigned char>(1 + 98 * ratio);
+      }
+    }
+    // nav_msgs/OccupancyGrid's data is int8[]: the byte is kept, 128..255 read as negative.
+    return static_cast<std::int8_t>(value);
+  };
+  const int max_sum = 255 * avg_channels;
+  std::vector<std::int8_t> lut_opaque(static_cast<std::size_t>(max_sum) + 1);
+  std::vector<std::int8_t> lut_transparent(static_cast<std::size_t>(max_sum) + 1);
+  for (int sum = 0; sum <= max_sum; ++sum) {
+    lut_opaque[static_cast<std::size_t>(sum)] = cell(sum, false);
+    lut_transparent[static_cast<std::size_t>(sum)] = cell(sum, true);
+  }
   for (int j = 0; j < image.height; ++j) {
-    const int row = image.height - j - 1;
-    for (int i = 0; i < image.width; ++i) {
-      const std::uint8_t* p = image.pixel(i, j);
+    std::int8_t* out = grid.data().data() + static_cast<std::size_t>(image.height - j - 1) * image.width;
+    const std::uint8_t* p = image.pixel(0, j);
+    if (n == 1) {
+      // alpha = 1 for one-channel images
+      for (int i = 0; i < image.width; ++i) out[i] = lut_opaque[p[i]];
+      continue;
+    }
+    for (int i = 0; i < image.width; ++i, p += n) {
       int color_sum = 0;
       for (int k = 0; k < avg_channels; ++k) color_sum += p[k];
-      double color_avg = color_sum / static_cast<double>(avg_channels);
-      const int alpha = n == 1 ? 1 : p[n - 1];  // the LAST byte, also for RGB (map_server)
-      if (meta.negate) color_avg = 255 - color_avg;
-      unsigned char value = 0;
-      if (meta.mode == MapMode::kRaw) {
-        value = static_cast<unsigned char>(color_avg);
-      } else {
-        const double occ = (255 - color_avg) / 255.0;
-        if (occ > occ_th) {
-          value = 100;
-        } else if (occ < free_th) {
-          value = 0;
-        } else if (meta.mode == MapMode::kTrinary || alpha < 1.0) {
-          value = static_cast<unsigned char>(-1);
-        } else {
-          const double ratio = (occ - free_th) / (occ_th - free_th);
-          value = static_cast<unsigned char>(1 + 98 * ratio);
-        }
-      }
-      // nav_msgs/OccupancyGrid's data is int8[]: the byte is kept, 128..255 read as negative.
-      grid(i, row) = static_cast<std::int8_t>(value);
+      // alpha is the LAST byte of the pixel, also for RGB images (map_server); only alpha == 0
+      // is below 1.
+      out[i] = (p[n - 1] < 1 ? lut_transparent : lut_opaque)[static_cast<std::size_t>(color_sum)];
     }
   }
   return grid;
