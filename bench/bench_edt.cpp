@@ -161,9 +161,11 @@ int main(int argc, char** argv) {
 
   std::printf("bench_edt: median of %d runs (after one warm-up); OpenCV %s\n", runs,
               opencv ? "cv2.distanceTransform(DIST_L2, DIST_MASK_PRECISE), cv2.setNumThreads(1)" : "off");
-  std::printf("wall: median wall-clock ms; cpu: median thread CPU ms; Mc/s from wall; ratio = ours/OpenCV\n");
-  std::printf("%-17s %9s | %7s %6s %6s | %8s | %9s %6s | %9s %7s | %6s %6s | %8s\n", "map", "cells",
-              "edt ms", "cpu", "Mc/s", "+nearest", "cspace ms", "Mc/s", "opencv ms", "cpu", "ratio", "cpu", "max|diff|");
+  std::printf("wall: median wall-clock ms; cpu: median thread CPU ms; Mc/s: Mcells per CPU second;\n"
+              "ratio: ours/OpenCV for the EDT alone, by wall and by CPU time\n");
+  std::printf("%-17s %9s | %7s %7s %6s | %8s %7s | %8s %7s %6s | %8s %7s | %5s %5s | %8s\n", "map", "cells",
+              "edt ms", "cpu", "Mc/s", "+nearest", "cpu", "cspace", "cpu", "Mc/s", "opencv", "cpu", "ratio",
+              "cpu", "max|diff|");
   const std::string tmp = (fs::temp_directory_path() / ("bench_edt_" + std::to_string(::getpid()))).string();
   volatile double sink = 0.0;
   for (const Case& c : cases) {
@@ -214,10 +216,10 @@ int main(int argc, char** argv) {
       std::remove(f32.c_str());
     }
     const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
-    std::printf("%-17s %9s | %7.3f %6.3f %6.1f | %8.3f | %9.3f %6.1f | %9.3f %7.3f | %6.3f %6.3f | %8.2g\n",
-                c.name.c_str(), size.c_str(), edt.wall_ms, edt.cpu_ms, mcells / edt.wall_ms, near.wall_ms,
-                cs.wall_ms, mcells / cs.wall_ms, cv.wall_ms, cv.cpu_ms, edt.wall_ms / cv.wall_ms,
-                edt.cpu_ms / cv.cpu_ms, max_diff);
+    std::printf("%-17s %9s | %7.3f %7.3f %6.1f | %8.3f %7.3f | %8.3f %7.3f %6.1f | %8.3f %7.3f | %5.2f %5.2f | %8.2g\n",
+                c.name.c_str(), size.c_str(), edt.wall_ms, edt.cpu_ms, mcells / edt.cpu_ms, near.wall_ms,
+                near.cpu_ms, cs.wall_ms, cs.cpu_ms, mcells / cs.cpu_ms, cv.wall_ms, cv.cpu_ms,
+                edt.wall_ms / cv.wall_ms, edt.cpu_ms / cv.cpu_ms, max_diff);
   }
   return sink == 12345.678 ? 1 : 0;
 }

@@ -124,23 +124,31 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   const UnknownPolicy policy = options.unknown;
   const std::int8_t* m = map.data().data();
 
-  // Per squared distance (integer cells^2) the cost and whether the cell is blocked, for every
-  // squared distance up to the reach of the larger radius; beyond it a cell is free with cost 0.
+  // Per squared distance (integer cells^2): clearance, cost and whether the cell is blocked.
+  // The table covers every squared distance up to the reach of the larger radius (beyond it a
+  // cell is free with cost 0), and at least the small distances most cells have, where a lookup
+  // is cheaper than a square root. Above the reach only the clearance is computed.
+  struct Entry {
+    float clearance;
+    std::uint8_t cost;
+    std::uint8_t blocked;
+  };
   const double reach_cells = std::max(grow, infl) / res;
-  const double table_max = std::floor(reach_cells * reach_cells) + 2.0;
-  const bool use_table = table_max <= kMaxTable;
-  std::vector<std::uint8_t> t_cost, t_blocked;
-  if (use_table) {
-    const std::size_t n = static_cast<std::size_t>(table_max) + 1;
-    t_cost.resize(n);
-    t_blocked.resize(n);
-    for (std::size_t sq = 0; sq < n; ++sq) {
-      const double d = std::sqrt(static_cast<double>(sq)) * res;
-      t_cost[sq] = inflationCost(d, grow, infl, scale);
-      t_blocked[sq] = d <= grow ? 1 : 0;
-    }
+  const double reach_sq = std::floor(reach_cells * reach_cells) + 2.0;
+  const bool reach_in_table = reach_sq <= kMaxTable;
+  const double max_sq = static_cast<double>(info.width - 1) * (info.width - 1) +
+                        static_cast<double>(info.height - 1) * (info.height - 1);
+  const double lookup_sq = std::min({max_sq, 65535.0, static_cast<double>(info.size() / 8)});
+  const std::size_t table_n =
+      static_cast<std::size_t>(std::max(reach_in_table ? reach_sq : 0.0, lookup_sq)) + 1;
+  std::vector<Entry> table(table_n);
+  for (std::size_t sq = 0; sq < table_n; ++sq) {
+    const double d = std::sqrt(static_cast<double>(sq)) * res;
+    table[sq] = Entry{static_cast<float>(d), inflationCost(d, grow, infl, scale),
+                      static_cast<std::uint8_t>(d <= grow ? 1 : 0)};
   }
-  const std::size_t t_n = t_cost.size();
+  const Entry* tab = table.data();
+  const double tab_n = static_cast<double>(table_n);
 
   std::uint8_t* cls = cs.cls.data().data();
   float* clear = cs.clearance.data().data();
@@ -152,52 +160,48 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   };
   const bool keep_unknown = policy == UnknownPolicy::kUnknown;
   const std::size_t W = static_cast<std::size_t>(info.width);
+  std::size_t n_blocked = 0, n_unknown = 0, n_lethal = 0;
   squaredDistanceTransform(info, is_seed, [&](int y, const double* sq_row) {
     const std::size_t base = static_cast<std::size_t>(y) * W;
     for (std::size_t x = 0; x < W; ++x) {
       const std::size_t i = base + x;
       const double sq = sq_row[x];
-      const double d = std::sqrt(sq) * res;
-      clear[i] = static_cast<float>(d);
       std::uint8_t c;
       bool blocked;
-      if (use_table) {
-        if (sq < static_cast<double>(t_n)) {
-          const std::size_t s = static_cast<std::size_t>(sq);
-          c = t_cost[s];
-          blocked = t_blocked[s] != 0;
-        } else {
+      if (sq < tab_n) {
+        const Entry& e = tab[static_cast<std::size_t>(sq)];
+        clear[i] = e.clearance;
+        c = e.cost;
+        blocked = e.blocked != 0;
+      } else {
+        const double d = std::sqrt(sq) * res;
+        clear[i] = static_cast<float>(d);
+        if (reach_in_table) {  // beyond the reach of both radii
           c = cost::kFree;
           blocked = false;
+        } else {
+          c = inflationCost(d, grow, infl, scale);
+          blocked = d <= grow;
         }
-      } else {
-        c = inflationCost(d, grow, infl, scale);
-        blocked = d <= grow;
       }
+      n_lethal += sq == 0.0;
       if (keep_unknown && m[i] < 0) {
         // costmap_2d keeps NO_INFORMATION unless the inflated cost reaches INSCRIBED.
         cls[i] = blocked ? cspace::kObstacle : cspace::kUnknown;
         cost_out[i] = blocked ? cost::kInscribed : cost::kUnknown;
+        n_blocked += blocked;
+        n_unknown += !blocked;
         continue;
       }
       cls[i] = blocked ? cspace::kObstacle : cspace::kFree;
       cost_out[i] = c;
+      n_blocked += blocked;
     }
   });
-
-  for (std::size_t i = 0; i < info.size(); ++i) {
-    switch (cls[i]) {
-      case cspace::kObstacle:
-        ++cs.counts.blocked;
-        break;
-      case cspace::kUnknown:
-        ++cs.counts.unknown;
-        break;
-      default:
-        ++cs.counts.free;
-    }
-    if (cost_out[i] == cost::kLethal) ++cs.counts.obstacle_cells;
-  }
+  cs.counts.blocked = n_blocked;
+  cs.counts.unknown = n_unknown;
+  cs.counts.free = info.size() - n_blocked - n_unknown;
+  cs.counts.obstacle_cells = n_lethal;
   cs.status = cs.counts.free > 0 ? CSpaceStatus::kOk : CSpaceStatus::kNoFreeSpace;
   cs.counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return cs;
