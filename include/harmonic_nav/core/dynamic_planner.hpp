@@ -182,13 +182,22 @@ class DynamicPlanner {
  public:
   DynamicPlanner(const OccupancyGrid& map, Shape robot, const Cell& goal, const GoalDistanceFn& goal_distance,
                  const DynamicPlannerOptions& options = {}, const ShapeMaskOptions& mask_options = {})
-      : walls_(map, mask_options), robot_(std::move(robot)), goal_(goal), opt_(options) {
+      : DynamicPlanner(WallIndex(map, mask_options), std::move(robot), goal, goal_distance, options) {}
+
+  /// With a prebuilt wall index and, optionally, the robot's traversable mask
+  /// (shapeFreeMask(walls, robot)) to save recomputing it for several goals.
+  DynamicPlanner(WallIndex walls, Shape robot, const Cell& goal, const GoalDistanceFn& goal_distance,
+                 const DynamicPlannerOptions& options, const Grid<std::uint8_t>* traversable = nullptr)
+      : walls_(std::move(walls)), robot_(std::move(robot)), goal_(goal), opt_(options) {
     opt_.validate();
-    if (!map.inBounds(goal)) throw std::invalid_argument("DynamicPlanner: goal cell is outside the map");
-    traversable_ = shapeFreeMask(walls_, robot_);
+    const GridInfo& info = walls_.info();
+    if (!info.inBounds(goal)) throw std::invalid_argument("DynamicPlanner: goal cell is outside the map");
+    if (traversable && !traversable->info().sameFrame(info))
+      throw std::invalid_argument("DynamicPlanner: the traversable mask has another frame than the map");
+    traversable_ = traversable ? *traversable : shapeFreeMask(walls_, robot_);
     if (!traversable_[goal]) throw std::invalid_argument("DynamicPlanner: the robot shape does not fit at the goal cell");
     dist_ = goal_distance(traversable_, goal);
-    if (!dist_.info().sameFrame(map.info()))
+    if (!dist_.info().sameFrame(info))
       throw std::invalid_argument("DynamicPlanner: the goal distance grid has another frame than the map");
   }
 
