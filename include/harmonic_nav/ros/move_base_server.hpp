@@ -1,0 +1,98 @@
+// The move_base action interface (move_base_msgs/MoveBaseAction on `move_base`, plus
+// `/move_base_simple/goal` as rviz's 2D Nav Goal sends it), independent of how the robot is
+// steered: a GoalController turns the robot's pose into velocity commands. Goals in other
+// frames are transformed into the global frame; feedback carries the current pose; cancel and
+// preemption by a new goal stop the base; a collision reported by the base aborts the goal.
+//
+// Today's only controller is StraightLineController, a TRIVIAL straight-line follower without
+// obstacle handling (harmonic_nav/core/control/straight_line.hpp). The potential-field local
+// planner plugs in here as another GoalController.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include <actionlib/server/simple_action_server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "harmonic_nav/core/control/straight_line.hpp"
+#include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/sim/kinematics.hpp"
+
+namespace harmonic_nav_ros {
+
+/// One control step's outcome.
+struct ControlStep {
+  enum class Status { kRunning, kReached, kFailed };
+  Status status = Status::kRunning;
+  harmonic_nav::sim::Twist2D cmd;
+  std::string message;  ///< why it failed, or what it is doing
+};
+
+/// Steers toward a goal in the global frame. Called from the action's thread only.
+class GoalController {
+ public:
+  virtual ~GoalController() = default;
+  virtual std::string name() const = 0;
+  virtual void setGoal(const harmonic_nav::Pose2D& goal) = 0;
+  virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
+};
+
+/// The trivial straight-line follower as a GoalController (parameters: see readParams below).
+class StraightLineController : public GoalController {
+ public:
+  explicit StraightLineController(const harmonic_nav::control::StraightLineOptions& o) : follower_(o) {}
+  std::string name() const override { return "straight_line (trivial, ignores obstacles)"; }
+  void setGoal(const harmonic_nav::Pose2D& goal) override { follower_.setGoal(goal); }
+  ControlStep update(const harmonic_nav::Pose2D& pose) override;
+
+ private:
+  harmonic_nav::control::StraightLineFollower follower_;
+};
+
+/// xy_goal_tolerance, yaw_goal_tolerance, max_vel_x, max_vel_theta, min_vel_theta, heading_gain,
+/// distance_gain, turn_in_place_angle; then validate().
+void readParams(const ros::NodeHandle& nh, harmonic_nav::control::StraightLineOptions& o);
+
+struct MoveBaseServerOptions {
+  std::string global_frame = "map";
+  std::string robot_base_frame = "base_link";
+  double controller_frequency = 20.0;  ///< [Hz] > 0
+  double transform_tolerance = 0.5;    ///< [s] how long the robot's pose may be unavailable, > 0
+  double goal_timeout = 0.0;           ///< [s] abort a goal not reached in this time (0: never)
+  void validate() const;
+};
+/// global_frame, robot_base_frame, controller_frequency, transform_tolerance, goal_timeout.
+void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o);
+
+class MoveBaseServer {
+ public:
+  MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::unique_ptr<GoalController> controller);
+  ~MoveBaseServer();
+
+ private:
+  void execute(const move_base_msgs::MoveBaseGoalConstPtr& goal);
+  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
+  void stopBase();
+  void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onCollision(const std_msgs::Bool::ConstPtr& msg) { collision_ = msg->data; }
+
+  ros::NodeHandle nh_, pnh_;
+  MoveBaseServerOptions options_;
+  std::unique_ptr<GoalController> controller_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener listener_;
+  ros::Publisher cmd_pub_, goal_pub_, current_goal_pub_;
+  ros::Subscriber simple_goal_sub_, collision_sub_;
+  std::atomic<bool> collision_{false};
+  actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> server_;
+};
+
+}  // namespace harmonic_nav_ros

@@ -1,0 +1,22 @@
+// move_base action server driving a TRIVIAL straight-line follower (no obstacle avoidance): a
+// stand-in to exercise the move_base interface until the potential-field planners plug in.
+#include <memory>
+
+#include <ros/ros.h>
+
+#include "harmonic_nav/ros/move_base_server.hpp"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "move_base");
+  try {
+    ros::NodeHandle nh, pnh("~");
+    harmonic_nav::control::StraightLineOptions o;
+    harmonic_nav_ros::readParams(pnh, o);
+    harmonic_nav_ros::MoveBaseServer server(nh, pnh, std::make_unique<harmonic_nav_ros::StraightLineController>(o));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL_STREAM("straight_line_move_base: " << e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,215 @@
+#include "harmonic_nav/ros/move_base_server.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <geometry_msgs/Twist.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/params.hpp"
+
+namespace harmonic_nav_ros {
+
+using harmonic_nav::Pose2D;
+using harmonic_nav::control::FollowStatus;
+
+ControlStep StraightLineController::update(const Pose2D& pose) {
+  const harmonic_nav::control::FollowCommand c = follower_.update(pose);
+  ControlStep s;
+  s.cmd = c.cmd;
+  s.status = c.status == FollowStatus::kReached ? ControlStep::Status::kReached : ControlStep::Status::kRunning;
+  s.message = std::string(toString(c.status)) + ", " + std::to_string(c.distance) + " m to go";
+  return s;
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::control::StraightLineOptions& o) {
+  readParam(nh, "xy_goal_tolerance", o.xy_goal_tolerance);
+  readParam(nh, "yaw_goal_tolerance", o.yaw_goal_tolerance);
+  readParam(nh, "max_vel_x", o.max_vel_x);
+  readParam(nh, "max_vel_theta", o.max_vel_theta);
+  readParam(nh, "min_vel_theta", o.min_vel_theta);
+  readParam(nh, "heading_gain", o.heading_gain);
+  readParam(nh, "distance_gain", o.distance_gain);
+  readParam(nh, "turn_in_place_angle", o.turn_in_place_angle);
+  o.validate();
+}
+
+void MoveBaseServerOptions::validate() const {
+  if (global_frame.empty()) throw std::invalid_argument("MoveBaseServerOptions.global_frame must not be empty");
+  if (robot_base_frame.empty())
+    throw std::invalid_argument("MoveBaseServerOptions.robot_base_frame must not be empty");
+  if (!(controller_frequency > 0.0) || !std::isfinite(controller_frequency))
+    throw std::invalid_argument("MoveBaseServerOptions.controller_frequency must be > 0 (got " +
+                                std::to_string(controller_frequency) + ")");
+  if (!(transform_tolerance > 0.0) || !std::isfinite(transform_tolerance))
+    throw std::invalid_argument("MoveBaseServerOptions.transform_tolerance must be > 0");
+  if (!(goal_timeout >= 0.0) || !std::isfinite(goal_timeout))
+    throw std::invalid_argument("MoveBaseServerOptions.goal_timeout must be >= 0");
+}
+
+void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
+  readParam(nh, "global_frame", o.global_frame);
+  readParam(nh, "robot_base_frame", o.robot_base_frame);
+  readParam(nh, "controller_frequency", o.controller_frequency);
+  readParam(nh, "transform_tolerance", o.transform_tolerance);
+  readParam(nh, "goal_timeout", o.goal_timeout);
+  o.validate();
+}
+
+MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::unique_ptr<GoalController> controller)
+    : nh_(nh),
+      pnh_(pnh),
+      controller_(std::move(controller)),
+      listener_(tf_),
+      server_(
+          nh_, "move_base", [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false) {
+  readParams(pnh_, options_);
+  cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
+  goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
+  current_goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
+  simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MoveBaseServer::onSimpleGoal, this);
+  collision_sub_ = nh_.subscribe("collision", 1, &MoveBaseServer::onCollision, this);
+  server_.start();
+  ROS_INFO_STREAM("move_base: action server up, controller " << controller_->name() << ", "
+                                                             << options_.controller_frequency << " Hz");
+}
+
+MoveBaseServer::~MoveBaseServer() { server_.shutdown(); }
+
+void MoveBaseServer::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  // As move_base does: wrap the pose into an action goal sent to our own server.
+  move_base_msgs::MoveBaseActionGoal g;
+  g.header.stamp = ros::Time::now();
+  g.goal.target_pose = *msg;
+  goal_pub_.publish(g);
+}
+
+bool MoveBaseServer::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
+  const auto& q = in.pose.orientation;
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (!std::isfinite(norm) || norm < 1e-6) {
+    error = "goal has an invalid quaternion (length " + std::to_string(norm) + ")";
+    return false;
+  }
+  geometry_msgs::PoseStamped p = in;
+  p.pose.orientation.x /= norm;
+  p.pose.orientation.y /= norm;
+  p.pose.orientation.z /= norm;
+  p.pose.orientation.w /= norm;
+  if (p.header.frame_id.empty()) p.header.frame_id = options_.global_frame;
+  try {
+    geometry_msgs::PoseStamped g = p;
+    if (p.header.frame_id != options_.global_frame) {
+      // Latest transform when the goal carries no time stamp.
+      g = tf_.transform(p, options_.global_frame, ros::Duration(options_.transform_tolerance));
+    }
+    out = fromRos(g.pose);
+  } catch (const tf2::TransformException& e) {
+    error = "cannot transform the goal from '" + p.header.frame_id + "' to '" + options_.global_frame +
+            "': " + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool MoveBaseServer::robotPose(Pose2D& pose, std::string& error) {
+  try {
+    const geometry_msgs::TransformStamped t =
+        tf_.lookupTransform(options_.global_frame, options_.robot_base_frame, ros::Time(0));
+    pose = fromRos(t.transform);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    error = e.what();
+    return false;
+  }
+}
+
+void MoveBaseServer::stopBase() { cmd_pub_.publish(geometry_msgs::Twist()); }
+
+void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_goal) {
+  move_base_msgs::MoveBaseResult result;
+  std::string error;
+  Pose2D goal;
+  auto start_goal = [&](const geometry_msgs::PoseStamped& target) {
+    if (!toGlobal(target, goal, error)) return false;
+    controller_->setGoal(goal);
+    current_goal_pub_.publish(toRosStamped(goal, options_.global_frame, ros::Time::now()));
+    ROS_INFO_STREAM("move_base: new goal (" << goal.x << ", " << goal.y << ", " << goal.yaw << ") in "
+                                            << options_.global_frame);
+    return true;
+  };
+  if (!start_goal(first_goal->target_pose)) {
+    ROS_WARN_STREAM("move_base: goal rejected: " << error);
+    server_.setAborted(result, error);
+    return;
+  }
+  if (collision_) {
+    server_.setAborted(result, "the base is stopped after a collision; clear it first");
+    return;
+  }
+  ros::Time started = ros::Time::now(), last_pose = started;
+  ros::Rate rate(options_.controller_frequency);
+  while (nh_.ok()) {
+    if (server_.isPreemptRequested()) {
+      if (server_.isNewGoalAvailable()) {
+        const move_base_msgs::MoveBaseGoalConstPtr next = server_.acceptNewGoal();
+        if (!start_goal(next->target_pose)) {
+          stopBase();
+          server_.setAborted(result, error);
+          return;
+        }
+        started = ros::Time::now();
+      } else {
+        stopBase();
+        ROS_INFO("move_base: goal canceled, base stopped");
+        server_.setPreempted(result, "canceled");
+        return;
+      }
+    }
+    if (collision_) {
+      stopBase();
+      ROS_WARN("move_base: aborted, the base reported a collision");
+      server_.setAborted(result, "collision: the base reported a collision and stopped");
+      return;
+    }
+    const ros::Time now = ros::Time::now();
+    if (options_.goal_timeout > 0.0 && (now - started).toSec() > options_.goal_timeout) {
+      stopBase();
+      server_.setAborted(result, "goal not reached within goal_timeout = " + std::to_string(options_.goal_timeout) + " s");
+      return;
+    }
+    Pose2D pose;
+    if (!robotPose(pose, error)) {
+      stopBase();
+      if ((now - last_pose).toSec() > options_.transform_tolerance) {
+        server_.setAborted(result, "robot pose unavailable: " + error);
+        return;
+      }
+      rate.sleep();
+      continue;
+    }
+    last_pose = now;
+    const ControlStep step = controller_->update(pose);
+    move_base_msgs::MoveBaseFeedback fb;
+    fb.base_position = toRosStamped(pose, options_.global_frame, now);
+    server_.publishFeedback(fb);
+    if (step.status == ControlStep::Status::kReached) {
+      stopBase();
+      ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
+      server_.setSucceeded(result, "goal reached");
+      return;
+    }
+    if (step.status == ControlStep::Status::kFailed) {
+      stopBase();
+      server_.setAborted(result, step.message);
+      return;
+    }
+    cmd_pub_.publish(toRos(step.cmd));
+    rate.sleep();
+  }
+  stopBase();
+  server_.setAborted(result, "node shutting down");
+}
+
+}  // namespace harmonic_nav_ros

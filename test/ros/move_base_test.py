@@ -1,0 +1,160 @@
+#!/usr/bin/python3
+"""rostest: the move_base action interface (with the trivial straight-line follower)."""
+import math
+import sys
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool
+
+XY_TOL, YAW_TOL = 0.05, 0.05
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def goal_at(x, y, yaw, frame='map'):
+    g = MoveBaseGoal()
+    g.target_pose.header.frame_id = frame
+    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+    g.target_pose.pose.orientation.z = math.sin(yaw / 2)
+    g.target_pose.pose.orientation.w = math.cos(yaw / 2)
+    return g
+
+
+class MoveBaseTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('move_base_test')
+        cls.truth = None
+        cls.collisions = 0
+        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
+        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
+        cls.simple = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1, latch=True)
+        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
+        assert cls.client.wait_for_server(rospy.Duration(20)), 'no move_base action server'
+        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
+        rospy.sleep(0.5)
+
+    @classmethod
+    def on_truth(cls, msg):
+        cls.truth = msg
+
+    @classmethod
+    def on_collision(cls, msg):
+        cls.collisions += int(msg.data)
+
+    def pose(self):
+        p = self.truth.pose.pose
+        return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def place(self, x, y, yaw):
+        m = PoseWithCovarianceStamped()
+        m.header.frame_id = 'map'
+        m.pose.pose.position.x, m.pose.pose.position.y = x, y
+        m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        self.pose_pub.publish(m)
+        for _ in range(100):
+            px, py, pa = self.pose()
+            if abs(px - x) < 1e-6 and abs(py - y) < 1e-6:
+                rospy.sleep(0.2)
+                return
+            rospy.sleep(0.05)
+        self.fail('could not place the robot')
+
+    def assert_at(self, x, y, yaw):
+        px, py, pa = self.pose()
+        self.assertLess(math.hypot(px - x, py - y), XY_TOL + 0.02, 'at (%.3f, %.3f)' % (px, py))
+        err = math.atan2(math.sin(pa - yaw), math.cos(pa - yaw))
+        self.assertLess(abs(err), YAW_TOL + 0.03, 'heading %.3f' % pa)
+
+    def test_1_reaches_a_goal_with_feedback(self):
+        self.place(0.5, 0.5, 0.0)
+        feedback = []
+        self.client.send_goal(goal_at(2.3, 1.4, math.pi / 2), feedback_cb=feedback.append)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(25)))
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        self.assert_at(2.3, 1.4, math.pi / 2)
+        self.assertGreater(len(feedback), 10)
+        self.assertEqual(feedback[-1].base_position.header.frame_id, 'map')
+        # Feedback is the pose: the last one is near the goal.
+        last = feedback[-1].base_position.pose.position
+        self.assertLess(math.hypot(last.x - 2.3, last.y - 1.4), 0.1)
+        self.assertEqual(self.collisions, 0)
+
+    def test_2_cancel_stops_the_robot(self):
+        self.place(0.5, 1.0, 0.0)
+        self.client.send_goal(goal_at(2.5, 1.0, 0.0))
+        rospy.sleep(1.5)
+        x_moving = self.pose()[0]
+        self.assertGreater(x_moving, 0.6)  # it was on its way
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(5)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        rospy.sleep(1.0)  # deceleration
+        x_stopped = self.pose()[0]
+        rospy.sleep(1.0)
+        self.assertAlmostEqual(self.pose()[0], x_stopped, places=6)
+        self.assertEqual(self.truth.twist.twist.linear.x, 0.0)
+        self.assertLess(x_stopped, 2.0)
+
+    def test_3_goal_in_another_frame_is_transformed(self):
+        self.place(1.0, 0.6, math.pi / 2)
+        rospy.sleep(0.3)
+        # 0.8 m ahead of the robot, turned right by 90 degrees: in map (1.0, 1.4), heading 0.
+        self.client.send_goal(goal_at(0.8, 0.0, -math.pi / 2, frame='base_link'))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20)))
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        self.assert_at(1.0, 1.4, 0.0)
+        # A frame nobody publishes is refused with a reason.
+        self.client.send_goal(goal_at(0.0, 0.0, 0.0, frame='nowhere'))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn('transform', self.client.get_goal_status_text())
+
+    def test_4_collision_aborts_the_goal(self):
+        # The trivial follower drives straight at a goal behind the east wall.
+        self.place(2.0, 1.0, 0.0)
+        self.client.send_goal(goal_at(3.5, 1.0, 0.0))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(15)))
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn('collision', self.client.get_goal_status_text())
+        self.assertLessEqual(self.pose()[0] + 0.15, 2.95 + 1e-9)
+        self.place(1.0, 1.0, 0.0)  # clears the collision
+        rospy.sleep(0.3)
+
+    def test_5_invalid_quaternion_is_refused(self):
+        g = goal_at(1.0, 1.0, 0.0)
+        g.target_pose.pose.orientation.w = 0.0
+        self.client.send_goal(g)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn('quaternion', self.client.get_goal_status_text())
+
+    def test_6_move_base_simple_goal(self):
+        self.place(1.0, 1.0, 0.0)
+        p = PoseStamped()
+        p.header.frame_id = 'map'
+        p.pose.position.x, p.pose.position.y = 0.6, 0.5
+        p.pose.orientation.z, p.pose.orientation.w = 1.0, 0.0  # heading pi
+        self.simple.publish(p)
+        deadline = rospy.Time.now() + rospy.Duration(20)
+        while rospy.Time.now() < deadline:
+            x, y, a = self.pose()
+            if math.hypot(x - 0.6, y - 0.5) < XY_TOL + 0.02 and abs(abs(a) - math.pi) < YAW_TOL + 0.03 \
+                    and self.truth.twist.twist.angular.z == 0.0:
+                break
+            rospy.sleep(0.1)
+        self.assert_at(0.6, 0.5, math.pi)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('harmonic_nav', 'move_base', MoveBaseTest, sys.argv)
