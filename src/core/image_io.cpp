@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/map_io.hpp"
+#include "read_file.hpp"
 
 namespace harmonic_nav {
 
@@ -362,26 +363,8 @@ Image8 decodeImage(const std::uint8_t* data, std::size_t size, const std::string
 }
 
 Image8 readImage(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(path, "", std::string("cannot open image file: ") +
-                                   (err ? std::strerror(err) : "unknown error"));
-  }
-  std::vector<std::uint8_t> bytes;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size >= 0) {
-    in.seekg(0, std::ios::beg);
-    bytes.resize(static_cast<std::size_t>(size));
-    in.read(reinterpret_cast<char*>(bytes.data()), size);
-    if (in.gcount() != size) throw InputError(path, "", "read error (file shrank while reading)");
-  } else {  // not seekable (a pipe): read it as a stream
-    in.clear();
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  if (in.bad()) throw InputError(path, "", "read error");
-  return decodeImage(bytes.data(), bytes.size(), path);
+  const std::string bytes = detail::readWholeFile(path, "image file");
+  return decodeImage(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), path);
 }
 
 void writePng(const RgbImage& image, const std::string& path) {

@@ -1,5 +1,6 @@
 // map_server map files: YAML metadata (yaml-cpp) and the thresholding of image_loader.cpp;
 // map_saver's way of writing a map.
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/map_io.hpp"
+#include "read_file.hpp"
 
 namespace harmonic_nav {
 
@@ -339,17 +341,6 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
 
 namespace {
 
-std::string readTextFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(path, "", "cannot open " + what + ": " + (err ? std::strerror(err) : "unknown error"));
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "", "read error");
-  return text;
-}
-
 std::string dirName(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -374,17 +365,18 @@ std::string stripExtension(const std::string& path) {
 LoadedMap loadMap(const std::string& yaml_path) {
   LoadedMap out;
   out.yaml_path = yaml_path;
-  out.meta = parseMapYaml(readTextFile(yaml_path, "map YAML file"), yaml_path);
+  out.meta = parseMapYaml(detail::readWholeFile(yaml_path, "map YAML file"), yaml_path);
   // map_server: a path not starting with '/' is relative to the YAML file's folder.
   out.image_path = out.meta.image[0] == '/' ? out.meta.image : dirName(yaml_path) + "/" + out.meta.image;
   {
-    std::ifstream probe(out.image_path, std::ios::binary);
-    if (!probe) {
+    struct stat st;
+    if (::stat(out.image_path.c_str(), &st) != 0) {
       const int err = errno;
       throw InputError(yaml_path, "key 'image'",
-                       "cannot open image file '" + out.image_path + "': " +
-                           (err ? std::strerror(err) : "unknown error"));
+                       "cannot open image file '" + out.image_path + "': " + std::strerror(err));
     }
+    if (S_ISDIR(st.st_mode))
+      throw InputError(yaml_path, "key 'image'", "image path '" + out.image_path + "' is a directory");
   }
   const Image8 image = readImage(out.image_path);
   out.grid = imageToOccupancy(image, out.meta, out.image_path);

@@ -13,20 +13,11 @@
 #include <system_error>
 #include <vector>
 
+#include "read_file.hpp"
+
 namespace harmonic_nav {
 
 namespace {
-
-std::string readTextFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(path, "", "cannot open " + what + ": " + (err ? std::strerror(err) : "unknown error"));
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(path, "", "read error");
-  return text;
-}
 
 std::string baseName(const std::string& path) {
   const std::size_t slash = path.find_last_of("/\\");
@@ -202,7 +193,7 @@ MovingAiMap parseMovingAiMap(const std::string& text, const std::string& name) {
 }
 
 MovingAiMap loadMovingAiMap(const std::string& path) {
-  return parseMovingAiMap(readTextFile(path, "MovingAI map file"), path);
+  return parseMovingAiMap(detail::readWholeFile(path, "MovingAI map file"), path);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -341,7 +332,7 @@ ScenarioFile parseScenarios(const std::string& text, const std::string& name, co
 }
 
 ScenarioFile loadScenarios(const std::string& path, const MovingAiMap* map) {
-  return parseScenarios(readTextFile(path, "MovingAI scenario file"), path, map);
+  return parseScenarios(detail::readWholeFile(path, "MovingAI scenario file"), path, map);
 }
 
 }  // namespace harmonic_nav

@@ -227,7 +227,8 @@ TEST(ImageDecode, ChannelLayoutFollowsSdlImage) {
       {"palette8_key.png", 1, true},  // one transparent index: colour key, still indices
       {"palette_alpha.png", 4, false},  // partly transparent entry: expanded to RGBA
       {"palette2.png", 1, true},     {"grey_p2.pgm", 1, false},  {"grey_p5_max15.pgm", 1, false},
-      {"grey_p5_16bit.pgm", 1, false},
+      {"grey_p5_16bit.pgm", 1, false}, {"grey8_interlaced.png", 1, false},
+      {"rgb_p6.ppm", 3, false},        {"rgb_p3.ppm", 3, false},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file);
@@ -353,6 +354,18 @@ TEST(Threshold, RgbUsesBlueAsAlphaInScaleMode) {
   // raw: (unsigned char) mean: 255 -> -1, 0, 85, 20 / 136 -> -120, 128 -> -128, 90, 116
   expectCells(thresholdFile("rgb8.png", hn::MapMode::kRaw), {-1, 0, 85, 20}, {-120, -128, 90, 116},
               "RGB raw");
+  // The same pixels as PPM (binary and ASCII) decode to the same bytes and cells.
+  const hn::Image8 png = hn::readImage(crafted("rgb8.png"));
+  EXPECT_EQ(hn::readImage(crafted("rgb_p6.ppm")).pixels, png.pixels);
+  EXPECT_EQ(hn::readImage(crafted("rgb_p3.ppm")).pixels, png.pixels);
+  expectCells(thresholdFile("rgb_p6.ppm", hn::MapMode::kScale), {0, 100, 100, 100}, {-1, 66, 98, 75},
+              "PPM scale");
+}
+
+TEST(Threshold, InterlacedPngEqualsPlain) {
+  EXPECT_EQ(hn::readImage(crafted("grey8_interlaced.png")).pixels, hn::readImage(crafted("grey8.png")).pixels);
+  expectCells(thresholdFile("grey8_interlaced.png", hn::MapMode::kTrinary), {100, 100, -1, -1},
+              {-1, 0, 0, 0}, "interlaced");
 }
 
 TEST(Threshold, RgbaAlphaInTrinaryMeanButNotInScale) {
@@ -517,6 +530,15 @@ TEST(MapYaml, ModeStringsAndValidate) {
 
 TEST(MapFiles, MissingAndBrokenFilesGiveInputErrors) {
   expectInputError([] { hn::loadMap(crafted("no_such.yaml")); }, {"no_such.yaml", "cannot open"});
+  // directories, as the YAML itself, as its image, and as an image file
+  expectInputError([] { hn::loadMap(crafted("sub")); }, {"sub", "directory"});
+  expectInputError([] { hn::readImage(crafted("sub")); }, {"sub", "directory"});
+  {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/d.yaml") << "image: .\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    expectInputError([&] { hn::loadMap(dir + "/d.yaml"); }, {"d.yaml", "key 'image'", "directory"});
+  }
   expectInputError([] { hn::loadMap(crafted("missing_image.yaml")); },
                    {"missing_image.yaml", "key 'image'", "no_such_image.pgm"});
   expectInputError([] { hn::readImage(crafted("truncated.pgm")); },

@@ -273,6 +273,7 @@ TEST(MovingAiParse, ErrorsNameFileLineAndValue) {
                    {"noh.map", "height"});
   expectInputError([] { hn::parseMovingAiMap("", "empty.map"); }, {"empty.map"});
   expectInputError([] { hn::loadMovingAiMap(kData + "/no_such.map"); }, {"no_such.map", "cannot open"});
+  expectInputError([] { hn::loadMovingAiMap(kData); }, {"movingai", "directory"});
 }
 
 TEST(MovingAiParse, ScenarioErrors) {

@@ -74,6 +74,28 @@ png("palette_alpha.png", 4, 2, 8, 3, [bytes([0, 1, 2, 3]), bytes([3, 2, 1, 0])],
 # palette, 2 bit per index (packed): indices top 0 1 2 3, bottom 3 2 1 0
 png("palette2.png", 4, 2, 2, 3, [bytes([0b00011011]), bytes([0b11100100])], plte=pal4)
 
+
+
+def png_adam7_grey8(name, pixels, width, height):
+    """An Adam7-interlaced 8-bit grey PNG; pixels[y][x]."""
+    passes = [(0, 0, 8, 8), (4, 0, 8, 8), (0, 4, 4, 8), (2, 0, 4, 4), (0, 2, 2, 4), (1, 0, 2, 2), (0, 1, 1, 2)]
+    raw = b""
+    for x0, y0, dx, dy in passes:
+        xs = list(range(x0, width, dx))
+        if not xs:
+            continue
+        for y in range(y0, height, dy):
+            raw += b"\x00" + bytes(pixels[y][x] for x in xs)
+    data = b"\x89PNG\r\n\x1a\n"
+    data += chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 1))
+    data += chunk(b"IDAT", zlib.compress(raw, 9))
+    data += chunk(b"IEND", b"")
+    with open(os.path.join(HERE, name), "wb") as f:
+        f.write(data)
+
+
+png_adam7_grey8("grey8_interlaced.png", [GREY_TOP, GREY_BOTTOM], 4, 2)
+
 # A truncated PNG: the grey8 file cut inside its IDAT chunk.
 full = png("grey8.png", 4, 2, 8, 0, [bytes(GREY_TOP), bytes(GREY_BOTTOM)])
 with open(os.path.join(HERE, "truncated.png"), "wb") as f:
@@ -103,3 +125,8 @@ write("grey_p5_16bit.pgm", b"P5 4 2 65535\n" + b"".join(struct.pack(">H", v) for
 write("truncated.pgm", b"P5\n4 2\n255\n" + bytes([1, 2, 3, 4, 5]))
 write("over_maxval.pgm", b"P2\n4 2\n100\n0 1 2 3\n4 5 101 7\n")
 write("not_an_image.pgm", b"GIF89a this is not a map image\n")
+# PPM P6 and P3 (3 channels): top (255,255,255) (0,0,0) (255,0,0) (10,20,30), bottom
+# (200,210,0) (128,128,128) (90,90,90) (100,200,50) -- rgb8.png's pixels.
+rgb_all = [v for p in rgb_top + rgb_bottom for v in p]
+write("rgb_p6.ppm", b"P6\n4 2\n255\n" + bytes(rgb_all))
+write("rgb_p3.ppm", b"P3\n4 2\n255\n" + " ".join(str(v) for v in rgb_all).encode() + b"\n")
