@@ -133,7 +133,20 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
     std::uint8_t cost;
     std::uint8_t blocked;
   };
-  const double reach_cells = std::max(grow, infl) / res;
+  // Graded cost out to inflation_radius, or (costmap_cell_cutoff) out to costmap_2d's
+  // cell_inflation_radius_ = ceil(inflation_radius / resolution) cells.
+  const double cutoff_cells = std::max(0.0, std::ceil(infl / res));
+  const bool cell_cutoff = options.costmap_cell_cutoff;
+  auto costOf = [=](double d_cells) -> std::uint8_t {
+    const double d = d_cells * res;
+    if (cell_cutoff) {
+      if (d_cells > cutoff_cells) return cost::kFree;
+      // inflationCost without its own cutoff: everything up to the cell cutoff is graded.
+      return inflationCost(d, grow, std::numeric_limits<double>::max(), scale);
+    }
+    return inflationCost(d, grow, infl, scale);
+  };
+  const double reach_cells = std::max(grow / res, cell_cutoff ? cutoff_cells : infl / res);
   const double reach_sq = std::floor(reach_cells * reach_cells) + 2.0;
   const bool reach_in_table = reach_sq <= kMaxTable;
   const double max_sq = static_cast<double>(info.width - 1) * (info.width - 1) +
@@ -144,7 +157,7 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   std::vector<Entry> table(table_n);
   for (std::size_t sq = 0; sq < table_n; ++sq) {
     const double d = std::sqrt(static_cast<double>(sq)) * res;
-    table[sq] = Entry{static_cast<float>(d), inflationCost(d, grow, infl, scale),
+    table[sq] = Entry{static_cast<float>(d), costOf(std::sqrt(static_cast<double>(sq))),
                       static_cast<std::uint8_t>(d <= grow ? 1 : 0)};
   }
   const Entry* tab = table.data();
@@ -180,7 +193,7 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
           c = cost::kFree;
           blocked = false;
         } else {
-          c = inflationCost(d, grow, infl, scale);
+          c = costOf(std::sqrt(sq));
           blocked = d <= grow;
         }
       }

@@ -67,7 +67,12 @@ std::vector<Expected> bruteForce(const OccupancyGrid& map, const CSpaceOptions& 
     e.d = d;
     const bool blocked = best * info.resolution <= r;  // includes d == 0
     unsigned char k = std::isinf(best) ? 0 : costmapComputeCost(best, info.resolution, r, o.cost_scaling_factor);
-    if (d > o.inflation_radius) k = 0;
+    if (o.costmap_cell_cutoff) {
+      // costmap_2d: cells farther than cell_inflation_radius_ = ceil(inflation / res) are not queued.
+      if (best > std::max(0.0, std::ceil(o.inflation_radius / info.resolution))) k = 0;
+    } else if (d > o.inflation_radius) {
+      k = 0;
+    }
     if (map[i] < 0 && o.unknown == UnknownPolicy::kUnknown) {
       e.cls = blocked ? cspace::kObstacle : cspace::kUnknown;
       e.cost = blocked ? 253 : 255;
@@ -292,6 +297,40 @@ TEST(CSpace, OccupiedThresholdAndLargeInflation) {
   o.inflation_radius = 1.5;
   o.cost_scaling_factor = 2.5;
   expectMatches(m, o, "threshold 50, inflation 1.5 m");
+}
+
+TEST(CSpace, CostmapCellCutoffOption) {
+  // inflation_radius 0.53 m at 5 cm: costmap_2d's cell_inflation_radius_ is ceil(10.6) = 11
+  // cells, so a cell 11 cells (0.55 m) from the obstacle still gets (unsigned char)(252 *
+  // exp(-10 * 0.35)) = 7 there, and 0 here by default (0.55 > 0.53).
+  OccupancyGrid m(40, 3, 0.05, 0);
+  m(0, 1) = 100;
+  CSpaceOptions o;
+  o.inflation_radius = 0.53;
+  CSpace cs = harmonic_nav::buildCSpace(m, o);
+  EXPECT_EQ(cs.cost(10, 1), 12);  // 0.5 m: 252 * exp(-3) = 12.5
+  EXPECT_EQ(cs.cost(11, 1), 0);
+  o.costmap_cell_cutoff = true;
+  cs = harmonic_nav::buildCSpace(m, o);
+  EXPECT_EQ(cs.cost(10, 1), 12);
+  EXPECT_EQ(cs.cost(11, 1), 7);
+  EXPECT_EQ(cs.cost(12, 1), 0);
+  // With the default 0.55 m (exactly 11 cells) both rules agree.
+  o.inflation_radius = 0.55;
+  cs = harmonic_nav::buildCSpace(m, o);
+  EXPECT_EQ(cs.cost(11, 1), 7);
+  EXPECT_EQ(cs.cost(12, 1), 0);
+  // The same rule on random grids against the brute force, with and without unknown cells.
+  std::uint32_t seed = 77;
+  for (UnknownPolicy p : {UnknownPolicy::kUnknown, UnknownPolicy::kObstacle})
+    for (double res : {0.05, 0.07}) {
+      CSpaceOptions r;
+      r.costmap_cell_cutoff = true;
+      r.unknown = p;
+      r.inflation_radius = 0.5;
+      expectMatches(randomMap(47, 39, res, 0.02, 0.1, seed++), r, "cell cutoff");
+      if (HasFatalFailure()) return;
+    }
 }
 
 TEST(CSpace, NoObstacleAllObstacleAndEmpty) {

@@ -16,10 +16,12 @@
 //     blocked, as costmap_2d writes the inflated cost over NO_INFORMATION only from
 //     INSCRIBED_INFLATED_OBSTACLE up (inflate_unknown false).
 //   - Differences from costmap_2d: costmap_2d stops inflating at ceil(inflation_radius /
-//     resolution) cells, so cells a fraction of a cell beyond inflation_radius may get a small
-//     cost there; here the cost is 0 for every d > inflation_radius. costmap_2d propagates from
+//     resolution) cells, so cells a fraction of a cell beyond inflation_radius get a small cost
+//     there; here the cost is 0 for every d > inflation_radius unless
+//     CSpaceOptions::costmap_cell_cutoff asks for costmap_2d's cut-off. costmap_2d propagates from
 //     obstacles by a breadth-first wave, which can pick a source that is not the nearest; here the
-//     distance is the exact nearest one.
+//     distance is the exact nearest one. costmap_2d's inscribed radius is the robot's own; here it
+//     is r, which includes the tolerance (with tolerance 0, the default, they agree).
 #pragma once
 
 #include <cstddef>
@@ -62,6 +64,10 @@ struct CSpaceOptions {
   UnknownPolicy unknown = UnknownPolicy::kUnknown;
   double inflation_radius = 0.55;     ///< [m] graded cost reaches out to here (costmap_2d)
   double cost_scaling_factor = 10.0;  ///< [1/m] costmap_2d's exponential decay, >= 0
+  /// false: graded cost for d <= inflation_radius, 0 beyond. true: costmap_2d's own cut-off,
+  /// graded cost for d <= ceil(inflation_radius / resolution) cells (its cell_inflation_radius_),
+  /// which reaches up to a cell further (0.55 m for 0.53 m at 5 cm).
+  bool costmap_cell_cutoff = false;
   /// Throws std::invalid_argument naming the field and its value.
   void validate() const;
 };

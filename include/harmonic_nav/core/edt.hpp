@@ -103,6 +103,10 @@ inline void checkInfo(const GridInfo& info) {
 /// The buffer is only valid during the call. When `nearest` is not null it is resized to the
 /// grid's frame and receives the row-major index of a nearest obstacle cell (edt::kNoObstacle
 /// when there is none); row y of it is complete when row_sink is called for row y.
+///
+/// Working buffers (about 4 bytes per cell plus a few per column) are kept per thread and
+/// reused by later calls, so neither `is_obstacle` nor `row_sink` may call this function (or
+/// euclideanDistanceTransform) themselves.
 template <class IsObstacle, class RowSink>
 void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, RowSink&& row_sink,
                               Grid<std::int32_t>* nearest = nullptr) {
