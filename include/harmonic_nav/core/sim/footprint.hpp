@@ -159,6 +159,43 @@ inline bool polygonOverlapsBox(const std::vector<Point2D>& poly, double x0, doub
 
 }  // namespace detail
 
+/// All cells of a grid frame whose squares overlap the footprint placed at `pose` (whatever
+/// their values), row by row from the bottom; cells outside the grid are left out.
+inline std::vector<Cell> overlappingCells(const GridInfo& info, const Footprint& footprint, const Pose2D& pose) {
+  std::vector<Cell> out;
+  if (info.empty()) return out;
+  double gx = 0.0, gy = 0.0;
+  info.worldToGrid(pose.x, pose.y, gx, gy);
+  const double r = footprint.radius / info.resolution;
+  std::vector<Point2D> poly;
+  double minx = gx - r, maxx = gx + r, miny = gy - r, maxy = gy + r;
+  if (footprint.isPolygon()) {
+    minx = miny = std::numeric_limits<double>::infinity();
+    maxx = maxy = -minx;
+    for (const Point2D& p : footprint.placed(pose)) {
+      Point2D q;
+      info.worldToGrid(p.x, p.y, q.x, q.y);
+      poly.push_back(q);
+      minx = std::min(minx, q.x);
+      maxx = std::max(maxx, q.x);
+      miny = std::min(miny, q.y);
+      maxy = std::max(maxy, q.y);
+    }
+  }
+  if (!std::isfinite(minx) || !std::isfinite(maxx) || !std::isfinite(miny) || !std::isfinite(maxy)) return out;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::max(minx, -1.0))));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::max(miny, -1.0))));
+  const int x1 = std::min(info.width - 1, static_cast<int>(std::floor(std::min(maxx, info.width + 1.0))));
+  const int y1 = std::min(info.height - 1, static_cast<int>(std::floor(std::min(maxy, info.height + 1.0))));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const bool hit = footprint.isPolygon() ? detail::polygonOverlapsBox(poly, x, y, x + 1.0, y + 1.0)
+                                             : detail::discOverlapsBox(gx, gy, r, x, y, x + 1.0, y + 1.0);
+      if (hit) out.push_back(Cell{x, y});
+    }
+  return out;
+}
+
 /// Checks the footprint placed at `pose` (map frame) against the grid. With `all_cells`, every
 /// overlapping blocking cell is listed; otherwise the check stops at the first one.
 inline CollisionResult checkCollision(const OccupancyGrid& grid, const Footprint& footprint,

@@ -20,6 +20,7 @@
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/sim/footprint.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/core/sim/obstacles.hpp"
 #include "harmonic_nav/core/sim/raycast.hpp"
 
 namespace harmonic_nav {
@@ -118,13 +119,21 @@ class SimBase {
 
   const SimBaseOptions& options() const { return options_; }
 
-  /// Replaces the map the footprint and the laser are checked against.
+  /// Replaces the static map the footprint and the laser are checked against (the moving
+  /// obstacles stay).
   void setMap(const OccupancyGrid& map) {
-    map_ = map;
-    has_map_ = !map_.empty();
+    layer_.setStatic(map);
+    has_map_ = !map.empty();
   }
   bool hasMap() const { return has_map_; }
-  const OccupancyGrid& map() const { return map_; }
+  /// The map as the robot meets it: static map plus the obstacles painted in.
+  const OccupancyGrid& map() const { return layer_.grid(); }
+
+  /// Moving obstacles (see obstacles.hpp).
+  ObstacleStatus addObstacle(const MovingObstacle& o) { return layer_.add(o, options_.footprint, true_pose_); }
+  std::size_t removeObstacle(const std::string& id) { return layer_.remove(id); }
+  int addRandomObstacles(const RandomObstacleOptions& r) { return layer_.addRandom(r, options_.footprint, true_pose_); }
+  const std::vector<MovingObstacle>& obstacles() const { return layer_.obstacles(); }
 
   /// Teleports the base (rviz's 2D Pose Estimate): stops it, clears a latched collision, resets
   /// the odometry to identity and localises exactly. Returns the collision state at the pose.
@@ -162,6 +171,7 @@ class SimBase {
       r.velocity = velocity_;
       return r;
     }
+    layer_.step(dt, options_.footprint, true_pose_);
     if (collided_ && options_.latch_collision) {
       velocity_ = Twist2D();
       r.status = StepStatus::kBlocked;
@@ -209,7 +219,7 @@ class SimBase {
   /// The footprint at `pose` against the current map (kFree without a map).
   CollisionResult checkAt(const Pose2D& pose) const {
     if (!has_map_) return CollisionResult();
-    return checkCollision(map_, options_.footprint, pose, options_.collision);
+    return checkCollision(layer_.grid(), options_.footprint, pose, options_.collision);
   }
 
   /// A laser scan from the true pose (noise drawn from the simulator's own generator).
@@ -220,7 +230,7 @@ class SimBase {
                       std::numeric_limits<float>::infinity());
       return s;
     }
-    return simulateScan(map_, compose(true_pose_, options_.laser_pose), options_.laser, laser_rng_);
+    return simulateScan(layer_.grid(), compose(true_pose_, options_.laser_pose), options_.laser, laser_rng_);
   }
 
   const Pose2D& truePose() const { return true_pose_; }
@@ -249,7 +259,7 @@ class SimBase {
   }
 
   SimBaseOptions options_;
-  OccupancyGrid map_;
+  ObstacleLayer layer_;
   bool has_map_ = false;
   Pose2D true_pose_, odom_pose_, map_to_odom_;
   Twist2D velocity_, cmd_;

@@ -1,0 +1,209 @@
+// Moving obstacles of the simulator: convex shapes (discs or polygons) that move at a constant
+// velocity and bounce off the map's walls, added and removed at run time or scattered at random
+// with a seed. They are painted into a copy of the map at grid resolution (every cell their
+// shape overlaps becomes occupied), so that the laser sees them and the robot collides with
+// them exactly as with walls. An obstacle never moves into the robot: it waits while its next
+// pose would overlap the robot's footprint, so that every collision is the robot's doing.
+// ROS-free.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/sim/footprint.hpp"
+#include "harmonic_nav/core/sim/kinematics.hpp"
+
+namespace harmonic_nav {
+namespace sim {
+
+struct MovingObstacle {
+  std::string id;
+  Footprint shape;   ///< disc or convex polygon, in the obstacle's own frame
+  Pose2D pose;       ///< [m, m, rad] in the map frame
+  Twist2D velocity;  ///< vx, vy [m/s] in the MAP frame, wz [rad/s]; zero: static
+};
+
+enum class ObstacleStatus {
+  kAdded,          ///< new id
+  kReplaced,       ///< an obstacle with this id existed and was replaced
+  kOverlapsRobot,  ///< refused: it would overlap the robot
+  kInvalid,        ///< refused: bad shape, pose or velocity
+};
+inline const char* toString(ObstacleStatus s) {
+  switch (s) {
+    case ObstacleStatus::kAdded: return "added";
+    case ObstacleStatus::kReplaced: return "replaced";
+    case ObstacleStatus::kOverlapsRobot: return "overlaps_robot";
+    case ObstacleStatus::kInvalid: return "invalid";
+  }
+  return "?";
+}
+
+/// Random obstacles: `count` discs of `radius` at free places, each moving at `speed` in a
+/// random direction.
+struct RandomObstacleOptions {
+  int count = 0;          ///< >= 0
+  double radius = 0.15;   ///< [m] > 0
+  double speed = 0.2;     ///< [m/s] >= 0
+  double clearance = 0.5; ///< [m] kept free around the robot's start, >= 0
+  std::uint32_t seed = 1;
+  void validate() const {
+    if (count < 0) throw std::invalid_argument("RandomObstacleOptions.count must be >= 0");
+    if (!(radius > 0.0) || !std::isfinite(radius))
+      throw std::invalid_argument("RandomObstacleOptions.radius must be > 0");
+    if (!(speed >= 0.0) || !std::isfinite(speed)) throw std::invalid_argument("RandomObstacleOptions.speed must be >= 0");
+    if (!(clearance >= 0.0) || !std::isfinite(clearance))
+      throw std::invalid_argument("RandomObstacleOptions.clearance must be >= 0");
+  }
+};
+
+class ObstacleLayer {
+ public:
+  /// The static map; painted obstacles are kept (repainted onto the new map).
+  void setStatic(const OccupancyGrid& map) {
+    static_ = map;
+    grid_ = map;
+    painted_.clear();
+    repaint();
+  }
+  bool hasMap() const { return !static_.empty(); }
+  /// The static map with the obstacles painted in (value 100).
+  const OccupancyGrid& grid() const { return grid_; }
+  const OccupancyGrid& staticMap() const { return static_; }
+  const std::vector<MovingObstacle>& obstacles() const { return obstacles_; }
+
+  /// Adds (or replaces, by id) an obstacle; refused when it would overlap the robot's footprint
+  /// at `robot_pose`.
+  ObstacleStatus add(const MovingObstacle& o, const Footprint& robot, const Pose2D& robot_pose) {
+    try {
+      o.shape.validate();
+    } catch (const std::invalid_argument&) {
+      return ObstacleStatus::kInvalid;
+    }
+    if (!std::isfinite(o.pose.x) || !std::isfinite(o.pose.y) || !std::isfinite(o.pose.yaw) ||
+        !std::isfinite(o.velocity.vx) || !std::isfinite(o.velocity.vy) || !std::isfinite(o.velocity.wz))
+      return ObstacleStatus::kInvalid;
+    if (hasMap() && overlapsRobot(o.shape, o.pose, robot, robot_pose)) return ObstacleStatus::kOverlapsRobot;
+    ObstacleStatus s = ObstacleStatus::kAdded;
+    for (MovingObstacle& e : obstacles_)
+      if (e.id == o.id) {
+        e = o;
+        s = ObstacleStatus::kReplaced;
+      }
+    if (s == ObstacleStatus::kAdded) obstacles_.push_back(o);
+    repaint();
+    return s;
+  }
+
+  /// Removes the obstacle `id` (all of them when id is empty); returns how many went.
+  std::size_t remove(const std::string& id) {
+    const std::size_t before = obstacles_.size();
+    if (id.empty()) {
+      obstacles_.clear();
+    } else {
+      std::vector<MovingObstacle> keep;
+      for (const MovingObstacle& o : obstacles_)
+        if (o.id != id) keep.push_back(o);
+      obstacles_.swap(keep);
+    }
+    repaint();
+    return before - obstacles_.size();
+  }
+
+  /// Scatters random moving discs (ids "random_0", ...) at free places of the static map, away
+  /// from the robot and from each other. Returns how many were placed.
+  int addRandom(const RandomObstacleOptions& r, const Footprint& robot, const Pose2D& robot_pose) {
+    r.validate();
+    if (!hasMap() || r.count == 0) return 0;
+    std::mt19937 rng(r.seed);
+    const GridInfo& info = static_.info();
+    std::uniform_real_distribution<double> ux(0.0, info.width), uy(0.0, info.height), ua(-3.14159265358979, 3.14159265358979);
+    int placed = 0;
+    for (int tries = 0; placed < r.count && tries < 1000 * r.count; ++tries) {
+      MovingObstacle o;
+      o.id = "random_" + std::to_string(placed);
+      o.shape.radius = r.radius;
+      info.gridToWorld(ux(rng), uy(rng), o.pose.x, o.pose.y);
+      const double heading = ua(rng);
+      o.velocity = Twist2D{r.speed * std::cos(heading), r.speed * std::sin(heading), 0.0};
+      if (std::hypot(o.pose.x - robot_pose.x, o.pose.y - robot_pose.y) <
+          r.radius + robot.circumscribedRadius() + r.clearance)
+        continue;
+      if (!freeOfStatic(o.shape, o.pose)) continue;
+      bool apart = true;
+      for (const MovingObstacle& e : obstacles_)
+        if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) < r.radius + e.shape.circumscribedRadius() + 0.05)
+          apart = false;
+      if (!apart) continue;
+      if (add(o, robot, robot_pose) == ObstacleStatus::kAdded) ++placed;
+    }
+    return placed;
+  }
+
+  /// Moves every obstacle by its velocity over `dt`. One that would overlap a static obstacle
+  /// or leave the map bounces (its velocity reverses) and stays; one that would overlap the
+  /// robot waits. Returns true when any obstacle moved.
+  bool step(double dt, const Footprint& robot, const Pose2D& robot_pose) {
+    if (!hasMap() || !(dt > 0.0)) return false;
+    bool moved = false;
+    for (MovingObstacle& o : obstacles_) {
+      if (o.velocity.vx == 0.0 && o.velocity.vy == 0.0 && o.velocity.wz == 0.0) continue;
+      Pose2D next{o.pose.x + o.velocity.vx * dt, o.pose.y + o.velocity.vy * dt, wrapAngle(o.pose.yaw + o.velocity.wz * dt)};
+      if (!freeOfStatic(o.shape, next)) {
+        o.velocity.vx = -o.velocity.vx;
+        o.velocity.vy = -o.velocity.vy;
+        o.velocity.wz = -o.velocity.wz;
+        continue;
+      }
+      if (overlapsRobot(o.shape, next, robot, robot_pose)) continue;
+      o.pose = next;
+      moved = true;
+    }
+    if (moved) repaint();
+    return moved;
+  }
+
+ private:
+  bool freeOfStatic(const Footprint& shape, const Pose2D& pose) const {
+    CollisionOptions c;
+    c.outside_is_obstacle = true;
+    return !checkCollision(static_, shape, pose, c).collides();
+  }
+  // At grid resolution, as the obstacles are painted: they share a cell.
+  bool overlapsRobot(const Footprint& shape, const Pose2D& pose, const Footprint& robot, const Pose2D& robot_pose) const {
+    if (!hasMap()) return false;
+    const GridInfo& info = static_.info();
+    const std::vector<Cell> mine = overlappingCells(info, shape, pose);
+    if (mine.empty()) return false;
+    const std::vector<Cell> theirs = overlappingCells(info, robot, robot_pose);
+    for (const Cell& a : mine)
+      for (const Cell& b : theirs)
+        if (a == b) return true;
+    return false;
+  }
+  void repaint() {
+    for (std::size_t i : painted_) grid_[i] = static_[i];
+    painted_.clear();
+    if (!hasMap()) return;
+    for (const MovingObstacle& o : obstacles_)
+      for (const Cell& c : overlappingCells(static_.info(), o.shape, o.pose)) {
+        const std::size_t i = static_.index(c);
+        if (static_[i] != occupancy::kOccupied && grid_[i] == static_[i]) {
+          grid_[i] = occupancy::kOccupied;
+          painted_.push_back(i);
+        }
+      }
+  }
+
+  OccupancyGrid static_, grid_;
+  std::vector<std::size_t> painted_;
+  std::vector<MovingObstacle> obstacles_;
+};
+
+}  // namespace sim
+}  // namespace harmonic_nav
