@@ -115,7 +115,9 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
     target_compile_definitions(${name} PRIVATE
       HARMONIC_NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       HARMONIC_NAV_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data"
-      HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps")
+      HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps"
+      HARMONIC_NAV_CLI_PATH="$<TARGET_FILE:harmonic_nav_plan>")
+    add_dependencies(${name} harmonic_nav_plan)
     gtest_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "HARMONIC_NAV_CLI=$<TARGET_FILE:harmonic_nav_plan>")
   endforeach()

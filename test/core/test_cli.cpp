@@ -1,5 +1,5 @@
 // harmonic_nav_plan as a user runs it: exit codes, messages, --info figures, JSON statuses.
-// The binary comes from the environment (ctest sets HARMONIC_NAV_CLI).
+// The binary: $HARMONIC_NAV_CLI when set, else the one built beside this test.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -12,7 +12,7 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out, err;
 };
@@ -24,16 +24,13 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-Run runCli(const std::string& args) {
-  const char* cli = std::getenv("HARMONIC_NAV_CLI");
-  Run r;
-  if (!cli) {
-    r.err = "HARMONIC_NAV_CLI is not set";
-    return r;
-  }
+CliRun runCli(const std::string& args) {
+  const char* env = std::getenv("HARMONIC_NAV_CLI");
+  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
+  CliRun r;
   const std::string base = ::testing::TempDir() + "hn_cli_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::string cmd = std::string(cli) + " " + args + " >" + base + ".out 2>" + base + ".err";
+  const std::string cmd = cli + " " + args + " >" + base + ".out 2>" + base + ".err";
   const int status = std::system(cmd.c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(base + ".out");
@@ -46,28 +43,23 @@ const std::string kArena = kSrc + "/maps/lse_arena/lse_arena.yaml";
 const std::string kWillow = kSrc + "/maps/willow_full/willow-full-0.05.yaml";
 const std::string kDen = kSrc + "/test/data/movingai/den520d.map";
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!std::getenv("HARMONIC_NAV_CLI")) GTEST_SKIP() << "HARMONIC_NAV_CLI not set (run through ctest)";
-  }
-};
+class Cli : public ::testing::Test {};
 
 TEST_F(Cli, NoArgumentsIsAUsageError) {
-  const Run r = runCli("");
+  const CliRun r = runCli("");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--map FILE is required"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("usage:"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, UnknownOptionIsNamed) {
-  const Run r = runCli("--map " + kArena + " --frobnicate 3");
+  const CliRun r = runCli("--map " + kArena + " --frobnicate 3");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown option --frobnicate"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, BadNumbersAreUsageErrors) {
-  Run r = runCli("--map " + kArena + " --start 1,abc --goal 1,1");
+  CliRun r = runCli("--map " + kArena + " --start 1,abc --goal 1,1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
   r = runCli("--map " + kArena + " --start 1,1 --goal 2,2 --robot-radius -0.5");
@@ -81,7 +73,7 @@ TEST_F(Cli, BadNumbersAreUsageErrors) {
 }
 
 TEST_F(Cli, MissingMapFileIsNamed) {
-  const Run r = runCli("--map /nonexistent/where.yaml --info");
+  const CliRun r = runCli("--map /nonexistent/where.yaml --info");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/nonexistent/where.yaml"), std::string::npos) << r.err;
 }
@@ -91,7 +83,7 @@ TEST_F(Cli, MissingMapFileIsNamed) {
 //   lse_arena 80 x 60: 4455 free, 345 occupied, 0 unknown
 //   willow-full-0.05 1165 x 945: 549308 free, 13459 occupied, 538158 unknown
 TEST_F(Cli, InfoOfRosMapsMatchesMapServerFormula) {
-  Run r = runCli("--map " + kArena + " --info");
+  CliRun r = runCli("--map " + kArena + " --info");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["width"], 80);
@@ -114,7 +106,7 @@ TEST_F(Cli, InfoOfRosMapsMatchesMapServerFormula) {
 
 // den520d: 256 wide x 257 high, 28,178 passable (shared/maps/SOURCES.md).
 TEST_F(Cli, InfoOfMovingAiMap) {
-  const Run r = runCli("--map " + kDen + " --info");
+  const CliRun r = runCli("--map " + kDen + " --info");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["width"], 256);
@@ -126,7 +118,7 @@ TEST_F(Cli, InfoOfMovingAiMap) {
 }
 
 TEST_F(Cli, StartOutsideTheMapIsInvalidStart) {
-  const Run r = runCli("--map " + kArena + " --start 9,1 --goal 1,1 --json -");
+  const CliRun r = runCli("--map " + kArena + " --start 9,1 --goal 1,1 --json -");
   EXPECT_EQ(r.code, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "invalid_start");
@@ -135,7 +127,7 @@ TEST_F(Cli, StartOutsideTheMapIsInvalidStart) {
 
 TEST_F(Cli, GoalInAWallIsInvalidGoal) {
   // Cell (0, 0) of the arena is its outer wall (a black border).
-  const Run r = runCli("--map " + kArena + " --cells --start 29,18 --goal 0,0 --json -");
+  const CliRun r = runCli("--map " + kArena + " --cells --start 29,18 --goal 0,0 --json -");
   EXPECT_EQ(r.code, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "invalid_goal");
@@ -145,7 +137,7 @@ TEST_F(Cli, GoalInAWallIsInvalidGoal) {
 TEST_F(Cli, GoalInInflatedSpaceIsInvalidGoalWithClearance) {
   // Cell (2, 10) is free in the map but 0.1 m or less from the wall: inside a 0.2 m robot's
   // grown obstacles.
-  const Run r = runCli("--map " + kArena + " --cells --start 29,18 --goal 2,10 --json -");
+  const CliRun r = runCli("--map " + kArena + " --cells --start 29,18 --goal 2,10 --json -");
   EXPECT_EQ(r.code, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "invalid_goal");
@@ -155,7 +147,7 @@ TEST_F(Cli, GoalInInflatedSpaceIsInvalidGoalWithClearance) {
 TEST_F(Cli, PictureIsAPng) {
   const std::string png = ::testing::TempDir() + "hn_cli_map.png";
   std::remove(png.c_str());
-  const Run r = runCli("--map " + kArena + " --out " + png);
+  const CliRun r = runCli("--map " + kArena + " --out " + png);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string bytes = slurp(png);
   ASSERT_GT(bytes.size(), 8u);
