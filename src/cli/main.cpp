@@ -366,7 +366,7 @@ int run(const cli::Args& args) {
                             [&](int x, int y) { return cs.isFree(x, y); },
                             result.potential_log_scale, /*rank=*/true);
     if (!result.path.empty()) hn::render::drawPath(img, gi, scale, result.path);
-    const int r = std::max(3, scale * 2);
+    const int r = std::max(6, scale * 2);
     if (plan && j.contains("start"))
       hn::render::drawMarker(img, gi, scale, start_pose, {20, 170, 40}, r, start_yaw);
     if (plan && j.contains("goal"))

@@ -123,7 +123,7 @@ inline void drawSegment(RgbImage& img, const GridInfo& info, int scale, double g
 /// Draws a path given in map-frame poses.
 inline void drawPath(RgbImage& img, const GridInfo& info, int scale, const std::vector<Pose2D>& path,
                      Colour c = Colour{20, 60, 230}, int thickness = 0) {
-  if (thickness <= 0) thickness = std::max(1, scale / 2 + 1);
+  if (thickness <= 0) thickness = std::max(3, scale / 2 + 1);
   for (std::size_t i = 1; i < path.size(); ++i) {
     double ax, ay, bx, by;
     info.worldToGrid(path[i - 1].x, path[i - 1].y, ax, ay);
