@@ -1,0 +1,981 @@
+// The harmonic potential solver (seed 000: Laplace's equation on the free cells of an occupancy
+// grid by relaxation; DESIGN.md section 4 for the numerics).
+//
+//   Grid<std::uint8_t> cls = ...;               // 0 free, anything else blocked (cspace::kFree)
+//   harmonic::SolverOptions opt;                 // SOR, log space, sound stopping rule
+//   harmonic::HarmonicSolver solver(cls, goal, opt);
+//   harmonic::SolveResult r = solver.solve();    // or solve(budget) repeatedly: anytime
+//   const Grid<double>& logu = solver.logField();   // log u, goal 0, -inf on blocked cells
+//
+// The unknowns are the free cells 4-connected to the goal (the 5-point stencil's connectivity);
+// other free cells are unreachable and stay at u = 0. Boundary conditions: Dirichlet (obstacles,
+// unknown cells and the map border u = 0, the goal u = 1), or Neumann at obstacles (zero normal
+// derivative: a cell is the mean of its non-blocked neighbours) with the goal u = 1 and one or
+// more sink cells u = 0 (a pure-Neumann problem has the constant solution).
+//
+// Methods (one iteration = one sweep over all unknowns, except ADI: one row pass + one column
+// pass): Jacobi (reference), Gauss-Seidel, SOR (omega automatic or given), red-black SOR
+// (optionally on two threads), ADI line relaxation (tridiagonal line solves by the Thomas
+// algorithm, alternating rows and columns, over-relaxed). GS and SOR alternate the four sweep
+// orderings (+x+y, -x-y, +x-y, -x+y) so that the field spreads from the goal in every direction.
+// In log space every Thomas step adds positive terms only (the system is an M-matrix), so the
+// line solve is done exactly with log-sum-exp as well.
+//
+// Stopping rules (docs/harmonic.md):
+//   kMaxChange  the seed's: the largest change of u (linear, goal-high units) between two
+//               iterations is below max_change_tolerance. Not an error bound: far cells have
+//               u ~ 1e-100 and their change is always "small"; it stops with regions unreached.
+//   kResidual   the largest relative residual |avg(u_n) - u_i| / u_i (in log space: the
+//               log-sum-exp update minus the value) is below residual_tolerance, and no
+//               goal-connected cell is still unreached (u = 0).
+//   kDescent    kResidual and, in addition, the discrete descent certificate: every free
+//               goal-connected cell except the goal has an 8-neighbour (no corner cutting) with
+//               strictly larger u, so best-neighbour descent reaches the goal from every cell.
+//               Sound for descent; the default.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/harmonic/field.hpp"
+
+namespace harmonic_nav {
+namespace harmonic {
+
+enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi };
+enum class Boundary { kDirichlet, kNeumann };
+enum class StopRule { kMaxChange, kResidual, kDescent };
+enum class InitialGuess {
+  kCold,               ///< u = 0 everywhere but the goal
+  kSummedPotential,    ///< the seed's classical summed potential (conic well + Khatib repulsion)
+  kDistanceTransform,  ///< log u = -(clearance-weighted geodesic distance to the goal)
+};
+enum class SolveStatus {
+  kConverged,        ///< the stopping rule holds
+  kIterationBudget,  ///< stopped by the iteration budget (resumable)
+  kTimeBudget,       ///< stopped by the time budget (resumable)
+  kInvalidGoal,      ///< goal outside the grid or on a blocked cell
+  kNoSink,           ///< Neumann problem without a sink cell connected to the goal
+  kDiverged,         ///< a value became NaN or left [log 0, log 1 + slack]
+};
+
+inline const char* toString(Method m) {
+  switch (m) {
+    case Method::kJacobi: return "jacobi";
+    case Method::kGaussSeidel: return "gauss_seidel";
+    case Method::kSor: return "sor";
+    case Method::kRedBlackSor: return "red_black_sor";
+    case Method::kAdi: return "adi";
+  }
+  return "?";
+}
+inline Method methodFromString(const std::string& s) {
+  if (s == "jacobi") return Method::kJacobi;
+  if (s == "gauss_seidel" || s == "gs") return Method::kGaussSeidel;
+  if (s == "sor") return Method::kSor;
+  if (s == "red_black_sor" || s == "rbsor") return Method::kRedBlackSor;
+  if (s == "adi") return Method::kAdi;
+  throw std::invalid_argument("method must be jacobi, gauss_seidel, sor, red_black_sor or adi (got '" +
+                              s + "')");
+}
+inline const char* toString(Boundary b) { return b == Boundary::kDirichlet ? "dirichlet" : "neumann"; }
+inline const char* toString(StopRule r) {
+  switch (r) {
+    case StopRule::kMaxChange: return "max_change";
+    case StopRule::kResidual: return "residual";
+    case StopRule::kDescent: return "descent";
+  }
+  return "?";
+}
+inline StopRule stopRuleFromString(const std::string& s) {
+  if (s == "max_change") return StopRule::kMaxChange;
+  if (s == "residual") return StopRule::kResidual;
+  if (s == "descent") return StopRule::kDescent;
+  throw std::invalid_argument("stop rule must be max_change, residual or descent (got '" + s + "')");
+}
+inline const char* toString(InitialGuess g) {
+  switch (g) {
+    case InitialGuess::kCold: return "cold";
+    case InitialGuess::kSummedPotential: return "summed_potential";
+    case InitialGuess::kDistanceTransform: return "distance_transform";
+  }
+  return "?";
+}
+inline InitialGuess initialGuessFromString(const std::string& s) {
+  if (s == "cold") return InitialGuess::kCold;
+  if (s == "summed_potential") return InitialGuess::kSummedPotential;
+  if (s == "distance_transform") return InitialGuess::kDistanceTransform;
+  throw std::invalid_argument(
+      "initial guess must be cold, summed_potential or distance_transform (got '" + s + "')");
+}
+inline const char* toString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kIterationBudget: return "iteration_budget";
+    case SolveStatus::kTimeBudget: return "time_budget";
+    case SolveStatus::kInvalidGoal: return "invalid_goal";
+    case SolveStatus::kNoSink: return "no_sink";
+    case SolveStatus::kDiverged: return "diverged";
+  }
+  return "?";
+}
+
+struct SolverOptions {
+  Method method = Method::kSor;
+  Representation representation = Representation::kLog;
+  Boundary boundary = Boundary::kDirichlet;
+  StopRule stop_rule = StopRule::kDescent;
+  InitialGuess initial_guess = InitialGuess::kDistanceTransform;
+  /// [u, linear goal-high units] kMaxChange: largest change of u between iterations.
+  double max_change_tolerance = 1e-6;
+  /// [1, relative] kResidual / kDescent: largest |avg(u_n) - u_i| / u_i (log space: absolute
+  /// log residual). For the linear storages the absolute residual is used instead.
+  double residual_tolerance = 1e-6;
+  /// Over-relaxation factor for kSor, kRedBlackSor and kAdi: 0 = automatic (from the largest
+  /// inscribed disk of the free space, a bound that keeps omega at or below the optimum),
+  /// otherwise in (0, 2).
+  double omega = 0.0;
+  /// [iterations] how often the stopping rule is evaluated (>= 1).
+  int check_every = 10;
+  /// [iterations] total limit over all solve() calls (>= 1).
+  int max_iterations = 1000000;
+  /// Threads for kRedBlackSor (1 or 2; others ignore it).
+  int threads = 1;
+  /// Alternate the four sweep orderings (GS, SOR); false: always +x+y (the textbook sweep).
+  bool alternate_orderings = true;
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const {
+    auto bad = [](const std::string& field, double v, const std::string& why) {
+      std::ostringstream s;
+      s << "SolverOptions." << field << " " << why << " (got " << v << ")";
+      throw std::invalid_argument(s.str());
+    };
+    if (!(max_change_tolerance > 0.0) || !std::isfinite(max_change_tolerance))
+      bad("max_change_tolerance", max_change_tolerance, "must be a finite number > 0");
+    if (!(residual_tolerance > 0.0) || !std::isfinite(residual_tolerance))
+      bad("residual_tolerance", residual_tolerance, "must be a finite number > 0");
+    if (!(omega == 0.0 || (omega > 0.0 && omega < 2.0)))
+      bad("omega", omega, "must be 0 (automatic) or in (0, 2)");
+    if (check_every < 1) bad("check_every", check_every, "must be >= 1");
+    if (max_iterations < 1) bad("max_iterations", max_iterations, "must be >= 1");
+    if (threads < 1 || threads > 2) bad("threads", threads, "must be 1 or 2");
+    if (boundary == Boundary::kNeumann && representation == Representation::kLinearGoalLow)
+      throw std::invalid_argument(
+          "SolverOptions.boundary neumann needs representation log or linear (goal-low storage "
+          "gives blocked cells the value 1, which a Neumann mean must leave out)");
+  }
+};
+
+/// Limits of one solve() call; 0 means no limit of that kind (the options' max_iterations
+/// still applies).
+struct Budget {
+  int iterations = 0;    ///< [iterations] in this call
+  double time_ms = 0.0;  ///< [ms] wall clock in this call (checked after every iteration)
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kIterationBudget;
+  int iterations = 0;          ///< in this call
+  int total_iterations = 0;    ///< since construction (or the last reset)
+  double residual = std::numeric_limits<double>::infinity();  ///< at the last check (see options)
+  double max_change = std::numeric_limits<double>::infinity();  ///< [u] at the last check
+  std::size_t unknowns = 0;    ///< free cells 4-connected to the goal
+  std::size_t unreached = 0;   ///< of those, cells still at u = 0 at the last check
+  std::size_t no_descent = 0;  ///< cells without a strictly better neighbour at the last check
+  bool descent_certified = false;  ///< the discrete descent certificate held at the last check
+  double omega = 1.0;          ///< the relaxation factor used
+  double time_ms = 0.0;        ///< this call
+  double updates = 0.0;        ///< cell updates in this call (for flop counts)
+
+  bool converged() const { return status == SolveStatus::kConverged; }
+  std::string summary() const {
+    std::ostringstream s;
+    s << toString(status) << ": " << iterations << " iterations (" << total_iterations
+      << " total), residual " << residual << ", max change " << max_change << ", " << unreached
+      << " of " << unknowns << " unknowns unreached, " << no_descent
+      << " without descent, omega " << omega << ", " << time_ms << " ms";
+    return s.str();
+  }
+};
+
+/// A change of the map for warm starts: the cell becomes blocked or free.
+struct CellChange {
+  Cell cell;
+  bool blocked = true;
+};
+
+constexpr double kPi = 3.14159265358979323846;
+
+namespace detail {
+
+// Storage policies. Each gives the fixed values and the algebra of the 5-point mean.
+struct LogRep {
+  static constexpr Representation kRep = Representation::kLog;
+  static double low() { return kNegInf; }
+  static double high() { return 0.0; }
+  // mean of the neighbours with weight 1/deg, deg given as log(deg)
+  // exp for log-sum-exp terms: below e^-40 a term cannot change a sum that holds 1 (double
+  // epsilon 1.1e-16), and skipping it avoids exp's slow subnormal range.
+  static double ex(double x) { return x < -40.0 ? 0.0 : std::exp(x); }
+  static double mean4(double a, double b, double c, double d, double log_deg) {
+    const double m = std::max(std::max(a, b), std::max(c, d));
+    if (m == kNegInf) return kNegInf;
+    return m + std::log(ex(a - m) + ex(b - m) + ex(c - m) + ex(d - m)) - log_deg;
+  }
+  static double add(double a, double b) { return logSumExp(a, b); }
+  static double scale(double a, double log_factor) { return a + log_factor; }
+  // Over-relaxation in log space: exactly linear over-relaxation of u, u' = u + omega (g - u),
+  // written relative to u: v' = v + log1p(omega * expm1(g - v)). (Scaling the log step,
+  // v + omega (g - v), is not equivalent: it overshoots upwards more than downwards and drifts
+  // to u > 1 -- measured, it diverges on real maps.) Where linear SOR would make u negative the
+  // step is taken unrelaxed (Gauss-Seidel). Tiny steps use the first-order form.
+  static double relax(double old_v, double new_v, double omega) {
+    const double d = new_v - old_v;
+    if (d == 0.0 || old_v == kNegInf || new_v == kNegInf) return new_v;
+    if (d < 1e-6 && d > -1e-6) return old_v + omega * d;
+    const double t = omega * std::expm1(d);
+    if (!(t > -0.999999)) return new_v;
+    return old_v + std::log1p(t);
+  }
+  // change in storage units, and the residual measure
+  static double delta(double old_v, double new_v) {
+    if (old_v == new_v) return 0.0;
+    if (old_v == kNegInf || new_v == kNegInf) return std::numeric_limits<double>::infinity();
+    return std::abs(new_v - old_v);
+  }
+  static double linearDelta(double old_v, double new_v) {
+    return std::abs(std::exp(new_v) - std::exp(old_v));
+  }
+  static bool unreached(double v) { return v == kNegInf; }
+  static double toLog(double v) { return v; }
+  static double fromLog(double lv) { return lv; }
+};
+
+struct LinearRep {
+  static constexpr Representation kRep = Representation::kLinear;
+  static double low() { return 0.0; }
+  static double high() { return 1.0; }
+  static double mean4(double a, double b, double c, double d, double inv_deg) {
+    return (a + b + c + d) * inv_deg;
+  }
+  static double add(double a, double b) { return a + b; }
+  static double scale(double a, double factor) { return a * factor; }
+  static double relax(double old_v, double new_v, double omega) {
+    return old_v + omega * (new_v - old_v);
+  }
+  static double delta(double old_v, double new_v) { return std::abs(new_v - old_v); }
+  static double linearDelta(double old_v, double new_v) { return std::abs(new_v - old_v); }
+  static bool unreached(double v) { return v == 0.0; }
+  static double toLog(double v) { return harmonic::toLog(v, kRep); }
+  static double fromLog(double lv) { return harmonic::fromLog(lv, kRep); }
+};
+
+// w = 1 - u: goal 0, obstacles 1; the same linear algebra with other fixed values.
+struct LinearGoalLowRep : LinearRep {
+  static constexpr Representation kRep = Representation::kLinearGoalLow;
+  static double low() { return 1.0; }
+  static double high() { return 0.0; }
+  static bool unreached(double v) { return v == 1.0; }
+  static double toLog(double v) { return harmonic::toLog(v, kRep); }
+  static double fromLog(double lv) { return harmonic::fromLog(lv, kRep); }
+};
+
+struct Run {
+  int line;  // row (rows) or column (columns)
+  int a, b;  // [a, b) along the line
+};
+
+}  // namespace detail
+
+/// Chamfer (3-4) distance [cells] from every cell to the nearest blocked cell or the map border
+/// (the cell just outside the grid); blocked cells 0. Used by the guesses and the automatic omega.
+inline Grid<float> chamferClearance(const Grid<std::uint8_t>& blocked_mask) {
+  const GridInfo& info = blocked_mask.info();
+  const int W = info.width, H = info.height;
+  const float big = 1e9f;
+  Grid<float> d(info, big);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (blocked_mask[i]) d[i] = 0.0f;
+  auto at = [&](int x, int y) -> float {
+    if (x < 0 || y < 0 || x >= W || y >= H) return 0.0f;  // the border is an obstacle
+    return d(x, y);
+  };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      float v = d(x, y);
+      if (v == 0.0f) continue;
+      v = std::min({v, at(x - 1, y) + 1.0f, at(x, y - 1) + 1.0f, at(x - 1, y - 1) + 1.41421356f,
+                    at(x + 1, y - 1) + 1.41421356f});
+      d(x, y) = v;
+    }
+  for (int y = H - 1; y >= 0; --y)
+    for (int x = W - 1; x >= 0; --x) {
+      float v = d(x, y);
+      if (v == 0.0f) continue;
+      v = std::min({v, at(x + 1, y) + 1.0f, at(x, y + 1) + 1.0f, at(x + 1, y + 1) + 1.41421356f,
+                    at(x - 1, y + 1) + 1.41421356f});
+      d(x, y) = v;
+    }
+  return d;
+}
+
+/// Whether the 8-neighbour move from (x, y) by (dx, dy) stays in free cells (no corner cutting).
+/// `free_at(x, y)` must return false outside the grid.
+template <class FreeAt>
+inline bool moveAllowed(const FreeAt& free_at, int x, int y, int dx, int dy) {
+  if (!free_at(x + dx, y + dy)) return false;
+  if (dx != 0 && dy != 0) return free_at(x + dx, y) && free_at(x, y + dy);
+  return true;
+}
+
+class HarmonicSolver {
+ public:
+  /// `cls`: 0 free, anything else blocked (CSpace::cls). `sinks`: extra cells held at u = 0
+  /// (needed for Neumann boundaries; with Dirichlet they act as obstacles).
+  HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal, const SolverOptions& options = {},
+                 std::vector<Cell> sinks = {})
+      : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)) {
+    options_.validate();
+    blocked_.assign(cls.size(), 0);
+    for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;
+    setup();
+    applyInitialGuess(options_.initial_guess);
+  }
+
+  const SolverOptions& options() const { return options_; }
+  const GridInfo& info() const { return info_; }
+  Cell goal() const { return goal_; }
+  bool goalValid() const { return goal_valid_; }
+  std::size_t unknowns() const { return unknowns_.size(); }
+  double omega() const { return omega_; }
+  int totalIterations() const { return total_iterations_; }
+  /// Whether the cell is free and 4-connected to the goal (an unknown of the problem).
+  bool connected(const Cell& c) const {
+    return info_.inBounds(c) && kind_[pad(c.x, c.y)] == kFree;
+  }
+
+  /// Runs iterations until the stopping rule holds or a budget ends; resumable (the state,
+  /// sweep ordering included, carries over, so two half budgets give the field one budget gives).
+  SolveResult solve(const Budget& budget = {}) {
+    SolveResult r;
+    r.unknowns = unknowns_.size();
+    r.omega = omega_;
+    r.total_iterations = total_iterations_;
+    if (!goal_valid_) {
+      r.status = SolveStatus::kInvalidGoal;
+      return r;
+    }
+    if (options_.boundary == Boundary::kNeumann && !sink_connected_) {
+      r.status = SolveStatus::kNoSink;
+      return r;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] {
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    };
+    if (unknowns_.empty()) {  // the goal alone: trivially solved
+      r.status = SolveStatus::kConverged;
+      r.residual = 0.0;
+      r.max_change = 0.0;
+      r.descent_certified = true;
+      return r;
+    }
+    for (;;) {
+      if (total_iterations_ >= options_.max_iterations ||
+          (budget.iterations > 0 && r.iterations >= budget.iterations)) {
+        r.status = SolveStatus::kIterationBudget;
+        break;
+      }
+      if (budget.time_ms > 0.0 && elapsed() >= budget.time_ms) {
+        r.status = SolveStatus::kTimeBudget;
+        break;
+      }
+      const bool check = (total_iterations_ + 1) % options_.check_every == 0;
+      const double max_change_u = iterate(check);
+      ++total_iterations_;
+      ++r.iterations;
+      r.updates += static_cast<double>(unknowns_.size()) *
+                   (options_.method == Method::kAdi ? 2.0 : 1.0);
+      if (check) {
+        r.max_change = max_change_u;
+        last_max_change_ = max_change_u;
+        if (hasNaN()) {
+          r.status = SolveStatus::kDiverged;
+          break;
+        }
+        if (converged(r)) {
+          r.status = SolveStatus::kConverged;
+          break;
+        }
+      }
+    }
+    r.total_iterations = total_iterations_;
+    r.time_ms = elapsed();
+    return r;
+  }
+
+  /// Evaluates the stopping quantities now (residual, unreached, descent) without iterating.
+  SolveResult evaluate() {
+    SolveResult r;
+    r.unknowns = unknowns_.size();
+    r.omega = omega_;
+    r.total_iterations = total_iterations_;
+    r.max_change = last_max_change_;
+    if (!goal_valid_) {
+      r.status = SolveStatus::kInvalidGoal;
+      return r;
+    }
+    r.status = converged(r) ? SolveStatus::kConverged : SolveStatus::kIterationBudget;
+    certify(r);
+    return r;
+  }
+
+  /// The field as log u on the grid (goal 0, -inf on blocked and unreachable cells).
+  Grid<double> logField() const {
+    Grid<double> out(info_, kNegInf);
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] == kFree || kind_[p] == kGoal) out(x, y) = toLogValue(v_[p]);
+      }
+    return out;
+  }
+  /// The field in its storage representation (see field.hpp).
+  Grid<double> storedField() const {
+    Grid<double> out(info_, 0.0);
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) out(x, y) = v_[pad(x, y)];
+    return out;
+  }
+
+  /// Replaces the field by a guess given as log u (values on blocked cells are ignored).
+  void setLogField(const Grid<double>& log_u) {
+    if (!log_u.info().sameFrame(info_) && (log_u.width() != info_.width || log_u.height() != info_.height))
+      throw std::invalid_argument("HarmonicSolver::setLogField: grid size differs from the map");
+    for (std::size_t k : unknowns_) {
+      const Cell c = unpad(k);
+      double lv = log_u(c.x, c.y);
+      if (!(lv <= 0.0)) lv = std::isnan(lv) ? kNegInf : std::min(lv, 0.0);
+      v_[k] = fromLogValue(lv);
+    }
+  }
+
+  /// Restarts from an initial guess (iteration count kept).
+  void applyInitialGuess(InitialGuess g) {
+    for (std::size_t k : unknowns_) v_[k] = lowValue();
+    if (g == InitialGuess::kCold || !goal_valid_) return;
+    setLogField(g == InitialGuess::kDistanceTransform ? distanceTransformGuess() : summedPotentialGuess());
+  }
+
+  /// Warm start after a map change: the changed cells become blocked or free; the rest of the
+  /// field is kept. Newly connected cells start from the mean of their neighbours.
+  void updateMap(const std::vector<CellChange>& changes) {
+    std::vector<double> old_log(v_.size(), kNegInf);
+    for (std::size_t p = 0; p < v_.size(); ++p)
+      if (kind_[p] == kFree) old_log[p] = toLogValue(v_[p]);
+    for (const CellChange& ch : changes)
+      if (info_.inBounds(ch.cell)) blocked_[info_.index(ch.cell)] = ch.blocked ? 1 : 0;
+    setup();
+    for (std::size_t k : unknowns_) v_[k] = fromLogValue(old_log[k]);
+    // cells that were not unknowns before: one local averaging pass gives them a start value
+    for (std::size_t k : unknowns_)
+      if (old_log[k] == kNegInf) v_[k] = meanAt(k);
+  }
+
+  /// The guess log u = -D, D the geodesic distance to the goal (8-neighbour Dijkstra over the
+  /// unknowns) weighted by pi / (2 * clearance): in a corridor of width w (clearance (w+1)/2)
+  /// the harmonic function falls by e^(-pi/(w+1)) per cell, which this reproduces.
+  Grid<double> distanceTransformGuess() const {
+    Grid<double> out(info_, kNegInf);
+    if (!goal_valid_) return out;
+    const Grid<float> clear = chamferClearance(blockedGrid());
+    std::vector<double> dist(v_.size(), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+    const std::size_t g = pad(goal_.x, goal_.y);
+    dist[g] = 0.0;
+    q.push({0.0, g});
+    const long S = static_cast<long>(stride_);
+    while (!q.empty()) {
+      const auto [d, p] = q.top();
+      q.pop();
+      if (d > dist[p]) continue;
+      const Cell c = unpad(p);
+      const double cp = std::max(1.0f, clear(c.x, c.y));
+      for (int k = 0; k < 8; ++k) {
+        const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+        auto free_at = [&](int x, int y) {
+          return info_.inBounds(x, y) && kind_[pad(x, y)] == kFree;
+        };
+        if (!moveAllowed(free_at, c.x, c.y, dx, dy)) continue;
+        const std::size_t n = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
+        const double cn = std::max(1.0f, clear(c.x + dx, c.y + dy));
+        const double len = (dx != 0 && dy != 0) ? 1.41421356237 : 1.0;
+        const double nd = d + len * 0.5 * (kPi / (2.0 * cp) + kPi / (2.0 * cn));
+        if (nd < dist[n]) {
+          dist[n] = nd;
+          q.push({nd, n});
+        }
+      }
+    }
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] == kGoal) out(x, y) = 0.0;
+        else if (kind_[p] == kFree && std::isfinite(dist[p])) out(x, y) = -dist[p];
+      }
+    return out;
+  }
+
+  /// The seed's classical summed potential (Khatib 1986) as a guess: a conic attractive well
+  /// k_att * |x - goal| plus the repulsion eta/2 (1/rho - 1/rho0)^2 within rho0 of obstacles;
+  /// log u = -(that). It ignores walls between cell and goal, so it is poor in mazes (measured).
+  Grid<double> summedPotentialGuess(double k_att = 0.1, double eta = 1.0, double rho0 = 5.0) const {
+    Grid<double> out(info_, kNegInf);
+    if (!goal_valid_) return out;
+    const Grid<float> clear = chamferClearance(blockedGrid());
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] == kGoal) out(x, y) = 0.0;
+        if (kind_[p] != kFree) continue;
+        const double att = k_att * std::hypot(x - goal_.x, y - goal_.y);
+        const double rho = std::max(0.5f, clear(x, y));
+        const double rep = rho < rho0 ? 0.5 * eta * std::pow(1.0 / rho - 1.0 / rho0, 2) : 0.0;
+        out(x, y) = -(att + rep);
+      }
+    return out;
+  }
+
+ private:
+  enum Kind : std::uint8_t { kBlocked = 0, kFree = 1, kGoal = 2, kSink = 3 };
+
+  std::size_t pad(int x, int y) const {
+    return static_cast<std::size_t>(y + 1) * stride_ + static_cast<std::size_t>(x + 1);
+  }
+  Cell unpad(std::size_t p) const {
+    return Cell{static_cast<int>(p % stride_) - 1, static_cast<int>(p / stride_) - 1};
+  }
+  Grid<std::uint8_t> blockedGrid() const {
+    Grid<std::uint8_t> b(info_, 0);
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) b(x, y) = kind_[pad(x, y)] == kFree || kind_[pad(x, y)] == kGoal ? 0 : 1;
+    return b;
+  }
+
+  double lowValue() const {
+    switch (options_.representation) {
+      case Representation::kLog: return detail::LogRep::low();
+      case Representation::kLinear: return detail::LinearRep::low();
+      case Representation::kLinearGoalLow: return detail::LinearGoalLowRep::low();
+    }
+    return 0.0;
+  }
+  double highValue() const {
+    switch (options_.representation) {
+      case Representation::kLog: return detail::LogRep::high();
+      case Representation::kLinear: return detail::LinearRep::high();
+      case Representation::kLinearGoalLow: return detail::LinearGoalLowRep::high();
+    }
+    return 0.0;
+  }
+  double toLogValue(double v) const { return harmonic::toLog(v, options_.representation); }
+  double fromLogValue(double lv) const { return harmonic::fromLog(lv, options_.representation); }
+
+  // Builds the padded kind/value arrays, the connectivity, the runs and the stencil weights.
+  void setup() {
+    const int W = info_.width, H = info_.height;
+    stride_ = static_cast<std::size_t>(W) + 2;
+    const std::size_t n = stride_ * (static_cast<std::size_t>(H) + 2);
+    kind_.assign(n, kBlocked);
+    goal_valid_ = info_.inBounds(goal_) && !blocked_[info_.index(goal_)];
+    std::vector<std::uint8_t> is_free(n, 0);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (!blocked_[info_.index(x, y)]) is_free[pad(x, y)] = 1;
+    for (const Cell& s : sinks_)
+      if (info_.inBounds(s)) is_free[pad(s.x, s.y)] = 2;  // sink
+    unknowns_.clear();
+    sink_connected_ = false;
+    const long S = static_cast<long>(stride_);
+    const long off[4] = {1, -1, S, -S};
+    if (goal_valid_) {
+      const std::size_t g = pad(goal_.x, goal_.y);
+      kind_[g] = kGoal;
+      std::vector<std::size_t> stack{g};
+      while (!stack.empty()) {
+        const std::size_t p = stack.back();
+        stack.pop_back();
+        for (long o : off) {
+          const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + o);
+          if (kind_[q] != kBlocked) continue;
+          if (is_free[q] == 1) {
+            kind_[q] = kFree;
+            stack.push_back(q);
+          } else if (is_free[q] == 2) {
+            kind_[q] = kSink;
+            sink_connected_ = true;
+          }
+        }
+      }
+      for (std::size_t p = 0; p < n; ++p)
+        if (kind_[p] == kFree) unknowns_.push_back(p);
+    }
+    // values: fixed cells low (blocked, sinks, border) or high (goal); unknowns low
+    v_.assign(n, lowValue());
+    if (goal_valid_) v_[pad(goal_.x, goal_.y)] = highValue();
+    // stencil weight: Dirichlet 4 neighbours; Neumann the non-blocked ones (goal, sinks, free)
+    weight_.assign(n, 0.0);
+    for (std::size_t p : unknowns_) {
+      int deg = 4;
+      if (options_.boundary == Boundary::kNeumann) {
+        deg = 0;
+        for (long o : off)
+          if (kind_[static_cast<std::size_t>(static_cast<long>(p) + o)] != kBlocked) ++deg;
+      }
+      weight_[p] = options_.representation == Representation::kLog ? std::log(static_cast<double>(deg))
+                                                                   : 1.0 / deg;
+    }
+    // runs of unknowns along rows and columns
+    rows_.clear();
+    cols_.clear();
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W;) {
+        if (kind_[pad(x, y)] != kFree) {
+          ++x;
+          continue;
+        }
+        int b = x;
+        while (b < W && kind_[pad(b, y)] == kFree) ++b;
+        rows_.push_back({y, x, b});
+        x = b;
+      }
+    for (int x = 0; x < W; ++x)
+      for (int y = 0; y < H;) {
+        if (kind_[pad(x, y)] != kFree) {
+          ++y;
+          continue;
+        }
+        int b = y;
+        while (b < H && kind_[pad(x, b)] == kFree) ++b;
+        cols_.push_back({x, y, b});
+        y = b;
+      }
+    // Thomas multipliers m_i = 1 / (d_i - m_{i-1}) per run (geometry only)
+    thomas_row_.assign(n, 0.0);
+    thomas_col_.assign(n, 0.0);
+    run_singular_row_.assign(rows_.size(), 0);
+    run_singular_col_.assign(cols_.size(), 0);
+    auto diag = [&](std::size_t p) {
+      if (options_.boundary == Boundary::kDirichlet) return 4.0;
+      int deg = 0;
+      for (long o : off)
+        if (kind_[static_cast<std::size_t>(static_cast<long>(p) + o)] != kBlocked) ++deg;
+      return static_cast<double>(deg);
+    };
+    auto thomas = [&](const std::vector<detail::Run>& runs, std::vector<double>& mult,
+                      std::vector<std::uint8_t>& singular, bool row) {
+      for (std::size_t r = 0; r < runs.size(); ++r) {
+        double m_prev = 0.0;
+        for (int t = runs[r].a; t < runs[r].b; ++t) {
+          const std::size_t p = row ? pad(t, runs[r].line) : pad(runs[r].line, t);
+          const double piv = diag(p) - m_prev;
+          if (!(piv > 1e-9)) {
+            singular[r] = 1;
+            break;
+          }
+          m_prev = 1.0 / piv;
+          mult[p] = options_.representation == Representation::kLog ? std::log(m_prev) : m_prev;
+        }
+      }
+    };
+    thomas(rows_, thomas_row_, run_singular_row_, true);
+    thomas(cols_, thomas_col_, run_singular_col_, false);
+    tmp_.assign(n, 0.0);
+    // Automatic omega, per cell ("local SOR"): a cell with clearance c lies in an inscribed
+    // disk of radius c, whose smallest Laplace eigenvalue is (2.405 / c)^2; the Jacobi
+    // spectral radius of that disk, rho = 1 - lambda / 4 (line relaxation: 1 - lambda / 2),
+    // gives omega = 2 / (1 + sqrt(1 - rho^2)). Open rooms get omega near 2, corridors near 1.
+    // One global omega (the largest disk's) was measured to fail: over-relaxation transports
+    // absolute errors from near the goal into narrow far regions, where u is e^-100 smaller,
+    // and the relative error there stalls at 1e-2 (docs/harmonic.md).
+    omega_cell_.assign(n, 1.0);
+    omega_ = options_.omega;
+    const bool relaxing = options_.method == Method::kSor || options_.method == Method::kRedBlackSor ||
+                          options_.method == Method::kAdi;
+    if (relaxing && options_.omega == 0.0 && !unknowns_.empty()) {
+      const Grid<float> clear = chamferClearance(blockedGrid());
+      double wmax = 1.0;
+      for (std::size_t p : unknowns_) {
+        const Cell c = unpad(p);
+        const double R = std::max(1.0, static_cast<double>(clear(c.x, c.y)));
+        const double lambda = std::pow(2.405 / R, 2);
+        double rho = options_.method == Method::kAdi ? 1.0 - lambda / 2.0 : 1.0 - lambda / 4.0;
+        rho = std::clamp(rho, 0.0, 0.999999);
+        omega_cell_[p] = 2.0 / (1.0 + std::sqrt(1.0 - rho * rho));
+        wmax = std::max(wmax, omega_cell_[p]);
+      }
+      omega_ = wmax;
+    } else if (relaxing && options_.omega > 0.0) {
+      for (std::size_t p : unknowns_) omega_cell_[p] = options_.omega;
+    } else {
+      omega_ = 1.0;
+    }
+    if (options_.method == Method::kJacobi || options_.method == Method::kGaussSeidel) omega_ = 1.0;
+  }
+
+  double meanAt(std::size_t p) const {
+    const long S = static_cast<long>(stride_);
+    const double a = v_[p - 1], b = v_[p + 1], c = v_[static_cast<std::size_t>(static_cast<long>(p) - S)],
+                 d = v_[static_cast<std::size_t>(static_cast<long>(p) + S)];
+    if (options_.representation == Representation::kLog) return detail::LogRep::mean4(a, b, c, d, weight_[p]);
+    return detail::LinearRep::mean4(a, b, c, d, weight_[p]);
+  }
+
+  // One iteration; returns the largest change of u (linear units) when `stats`, else 0.
+  double iterate(bool stats) {
+    switch (options_.representation) {
+      case Representation::kLog: return iterateRep<detail::LogRep>(stats);
+      case Representation::kLinear: return iterateRep<detail::LinearRep>(stats);
+      case Representation::kLinearGoalLow: return iterateRep<detail::LinearGoalLowRep>(stats);
+    }
+    return 0.0;
+  }
+
+  template <class Rep>
+  double iterateRep(bool stats) {
+    const long S = static_cast<long>(stride_);
+    double* v = v_.data();
+    const double* w = weight_.data();
+    double maxd = 0.0;
+    const double* om_cell = omega_cell_.data();
+    auto update = [&](std::size_t p) {
+      const double g = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
+      const double nv = Rep::relax(v[p], g, om_cell[p]);
+      if (stats) maxd = std::max(maxd, Rep::linearDelta(v[p], nv));
+      v[p] = nv;
+    };
+    const int it = total_iterations_;
+    switch (options_.method) {
+      case Method::kJacobi: {
+        for (std::size_t p : unknowns_) tmp_[p] = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
+        for (std::size_t p : unknowns_) {
+          if (stats) maxd = std::max(maxd, Rep::linearDelta(v[p], tmp_[p]));
+          v[p] = tmp_[p];
+        }
+        break;
+      }
+      case Method::kGaussSeidel:
+      case Method::kSor: {
+        const int ord = options_.alternate_orderings ? it % 4 : 0;
+        const bool fx = ord == 0 || ord == 2, fy = ord == 0 || ord == 3;
+        const std::size_t nr = rows_.size();
+        // rows_ is sorted by y then x: reverse the run order for -y, each run's order for -x
+        for (std::size_t r0 = 0; r0 < nr; ++r0) {
+          const detail::Run& run = rows_[fy ? r0 : nr - 1 - r0];
+          if (fx) {
+            for (int x = run.a; x < run.b; ++x) update(pad(x, run.line));
+          } else {
+            for (int x = run.b - 1; x >= run.a; --x) update(pad(x, run.line));
+          }
+        }
+        // with -y and +x the runs of one row come in reverse order: harmless (independent
+        // within a row only through their ends, which are blocked)
+        break;
+      }
+      case Method::kRedBlackSor: {
+        for (int colour = 0; colour < 2; ++colour) {
+          auto pass = [&](std::size_t r_begin, std::size_t r_end, double& md) {
+            for (std::size_t r = r_begin; r < r_end; ++r) {
+              const detail::Run& run = rows_[r];
+              int x = run.a + ((run.a + run.line + colour) & 1);
+              for (; x < run.b; x += 2) {
+                const std::size_t p = pad(x, run.line);
+                const double g = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
+                const double nv = Rep::relax(v[p], g, om_cell[p]);
+                if (stats) md = std::max(md, Rep::linearDelta(v[p], nv));
+                v[p] = nv;
+              }
+            }
+          };
+          if (options_.threads == 2 && rows_.size() > 64) {
+            const std::size_t half = rows_.size() / 2;
+            double md1 = 0.0, md2 = 0.0;
+            std::thread t([&] { pass(half, rows_.size(), md2); });
+            pass(0, half, md1);
+            t.join();
+            maxd = std::max({maxd, md1, md2});
+          } else {
+            pass(0, rows_.size(), maxd);
+          }
+        }
+        break;
+      }
+      case Method::kAdi: {
+        lineSweep<Rep>(rows_, thomas_row_, run_singular_row_, true, stats, maxd);
+        lineSweep<Rep>(cols_, thomas_col_, run_singular_col_, false, stats, maxd);
+        break;
+      }
+    }
+    return maxd;
+  }
+
+  // Line relaxation: each run solved exactly (Thomas) with the cells beside it fixed, then
+  // over-relaxed with omega. In log space all Thomas terms are positive sums (log-sum-exp).
+  template <class Rep>
+  void lineSweep(const std::vector<detail::Run>& runs, const std::vector<double>& mult,
+                 const std::vector<std::uint8_t>& singular, bool row, bool stats, double& maxd) {
+    const long S = static_cast<long>(stride_);
+    const long along = row ? 1 : S, across = row ? S : 1;
+    double* v = v_.data();
+    const double* om = omega_cell_.data();
+    const bool neumann = options_.boundary == Boundary::kNeumann;
+    // Neumann: blocked neighbours are left out of the sum (their value is "low" only in
+    // Dirichlet); the diagonal already counts only non-blocked neighbours.
+    auto side = [&](std::size_t q) { return (neumann && kind_[q] == kBlocked) ? Rep::low() : v[q]; };
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      const detail::Run& run = runs[r];
+      const std::size_t p0 = row ? pad(run.a, run.line) : pad(run.line, run.a);
+      const int len = run.b - run.a;
+      if (singular[r]) {  // fall back to point relaxation
+        for (int t = 0; t < len; ++t) {
+          const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + t * along);
+          const double g = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], weight_[p]);
+          v[p] = Rep::relax(v[p], g, om[p]);
+        }
+        continue;
+      }
+      // forward: y_t = (b_t + y_{t-1}) m_t, b_t = sum of the cells across (+ the run's ends)
+      double yprev = Rep::low();
+      for (int t = 0; t < len; ++t) {
+        const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + t * along);
+        double b = Rep::add(side(p + static_cast<std::size_t>(across)),
+                            side(static_cast<std::size_t>(static_cast<long>(p) - across)));
+        if (t == 0) b = Rep::add(b, side(static_cast<std::size_t>(static_cast<long>(p) - along)));
+        if (t == len - 1) b = Rep::add(b, side(static_cast<std::size_t>(static_cast<long>(p) + along)));
+        yprev = Rep::scale(Rep::add(b, yprev), mult[p]);
+        tmp_[p] = yprev;
+      }
+      // back: x_t = y_t + m_t x_{t+1}
+      double xnext = Rep::low();
+      for (int t = len - 1; t >= 0; --t) {
+        const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + t * along);
+        const double x = t == len - 1 ? tmp_[p] : Rep::add(tmp_[p], Rep::scale(xnext, mult[p]));
+        xnext = x;
+        const double nv = Rep::relax(v[p], x, om[p]);
+        if (stats) maxd = std::max(maxd, Rep::linearDelta(v[p], nv));
+        tmp_[p] = nv;
+      }
+      for (int t = 0; t < len; ++t) {
+        const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + t * along);
+        v[p] = tmp_[p];
+      }
+    }
+  }
+
+  bool hasNaN() const {
+    for (std::size_t p : unknowns_)
+      if (std::isnan(v_[p])) return true;
+    return false;
+  }
+
+  // Residual and unreached count; then the stopping rule.
+  bool converged(SolveResult& r) {
+    r.max_change = last_max_change_;
+    if (options_.stop_rule == StopRule::kMaxChange) {
+      residualPass(r);
+      return last_max_change_ <= options_.max_change_tolerance;
+    }
+    residualPass(r);
+    if (r.unreached > 0 || !(r.residual <= options_.residual_tolerance)) return false;
+    if (options_.stop_rule == StopRule::kResidual) return true;
+    return certify(r);
+  }
+
+  void residualPass(SolveResult& r) const {
+    double res = 0.0;
+    std::size_t unreached = 0;
+    const bool lg = options_.representation == Representation::kLog;
+    const bool goal_low = options_.representation == Representation::kLinearGoalLow;
+    for (std::size_t p : unknowns_) {
+      const double g = meanAt(p);
+      const double vp = v_[p];
+      if (lg) {
+        if (vp == kNegInf) {
+          ++unreached;
+          if (g != kNegInf) res = std::numeric_limits<double>::infinity();
+          continue;
+        }
+        res = std::max(res, std::abs(g - vp));
+      } else {
+        if (goal_low ? vp == 1.0 : vp == 0.0) ++unreached;
+        res = std::max(res, std::abs(g - vp));
+      }
+    }
+    r.residual = res;
+    r.unreached = unreached;
+  }
+
+  // The discrete descent certificate on log u: every unknown has an allowed 8-neighbour move to
+  // a strictly larger value (the goal counts; sinks and blocked cells do not).
+  bool certify(SolveResult& r) const {
+    std::size_t bad = 0;
+    const long S = static_cast<long>(stride_);
+    auto lv = [&](std::size_t p) {
+      return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? toLogValue(v_[p]) : kNegInf);
+    };
+    auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
+    for (std::size_t p : unknowns_) {
+      const double here = lv(p);
+      bool ok = false;
+      for (int k = 0; k < 8 && !ok; ++k) {
+        const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+        const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
+        if (!open(q)) continue;
+        if (dx != 0 && dy != 0 &&
+            (!open(static_cast<std::size_t>(static_cast<long>(p) + dx)) ||
+             !open(static_cast<std::size_t>(static_cast<long>(p) + dy * S))))
+          continue;
+        if (lv(q) > here) ok = true;
+      }
+      if (!ok) ++bad;
+    }
+    r.no_descent = bad;
+    r.descent_certified = bad == 0;
+    return bad == 0;
+  }
+
+  SolverOptions options_;
+  GridInfo info_;
+  Cell goal_;
+  std::vector<Cell> sinks_;
+  std::vector<std::uint8_t> blocked_;  // unpadded, 1 blocked
+  bool goal_valid_ = false;
+  bool sink_connected_ = false;
+  std::size_t stride_ = 0;
+  std::vector<std::uint8_t> kind_;     // padded
+  std::vector<double> v_, tmp_, weight_, thomas_row_, thomas_col_, omega_cell_;
+  std::vector<std::size_t> unknowns_;
+  std::vector<detail::Run> rows_, cols_;
+  std::vector<std::uint8_t> run_singular_row_, run_singular_col_;
+  double omega_ = 1.0;
+  int total_iterations_ = 0;
+  double last_max_change_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace harmonic
+}  // namespace harmonic_nav
