@@ -2,10 +2,14 @@
 set(HARMONIC_NAV_ROS_COMPONENTS
   roscpp rosconsole std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs)
-find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS})
+find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS} message_generation)
+
+# Services of our own (srv/): sim_base's obstacle services.
+add_service_files(DIRECTORY srv FILES AddObstacle.srv RemoveObstacle.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES harmonic_nav_core harmonic_nav_ros
-  CATKIN_DEPENDS ${HARMONIC_NAV_ROS_COMPONENTS}
+  CATKIN_DEPENDS ${HARMONIC_NAV_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3)

@@ -4,11 +4,13 @@ file(GLOB HARMONIC_NAV_ROS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/r
 add_library(harmonic_nav_ros ${HARMONIC_NAV_ROS_SOURCES})
 target_compile_options(harmonic_nav_ros PRIVATE ${HARMONIC_NAV_WARNINGS})
 target_include_directories(harmonic_nav_ros PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_include_directories(harmonic_nav_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(harmonic_nav_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(harmonic_nav_ros PUBLIC harmonic_nav_core ${catkin_LIBRARIES})
 if(catkin_EXPORTED_TARGETS)
   add_dependencies(harmonic_nav_ros ${catkin_EXPORTED_TARGETS})
 endif()
+# Our own services (srv/) are generated before the layer compiles.
+add_dependencies(harmonic_nav_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 file(GLOB HARMONIC_NAV_NODE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*.cpp)
 set(HARMONIC_NAV_NODES "")

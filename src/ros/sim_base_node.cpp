@@ -6,6 +6,7 @@
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Bool.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "harmonic_nav/ros/conversions.hpp"
 #include "harmonic_nav/ros/params.hpp"
@@ -22,6 +23,8 @@ void SimBaseNodeOptions::validate() const {
     throw std::invalid_argument("SimBaseNodeOptions.scan_rate must be >= 0 (got " + std::to_string(scan_rate) + ")");
   if (map_frame.empty() || odom_frame.empty() || base_frame.empty() || laser_frame.empty())
     throw std::invalid_argument("SimBaseNodeOptions: frame names must not be empty");
+  if (!(obstacle_marker_rate > 0.0) || !std::isfinite(obstacle_marker_rate))
+    throw std::invalid_argument("SimBaseNodeOptions.obstacle_marker_rate must be > 0");
   if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) || !std::isfinite(initial_pose.yaw))
     throw std::invalid_argument("SimBaseNodeOptions.initial_pose must be finite");
 }
@@ -39,7 +42,17 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   readParam(pnh_, "initial_pose_x", n.initial_pose.x);
   readParam(pnh_, "initial_pose_y", n.initial_pose.y);
   readParam(pnh_, "initial_pose_a", n.initial_pose.yaw);
+  readParam(pnh_, "obstacle_marker_rate", n.obstacle_marker_rate);
   n.validate();
+  {
+    const ros::NodeHandle r(pnh_, "random_obstacles");
+    readParam(r, "count", random_obstacles_.count);
+    readParam(r, "radius", random_obstacles_.radius);
+    readParam(r, "speed", random_obstacles_.speed);
+    readParam(r, "clearance", random_obstacles_.clearance);
+    readParam(r, "seed", random_obstacles_.seed);
+    random_obstacles_.validate();
+  }
   SimBaseOptions o;
   readParams(pnh_, o);
   sim_ = std::make_unique<SimBase>(o, n.initial_pose);
@@ -49,11 +62,14 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
   collision_pub_ = nh_.advertise<std_msgs::Bool>("collision", 1, true);
   footprint_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("footprint", 1, true);
+  obstacles_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacles", 1, true);
   map_sub_ = nh_.subscribe("map", 1, &SimBaseNode::onMap, this);
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this, ros::TransportHints().tcpNoDelay());
   pose_sub_ = nh_.subscribe("initialpose", 1, &SimBaseNode::onInitialPose, this);
   clear_srv_ = pnh_.advertiseService("clear_collision", &SimBaseNode::onClearCollision, this);
   reloc_srv_ = pnh_.advertiseService("relocalize", &SimBaseNode::onRelocalize, this);
+  add_srv_ = pnh_.advertiseService("add_obstacle", &SimBaseNode::onAddObstacle, this);
+  remove_srv_ = pnh_.advertiseService("remove_obstacle", &SimBaseNode::onRemoveObstacle, this);
 
   static_tf_.sendTransform(
       toRosTransformStamped(o.laser_pose, frame(n.base_frame), frame(n.laser_frame), ros::Time::now()));
@@ -78,6 +94,12 @@ void SimBaseNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("sim_base: ignoring a bad map: " << e.what());
     return;
+  }
+  if (!random_placed_ && random_obstacles_.count > 0) {
+    random_placed_ = true;
+    const int placed = sim_->addRandomObstacles(random_obstacles_);
+    ROS_INFO_STREAM("sim_base: " << placed << " of " << random_obstacles_.count << " random obstacles placed (seed "
+                                 << random_obstacles_.seed << ")");
   }
   const CollisionResult c = sim_->checkAt(sim_->truePose());
   ROS_INFO_STREAM("sim_base: map " << msg->info.width << " x " << msg->info.height << "; robot "
@@ -115,6 +137,78 @@ bool SimBaseNode::onRelocalize(std_srvs::Trigger::Request&, std_srvs::Trigger::R
   return true;
 }
 
+bool SimBaseNode::onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res) {
+  MovingObstacle o;
+  o.id = req.id;
+  o.shape.radius = req.radius;
+  for (const auto& p : req.polygon) o.shape.polygon.push_back(Point2D{p.x, p.y});
+  o.pose = Pose2D{req.pose.x, req.pose.y, req.pose.theta};
+  o.velocity = Twist2D{req.velocity.linear.x, req.velocity.linear.y, req.velocity.angular.z};
+  std::string detail;
+  try {
+    o.shape.validate();
+  } catch (const std::invalid_argument& e) {
+    detail = std::string(": ") + e.what();
+  }
+  const ObstacleStatus s = sim_->addObstacle(o);
+  res.success = s == ObstacleStatus::kAdded || s == ObstacleStatus::kReplaced;
+  res.message = std::string(toString(s)) + detail;
+  ROS_INFO_STREAM("sim_base: obstacle '" << o.id << "' at (" << o.pose.x << ", " << o.pose.y << "): " << res.message);
+  publishObstacles(ros::Time::now());
+  return true;
+}
+
+bool SimBaseNode::onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req,
+                                   harmonic_nav::RemoveObstacle::Response& res) {
+  res.removed = static_cast<std::uint32_t>(sim_->removeObstacle(req.id));
+  res.success = res.removed > 0 || req.id.empty();
+  res.message = std::to_string(res.removed) + " obstacle(s) removed";
+  publishObstacles(ros::Time::now());
+  return true;
+}
+
+void SimBaseNode::publishObstacles(const ros::Time& stamp) {
+  visualization_msgs::MarkerArray arr;
+  const std::vector<MovingObstacle>& obs = sim_->obstacles();
+  if (obs.size() < markers_shown_) {
+    visualization_msgs::Marker del;
+    del.action = visualization_msgs::Marker::DELETEALL;
+    arr.markers.push_back(del);
+  }
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    const MovingObstacle& o = obs[i];
+    visualization_msgs::Marker m;
+    m.header.frame_id = node_options_.map_frame;
+    m.header.stamp = stamp;
+    m.ns = "obstacles";
+    m.id = static_cast<int>(i);
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose = toRos(o.pose);
+    m.color.r = 0.9f;
+    m.color.g = 0.4f;
+    m.color.b = 0.1f;
+    m.color.a = 0.9f;
+    if (o.shape.isPolygon()) {
+      m.type = visualization_msgs::Marker::LINE_STRIP;
+      m.scale.x = 0.03;
+      for (std::size_t k = 0; k <= o.shape.polygon.size(); ++k) {
+        geometry_msgs::Point p;
+        p.x = o.shape.polygon[k % o.shape.polygon.size()].x;
+        p.y = o.shape.polygon[k % o.shape.polygon.size()].y;
+        m.points.push_back(p);
+      }
+    } else {
+      m.type = visualization_msgs::Marker::CYLINDER;
+      m.scale.x = m.scale.y = 2.0 * o.shape.radius;
+      m.scale.z = 0.3;
+      m.pose.position.z = 0.15;
+    }
+    arr.markers.push_back(m);
+  }
+  markers_shown_ = obs.size();
+  obstacles_pub_.publish(arr);
+}
+
 void SimBaseNode::publishCollision(bool in_collision) {
   if (collision_published_ && collision_state_ == in_collision) return;
   std_msgs::Bool b;
@@ -134,6 +228,13 @@ void SimBaseNode::onStep(const ros::TimerEvent&) {
     publishCollision(true);
   }
   publishState(now);
+  if (!sim_->obstacles().empty() || markers_shown_ > 0) {
+    const double period = 1.0 / node_options_.obstacle_marker_rate;
+    if ((now - last_markers_).toSec() >= period) {
+      last_markers_ = now;
+      publishObstacles(now);
+    }
+  }
 }
 
 void SimBaseNode::publishState(const ros::Time& stamp) {

@@ -12,6 +12,9 @@ from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Bool
+from visualization_msgs.msg import MarkerArray
+
+from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 RADIUS = 0.2
 WALL_EAST = 2.95  # inner face of the east wall [m]
@@ -187,6 +190,47 @@ class SimBaseTest(unittest.TestCase):
         self.place(1.0, 1.0, 0.0)
         rospy.sleep(0.2)
         self.assertFalse(self.collision)
+
+    def test_7_obstacles_added_and_removed_at_run_time(self):
+        self.place(1.0, 1.0, 0.0)
+        rospy.wait_for_service('/sim_base/add_obstacle', timeout=5)
+        add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        # A disc of 0.1 m at x = 2.005 occupies the cells from x = 1.90 on: 0.90 m ahead.
+        req = AddObstacleRequest()
+        req.id, req.radius = 'block', 0.1
+        req.pose.x, req.pose.y = 2.005, 1.0
+        res = add(req)
+        self.assertTrue(res.success, res.message)
+        rospy.sleep(0.3)
+        scan = rospy.wait_for_message('/scan', LaserScan, timeout=5)
+        self.assertAlmostEqual(scan.ranges[180], 0.90, places=4)
+        # On the robot: refused.
+        req2 = AddObstacleRequest()
+        req2.id, req2.radius = 'on_robot', 0.1
+        req2.pose.x, req2.pose.y = 1.1, 1.0
+        res = add(req2)
+        self.assertFalse(res.success)
+        self.assertIn('overlaps_robot', res.message)
+        # A moving one: 0.3 m/s toward -x from (2.5, 1.6); shown as a marker.
+        req3 = AddObstacleRequest()
+        req3.id, req3.radius = 'walker', 0.1
+        req3.pose.x, req3.pose.y = 2.5, 1.6
+        req3.velocity.linear.x = -0.3
+        self.assertTrue(add(req3).success)
+        rospy.sleep(1.0)
+        markers = rospy.wait_for_message('/sim_base/obstacles', MarkerArray, timeout=5)
+        walker = [m for m in markers.markers if m.action == m.ADD and abs(m.pose.position.y - 1.6) < 1e-9]
+        self.assertEqual(len(walker), 1)
+        self.assertLess(walker[0].pose.position.x, 2.5 - 0.2)
+        self.assertGreater(walker[0].pose.position.x, 2.5 - 0.45)
+        # Removed: the wall is seen again.
+        res = remove('block')
+        self.assertEqual(res.removed, 1)
+        rospy.sleep(0.3)
+        scan = rospy.wait_for_message('/scan', LaserScan, timeout=5)
+        self.assertAlmostEqual(scan.ranges[180], 1.95, places=4)
+        self.assertEqual(remove('').removed, 1)
 
 
 if __name__ == '__main__':

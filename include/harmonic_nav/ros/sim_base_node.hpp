@@ -5,7 +5,9 @@
 //   out: odom (nav_msgs/Odometry), tf odom -> base_link and map -> odom, static tf
 //        base_link -> laser, scan (sensor_msgs/LaserScan), collision (std_msgs/Bool, latched),
 //        ~ground_truth (nav_msgs/Odometry in the map frame), ~footprint (PolygonStamped)
-//   services: ~clear_collision, ~relocalize (std_srvs/Trigger)
+//        ~obstacles (visualization_msgs/MarkerArray, the moving obstacles)
+//   services: ~clear_collision, ~relocalize (std_srvs/Trigger), ~add_obstacle
+//        (harmonic_nav/AddObstacle), ~remove_obstacle (harmonic_nav/RemoveObstacle)
 // All names are relative, so a second robot runs the same node in another namespace (with
 // ~tf_prefix set and `map` remapped to the shared /map).
 #pragma once
@@ -14,6 +16,8 @@
 #include <string>
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <harmonic_nav/AddObstacle.h>
+#include <harmonic_nav/RemoveObstacle.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -36,6 +40,7 @@ struct SimBaseNodeOptions {
   std::string tf_prefix;        ///< prepended with '/' to odom, base and laser frames ("robot1")
   bool publish_map_to_odom = true;  ///< publish map -> odom (off when a localiser does it)
   harmonic_nav::Pose2D initial_pose;  ///< ~initial_pose_x, ~initial_pose_y, ~initial_pose_a (amcl's names)
+  double obstacle_marker_rate = 10.0; ///< [Hz] ~obstacles MarkerArray rate
   void validate() const;
 };
 
@@ -52,6 +57,9 @@ class SimBaseNode {
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
   bool onClearCollision(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRelocalize(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res);
+  bool onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req, harmonic_nav::RemoveObstacle::Response& res);
+  void publishObstacles(const ros::Time& stamp);
   void onStep(const ros::TimerEvent& e);
   void onScan(const ros::TimerEvent& e);
   void publishState(const ros::Time& stamp);
@@ -62,8 +70,12 @@ class SimBaseNode {
   SimBaseNodeOptions node_options_;
   std::unique_ptr<harmonic_nav::sim::SimBase> sim_;
   ros::Subscriber map_sub_, cmd_sub_, pose_sub_;
-  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_;
-  ros::ServiceServer clear_srv_, reloc_srv_;
+  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_, obstacles_pub_;
+  ros::ServiceServer clear_srv_, reloc_srv_, add_srv_, remove_srv_;
+  harmonic_nav::sim::RandomObstacleOptions random_obstacles_;
+  bool random_placed_ = false;
+  std::size_t markers_shown_ = 0;
+  ros::Time last_markers_;
   ros::Timer step_timer_, scan_timer_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
