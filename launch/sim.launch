@@ -1,6 +1,7 @@
 <!-- Map server + simulated base (+ rviz). Usage:
        scripts/run roslaunch harmonic_nav sim.launch [map:=/path/map.yaml] [rviz:=false]
-         [x:=1.0 y:=0.7 yaw:=0.0] [drift:=true] [second_robot:=true] -->
+         [x:=1.0 y:=0.7 yaw:=0.0] [drift:=true] [second_robot:=true] [obstacles:=3]
+         [move_base:=true] -->
 <launch>
   <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
   <arg name="rviz" default="true"/>
@@ -11,6 +12,12 @@
   <arg name="drift" default="false"/>
   <!-- A second robot in namespace robot2 (frames robot2/odom, robot2/base_link). -->
   <arg name="second_robot" default="false"/>
+  <!-- Seeded random moving obstacles (discs of 0.1 m at 0.15 m/s). -->
+  <arg name="obstacles" default="0"/>
+  <arg name="obstacle_seed" default="1"/>
+  <!-- The move_base action server with the TRIVIAL straight-line follower (no obstacle
+       avoidance; a stand-in until the potential-field planners are wired in). -->
+  <arg name="move_base" default="false"/>
 
   <node pkg="harmonic_nav" type="map_server" name="map_server" args="$(arg map)">
     <param name="frame_id" value="map"/>
@@ -22,6 +29,14 @@
     <param name="initial_pose_x" value="$(arg x)"/>
     <param name="initial_pose_y" value="$(arg y)"/>
     <param name="initial_pose_a" value="$(arg yaw)"/>
+    <param name="random_obstacles/count" value="$(arg obstacles)"/>
+    <param name="random_obstacles/radius" value="0.1"/>
+    <param name="random_obstacles/speed" value="0.15"/>
+    <param name="random_obstacles/seed" value="$(arg obstacle_seed)"/>
+  </node>
+
+  <node if="$(arg move_base)" pkg="harmonic_nav" type="straight_line_move_base" name="move_base" output="screen">
+    <rosparam file="$(find harmonic_nav)/launch/straight_line_move_base.yaml" command="load"/>
   </node>
 
   <group if="$(arg second_robot)" ns="robot2">

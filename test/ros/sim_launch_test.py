@@ -4,13 +4,16 @@ import math
 import sys
 import unittest
 
+import actionlib
 import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import Twist
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
 
 
 class SimLaunchTest(unittest.TestCase):
@@ -104,6 +107,15 @@ class SimLaunchTest(unittest.TestCase):
         self.assertEqual(scan.header.frame_id, 'robot2/base_laser')
         # It has seen the shared map: facing west from x = 3.0 the west wall is not hidden.
         self.assertTrue(any(math.isfinite(r) for r in scan.ranges))
+
+    def test_5_random_obstacles_and_move_base(self):
+        markers = rospy.wait_for_message('/sim_base/obstacles', MarkerArray, timeout=5)
+        discs = [m for m in markers.markers if m.action == m.ADD]
+        self.assertEqual(len(discs), 2)
+        for m in discs:
+            self.assertAlmostEqual(m.scale.x, 0.2, places=9)
+        client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(10)))
 
 
 if __name__ == '__main__':
