@@ -545,6 +545,8 @@ TEST(MapFiles, MissingAndBrokenFilesGiveInputErrors) {
                    {"truncated.pgm", "truncated", "expected 8 bytes", "found 5"});
   expectInputError([] { hn::readImage(crafted("truncated.png")); }, {"truncated.png", "PNG"});
   expectInputError([] { hn::readImage(crafted("bad_crc.png")); }, {"bad_crc.png", "CRC"});
+  expectInputError([] { hn::readImage(crafted("huge_header.png")); },
+                   {"huge_header.png", "100000 x 100000", "exceeds the limit"});
   expectInputError([] { hn::readImage(crafted("over_maxval.pgm")); },
                    {"over_maxval.pgm", "pixel 6", "101", "maxval 100"});
   expectInputError([] { hn::readImage(crafted("not_an_image.pgm")); },

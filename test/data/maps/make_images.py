@@ -130,3 +130,7 @@ write("not_an_image.pgm", b"GIF89a this is not a map image\n")
 rgb_all = [v for p in rgb_top + rgb_bottom for v in p]
 write("rgb_p6.ppm", b"P6\n4 2\n255\n" + bytes(rgb_all))
 write("rgb_p3.ppm", b"P3\n4 2\n255\n" + " ".join(str(v) for v in rgb_all).encode() + b"\n")
+# A PNG header announcing 100000 x 100000 pixels with almost no data: refused by size.
+write("huge_header.png", b"\x89PNG\r\n\x1a\n"
+      + chunk(b"IHDR", struct.pack(">IIBBBBB", 100000, 100000, 8, 0, 0, 0, 0))
+      + chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b""))
