@@ -246,7 +246,9 @@ struct LogRep {
   static double relax(double old_v, double new_v, double omega) {
     const double d = new_v - old_v;
     if (d == 0.0 || old_v == kNegInf || new_v == kNegInf) return new_v;
-    if (d < 1e-6 && d > -1e-6) return old_v + omega * d;
+    // |d| < 1e-3: the first-order form; it differs from the exact one by omega (omega - 1) d^2 / 2
+    // per step, which vanishes at the fixed point (the fixed point is the same).
+    if (d < 1e-3 && d > -1e-3) return old_v + omega * d;
     const double t = omega * std::expm1(d);
     if (!(t > -0.999999)) return new_v;
     return old_v + std::log1p(t);
@@ -346,9 +348,11 @@ class HarmonicSolver {
  public:
   /// `cls`: 0 free, anything else blocked (CSpace::cls). `sinks`: extra cells held at u = 0
   /// (needed for Neumann boundaries; with Dirichlet they act as obstacles).
+  /// `goal_region`: further free cells held at u = 1 with the goal (e.g. a boundary ring).
   HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal, const SolverOptions& options = {},
-                 std::vector<Cell> sinks = {})
-      : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)) {
+                 std::vector<Cell> sinks = {}, std::vector<Cell> goal_region = {})
+      : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)),
+        goal_region_(std::move(goal_region)) {
     options_.validate();
     blocked_.assign(cls.size(), 0);
     for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;
@@ -506,9 +510,11 @@ class HarmonicSolver {
     std::vector<double> dist(v_.size(), std::numeric_limits<double>::infinity());
     using Item = std::pair<double, std::size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-    const std::size_t g = pad(goal_.x, goal_.y);
-    dist[g] = 0.0;
-    q.push({0.0, g});
+    for (std::size_t p = 0; p < v_.size(); ++p)
+      if (kind_[p] == kGoal) {
+        dist[p] = 0.0;
+        q.push({0.0, p});
+      }
     const long S = static_cast<long>(stride_);
     while (!q.empty()) {
       const auto [d, p] = q.top();
@@ -617,6 +623,11 @@ class HarmonicSolver {
       const std::size_t g = pad(goal_.x, goal_.y);
       kind_[g] = kGoal;
       std::vector<std::size_t> stack{g};
+      for (const Cell& c : goal_region_)
+        if (info_.inBounds(c) && !blocked_[info_.index(c)] && kind_[pad(c.x, c.y)] != kGoal) {
+          kind_[pad(c.x, c.y)] = kGoal;
+          stack.push_back(pad(c.x, c.y));
+        }
       while (!stack.empty()) {
         const std::size_t p = stack.back();
         stack.pop_back();
@@ -637,7 +648,8 @@ class HarmonicSolver {
     }
     // values: fixed cells low (blocked, sinks, border) or high (goal); unknowns low
     v_.assign(n, lowValue());
-    if (goal_valid_) v_[pad(goal_.x, goal_.y)] = highValue();
+    for (std::size_t p = 0; p < n; ++p)
+      if (kind_[p] == kGoal) v_[p] = highValue();
     // stencil weight: Dirichlet 4 neighbours; Neumann the non-blocked ones (goal, sinks, free)
     weight_.assign(n, 0.0);
     for (std::size_t p : unknowns_) {
@@ -962,7 +974,7 @@ class HarmonicSolver {
   SolverOptions options_;
   GridInfo info_;
   Cell goal_;
-  std::vector<Cell> sinks_;
+  std::vector<Cell> sinks_, goal_region_;
   std::vector<std::uint8_t> blocked_;  // unpadded, 1 blocked
   bool goal_valid_ = false;
   bool sink_connected_ = false;
