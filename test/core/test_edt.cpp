@@ -129,6 +129,43 @@ TEST(Edt, TallGridUsesWideColumnDistances) {
   }
 }
 
+TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
+  // The per-thread buffers are leased: a transform called from within is_obstacle or the row
+  // sink (here on a larger grid, which would reallocate shared buffers) gets its own.
+  const GridInfo outer = makeInfo(23, 19, 1.0);
+  const GridInfo inner = makeInfo(61, 57, 1.0);
+  const auto mask = randomMask(23, 19, 0.05, 5);
+  const auto obstacles = obstacleCells(outer, mask);
+  const auto inner_mask = randomMask(61, 57, 0.02, 6);
+  const auto inner_obstacles = obstacleCells(inner, inner_mask);
+  int nested = 0;
+  std::vector<double> sq(outer.size());
+  harmonic_nav::squaredDistanceTransform(
+      outer,
+      [&](int x, int y) {
+        if (x == 3 && y == 4) {
+          const auto d = harmonic_nav::euclideanDistanceTransform(
+              inner, [&](std::size_t i) { return inner_mask[i] != 0; });
+          const Cell c{30, 20};
+          EXPECT_EQ(d[c], static_cast<float>(std::sqrt(double(bruteSquared(inner, inner_obstacles, c.x, c.y)))));
+          ++nested;
+        }
+        return mask[outer.index(x, y)] != 0;
+      },
+      [&](int y, const double* row) {
+        if (y == 7) {
+          harmonic_nav::euclideanDistanceTransform(inner, [&](std::size_t i) { return inner_mask[i] != 0; });
+          ++nested;
+        }
+        for (int x = 0; x < outer.width; ++x) sq[outer.index(x, y)] = row[x];
+      });
+  EXPECT_EQ(nested, 2);
+  for (std::size_t i = 0; i < outer.size(); ++i) {
+    const Cell c = outer.cellOf(i);
+    ASSERT_EQ(sq[i], static_cast<double>(bruteSquared(outer, obstacles, c.x, c.y)));
+  }
+}
+
 TEST(Edt, NoObstacleGivesInfinityEverywhere) {
   const GridInfo info = makeInfo(13, 9, 0.05);
   Grid<std::int32_t> nearest;

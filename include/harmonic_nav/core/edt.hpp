@@ -69,18 +69,41 @@ inline bool callObstacle(IsObstacle& f, std::size_t idx, int x, int y) {
 }
 
 /// Line and column buffers of squaredDistanceTransform, reused between calls of one thread.
-/// The caller's row sink must not call squaredDistanceTransform itself.
 struct Workspace {
   std::vector<std::int32_t> g;
   std::vector<double> out;
   std::vector<int> v;
   std::vector<std::int64_t> F, zn, zd;
   std::vector<std::uint8_t> mask;
+  bool busy = false;  ///< in use by a call on this thread (a nested call then uses its own)
 };
 inline Workspace& workspace() {
   thread_local Workspace ws;
   return ws;
 }
+/// Marks the thread's workspace busy for the life of a call.
+class WorkspaceLease {
+ public:
+  WorkspaceLease() : shared_(workspace()) {
+    if (!shared_.busy) {
+      shared_.busy = true;
+      ws_ = &shared_;
+    } else {
+      ws_ = &own_;  // a nested call (from is_obstacle or a row sink): private buffers
+    }
+  }
+  ~WorkspaceLease() {
+    if (ws_ == &shared_) shared_.busy = false;
+  }
+  WorkspaceLease(const WorkspaceLease&) = delete;
+  WorkspaceLease& operator=(const WorkspaceLease&) = delete;
+  Workspace& get() { return *ws_; }
+
+ private:
+  Workspace& shared_;
+  Workspace own_;
+  Workspace* ws_ = nullptr;
+};
 
 inline void checkInfo(const GridInfo& info) {
   info.validate();
@@ -105,8 +128,7 @@ inline void checkInfo(const GridInfo& info) {
 /// when there is none); row y of it is complete when row_sink is called for row y.
 ///
 /// Working buffers (about 4 bytes per cell plus a few per column) are kept per thread and
-/// reused by later calls, so neither `is_obstacle` nor `row_sink` may call this function (or
-/// euclideanDistanceTransform) themselves.
+/// reused by later calls (a nested call from `is_obstacle` or `row_sink` gets its own).
 template <class IsObstacle, class RowSink>
 void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, RowSink&& row_sink,
                               Grid<std::int32_t>* nearest = nullptr) {
@@ -117,7 +139,8 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
   const std::size_t W = static_cast<std::size_t>(w);
   // Buffers are kept per thread between calls: a fresh multi-megabyte allocation per call costs
   // as much in page faults as a third of the transform.
-  edt::detail::Workspace& ws = edt::detail::workspace();
+  edt::detail::WorkspaceLease lease;
+  edt::detail::Workspace& ws = lease.get();
   if (ws.g.size() < info.size()) ws.g.resize(info.size());
   if (ws.out.size() < W) ws.out.resize(W);
   if (ws.v.size() < W) {
