@@ -110,9 +110,9 @@ TEST(Edt, LargerRandomGridsMatchBruteForce) {
   checkAgainstBruteForce(200, 200, 0.2, 13, 0.025);
 }
 
-TEST(Edt, TallGridUsesWideColumnDistances) {
-  // Heights from 32766 up store column distances in int32 instead of int16: check both sides of
-  // the switch on a 2-column grid with a few obstacles against the brute force.
+TEST(Edt, TallGridsUpToTheLargestSide) {
+  // Long columns up to kMaxSide: column distances near 32767 and squared distances near 2^30,
+  // on a 2-column grid with a few obstacles, against the brute force.
   for (int h : {32765, 32766, harmonic_nav::edt::kMaxSide}) {
     const GridInfo info = makeInfo(2, h, 1.0);
     std::vector<std::uint8_t> mask(info.size(), 0);
