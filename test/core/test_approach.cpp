@@ -82,7 +82,7 @@ TEST(Prepositions, HeadingsNamesAndNearest) {
   // Whole-path bias: the cone direction closest to the compass heading; LEFT is counter-clockwise.
   const Vec2 g(-1, 0);  // steepest East
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kNE)), kPi / 4, 1e-12);
-  EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kW)), rad(85), 1e-12);  // edge, default margin 5 deg
+  EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kW)), rad(80), 1e-12);  // edge, default margin 10 deg
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kLeft)), rad(45), 1e-12);
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kRight)), rad(-45), 1e-12);
 }

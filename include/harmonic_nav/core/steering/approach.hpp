@@ -172,7 +172,7 @@ inline Preposition parsePreposition(const std::string& text) {
 }
 
 struct BiasOptions {
-  double cone_margin = 5.0 * kPi / 180;     ///< [rad] kept from the equipotential directions
+  double cone_margin = 10.0 * kPi / 180;    ///< [rad] kept from the equipotential directions
   double lateral_angle = 45.0 * kPi / 180;  ///< [rad] LEFT / RIGHT offset from the steepest direction
   void validate() const {
     if (!(cone_margin >= 0.0) || !(cone_margin < kPi / 2))

@@ -15,9 +15,11 @@
 //     direction swings with tiny changes of H;
 //   * large delta: eps I + H is dominated by eps I, B tends to I / eps and the law becomes
 //     steepest descent, with its zig-zag.
-// Rule of thumb: delta a few percent of the largest |lambda| the field shows along the path
-// (the default, 1e-2, suits potentials of order 1 varying over metres, like the Gaussian fields
-// of fields/gaussian.hpp with sigma ~ 1 m). Scaling phi by c should scale delta by c.
+// Measured (docs/steering.md, harmonic_nav_steering --section newton): on the seed's setting of
+// Gaussian fields of order 1 over metres, delta from 1e-6 to 1e-3 all behave as Newton (107-111
+// control intervals), 0.1 is halfway, and from 10 on the law is steepest descent (~297). The
+// default, 1e-3, is three orders of magnitude below the Hessians met along such paths. Scaling
+// phi by c should scale delta by c.
 //
 // Header-only; standard library and Eigen only.
 #pragma once
@@ -34,7 +36,7 @@ namespace steering {
 
 struct ModifiedNewtonOptions {
   /// Smallest eigenvalue of eps I + H after the shift [potential units / m^2], > 0.
-  double delta = 1e-2;
+  double delta = 1e-3;
   void validate() const {
     if (!(delta > 0.0) || !std::isfinite(delta))
       throw std::invalid_argument("ModifiedNewtonOptions.delta must be a finite number > 0 (got " +

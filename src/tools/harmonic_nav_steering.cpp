@@ -1,0 +1,431 @@
+// harmonic_nav_steering: the steering comparisons of docs/steering.md, as tables and pictures.
+//
+//   harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|all]
+//
+// newton    seed 002's comparison: one Gaussian target, three Gaussian obstacles, the same control
+//           interval for steepest descent and modified Newton; plus sweeps of the step and delta.
+// apf       seed 001's fields: U-shaped trap, goal beside a wall (GNRON), cluttered room; success
+//           rates of APF, APF + GNRON and APF + GNRON + each escape over N starts.
+// approach  seed 000's approach strategy on the point-goal harmonic field log|q - g| (open space):
+//           final heading error for the 8 compass directions with and without the strategy, the
+//           extra path length, and the seed's failure modes (whole-path bias, unturned bias).
+// Pictures (PNG) go to DIR when --out is given. Everything is deterministic.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/fields/apf.hpp"
+#include "harmonic_nav/core/fields/gaussian.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/render.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
+#include "harmonic_nav/core/steering/escapes.hpp"
+#include "harmonic_nav/core/steering/rollout.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::fields;
+using namespace harmonic_nav::steering;
+using render::Colour;
+
+namespace {
+
+std::string out_dir;
+
+// A rectangular window of the plane rendered at `res` metres per pixel-cell.
+struct View {
+  double x0, y0, x1, y1, res;
+  GridInfo info() const {
+    GridInfo g;
+    g.resolution = res;
+    g.width = static_cast<int>(std::ceil((x1 - x0) / res));
+    g.height = static_cast<int>(std::ceil((y1 - y0) / res));
+    g.origin = Pose2D{x0, y0, 0.0};
+    return g;
+  }
+};
+
+RgbImage drawScene(const Field& f, const View& v, const std::function<bool(const Vec2&)>& blocked, int scale = 1) {
+  const GridInfo info = v.info();
+  Grid<double> val(info, 0.0);
+  Grid<std::uint8_t> occ(info, 0);
+  for (int y = 0; y < info.height; ++y)
+    for (int x = 0; x < info.width; ++x) {
+      double wx, wy;
+      info.cellToWorld(Cell{x, y}, wx, wy);
+      const Vec2 q(wx, wy);
+      occ(x, y) = blocked && blocked(q) ? 1 : 0;
+      val(x, y) = occ(x, y) ? 0.0 : f.value(q);
+    }
+  RgbImage img(info.width * scale, info.height * scale);
+  render::drawField(img, val, scale, [&](int x, int y) { return occ(x, y) == 0; }, false, true);
+  for (int y = 0; y < info.height; ++y)
+    for (int x = 0; x < info.width; ++x)
+      if (occ(x, y)) render::fillCell(img, info, scale, x, y, Colour{40, 40, 40});
+  return img;
+}
+
+std::vector<Pose2D> poses(const std::vector<Vec2>& p) {
+  std::vector<Pose2D> r;
+  for (const Vec2& q : p) r.push_back(Pose2D{q.x(), q.y(), 0.0});
+  return r;
+}
+
+void drawTrack(RgbImage& img, const View& v, const std::vector<Vec2>& path, Colour c, int scale = 1) {
+  render::drawPath(img, v.info(), scale, poses(path), c, 2);
+}
+
+void mark(RgbImage& img, const View& v, const Vec2& q, Colour c, int scale = 1, int r = 4) {
+  render::drawMarker(img, v.info(), scale, Pose2D{q.x(), q.y(), 0.0}, c, r);
+}
+
+void save(const RgbImage& img, const std::string& name) {
+  if (out_dir.empty()) return;
+  const std::string path = out_dir + "/" + name;
+  writePng(img, path);
+  std::printf("wrote %s\n", path.c_str());
+}
+
+const Colour kRed{220, 30, 30}, kBlue{20, 60, 230}, kWhite{255, 255, 255}, kMagenta{200, 0, 200},
+    kOrange{250, 140, 0}, kCyan{0, 200, 220}, kBlack{0, 0, 0};
+
+// ------------------------------------------------------------------------------------------
+// Seed 002: Newton vs steepest descent.
+struct PaperScene {
+  Vec2 start{0.5, 0.5}, goal{8.0, 4.75};
+  std::vector<Vec2> obstacles;
+  SumField field;
+  PaperScene(double sigma_a = 5.0, double sigma_o = 1.0, double w_o = 0.4, double gap = 0.6) {
+    field.add(std::make_shared<GaussianAttractor>(goal, sigma_a));
+    const Vec2 u = (goal - start).normalized(), n(-u.y(), u.x());
+    const Vec2 mid = start + 0.45 * (goal - start);
+    obstacles = {mid + gap * n, mid - gap * n, start + 0.75 * (goal - start) - 0.6 * n};
+    for (const Vec2& c : obstacles) field.add(std::make_shared<GaussianRepulsor>(c, sigma_o, 1, w_o));
+  }
+};
+
+void printRow(const char* label, const RolloutResult& r) {
+  std::printf("| %-26s | %-9s | %6d | %7.2f | %9.0f | %7d |\n", label, toString(r.status), r.metrics.steps,
+              r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
+}
+
+void sectionNewton() {
+  std::printf("\n## Modified Newton vs steepest descent (seed 002, Fig. 2 setting)\n\n");
+  PaperScene sc;
+  std::printf("target (%.2f, %.2f) sigma 5; obstacles sigma 1, C 1, weight 0.4 at", sc.goal.x(), sc.goal.y());
+  for (const Vec2& o : sc.obstacles) std::printf(" (%.2f, %.2f)", o.x(), o.y());
+  std::printf("; start (%.2f, %.2f); goal tolerance 1.5 steps; delta %g\n\n", sc.start.x(), sc.start.y(),
+              ModifiedNewtonOptions{}.delta);
+  std::printf("| law, step [m]              | status    | steps  | length  | turning° | zig-zag |\n");
+  std::printf("|----------------------------|-----------|--------|---------|----------|---------|\n");
+  RolloutResult main_n, main_s;
+  for (double step : {0.05, 0.1, 0.2}) {
+    for (Law law : {Law::kModifiedNewton, Law::kSteepestDescent}) {
+      RolloutOptions o;
+      o.law = law;
+      o.step = step;
+      o.goal_tolerance = 1.5 * step;
+      o.max_steps = 5000;
+      const RolloutResult r = rollout(sc.field, sc.start, sc.goal, o);
+      char label[64];
+      std::snprintf(label, sizeof label, "%s, %.2f", toString(law), step);
+      printRow(label, r);
+      if (step == 0.1) (law == Law::kModifiedNewton ? main_n : main_s) = r;
+    }
+  }
+  std::printf("\npaper: 115 control intervals (Newton) vs 335 (steepest descent)\n");
+  std::printf("ours at step 0.1: %d vs %d (ratio %.2f; paper 2.91)\n", main_n.metrics.steps, main_s.metrics.steps,
+              static_cast<double>(main_s.metrics.steps) / std::max(1, main_n.metrics.steps));
+
+  std::printf("\n### delta trade-off (step 0.1)\n\n| delta   | status    | steps  | length  | turning° | zig-zag |\n");
+  std::printf("|---------|-----------|--------|---------|----------|---------|\n");
+  for (double delta : {1e-6, 1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e3}) {
+    RolloutOptions o;
+    o.law = Law::kModifiedNewton;
+    o.step = 0.1;
+    o.goal_tolerance = 0.15;
+    o.max_steps = 5000;
+    o.newton.delta = delta;
+    const RolloutResult r = rollout(sc.field, sc.start, sc.goal, o);
+    std::printf("| %-7g | %-9s | %6d | %7.2f | %8.0f | %7d |\n", delta, toString(r.status), r.metrics.steps,
+                r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
+  }
+
+  const View v{0, 0, 9, 6, 0.015};
+  RgbImage img = drawScene(sc.field, v, {});
+  drawTrack(img, v, main_s.path, kRed);
+  drawTrack(img, v, main_n.path, kWhite);
+  for (const Vec2& o : sc.obstacles) mark(img, v, o, kBlack, 1, 5);
+  mark(img, v, sc.start, kBlue, 1, 6);
+  mark(img, v, sc.goal, kMagenta, 1, 6);
+  save(img, "newton_vs_steepest.png");
+}
+
+// ------------------------------------------------------------------------------------------
+// Seed 001: APF scenarios.
+ApfOptions apfOptions(bool gnron) {
+  ApfOptions o;
+  o.well = WellKind::kCombined;
+  o.gain = 1.0;
+  o.switch_distance = 1.0;
+  o.repulsion.zeta = 0.1;
+  o.repulsion.rho0 = 0.8;
+  o.repulsion.gnron = gnron;
+  o.repulsion.n = 2.0;
+  return o;
+}
+
+struct ApfScenario {
+  std::string name;
+  std::vector<ConvexObstacle> obstacles;
+  View view;
+  // Draws start/goal pairs; the scenario fixes the goal or draws it too.
+  std::function<bool(std::mt19937&, Vec2&, Vec2&)> draw;
+};
+
+struct Method {
+  const char* name;
+  bool gnron;
+  Escape escape;
+};
+
+void sectionApf(int trials) {
+  std::printf("\n## Artificial potential fields (seed 001): success rate over %d start/goal pairs\n\n", trials);
+  std::printf("combined well K 1, d* 1 m; Khatib zeta 0.1, rho0 0.8 m; GNRON n 2; steepest descent, step 0.05 m,\n"
+              "goal tolerance 0.1 m, 20000 steps at most; local minimum = < 0.2 m net motion over 40 steps;\n"
+              "at most 20 escapes; the k-th random walk has k x 60 steps; vortex and backtrack as escapes.hpp defaults\n\n");
+  const Method methods[] = {{"APF", false, Escape::kNone},
+                            {"APF+GNRON", true, Escape::kNone},
+                            {"APF+GNRON+vortex", true, Escape::kVortex},
+                            {"APF+GNRON+random walk", true, Escape::kRandomWalk},
+                            {"APF+GNRON+backtrack", true, Escape::kBacktrack}};
+  std::vector<ApfScenario> scenarios;
+  {
+    ApfScenario s;
+    s.name = "u_trap";
+    s.obstacles = {ConvexObstacle::box(2, -1.5, 2.3, 1.5), ConvexObstacle::box(0.5, 1.2, 2.0, 1.5),
+                   ConvexObstacle::box(0.5, -1.5, 2.0, -1.2)};
+    s.view = View{-2.5, -3, 5.5, 3, 0.01};
+    s.draw = [](std::mt19937& rng, Vec2& st, Vec2& g) {
+      std::uniform_real_distribution<double> ux(-2.2, 0.2), uy(-0.9, 0.9);
+      st = Vec2(ux(rng), uy(rng));
+      g = Vec2(4, 0);
+      return true;
+    };
+    scenarios.push_back(s);
+  }
+  {
+    ApfScenario s;
+    s.name = "goal_beside_wall";
+    s.obstacles = {ConvexObstacle::box(3, -2, 3.3, 2)};
+    s.view = View{-2.5, -3, 4.5, 3, 0.01};
+    s.draw = [](std::mt19937& rng, Vec2& st, Vec2& g) {
+      std::uniform_real_distribution<double> ux(-2.2, 1.5), uy(-2.5, 2.5), ug(-1.5, 1.5), ud(0.1, 0.5);
+      st = Vec2(ux(rng), uy(rng));
+      g = Vec2(3.0 - ud(rng), ug(rng));  // 0.1 .. 0.5 m in front of the wall
+      return (st - g).norm() > 1.0;
+    };
+    scenarios.push_back(s);
+  }
+  {
+    ApfScenario s;
+    s.name = "cluttered_room";
+    s.obstacles = {ConvexObstacle::box(-0.2, -0.2, 10.2, 0), ConvexObstacle::box(-0.2, 8, 10.2, 8.2),
+                   ConvexObstacle::box(-0.2, 0, 0, 8), ConvexObstacle::box(10, 0, 10.2, 8),
+                   ConvexObstacle::box(2, 2, 3, 3), ConvexObstacle::box(5, 1, 5.4, 4),
+                   ConvexObstacle::disc(Vec2(7.5, 6), 0.7), ConvexObstacle::disc(Vec2(3, 6), 0.5),
+                   ConvexObstacle::polygon({Vec2(6.5, 2), Vec2(8.5, 2.5), Vec2(7.2, 3.6)}),
+                   ConvexObstacle::box(1, 4.5, 2.5, 4.8), ConvexObstacle::box(4.2, 5.5, 5.8, 5.8),
+                   ConvexObstacle::box(8.5, 4.2, 10, 4.5)};
+    s.view = View{-0.3, -0.3, 10.3, 8.3, 0.015};
+    const auto obs = s.obstacles;
+    s.draw = [obs](std::mt19937& rng, Vec2& st, Vec2& g) {
+      std::uniform_real_distribution<double> ux(0.3, 9.7), uy(0.3, 7.7);
+      st = Vec2(ux(rng), uy(rng));
+      g = Vec2(ux(rng), uy(rng));
+      auto clear = [&](const Vec2& q) {
+        double d = 1e9;
+        for (const auto& o : obs) d = std::min(d, o.distance(q).distance);
+        return d;
+      };
+      return clear(st) > 0.3 && clear(g) > 0.3 && (st - g).norm() > 3.0;
+    };
+    scenarios.push_back(s);
+  }
+
+  std::printf("| scenario         |");
+  for (const Method& m : methods) std::printf(" %-21s |", m.name);
+  std::printf("\n|------------------|");
+  for (std::size_t i = 0; i < std::size(methods); ++i) std::printf("-----------------------|");
+  std::printf("\n");
+  for (const ApfScenario& sc : scenarios) {
+    std::mt19937 rng(2026);
+    std::vector<std::pair<Vec2, Vec2>> pairs;
+    while (static_cast<int>(pairs.size()) < trials) {
+      Vec2 s, g;
+      if (sc.draw(rng, s, g)) pairs.emplace_back(s, g);
+    }
+    std::printf("| %-16s |", sc.name.c_str());
+    std::vector<std::vector<Vec2>> example(std::size(methods));
+    std::vector<NavigationStatus> example_status(std::size(methods));
+    for (std::size_t mi = 0; mi < std::size(methods); ++mi) {
+      const Method& m = methods[mi];
+      int ok = 0;
+      double len = 0;
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const ApfField f(pairs[k].second, sc.obstacles, apfOptions(m.gnron));
+        EscapeOptions eo;
+        eo.escape = m.escape;
+        eo.rollout.law = Law::kSteepestDescent;
+        eo.rollout.step = 0.05;
+        eo.rollout.goal_tolerance = 0.1;
+        eo.rollout.max_steps = 20000;
+        eo.seed = static_cast<unsigned>(k + 1);
+        const NavigationResult r = navigate(f.attractive(), f.repulsive(), pairs[k].first, pairs[k].second, eo,
+                                            [&](const Vec2& q) { return f.clearance(q) > 0.0; });
+        if (r.status == NavigationStatus::kReached) {
+          ++ok;
+          len += r.metrics.length;
+        }
+        if (k == 0) {
+          example[mi] = r.path;
+          example_status[mi] = r.status;
+        }
+      }
+      char cell[64];
+      std::snprintf(cell, sizeof cell, "%3d%% (%.1f m)", 100 * ok / trials, ok ? len / ok : 0.0);
+      std::printf(" %-21s |", cell);
+    }
+    std::printf("\n");
+    // Picture: the field with the GNRON fix for the first pair, every method's path.
+    const ApfField f(pairs[0].second, sc.obstacles, apfOptions(true));
+    RgbImage img = drawScene(f, sc.view, [&](const Vec2& q) { return f.clearance(q) <= 0.0; });
+    const Colour cols[] = {kRed, kOrange, kWhite, kCyan, kMagenta};
+    for (std::size_t mi = 0; mi < std::size(methods); ++mi) drawTrack(img, sc.view, example[mi], cols[mi]);
+    mark(img, sc.view, pairs[0].first, kBlue, 1, 6);
+    mark(img, sc.view, pairs[0].second, kBlack, 1, 6);
+    save(img, "apf_" + sc.name + ".png");
+  }
+  std::printf("\n(in parentheses: mean path length of the successes; pictures: red APF, orange +GNRON,\n"
+              " white +vortex, cyan +random walk, magenta +backtrack, for the first pair)\n");
+}
+
+// ------------------------------------------------------------------------------------------
+// Seed 000: the approach direction.
+void sectionApproach() {
+  std::printf("\n## Goal approach direction (seed 000), point goal in open space, field log|q - g|\n\n");
+  const Vec2 goal(0, 0);
+  LambdaField f([goal](const Vec2& q) { return 0.5 * std::log((q - goal).squaredNorm()); },
+                [goal](const Vec2& q) { return Vec2((q - goal) / (q - goal).squaredNorm()); });
+  RolloutOptions o;
+  o.step = 0.02;
+  o.goal_tolerance = 0.08;
+  o.max_steps = 5000;
+  const ApproachOptions ao;
+  std::printf("step 0.02 m, goal tolerance 0.08 m, cone margin %.0f°, turning radius %.2f m, switch angle %.0f°;\n"
+              "heading error = heading of the last step minus the required approach heading\n\n",
+              deg(ao.cone_margin), ao.turning_radius, deg(ao.switch_angle));
+  auto finalHeading = [](const std::vector<Vec2>& p) { return headingOf(p.back() - p[p.size() - 2]); };
+  const View v{-3.5, -3.0, 3.0, 3.0, 0.01};
+  const Colour cols[8] = {kRed, kOrange, kWhite, kCyan, kMagenta, kBlue, Colour{0, 160, 0}, kBlack};
+  for (const Vec2& start : {Vec2(-3, 0.7), Vec2(0.5, -2.5)}) {
+    std::printf("start (%.1f, %.1f)\n\n| approach | steepest err° | strategy err° | whole-path bias err° | strategy length | extra length | phases opp/turn/aligned |\n",
+                start.x(), start.y());
+    std::printf("|----------|---------------|---------------|----------------------|-----------------|--------------|-------------------------|\n");
+    const RolloutResult plain = rollout(f, start, goal, o);
+    RgbImage img = drawScene(f, v, {});
+    RgbImage bad = drawScene(f, v, {});
+    double worst = 0;
+    int idx = 0;
+    for (Preposition p : compassPrepositions()) {
+      const double th = compassHeading(p);
+      ApproachFilter af(goal, th, ao);
+      const RolloutResult r = rollout(f, start, goal, o, [&](const Vec2& q, const FieldSample& s) {
+        return af.direction(q, s.gradient, o.step);
+      });
+      const RolloutResult whole = rollout(f, start, goal, o, [&](const Vec2&, const FieldSample& s) {
+        BiasOptions bo;
+        bo.cone_margin = ao.cone_margin;
+        return biasedDirection(s.gradient, p, bo);
+      });
+      const double e_plain = deg(wrapAngle(finalHeading(plain.path) - th));
+      const double e = r.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(r.path) - th)) : NAN;
+      const double e_whole = whole.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(whole.path) - th)) : NAN;
+      worst = std::max(worst, std::isnan(e) ? 180.0 : std::abs(e));
+      std::printf("| %-8s | %13.1f | %13.1f | %13.1f %-6s | %13.2f m | %10.2f m | %7d/%d/%d |\n", toString(p), e_plain, e,
+                  e_whole, whole.status == RolloutStatus::kReached ? "" : toString(whole.status), r.metrics.length,
+                  r.metrics.length - plain.metrics.length, af.phaseSteps()[1], af.phaseSteps()[2], af.phaseSteps()[3]);
+      drawTrack(img, v, r.path, cols[idx]);
+      if (p == Preposition::kS || p == Preposition::kSW || p == Preposition::kW || p == Preposition::kNW)
+        drawTrack(bad, v, whole.path, cols[idx]);
+      ++idx;
+    }
+    std::printf("\nworst strategy error: %.1f° (target <= 10°); straight-line length %.2f m\n\n", worst, plain.metrics.length);
+    // Failure mode 2: bias opposite to the approach without ever turning it (oscillation).
+    for (Preposition p : {Preposition::kE, Preposition::kN}) {
+      const double th = compassHeading(p);
+      RolloutOptions oo = o;
+      oo.max_steps = 1500;
+      const RolloutResult osc = rollout(f, start, goal, oo, [&](const Vec2&, const FieldSample& s) {
+        const DescendingCone c = descendingCone(s.gradient, ao.cone_margin);
+        return c.valid ? unitAt(c.project(th + kPi)) : Vec2::Zero();
+      });
+      std::printf("opposite bias never turned, approach %s: %s, heading error %.1f°\n", toString(p),
+                  osc.summary().c_str(), deg(wrapAngle(finalHeading(osc.path) - th)));
+      drawTrack(bad, v, osc.path, Colour{90, 90, 90});
+    }
+    drawTrack(img, v, plain.path, Colour{128, 128, 128});
+    mark(img, v, start, kBlue, 1, 6);
+    mark(img, v, goal, kBlack, 1, 6);
+    mark(bad, v, start, kBlue, 1, 6);
+    mark(bad, v, goal, kBlack, 1, 6);
+    char name[64];
+    std::snprintf(name, sizeof name, "approach_%s.png", start.x() < 0 ? "west_start" : "south_start");
+    save(img, name);
+    std::snprintf(name, sizeof name, "approach_failure_modes_%s.png", start.x() < 0 ? "west_start" : "south_start");
+    save(bad, name);
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int trials = 50;
+  std::string section = "all";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else if (a == "--trials" && i + 1 < argc) {
+      trials = std::atoi(argv[++i]);
+      if (trials < 1) {
+        std::cerr << "--trials must be >= 1\n";
+        return 2;
+      }
+    } else if (a == "--section" && i + 1 < argc) {
+      section = argv[++i];
+      if (section != "newton" && section != "apf" && section != "approach" && section != "all") {
+        std::cerr << "--section must be newton, apf, approach or all\n";
+        return 2;
+      }
+    } else {
+      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|all]\n";
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
+  }
+  try {
+    if (section == "all" || section == "newton") sectionNewton();
+    if (section == "all" || section == "apf") sectionApf(trials);
+    if (section == "all" || section == "approach") sectionApproach();
+  } catch (const std::exception& e) {
+    std::cerr << "harmonic_nav_steering: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
