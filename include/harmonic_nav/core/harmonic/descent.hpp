@@ -302,14 +302,14 @@ inline std::vector<Cell> goalConnectedCells(const Grid<std::uint8_t>& cls, Cell 
 struct ValidDescentOptions {
   long samples = 0;        ///< start cells to test; 0 = all goal-connected cells
   std::uint32_t seed = 1;  ///< for the sample
-  int threads = 1;         ///< follower runs in parallel (1 or 2)
+  int threads = 1;         ///< follower runs in parallel (1 .. 64)
   DescentOptions descent;  ///< the follower's options
   void validate() const {
     if (samples < 0)
       throw std::invalid_argument("ValidDescentOptions.samples must be >= 0 (got " +
                                   std::to_string(samples) + ")");
-    if (threads < 1 || threads > 2)
-      throw std::invalid_argument("ValidDescentOptions.threads must be 1 or 2 (got " +
+    if (threads < 1 || threads > 64)
+      throw std::invalid_argument("ValidDescentOptions.threads must be in 1 .. 64 (got " +
                                   std::to_string(threads) + ")");
     descent.validate();
   }
@@ -405,21 +405,28 @@ inline ValidDescentResult validDescent(const Grid<double>& log_u, const Grid<std
       }
     }
   };
-  Part a, b;
-  if (options.threads == 2 && cells.size() > 256) {
-    const std::size_t half = cells.size() / 2;
-    std::thread t([&] { work(half, cells.size(), b); });
-    work(0, half, a);
-    t.join();
-  } else {
-    work(0, cells.size(), a);
+  const int nt = cells.size() > 256 ? options.threads : 1;
+  std::vector<Part> parts(static_cast<std::size_t>(nt));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t)
+    pool.emplace_back([&, t] {
+      work(cells.size() * t / nt, cells.size() * (t + 1) / nt, parts[static_cast<std::size_t>(t)]);
+    });
+  work(0, cells.size() / nt, parts[0]);
+  for (auto& th : pool) th.join();
+  Part a;
+  for (const Part& p : parts) {
+    a.reached += p.reached;
+    a.with_fallback += p.with_fallback;
+    a.fallback += p.fallback;
+    a.steps += p.steps;
+    a.failures.insert(a.failures.end(), p.failures.begin(), p.failures.end());
   }
-  r.reached = a.reached + b.reached;
-  r.paths_with_fallback = a.with_fallback + b.with_fallback;
-  r.fallback_steps = a.fallback + b.fallback;
-  r.gradient_steps = a.steps + b.steps;
+  r.reached = a.reached;
+  r.paths_with_fallback = a.with_fallback;
+  r.fallback_steps = a.fallback;
+  r.gradient_steps = a.steps;
   r.failures = a.failures;
-  r.failures.insert(r.failures.end(), b.failures.begin(), b.failures.end());
   r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -1,0 +1,315 @@
+// bench_harmonic: figures of the harmonic potential planner (docs/harmonic.md).
+//
+//   bench_harmonic [--maps NAME,NAME] [--methods gauss_seidel,sor,...] [--max-iterations N]
+//                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
+//
+// Per map (ROS maps of maps/ after C-space inflation with a 0.2 m robot radius; the MovingAI
+// maps of test/data/movingai as they are; goal: the free cell of largest clearance) and method:
+// unknowns, iterations and time to the discrete descent certificate (a usable field) and to
+// convergence by the sound rule, ns per cell update, the valid-descent fraction of the
+// follower (exhaustive unless --samples) and the discrete fraction, with Gauss-Seidel as the
+// reference measured in the same run; a triad memory-bandwidth probe; and the seed's flop
+// figures (16x16 0.162, 32x32 0.927, 64x64 14.43 Mflop) beside ours. Prints only; never fails
+// on speed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/movingai.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::harmonic;
+namespace fs = std::filesystem;
+
+namespace {
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string t;
+  while (std::getline(ss, t, ',')) if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+struct BenchMap {
+  std::string name;
+  Grid<std::uint8_t> cls;
+  Cell goal;
+};
+
+Cell widestCell(const Grid<std::uint8_t>& cls) {
+  const Grid<float> c = chamferClearance(cls);
+  Cell best{0, 0};
+  float bv = -1.0f;
+  for (int y = 0; y < cls.height(); ++y)
+    for (int x = 0; x < cls.width(); ++x)
+      if (!cls(x, y) && c(x, y) > bv) {
+        bv = c(x, y);
+        best = Cell{x, y};
+      }
+  return best;
+}
+
+std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
+  std::vector<BenchMap> maps;
+  auto wanted = [&](const std::string& n) {
+    return only.empty() || std::find(only.begin(), only.end(), n) != only.end();
+  };
+  const fs::path ros = fs::path(HARMONIC_NAV_SOURCE_DIR) / "maps";
+  std::vector<fs::path> yamls;
+  if (fs::exists(ros))
+    for (const auto& d : fs::directory_iterator(ros))
+      if (d.is_directory())
+        for (const auto& f : fs::directory_iterator(d.path()))
+          if (f.path().extension() == ".yaml") yamls.push_back(f.path());
+  std::sort(yamls.begin(), yamls.end());
+  for (const auto& y : yamls) {
+    const std::string name = y.parent_path().filename().string();
+    if (!wanted(name)) continue;
+    const LoadedMap lm = loadMap(y.string());
+    CSpaceOptions co;
+    co.robot_radius = 0.2;
+    const CSpace cs = buildCSpace(lm.grid, co);
+    maps.push_back({name, cs.cls, widestCell(cs.cls)});
+  }
+  const fs::path mai = fs::path(HARMONIC_NAV_SOURCE_DIR) / "test" / "data" / "movingai";
+  std::vector<fs::path> mfiles;
+  if (fs::exists(mai))
+    for (const auto& f : fs::directory_iterator(mai))
+      if (f.path().extension() == ".map") mfiles.push_back(f.path());
+  std::sort(mfiles.begin(), mfiles.end());
+  for (const auto& m : mfiles) {
+    const std::string name = m.stem().string();
+    if (!wanted(name)) continue;
+    const MovingAiMap mm = loadMovingAiMap(m.string());
+    Grid<std::uint8_t> cls(mm.grid.info(), 0);
+    for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = mm.grid[i] != 0 ? 1 : 0;
+    maps.push_back({name, cls, widestCell(cls)});
+  }
+  return maps;
+}
+
+// Triad a = b + s c over `n` doubles: GB/s (median of 5).
+double triadGBs(std::size_t n) {
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  std::vector<double> t;
+  for (int r = 0; r < 5; ++r) {
+    const double t0 = now_ms();
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 1.0001 * c[i];
+    t.push_back(now_ms() - t0);
+    b[r % n] = a[(r * 7) % n];
+  }
+  return 3.0 * 8.0 * static_cast<double>(n) / (median(t) * 1e6);
+}
+
+struct Argsish {
+  int max_iterations = 20000;
+  double residual_tolerance = 1e-6;
+  int reps = 1;
+  int threads = 2;
+  long samples = 0;
+  bool descent = true;
+};
+
+struct Row {
+  std::string map, method;
+  std::size_t unknowns = 0;
+  int it_cert = -1, it_conv = -1;
+  double ms_cert = 0, ms_conv = 0, ns_update = 0, residual = 0;
+  std::string status;
+  double vd = -1, vd_pure = -1, vd_disc = -1;
+  std::size_t tested = 0;
+};
+
+
+Row runOne(const BenchMap& m, Method method, const Argsish& a) {
+  Row row;
+  row.map = m.name;
+  row.method = toString(method);
+  std::vector<double> cert_ms, conv_ms;
+  Grid<double> field;
+  for (int rep = 0; rep < a.reps; ++rep) {
+    SolverOptions o;
+    o.method = method;
+    o.residual_tolerance = a.residual_tolerance;
+    o.max_iterations = a.max_iterations;
+    o.threads = method == Method::kRedBlackSor ? std::min(2, a.threads) : 1;
+    const double t0 = now_ms();
+    HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
+    double solve_ms = now_ms() - t0;
+    row.unknowns = s.unknowns();
+    // iterate in chunks of check_every, noting when the certificate first holds
+    bool certified = false;
+    double updates = 0.0;
+    double iter_ms = 0.0;
+    SolveResult r;
+    for (;;) {
+      Budget b;
+      b.iterations = o.check_every;
+      const double t1 = now_ms();
+      r = s.solve(b);
+      const double dt = now_ms() - t1;
+      solve_ms += dt;
+      iter_ms += dt;
+      updates += r.updates;
+      if (!certified) {
+        if (r.converged()) {
+          certified = true;
+        } else {
+          const double t2 = now_ms();
+          const SolveResult e = s.evaluate();
+          solve_ms += now_ms() - t2;
+          certified = e.descent_certified && e.unreached == 0;
+        }
+        if (certified) {
+          row.it_cert = s.totalIterations();
+          cert_ms.push_back(solve_ms);
+        }
+      }
+      if (r.status != SolveStatus::kIterationBudget || s.totalIterations() >= o.max_iterations) break;
+    }
+    row.status = toString(r.status);
+    row.residual = r.residual;
+    if (r.converged()) {
+      row.it_conv = s.totalIterations();
+      conv_ms.push_back(solve_ms);
+    }
+    row.ns_update = updates > 0 ? iter_ms * 1e6 / updates : 0.0;
+    if (rep == 0) field = s.logField();
+  }
+  row.ms_cert = median(cert_ms);
+  row.ms_conv = median(conv_ms);
+  if (a.descent) {
+    ValidDescentOptions vo;
+    vo.threads = a.threads;
+    vo.samples = a.samples;
+    const ValidDescentResult vd = validDescent(field, m.cls, m.goal, vo);
+    row.vd = vd.fraction();
+    row.vd_pure = vd.pureFraction();
+    row.vd_disc = vd.discreteFraction();
+    row.tested = vd.cells_tested;
+  }
+  return row;
+}
+
+// The seed's Figure 1 setting as far as the text allows: a square room (border walls), two
+// rectangular obstacles, goal near one corner; linear storage and the seed's largest-change
+// rule, as the seed computed it. Flops per cell update: GS 5 (4 adds, 1 multiply) + 2 for the
+// change test; SOR +3 (subtract, multiply, add); ADI per line cell: forward 3 + back 2 + relax 3
+// + test 2, twice per iteration (rows and columns).
+void seedFigures() {
+  std::printf("\n== seed 000 convergence figures (linear storage, largest-change rule)\n");
+  std::printf("%-6s %-6s %-13s %10s %12s %12s %8s\n", "grid", "tol", "method", "iterations",
+              "our Mflop", "seed Mflop", "ratio");
+  const double seed_mflop[3] = {0.162, 0.927, 14.43};
+  const int sizes[3] = {16, 32, 64};
+  for (int si = 0; si < 3; ++si) {
+    const int n = sizes[si];
+    Grid<std::uint8_t> g(n, n, 1.0, 0);
+    for (int i = 0; i < n; ++i) g(i, 0) = g(i, n - 1) = g(0, i) = g(n - 1, i) = 1;
+    for (int y = n / 4; y < n / 2; ++y)
+      for (int x = n / 3; x < n / 3 + std::max(1, n / 10); ++x) g(x, y) = 1;
+    for (int y = 5 * n / 8; y < 5 * n / 8 + std::max(1, n / 10); ++y)
+      for (int x = n / 2; x < 7 * n / 8; ++x) g(x, y) = 1;
+    const Cell goal{n - 3, n - 3};
+    for (double tol : {1e-6, 1e-8}) {
+      for (Method m : {Method::kGaussSeidel, Method::kSor, Method::kAdi}) {
+        SolverOptions o;
+        o.method = m;
+        o.representation = Representation::kLinear;
+        o.stop_rule = StopRule::kMaxChange;
+        o.max_change_tolerance = tol;
+        o.initial_guess = InitialGuess::kCold;
+        o.check_every = 1;
+        o.alternate_orderings = false;
+        HarmonicSolver s(g, goal, o);
+        const SolveResult r = s.solve();
+        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kSor ? 10.0 : 10.0);
+        const double mflop = r.updates * per / 1e6;
+        std::printf("%-6s %-6.0e %-13s %10d %12.4f %12.3f %8.1fx\n",
+                    (std::to_string(n) + "^2").c_str(), tol, toString(m), r.iterations, mflop,
+                    seed_mflop[si], seed_mflop[si] / mflop);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Argsish a;
+  std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi"};
+  bool seed = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", k.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (k == "--maps") only = split(val());
+    else if (k == "--methods") methods = split(val());
+    else if (k == "--max-iterations") a.max_iterations = std::stoi(val());
+    else if (k == "--residual-tolerance") a.residual_tolerance = std::stod(val());
+    else if (k == "--reps") a.reps = std::stoi(val());
+    else if (k == "--threads") a.threads = std::stoi(val());
+    else if (k == "--samples") a.samples = std::stol(val());
+    else if (k == "--no-descent") a.descent = false;
+    else if (k == "--no-seed") seed = false;
+    else {
+      std::fprintf(stderr, "unknown option %s\n", k.c_str());
+      return 2;
+    }
+  }
+  std::printf("bench_harmonic: log storage, distance-transform guess, stop = descent certificate + "
+              "relative residual <= %g (max %d iterations), goal = widest free cell\n",
+              a.residual_tolerance, a.max_iterations);
+  const std::vector<BenchMap> maps = loadMaps(only);
+  std::printf("%-18s %-13s %9s %8s %10s %8s %10s %8s %9s %-16s %9s %9s %9s %9s\n", "map", "method",
+              "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual", "status",
+              "vd_follow", "vd_pure", "vd_discr", "tested");
+  for (const BenchMap& m : maps) {
+    double ref_ms = 0.0;
+    for (const std::string& mn : methods) {
+      const Row r = runOne(m, methodFromString(mn), a);
+      std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu",
+                  r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv,
+                  r.ms_conv, r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc,
+                  r.tested);
+      if (mn == methods.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
+      else if (ref_ms > 0 && r.it_conv > 0) std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, methods.front().c_str());
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+    const std::size_t n = m.cls.size();
+    const double gbs = triadGBs(n);
+    // a point update reads v (neighbours from cache), weight and omega, writes v: ~32 bytes
+    std::printf("%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update\n",
+                m.name.c_str(), gbs, n, 32.0 / gbs);
+  }
+  if (seed) seedFigures();
+  return 0;
+}

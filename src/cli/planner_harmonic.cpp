@@ -1,0 +1,182 @@
+// harmonic_nav_plan --planner harmonic: the harmonic potential planner (seed 000) with the
+// interpolated-gradient follower; docs/harmonic.md.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+
+namespace hn = harmonic_nav;
+namespace hh = harmonic_nav::harmonic;
+namespace cli = harmonic_nav::cli;
+
+namespace {
+
+cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
+  const cli::Args& a = ctx.args;
+  hh::SolverOptions opt;
+  hh::DescentOptions dopt;
+  try {
+    if (a.has("method")) opt.method = hh::methodFromString(a.get("method"));
+    if (a.has("representation")) opt.representation = hh::representationFromString(a.get("representation"));
+    if (a.has("boundary")) {
+      const std::string b = a.get("boundary");
+      if (b == "dirichlet") opt.boundary = hh::Boundary::kDirichlet;
+      else if (b == "neumann") opt.boundary = hh::Boundary::kNeumann;
+      else throw std::invalid_argument("--boundary must be dirichlet or neumann (got '" + b + "')");
+    }
+    if (a.has("stop-rule")) opt.stop_rule = hh::stopRuleFromString(a.get("stop-rule"));
+    if (a.has("guess")) opt.initial_guess = hh::initialGuessFromString(a.get("guess"));
+    opt.residual_tolerance = a.getDouble("residual-tolerance", opt.residual_tolerance);
+    opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
+    opt.omega = a.getDouble("omega", opt.omega);
+    opt.max_iterations = a.getInt("max-iterations", opt.max_iterations);
+    opt.threads = a.getInt("threads", opt.threads);
+    dopt.step = a.getDouble("descent-step", dopt.step);
+    if (a.has("no-fallback")) dopt.discrete_fallback = false;
+    opt.validate();
+    dopt.validate();
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
+  }
+  hh::Budget budget;
+  budget.time_ms = a.getDouble("time-budget-ms", 0.0);
+  if (budget.time_ms < 0) throw cli::UsageError("--time-budget-ms must be >= 0");
+
+  const hn::Grid<std::uint8_t>& cls = ctx.cspace.cls;
+  std::vector<hn::Cell> sinks;
+  if (opt.boundary == hh::Boundary::kNeumann) sinks.push_back(ctx.start);  // the start is the sink
+
+  hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
+  const hh::SolveResult sr = solver.solve(budget);
+  const hn::Grid<double> logu = solver.logField();
+
+  nlohmann::json& j = ctx.json;
+  j["method"] = hh::toString(opt.method);
+  j["representation"] = hh::toString(opt.representation);
+  j["boundary"] = hh::toString(opt.boundary);
+  j["stop_rule"] = hh::toString(opt.stop_rule);
+  j["initial_guess"] = hh::toString(opt.initial_guess);
+  j["solver_status"] = hh::toString(sr.status);
+  j["iterations"] = sr.total_iterations;
+  j["residual"] = std::isfinite(sr.residual) ? nlohmann::json(sr.residual) : nlohmann::json(nullptr);
+  j["max_change"] = std::isfinite(sr.max_change) ? nlohmann::json(sr.max_change) : nlohmann::json(nullptr);
+  j["omega"] = sr.omega;
+  j["unknowns"] = sr.unknowns;
+  j["unreached"] = sr.unreached;
+  j["descent_certified"] = sr.descent_certified;
+  j["solve_time_ms"] = sr.time_ms;
+
+  cli::PlanResult res;
+  res.potential = hh::potentialForDisplay(logu);
+  res.potential_log_scale = false;  // phi = -log u is already logarithmic in u
+
+  if (a.has("valid-descent")) {
+    hh::ValidDescentOptions vo;
+    const int samples = a.getInt("samples", 0);
+    if (samples < 0) throw cli::UsageError("--samples must be >= 0");
+    vo.samples = samples;
+    vo.seed = static_cast<std::uint32_t>(a.getInt("seed", 1));
+    vo.threads = 2;
+    vo.descent = dopt;
+    const hh::ValidDescentResult vd = hh::validDescent(logu, cls, ctx.goal, vo);
+    j["valid_descent_fraction"] = vd.fraction();
+    j["discrete_descent_fraction"] = vd.discreteFraction();
+    j["pure_gradient_fraction"] = vd.pureFraction();
+    j["cells_tested"] = vd.cells_tested;
+    j["valid_descent_fallback_steps"] = vd.fallback_steps;
+    j["valid_descent_time_ms"] = vd.time_ms;
+  }
+
+  if (!solver.goalValid()) {
+    res.status = "invalid_goal";
+    res.reason = "goal cell is blocked";
+    return res;
+  }
+  if (sr.status == hh::SolveStatus::kDiverged) {
+    res.status = "error";
+    res.reason = "solver diverged: " + sr.summary();
+    return res;
+  }
+  const bool neumann = opt.boundary == hh::Boundary::kNeumann;
+  if (!neumann && !solver.connected(ctx.start) && !(ctx.start == ctx.goal)) {
+    res.status = "unreachable";
+    res.reason = "start is not connected to the goal in the C-space";
+    return res;
+  }
+  // Neumann: the start is the sink (u = 0); descend from its best free 4-neighbour.
+  hh::Point2 s0{ctx.start.x + 0.5, ctx.start.y + 0.5};
+  std::vector<hh::Point2> prefix;
+  if (neumann) {
+    double best = hh::kNegInf;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = ctx.start.x + hn::kNeighbourDx[k], ny = ctx.start.y + hn::kNeighbourDy[k];
+      if (logu.inBounds(nx, ny) && logu(nx, ny) > best) {
+        best = logu(nx, ny);
+        s0 = hh::Point2{nx + 0.5, ny + 0.5};
+      }
+    }
+    if (best == hh::kNegInf) {
+      res.status = "unreachable";
+      res.reason = "start is not connected to the goal in the C-space";
+      return res;
+    }
+    prefix.push_back(hh::Point2{ctx.start.x + 0.5, ctx.start.y + 0.5});
+  }
+  hh::DescentResult d = hh::followGradient(logu, ctx.goal, s0, dopt);
+  j["descent_status"] = hh::toString(d.status);
+  j["descent_steps"] = d.steps;
+  j["fallback_steps"] = d.fallback_steps;
+  if (!d.reached()) {
+    res.status = "error";
+    res.reason = "path follower: " + d.summary() + "; solver: " + sr.summary();
+    return res;
+  }
+  std::vector<hh::Point2> pts = prefix;
+  pts.insert(pts.end(), d.points.begin(), d.points.end());
+  const hh::PathMetrics pm = hh::pathMetrics(pts, cls.resolution(), &ctx.cspace.clearance);
+  j["min_clearance_m"] = std::isfinite(pm.min_clearance_m) ? nlohmann::json(pm.min_clearance_m)
+                                                          : nlohmann::json(nullptr);
+  j["mean_clearance_m"] = pm.mean_clearance_m;
+  j["total_turning_rad"] = pm.total_turning_rad;
+  const hn::GridInfo& gi = cls.info();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    hn::Pose2D p;
+    gi.gridToWorld(pts[i].x, pts[i].y, p.x, p.y);
+    const std::size_t k = i + 1 < pts.size() ? i + 1 : i;
+    const std::size_t k0 = i + 1 < pts.size() ? i : (i > 0 ? i - 1 : i);
+    p.yaw = std::atan2(pts[k].y - pts[k0].y, pts[k].x - pts[k0].x) + gi.origin.yaw;
+    res.path.push_back(p);
+  }
+  if (!res.path.empty() && ctx.goal_has_yaw) res.path.back().yaw = ctx.goal_pose.yaw;
+  res.status = "found";
+  return res;
+}
+
+const cli::PlannerRegistrar kRegistrar({
+    "harmonic",
+    "harmonic potential (Laplace, log space), interpolated-gradient descent",
+    {
+        {"method", true, "jacobi|gauss_seidel|sor|red_black_sor|adi (default sor)"},
+        {"representation", true, "log|linear|linear_goal_low storage of u (default log)"},
+        {"boundary", true, "dirichlet|neumann at obstacles (default dirichlet; neumann: start is the sink)"},
+        {"stop-rule", true, "descent|residual|max_change (default descent)"},
+        {"guess", true, "distance_transform|summed_potential|cold initial guess (default distance_transform)"},
+        {"residual-tolerance", true, "relative (log-space) residual bound (default 1e-6)"},
+        {"max-change-tolerance", true, "the seed's largest-change tolerance on u (default 1e-6)"},
+        {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
+        {"max-iterations", true, "iteration limit (default 1000000)"},
+        {"time-budget-ms", true, "anytime: stop solving after this many ms and descend the field as it is"},
+        {"threads", true, "1|2 threads for red_black_sor (default 1)"},
+        {"descent-step", true, "follower step [cells] (default 0.4)"},
+        {"no-fallback", false, "follower without the discrete fallback (pure interpolated gradient)"},
+        {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
+        {"samples", true, "with --valid-descent: test N sampled start cells"},
+        {"seed", true, "with --samples: random seed (default 1)"},
+    },
+    runHarmonic});
+
+}  // namespace
