@@ -39,6 +39,7 @@
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

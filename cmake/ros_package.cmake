@@ -1,12 +1,15 @@
 # The catkin side of harmonic_nav: dependencies and catkin_package(), before any target.
 set(HARMONIC_NAV_ROS_COMPONENTS
   roscpp rosconsole std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs)
+  tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS} message_generation)
 
 # Services of our own (srv/): sim_base's obstacle services.
 add_service_files(DIRECTORY srv FILES AddObstacle.srv RemoveObstacle.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+
+# dynamic_reconfigure (cfg/): run-time tunables.
+generate_dynamic_reconfigure_options(cfg/StraightLine.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

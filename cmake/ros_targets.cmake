@@ -9,8 +9,8 @@ target_link_libraries(harmonic_nav_ros PUBLIC harmonic_nav_core ${catkin_LIBRARI
 if(catkin_EXPORTED_TARGETS)
   add_dependencies(harmonic_nav_ros ${catkin_EXPORTED_TARGETS})
 endif()
-# Our own services (srv/) are generated before the layer compiles.
-add_dependencies(harmonic_nav_ros ${PROJECT_NAME}_generate_messages_cpp)
+# Our own services (srv/) and dynamic_reconfigure headers (cfg/) are generated before the layer compiles.
+add_dependencies(harmonic_nav_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 file(GLOB HARMONIC_NAV_NODE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*.cpp)
 set(HARMONIC_NAV_NODES "")

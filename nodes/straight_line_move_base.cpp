@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh, pnh("~");
     harmonic_nav::control::StraightLineOptions o;
     harmonic_nav_ros::readParams(pnh, o);
-    harmonic_nav_ros::MoveBaseServer server(nh, pnh, std::make_unique<harmonic_nav_ros::StraightLineController>(o));
+    harmonic_nav_ros::MoveBaseServer server(nh, pnh, std::make_unique<harmonic_nav_ros::StraightLineController>(pnh, o));
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL_STREAM("straight_line_move_base: " << e.what());

@@ -1,5 +1,6 @@
 #include "harmonic_nav/ros/move_base_server.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,7 +15,47 @@ namespace harmonic_nav_ros {
 using harmonic_nav::Pose2D;
 using harmonic_nav::control::FollowStatus;
 
+StraightLineController::StraightLineController(ros::NodeHandle pnh,
+                                               const harmonic_nav::control::StraightLineOptions& o)
+    : follower_(o), reconfigure_(pnh) {
+  // Start the reconfigure server from the options read (the struct's defaults), so that
+  // cfg/StraightLine.cfg's defaults never apply.
+  harmonic_nav::StraightLineConfig c;
+  c.xy_goal_tolerance = o.xy_goal_tolerance;
+  c.yaw_goal_tolerance = o.yaw_goal_tolerance;
+  c.max_vel_x = o.max_vel_x;
+  c.max_vel_theta = o.max_vel_theta;
+  reconfigure_.updateConfig(c);
+  reconfigure_.setCallback([this](harmonic_nav::StraightLineConfig& config, std::uint32_t level) {
+    onReconfigure(config, level);
+  });
+}
+
+void StraightLineController::onReconfigure(harmonic_nav::StraightLineConfig& config, std::uint32_t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  harmonic_nav::control::StraightLineOptions o = follower_.options();
+  o.xy_goal_tolerance = config.xy_goal_tolerance;
+  o.yaw_goal_tolerance = config.yaw_goal_tolerance;
+  o.max_vel_x = config.max_vel_x;
+  o.max_vel_theta = config.max_vel_theta;
+  o.min_vel_theta = std::min(o.min_vel_theta, o.max_vel_theta);
+  try {
+    follower_.setOptions(o);
+    ROS_INFO_STREAM("move_base: reconfigured: xy_goal_tolerance " << o.xy_goal_tolerance << ", yaw_goal_tolerance "
+                                                                  << o.yaw_goal_tolerance << ", max_vel_x " << o.max_vel_x
+                                                                  << ", max_vel_theta " << o.max_vel_theta);
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN_STREAM("move_base: reconfigure refused: " << e.what());
+  }
+}
+
+void StraightLineController::setGoal(const Pose2D& goal) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  follower_.setGoal(goal);
+}
+
 ControlStep StraightLineController::update(const Pose2D& pose) {
+  std::lock_guard<std::mutex> lock(mutex_);
   const harmonic_nav::control::FollowCommand c = follower_.update(pose);
   ControlStep s;
   s.cmd = c.cmd;

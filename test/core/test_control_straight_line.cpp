@@ -116,3 +116,18 @@ TEST(StraightLineFollower, OptionsValidateNameTheField) {
   o.min_vel_theta = 5.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
+
+TEST(StraightLineFollower, SetOptionsValidatesAndKeepsTheGoal) {
+  StraightLineFollower f;
+  f.setGoal(Pose2D{2.0, 0.0, 0.0});
+  StraightLineOptions o;
+  o.max_vel_x = 0.05;
+  f.setOptions(o);
+  EXPECT_EQ(f.goal().x, 2.0);
+  const FollowCommand c = f.update(Pose2D{0, 0, 0});
+  EXPECT_EQ(c.status, FollowStatus::kDriving);
+  EXPECT_NEAR(c.cmd.vx, 0.05, 1e-12);
+  o.max_vel_x = -1.0;
+  EXPECT_THROW(f.setOptions(o), std::invalid_argument);
+  EXPECT_EQ(f.options().max_vel_x, 0.05);
+}

@@ -5,6 +5,7 @@ import sys
 import unittest
 
 import actionlib
+import dynamic_reconfigure.client
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
@@ -154,6 +155,26 @@ class MoveBaseTest(unittest.TestCase):
                 break
             rospy.sleep(0.1)
         self.assert_at(0.6, 0.5, math.pi)
+
+    def test_7_dynamic_reconfigure_changes_the_speed(self):
+        client = dynamic_reconfigure.client.Client('move_base', timeout=10)
+        config = client.get_configuration(timeout=10)
+        # The server starts from the parameters the node read (move_base.test), not from the
+        # cfg file's defaults (0.3 m/s, 0.1 m).
+        self.assertAlmostEqual(config['max_vel_x'], 0.4, places=9)
+        self.assertAlmostEqual(config['xy_goal_tolerance'], 0.05, places=9)
+        self.assertAlmostEqual(config['max_vel_theta'], 1.0, places=9)  # StraightLineOptions' default
+        client.update_configuration({'max_vel_x': 0.1})
+        self.place(0.5, 1.0, 0.0)
+        speeds = []
+        sub = rospy.Subscriber('/sim_base/ground_truth', Odometry, lambda m: speeds.append(m.twist.twist.linear.x))
+        self.client.send_goal(goal_at(1.3, 1.0, 0.0))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20)))
+        sub.unregister()
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED)
+        self.assertGreater(max(speeds), 0.09)
+        self.assertLessEqual(max(speeds), 0.1 + 1e-9)
+        client.update_configuration({'max_vel_x': 0.4})
 
 
 if __name__ == '__main__':

@@ -11,9 +11,12 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <actionlib/server/simple_action_server.h>
+#include <dynamic_reconfigure/server.h>
+#include <harmonic_nav/StraightLineConfig.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <ros/ros.h>
@@ -44,16 +47,22 @@ class GoalController {
   virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
 };
 
-/// The trivial straight-line follower as a GoalController (parameters: see readParams below).
+/// The trivial straight-line follower as a GoalController (parameters: see readParams below;
+/// xy_goal_tolerance, yaw_goal_tolerance, max_vel_x and max_vel_theta are also
+/// dynamic_reconfigure tunables, cfg/StraightLine.cfg, served on `pnh`).
 class StraightLineController : public GoalController {
  public:
-  explicit StraightLineController(const harmonic_nav::control::StraightLineOptions& o) : follower_(o) {}
+  StraightLineController(ros::NodeHandle pnh, const harmonic_nav::control::StraightLineOptions& o);
   std::string name() const override { return "straight_line (trivial, ignores obstacles)"; }
-  void setGoal(const harmonic_nav::Pose2D& goal) override { follower_.setGoal(goal); }
+  void setGoal(const harmonic_nav::Pose2D& goal) override;
   ControlStep update(const harmonic_nav::Pose2D& pose) override;
 
  private:
+  void onReconfigure(harmonic_nav::StraightLineConfig& config, std::uint32_t level);
+
+  std::mutex mutex_;
   harmonic_nav::control::StraightLineFollower follower_;
+  dynamic_reconfigure::Server<harmonic_nav::StraightLineConfig> reconfigure_;
 };
 
 /// xy_goal_tolerance, yaw_goal_tolerance, max_vel_x, max_vel_theta, min_vel_theta, heading_gain,

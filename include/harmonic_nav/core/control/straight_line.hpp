@@ -80,6 +80,11 @@ class StraightLineFollower {
   }
   const Pose2D& goal() const { return goal_; }
   const StraightLineOptions& options() const { return o_; }
+  /// New options (validated first; the goal and its progress are kept).
+  void setOptions(const StraightLineOptions& o) {
+    o.validate();
+    o_ = o;
+  }
 
   FollowCommand update(const Pose2D& pose) {
     FollowCommand c;
