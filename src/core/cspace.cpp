@@ -161,7 +161,6 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
                       static_cast<std::uint8_t>(d <= grow ? 1 : 0)};
   }
   const Entry* tab = table.data();
-  const double tab_n = static_cast<double>(table_n);
 
   std::uint8_t* cls = cs.cls.data().data();
   float* clear = cs.clearance.data().data();
@@ -174,30 +173,33 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   const bool keep_unknown = policy == UnknownPolicy::kUnknown;
   const std::size_t W = static_cast<std::size_t>(info.width);
   std::size_t n_blocked = 0, n_unknown = 0, n_lethal = 0;
-  squaredDistanceTransform(info, is_seed, [&](int y, const double* sq_row) {
+  const std::int64_t tab_len = static_cast<std::int64_t>(table_n);
+  squaredDistanceTransform(info, is_seed, [&](int y, const std::int64_t* sq_row) {
     const std::size_t base = static_cast<std::size_t>(y) * W;
     for (std::size_t x = 0; x < W; ++x) {
       const std::size_t i = base + x;
-      const double sq = sq_row[x];
+      const std::int64_t sq = sq_row[x];
       std::uint8_t c;
       bool blocked;
-      if (sq < tab_n) {
+      if (sq < tab_len) {
         const Entry& e = tab[static_cast<std::size_t>(sq)];
         clear[i] = e.clearance;
         c = e.cost;
         blocked = e.blocked != 0;
       } else {
-        const double d = std::sqrt(sq) * res;
+        const double d_cells = sq == edt::kNoObstacleSquared ? std::numeric_limits<double>::infinity()
+                                                             : std::sqrt(static_cast<double>(sq));
+        const double d = d_cells * res;
         clear[i] = static_cast<float>(d);
         if (reach_in_table) {  // beyond the reach of both radii
           c = cost::kFree;
           blocked = false;
         } else {
-          c = costOf(std::sqrt(sq));
+          c = costOf(d_cells);
           blocked = d <= grow;
         }
       }
-      n_lethal += sq == 0.0;
+      n_lethal += sq == 0;
       if (keep_unknown && m[i] < 0) {
         // costmap_2d keeps NO_INFORMATION unless the inflated cost reaches INSCRIBED.
         cls[i] = blocked ? cspace::kObstacle : cspace::kUnknown;

@@ -139,7 +139,7 @@ TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
   const auto inner_mask = randomMask(61, 57, 0.02, 6);
   const auto inner_obstacles = obstacleCells(inner, inner_mask);
   int nested = 0;
-  std::vector<double> sq(outer.size());
+  std::vector<std::int64_t> sq(outer.size());
   harmonic_nav::squaredDistanceTransform(
       outer,
       [&](int x, int y) {
@@ -152,7 +152,7 @@ TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
         }
         return mask[outer.index(x, y)] != 0;
       },
-      [&](int y, const double* row) {
+      [&](int y, const std::int64_t* row) {
         if (y == 7) {
           harmonic_nav::euclideanDistanceTransform(inner, [&](std::size_t i) { return inner_mask[i] != 0; });
           ++nested;
@@ -162,7 +162,7 @@ TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
   EXPECT_EQ(nested, 2);
   for (std::size_t i = 0; i < outer.size(); ++i) {
     const Cell c = outer.cellOf(i);
-    ASSERT_EQ(sq[i], static_cast<double>(bruteSquared(outer, obstacles, c.x, c.y)));
+    ASSERT_EQ(sq[i], bruteSquared(outer, obstacles, c.x, c.y));
   }
 }
 
@@ -218,11 +218,11 @@ TEST(Edt, SquaredTransformIsExactInteger) {
   const GridInfo info = makeInfo(45, 38, 1.0);
   const auto mask = randomMask(45, 38, 0.03, 99);
   const auto obstacles = obstacleCells(info, mask);
-  std::vector<double> sq(info.size(), -1.0);
+  std::vector<std::int64_t> sq(info.size(), -1);
   std::vector<int> seen(info.size(), 0);
   harmonic_nav::squaredDistanceTransform(
       info, [&](std::size_t i) { return mask[i] != 0; },
-      [&](int y, const double* row) {
+      [&](int y, const std::int64_t* row) {
         for (int x = 0; x < info.width; ++x) {
           sq[info.index(x, y)] = row[x];
           ++seen[info.index(x, y)];
@@ -231,8 +231,17 @@ TEST(Edt, SquaredTransformIsExactInteger) {
   for (std::size_t i = 0; i < info.size(); ++i) {
     const Cell c = info.cellOf(i);
     ASSERT_EQ(seen[i], 1) << "sink called once per row";
-    ASSERT_EQ(sq[i], static_cast<double>(bruteSquared(info, obstacles, c.x, c.y)));
+    ASSERT_EQ(sq[i], bruteSquared(info, obstacles, c.x, c.y));
   }
+  // No obstacle: every squared distance is edt::kNoObstacleSquared.
+  std::size_t rows = 0;
+  harmonic_nav::squaredDistanceTransform(
+      info, [](std::size_t) { return false; },
+      [&](int, const std::int64_t* row) {
+        ++rows;
+        for (int x = 0; x < info.width; ++x) ASSERT_EQ(row[x], harmonic_nav::edt::kNoObstacleSquared);
+      });
+  EXPECT_EQ(rows, static_cast<std::size_t>(info.height));
 }
 
 TEST(Edt, OccupancyGridOverloadUsesThreshold) {

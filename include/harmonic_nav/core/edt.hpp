@@ -22,11 +22,11 @@
 // every row: the lower envelope of the parabolas (x - q)^2 + g(q)^2 over the columns q with an
 // obstacle in their column (FH's algorithm DT(f) with the intersection s of two parabolas),
 // then a left-to-right read-out. Intersections are compared exactly by integer
-// cross-multiplication (no division, no rounding). Line buffers are allocated once per call.
+// cross-multiplication (no division, no rounding). Buffers are reused between calls.
 //
 // The lower-level squaredDistanceTransform() hands each row of exact squared distances in
-// cells^2 to a sink instead of storing them, so that callers (the C-space builder) can turn
-// them into whatever they need in the same pass.
+// cells^2 (int64) to a sink instead of storing them, so that callers (the C-space builder) can
+// turn them into whatever they need in the same pass.
 #pragma once
 
 #include <algorithm>
@@ -48,6 +48,8 @@ namespace harmonic_nav {
 namespace edt {
 /// `nearest` value of a cell when the grid has no obstacle.
 constexpr std::int32_t kNoObstacle = -1;
+/// Squared distance handed to a row sink when the grid has no obstacle.
+constexpr std::int64_t kNoObstacleSquared = std::numeric_limits<std::int64_t>::max();
 /// Largest width or height accepted: squared cell distances then fit exactly in an int32 and
 /// a double, and every row-major index in an int32.
 constexpr int kMaxSide = 32768;
@@ -71,7 +73,7 @@ inline bool callObstacle(IsObstacle& f, std::size_t idx, int x, int y) {
 /// Line and column buffers of squaredDistanceTransform, reused between calls of one thread.
 struct Workspace {
   std::vector<std::int32_t> g;
-  std::vector<double> out;
+  std::vector<std::int64_t> out;
   std::vector<int> v;
   std::vector<std::int64_t> F, zn, zd;
   std::vector<std::uint8_t> mask;
@@ -120,9 +122,9 @@ inline void checkInfo(const GridInfo& info) {
 
 /// The exact squared Euclidean distance transform in cells^2.
 ///
-/// Calls `row_sink(int y, const double* squared)` once for every row y = 0 .. height-1, in
-/// that order; squared[x] (x = 0 .. width-1) is the exact integer dx^2 + dy^2 from cell (x, y)
-/// to its nearest obstacle cell (0 on obstacles), or +infinity when the grid has no obstacle.
+/// Calls `row_sink(int y, const std::int64_t* squared)` once for every row y = 0 .. height-1,
+/// in that order; squared[x] (x = 0 .. width-1) is the exact dx^2 + dy^2 from cell (x, y) to its
+/// nearest obstacle cell (0 on obstacles), or edt::kNoObstacleSquared when the grid has none.
 /// The buffer is only valid during the call. When `nearest` is not null it is resized to the
 /// grid's frame and receives the row-major index of a nearest obstacle cell (edt::kNoObstacle
 /// when there is none); row y of it is complete when row_sink is called for row y.
@@ -149,7 +151,7 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
     ws.zn.resize(W);
     ws.zd.resize(W);
   }
-  double* out = ws.out.data();
+  std::int64_t* out = ws.out.data();
 
   // Pass 1, columns: g(x, y) = |y - y'| to the nearest obstacle (x, y') of column x, or a value
   // >= kBig when column x has none. Forward scan (rows upwards) then backward scan, each row
@@ -173,8 +175,8 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
     }
   }
   if (!any_obstacle) {
-    std::fill(out, out + W, std::numeric_limits<double>::infinity());
-    for (int y = 0; y < h; ++y) row_sink(y, static_cast<const double*>(out));
+    std::fill(out, out + W, edt::kNoObstacleSquared);
+    for (int y = 0; y < h; ++y) row_sink(y, static_cast<const std::int64_t*>(out));
     return;
   }
   for (int y = h - 2; y >= 0; --y) {
@@ -235,7 +237,7 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
       const int q = v[static_cast<std::size_t>(j)];
       const std::int64_t ddx = x - q;
       const std::int64_t gq = row[q];
-      out[static_cast<std::size_t>(x)] = static_cast<double>(ddx * ddx + gq * gq);
+      out[static_cast<std::size_t>(x)] = ddx * ddx + gq * gq;
       if (nearest != nullptr) {
         // The nearest obstacle of column q seen from row y lies at row y - g or y + g.
         const int gy = row[q];
@@ -247,7 +249,7 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
             static_cast<std::int32_t>(static_cast<std::size_t>(ny) * W + static_cast<std::size_t>(q));
       }
     }
-    row_sink(y, static_cast<const double*>(out));
+    row_sink(y, static_cast<const std::int64_t*>(out));
   }
 }
 
@@ -271,14 +273,17 @@ Grid<float> euclideanDistanceTransform(const GridInfo& info, IsObstacle&& is_obs
   for (std::size_t i = 0; i < table_n; ++i)
     table[i] = static_cast<float>(std::sqrt(static_cast<double>(i)) * res);
   const float* tab = table.data();
-  const double tab_n = static_cast<double>(table_n);
+  const std::int64_t tab_n = static_cast<std::int64_t>(table_n);
   squaredDistanceTransform(
       info, std::forward<IsObstacle>(is_obstacle),
-      [d, res, W, tab, tab_n](int y, const double* sq) {
+      [d, res, W, tab, tab_n](int y, const std::int64_t* sq) {
         float* row = d + static_cast<std::size_t>(y) * W;
         for (std::size_t x = 0; x < W; ++x) {
-          const double s = sq[x];
-          row[x] = s < tab_n ? tab[static_cast<std::size_t>(s)] : static_cast<float>(std::sqrt(s) * res);
+          const std::int64_t s = sq[x];
+          row[x] = s < tab_n ? tab[static_cast<std::size_t>(s)]
+                   : s == edt::kNoObstacleSquared
+                       ? std::numeric_limits<float>::infinity()
+                       : static_cast<float>(std::sqrt(static_cast<double>(s)) * res);
         }
       },
       nearest);
