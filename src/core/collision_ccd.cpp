@@ -45,50 +45,69 @@ std::string Penetration::summary() const {
 namespace {
 
 struct Prism {
-  const Shape* shape;
-  Transform2D T;
-  Vec2 centre;
-  double h;
+  double c, s, tx, ty;  // rotation and translation
+  const Vec2* v;        // core vertices (body frame)
+  std::size_t n;
+  double r;             // radius swept around the core
+  double h;             // prism half height
+  double cx, cy;        // a point inside (world)
 };
 
 void prismSupport(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  // Shape::support written out in scalars (this is libccd's inner loop).
   const Prism& p = *static_cast<const Prism*>(obj);
-  const Vec2 d(dir->v[0], dir->v[1]);
-  const Vec2 q = p.T.apply(p.shape->support(p.T.inverseRotate(d)));
-  out->v[0] = q.x();
-  out->v[1] = q.y();
+  const double lx = p.c * dir->v[0] + p.s * dir->v[1], ly = -p.s * dir->v[0] + p.c * dir->v[1];
+  std::size_t best = 0;
+  double bd = p.v[0].x() * lx + p.v[0].y() * ly;
+  for (std::size_t i = 1; i < p.n; ++i) {
+    const double d = p.v[i].x() * lx + p.v[i].y() * ly;
+    if (d > bd) bd = d, best = i;
+  }
+  double qx = p.v[best].x(), qy = p.v[best].y();
+  if (p.r > 0.0) {
+    const double len = std::sqrt(lx * lx + ly * ly);
+    if (len > 0.0) qx += p.r * lx / len, qy += p.r * ly / len;
+  }
+  out->v[0] = p.c * qx - p.s * qy + p.tx;
+  out->v[1] = p.s * qx + p.c * qy + p.ty;
   out->v[2] = dir->v[2] >= 0.0 ? p.h : -p.h;  // h differs between A and B (see makePrisms)
 }
 
 void prismCentre(const void* obj, ccd_vec3_t* out) {
   const Prism& p = *static_cast<const Prism*>(obj);
-  out->v[0] = p.centre.x();
-  out->v[1] = p.centre.y();
+  out->v[0] = p.cx;
+  out->v[1] = p.cy;
   out->v[2] = 0.0;
 }
 
-Vec2 coreCentre(const Shape& s) {
-  Vec2 c = Vec2::Zero();
-  for (const Vec2& v : s.core()) c += v;
-  return c / static_cast<double>(s.core().size());
+void checkPlaced(const PlacedShape& s, const char* which) {
+  if (s.shape() == nullptr) throw std::invalid_argument(std::string("collision query: shape ") + which + " is null");
+  if (!s.finite()) validatePose(s.pose(), std::string("collision query: pose of shape ") + which);
+}
+
+void fillPrism(const PlacedShape& a, double h, Prism& p) {
+  const Transform2D& T = a.transform();
+  p.c = T.c;
+  p.s = T.s;
+  p.tx = T.t.x();
+  p.ty = T.t.y();
+  p.v = a.coreData();
+  p.n = a.coreSize();
+  p.r = a.radius();
+  p.h = h;
+  p.cx = a.worldCentre().x();
+  p.cy = a.worldCentre().y();
 }
 
 void makePrisms(const PlacedShape& a, const PlacedShape& b, Prism& pa, Prism& pb) {
-  if (a.shape == nullptr || b.shape == nullptr) throw std::invalid_argument("collision query: shape is null");
-  validatePose(a.pose, "collision query: pose of shape A");
-  validatePose(b.pose, "collision query: pose of shape B");
+  checkPlaced(a, "A");
+  checkPlaced(b, "B");
   // A spans z in [-h, h] and B in [-h/2, h/2]: with equal heights every support point taken
   // with dir.z == 0 would lie at z = 0, the origin's level, and EPA then stops on a face
   // through the origin (depth 0, "touching"). The z penetration, 1.5 h, exceeds any planar one.
-  const double h = 2.0 * (a.shape->boundingRadius() + b.shape->boundingRadius()) + 1.0;
-  pa.shape = a.shape;
-  pa.T = Transform2D(a.pose);
-  pa.centre = pa.T.apply(coreCentre(*a.shape));
-  pa.h = h;
-  pb.shape = b.shape;
-  pb.T = Transform2D(b.pose);
-  pb.centre = pb.T.apply(coreCentre(*b.shape));
-  pb.h = 0.5 * h;
+  const double h = 2.0 * (a.boundingRadius() + b.boundingRadius()) + 1.0;
+  fillPrism(a, h, pa);
+  fillPrism(b, 0.5 * h, pb);
 }
 
 void initCcd(ccd_t& ccd, const CcdOptions& o) {
@@ -103,30 +122,31 @@ void initCcd(ccd_t& ccd, const CcdOptions& o) {
   ccd.dist_tolerance = o.dist_tolerance;
 }
 
+CollisionStatus intersectWith(const PlacedShape& a, const PlacedShape& b, const ccd_t& ccd, Algorithm algorithm) {
+  Prism pa, pb;
+  makePrisms(a, b, pa, pb);
+  const int hit = algorithm == Algorithm::kGJK ? ccdGJKIntersect(&pa, &pb, &ccd) : ccdMPRIntersect(&pa, &pb, &ccd);
+  return hit ? CollisionStatus::kIntersecting : CollisionStatus::kSeparated;
+}
+
+// libccd's settings for the default options, built once at load time (no per-query setup).
+const ccd_t kDefaultCcd = [] {
+  ccd_t c;
+  initCcd(c, CcdOptions());
+  return c;
+}();
+
 }  // namespace
 
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options) {
   options.validate();
-  Prism pa, pb;
-  makePrisms(a, b, pa, pb);
   ccd_t ccd;
   initCcd(ccd, options);
-  const int hit = options.algorithm == Algorithm::kGJK ? ccdGJKIntersect(&pa, &pb, &ccd) : ccdMPRIntersect(&pa, &pb, &ccd);
-  return hit ? CollisionStatus::kIntersecting : CollisionStatus::kSeparated;
+  return intersectWith(a, b, ccd, options.algorithm);
 }
 
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, Algorithm algorithm) {
-  static const CcdOptions gjk = [] {
-    CcdOptions o;
-    o.algorithm = Algorithm::kGJK;
-    return o;
-  }();
-  static const CcdOptions mpr = [] {
-    CcdOptions o;
-    o.algorithm = Algorithm::kMPR;
-    return o;
-  }();
-  return intersect(a, b, algorithm == Algorithm::kGJK ? gjk : mpr);
+  return intersectWith(a, b, kDefaultCcd, algorithm);
 }
 
 Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options) {

@@ -182,9 +182,9 @@ Gjk runGjk(const Pair& P, const DistanceOptions& options) {
 }
 
 void checkQuery(const PlacedShape& A, const PlacedShape& B, const char* what) {
-  if (A.shape == nullptr || B.shape == nullptr) throw std::invalid_argument(std::string(what) + ": shape is null");
-  validatePose(A.pose, std::string(what) + ": pose of shape A");
-  validatePose(B.pose, std::string(what) + ": pose of shape B");
+  if (A.shape() == nullptr || B.shape() == nullptr) throw std::invalid_argument(std::string(what) + ": shape is null");
+  if (!A.finite()) validatePose(A.pose(), std::string(what) + ": pose of shape A");
+  if (!B.finite()) validatePose(B.pose(), std::string(what) + ": pose of shape B");
 }
 
 }  // namespace
@@ -192,9 +192,9 @@ void checkQuery(const PlacedShape& A, const PlacedShape& B, const char* what) {
 Separation distance(const PlacedShape& A, const PlacedShape& B, const DistanceOptions& options) {
   options.validate();
   checkQuery(A, B, "distance query");
-  const Shape& sa = *A.shape;
-  const Shape& sb = *B.shape;
-  const Pair P{sa, sb, Transform2D(A.pose), Transform2D(B.pose)};
+  const Shape& sa = *A.shape();
+  const Shape& sb = *B.shape();
+  const Pair P{sa, sb, A.transform(), B.transform()};
   const Gjk g = runGjk(P, options);
   Separation out;
   out.iterations = g.iterations;
@@ -222,9 +222,9 @@ Separation distance(const PlacedShape& A, const PlacedShape& B, const DistanceOp
 Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B, const DistanceOptions& options) {
   options.validate();
   checkQuery(A, B, "penetration query");
-  const Shape& sa = *A.shape;
-  const Shape& sb = *B.shape;
-  const Pair P{sa, sb, Transform2D(A.pose), Transform2D(B.pose)};
+  const Shape& sa = *A.shape();
+  const Shape& sb = *B.shape();
+  const Pair P{sa, sb, A.transform(), B.transform()};
   const Gjk g = runGjk(P, options);
   const double rsum = sa.radius() + sb.radius();
   Penetration out;

@@ -92,7 +92,7 @@ Penetration penetrationEpa2D(const PlacedShape& a, const PlacedShape& b, const D
 Separation distance(const PlacedShape& a, const PlacedShape& b, const DistanceOptions& options = DistanceOptions());
 
 /// Convenience: the world-frame support point of a placed shape along d.
-inline Vec2 support(const PlacedShape& s, const Vec2& d) { return support(*s.shape, Transform2D(s.pose), d); }
+inline Vec2 support(const PlacedShape& s, const Vec2& d) { return support(*s.shape(), s.transform(), d); }
 
 }  // namespace collision
 }  // namespace harmonic_nav

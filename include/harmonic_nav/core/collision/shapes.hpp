@@ -255,6 +255,8 @@ class Shape {
   double radius() const { return radius_; }
   /// Radius of the smallest origin-centred disc holding the shape (for broad-phase culling).
   double boundingRadius() const { return bounding_; }
+  /// Mean of the core's vertices: a point inside the shape (MPR's interior point).
+  const Vec2& coreCentre() const { return centre_; }
 
   /// Support point in the body frame: the point of the shape furthest along d (d != 0).
   Vec2 support(const Vec2& d) const {
@@ -302,21 +304,55 @@ class Shape {
  private:
   Shape(ShapeKind k, std::vector<Vec2> core, double radius) : kind_(k), core_(std::move(core)), radius_(radius) {
     bounding_ = 0.0;
-    for (const Vec2& p : core_) bounding_ = std::max(bounding_, p.norm());
+    centre_ = Vec2::Zero();
+    for (const Vec2& p : core_) bounding_ = std::max(bounding_, p.norm()), centre_ += p;
     bounding_ += radius_;
+    centre_ /= static_cast<double>(core_.size());
   }
   ShapeKind kind_;
   std::vector<Vec2> core_;
   double radius_ = 0.0;
   double bounding_ = 0.0;
+  Vec2 centre_ = Vec2::Zero();
 };
 
-/// A shape placed in the world.
-struct PlacedShape {
-  const Shape* shape = nullptr;
-  Pose2D pose;
+/// A shape placed in the world: a reference to the shape (which must outlive it) and a pose,
+/// with the pose's rotation precomputed so that repeated queries do not pay for cos/sin. A
+/// non-finite pose is accepted here and rejected by every query, naming the shape.
+class PlacedShape {
+ public:
   PlacedShape() = default;
-  PlacedShape(const Shape& s, const Pose2D& p) : shape(&s), pose(p) {}
+  PlacedShape(const Shape& s, const Pose2D& p)
+      : shape_(&s),
+        pose_(p),
+        T_(p),
+        centre_(T_.apply(s.coreCentre())),
+        core_(s.core().data()),
+        n_(s.core().size()),
+        radius_(s.radius()),
+        bounding_(s.boundingRadius()),
+        finite_(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw)) {}
+  const Shape* shape() const { return shape_; }
+  const Pose2D& pose() const { return pose_; }
+  const Transform2D& transform() const { return T_; }
+  bool finite() const { return finite_; }
+  /// Cached from the shape, so that a query reads this object and the vertices only.
+  const Vec2& worldCentre() const { return centre_; }
+  const Vec2* coreData() const { return core_; }
+  std::size_t coreSize() const { return n_; }
+  double radius() const { return radius_; }
+  double boundingRadius() const { return bounding_; }
+
+ private:
+  const Shape* shape_ = nullptr;
+  Pose2D pose_;
+  Transform2D T_;
+  Vec2 centre_ = Vec2::Zero();
+  const Vec2* core_ = nullptr;
+  std::size_t n_ = 0;
+  double radius_ = 0.0;
+  double bounding_ = 0.0;
+  bool finite_ = true;
 };
 
 /// Support point of a placed shape in world coordinates along world direction d.
