@@ -202,18 +202,25 @@ bool Scenario::lengthMatches(double length) const {
   if (!std::isfinite(length) || !std::isfinite(optimal_length)) return false;
   const double v = std::fabs(optimal_length);
   const int d = std::max(0, std::min(decimals, 300));
-  double unit = std::pow(10.0, -d);  // the last printed digit
-  if (v > 0.0) {
-    // Older files print with %g, 6 significant digits, trailing zeros dropped ("2", "3892.6"):
-    // a number showing fewer than 6 significant digits is good to the 6th.
-    const int exponent = static_cast<int>(std::floor(std::log10(v)));
-    const int significant = d + exponent + 1;
-    if (significant < 6) unit = std::pow(10.0, exponent - 5);
+  double tol = 0.0;
+  if (d >= 8) {
+    // Newer files: fixed 8 decimals. Half a unit of the last digit, or 1e-6 relative.
+    tol = std::max(0.5 * std::pow(10.0, -d), 1e-6 * v);
+  } else {
+    // Older files: %g with 6 significant digits (trailing zeros dropped: "2", "3892.6"), from
+    // lengths summed in single precision: values on a rounding tie come out one unit low
+    // (den520d line 588 prints 235.764 for 235.764502 = 100 + 96 sqrt 2). Hence 0.005
+    // absolute, as ../shared/maps/SOURCES.md says, or half a unit of the 6th significant
+    // digit for lengths of 10,000 and more, or 1e-6 relative.
+    double unit = std::pow(10.0, -d);
+    if (v > 0.0) {
+      const int exponent = static_cast<int>(std::floor(std::log10(v)));
+      if (d + exponent + 1 < 6) unit = std::pow(10.0, exponent - 5);
+    }
+    tol = std::max({0.005, 0.5 * unit, 1e-6 * v});
   }
-  // Half a unit of that digit (0.005 for "3836.26", 5e-6 for "5.65685", 5e-9 for 8 decimals),
-  // or 1e-6 relative, whichever is larger; a hair more for the double rounding of both.
-  const double tol = std::max(0.5 * unit, 1e-6 * v) * (1.0 + 1e-9) + 1e-12;
-  return std::fabs(length - optimal_length) <= tol;
+  // a hair more for the double rounding of both numbers
+  return std::fabs(length - optimal_length) <= tol * (1.0 + 1e-9) + 1e-12;
 }
 
 ScenarioFile parseScenarios(const std::string& text, const std::string& name, const MovingAiMap* map) {

@@ -175,13 +175,21 @@ TEST(MovingAi, FirstAndLastScenarioFieldsOfEachFile) {
 }
 
 TEST(MovingAi, OptimalLengthsMatchIndependentDijkstra) {
-  // About 12 problems per map spread over all buckets (every k-th line).
+  // About 12 problems per map spread over all buckets (every k-th line), and the rounding-tie
+  // lines of the older files (den520d 588, 641, 686; 32room_000 645, 743, 765), whose printed
+  // length is 0.0005 below the true one.
   for (const MapCase& c : kMaps) {
     SCOPED_TRACE(c.name);
     const hn::MovingAiMap m = hn::loadMovingAiMap(kData + "/" + c.name + ".map");
     const hn::ScenarioFile f = hn::loadScenarios(kData + "/" + c.name + ".map.scen", &m);
     const std::size_t step = f.scenarios.size() / 12;
-    for (std::size_t i = 0; i < f.scenarios.size(); i += step) {
+    std::vector<std::size_t> pick;
+    for (std::size_t i = 0; i < f.scenarios.size(); i += step) pick.push_back(i);
+    const std::vector<int> ties = std::string(c.name) == "den520d"      ? std::vector<int>{588, 641, 686}
+                                  : std::string(c.name) == "32room_000" ? std::vector<int>{645, 743, 765}
+                                                                         : std::vector<int>{};
+    for (int line : ties) pick.push_back(static_cast<std::size_t>(line - 2));  // line 2 is scenario 0
+    for (const std::size_t i : pick) {
       const hn::Scenario& s = f.scenarios[i];
       const double d = octileDijkstra(m.rows, s.start_x, s.start_y, s.goal_x, s.goal_y);
       EXPECT_TRUE(s.lengthMatches(d)) << "line " << s.line << ": file " << s.optimal_length
@@ -201,10 +209,24 @@ TEST(MovingAi, LengthToleranceFollowsPrintedDigits) {
   EXPECT_TRUE(s.lengthMatches(3836.2551));
   EXPECT_FALSE(s.lengthMatches(3836.2651));
   EXPECT_FALSE(s.lengthMatches(3836.25));
-  s.optimal_length = 5.65685;  // 5 decimals: 4 sqrt(2) = 5.656854...
+  s.optimal_length = 5.65685;  // older, 5 decimals: 4 sqrt(2) = 5.656854...; 0.005 absolute
   s.decimals = 5;
   EXPECT_TRUE(s.lengthMatches(4 * std::sqrt(2.0)));
-  EXPECT_FALSE(s.lengthMatches(5.65690));
+  EXPECT_TRUE(s.lengthMatches(5.6618));
+  EXPECT_FALSE(s.lengthMatches(5.6620));
+  s.optimal_length = 235.764;  // den520d line 588: the true length 100 + 96 sqrt 2 = 235.764502
+  s.decimals = 3;
+  EXPECT_TRUE(s.lengthMatches(100 + 96 * std::sqrt(2.0)));
+  EXPECT_FALSE(s.lengthMatches(235.770));
+  s.optimal_length = 2;  // older file's "%g" of 2.00000
+  s.decimals = 0;
+  EXPECT_TRUE(s.lengthMatches(2.004));
+  EXPECT_FALSE(s.lengthMatches(2.006));
+  EXPECT_FALSE(s.lengthMatches(1 + std::sqrt(2.0) - 0.5));
+  s.optimal_length = 12345.6;  // older, >= 10,000: half a unit of the 6th digit = 0.05
+  s.decimals = 1;
+  EXPECT_TRUE(s.lengthMatches(12345.64));
+  EXPECT_FALSE(s.lengthMatches(12345.66));
   s.optimal_length = 1.0;  // newer file, 8 decimals: 1e-6 relative
   s.decimals = 8;
   EXPECT_TRUE(s.lengthMatches(1.0000009));
@@ -213,14 +235,6 @@ TEST(MovingAi, LengthToleranceFollowsPrintedDigits) {
   EXPECT_TRUE(s.lengthMatches(755.9115));
   EXPECT_FALSE(s.lengthMatches(755.9120));
   EXPECT_FALSE(s.lengthMatches(std::nan("")));
-  s.optimal_length = 2;  // older file's "%g" of 2.00000: good to 5e-6, not to half a unit
-  s.decimals = 0;
-  EXPECT_TRUE(s.lengthMatches(2.000004));
-  EXPECT_FALSE(s.lengthMatches(2.00001));
-  s.optimal_length = 3892.6;  // "3892.6" stands for 3892.60
-  s.decimals = 1;
-  EXPECT_TRUE(s.lengthMatches(3892.604));
-  EXPECT_FALSE(s.lengthMatches(3892.61));
   EXPECT_FALSE(s.lengthMatches(std::numeric_limits<double>::infinity()));
 }
 

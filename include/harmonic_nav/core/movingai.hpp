@@ -45,11 +45,12 @@ struct Scenario {
 
   Cell startCell() const { return Cell{start_x, map_height - 1 - start_y}; }
   Cell goalCell() const { return Cell{goal_x, map_height - 1 - goal_y}; }
-  /// Whether `length` equals the optimal length within the file's own precision: half a unit
-  /// of the last significant digit, counting at least 6 significant digits (the older files
-  /// print with %g, so "2" means 2.00000 and "3892.6" 3892.60), or 1e-6 relative, whichever
-  /// is larger. Older files: 0.005 for "3836.26", 5e-6 for "5.65685"; newer (8 decimals): 1e-6
-  /// relative.
+  /// Whether `length` equals the optimal length within the file's own precision. Newer files
+  /// (8 decimals): half a unit of the last digit or 1e-6 relative, whichever is larger.
+  /// Older files (%g, about 6 significant digits): 0.005 absolute, or half a unit of the 6th
+  /// significant digit (lengths >= 10,000), or 1e-6 relative -- their lengths were summed in
+  /// single precision, so a value on a rounding tie may print one unit low (den520d: 235.764
+  /// for 235.764502), which a half-unit tolerance would wrongly reject.
   bool lengthMatches(double length) const;
 };
 
