@@ -1,0 +1,91 @@
+// The valid-descent fraction on real maps at full size (ROS maps after C-space inflation with a
+// 0.2 m robot radius, MovingAI maps as they are): 1.0 for the follower and for the discrete
+// descent. Small maps exhaustively, large ones on sampled start cells; the exhaustive figures
+// for every map come from bench_harmonic (docs/harmonic.md).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/movingai.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::harmonic;
+
+namespace {
+
+Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
+  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
+  CSpaceOptions o;
+  o.robot_radius = 0.2;
+  return buildCSpace(lm.grid, o).cls;
+}
+
+Grid<std::uint8_t> movingAi(const std::string& name) {
+  const MovingAiMap m = loadMovingAiMap(std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name);
+  Grid<std::uint8_t> cls(m.grid.info(), 0);
+  for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = m.grid[i] != 0 ? 1 : 0;
+  return cls;
+}
+
+// The free cell of largest clearance (deep in the main free region).
+Cell widest(const Grid<std::uint8_t>& cls) {
+  const Grid<float> c = chamferClearance(cls);
+  Cell best{0, 0};
+  float bv = -1;
+  for (int y = 0; y < cls.height(); ++y)
+    for (int x = 0; x < cls.width(); ++x)
+      if (!cls(x, y) && c(x, y) > bv) {
+        bv = c(x, y);
+        best = Cell{x, y};
+      }
+  return best;
+}
+
+void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, double residual,
+                       std::size_t min_connected) {
+  SolverOptions o;  // SOR, log storage, distance-transform guess, descent rule
+  o.residual_tolerance = residual;
+  o.max_iterations = 4000;
+  HarmonicSolver s(cls, goal, o);
+  const SolveResult r = s.solve();
+  ASSERT_TRUE(r.converged()) << r.summary();
+  ASSERT_TRUE(r.descent_certified);
+  ASSERT_GE(s.unknowns(), min_connected);
+  ValidDescentOptions vo;
+  vo.samples = samples;
+  vo.threads = 2;
+  const ValidDescentResult vd = validDescent(s.logField(), cls, goal, vo);
+  EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
+  EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
+  RecordProperty("valid_descent", vd.summary());
+  std::printf("  %s\n  %s\n", r.summary().c_str(), vd.summary().c_str());
+}
+
+}  // namespace
+
+TEST(HarmonicMaps, LseArenaExhaustive) {
+  const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
+  expectFullDescent(cls, widest(cls), 0, 1e-6, 2000);
+}
+
+TEST(HarmonicMaps, Turtlebot3WorldExhaustive) {
+  const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
+  expectFullDescent(cls, widest(cls), 0, 1e-6, 5000);
+}
+
+// den520d (a Dragon Age map, 256x257) at full size; sampled start cells.
+TEST(HarmonicMaps, Den520dFullSizeSampled) {
+  const Grid<std::uint8_t> cls = movingAi("den520d.map");
+  expectFullDescent(cls, widest(cls), 3000, 1e-3, 20000);
+}
+
+// A MovingAI maze at full size (512x512, 4-cell corridors): u falls to about e^-1000 at the far
+// end, beyond double's range, so only the log storage can carry it; sampled start cells.
+TEST(HarmonicMaps, Maze512FullSizeSampled) {
+  const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
+  expectFullDescent(cls, widest(cls), 1500, 1e-2, 100000);
+}
