@@ -2,8 +2,15 @@
 // Minkowski-point test, and seeded random-walk scenarios on a synthetic and a real map.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <queue>
+#include <sstream>
 #include <random>
 #include <string>
 
@@ -257,4 +264,76 @@ TEST(DynamicPlanner, BadInput) {
   const DynamicPlanner p(boxed, Shape::disc(0.3), Cell{8, 8}, octileDijkstra);
   EXPECT_EQ(p.step(Cell{4, 4}, {}).action, StepAction::kUnreachable);
   EXPECT_EQ(p.step(Cell{8, 8}, {}).action, StepAction::kAtGoal);
+}
+
+// ---- The tool harmonic_nav_dynamic, as a user runs it ------------------------------------------
+// Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives); skipped when
+// it has not been built.
+namespace {
+
+std::string toolPath() {
+  const char* env = std::getenv("HARMONIC_NAV_CLI");
+#ifdef HARMONIC_NAV_CLI_PATH
+  std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
+#else
+  std::string cli = env ? env : "";
+#endif
+  const auto slash = cli.rfind('/');
+  return slash == std::string::npos ? std::string() : cli.substr(0, slash) + "/harmonic_nav_dynamic";
+}
+
+int runTool(const std::string& args, std::string& out, std::string& err) {
+  const std::string base = ::testing::TempDir() + "hn_dyn_" + std::to_string(::getpid()) + "_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const int status = std::system((toolPath() + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  out = slurp(base + ".out");
+  err = slurp(base + ".err");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
+  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
+    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
+  std::string out, err;
+  EXPECT_EQ(runTool("", out, err), 2);
+  EXPECT_NE(err.find("--map is required"), std::string::npos) << err;
+  const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
+  EXPECT_EQ(runTool("--map " + map + " --json - --robot hexagon", out, err), 2);
+  EXPECT_NE(err.find("--robot: expected triangle, square or disc"), std::string::npos) << err;
+  EXPECT_EQ(runTool("--map " + map + " --json - --obstacles many", out, err), 2);
+  EXPECT_EQ(runTool("--map " + map + " --frobnicate 1 --json -", out, err), 2);
+  EXPECT_NE(err.find("unknown option --frobnicate"), std::string::npos) << err;
+  EXPECT_EQ(runTool("--map /nonexistent/map.yaml --json -", out, err), 1);
+}
+
+TEST(DynamicTool, TurtlebotWorldRunReachesWithoutCollisions) {
+  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
+    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
+  const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
+  const std::string png = ::testing::TempDir() + "hn_dyn_" + std::to_string(::getpid());
+  for (const char* robot : {"triangle", "square", "disc"}) {
+    std::string out, err;
+    const int code = runTool("--map " + map + " --robot " + robot + " --obstacles 4 --seed 2 --out " + png + " --json -", out, err);
+    ASSERT_EQ(code, 0) << robot << ": " << err << out;
+    const nlohmann::json j = nlohmann::json::parse(out);
+    EXPECT_TRUE(j["reached"].get<bool>()) << j.dump();
+    EXPECT_EQ(j["collisions"].get<int>(), 0) << j.dump();
+    EXPECT_EQ(j["obstacles"].get<int>(), 4);
+    EXPECT_GT(j["min_clearance_m"].get<double>(), 0.0);
+    EXPECT_EQ(j["steps"].get<int>(), j["moves"].get<int>() + j["waits"].get<int>());
+    EXPECT_GE(j["path_length_m"].get<double>() + 1e-9, j["static_path_length_m"].get<double>());
+    std::ifstream f(png + ".png", std::ios::binary);
+    char sig[8] = {};
+    f.read(sig, 8);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  }
+  std::remove((png + ".png").c_str());
 }
