@@ -117,7 +117,9 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       HARMONIC_NAV_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data"
       HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps"
       HARMONIC_NAV_CLI_PATH="$<TARGET_FILE:harmonic_nav_plan>")
-    add_dependencies(${name} harmonic_nav_plan)
+    if(name STREQUAL "test_cli")
+      add_dependencies(${name} harmonic_nav_plan)  # runs the CLI
+    endif()
     gtest_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "HARMONIC_NAV_CLI=$<TARGET_FILE:harmonic_nav_plan>")
   endforeach()
