@@ -2,6 +2,7 @@
 //
 //   bench_harmonic [--maps NAME,NAME] [--methods gauss_seidel,sor,...] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
+//                  [--no-descent] [--windows]
 //
 // Per map (ROS maps of maps/ after C-space inflation with a 0.2 m robot radius; the MovingAI
 // maps of test/data/movingai as they are; goal: the free cell of largest clearance) and method:
@@ -159,8 +160,19 @@ Row runOne(const BenchMap& m, Method method, const Argsish& a) {
     HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
     double solve_ms = now_ms() - t0;
     row.unknowns = s.unknowns();
-    // iterate in chunks of check_every, noting when the certificate first holds
+    // iterate in chunks of check_every, noting when the certificate first holds (it may hold
+    // for the initial guess itself: iteration 0)
     bool certified = false;
+    {
+      const double t2 = now_ms();
+      const SolveResult e = s.evaluate();
+      solve_ms += now_ms() - t2;
+      if (e.descent_certified && e.unreached == 0) {
+        certified = true;
+        row.it_cert = 0;
+        cert_ms.push_back(solve_ms);
+      }
+    }
     double updates = 0.0;
     double iter_ms = 0.0;
     SolveResult r;
@@ -255,12 +267,58 @@ void seedFigures() {
   }
 }
 
+// The local window of the planner node: crops of a map (128^2, 256^2) around its widest cell,
+// converged from the guess, then re-solved warm after one cell is blocked; against the 50 ms
+// period of a 20 Hz controller. Median of `reps`.
+void localWindows(const std::vector<BenchMap>& maps, int reps) {
+  for (const BenchMap& m : maps) {
+    for (int side : {128, 256}) {
+      if (m.cls.width() < side || m.cls.height() < side) continue;
+      const int x0 = std::clamp(m.goal.x - side / 2, 0, m.cls.width() - side);
+      const int y0 = std::clamp(m.goal.y - side / 2, 0, m.cls.height() - side);
+      Grid<std::uint8_t> w(side, side, m.cls.resolution(), 1);
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
+      const Cell goal{m.goal.x - x0, m.goal.y - y0};
+      std::vector<double> cold_ms, warm_ms;
+      int cold_it = 0, warm_it = 0;
+      for (int r = 0; r < reps; ++r) {
+        SolverOptions o;
+        const double t0 = now_ms();
+        HarmonicSolver s(w, goal, o);
+        const SolveResult rc = s.solve();
+        cold_ms.push_back(now_ms() - t0);
+        cold_it = rc.iterations;
+        // block a connected cell about 20 cells from the goal
+        Cell c = goal;
+        for (int d = 20; d < side; ++d) {
+          const Cell t{std::min(side - 1, goal.x + d), goal.y};
+          if (s.connected(t)) {
+            c = t;
+            break;
+          }
+        }
+        const double t1 = now_ms();
+        s.updateMap({{c, true}});
+        const SolveResult rw = s.solve();
+        warm_ms.push_back(now_ms() - t1);
+        warm_it = rw.iterations;
+      }
+      std::printf("%-18s window %dx%d: cold (guess + solve) %d it %.1f ms = %.2f of a 50 ms period; "
+                  "warm after a one-cell change %d it %.1f ms = %.2f\n",
+                  m.name.c_str(), side, side, cold_it, median(cold_ms), median(cold_ms) / 50.0,
+                  warm_it, median(warm_ms), median(warm_ms) / 50.0);
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Argsish a;
   std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi"};
-  bool seed = true;
+  bool seed = true, windows = false;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto val = [&]() -> std::string {
@@ -279,6 +337,7 @@ int main(int argc, char** argv) {
     else if (k == "--samples") a.samples = std::stol(val());
     else if (k == "--no-descent") a.descent = false;
     else if (k == "--no-seed") seed = false;
+    else if (k == "--windows") windows = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -294,6 +353,7 @@ int main(int argc, char** argv) {
   for (const BenchMap& m : maps) {
     double ref_ms = 0.0;
     for (const std::string& mn : methods) {
+      if (mn == "none") continue;
       const Row r = runOne(m, methodFromString(mn), a);
       std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu",
                   r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv,
@@ -304,12 +364,14 @@ int main(int argc, char** argv) {
       std::printf("\n");
       std::fflush(stdout);
     }
+    if (methods.size() == 1 && methods[0] == "none") continue;
     const std::size_t n = m.cls.size();
     const double gbs = triadGBs(n);
     // a point update reads v (neighbours from cache), weight and omega, writes v: ~32 bytes
     std::printf("%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update\n",
                 m.name.c_str(), gbs, n, 32.0 / gbs);
   }
+  if (windows) localWindows(maps, a.reps);
   if (seed) seedFigures();
   return 0;
 }
