@@ -51,11 +51,15 @@ struct GridSearchOptions {
   }
 };
 
-class GridSearch {
+/// Real: the type of the cost field. double (GridSearch) keeps MovingAI lengths exact to
+/// ~1e-12; float (GridSearchF) halves the memory traffic of whole-map fields (relative error
+/// ~1e-7 per move, fine for navigation, not for benchmark scoring).
+template <class Real>
+class BasicGridSearch {
  public:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  explicit GridSearch(const Grid<std::uint8_t>& mask, const Grid<float>* penalty = nullptr)
+  explicit BasicGridSearch(const Grid<std::uint8_t>& mask, const Grid<float>* penalty = nullptr)
       : info_(mask.info()), w_(mask.width()), h_(mask.height()), pw_(w_ + 2) {
     if (penalty && !penalty->info().sameFrame(info_) &&
         !(penalty->width() == w_ && penalty->height() == h_))
@@ -79,13 +83,24 @@ class GridSearch {
         }
       max_weight_ = kSqrt2 * (1.0 + static_cast<double>(maxp));
     }
-    dist_.assign(n, kInf);
+    dist_.assign(n, static_cast<Real>(kInf));
     const int o[8] = {1, pw_, -1, -pw_, pw_ + 1, pw_ - 1, -pw_ - 1, -pw_ + 1};
     for (int k = 0; k < 8; ++k) off_[k] = o[k];
   }
 
   const GridInfo& info() const { return info_; }
   bool traversable(const Cell& c) const { return info_.inBounds(c) && mask_[pad(c.x, c.y)]; }
+
+  /// Replaces the mask (same size; e.g. a costmap update) without reallocating the buffers.
+  void updateMask(const Grid<std::uint8_t>& mask) {
+    if (mask.width() != w_ || mask.height() != h_)
+      throw std::invalid_argument("GridSearch::updateMask: the mask size differs");
+    for (int y = 0; y < h_; ++y) {
+      const std::uint8_t* row = &mask(0, y);
+      std::uint8_t* out = mask_.data() + pad(0, y);
+      for (int x = 0; x < w_; ++x) out[x] = row[x] ? 1 : 0;
+    }
+  }
 
   /// Optimal path by Dijkstra from start, stopping when the goal is settled.
   /// expansions = cells settled.
@@ -101,7 +116,7 @@ class GridSearch {
   /// connected). Returns the number of cells settled. Read it with distance() / field().
   std::size_t potential(const Cell& source, Connectivity conn = Connectivity::kEight) {
     if (!traversable(source)) {
-      std::fill(dist_.begin(), dist_.end(), kInf);
+      std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
       return 0;
     }
     return runDijkstra(pad(source.x, source.y), -1, conn);
@@ -109,11 +124,13 @@ class GridSearch {
 
   /// The cost field of the last search (dijkstra(): from the start; potential(): from the
   /// source). Infinite where not reached.
-  double distance(const Cell& c) const { return info_.inBounds(c) ? dist_[pad(c.x, c.y)] : kInf; }
+  double distance(const Cell& c) const {
+    return info_.inBounds(c) ? static_cast<double>(dist_[pad(c.x, c.y)]) : kInf;
+  }
   Grid<double> field() const {
     Grid<double> g(info_, kInf);
     for (int y = 0; y < h_; ++y)
-      for (int x = 0; x < w_; ++x) g(x, y) = dist_[pad(x, y)];
+      for (int x = 0; x < w_; ++x) g(x, y) = static_cast<double>(dist_[pad(x, y)]);
     return g;
   }
 
@@ -128,14 +145,14 @@ class GridSearch {
     out.push_back(from);
     const int nk = conn == Connectivity::kFour ? 4 : 8;
     const std::size_t limit = static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_) + 1;
-    while (dist_[c] > 0.0 && out.size() <= limit) {
-      double best = dist_[c];
+    while (dist_[c] > 0 && out.size() <= limit) {
+      Real best = dist_[c];
       std::int64_t bn = -1;
       for (int k = 0; k < nk; ++k) {
         const std::int64_t n = c + off_[k];
         if (!mask_[n] || !(dist_[n] < dist_[c])) continue;
         if (k >= 4 && !(mask_[c + off_[kDiagA[k - 4]]] && mask_[c + off_[kDiagB[k - 4]]])) continue;
-        const double v = dist_[n] + weight(c, n, k);
+        const Real v = dist_[n] + static_cast<Real>(weight(c, n, k));
         if (bn < 0 || v < best) {
           best = v;
           bn = n;
@@ -145,7 +162,7 @@ class GridSearch {
       c = bn;
       out.push_back(unpad(c));
     }
-    if (dist_[c] > 0.0) out.clear();
+    if (dist_[c] > 0) out.clear();
     return out;
   }
 
@@ -167,48 +184,74 @@ class GridSearch {
   }
 
   // Dinitz bucket Dijkstra from src; stops when `target` (padded index, or -1) is settled.
+  // state_: 0 blocked, 1 traversable and not settled, 2 settled. Bucket slot of a cost d:
+  // floor(d) modulo nb, kept as an offset from the current slot (a move adds 1 .. nb - 1).
   std::size_t runDijkstra(std::int64_t src, std::int64_t target, Connectivity conn) {
-    std::fill(dist_.begin(), dist_.end(), kInf);
+    std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
+    state_ = mask_;
     const int nb = static_cast<int>(std::floor(max_weight_)) + 2;
-    if (static_cast<int>(buckets_.size()) < nb) buckets_.resize(nb);
+    if (static_cast<int>(buckets_.size()) < nb) buckets_.resize(static_cast<std::size_t>(nb));
     for (auto& b : buckets_) b.clear();
-    std::vector<std::uint8_t>& settled = settled_;
-    settled.assign(dist_.size(), 0);
-    dist_[src] = 0.0;
+    std::uint8_t* st = state_.data();
+    Real* dist = dist_.data();
+    dist[src] = 0;
     buckets_[0].push_back(static_cast<std::int32_t>(src));
     std::size_t pending = 1, count = 0;
     const int nk = conn == Connectivity::kFour ? 4 : 8;
     const bool uniform = half_pen_.empty();
-    std::int64_t k = 0;
+    std::int64_t k = 0;  // floor of the costs in the current bucket
+    int slot = 0;        // k modulo nb
     while (pending > 0) {
-      std::vector<std::int32_t>& bucket = buckets_[static_cast<std::size_t>(k % nb)];
+      std::vector<std::int32_t>& bucket = buckets_[static_cast<std::size_t>(slot)];
       for (std::size_t i = 0; i < bucket.size(); ++i) {
         const std::int64_t c = bucket[i];
         --pending;
-        if (settled[c]) continue;
-        settled[c] = 1;
+        if (st[c] != 1) continue;  // settled already (a stale duplicate)
+        st[c] = 2;
         ++count;
         if (c == target) {
           for (auto& b : buckets_) b.clear();
           return count;
         }
-        const double dc = dist_[c];
-        const std::uint8_t* m = mask_.data() + c;
-        for (int j = 0; j < nk; ++j) {
-          const std::int64_t n = c + off_[j];
-          if (!mask_[n] || settled[n]) continue;
-          if (j >= 4 && !(m[off_[kDiagA[j - 4]]] && m[off_[kDiagB[j - 4]]])) continue;
-          const double nd = dc + (uniform ? (j < 4 ? 1.0 : kSqrt2) : weight(c, n, j));
-          if (nd < dist_[n]) {
-            dist_[n] = nd;
-            buckets_[static_cast<std::size_t>(static_cast<std::int64_t>(nd) % nb)].push_back(
-                static_cast<std::int32_t>(n));
+        const Real dc = dist[c];
+        auto relax = [&](std::int64_t n, Real w) {
+          const Real nd = dc + w;
+          if (nd < dist[n]) {
+            dist[n] = nd;
+            int s2 = slot + static_cast<int>(static_cast<std::int64_t>(nd) - k);
+            if (s2 >= nb) s2 -= nb;
+            buckets_[static_cast<std::size_t>(s2)].push_back(static_cast<std::int32_t>(n));
             ++pending;
           }
+        };
+        if (uniform) {
+          // Unrolled: orthogonal neighbours, then diagonals gated by their two orthogonals.
+          const std::int64_t pw = pw_;
+          const std::uint8_t e = st[c + 1], no = st[c + pw], we = st[c - 1], so = st[c - pw];
+          if (e == 1) relax(c + 1, Real(1));
+          if (no == 1) relax(c + pw, Real(1));
+          if (we == 1) relax(c - 1, Real(1));
+          if (so == 1) relax(c - pw, Real(1));
+          if (nk == 8) {
+            const Real d = static_cast<Real>(kSqrt2);
+            if (e && no && st[c + pw + 1] == 1) relax(c + pw + 1, d);
+            if (we && no && st[c + pw - 1] == 1) relax(c + pw - 1, d);
+            if (we && so && st[c - pw - 1] == 1) relax(c - pw - 1, d);
+            if (e && so && st[c - pw + 1] == 1) relax(c - pw + 1, d);
+          }
+          continue;
+        }
+        const std::uint8_t* sc = st + c;
+        for (int j = 0; j < nk; ++j) {
+          const std::int64_t n = c + off_[j];
+          if (st[n] != 1) continue;
+          if (j >= 4 && !(sc[off_[kDiagA[j - 4]]] && sc[off_[kDiagB[j - 4]]])) continue;
+          relax(n, static_cast<Real>(weight(c, n, j)));
         }
       }
       bucket.clear();
       ++k;
+      if (++slot == nb) slot = 0;
     }
     return count;
   }
@@ -224,7 +267,7 @@ class GridSearch {
 
   // A* from src to target; parents_ records the tree.
   std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn) {
-    std::fill(dist_.begin(), dist_.end(), kInf);
+    std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
     settled_.assign(dist_.size(), 0);
     parent_.assign(dist_.size(), -1);
     const Cell t = unpad(target);
@@ -236,7 +279,7 @@ class GridSearch {
       return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
     };
     std::priority_queue<HeapItem> open;
-    dist_[src] = 0.0;
+    dist_[src] = 0;
     open.push({h(src), 0.0, static_cast<std::int32_t>(src)});
     std::size_t count = 0;
     const int nk = four ? 4 : 8;
@@ -244,7 +287,7 @@ class GridSearch {
       const HeapItem it = open.top();
       open.pop();
       const std::int64_t c = it.idx;
-      if (settled_[c] || it.g > dist_[c]) continue;
+      if (settled_[c] || it.g > static_cast<double>(dist_[c])) continue;
       settled_[c] = 1;
       ++count;
       if (c == target) break;
@@ -252,11 +295,11 @@ class GridSearch {
         const std::int64_t n = c + off_[j];
         if (!mask_[n] || settled_[n]) continue;
         if (j >= 4 && !(mask_[c + off_[kDiagA[j - 4]]] && mask_[c + off_[kDiagB[j - 4]]])) continue;
-        const double nd = dist_[c] + weight(c, n, j);
+        const Real nd = dist_[c] + static_cast<Real>(weight(c, n, j));
         if (nd < dist_[n]) {
           dist_[n] = nd;
           parent_[n] = static_cast<std::int32_t>(c);
-          open.push({nd + h(n), nd, static_cast<std::int32_t>(n)});
+          open.push({static_cast<double>(nd) + h(n), static_cast<double>(nd), static_cast<std::int32_t>(n)});
         }
       }
     }
@@ -360,12 +403,16 @@ class GridSearch {
   std::vector<std::uint8_t> mask_;
   std::vector<float> half_pen_;
   double max_weight_ = kSqrt2;
-  std::vector<double> dist_;
+  std::vector<Real> dist_;
   std::vector<std::uint8_t> settled_;
+  std::vector<std::uint8_t> state_;
   std::vector<std::int32_t> parent_;
   std::vector<std::vector<std::int32_t>> buckets_;
   std::int64_t off_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
+
+using GridSearch = BasicGridSearch<double>;
+using GridSearchF = BasicGridSearch<float>;
 
 // --------------------------------------------------------------------------------------------
 // General weighted graph (coarse grids, quadtree leaves, roadmaps).

@@ -1,11 +1,13 @@
 // Scoring a planned path against a MovingAI scenario's optimal length.
 //
 // The newer scenario files print 8 decimals of the exact octile length. The older ones print
-// about 6 significant digits of a length computed with sqrt(2) ~ 1.41421: on long paths their
-// value lies below the exact optimum by diagonal_moves * 3.6e-6, more than their last digit
-// (den520d line 641: file 254.764; exact 119 + 96 sqrt 2 = 254.76450, with 1.41421 254.76416).
-// So a path passes when its exact length matches (Scenario::lengthMatches) or, for files with
-// fewer than 8 decimals, when its length recomputed with 1.41421 does.
+// about 6 significant digits of a length that on long paths lies below the exact optimum by
+// more than their last digit (maze512-4-0 line 8320: file 3331.91, exact 2226 + 782 sqrt 2 =
+// 3331.91501). Scenario::lengthMatches allows 0.005 absolute for them; the few longer paths
+// beyond that are matched by recomputing the path's length with sqrt 2 ~ 1.41421 (which
+// reproduces those values: 3331.91222 -> "3331.91"; single-precision sums would explain them
+// as well). So a path passes when its exact length matches or, for files with fewer than 8
+// decimals, when its 1.41421-length does; the CLI and the test count how many needed that.
 #pragma once
 
 #include <vector>
