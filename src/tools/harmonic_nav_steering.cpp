@@ -1,6 +1,7 @@
 // harmonic_nav_steering: the steering comparisons of docs/steering.md, as tables and pictures.
 //
-//   harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|all]
+//   harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|all]
+//                         [--map YAML]  (default maps/intel_lab/intel.yaml, relative to the cwd)
 //
 // newton    seed 002's comparison: one Gaussian target, three Gaussian obstacles, the same control
 //           interval for steepest descent and modified Newton; plus sweeps of the step and delta.
@@ -9,10 +10,15 @@
 // approach  seed 000's approach strategy on the point-goal harmonic field log|q - g| (open space):
 //           final heading error for the 8 compass directions with and without the strategy, the
 //           extra path length, and the seed's failure modes (whole-path bias, unturned bias).
+// maps      the same on the harmonic potential phi = -log u of a real map (harmonic/solver.hpp):
+//           Newton vs steepest descent from N random starts; the 8 approach directions into the
+//           most open free cell, open space = line of sight within 2 m.
 // Pictures (PNG) go to DIR when --out is given. Everything is deterministic.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <limits>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -21,7 +27,10 @@
 #include <vector>
 
 #include "harmonic_nav/core/fields/apf.hpp"
+#include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/fields/gaussian.hpp"
+#include "harmonic_nav/core/fields/grid_field.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/render.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
@@ -393,11 +402,175 @@ void sectionApproach() {
   }
 }
 
+
+// ------------------------------------------------------------------------------------------
+// Real maps: the harmonic potential.
+void sectionMaps(const std::string& yaml, int trials) {
+  std::printf("\n## Steering on the harmonic potential of a real map (%s)\n\n", yaml.c_str());
+  const LoadedMap lm = loadMap(yaml);
+  const CSpace cs = buildCSpace(lm.grid);
+  const GridInfo info = lm.grid.info();
+  // Goal: the free cell with the largest clearance (the most open place) in the largest
+  // 4-connected free component.
+  Grid<int> label(info, -1);
+  int best_label = -1;
+  std::size_t best_size = 0;
+  for (int y0 = 0, next = 0; y0 < info.height; ++y0)
+    for (int x0 = 0; x0 < info.width; ++x0) {
+      if (!cs.isFree(x0, y0) || label(x0, y0) >= 0) continue;
+      std::vector<Cell> stack{Cell{x0, y0}};
+      label(x0, y0) = next;
+      std::size_t size = 0;
+      while (!stack.empty()) {
+        const Cell c = stack.back();
+        stack.pop_back();
+        ++size;
+        for (int k = 0; k < 4; ++k) {
+          const int nx = c.x + kNeighbourDx[k], ny = c.y + kNeighbourDy[k];
+          if (cs.isFree(nx, ny) && label(nx, ny) < 0) {
+            label(nx, ny) = next;
+            stack.push_back(Cell{nx, ny});
+          }
+        }
+      }
+      if (size > best_size) {
+        best_size = size;
+        best_label = next;
+      }
+      ++next;
+    }
+  Cell goal{0, 0};
+  float best = -1;
+  for (int y = 0; y < info.height; ++y)
+    for (int x = 0; x < info.width; ++x)
+      if (label(x, y) == best_label && cs.clearance(x, y) > best) {
+        best = cs.clearance(x, y);
+        goal = Cell{x, y};
+      }
+  harmonic::HarmonicSolver solver(cs.cls, goal);
+  const harmonic::SolveResult sr = solver.solve();
+  Grid<double> phi = solver.logField();
+  for (double& v : phi) v = std::isfinite(v) ? -v : std::numeric_limits<double>::infinity();
+  const GridField f(phi);
+  const Vec2 g = [&] {
+    double wx, wy;
+    info.cellToWorld(goal, wx, wy);
+    return Vec2(wx, wy);
+  }();
+  const double res = info.resolution;
+  auto free = [&](const Vec2& q) {
+    Cell c;
+    return info.worldToCell(q.x(), q.y(), c) && cs.isFree(c);
+  };
+  std::printf("%d x %d cells at %.3f m; robot radius 0.2 m; goal cell (%d, %d) at (%.2f, %.2f), clearance %.2f m;\n"
+              "solver: %s\n\n", info.width, info.height, res, goal.x, goal.y, g.x(), g.y(), best, sr.summary().c_str());
+
+  // Newton vs steepest descent from random connected starts.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> ux(0, info.width - 1), uy(0, info.height - 1);
+  std::vector<Vec2> starts;
+  for (int tries = 0; static_cast<int>(starts.size()) < trials && tries < 1000000; ++tries) {
+    const Cell c{ux(rng), uy(rng)};
+    if (!cs.isFree(c) || !solver.connected(c)) continue;
+    double wx, wy;
+    info.cellToWorld(c, wx, wy);
+    if ((Vec2(wx, wy) - g).norm() < 1.0) continue;
+    starts.emplace_back(wx, wy);
+  }
+  std::printf("| law      | step [cells] | reached | median steps | median length [m] | median turning° | median zig-zag |\n");
+  std::printf("|----------|--------------|---------|--------------|-------------------|-----------------|----------------|\n");
+  std::vector<std::vector<Vec2>> example(2);
+  for (double step_cells : {0.5, 1.0}) {
+    for (Law law : {Law::kModifiedNewton, Law::kSteepestDescent}) {
+      RolloutOptions o;
+      o.law = law;
+      o.step = step_cells * res;
+      o.goal_tolerance = 1.5 * res;
+      o.max_steps = 20000;
+      std::vector<double> steps, len, turn, zz;
+      int ok = 0;
+      for (std::size_t k = 0; k < starts.size(); ++k) {
+        const RolloutResult r = rollout(f, starts[k], g, o, free);
+        if (k == 0 && step_cells == 0.5) example[law == Law::kModifiedNewton ? 0 : 1] = r.path;
+        if (r.status != RolloutStatus::kReached) continue;
+        ++ok;
+        steps.push_back(r.metrics.steps);
+        len.push_back(r.metrics.length);
+        turn.push_back(deg(r.metrics.total_turning));
+        zz.push_back(r.metrics.zigzag);
+      }
+      auto median = [](std::vector<double> v) {
+        if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+      };
+      std::printf("| %-8s | %12.1f | %3d/%-3d | %12.0f | %17.2f | %15.0f | %14.0f |\n", toString(law), step_cells, ok,
+                  static_cast<int>(starts.size()), median(steps), median(len), median(turn), median(zz));
+    }
+  }
+  const int scale = render::autoScale(info, 600);
+  RgbImage img = render::drawOccupancy(lm.grid, scale);
+  render::drawGrownObstacles(img, lm.grid, cs, scale);
+  render::drawPath(img, info, scale, poses(example[1]), kRed);
+  render::drawPath(img, info, scale, poses(example[0]), kBlue);
+  render::drawMarker(img, info, scale, Pose2D{g.x(), g.y(), 0}, kMagenta, 2 * scale);
+  save(img, "map_newton_vs_steepest.png");
+
+  // The 8 approach directions into the goal, open space = visible within 2 m.
+  // Open space: the goal visible within 2 m, and room to turn (clearance >= robot radius +
+  // turning radius) -- the seed's quadtree test asks for a large free cell next to the goal's.
+  ApproachOptions ao;
+  ao.turning_radius = 0.3;
+  ao.lookahead = 0.3;
+  const OpenSpaceFn sight = lineOfSightOpenSpace(g, 2.0, free, 0.5 * res);
+  const OpenSpaceFn open = [&](const Vec2& q) {
+    Cell c;
+    return info.worldToCell(q.x(), q.y(), c) && cs.clearance[c] >= 0.2 + ao.turning_radius && sight(q);
+  };
+  RolloutOptions o;
+  o.law = Law::kSteepestDescent;
+  o.step = 0.5 * res;
+  o.goal_tolerance = 2.0 * res;
+  o.max_steps = 20000;
+  auto finalHeading = [](const std::vector<Vec2>& p) { return headingOf(p.back() - p[p.size() - 2]); };
+  std::printf("\napproach: steepest-descent law, step %.3f m, tolerance %.2f m, turning radius %.2f m, sensor range 2 m,\n"
+              "open space also needs clearance >= 0.5 m\n\n",
+              o.step, o.goal_tolerance, ao.turning_radius);
+  std::printf("| start          | approach | plain err° | strategy err° | status    | extra length [m] |\n");
+  std::printf("|----------------|----------|------------|---------------|-----------|------------------|\n");
+  double worst = 0;
+  RgbImage aimg = render::drawOccupancy(lm.grid, scale);
+  render::drawGrownObstacles(aimg, lm.grid, cs, scale);
+  const Colour cols[8] = {kRed, kOrange, Colour{0, 160, 0}, kCyan, kMagenta, kBlue, Colour{120, 60, 0}, kBlack};
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, starts.size()); ++k) {
+    const RolloutResult plain = rollout(f, starts[k], g, o, free);
+    int idx = 0;
+    for (Preposition p : compassPrepositions()) {
+      const double th = compassHeading(p);
+      ApproachFilter af(g, th, ao, open);
+      const RolloutResult r = rollout(f, starts[k], g, o, [&](const Vec2& q, const FieldSample& s) {
+        return af.direction(q, s.gradient, o.step);
+      }, free);
+      const double e = r.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(r.path) - th)) : NAN;
+      worst = std::max(worst, std::isnan(e) ? 180.0 : std::abs(e));
+      std::printf("| (%5.2f, %5.2f) | %-8s | %10.1f | %13.1f | %-9s | %16.2f |\n", starts[k].x(), starts[k].y(), toString(p),
+                  deg(wrapAngle(finalHeading(plain.path) - th)), e, toString(r.status),
+                  r.metrics.length - plain.metrics.length);
+      if (k == 0) render::drawPath(aimg, info, scale, poses(r.path), cols[idx], std::max(1, scale / 2));
+      ++idx;
+    }
+  }
+  std::printf("\nworst strategy error: %.1f° (target <= 10°)\n", worst);
+  render::drawMarker(aimg, info, scale, Pose2D{g.x(), g.y(), 0}, kMagenta, 2 * scale);
+  save(aimg, "map_approach.png");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int trials = 50;
   std::string section = "all";
+  std::string map = "maps/intel_lab/intel.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) {
@@ -408,14 +581,18 @@ int main(int argc, char** argv) {
         std::cerr << "--trials must be >= 1\n";
         return 2;
       }
+    } else if (a == "--map" && i + 1 < argc) {
+      map = argv[++i];
     } else if (a == "--section" && i + 1 < argc) {
       section = argv[++i];
-      if (section != "newton" && section != "apf" && section != "approach" && section != "all") {
-        std::cerr << "--section must be newton, apf, approach or all\n";
+      if (section != "newton" && section != "apf" && section != "approach" && section != "maps" &&
+          section != "all") {
+        std::cerr << "--section must be newton, apf, approach, maps or all\n";
         return 2;
       }
     } else {
-      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|all]\n";
+      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|all]"
+                   " [--map YAML]\n";
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -423,6 +600,7 @@ int main(int argc, char** argv) {
     if (section == "all" || section == "newton") sectionNewton();
     if (section == "all" || section == "apf") sectionApf(trials);
     if (section == "all" || section == "approach") sectionApproach();
+    if (section == "all" || section == "maps") sectionMaps(map, trials);
   } catch (const std::exception& e) {
     std::cerr << "harmonic_nav_steering: " << e.what() << "\n";
     return 1;
