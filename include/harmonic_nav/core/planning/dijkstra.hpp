@@ -84,6 +84,7 @@ class BasicGridSearch {
       max_weight_ = kSqrt2 * (1.0 + static_cast<double>(maxp));
     }
     dist_.assign(n, static_cast<Real>(kInf));
+    state_.assign(n, 0);
     const int o[8] = {1, pw_, -1, -pw_, pw_ + 1, pw_ - 1, -pw_ - 1, -pw_ + 1};
     for (int k = 0; k < 8; ++k) off_[k] = o[k];
   }
@@ -116,7 +117,7 @@ class BasicGridSearch {
   /// connected). Returns the number of cells settled. Read it with distance() / field().
   std::size_t potential(const Cell& source, Connectivity conn = Connectivity::kEight) {
     if (!traversable(source)) {
-      std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
+      state_ = mask_;  // nothing reached
       return 0;
     }
     return runDijkstra(pad(source.x, source.y), -1, conn);
@@ -125,12 +126,12 @@ class BasicGridSearch {
   /// The cost field of the last search (dijkstra(): from the start; potential(): from the
   /// source). Infinite where not reached.
   double distance(const Cell& c) const {
-    return info_.inBounds(c) ? static_cast<double>(dist_[pad(c.x, c.y)]) : kInf;
+    return info_.inBounds(c) ? val(pad(c.x, c.y)) : kInf;
   }
   Grid<double> field() const {
     Grid<double> g(info_, kInf);
     for (int y = 0; y < h_; ++y)
-      for (int x = 0; x < w_; ++x) g(x, y) = static_cast<double>(dist_[pad(x, y)]);
+      for (int x = 0; x < w_; ++x) g(x, y) = val(pad(x, y));
     return g;
   }
 
@@ -141,7 +142,7 @@ class BasicGridSearch {
     std::vector<Cell> out;
     if (!info_.inBounds(from)) return out;
     std::int64_t c = pad(from.x, from.y);
-    if (!(dist_[c] < kInf)) return out;
+    if (!(val(c) < kInf)) return out;
     out.push_back(from);
     const int nk = conn == Connectivity::kFour ? 4 : 8;
     const std::size_t limit = static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_) + 1;
@@ -150,7 +151,7 @@ class BasicGridSearch {
       std::int64_t bn = -1;
       for (int k = 0; k < nk; ++k) {
         const std::int64_t n = c + off_[k];
-        if (!mask_[n] || !(dist_[n] < dist_[c])) continue;
+        if (!mask_[n] || !(val(n) < dist_[c])) continue;
         if (k >= 4 && !(mask_[c + off_[kDiagA[k - 4]]] && mask_[c + off_[kDiagB[k - 4]]])) continue;
         const Real v = dist_[n] + static_cast<Real>(weight(c, n, k));
         if (bn < 0 || v < best) {
@@ -171,6 +172,12 @@ class BasicGridSearch {
   static constexpr int kDiagA[4] = {0, 2, 2, 0};  // NE: E, NW: W, SW: W, SE: E
   static constexpr int kDiagB[4] = {1, 1, 3, 3};  // NE: N, NW: N, SW: S, SE: S
 
+  // The field value of a padded index: the cost where reached (state 2 settled, 3 tentative),
+  // infinity elsewhere. dist_ is only meaningful where state_ says so, which saves filling it.
+  double val(std::int64_t p) const {
+    return state_[static_cast<std::size_t>(p)] >= 2 ? static_cast<double>(dist_[static_cast<std::size_t>(p)]) : kInf;
+  }
+
   std::int64_t pad(int x, int y) const {
     return static_cast<std::int64_t>(y + 1) * pw_ + (x + 1);
   }
@@ -184,10 +191,10 @@ class BasicGridSearch {
   }
 
   // Dinitz bucket Dijkstra from src; stops when `target` (padded index, or -1) is settled.
-  // state_: 0 blocked, 1 traversable and not settled, 2 settled. Bucket slot of a cost d:
+  // state_: 0 blocked, 1 traversable and not reached, 3 reached (dist tentative), 2 settled;
+  // odd = may still be relaxed, nonzero = traversable. Bucket slot of a cost d:
   // floor(d) modulo nb, kept as an offset from the current slot (a move adds 1 .. nb - 1).
   std::size_t runDijkstra(std::int64_t src, std::int64_t target, Connectivity conn) {
-    std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
     state_ = mask_;
     const int nb = static_cast<int>(std::floor(max_weight_)) + 2;
     if (static_cast<int>(buckets_.size()) < nb) buckets_.resize(static_cast<std::size_t>(nb));
@@ -195,6 +202,7 @@ class BasicGridSearch {
     std::uint8_t* st = state_.data();
     Real* dist = dist_.data();
     dist[src] = 0;
+    st[src] = 3;
     buckets_[0].push_back(static_cast<std::int32_t>(src));
     std::size_t pending = 1, count = 0;
     const int nk = conn == Connectivity::kFour ? 4 : 8;
@@ -206,7 +214,7 @@ class BasicGridSearch {
       for (std::size_t i = 0; i < bucket.size(); ++i) {
         const std::int64_t c = bucket[i];
         --pending;
-        if (st[c] != 1) continue;  // settled already (a stale duplicate)
+        if (st[c] != 3) continue;  // settled already (a stale duplicate)
         st[c] = 2;
         ++count;
         if (c == target) {
@@ -216,8 +224,9 @@ class BasicGridSearch {
         const Real dc = dist[c];
         auto relax = [&](std::int64_t n, Real w) {
           const Real nd = dc + w;
-          if (nd < dist[n]) {
+          if (st[n] == 1 || nd < dist[n]) {
             dist[n] = nd;
+            st[n] = 3;
             int s2 = slot + static_cast<int>(static_cast<std::int64_t>(nd) - k);
             if (s2 >= nb) s2 -= nb;
             buckets_[static_cast<std::size_t>(s2)].push_back(static_cast<std::int32_t>(n));
@@ -228,23 +237,23 @@ class BasicGridSearch {
           // Unrolled: orthogonal neighbours, then diagonals gated by their two orthogonals.
           const std::int64_t pw = pw_;
           const std::uint8_t e = st[c + 1], no = st[c + pw], we = st[c - 1], so = st[c - pw];
-          if (e == 1) relax(c + 1, Real(1));
-          if (no == 1) relax(c + pw, Real(1));
-          if (we == 1) relax(c - 1, Real(1));
-          if (so == 1) relax(c - pw, Real(1));
+          if (e & 1) relax(c + 1, Real(1));
+          if (no & 1) relax(c + pw, Real(1));
+          if (we & 1) relax(c - 1, Real(1));
+          if (so & 1) relax(c - pw, Real(1));
           if (nk == 8) {
             const Real d = static_cast<Real>(kSqrt2);
-            if (e && no && st[c + pw + 1] == 1) relax(c + pw + 1, d);
-            if (we && no && st[c + pw - 1] == 1) relax(c + pw - 1, d);
-            if (we && so && st[c - pw - 1] == 1) relax(c - pw - 1, d);
-            if (e && so && st[c - pw + 1] == 1) relax(c - pw + 1, d);
+            if (e && no && (st[c + pw + 1] & 1)) relax(c + pw + 1, d);
+            if (we && no && (st[c + pw - 1] & 1)) relax(c + pw - 1, d);
+            if (we && so && (st[c - pw - 1] & 1)) relax(c - pw - 1, d);
+            if (e && so && (st[c - pw + 1] & 1)) relax(c - pw + 1, d);
           }
           continue;
         }
         const std::uint8_t* sc = st + c;
         for (int j = 0; j < nk; ++j) {
           const std::int64_t n = c + off_[j];
-          if (st[n] != 1) continue;
+          if (!(st[n] & 1)) continue;
           if (j >= 4 && !(sc[off_[kDiagA[j - 4]]] && sc[off_[kDiagB[j - 4]]])) continue;
           relax(n, static_cast<Real>(weight(c, n, j)));
         }
@@ -267,8 +276,8 @@ class BasicGridSearch {
 
   // A* from src to target; parents_ records the tree.
   std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn) {
-    std::fill(dist_.begin(), dist_.end(), static_cast<Real>(kInf));
-    settled_.assign(dist_.size(), 0);
+    state_ = mask_;
+    std::uint8_t* st = state_.data();
     parent_.assign(dist_.size(), -1);
     const Cell t = unpad(target);
     const bool four = conn == Connectivity::kFour;
@@ -280,6 +289,7 @@ class BasicGridSearch {
     };
     std::priority_queue<HeapItem> open;
     dist_[src] = 0;
+    st[src] = 3;
     open.push({h(src), 0.0, static_cast<std::int32_t>(src)});
     std::size_t count = 0;
     const int nk = four ? 4 : 8;
@@ -287,17 +297,18 @@ class BasicGridSearch {
       const HeapItem it = open.top();
       open.pop();
       const std::int64_t c = it.idx;
-      if (settled_[c] || it.g > static_cast<double>(dist_[c])) continue;
-      settled_[c] = 1;
+      if (st[c] != 3 || it.g > static_cast<double>(dist_[c])) continue;
+      st[c] = 2;
       ++count;
       if (c == target) break;
       for (int j = 0; j < nk; ++j) {
         const std::int64_t n = c + off_[j];
-        if (!mask_[n] || settled_[n]) continue;
+        if (!(st[n] & 1)) continue;
         if (j >= 4 && !(mask_[c + off_[kDiagA[j - 4]]] && mask_[c + off_[kDiagB[j - 4]]])) continue;
         const Real nd = dist_[c] + static_cast<Real>(weight(c, n, j));
-        if (nd < dist_[n]) {
+        if (st[n] == 1 || nd < dist_[n]) {
           dist_[n] = nd;
+          st[n] = 3;
           parent_[n] = static_cast<std::int32_t>(c);
           open.push({static_cast<double>(nd) + h(n), static_cast<double>(nd), static_cast<std::int32_t>(n)});
         }
@@ -348,7 +359,7 @@ class BasicGridSearch {
       use_astar = false;
       r.expansions = runDijkstra(ps, goal_free ? pg : -1, opt.connectivity);
     }
-    reached = goal_free && dist_[pg] < kInf;
+    reached = goal_free && val(pg) < kInf;
     std::int64_t end = reached ? pg : -1;
     if (!reached && tol_cells > 0.0) {
       // navfn's default_tolerance: the reachable cell nearest to the goal within the radius.
@@ -360,10 +371,10 @@ class BasicGridSearch {
           const double d2 = static_cast<double>(dx) * dx + static_cast<double>(dy) * dy;
           if (!info_.inBounds(x, y) || d2 > tol_cells * tol_cells) continue;
           const std::int64_t p = pad(x, y);
-          if (!(dist_[p] < kInf) || !mask_[p]) continue;
-          if (d2 < best_d2 || (d2 == best_d2 && dist_[p] < best_cost)) {
+          if (!(val(p) < kInf) || !mask_[p]) continue;
+          if (d2 < best_d2 || (d2 == best_d2 && val(p) < best_cost)) {
             best_d2 = d2;
-            best_cost = dist_[p];
+            best_cost = val(p);
             end = p;
           }
         }
@@ -385,7 +396,7 @@ class BasicGridSearch {
       std::reverse(r.cells.begin(), r.cells.end());
     }
     if (cleared) mask_[ps] = 0;
-    r.cost = dist_[end];
+    r.cost = val(end);
     r.length = pathLength(r.cells);
     r.length_m = r.length * info_.resolution;
     r.status = PlanStatus::kFound;
@@ -404,7 +415,6 @@ class BasicGridSearch {
   std::vector<float> half_pen_;
   double max_weight_ = kSqrt2;
   std::vector<Real> dist_;
-  std::vector<std::uint8_t> settled_;
   std::vector<std::uint8_t> state_;
   std::vector<std::int32_t> parent_;
   std::vector<std::vector<std::int32_t>> buckets_;
