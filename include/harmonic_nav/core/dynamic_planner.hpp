@@ -96,13 +96,20 @@ class WallIndex {
     if (count(c.x - r, c.y - r, c.x + r, c.y + r) == 0) return true;
     const Shape cell = Shape::box(res, res);
     const collision::PlacedShape placed(shape, cellPose(info_, c));
+    const double R = shape.boundingRadius();
+    // Wall cells within the bounding disc, nearest first (the likeliest hits).
+    std::vector<std::pair<double, Cell>> near;
     for (int y = c.y - r; y <= c.y + r; ++y)
       for (int x = c.x - r; x <= c.x + r; ++x) {
         if (!blocked(x, y)) continue;  // cells outside the grid are walls too
-        if (collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, Cell{x, y}))).status ==
-            collision::CollisionStatus::kIntersecting)
-          return false;
+        const double g = squareGap(c, x, y);
+        if (g <= R) near.push_back({g, Cell{x, y}});
       }
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& w : near)
+      if (collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, w.second))).status ==
+          collision::CollisionStatus::kIntersecting)
+        return false;
     return true;
   }
   /// Distance [m] from `shape` at cell `c` to the nearest wall cell within `reach` cells of its
@@ -117,9 +124,16 @@ class WallIndex {
     for (int y = c.y - r; y <= c.y + r; ++y)
       for (int x = c.x - r; x <= c.x + r; ++x) {
         if (!info_.inBounds(x, y) || !blocked(x, y)) continue;
+        if (squareGap(c, x, y) - shape.boundingRadius() >= best) continue;  // cannot be closer
         best = std::min(best, collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, Cell{x, y}))).distance);
       }
     return best;
+  }
+
+  /// Distance [m] from the centre of cell c to the square of cell (x, y).
+  double squareGap(const Cell& c, int x, int y) const {
+    const double gx = std::max(std::abs(x - c.x) - 0.5, 0.0), gy = std::max(std::abs(y - c.y) - 0.5, 0.0);
+    return std::hypot(gx, gy) * info_.resolution;
   }
 
  private:
