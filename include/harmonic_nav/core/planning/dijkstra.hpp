@@ -12,14 +12,15 @@
 // Every move costs at least 1, so Dijkstra uses Dinitz's bucket queue with bucket width 1:
 // every cell in the lowest non-empty bucket [k, k+1) is final (a cell reached from it gets at
 // least k + 1), so cells are settled in O(1) each and the result is exact, not approximate.
-// A* uses a binary heap (the heuristic makes reduced costs as small as 0, so the bucket
-// argument does not apply). The two agree on every MovingAI scenario (test_dijkstra).
+// A* uses a radix heap on f (the heuristic makes reduced costs as small as 0, so the bucket
+// argument does not apply, but f never decreases). The two agree on every MovingAI scenario (test_dijkstra).
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -50,6 +51,67 @@ struct GridSearchOptions {
                                   std::to_string(goal_tolerance) + ")");
   }
 };
+
+namespace detail {
+
+/// A monotone radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) on 64-bit keys: the keys
+/// pushed are never below the last key popped. Non-negative doubles keep their order as bit
+/// patterns, so A*'s f values (non-decreasing under a consistent heuristic) fit; a push a few
+/// ulps below the last pop (rounding) is clamped to it.
+class RadixHeap {
+ public:
+  void clear() {
+    for (auto& b : buckets_) b.clear();
+    size_ = 0;
+    last_ = 0;
+  }
+  bool empty() const { return size_ == 0; }
+  static std::uint64_t keyOf(double v) {
+    std::uint64_t k;
+    std::memcpy(&k, &v, sizeof k);
+    return k;
+  }
+  void push(double value, std::int32_t item) {
+    std::uint64_t k = keyOf(value);
+    if (k < last_) k = last_;
+    buckets_[bucketOf(k)].push_back({k, item});
+    ++size_;
+  }
+  /// Removes and returns an item of the smallest key.
+  std::int32_t pop() {
+    if (buckets_[0].empty()) {
+      std::size_t i = 1;
+      while (buckets_[i].empty()) ++i;
+      std::uint64_t m = buckets_[i][0].key;
+      for (const Entry& e : buckets_[i]) m = std::min(m, e.key);
+      last_ = m;
+      for (const Entry& e : buckets_[i]) buckets_[bucketOf(e.key)].push_back(e);
+      buckets_[i].clear();
+    }
+    const std::int32_t v = buckets_[0].back().item;
+    buckets_[0].pop_back();
+    --size_;
+    return v;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    std::int32_t item;
+  };
+  std::size_t bucketOf(std::uint64_t k) const {
+    const std::uint64_t x = k ^ last_;
+    if (x == 0) return 0;
+    std::size_t b = 0;
+    for (std::uint64_t y = x; y != 0; y >>= 1) ++b;  // 1 + index of the highest differing bit
+    return b;
+  }
+  std::vector<Entry> buckets_[65];
+  std::size_t size_ = 0;
+  std::uint64_t last_ = 0;
+};
+
+}  // namespace detail
 
 /// Real: the type of the cost field. double (GridSearch) keeps MovingAI lengths exact to
 /// ~1e-12; float (GridSearchF) halves the memory traffic of whole-map fields (relative error
@@ -265,16 +327,8 @@ class BasicGridSearch {
     return count;
   }
 
-  struct HeapItem {
-    double f, g;
-    std::int32_t idx;
-    bool operator<(const HeapItem& o) const {  // max-heap order reversed: smallest f first,
-      if (f != o.f) return f > o.f;             // then the largest g (deeper first)
-      return g < o.g;
-    }
-  };
-
-  // A* from src to target; parents_ records the tree.
+  // A* from src to target (radix heap on f = g + h; a closed cell's g is final); parent_
+  // records the tree.
   std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn) {
     state_ = mask_;
     std::uint8_t* st = state_.data();
@@ -287,17 +341,16 @@ class BasicGridSearch {
       if (four) return dx + dy;
       return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
     };
-    std::priority_queue<HeapItem> open;
+    detail::RadixHeap& open = open_;
+    open.clear();
     dist_[src] = 0;
     st[src] = 3;
-    open.push({h(src), 0.0, static_cast<std::int32_t>(src)});
+    open.push(h(src), static_cast<std::int32_t>(src));
     std::size_t count = 0;
     const int nk = four ? 4 : 8;
     while (!open.empty()) {
-      const HeapItem it = open.top();
-      open.pop();
-      const std::int64_t c = it.idx;
-      if (st[c] != 3 || it.g > static_cast<double>(dist_[c])) continue;
+      const std::int64_t c = open.pop();
+      if (st[c] != 3) continue;  // closed already: a stale entry
       st[c] = 2;
       ++count;
       if (c == target) break;
@@ -310,7 +363,7 @@ class BasicGridSearch {
           dist_[n] = nd;
           st[n] = 3;
           parent_[n] = static_cast<std::int32_t>(c);
-          open.push({static_cast<double>(nd) + h(n), static_cast<double>(nd), static_cast<std::int32_t>(n)});
+          open.push(static_cast<double>(nd) + h(n), static_cast<std::int32_t>(n));
         }
       }
     }
@@ -417,6 +470,7 @@ class BasicGridSearch {
   std::vector<Real> dist_;
   std::vector<std::uint8_t> state_;
   std::vector<std::int32_t> parent_;
+  detail::RadixHeap open_;
   std::vector<std::vector<std::int32_t>> buckets_;
   std::int64_t off_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
