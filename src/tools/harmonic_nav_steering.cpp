@@ -1,7 +1,8 @@
 // harmonic_nav_steering: the steering comparisons of docs/steering.md, as tables and pictures.
 //
-//   harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|all]
+//   harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|apfmap|all]
 //                         [--map YAML]  (default maps/intel_lab/intel.yaml, relative to the cwd)
+//                         [--apf-map YAML]  (default maps/turtlebot3_world/map.yaml)
 //
 // newton    seed 002's comparison: one Gaussian target, three Gaussian obstacles, the same control
 //           interval for steepest descent and modified Newton; plus sweeps of the step and delta.
@@ -13,6 +14,8 @@
 // maps      the same on the harmonic potential phi = -log u of a real map (harmonic/solver.hpp):
 //           Newton vs steepest descent from N random starts; the 8 approach directions into the
 //           most open free cell, open space = line of sight within 2 m.
+// apfmap    APF (repulsion from the EDT of the C-space), + GNRON, + each escape, and the harmonic
+//           potential, on random start/goal pairs of a real map.
 // Pictures (PNG) go to DIR when --out is given. Everything is deterministic.
 #include <cmath>
 #include <cstdio>
@@ -565,12 +568,140 @@ void sectionMaps(const std::string& yaml, int trials) {
   save(aimg, "map_approach.png");
 }
 
+
+// ------------------------------------------------------------------------------------------
+// APF vs harmonic on a real map: random start/goal pairs.
+void sectionApfMap(const std::string& yaml, int trials) {
+  std::printf("\n## APF vs harmonic on a real map (%s), %d random start/goal pairs\n\n", yaml.c_str(), trials);
+  LoadedMap lm = loadMap(yaml);
+  {
+    // Crop to the known cells plus a margin of 2 (unknown cells are blocked in the C-space anyway).
+    const GridInfo full = lm.grid.info();
+    int x0 = full.width, y0 = full.height, x1 = -1, y1 = -1;
+    for (int y = 0; y < full.height; ++y)
+      for (int x = 0; x < full.width; ++x)
+        if (lm.grid(x, y) != occupancy::kUnknown) {
+          x0 = std::min(x0, x);
+          y0 = std::min(y0, y);
+          x1 = std::max(x1, x);
+          y1 = std::max(y1, y);
+        }
+    if (x1 >= 0) {
+      x0 = std::max(0, x0 - 2);
+      y0 = std::max(0, y0 - 2);
+      x1 = std::min(full.width - 1, x1 + 2);
+      y1 = std::min(full.height - 1, y1 + 2);
+      GridInfo sub = full;
+      sub.width = x1 - x0 + 1;
+      sub.height = y1 - y0 + 1;
+      full.gridToWorld(x0, y0, sub.origin.x, sub.origin.y);
+      OccupancyGrid g(sub, occupancy::kUnknown);
+      for (int y = 0; y < sub.height; ++y)
+        for (int x = 0; x < sub.width; ++x) g(x, y) = lm.grid(x + x0, y + y0);
+      lm.grid = g;
+    }
+  }
+  const CSpace cs = buildCSpace(lm.grid);
+  const GridInfo info = lm.grid.info();
+  const double rho0 = 0.5, zeta = 0.02, rmin = 0.02;
+  std::printf("robot radius 0.2 m; repulsion from the distance to the grown obstacles (EDT clearance - 0.2 m),\n"
+              "Khatib zeta %.2f, rho0 %.2f m, sampled on the grid (GridField); combined well K 1, d* 1 m; GNRON n 2;\n"
+              "steepest descent, step 0.5 cell, tolerance 2 cells, 20000 steps; harmonic = steepest descent on\n"
+              "phi = -log u (HarmonicSolver defaults) with the same step and tolerance\n\n", zeta, rho0);
+  auto free = [&](const Vec2& q) {
+    Cell c;
+    return info.worldToCell(q.x(), q.y(), c) && cs.isFree(c);
+  };
+  auto centre = [&](const Cell& c) {
+    double wx, wy;
+    info.cellToWorld(c, wx, wy);
+    return Vec2(wx, wy);
+  };
+  // Start/goal pairs: free cells >= 2 m apart, connected (checked by the harmonic solve).
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> ux(0, info.width - 1), uy(0, info.height - 1);
+  const char* names[] = {"APF", "APF+GNRON", "APF+GNRON+vortex", "APF+GNRON+random walk", "APF+GNRON+backtrack",
+                         "harmonic"};
+  int ok[6] = {0, 0, 0, 0, 0, 0};
+  double len[6] = {0, 0, 0, 0, 0, 0};
+  int pairs = 0;
+  std::vector<std::vector<Vec2>> example(6);
+  Vec2 ex_s, ex_g;
+  for (int tries = 0; pairs < trials && tries < 100000; ++tries) {
+    const Cell cs0{ux(rng), uy(rng)}, cg{ux(rng), uy(rng)};
+    if (!cs.isFree(cs0) || !cs.isFree(cg)) continue;
+    const Vec2 s = centre(cs0), g = centre(cg);
+    if ((s - g).norm() < 2.0) continue;
+    harmonic::HarmonicSolver solver(cs.cls, cg);
+    solver.solve();
+    if (!solver.connected(cs0)) continue;
+    ++pairs;
+    Grid<double> phi = solver.logField();
+    for (double& v : phi) v = std::isfinite(v) ? -v : std::numeric_limits<double>::infinity();
+    const GridField hf(phi);
+    Grid<double> rep(info, 0.0), repg(info, 0.0);
+    for (int y = 0; y < info.height; ++y)
+      for (int x = 0; x < info.width; ++x) {
+        const double rho = std::max(rmin, static_cast<double>(cs.clearance(x, y)) - 0.2);
+        const double a = rho < rho0 ? 1.0 / rho - 1.0 / rho0 : 0.0;
+        rep(x, y) = 0.5 * zeta * a * a;
+        repg(x, y) = rep(x, y) * (centre(Cell{x, y}) - g).squaredNorm();
+      }
+    const GridField rf(rep), rgf(repg);
+    const AttractiveWell att(WellKind::kCombined, g, 1.0, 1.0);
+    for (int m = 0; m < 6; ++m) {
+      EscapeOptions eo;
+      eo.escape = m <= 1 ? Escape::kNone : (m == 2 ? Escape::kVortex : (m == 3 ? Escape::kRandomWalk : Escape::kBacktrack));
+      eo.rollout.law = Law::kSteepestDescent;
+      eo.rollout.step = 0.5 * info.resolution;
+      eo.rollout.goal_tolerance = 2.0 * info.resolution;
+      eo.rollout.max_steps = 20000;
+      eo.seed = static_cast<unsigned>(pairs);
+      bool reached = false;
+      std::vector<Vec2> path;
+      double l = 0;
+      if (m < 5) {
+        const NavigationResult r = navigate(att, m == 0 ? static_cast<const Field&>(rf) : rgf, s, g, eo, free);
+        reached = r.status == NavigationStatus::kReached;
+        path = r.path;
+        l = r.metrics.length;
+      } else {
+        const RolloutResult r = rollout(hf, s, g, eo.rollout, free);
+        reached = r.status == RolloutStatus::kReached;
+        path = r.path;
+        l = r.metrics.length;
+      }
+      ok[m] += reached;
+      if (reached) len[m] += l;
+      if (pairs == 1) example[m] = path;
+    }
+    if (pairs == 1) {
+      ex_s = s;
+      ex_g = g;
+    }
+  }
+  std::printf("| method                | success        | mean length of successes [m] |\n");
+  std::printf("|-----------------------|----------------|------------------------------|\n");
+  for (int m = 0; m < 6; ++m)
+    std::printf("| %-21s | %3d/%-3d (%3d%%) | %28.2f |\n", names[m], ok[m], pairs, pairs ? 100 * ok[m] / pairs : 0,
+                ok[m] ? len[m] / ok[m] : 0.0);
+  const int scale = render::autoScale(info, 600);
+  RgbImage img = render::drawOccupancy(lm.grid, scale);
+  render::drawGrownObstacles(img, lm.grid, cs, scale);
+  const Colour cols[6] = {kRed, kOrange, Colour{0, 160, 0}, kCyan, kMagenta, kBlue};
+  for (int m = 0; m < 6; ++m) render::drawPath(img, info, scale, poses(example[m]), cols[m], std::max(1, scale / 2));
+  render::drawMarker(img, info, scale, Pose2D{ex_s.x(), ex_s.y(), 0}, kBlack, 2 * scale);
+  render::drawMarker(img, info, scale, Pose2D{ex_g.x(), ex_g.y(), 0}, kMagenta, 2 * scale);
+  save(img, "map_apf_vs_harmonic.png");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int trials = 50;
   std::string section = "all";
   std::string map = "maps/intel_lab/intel.yaml";
+  std::string apf_map = "maps/turtlebot3_world/map.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) {
@@ -581,18 +712,20 @@ int main(int argc, char** argv) {
         std::cerr << "--trials must be >= 1\n";
         return 2;
       }
+    } else if (a == "--apf-map" && i + 1 < argc) {
+      apf_map = argv[++i];
     } else if (a == "--map" && i + 1 < argc) {
       map = argv[++i];
     } else if (a == "--section" && i + 1 < argc) {
       section = argv[++i];
-      if (section != "newton" && section != "apf" && section != "approach" && section != "maps" &&
+      if (section != "newton" && section != "apf" && section != "approach" && section != "maps" && section != "apfmap" &&
           section != "all") {
-        std::cerr << "--section must be newton, apf, approach, maps or all\n";
+        std::cerr << "--section must be newton, apf, approach, maps, apfmap or all\n";
         return 2;
       }
     } else {
-      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|all]"
-                   " [--map YAML]\n";
+      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|apfmap|all]"
+                   " [--map YAML] [--apf-map YAML]\n";
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -601,6 +734,7 @@ int main(int argc, char** argv) {
     if (section == "all" || section == "apf") sectionApf(trials);
     if (section == "all" || section == "approach") sectionApproach();
     if (section == "all" || section == "maps") sectionMaps(map, trials);
+    if (section == "all" || section == "apfmap") sectionApfMap(apf_map, trials);
   } catch (const std::exception& e) {
     std::cerr << "harmonic_nav_steering: " << e.what() << "\n";
     return 1;
