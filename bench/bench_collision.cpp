@@ -1,7 +1,7 @@
 // bench_collision: ns per query of the collision wrapper (include/harmonic_nav/core/collision)
 // against raw libccd calls on the same random convex polygon pairs in the same run.
 //
-//   build/<dir>/bench_collision [pairs] [repeats]      (defaults 2000 pairs, 21 repeats)
+//   build/<dir>/bench_collision [pairs] [repeats]      (defaults 2000 pairs, 31 repeats)
 //
 // For each query kind it runs all pairs once per repeat and prints the median ns per query
 // over the repeats, for the wrapper and for raw libccd (a minimal prism support function
@@ -143,17 +143,24 @@ double median(std::vector<double> t) {
   return t[t.size() / 2];
 }
 
+double g_last_ratio = 0.0;  // median over repeats of f_i / g_i, set by medianNs
+
 /// Median ns per query of f and of g, timed alternately (f, g, f, g, ...) so that frequency
-/// changes and other load on the machine hit both alike.
+/// changes and other load on the machine hit both alike; g_last_ratio gets the median of the
+/// per-repeat ratios f_i / g_i (robust to load that comes and goes between repeats).
 std::pair<double, double> medianNs(const std::vector<Pair>& pairs, int repeats, const std::function<double(const Pair&)>& f,
                                    const std::function<double(const Pair&)>& g = nullptr) {
-  std::vector<double> tf, tg;
+  std::vector<double> tf, tg, ratio;
   timeOnce(pairs, f);  // warm-up
   if (g) timeOnce(pairs, g);
   for (int r = 0; r < repeats; ++r) {
     tf.push_back(timeOnce(pairs, f));
-    if (g) tg.push_back(timeOnce(pairs, g));
+    if (g) {
+      tg.push_back(timeOnce(pairs, g));
+      ratio.push_back(tf.back() / tg.back());
+    }
   }
+  g_last_ratio = g ? median(ratio) : 0.0;
   return {median(tf), g ? median(tg) : 0.0};
 }
 
@@ -172,7 +179,7 @@ ccd_t rawCcd() {
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::max(10, std::atoi(argv[1])) : 2000;
-  const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 21;
+  const int repeats = argc > 2 ? std::max(3, std::atoi(argv[2])) : 31;
   std::mt19937 rng(20261213);
   const std::vector<Pair> hit = makePairs(n, true, rng), miss = makePairs(n, false, rng);
   const ccd_t raw = rawCcd();
@@ -182,9 +189,10 @@ int main(int argc, char** argv) {
   std::printf("bench_collision: %d intersecting + %d separated random convex polygon pairs (3..12 vertices), "
               "median of %d repeats, ns per query\n", n, n, repeats);
   std::printf("%-34s %-12s %10s %10s %8s\n", "query", "pairs", "wrapper", "raw ccd", "ratio");
+  std::printf("(ratio: median over repeats of wrapper/raw timed back to back)\n");
   auto row = [&](const char* name, const char* set, double w, double r) {
     if (r > 0)
-      std::printf("%-34s %-12s %10.1f %10.1f %8.3f\n", name, set, w, r, w / r);
+      std::printf("%-34s %-12s %10.1f %10.1f %8.3f\n", name, set, w, r, g_last_ratio);
     else
       std::printf("%-34s %-12s %10.1f %10s %8s\n", name, set, w, "-", "-");
   };
@@ -219,7 +227,7 @@ int main(int argc, char** argv) {
           return static_cast<double>(d);
         });
     std::printf("%-34s %-12s %10.1f %10.1f %8.3f   (own 2D EPA vs libccd's EPA: different code)\n",
-                "penetration GJK+EPA", set, wpe, rpe, wpe / rpe);
+                "penetration GJK+EPA", set, wpe, rpe, g_last_ratio);
     const double wd = medianNs(P, repeats, [](const Pair& p) { return distance(p.wa, p.wb).distance; }).first;
     row("distance (own 2D GJK)", set, wd, 0.0);
   }

@@ -154,8 +154,12 @@ Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOpt
   if (options.algorithm == Algorithm::kGJK) return penetrationEpa2D(a, b);
   Prism pa, pb;
   makePrisms(a, b, pa, pb);
-  ccd_t ccd;
-  initCcd(ccd, options);
+  const CcdOptions def;
+  ccd_t local;
+  const bool is_default = options.max_iterations == def.max_iterations && options.epa_tolerance == def.epa_tolerance &&
+                          options.mpr_tolerance == def.mpr_tolerance && options.dist_tolerance == def.dist_tolerance;
+  if (!is_default) initCcd(local, options);
+  const ccd_t& ccd = is_default ? kDefaultCcd : local;
   ccd_real_t depth = 0.0;
   ccd_vec3_t dir, pos;
   ccdVec3Set(&dir, 0, 0, 0);
