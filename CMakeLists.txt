@@ -119,6 +119,8 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       HARMONIC_NAV_CLI_PATH="$<TARGET_FILE:harmonic_nav_plan>")
     if(name STREQUAL "test_cli")
       add_dependencies(${name} harmonic_nav_plan)  # runs the CLI
+    elseif(name STREQUAL "test_dynamic_planner")
+      add_dependencies(${name} harmonic_nav_dynamic)  # runs the tool
     endif()
     gtest_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "HARMONIC_NAV_CLI=$<TARGET_FILE:harmonic_nav_plan>")
