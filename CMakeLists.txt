@@ -10,6 +10,7 @@ option(HARMONIC_NAV_WITH_ROS "Build the ROS layer and nodes (needs catkin and ro
 option(HARMONIC_NAV_BUILD_TESTS "Build the core unit tests (GoogleTest)" ON)
 option(HARMONIC_NAV_BUILD_BENCHMARKS "Build the benchmark programs (Google Benchmark)" ON)
 option(HARMONIC_NAV_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(BUILD_SHARED_LIBS "Build the libraries shared (their private dependencies stay hidden)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -27,7 +27,13 @@ def suite_of(source, classname, name):
     if ":" in name and "." in name.split(":", 1)[1]:
         binary, rest = name.split(":", 1)
         return f"{source}/{binary}:{rest.split('.', 1)[0]}"
-    return f"{source}/{classname or pathlib.Path(source).stem}"
+    stem = pathlib.Path(source).name
+    if source.startswith("rostest/"):
+        stem = stem.replace("rosunit-", "").replace("rostest-", "")
+        return f"rostest/{stem}:{classname.replace('__main__.', '')}"
+    if classname and classname != stem:
+        return f"{classname}/{stem}"
+    return stem
 
 
 def main():
@@ -37,8 +43,13 @@ def main():
     broken = []
     for path in sorted(results.rglob("*.xml")):
         source = path.relative_to(results).with_suffix("").as_posix()
+        # rostest writes a wrapper file (rostest-*.xml) with one case per .test file besides the
+        # test node's own results: count the wrapper only when it failed (e.g. a node died).
+        wrapper = path.name.startswith("rostest-")
         try:
             for classname, name, failed, skipped in cases(path):
+                if wrapper and not failed:
+                    continue
                 s = suites.setdefault(suite_of(source, classname, name), [0, 0, 0])
                 if skipped and not failed:
                     s[2] += 1
