@@ -1,5 +1,6 @@
 // Footprint collision checks against hand-made cases and a dense point-sampling oracle.
 #include "harmonic_nav/core/sim/footprint.hpp"
+#include "harmonic_nav/core/collision/collision.hpp"
 
 #include <gtest/gtest.h>
 
@@ -163,4 +164,61 @@ TEST(FootprintCollision, ValidateRejectsBadFootprints) {
   f.polygon = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   EXPECT_NO_THROW(f.validate());
   EXPECT_NEAR(f.circumscribedRadius(), std::sqrt(2.0), 1e-12);
+}
+
+// Cross-check against the project's 2D GJK distance and EPA depth (core/collision), with the
+// footprint and each cell's square as convex shapes. Touching (no interior overlap) is not a
+// collision here but is "intersecting" there, so near-touching pairs are left out.
+TEST(FootprintCollision, AgreesWithGjkDistanceAndEpaDepth) {
+  namespace col = harmonic_nav::collision;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0, overlapping = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    GridInfo info;
+    info.width = 14;
+    info.height = 12;
+    info.resolution = 0.1;
+    info.origin = {0.3, -0.2, trial % 2 ? 0.35 : 0.0};
+    OccupancyGrid g(info, occupancy::kOccupied);
+    Footprint f;
+    col::Shape shape = col::Shape::disc(0.1);
+    if (trial % 3 == 0) {
+      f.radius = 0.08 + 0.25 * u(rng);
+      shape = col::Shape::disc(f.radius);
+    } else {
+      const double a = 0.1 + 0.2 * u(rng), b = 0.05 + 0.15 * u(rng);
+      f.polygon = {{a, 0.0}, {-a, b}, {-0.7 * a, -b}};
+      shape = col::Shape::polygon({col::Vec2(a, 0.0), col::Vec2(-a, b), col::Vec2(-0.7 * a, -b)});
+    }
+    double wx, wy;
+    info.gridToWorld(3 + 8 * u(rng), 3 + 6 * u(rng), wx, wy);
+    const Pose2D pose{wx, wy, (2 * u(rng) - 1) * kPi};
+    CollisionOptions o;
+    o.outside_is_obstacle = false;
+    const CollisionResult r = checkCollision(g, f, pose, o, true);
+    std::set<std::pair<int, int>> mine;
+    for (const Cell& c : r.cells) mine.insert({c.x, c.y});
+    const col::Shape cell = col::Shape::box(info.resolution, info.resolution);
+    const col::PlacedShape robot(shape, pose);
+    for (int y = 0; y < info.height; ++y)
+      for (int x = 0; x < info.width; ++x) {
+        const Pose2D centre{info.cellCentre(Cell{x, y}).x, info.cellCentre(Cell{x, y}).y, info.origin.yaw};
+        const col::PlacedShape square(cell, centre);
+        const col::Separation sep = col::distance(robot, square);
+        if (sep.status == col::CollisionStatus::kSeparated) {
+          if (sep.distance < 1e-7) continue;
+          EXPECT_FALSE(mine.count({x, y})) << "trial " << trial << " cell " << x << "," << y;
+          ++compared;
+        } else {
+          const col::Penetration pen = col::penetrationEpa2D(robot, square);
+          if (pen.depth < 1e-6) continue;
+          EXPECT_TRUE(mine.count({x, y})) << "trial " << trial << " cell " << x << "," << y << " depth " << pen.depth;
+          ++compared;
+          ++overlapping;
+        }
+      }
+  }
+  EXPECT_GT(compared, 40 * 100);
+  EXPECT_GT(overlapping, 200);
 }
