@@ -45,15 +45,19 @@ Cell widest(const Grid<std::uint8_t>& cls) {
   return best;
 }
 
-void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, double residual,
+// Solves with the defaults (SOR, log storage, distance-transform guess) for at most `budget`
+// iterations (the sound rule may stop it earlier), then asserts the discrete descent certificate
+// and a valid-descent fraction of exactly 1.0 for the follower and the discrete descent.
+void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, int budget,
                        std::size_t min_connected) {
-  SolverOptions o;  // SOR, log storage, distance-transform guess, descent rule
-  o.residual_tolerance = residual;
-  o.max_iterations = 4000;
+  SolverOptions o;
   HarmonicSolver s(cls, goal, o);
-  const SolveResult r = s.solve();
-  ASSERT_TRUE(r.converged()) << r.summary();
-  ASSERT_TRUE(r.descent_certified);
+  Budget b;
+  b.iterations = budget;
+  const SolveResult r = s.solve(b);
+  const SolveResult e = s.evaluate();
+  ASSERT_TRUE(e.descent_certified) << e.summary();
+  ASSERT_EQ(e.unreached, 0u);
   ASSERT_GE(s.unknowns(), min_connected);
   ValidDescentOptions vo;
   vo.samples = samples;
@@ -61,31 +65,31 @@ void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, d
   const ValidDescentResult vd = validDescent(s.logField(), cls, goal, vo);
   EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
   EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
-  RecordProperty("valid_descent", vd.summary());
-  std::printf("  %s\n  %s\n", r.summary().c_str(), vd.summary().c_str());
+  ::testing::Test::RecordProperty("valid_descent", vd.summary());
+  std::printf("  %s\n  residual now %g\n  %s\n", r.summary().c_str(), e.residual, vd.summary().c_str());
 }
 
 }  // namespace
 
 TEST(HarmonicMaps, LseArenaExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
-  expectFullDescent(cls, widest(cls), 0, 1e-6, 2000);
+  expectFullDescent(cls, widest(cls), 0, 400, 2000);
 }
 
 TEST(HarmonicMaps, Turtlebot3WorldExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
-  expectFullDescent(cls, widest(cls), 0, 1e-6, 5000);
+  expectFullDescent(cls, widest(cls), 0, 400, 5000);
 }
 
 // den520d (a Dragon Age map, 256x257) at full size; sampled start cells.
 TEST(HarmonicMaps, Den520dFullSizeSampled) {
   const Grid<std::uint8_t> cls = movingAi("den520d.map");
-  expectFullDescent(cls, widest(cls), 3000, 1e-3, 20000);
+  expectFullDescent(cls, widest(cls), 3000, 100, 20000);
 }
 
 // A MovingAI maze at full size (512x512, 4-cell corridors): u falls to about e^-1000 at the far
 // end, beyond double's range, so only the log storage can carry it; sampled start cells.
 TEST(HarmonicMaps, Maze512FullSizeSampled) {
   const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
-  expectFullDescent(cls, widest(cls), 1500, 1e-2, 100000);
+  expectFullDescent(cls, widest(cls), 1500, 100, 100000);
 }
