@@ -246,13 +246,27 @@ Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B, const D
     return out;
   }
   out.status = CollisionStatus::kIntersecting;
-  // Expanding polytope (EPA) in 2D from GJK's triangle; a touching contact (origin on the
-  // simplex, no triangle) has core depth 0.
+  // Expanding polytope (EPA) in 2D from GJK's triangle. When GJK stopped with the origin on a
+  // segment of support points (|v| = 0), a third support point off that segment makes the
+  // triangle (the origin then lies on its edge, and EPA finds out whether that edge is on the
+  // boundary: depth 0, touching, or a chord through the inside). The origin on a single support
+  // point is a touching contact: core depth 0.
   std::vector<SVert> poly;
   if (g.s.n == 3) {
     poly.assign(g.s.v, g.s.v + 3);
-    if (detail::cross(poly[1].w - poly[0].w, poly[2].w - poly[0].w) < 0) std::swap(poly[1], poly[2]);
+  } else if (g.s.n == 2) {
+    const Vec2 e = g.s.v[1].w - g.s.v[0].w;
+    const Vec2 n(-e.y(), e.x());
+    const double tol = 1e-12 * std::max(1.0, std::max(g.s.v[0].w.norm(), g.s.v[1].w.norm())) * n.norm();
+    for (const Vec2& d : {n, Vec2(-n)}) {
+      const SVert w = P.support(d);
+      if (d.dot(w.w - g.s.v[0].w) > tol) {
+        poly = {g.s.v[0], g.s.v[1], w};
+        break;
+      }
+    }
   }
+  if (poly.size() == 3 && detail::cross(poly[1].w - poly[0].w, poly[2].w - poly[0].w) < 0) std::swap(poly[1], poly[2]);
   double depth = 0.0;
   Vec2 normal(1.0, 0.0);
   Vec2 pa = g.s.v[0].a, pb = g.s.v[0].b;

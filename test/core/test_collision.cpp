@@ -206,6 +206,31 @@ TEST(Collision, PenetrationDepthMatchesSeparatingAxisMinimum) {
   }
   const Shape a = Shape::box(1, 1);
   EXPECT_EQ(penetration({a, Pose2D{}}, {a, Pose2D{3, 0, 0}}).status, CollisionStatus::kSeparated);
+  // Grid-aligned boxes and triangles at grid offsets (the planner's situation): touching,
+  // coincident and overlapping placements, where GJK's simplex is often degenerate.
+  const std::vector<Shape> grid_shapes = {Shape::box(1, 1), Shape::box(2, 1), Shape::polygon({{0, 0}, {1, 0}, {0, 1}}),
+                                          Shape::polygon({{-1, -1}, {0, 0}, {-2, 0}})};
+  int checked = 0;
+  for (const Shape& s1 : grid_shapes)
+    for (const Shape& s2 : grid_shapes)
+      for (int dx = -3; dx <= 3; ++dx)
+        for (int dy = -3; dy <= 3; ++dy) {
+          const Pose2D p1{0.5, 0.5, 0.0}, p2{0.5 + 0.5 * dx, 0.5 + 0.5 * dy, 0.0};
+          double want = 0.0;
+          const bool hit = satIntersect(world(s1, p1), world(s2, p2), &want);
+          const Penetration e = penetration({s1, p1}, {s2, p2});
+          ASSERT_EQ(e.status == CollisionStatus::kIntersecting, hit) << dx << "," << dy;
+          EXPECT_EQ(distance({s1, p1}, {s2, p2}).status == CollisionStatus::kIntersecting, hit) << dx << "," << dy;
+          if (!hit) continue;
+          ++checked;
+          EXPECT_NEAR(e.depth, want, 1e-9) << dx << "," << dy;
+          if (want > 1e-9) {
+            EXPECT_FALSE(satIntersect(world(s1, p1), world(s2, Pose2D{p2.x + (e.depth + 1e-7) * e.direction.x(),
+                                                                       p2.y + (e.depth + 1e-7) * e.direction.y(), 0.0})))
+                << dx << "," << dy;
+          }
+        }
+  EXPECT_GT(checked, 200);
 }
 
 TEST(Collision, DiscsAndCapsulesAgainstAnalyticDistances) {
