@@ -33,6 +33,8 @@
     <param name="random_obstacles/radius" value="0.1"/>
     <param name="random_obstacles/speed" value="0.15"/>
     <param name="random_obstacles/seed" value="$(arg obstacle_seed)"/>
+    <!-- The robots see and collide with each other. -->
+    <rosparam if="$(arg second_robot)" param="peers">[/robot2/sim_base]</rosparam>
   </node>
 
   <node if="$(arg move_base)" pkg="harmonic_nav" type="straight_line_move_base" name="move_base" output="screen">
@@ -46,6 +48,7 @@
       <param name="initial_pose_x" value="3.0"/>
       <param name="initial_pose_y" value="0.7"/>
       <param name="initial_pose_a" value="3.14159"/>
+      <rosparam param="peers">[/sim_base]</rosparam>
       <remap from="map" to="/map"/>
     </node>
   </group>

@@ -66,6 +66,22 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   map_sub_ = nh_.subscribe("map", 1, &SimBaseNode::onMap, this);
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this, ros::TransportHints().tcpNoDelay());
   pose_sub_ = nh_.subscribe("initialpose", 1, &SimBaseNode::onInitialPose, this);
+  std::vector<std::string> peer_names;
+  pnh_.getParam("peers", peer_names);
+  for (const std::string& name : peer_names) {
+    auto peer = std::make_unique<Peer>();
+    peer->prefix = name;
+    Peer* p = peer.get();
+    peer->pose_sub = nh_.subscribe<nav_msgs::Odometry>(
+        name + "/ground_truth", 1,
+        boost::function<void(const nav_msgs::Odometry::ConstPtr&)>(
+            [this, p](const nav_msgs::Odometry::ConstPtr& m) { onPeerPose(*p, m); }));
+    peer->footprint_sub = nh_.subscribe<geometry_msgs::PolygonStamped>(
+        name + "/footprint", 1,
+        boost::function<void(const geometry_msgs::PolygonStamped::ConstPtr&)>(
+            [this, p](const geometry_msgs::PolygonStamped::ConstPtr& m) { onPeerFootprint(*p, m); }));
+    peers_.push_back(std::move(peer));
+  }
   clear_srv_ = pnh_.advertiseService("clear_collision", &SimBaseNode::onClearCollision, this);
   reloc_srv_ = pnh_.advertiseService("relocalize", &SimBaseNode::onRelocalize, this);
   add_srv_ = pnh_.advertiseService("add_obstacle", &SimBaseNode::onAddObstacle, this);
@@ -165,6 +181,29 @@ bool SimBaseNode::onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req,
   res.message = std::to_string(res.removed) + " obstacle(s) removed";
   publishObstacles(ros::Time::now());
   return true;
+}
+
+void SimBaseNode::onPeerFootprint(Peer& peer, const geometry_msgs::PolygonStamped::ConstPtr& msg) {
+  Footprint f;
+  for (const auto& q : msg->polygon.points) f.polygon.push_back(Point2D{q.x, q.y});
+  try {
+    f.validate();
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN_STREAM("sim_base: ignoring the footprint of peer " << peer.prefix << ": " << e.what());
+    return;
+  }
+  peer.footprint = f;
+  peer.has_footprint = true;
+}
+
+void SimBaseNode::onPeerPose(Peer& peer, const nav_msgs::Odometry::ConstPtr& msg) {
+  if (!peer.has_footprint) return;
+  MovingObstacle o;
+  o.id = "peer:" + peer.prefix;
+  o.shape = peer.footprint;
+  o.pose = fromRos(msg->pose.pose);
+  // Refused while it overlaps this robot (a collision the peer's own simulation reports).
+  sim_->addObstacle(o);
 }
 
 void SimBaseNode::publishObstacles(const ros::Time& stamp) {

@@ -13,6 +13,7 @@ from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Trigger
+from harmonic_nav.srv import RemoveObstacle
 from visualization_msgs.msg import MarkerArray
 
 
@@ -110,12 +111,30 @@ class SimLaunchTest(unittest.TestCase):
 
     def test_5_random_obstacles_and_move_base(self):
         markers = rospy.wait_for_message('/sim_base/obstacles', MarkerArray, timeout=5)
-        discs = [m for m in markers.markers if m.action == m.ADD]
+        discs = [m for m in markers.markers if m.action == m.ADD and m.type == m.CYLINDER]
         self.assertEqual(len(discs), 2)
         for m in discs:
             self.assertAlmostEqual(m.scale.x, 0.2, places=9)
         client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
+
+    def test_6_robots_see_each_other(self):
+        # Take the random obstacles away, so that only the other robot stands between them.
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        self.assertEqual(remove('random_0').removed + remove('random_1').removed, 2)
+        rospy.sleep(0.3)
+        x1 = self.truth.pose.pose.position.x
+        y1 = self.truth.pose.pose.position.y
+        self.assertAlmostEqual(y1, 0.7, places=6)
+        # Robot 1 faces east (beam 135 of 271 is straight ahead); robot 2 stands at x = 3.0
+        # facing west, a disc of 0.15 m painted from the cell boundary x = 2.85 on (one cell of
+        # slack for the painting of its 32-gon).
+        scan = rospy.wait_for_message('/scan', LaserScan, timeout=5)
+        self.assertAlmostEqual(scan.ranges[135], 2.85 - x1, delta=0.06)
+        scan2 = rospy.wait_for_message('/robot2/scan', LaserScan, timeout=5)
+        self.assertAlmostEqual(scan2.ranges[135], 3.0 - (x1 + 0.15), delta=0.06)
+        markers = rospy.wait_for_message('/sim_base/obstacles', MarkerArray, timeout=5)
+        self.assertEqual(len([m for m in markers.markers if m.action == m.ADD]), 1)  # robot 2
 
 
 if __name__ == '__main__':

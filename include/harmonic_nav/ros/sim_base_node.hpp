@@ -9,17 +9,22 @@
 //   services: ~clear_collision, ~relocalize (std_srvs/Trigger), ~add_obstacle
 //        (harmonic_nav/AddObstacle), ~remove_obstacle (harmonic_nav/RemoveObstacle)
 // All names are relative, so a second robot runs the same node in another namespace (with
-// ~tf_prefix set and `map` remapped to the shared /map).
+// ~tf_prefix set and `map` remapped to the shared /map). With ~peers (a list of other
+// sim_base nodes, e.g. [/robot2/sim_base]) each peer's footprint, at its ground-truth pose, is an
+// obstacle here: the robots see each other in the laser and collide with each other.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <harmonic_nav/AddObstacle.h>
 #include <harmonic_nav/RemoveObstacle.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -60,6 +65,14 @@ class SimBaseNode {
   bool onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res);
   bool onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req, harmonic_nav::RemoveObstacle::Response& res);
   void publishObstacles(const ros::Time& stamp);
+  struct Peer {
+    std::string prefix;                          ///< the peer node's name, e.g. /robot2/sim_base
+    harmonic_nav::sim::Footprint footprint;      ///< from its latched ~footprint
+    bool has_footprint = false;
+    ros::Subscriber pose_sub, footprint_sub;
+  };
+  void onPeerPose(Peer& peer, const nav_msgs::Odometry::ConstPtr& msg);
+  void onPeerFootprint(Peer& peer, const geometry_msgs::PolygonStamped::ConstPtr& msg);
   void onStep(const ros::TimerEvent& e);
   void onScan(const ros::TimerEvent& e);
   void publishState(const ros::Time& stamp);
@@ -76,6 +89,7 @@ class SimBaseNode {
   bool random_placed_ = false;
   std::size_t markers_shown_ = 0;
   ros::Time last_markers_;
+  std::vector<std::unique_ptr<Peer>> peers_;
   ros::Timer step_timer_, scan_timer_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
