@@ -184,8 +184,11 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
     p = q;
     r.points.push_back(q);
   };
+  double here = kNegInf, gx = 0.0, gy = 0.0;  // interpolated log u and gradient at p
+  bool have_here = false;
   // best-neighbour walk from the current cell until a cell better than every visited one
   auto fallback = [&]() -> bool {
+    have_here = false;
     if (!options.discrete_fallback) return false;
     Cell cc = cellOf(p);
     for (;;) {
@@ -215,8 +218,9 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
       }
       continue;
     }
-    double gx = 0.0, gy = 0.0;
-    const double here = detail::interpolate(log_u, p.x, p.y, &gx, &gy);
+    // value and gradient at p: reused from the accepted trial point of the last step
+    if (!have_here) here = detail::interpolate(log_u, p.x, p.y, &gx, &gy);
+    have_here = false;
     const double gn = std::hypot(gx, gy);
     bool moved = false;
     if (gn > 0.0 && std::isfinite(gn)) {
@@ -224,10 +228,16 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
         const Point2 q{p.x + h * gx / gn, p.y + h * gy / gn};
         const Cell qc = cellOf(q);
         if (!(qc == c) && !detail::allowedMove(log_u, c.x, c.y, qc.x, qc.y)) continue;
-        if (detail::interpolate(log_u, q.x, q.y) > here) {
+        double qgx = 0.0, qgy = 0.0;
+        const double there = detail::interpolate(log_u, q.x, q.y, &qgx, &qgy);
+        if (there > here) {
           addPoint(q);
           ++r.steps;
           moved = true;
+          here = there;
+          gx = qgx;
+          gy = qgy;
+          have_here = true;
           break;
         }
       }
