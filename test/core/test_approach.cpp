@@ -254,3 +254,31 @@ TEST(TaskCommand, ErrorsNameTheBadToken) {
     EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos);
   }
 }
+
+TEST(TaskCommand, RandomInputOnlyEverThrowsInputError) {
+  // Token soup from the grammar's own pieces and junk: the parser either accepts or throws
+  // InputError (never another exception), and what it accepts re-parses to the same command.
+  const std::vector<std::string> pieces = {"goto", "GoTo", "go", "1,2", "1,2,45", "-3.5,1e2", "1,", ",2", "NE",
+                                           "north-west", "left", "heading=30", "heading=", "0.5", "0.5m/s",
+                                           "m/s", "fast", "nan", "inf", "1e999", "x", "", "NNE", "steepest"};
+  std::mt19937 rng(123);
+  std::uniform_int_distribution<std::size_t> pick(0, pieces.size() - 1), count(0, 5);
+  int accepted = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::string text = i % 2 == 0 ? "goto" : "";  // half of them with a good verb
+    for (std::size_t k = 0, n = count(rng); k < n; ++k) text += (text.empty() ? "" : " ") + pieces[pick(rng)];
+    try {
+      const TaskCommand c = parseTaskCommand(text);
+      ++accepted;
+      EXPECT_TRUE(std::isfinite(c.destination.x) && std::isfinite(c.destination.y));
+      EXPECT_GE(c.speed, 0.0);
+      const TaskCommand again = parseTaskCommand(text);
+      EXPECT_EQ(again.destination.yaw, c.destination.yaw);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "task command");
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "'" << text << "' threw " << e.what();
+    }
+  }
+  EXPECT_GT(accepted, 200);
+}

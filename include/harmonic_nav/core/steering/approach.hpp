@@ -17,20 +17,26 @@
 // the heading of travel on arrival (a goal pose's yaw). A stateful filter over any gradient:
 //   * while the goal is not in open space (a caller predicate: visible from q and within sensor
 //     range), no bias: steepest descent;
-//   * in open space, phase OPPOSITE: bias toward theta_a + pi (the robot swings round to the side
-//     of the goal it must arrive from), unless the steepest direction is already within
-//     `aligned_tolerance` of theta_a (then straight to ALIGNED);
-//   * when the trajectory is about to oscillate -- the steepest direction has come within
-//     `switch_angle` of theta_a, i.e. the bias is nearly against the gradient -- phase TURNING:
-//     the bias turns toward theta_a at most step / turning_radius per step (a turning radius),
-//     in the sense that first sweeps through the cone;
+//   * in open space, phase OPPOSITE: bias toward theta_a + pi. Projected into the cone this goes
+//     "as far as it can while keeping a negative directional derivative" (seed 000); we hold the
+//     cone edge on the side of that bias, so the robot swings round the goal toward the side it
+//     must arrive from. Skipped (straight to ALIGNED) when the steepest direction is already
+//     within `aligned_tolerance` of theta_a;
+//   * when the trajectory is about to oscillate -- the robot is behind the goal (on the arrival
+//     side) and either a turn of `turning_radius` from its heading lands it on the approach line
+//     (cross-track <= R (1 - cos(turn))), or the steepest direction has come within
+//     `switch_angle` of theta_a -- phase TURNING: the bias turns from the current heading toward
+//     theta_a at most step / turning_radius per step;
 //   * ALIGNED: the bias aims along the approach line through the goal (heading theta_a corrected
 //     by atan(cross-track error / lookahead)), still rate-limited.
+// The landing trigger and the line guidance are ours: the seed names the phases, not the
+// switching rule. With a fixed step, motion along the cone edge round a point goal has a limit
+// cycle of radius ~ step / (2 sin(cone_margin)); keep the goal tolerance above it.
 // The direction returned is always the bias projected into the descending cone, so the filter
 // never leaves the cone and works on any field (analytic, APF, harmonic grid).
 //
 // Task command (seed 000's verb, destination, direction, speed), grammar:
-//   command     := verb WS destination [WS direction] [WS speed]
+//   command     := verb WS destination [WS direction] [WS speed]   (direction, speed in either order)
 //   verb        := "goto"                                   (case-insensitive)
 //   destination := X "," Y [ "," YAW_DEG ]                   numbers [m], [m], [deg]
 //   direction   := preposition | "heading=" DEG              N NE E SE S SW W NW LEFT RIGHT NONE
