@@ -1,11 +1,14 @@
 // The trivial straight-line follower in closed loop with the simulated base's kinematics.
+#include "harmonic_nav/core/control/loop_stats.hpp"
 #include "harmonic_nav/core/control/straight_line.hpp"
 #include "harmonic_nav/core/sim/sim_base.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
+#include <vector>
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::control;
@@ -130,4 +133,37 @@ TEST(StraightLineFollower, SetOptionsValidatesAndKeepsTheGoal) {
   o.max_vel_x = -1.0;
   EXPECT_THROW(f.setOptions(o), std::invalid_argument);
   EXPECT_EQ(f.options().max_vel_x, 0.05);
+}
+
+// LoopStats against a direct two-pass computation over the same periods.
+TEST(LoopStats, MatchesTwoPassStatistics) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> jitter(0.0, 0.004);
+  LoopStats s;
+  std::vector<double> ticks;
+  double t = 100.0;
+  for (int i = 0; i < 500; ++i) {
+    ticks.push_back(t);
+    s.tick(t);
+    s.work(0.001 * (i % 7));
+    t += 0.05 + jitter(rng);
+  }
+  std::vector<double> p;
+  for (std::size_t i = 1; i < ticks.size(); ++i) p.push_back(ticks[i] - ticks[i - 1]);
+  double mean = 0, var = 0;
+  for (double v : p) mean += v;
+  mean /= p.size();
+  for (double v : p) var += (v - mean) * (v - mean);
+  var /= (p.size() - 1);
+  EXPECT_EQ(s.periods(), p.size());
+  EXPECT_NEAR(s.meanPeriod(), mean, 1e-12);
+  EXPECT_NEAR(s.rate(), 1.0 / mean, 1e-9);
+  EXPECT_NEAR(s.periodStddev(), std::sqrt(var), 1e-12);
+  EXPECT_EQ(s.maxPeriod(), *std::max_element(p.begin(), p.end()));
+  EXPECT_EQ(s.minPeriod(), *std::min_element(p.begin(), p.end()));
+  EXPECT_NEAR(s.meanWork(), 0.001 * 3.0, 2e-5);  // (0+1+...+6)/7 ms, 500 cycles
+  EXPECT_NEAR(s.maxWork(), 0.006, 1e-15);
+  s.reset();
+  EXPECT_EQ(s.periods(), 0u);
+  EXPECT_EQ(s.rate(), 0.0);
 }
