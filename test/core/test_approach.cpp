@@ -2,10 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "harmonic_nav/core/fields/apf.hpp"
+#include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/fields/field.hpp"
+#include "harmonic_nav/core/fields/grid_field.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/core/steering/rollout.hpp"
 
@@ -281,4 +285,44 @@ TEST(TaskCommand, RandomInputOnlyEverThrowsInputError) {
     }
   }
   EXPECT_GT(accepted, 200);
+}
+
+TEST(ApproachFilter, WorksOnAHarmonicGridField) {
+  // A 6 x 6 m empty room at 5 cm, goal cell in the middle: the harmonic potential from the
+  // project's solver, phi = -log u, read through GridField -- the way the planner will use it.
+  GridInfo info;
+  info.width = info.height = 120;
+  info.resolution = 0.05;
+  Grid<std::uint8_t> cls(info, cspace::kFree);
+  for (int i = 0; i < 120; ++i) cls(i, 0) = cls(i, 119) = cls(0, i) = cls(119, i) = cspace::kObstacle;
+  const Cell gc{60, 60};
+  harmonic::HarmonicSolver solver(cls, gc);
+  const harmonic::SolveResult sr = solver.solve();
+  ASSERT_TRUE(solver.connected(Cell{20, 70})) << sr.summary();
+  Grid<double> phi = solver.logField();
+  for (double& v : phi) v = std::isfinite(v) ? -v : std::numeric_limits<double>::infinity();
+  const fields::GridField f(phi);
+  double gx, gy;
+  info.cellToWorld(gc, gx, gy);
+  const Vec2 goal(gx, gy), start(1.0, 3.5);
+  auto free = [&](const Vec2& q) {
+    Cell c;
+    return info.worldToCell(q.x(), q.y(), c) && cls[c] == cspace::kFree;
+  };
+  RolloutOptions o;
+  o.law = Law::kSteepestDescent;
+  o.step = 0.025;
+  o.goal_tolerance = 0.1;
+  o.max_steps = 5000;
+  ApproachOptions ao;
+  ao.turning_radius = 0.3;
+  ao.lookahead = 0.3;
+  for (Preposition p : compassPrepositions()) {
+    ApproachFilter af(goal, compassHeading(p), ao, lineOfSightOpenSpace(goal, 2.5, free));
+    const RolloutResult r = rollout(f, start, goal, o, [&](const Vec2& q, const FieldSample& s) {
+      return af.direction(q, s.gradient, o.step);
+    }, free);
+    ASSERT_EQ(r.status, RolloutStatus::kReached) << toString(p) << ": " << r.summary();
+    EXPECT_LE(std::abs(deg(wrapAngle(finalHeading(r.path) - compassHeading(p)))), 10.0) << toString(p);
+  }
 }
