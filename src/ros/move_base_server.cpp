@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/Twist.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
@@ -87,6 +88,8 @@ void MoveBaseServerOptions::validate() const {
     throw std::invalid_argument("MoveBaseServerOptions.transform_tolerance must be > 0");
   if (!(goal_timeout >= 0.0) || !std::isfinite(goal_timeout))
     throw std::invalid_argument("MoveBaseServerOptions.goal_timeout must be >= 0");
+  if (!(diagnostics_period > 0.0) || !std::isfinite(diagnostics_period))
+    throw std::invalid_argument("MoveBaseServerOptions.diagnostics_period must be > 0");
 }
 
 void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
@@ -95,6 +98,7 @@ void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
   readParam(nh, "controller_frequency", o.controller_frequency);
   readParam(nh, "transform_tolerance", o.transform_tolerance);
   readParam(nh, "goal_timeout", o.goal_timeout);
+  readParam(nh, "diagnostics_period", o.diagnostics_period);
   o.validate();
 }
 
@@ -109,6 +113,7 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   current_goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
+  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MoveBaseServer::onSimpleGoal, this);
   collision_sub_ = nh_.subscribe("collision", 1, &MoveBaseServer::onCollision, this);
   server_.start();
@@ -168,6 +173,36 @@ bool MoveBaseServer::robotPose(Pose2D& pose, std::string& error) {
 
 void MoveBaseServer::stopBase() { cmd_pub_.publish(geometry_msgs::Twist()); }
 
+void MoveBaseServer::publishDiagnostics(const std::string& state) {
+  diagnostic_msgs::DiagnosticArray arr;
+  arr.header.stamp = ros::Time::now();
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = ros::this_node::getName() + ": control loop";
+  st.hardware_id = "harmonic_nav";
+  const double rate = stats_.rate();
+  st.level = stats_.periods() > 0 && rate < 0.9 * options_.controller_frequency ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                                                 : diagnostic_msgs::DiagnosticStatus::OK;
+  st.message = state + "; " + stats_.summary();
+  auto kv = [&st](const std::string& k, const std::string& v) {
+    diagnostic_msgs::KeyValue x;
+    x.key = k;
+    x.value = v;
+    st.values.push_back(x);
+  };
+  kv("controller", controller_->name());
+  kv("state", state);
+  kv("controller_frequency [Hz]", std::to_string(options_.controller_frequency));
+  kv("rate achieved [Hz]", std::to_string(rate));
+  kv("period jitter (stddev) [ms]", std::to_string(stats_.periodStddev() * 1e3));
+  kv("period min [ms]", std::to_string(stats_.minPeriod() * 1e3));
+  kv("period max [ms]", std::to_string(stats_.maxPeriod() * 1e3));
+  kv("cycles", std::to_string(stats_.periods() + (stats_.periods() > 0 ? 1 : 0)));
+  kv("work mean [ms]", std::to_string(stats_.meanWork() * 1e3));
+  kv("work max [ms]", std::to_string(stats_.maxWork() * 1e3));
+  arr.status.push_back(st);
+  diag_pub_.publish(arr);
+}
+
 void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_goal) {
   move_base_msgs::MoveBaseResult result;
   std::string error;
@@ -191,7 +226,19 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
   }
   ros::Time started = ros::Time::now(), last_pose = started;
   ros::Rate rate(options_.controller_frequency);
+  stats_.reset();
+  last_diag_ = ros::WallTime::now();
+  auto finish = [this](const std::string& state) {
+    publishDiagnostics(state);
+    ROS_INFO_STREAM("move_base: control loop " << stats_.summary());
+  };
   while (nh_.ok()) {
+    const ros::WallTime cycle = ros::WallTime::now();
+    stats_.tick(cycle.toSec());
+    if ((cycle - last_diag_).toSec() >= options_.diagnostics_period) {
+      last_diag_ = cycle;
+      publishDiagnostics("active");
+    }
     if (server_.isPreemptRequested()) {
       if (server_.isNewGoalAvailable()) {
         const move_base_msgs::MoveBaseGoalConstPtr next = server_.acceptNewGoal();
@@ -205,6 +252,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
         stopBase();
         ROS_INFO("move_base: goal canceled, base stopped");
         server_.setPreempted(result, "canceled");
+        finish("canceled");
         return;
       }
     }
@@ -212,6 +260,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
       stopBase();
       ROS_WARN("move_base: aborted, the base reported a collision");
       server_.setAborted(result, "collision: the base reported a collision and stopped");
+      finish("aborted: collision");
       return;
     }
     const ros::Time now = ros::Time::now();
@@ -239,6 +288,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
       stopBase();
       ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
       server_.setSucceeded(result, "goal reached");
+      finish("succeeded");
       return;
     }
     if (step.status == ControlStep::Status::kFailed) {
@@ -247,6 +297,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
       return;
     }
     cmd_pub_.publish(toRos(step.cmd));
+    stats_.work((ros::WallTime::now() - cycle).toSec());
     rate.sleep();
   }
   stopBase();

@@ -9,6 +9,7 @@ import dynamic_reconfigure.client
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry
@@ -80,8 +81,20 @@ class MoveBaseTest(unittest.TestCase):
     def test_1_reaches_a_goal_with_feedback(self):
         self.place(0.5, 0.5, 0.0)
         feedback = []
+        diags = []
+        sub = rospy.Subscriber('/diagnostics', DiagnosticArray, diags.append)
         self.client.send_goal(goal_at(2.3, 1.4, math.pi / 2), feedback_cb=feedback.append)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(25)))
+        rospy.sleep(0.3)
+        sub.unregister()
+        # The control loop's timing on /diagnostics (controller_frequency 20 Hz).
+        loops = [st for d in diags for st in d.status if st.name.endswith('control loop')]
+        self.assertGreaterEqual(len(loops), 3)
+        values = {kv.key: kv.value for kv in loops[-1].values}
+        self.assertIn('succeeded', loops[-1].message)
+        self.assertAlmostEqual(float(values['rate achieved [Hz]']), 20.0, delta=2.0)
+        self.assertLess(float(values['period jitter (stddev) [ms]']), 20.0)
+        rospy.loginfo('control loop: %s', loops[-1].message)
         self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
         self.assert_at(2.3, 1.4, math.pi / 2)
         self.assertGreater(len(feedback), 10)

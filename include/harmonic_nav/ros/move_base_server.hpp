@@ -3,6 +3,7 @@
 // steered: a GoalController turns the robot's pose into velocity commands. Goals in other
 // frames are transformed into the global frame; feedback carries the current pose; cancel and
 // preemption by a new goal stop the base; a collision reported by the base aborts the goal.
+// The control loop's achieved rate, period jitter and work time go to /diagnostics.
 //
 // Today's only controller is StraightLineController, a TRIVIAL straight-line follower without
 // obstacle handling (harmonic_nav/core/control/straight_line.hpp). The potential-field local
@@ -24,6 +25,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "harmonic_nav/core/control/loop_stats.hpp"
 #include "harmonic_nav/core/control/straight_line.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
@@ -75,9 +77,11 @@ struct MoveBaseServerOptions {
   double controller_frequency = 20.0;  ///< [Hz] > 0
   double transform_tolerance = 0.5;    ///< [s] how long the robot's pose may be unavailable, > 0
   double goal_timeout = 0.0;           ///< [s] abort a goal not reached in this time (0: never)
+  double diagnostics_period = 1.0;     ///< [s] /diagnostics while a goal runs, > 0
   void validate() const;
 };
-/// global_frame, robot_base_frame, controller_frequency, transform_tolerance, goal_timeout.
+/// global_frame, robot_base_frame, controller_frequency, transform_tolerance, goal_timeout,
+/// diagnostics_period.
 void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o);
 
 class MoveBaseServer {
@@ -90,6 +94,7 @@ class MoveBaseServer {
   bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
   void stopBase();
+  void publishDiagnostics(const std::string& state);
   void onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
   void onCollision(const std_msgs::Bool::ConstPtr& msg) { collision_ = msg->data; }
 
@@ -98,7 +103,9 @@ class MoveBaseServer {
   std::unique_ptr<GoalController> controller_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  ros::Publisher cmd_pub_, goal_pub_, current_goal_pub_;
+  ros::Publisher cmd_pub_, goal_pub_, current_goal_pub_, diag_pub_;
+  harmonic_nav::control::LoopStats stats_;
+  ros::WallTime last_diag_;
   ros::Subscriber simple_goal_sub_, collision_sub_;
   std::atomic<bool> collision_{false};
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> server_;
