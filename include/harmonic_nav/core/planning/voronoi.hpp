@@ -14,6 +14,7 @@
 // at all.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -35,6 +36,11 @@ struct VoronoiOptions {
   /// [cells] a cell is on the ridge when a 4-neighbour's nearest obstacle cell lies at least
   /// this far from its own nearest obstacle cell (> 1, else plain wall cells would qualify).
   double min_site_separation = 2.0;
+  /// ... and at least this multiple of the cell's own clearance [cells]: the two obstacle
+  /// cells then subtend a wide angle at the cell (1.0: 60 degrees), which drops the spurs that
+  /// bumps of a ragged wall grow, but also breaks the ridge at many junctions (Intel Lab:
+  /// 58 of 145 test queries fell back to the grid path with 1.0, 1 with 0). 0 keeps every jump.
+  double min_separation_ratio = 0.0;
   /// The map border counts as an obstacle (ridges then also run between walls and the border).
   bool border_is_obstacle = true;
   /// [m] ridge cells with less clearance (distance to the nearest blocked cell) are dropped.
@@ -44,6 +50,9 @@ struct VoronoiOptions {
     if (!(min_site_separation > 1.0) || !std::isfinite(min_site_separation))
       throw std::invalid_argument("VoronoiOptions.min_site_separation must be finite and > 1 [cells] (got " +
                                   std::to_string(min_site_separation) + ")");
+    if (!(min_separation_ratio >= 0.0) || !std::isfinite(min_separation_ratio))
+      throw std::invalid_argument("VoronoiOptions.min_separation_ratio must be finite and >= 0 (got " +
+                                  std::to_string(min_separation_ratio) + ")");
     if (!(min_clearance >= 0.0) || !std::isfinite(min_clearance))
       throw std::invalid_argument("VoronoiOptions.min_clearance must be finite and >= 0 [m] (got " +
                                   std::to_string(min_clearance) + ")");
@@ -91,13 +100,15 @@ inline VoronoiRoadmap buildVoronoiRoadmap(const Grid<std::uint8_t>& mask, const 
       if (!mask(x, y) || rm.clearance(x, y) < opt.min_clearance) continue;
       const std::int32_t s = site(x, y);
       if (s < 0) continue;
+      const double own = rm.clearance(x, y) / mask.resolution() * opt.min_separation_ratio;
+      const double need2 = std::max(sep2, own * own);
       for (int j = 0; j < 4; ++j) {
         const int nx = x + kNeighbourDx[j], ny = y + kNeighbourDy[j];
         if (!mask.inBounds(nx, ny) || !mask(nx, ny)) continue;
         const std::int32_t t = site(nx, ny);
         if (t < 0 || t == s) continue;
         const double dx = s % pw - t % pw, dy = s / pw - t / pw;
-        if (dx * dx + dy * dy >= sep2) {
+        if (dx * dx + dy * dy >= need2) {
           rm.ridge(x, y) = 1;
           break;
         }
