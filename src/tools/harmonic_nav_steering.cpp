@@ -566,6 +566,39 @@ void sectionMaps(const std::string& yaml, int trials) {
   std::printf("\nworst strategy error: %.1f° (target <= 10°)\n", worst);
   render::drawMarker(aimg, info, scale, Pose2D{g.x(), g.y(), 0}, kMagenta, 2 * scale);
   save(aimg, "map_approach.png");
+  {
+    // A close-up: 5 m x 5 m around the goal at 8 px per cell, paths from the first start.
+    const int half = static_cast<int>(std::lround(2.5 / res));
+    const int x0 = std::max(0, goal.x - half), y0 = std::max(0, goal.y - half);
+    const int x1 = std::min(info.width - 1, goal.x + half), y1 = std::min(info.height - 1, goal.y + half);
+    GridInfo sub = info;
+    sub.width = x1 - x0 + 1;
+    sub.height = y1 - y0 + 1;
+    info.gridToWorld(x0, y0, sub.origin.x, sub.origin.y);
+    OccupancyGrid m(sub, occupancy::kUnknown);
+    CSpace scs;
+    scs.cls = Grid<std::uint8_t>(sub, cspace::kFree);
+    for (int y = 0; y < sub.height; ++y)
+      for (int x = 0; x < sub.width; ++x) {
+        m(x, y) = lm.grid(x + x0, y + y0);
+        scs.cls(x, y) = cs.cls(x + x0, y + y0);
+      }
+    const int zs = 8;
+    RgbImage zoom = render::drawOccupancy(m, zs);
+    render::drawGrownObstacles(zoom, m, scs, zs);
+    const RolloutResult plain = rollout(f, starts[0], g, o, free);
+    int idx = 0;
+    for (Preposition p : compassPrepositions()) {
+      ApproachFilter af(g, compassHeading(p), ao, open);
+      const RolloutResult r = rollout(f, starts[0], g, o, [&](const Vec2& q, const FieldSample& s) {
+        return af.direction(q, s.gradient, o.step);
+      }, free);
+      render::drawPath(zoom, sub, zs, poses(r.path), cols[idx++], 3);
+    }
+    render::drawPath(zoom, sub, zs, poses(plain.path), Colour{128, 128, 128}, 3);
+    render::drawMarker(zoom, sub, zs, Pose2D{g.x(), g.y(), 0}, kMagenta, 8);
+    save(zoom, "map_approach_zoom.png");
+  }
 }
 
 
