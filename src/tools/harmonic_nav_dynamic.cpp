@@ -54,6 +54,7 @@ const char* kUsage =
     "  --blind-obstacles   obstacles ignore the robot (default: they do not step onto it, so\n"
     "                      that a collision can only come from the robot's own moves)\n"
     "  --out PREFIX        write PREFIX.png: map, trails, final shapes, start and goal\n"
+    "  --frames K          with --out, also an animation: PREFIX_NNNNN.png every K steps\n"
     "  --help              this text\n";
 
 struct UsageError : std::runtime_error {
@@ -149,7 +150,7 @@ void drawOutline(hn::RgbImage& img, const hn::GridInfo& info, int scale, const s
 int run(int argc, char** argv) {
   std::map<std::string, std::string> a;
   const std::vector<std::string> valued = {"map", "json", "robot", "robot-size", "obstacles", "obstacle-size", "seed",
-                                           "steps", "start", "goal", "margin", "out"};
+                                           "steps", "start", "goal", "margin", "out", "frames"};
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
     if (k == "--help" || k == "-h") {
@@ -176,6 +177,8 @@ int run(int argc, char** argv) {
   if (!(obst_size > 0.0)) throw UsageError("--obstacle-size must be > 0");
   const unsigned seed = static_cast<unsigned>(a.count("seed") ? parseInt("seed", a["seed"], 0, 4294967295L) : 1);
   const int max_steps = static_cast<int>(a.count("steps") ? parseInt("steps", a["steps"], 1, 100000000) : 20000);
+  const int frames = static_cast<int>(a.count("frames") ? parseInt("frames", a["frames"], 1, 100000000) : 0);
+  if (frames > 0 && !a.count("out")) throw UsageError("--frames needs --out");
   dyn::DynamicPlannerOptions popt;
   popt.safety_margin = a.count("margin") ? parseDouble("margin", a["margin"]) : 0.0;
   if (popt.safety_margin < 0.0) throw UsageError("--margin must be >= 0");
@@ -318,32 +321,55 @@ int run(int argc, char** argv) {
   j["total_time_ms"] = total_ms;
   j["summary"] = r.summary;
 
-  if (a.count("out")) {
-    const int scale = hn::render::autoScale(info);
+  // A picture of the run up to step `upto`: map, obstacle start outlines (grey), trails
+  // (light) and outlines at `upto`, the robot's trail (blue), start (green), outline at `upto`
+  // (blue) and the goal (red).
+  const int scale = hn::render::autoScale(info);
+  auto picture = [&](std::size_t upto) {
     hn::RgbImage img = hn::render::drawOccupancy(map, scale);
     for (std::size_t i = 0; i < r.obstacle_paths.size(); ++i) {
+      const auto& op = r.obstacle_paths[i];
+      const std::size_t last = std::min(upto, op.size() - 1);
       std::vector<hn::Pose2D> trail;
-      for (const hn::Cell& c : r.obstacle_paths[i]) trail.push_back(info.cellCentre(c));
+      for (std::size_t k = 0; k <= last; ++k) trail.push_back(info.cellCentre(op[k]));
       const auto col = shade(static_cast<int>(i));
-      hn::render::drawPath(img, info, scale, trail, {static_cast<std::uint8_t>(127 + col.r / 2), static_cast<std::uint8_t>(127 + col.g / 2),
-                                                     static_cast<std::uint8_t>(127 + col.b / 2)}, 1);
-      drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, initial[i].cell)), {160, 160, 160});
-      drawOutline(img, info, scale, obstacles[i].shape.outline(dyn::cellPose(info, obstacles[i].cell)), col);
+      hn::render::drawPath(img, info, scale, trail,
+                           {static_cast<std::uint8_t>(127 + col.r / 2), static_cast<std::uint8_t>(127 + col.g / 2),
+                            static_cast<std::uint8_t>(127 + col.b / 2)},
+                           1);
+      drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, op.front())), {160, 160, 160});
+      drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, op[last])), col);
     }
+    const std::size_t last = std::min(upto, r.robot_path.size() - 1);
     std::vector<hn::Pose2D> trail;
-    for (const hn::Cell& c : r.robot_path) trail.push_back(info.cellCentre(c));
+    for (std::size_t k = 0; k <= last; ++k) trail.push_back(info.cellCentre(r.robot_path[k]));
     hn::render::drawPath(img, info, scale, trail);
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, start)), {20, 170, 40});
-    drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path.empty() ? start : r.robot_path.back())), {20, 60, 230});
+    drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path[last])), {20, 60, 230});
     hn::render::drawMarker(img, info, scale, gp, {220, 30, 30}, std::max(2, scale));
-    const std::string png = a["out"] + ".png";
-    try {
-      hn::writePng(img, png);
-    } catch (const std::exception& e) {
-      std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
-      return 1;
+    return img;
+  };
+  try {
+    if (a.count("out")) {
+      const std::string png = a["out"] + ".png";
+      hn::writePng(picture(r.robot_path.size()), png);
+      j["picture"] = png;
+      if (frames > 0) {  // an animation as a numbered PNG sequence
+        int written = 0;
+        for (std::size_t k = 0;; k += static_cast<std::size_t>(frames)) {
+          const std::size_t at = std::min(k, r.robot_path.size() - 1);
+          char name[32];
+          std::snprintf(name, sizeof(name), "_%05zu.png", at);
+          hn::writePng(picture(at), a["out"] + name);
+          ++written;
+          if (at == r.robot_path.size() - 1) break;
+        }
+        j["frames"] = written;
+      }
     }
-    j["picture"] = png;
+  } catch (const std::exception& e) {
+    std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
+    return 1;
   }
   const std::string text = j.dump(2) + "\n";
   if (a["json"] == "-") {

@@ -311,6 +311,8 @@ TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
   EXPECT_EQ(runTool("--map " + map + " --json - --obstacles many", out, err), 2);
   EXPECT_EQ(runTool("--map " + map + " --frobnicate 1 --json -", out, err), 2);
   EXPECT_NE(err.find("unknown option --frobnicate"), std::string::npos) << err;
+  EXPECT_EQ(runTool("--map " + map + " --frames 3 --json -", out, err), 2);
+  EXPECT_NE(err.find("--frames needs --out"), std::string::npos) << err;
   EXPECT_EQ(runTool("--map /nonexistent/map.yaml --json -", out, err), 1);
 }
 
