@@ -93,3 +93,10 @@ TEST(HarmonicMaps, Maze512FullSizeSampled) {
   const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
   expectFullDescent(cls, widest(cls), 1500, 100, 100000);
 }
+
+// The Willow Garage office (1165 x 945, 5 cm) at full size: the map on which u = 1 - (obstacles 1,
+// goal 0) storage is exactly flat and goal-high linear storage stalls; sampled start cells.
+TEST(HarmonicMaps, WillowFullSizeSampled) {
+  const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
+  expectFullDescent(cls, widest(cls), 400, 100, 400000);
+}
