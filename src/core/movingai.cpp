@@ -208,16 +208,17 @@ bool Scenario::lengthMatches(double length) const {
     tol = std::max(0.5 * std::pow(10.0, -d), 1e-6 * v);
   } else {
     // Older files: %g with 6 significant digits (trailing zeros dropped: "2", "3892.6"), from
-    // lengths summed in single precision: values on a rounding tie come out one unit low
-    // (den520d line 588 prints 235.764 for 235.764502 = 100 + 96 sqrt 2). Hence 0.005
-    // absolute, as ../shared/maps/SOURCES.md says, or half a unit of the 6th significant
-    // digit for lengths of 10,000 and more, or 1e-6 relative.
+    // lengths summed in single precision. Values on a rounding tie come out one unit low
+    // (den520d line 588 prints 235.764 for 235.764502 = 100 + 96 sqrt 2), and long ones are
+    // off by a little more than half a unit (maze512-4-0 line 7905: 3166.91 for 3166.915006).
+    // Hence 0.005 absolute, as ../shared/maps/SOURCES.md says, or half a unit of the 6th
+    // significant digit (lengths of 10,000 and more), plus 1e-6 relative for the summing.
     double unit = std::pow(10.0, -d);
     if (v > 0.0) {
       const int exponent = static_cast<int>(std::floor(std::log10(v)));
       if (d + exponent + 1 < 6) unit = std::pow(10.0, exponent - 5);
     }
-    tol = std::max({0.005, 0.5 * unit, 1e-6 * v});
+    tol = std::max(0.005, 0.5 * unit) + 1e-6 * v;
   }
   // a hair more for the double rounding of both numbers
   return std::fabs(length - optimal_length) <= tol * (1.0 + 1e-9) + 1e-12;

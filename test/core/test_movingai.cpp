@@ -177,7 +177,7 @@ TEST(MovingAi, FirstAndLastScenarioFieldsOfEachFile) {
 TEST(MovingAi, OptimalLengthsMatchIndependentDijkstra) {
   // About 12 problems per map spread over all buckets (every k-th line), and the rounding-tie
   // lines of the older files (den520d 588, 641, 686; 32room_000 645, 743, 765), whose printed
-  // length is 0.0005 below the true one.
+  // length is 0.0005 below the true one, and maze512-4-0 7905 and 8055, 0.005006 below.
   for (const MapCase& c : kMaps) {
     SCOPED_TRACE(c.name);
     const hn::MovingAiMap m = hn::loadMovingAiMap(kData + "/" + c.name + ".map");
@@ -185,9 +185,10 @@ TEST(MovingAi, OptimalLengthsMatchIndependentDijkstra) {
     const std::size_t step = f.scenarios.size() / 12;
     std::vector<std::size_t> pick;
     for (std::size_t i = 0; i < f.scenarios.size(); i += step) pick.push_back(i);
-    const std::vector<int> ties = std::string(c.name) == "den520d"      ? std::vector<int>{588, 641, 686}
-                                  : std::string(c.name) == "32room_000" ? std::vector<int>{645, 743, 765}
-                                                                         : std::vector<int>{};
+    const std::vector<int> ties = std::string(c.name) == "den520d"       ? std::vector<int>{588, 641, 686}
+                                  : std::string(c.name) == "32room_000"  ? std::vector<int>{645, 743, 765}
+                                  : std::string(c.name) == "maze512-4-0" ? std::vector<int>{7905, 8055}
+                                                                          : std::vector<int>{};
     for (int line : ties) pick.push_back(static_cast<std::size_t>(line - 2));  // line 2 is scenario 0
     for (const std::size_t i : pick) {
       const hn::Scenario& s = f.scenarios[i];
@@ -203,11 +204,12 @@ TEST(MovingAi, OptimalLengthsMatchIndependentDijkstra) {
 
 TEST(MovingAi, LengthToleranceFollowsPrintedDigits) {
   hn::Scenario s;
-  s.optimal_length = 3836.26;  // older file, 2 decimals: half a unit = 0.005
+  s.optimal_length = 3836.26;  // older file, 2 decimals: 0.005 + 1e-6 * 3836 = 0.0088
   s.decimals = 2;
   EXPECT_TRUE(s.lengthMatches(3836.2649));
   EXPECT_TRUE(s.lengthMatches(3836.2551));
-  EXPECT_FALSE(s.lengthMatches(3836.2651));
+  EXPECT_TRUE(s.lengthMatches(3836.2687));
+  EXPECT_FALSE(s.lengthMatches(3836.2690));
   EXPECT_FALSE(s.lengthMatches(3836.25));
   s.optimal_length = 5.65685;  // older, 5 decimals: 4 sqrt(2) = 5.656854...; 0.005 absolute
   s.decimals = 5;
@@ -218,15 +220,19 @@ TEST(MovingAi, LengthToleranceFollowsPrintedDigits) {
   s.decimals = 3;
   EXPECT_TRUE(s.lengthMatches(100 + 96 * std::sqrt(2.0)));
   EXPECT_FALSE(s.lengthMatches(235.770));
+  s.optimal_length = 3166.91;  // maze512-4-0 line 7905: true length 3166.915006, 0.005006 off
+  s.decimals = 2;
+  EXPECT_TRUE(s.lengthMatches(3166.915006));
+  EXPECT_FALSE(s.lengthMatches(3166.925));
   s.optimal_length = 2;  // older file's "%g" of 2.00000
   s.decimals = 0;
   EXPECT_TRUE(s.lengthMatches(2.004));
   EXPECT_FALSE(s.lengthMatches(2.006));
   EXPECT_FALSE(s.lengthMatches(1 + std::sqrt(2.0) - 0.5));
-  s.optimal_length = 12345.6;  // older, >= 10,000: half a unit of the 6th digit = 0.05
+  s.optimal_length = 12345.6;  // older, >= 10,000: half a unit of the 6th digit = 0.05 (+ 0.012)
   s.decimals = 1;
-  EXPECT_TRUE(s.lengthMatches(12345.64));
-  EXPECT_FALSE(s.lengthMatches(12345.66));
+  EXPECT_TRUE(s.lengthMatches(12345.66));
+  EXPECT_FALSE(s.lengthMatches(12345.67));
   s.optimal_length = 1.0;  // newer file, 8 decimals: 1e-6 relative
   s.decimals = 8;
   EXPECT_TRUE(s.lengthMatches(1.0000009));

@@ -48,9 +48,10 @@ struct Scenario {
   /// Whether `length` equals the optimal length within the file's own precision. Newer files
   /// (8 decimals): half a unit of the last digit or 1e-6 relative, whichever is larger.
   /// Older files (%g, about 6 significant digits): 0.005 absolute, or half a unit of the 6th
-  /// significant digit (lengths >= 10,000), or 1e-6 relative -- their lengths were summed in
+  /// significant digit (lengths >= 10,000), plus 1e-6 relative -- their lengths were summed in
   /// single precision, so a value on a rounding tie may print one unit low (den520d: 235.764
-  /// for 235.764502), which a half-unit tolerance would wrongly reject.
+  /// for 235.764502) and long ones a little more than half a unit off (maze512-4-0: 3166.91
+  /// for 3166.915006), which a half-unit tolerance would wrongly reject.
   bool lengthMatches(double length) const;
 };
 
