@@ -148,24 +148,64 @@ inline DistanceTransform rasterTransform(const Grid<std::uint8_t>& mask, const s
     return r;
   }
   const std::vector<RasterMove> all = rasterMoves(opt.metric, opt.connectivity);
+  // Padded copies (2 blocked cells around the map, the reach of a knight move), so the scans
+  // need no bounds checks. A move is allowed when its target and the cells it passes (for a
+  // diagonal both orthogonals, for a knight move (2, 1) the cells (1, 0) and (1, 1)) are
+  // traversable -- the rule of rasterMoveOk.
+  const int pw = w + 4;
+  const std::size_t pn = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 4);
+  auto pidx = [pw](int x, int y) { return static_cast<std::int64_t>(y + 2) * pw + (x + 2); };
+  std::vector<std::uint8_t> pm(pn, 0);
+  std::vector<double> pv(pn, inf), pc(cell_cost ? pn : 0, 0.0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::int64_t q = pidx(x, y);
+      pm[static_cast<std::size_t>(q)] = mask(x, y) ? 1 : 0;
+      pv[static_cast<std::size_t>(q)] = r.value(x, y);
+      if (cell_cost) pc[static_cast<std::size_t>(q)] = (*cell_cost)(x, y);
+    }
+  struct PMove {
+    std::int64_t off, g1, g2;
+    int gates;
+    double w;
+  };
   // Forward scan (y up, x up) reads moves pointing to already-visited cells: dy < 0, or
   // dy == 0 and dx < 0. The inverse scan reads the others.
-  std::vector<RasterMove> fwd, bwd;
-  for (const RasterMove& m : all)
-    ((m.dy < 0 || (m.dy == 0 && m.dx < 0)) ? fwd : bwd).push_back(m);
-  double* v = r.value.data().data();
-  auto relax = [&](int x, int y, const std::vector<RasterMove>& moves) {
-    const std::size_t i = static_cast<std::size_t>(y) * w + x;
-    if (!mask[i]) return false;
-    double best = v[i];
-    const double own = cc(x, y);
-    for (const RasterMove& m : moves) {
-      if (!rasterMoveOk(mask, x, y, m.dx, m.dy)) continue;
-      const double cand = v[static_cast<std::size_t>(y + m.dy) * w + (x + m.dx)] + m.w + own;
+  std::vector<PMove> fwd, bwd;
+  for (const RasterMove& m : all) {
+    const int ax = m.dx < 0 ? -m.dx : m.dx, ay = m.dy < 0 ? -m.dy : m.dy;
+    const int sx = m.dx > 0 ? 1 : (m.dx < 0 ? -1 : 0), sy = m.dy > 0 ? 1 : (m.dy < 0 ? -1 : 0);
+    PMove pm_{static_cast<std::int64_t>(m.dy) * pw + m.dx, 0, 0, 0, m.w};
+    if (ax == 1 && ay == 1) {
+      pm_.g1 = sx;
+      pm_.g2 = static_cast<std::int64_t>(sy) * pw;
+      pm_.gates = 2;
+    } else if (ax == 2) {
+      pm_.g1 = sx;
+      pm_.g2 = static_cast<std::int64_t>(sy) * pw + sx;
+      pm_.gates = 2;
+    } else if (ay == 2) {
+      pm_.g1 = static_cast<std::int64_t>(sy) * pw;
+      pm_.g2 = static_cast<std::int64_t>(sy) * pw + sx;
+      pm_.gates = 2;
+    }
+    ((m.dy < 0 || (m.dy == 0 && m.dx < 0)) ? fwd : bwd).push_back(pm_);
+  }
+  const std::uint8_t* M = pm.data();
+  double* V = pv.data();
+  const bool costs = cell_cost != nullptr;
+  auto relax = [&](std::int64_t q, const std::vector<PMove>& moves) {
+    if (!M[q]) return false;
+    double best = V[q];
+    const double own = costs ? pc[static_cast<std::size_t>(q)] : 0.0;
+    for (const PMove& m : moves) {
+      if (!M[q + m.off]) continue;
+      if (m.gates && !(M[q + m.g1] && M[q + m.g2])) continue;
+      const double cand = V[q + m.off] + m.w + own;
       if (cand < best) best = cand;
     }
-    if (best < v[i]) {
-      v[i] = best;
+    if (best < V[q]) {
+      V[q] = best;
       return true;
     }
     return false;
@@ -173,16 +213,22 @@ inline DistanceTransform rasterTransform(const Grid<std::uint8_t>& mask, const s
   while (r.passes < opt.max_passes) {
     ++r.passes;
     std::size_t changed = 0;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) changed += relax(x, y, fwd) ? 1 : 0;
-    for (int y = h - 1; y >= 0; --y)
-      for (int x = w - 1; x >= 0; --x) changed += relax(x, y, bwd) ? 1 : 0;
+    for (int y = 0; y < h; ++y) {
+      const std::int64_t row = pidx(0, y);
+      for (int x = 0; x < w; ++x) changed += relax(row + x, fwd) ? 1 : 0;
+    }
+    for (int y = h - 1; y >= 0; --y) {
+      const std::int64_t row = pidx(0, y);
+      for (int x = w - 1; x >= 0; --x) changed += relax(row + x, bwd) ? 1 : 0;
+    }
     r.updates += changed;
     if (changed == 0) {
       r.converged = true;
       break;
     }
   }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) r.value(x, y) = V[pidx(x, y)];
   r.time_ms = msSince(t0);
   return r;
 }
