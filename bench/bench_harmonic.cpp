@@ -232,7 +232,7 @@ Row runOne(const BenchMap& m, Method method, const Argsish& a) {
 // + test 2, twice per iteration (rows and columns).
 void seedFigures() {
   std::printf("\n== seed 000 convergence figures (linear storage, largest-change rule)\n");
-  std::printf("%-6s %-6s %-13s %10s %12s %12s %8s\n", "grid", "tol", "method", "iterations",
+  std::printf("%-6s %-6s %-20s %10s %12s %12s %8s\n", "grid", "tol", "method", "iterations",
               "our Mflop", "seed Mflop", "ratio");
   const double seed_mflop[3] = {0.162, 0.927, 14.43};
   const int sizes[3] = {16, 32, 64};
@@ -246,9 +246,22 @@ void seedFigures() {
       for (int x = n / 2; x < 7 * n / 8; ++x) g(x, y) = 1;
     const Cell goal{n - 3, n - 3};
     for (double tol : {1e-6, 1e-8}) {
-      for (Method m : {Method::kGaussSeidel, Method::kSor, Method::kAdi}) {
+      // SOR / ADI with the automatic per-cell omega, then with the textbook global optimum for
+      // an N x N square (N = n - 2 interior cells): omega = 2 / (1 + sin(pi / N)); line
+      // relaxation rho = cos(pi/N) / (2 - cos(pi/N)).
+      const double N = n - 2.0;
+      const double c = std::cos(kPi / N), rl = c / (2.0 - c);
+      const double w_point = 2.0 / (1.0 + std::sin(kPi / N)), w_line = 2.0 / (1.0 + std::sqrt(1.0 - rl * rl));
+      struct Run {
+        Method m;
+        double omega;
+      };
+      for (const Run& run : {Run{Method::kGaussSeidel, 0.0}, Run{Method::kSor, 0.0}, Run{Method::kAdi, 0.0},
+                             Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}}) {
+        const Method m = run.m;
         SolverOptions o;
         o.method = m;
+        o.omega = run.omega;
         o.representation = Representation::kLinear;
         o.stop_rule = StopRule::kMaxChange;
         o.max_change_tolerance = tol;
@@ -259,8 +272,10 @@ void seedFigures() {
         const SolveResult r = s.solve();
         const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kSor ? 10.0 : 10.0);
         const double mflop = r.updates * per / 1e6;
-        std::printf("%-6s %-6.0e %-13s %10d %12.4f %12.3f %8.1fx\n",
-                    (std::to_string(n) + "^2").c_str(), tol, toString(m), r.iterations, mflop,
+        const std::string label = std::string(toString(m)) +
+                                  (run.omega > 0 ? " w=" + std::to_string(run.omega).substr(0, 5) : " auto");
+        std::printf("%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx\n",
+                    (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, mflop,
                     seed_mflop[si], seed_mflop[si] / mflop);
       }
     }
