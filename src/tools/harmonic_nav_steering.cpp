@@ -24,6 +24,7 @@
 #include <limits>
 #include <functional>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <string>

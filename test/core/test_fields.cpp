@@ -115,6 +115,7 @@ TEST(ApfFields, PolygonDistanceMatchesBruteForceBoundarySampling) {
     EXPECT_NEAR(ds.distance, inside ? -best : best, 5e-4) << q.transpose();
     EXPECT_NEAR(ds.gradient.norm(), 1.0, 1e-12);
   }
+  EXPECT_THROW(ConvexObstacle::polygon({Vec2(0, 0), Vec2(1, 0), Vec2(1, 0), Vec2(0, 1)}), std::invalid_argument);
   // Clockwise input is accepted; a non-convex one names the vertex.
   EXPECT_NO_THROW(ConvexObstacle::polygon({Vec2(0, 0), Vec2(0, 1), Vec2(1, 1), Vec2(1, 0)}));
   try {

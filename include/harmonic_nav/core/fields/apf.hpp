@@ -59,6 +59,10 @@ class ConvexObstacle {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i].x()) || !std::isfinite(v[i].y()))
         throw std::invalid_argument("ConvexObstacle::polygon: vertex " + std::to_string(i) + " is not finite");
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!((v[(i + 1) % v.size()] - v[i]).norm() > 0.0))
+        throw std::invalid_argument("ConvexObstacle::polygon: vertices " + std::to_string(i) + " and " +
+                                    std::to_string((i + 1) % v.size()) + " coincide");
     double a2 = 0.0;
     for (std::size_t i = 0; i < v.size(); ++i) a2 += cross(v[i], v[(i + 1) % v.size()]);
     if (!(std::abs(a2) > 0.0)) throw std::invalid_argument("ConvexObstacle::polygon: zero area");
