@@ -295,9 +295,19 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
       for (int y = 0; y < side; ++y)
         for (int x = 0; x < side; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
       const Cell goal{m.goal.x - x0, m.goal.y - y0};
-      std::vector<double> cold_ms, warm_ms;
-      int cold_it = 0, warm_it = 0;
+      std::vector<double> cold_ms, warm_ms, cert_ms;
+      int cold_it = 0, warm_it = 0, cert_it = 0;
       for (int r = 0; r < reps; ++r) {
+        {  // a usable field: the certificate alone (residual bound off), check every iteration
+          SolverOptions oc;
+          oc.residual_tolerance = 1e300;
+          oc.check_every = 1;
+          const double tc = now_ms();
+          HarmonicSolver sc(w, goal, oc);
+          const SolveResult rcert = sc.solve();
+          cert_ms.push_back(now_ms() - tc);
+          cert_it = rcert.iterations;
+        }
         SolverOptions o;
         const double t0 = now_ms();
         HarmonicSolver s(w, goal, o);
@@ -319,10 +329,11 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
         warm_ms.push_back(now_ms() - t1);
         warm_it = rw.iterations;
       }
-      std::printf("%-18s window %dx%d: cold (guess + solve) %d it %.1f ms = %.2f of a 50 ms period; "
-                  "warm after a one-cell change %d it %.1f ms = %.2f\n",
-                  m.name.c_str(), side, side, cold_it, median(cold_ms), median(cold_ms) / 50.0,
-                  warm_it, median(warm_ms), median(warm_ms) / 50.0);
+      std::printf("%-18s window %dx%d: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
+                  "converged (residual 1e-6) %d it %.1f ms = %.2f; warm after a one-cell change %d it "
+                  "%.1f ms = %.2f\n",
+                  m.name.c_str(), side, side, cert_it, median(cert_ms), median(cert_ms) / 50.0, cold_it,
+                  median(cold_ms), median(cold_ms) / 50.0, warm_it, median(warm_ms), median(warm_ms) / 50.0);
       std::fflush(stdout);
     }
   }
