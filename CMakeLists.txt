@@ -140,6 +140,10 @@ if(HARMONIC_NAV_BUILD_BENCHMARKS AND NOT HARMONIC_NAV_WITH_ROS)
       HARMONIC_NAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps")
   endforeach()
+  # The collision benchmark times raw libccd calls as its reference.
+  if(TARGET bench_collision)
+    target_link_libraries(bench_collision PRIVATE ccd)
+  endif()
 endif()
 
 # Fuzz targets: test/fuzz/fuzz_<name>.cpp with LLVMFuzzerTestOneInput. Configure a build of
