@@ -335,11 +335,14 @@ class BasicGridSearch {
     parent_.assign(dist_.size(), -1);
     const Cell t = unpad(target);
     const bool four = conn == Connectivity::kFour;
-    auto h = [&](std::int64_t p) {
-      const Cell c = unpad(p);
-      const double dx = std::abs(c.x - t.x), dy = std::abs(c.y - t.y);
+    auto hxy = [&](int x, int y) {
+      const double dx = std::abs(x - t.x), dy = std::abs(y - t.y);
       if (four) return dx + dy;
       return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+    };
+    auto h = [&](std::int64_t p) {
+      const Cell c = unpad(p);
+      return hxy(c.x, c.y);
     };
     detail::RadixHeap& open = open_;
     open.clear();
@@ -354,6 +357,7 @@ class BasicGridSearch {
       st[c] = 2;
       ++count;
       if (c == target) break;
+      const Cell cc = unpad(c);
       for (int j = 0; j < nk; ++j) {
         const std::int64_t n = c + off_[j];
         if (!(st[n] & 1)) continue;
@@ -363,7 +367,8 @@ class BasicGridSearch {
           dist_[n] = nd;
           st[n] = 3;
           parent_[n] = static_cast<std::int32_t>(c);
-          open.push(static_cast<double>(nd) + h(n), static_cast<std::int32_t>(n));
+          open.push(static_cast<double>(nd) + hxy(cc.x + kNeighbourDx[j], cc.y + kNeighbourDy[j]),
+                    static_cast<std::int32_t>(n));
         }
       }
     }
