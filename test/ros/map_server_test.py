@@ -43,6 +43,16 @@ class MapServerTest(unittest.TestCase):
         # And cell by cell, row 0 at the bottom.
         self.assertTrue(np.array_equal(data, want))
 
+    def latest_map(self, width, seconds=10):
+        """The newest message on /map once it has `width` (the service answers before the
+        republished map arrives over the topic connection)."""
+        deadline = rospy.Time.now() + rospy.Duration(seconds)
+        while rospy.Time.now() < deadline:
+            if self.maps and self.maps[-1].info.width == width:
+                return self.maps[-1]
+            rospy.sleep(0.05)
+        self.fail('no map of width %d on /map' % width)
+
     def test_1_latched_map_matches_the_image(self):
         msg = rospy.wait_for_message('/map', OccupancyGrid, timeout=20)
         self.check_arena(msg)
@@ -62,11 +72,7 @@ class MapServerTest(unittest.TestCase):
         self.assertEqual(res.result, LoadMapResponse.RESULT_SUCCESS)
         self.assertEqual((res.map.info.width, res.map.info.height), (60, 40))
         # The latched topic now carries the new map.
-        deadline = rospy.Time.now() + rospy.Duration(10)
-        while not any(m.info.width == 60 for m in self.maps) and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
-        self.assertTrue(any(m.info.width == 60 for m in self.maps), 'no new map on /map')
-        latest = rospy.wait_for_message('/map', OccupancyGrid, timeout=10)
+        latest = self.latest_map(60)
         self.assertEqual((latest.info.width, latest.info.height), (60, 40))
         want = pgm.trinary(pgm.read_pgm(os.path.join(os.path.dirname(self.box_yaml), 'box.pgm')))
         self.assertTrue(np.array_equal(np.array(latest.data, dtype=np.int8), want))
@@ -77,7 +83,7 @@ class MapServerTest(unittest.TestCase):
         # file:// URLs work too; swap back.
         res = change('file://' + os.path.join(os.path.dirname(self.arena_pgm), 'lse_arena.yaml'))
         self.assertEqual(res.result, LoadMapResponse.RESULT_SUCCESS)
-        self.check_arena(rospy.wait_for_message('/map', OccupancyGrid, timeout=10))
+        self.check_arena(self.latest_map(80))
 
     def test_4_yaml_filename_and_frame_id_parameters(self):
         msg = rospy.wait_for_message('/by_param/map', OccupancyGrid, timeout=20)
