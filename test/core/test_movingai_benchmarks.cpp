@@ -5,8 +5,13 @@
 // A smaller sample checks that the distance transform gives the same lengths.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <numeric>
 #include <random>
 #include <string>
@@ -106,6 +111,62 @@ TEST_P(MovingAi, DistanceTransformGivesDijkstraLengths) {
                                            << s.optimal_length << ", DT " << p.length;
     EXPECT_EQ(checkPath(mask, p.cells, Connectivity::kEight), "");
   }
+}
+
+// The CLI mode: every scenario of den520d (888) passes and the last line says so; a scenario
+// file with one optimal length made wrong fails exactly that one, names it, and exits 1.
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+int runCli(const std::string& args, std::string& out) {
+  const char* env = std::getenv("HARMONIC_NAV_CLI");
+  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
+  const std::string base = ::testing::TempDir() + "hn_movingai_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const int status = std::system((cli + " " + args + " >" + base + ".out 2>&1").c_str());
+  out = slurp(base + ".out");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string lastLine(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return t.substr(t.rfind('\n') == std::string::npos ? 0 : t.rfind('\n') + 1);
+}
+
+TEST(MovingAiCli, AllScenariosOfDen520dPass) {
+  std::string out;
+  const int code = runCli("--movingai " + dataPath("den520d.map") + " --scen " + dataPath("den520d.map.scen"), out);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_EQ(lastLine(out), "888 passed, 0 failed") << out;
+  EXPECT_EQ(out.find("FAIL"), std::string::npos) << out;
+}
+
+TEST(MovingAiCli, AWrongLengthIsReportedAndFails) {
+  std::string text = slurp(dataPath("den520d.map.scen"));
+  // Line 3 (the second scenario): "... 100 163 98 165 2.82843" -> 2.9
+  const std::string from = "\t100\t163\t98\t165\t2.82843";
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), "\t100\t163\t98\t165\t2.9");
+  const std::string bad = ::testing::TempDir() + "den520d_bad.map.scen";
+  std::ofstream(bad) << text;
+  for (const char* planner : {"dijkstra", "astar"}) {
+    std::string out;
+    const int code = runCli("--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner " + planner, out);
+    EXPECT_EQ(code, 1) << out;
+    EXPECT_EQ(lastLine(out), "887 passed, 1 failed") << out;
+    EXPECT_NE(out.find("FAIL den520d_bad.map.scen line 3: start (100, 163) goal (98, 165): expected 2.9, got 2.828427"),
+              std::string::npos)
+        << out;
+  }
+  std::string out;
+  EXPECT_EQ(runCli("--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner wavefront", out), 2) << out;
+  EXPECT_EQ(runCli("--movingai " + dataPath("den520d.map"), out), 2) << out;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMaps, MovingAi, ::testing::ValuesIn(kMaps),
