@@ -127,6 +127,9 @@ class BasicGridSearch {
         !(penalty->width() == w_ && penalty->height() == h_))
       throw std::invalid_argument("GridSearch: penalty grid size differs from the mask");
     const std::size_t n = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 2);
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw std::invalid_argument("GridSearch: grid of " + std::to_string(w_) + " x " + std::to_string(h_) +
+                                  " cells is too large (padded cell indices must fit in 32 bits)");
     mask_.assign(n, 0);
     for (int y = 0; y < h_; ++y)
       for (int x = 0; x < w_; ++x) mask_[pad(x, y)] = mask(x, y) ? 1 : 0;
