@@ -33,7 +33,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     opt.residual_tolerance = a.getDouble("residual-tolerance", opt.residual_tolerance);
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
-    opt.max_iterations = a.getInt("max-iterations", opt.max_iterations);
+    opt.max_iterations = a.getInt("max-iterations", 2000);  // the CLI caps; the field is anytime
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
     if (a.has("no-fallback")) dopt.discrete_fallback = false;
@@ -53,6 +53,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
   const hh::SolveResult sr = solver.solve(budget);
   const hn::Grid<double> logu = solver.logField();
+  const hh::SolveResult ev = solver.evaluate();  // certificate and residual of the field as it is
 
   nlohmann::json& j = ctx.json;
   j["method"] = hh::toString(opt.method);
@@ -62,12 +63,13 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   j["initial_guess"] = hh::toString(opt.initial_guess);
   j["solver_status"] = hh::toString(sr.status);
   j["iterations"] = sr.total_iterations;
-  j["residual"] = std::isfinite(sr.residual) ? nlohmann::json(sr.residual) : nlohmann::json(nullptr);
+  j["residual"] = std::isfinite(ev.residual) ? nlohmann::json(ev.residual) : nlohmann::json(nullptr);
   j["max_change"] = std::isfinite(sr.max_change) ? nlohmann::json(sr.max_change) : nlohmann::json(nullptr);
   j["omega"] = sr.omega;
   j["unknowns"] = sr.unknowns;
-  j["unreached"] = sr.unreached;
-  j["descent_certified"] = sr.descent_certified;
+  j["unreached"] = ev.unreached;
+  j["descent_certified"] = ev.descent_certified;
+  j["cells_without_descent"] = ev.no_descent;
   j["solve_time_ms"] = sr.time_ms;
 
   cli::PlanResult res;
@@ -163,12 +165,12 @@ const cli::PlannerRegistrar kRegistrar({
         {"method", true, "jacobi|gauss_seidel|sor|red_black_sor|adi (default sor)"},
         {"representation", true, "log|linear|linear_goal_low storage of u (default log)"},
         {"boundary", true, "dirichlet|neumann at obstacles (default dirichlet; neumann: start is the sink)"},
-        {"stop-rule", true, "descent|residual|max_change (default descent)"},
+        {"stop-rule", true, "descent|certificate|residual|max_change (default descent)"},
         {"guess", true, "distance_transform|summed_potential|cold initial guess (default distance_transform)"},
         {"residual-tolerance", true, "relative (log-space) residual bound (default 1e-6)"},
         {"max-change-tolerance", true, "the seed's largest-change tolerance on u (default 1e-6)"},
         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
-        {"max-iterations", true, "iteration limit (default 1000000)"},
+        {"max-iterations", true, "iteration limit (default 2000; the field is used as it is then)"},
         {"time-budget-ms", true, "anytime: stop solving after this many ms and descend the field as it is"},
         {"threads", true, "1|2 threads for red_black_sor (default 1)"},
         {"descent-step", true, "follower step [cells] (default 0.4)"},

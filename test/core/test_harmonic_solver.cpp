@@ -375,3 +375,27 @@ TEST(HarmonicSolver, InvalidInputsAreReported) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_THROW(methodFromString("multigrid"), std::invalid_argument);
 }
+
+// The certificate rule stops at the first usable field: certified, nothing unreached, and no
+// later than the descent rule (which also bounds the residual).
+TEST(HarmonicSolver, CertificateRuleStopsAtTheFirstUsableField) {
+  Grid<std::uint8_t> g = randomMap(80, 60, 0.2, 21);
+  const Cell goal{40, 30};
+  g[goal] = 0;
+  SolverOptions o;
+  o.stop_rule = StopRule::kCertificate;
+  o.check_every = 1;
+  o.initial_guess = InitialGuess::kCold;
+  HarmonicSolver a(g, goal, o);
+  const SolveResult ra = a.solve();
+  ASSERT_TRUE(ra.converged()) << ra.summary();
+  EXPECT_TRUE(ra.descent_certified);
+  EXPECT_EQ(ra.unreached, 0u);
+  o.stop_rule = StopRule::kDescent;
+  HarmonicSolver b(g, goal, o);
+  const SolveResult rb = b.solve();
+  ASSERT_TRUE(rb.converged());
+  EXPECT_LT(ra.iterations, rb.iterations);
+  EXPECT_EQ(validDescent(a.logField(), g, goal).fraction(), 1.0);
+  EXPECT_EQ(stopRuleFromString("certificate"), StopRule::kCertificate);
+}

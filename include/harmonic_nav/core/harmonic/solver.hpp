@@ -32,6 +32,8 @@
 //               goal-connected cell except the goal has an 8-neighbour (no corner cutting) with
 //               strictly larger u, so best-neighbour descent reaches the goal from every cell.
 //               Sound for descent; the default.
+//   kCertificate the discrete descent certificate alone (no cell unreached): the earliest
+//               usable field (anytime use); no accuracy bound.
 #pragma once
 
 #include <algorithm>
@@ -57,7 +59,7 @@ namespace harmonic {
 
 enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi };
 enum class Boundary { kDirichlet, kNeumann };
-enum class StopRule { kMaxChange, kResidual, kDescent };
+enum class StopRule { kMaxChange, kResidual, kDescent, kCertificate };
 enum class InitialGuess {
   kCold,               ///< u = 0 everywhere but the goal
   kSummedPotential,    ///< the seed's classical summed potential (conic well + Khatib repulsion)
@@ -97,6 +99,7 @@ inline const char* toString(StopRule r) {
     case StopRule::kMaxChange: return "max_change";
     case StopRule::kResidual: return "residual";
     case StopRule::kDescent: return "descent";
+    case StopRule::kCertificate: return "certificate";
   }
   return "?";
 }
@@ -104,7 +107,9 @@ inline StopRule stopRuleFromString(const std::string& s) {
   if (s == "max_change") return StopRule::kMaxChange;
   if (s == "residual") return StopRule::kResidual;
   if (s == "descent") return StopRule::kDescent;
-  throw std::invalid_argument("stop rule must be max_change, residual or descent (got '" + s + "')");
+  if (s == "certificate") return StopRule::kCertificate;
+  throw std::invalid_argument("stop rule must be max_change, residual, descent or certificate (got '" +
+                              s + "')");
 }
 inline const char* toString(InitialGuess g) {
   switch (g) {
@@ -913,6 +918,7 @@ class HarmonicSolver {
       return last_max_change_ <= options_.max_change_tolerance;
     }
     residualPass(r);
+    if (options_.stop_rule == StopRule::kCertificate) return r.unreached == 0 && certify(r);
     if (r.unreached > 0 || !(r.residual <= options_.residual_tolerance)) return false;
     if (options_.stop_rule == StopRule::kResidual) return true;
     return certify(r);
