@@ -234,8 +234,13 @@ void runCase(const char* name, const hn::Grid<std::uint8_t>& mask, const hn::Cel
               mr, cr, ref_settled, ref_settled / cr / 1e3, ref_len);
   std::printf("  GridSearch (bucket queue)       + descent: %8.2f / %8.2f ms  %9zu cells settled  %6.1f M cells/s (CPU)  path %.3f cells\n",
               mo, co, our_settled, our_settled / co / 1e3, our_len);
+  std::vector<double> t_refresh(t_our.size()), c_refresh(c_our.size());
+  for (std::size_t i = 0; i < t_our.size(); ++i) {
+    t_refresh[i] = t_our[i] - t_search[i];
+    c_refresh[i] = c_our[i] - c_search[i];
+  }
   std::printf("    of which mask refresh %.2f / %.2f ms, potential + descent %.2f / %.2f ms; construction once per map %.2f / %.2f ms\n",
-              mo - ms, co - cs, ms, cs, median(t_new), median(c_new));
+              median(t_refresh), median(c_refresh), ms, cs, median(t_new), median(c_new));
   std::printf("  GridSearchF (float field)       + descent: %8.2f / %8.2f ms  %6.1f M cells/s (CPU)  path %.3f cells\n",
               median(t_f), median(c_f), our_settled / median(c_f) / 1e3, f_len);
   std::printf("  speed-up over the reference: %.2fx wall, %.2fx CPU;  navfn's quoted %.0f ms / our CPU time: %.2fx (target >= 2x)\n",
