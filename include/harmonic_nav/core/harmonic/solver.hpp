@@ -829,7 +829,7 @@ class HarmonicSolver {
               }
             }
           };
-          if (options_.threads == 2 && rows_.size() > 64) {
+          if (options_.threads == 2 && unknowns_.size() > 50000) {  // thread start-up costs ~20 us
             const std::size_t half = rows_.size() / 2;
             double md1 = 0.0, md2 = 0.0;
             std::thread t([&] { pass(half, rows_.size(), md2); });
