@@ -37,6 +37,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
     if (a.has("no-fallback")) dopt.discrete_fallback = false;
+    if (a.has("central-gradient")) dopt.central_gradient = true;
     opt.validate();
     dopt.validate();
   } catch (const std::invalid_argument& e) {
@@ -175,6 +176,7 @@ const cli::PlannerRegistrar kRegistrar({
         {"threads", true, "1|2 threads for red_black_sor (default 1)"},
         {"descent-step", true, "follower step [cells] (default 0.4)"},
         {"no-fallback", false, "follower without the discrete fallback (pure interpolated gradient)"},
+        {"central-gradient", false, "follower steps along interpolated central-difference gradients (smoother)"},
         {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
         {"samples", true, "with --valid-descent: test N sampled start cells"},
         {"seed", true, "with --samples: random seed (default 1)"},

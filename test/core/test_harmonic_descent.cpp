@@ -157,3 +157,30 @@ TEST(HarmonicDescent, LogStorageKeepsTheFarFieldLinearStoragesLoseIt) {
   EXPECT_GT(fraction[1], 0.7);
   EXPECT_LT(fraction[2], 0.06);
 }
+
+// The central-difference option: continuous direction across cell-centre lines, so far less
+// turning than the bilinear interpolant's gradient on the same harmonic field, and still home
+// from every cell.
+TEST(HarmonicDescent, CentralGradientOptionTurnsLess) {
+  Grid<std::uint8_t> g(70, 50, 1.0, 0);
+  for (int y = 0; y < 35; ++y) g(30, y) = g(31, y) = 1;
+  for (int y = 15; y < 50; ++y) g(50, y) = 1;
+  const Cell goal{62, 10};
+  HarmonicSolver s(g, goal);
+  ASSERT_TRUE(s.solve().converged());
+  const Grid<double> lu = s.logField();
+  DescentOptions bil, cen;
+  cen.central_gradient = true;
+  double turn_b = 0.0, turn_c = 0.0;
+  for (const Point2 st : {Point2{5.5, 5.5}, Point2{10.5, 40.5}, Point2{40.5, 45.5}}) {
+    const DescentResult db = followGradient(lu, goal, st, bil);
+    const DescentResult dc = followGradient(lu, goal, st, cen);
+    ASSERT_TRUE(db.reached() && dc.reached());
+    turn_b += pathMetrics(db.points, 1.0).total_turning_rad;
+    turn_c += pathMetrics(dc.points, 1.0).total_turning_rad;
+  }
+  EXPECT_LT(turn_c, 0.6 * turn_b) << "central " << turn_c << " bilinear " << turn_b;
+  ValidDescentOptions vo;
+  vo.descent = cen;
+  EXPECT_EQ(validDescent(lu, g, goal, vo).fraction(), 1.0);
+}

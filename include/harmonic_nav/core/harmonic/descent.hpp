@@ -46,6 +46,10 @@ struct DescentOptions {
   int stall_window = 64;      ///< [steps] without entering a new best cell = oscillation (>= 4)
   long max_steps = 0;         ///< [steps] 0 = automatic (4 * cells / step)
   bool discrete_fallback = true;  ///< resolve stalls by best-neighbour steps (counted)
+  /// Step direction: false (default, measured in docs/harmonic.md) the gradient of the bilinear
+  /// interpolant of u; true the bilinear interpolation of central-difference gradients at the
+  /// four surrounding cell centres (smoother: continuous across cell-centre lines).
+  bool central_gradient = false;
 
   void validate() const {
     auto bad = [](const std::string& f, double v, const std::string& why) {
@@ -125,6 +129,38 @@ inline double interpolate(const Grid<double>& lu, double px, double py, double* 
   if (gx) *gx = (1 - fy) * (e10 - e00) + fy * (e11 - e01);
   if (gy) *gy = (1 - fx) * (e01 - e00) + fx * (e11 - e10);
   return U > 0.0 ? m + std::log(U) : kNegInf;
+}
+
+// Bilinear interpolation of central-difference gradients of u at the four cell centres around p,
+// all scaled by the largest u of the 4 x 4 patch (direction only).
+inline void centralGradient(const Grid<double>& lu, double px, double py, double& gx, double& gy) {
+  const double ax = px - 0.5, ay = py - 0.5;
+  const double fx0 = std::floor(ax), fy0 = std::floor(ay);
+  const int i0 = static_cast<int>(fx0), j0 = static_cast<int>(fy0);
+  const double fx = ax - fx0, fy = ay - fy0;
+  double e[4][4];
+  double m = kNegInf;
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a) m = std::max(m, logAt(lu, i0 - 1 + a, j0 - 1 + b));
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a) {
+      const double v = logAt(lu, i0 - 1 + a, j0 - 1 + b);
+      e[b][a] = (m == kNegInf || v == kNegInf) ? 0.0 : std::exp(v - m);
+    }
+  gx = gy = 0.0;
+  double wsum = 0.0;
+  for (int b = 1; b <= 2; ++b)
+    for (int a = 1; a <= 2; ++a) {
+      if (e[b][a] == 0.0) continue;  // a blocked corner carries no gradient
+      const double w = (a == 1 ? 1 - fx : fx) * (b == 1 ? 1 - fy : fy);
+      gx += w * 0.5 * (e[b][a + 1] - e[b][a - 1]);
+      gy += w * 0.5 * (e[b + 1][a] - e[b - 1][a]);
+      wsum += w;
+    }
+  if (wsum > 0.0) {
+    gx /= wsum;
+    gy /= wsum;
+  }
 }
 
 inline bool freeCell(const Grid<double>& lu, int x, int y) { return logAt(lu, x, y) > kNegInf; }
@@ -221,6 +257,7 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
     // value and gradient at p: reused from the accepted trial point of the last step
     if (!have_here) here = detail::interpolate(log_u, p.x, p.y, &gx, &gy);
     have_here = false;
+    if (options.central_gradient) detail::centralGradient(log_u, p.x, p.y, gx, gy);
     const double gn = std::hypot(gx, gy);
     bool moved = false;
     if (gn > 0.0 && std::isfinite(gn)) {
