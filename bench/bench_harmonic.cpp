@@ -2,7 +2,7 @@
 //
 //   bench_harmonic [--maps NAME,NAME] [--methods gauss_seidel,sor,...] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
-//                  [--no-descent] [--windows]
+//                  [--no-descent] [--windows] [--central-gradient]
 //
 // Per map (ROS maps of maps/ after C-space inflation with a 0.2 m robot radius; the MovingAI
 // maps of test/data/movingai as they are; goal: the free cell of largest clearance) and method:
@@ -131,6 +131,7 @@ struct Argsish {
   int threads = 2;
   long samples = 0;
   bool descent = true;
+  bool central = false;
 };
 
 struct Row {
@@ -216,6 +217,7 @@ Row runOne(const BenchMap& m, Method method, const Argsish& a) {
     ValidDescentOptions vo;
     vo.threads = a.threads;
     vo.samples = a.samples;
+    vo.descent.central_gradient = a.central;
     const ValidDescentResult vd = validDescent(field, m.cls, m.goal, vo);
     row.vd = vd.fraction();
     row.vd_pure = vd.pureFraction();
@@ -364,6 +366,7 @@ int main(int argc, char** argv) {
     else if (k == "--no-descent") a.descent = false;
     else if (k == "--no-seed") seed = false;
     else if (k == "--windows") windows = true;
+    else if (k == "--central-gradient") a.central = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
