@@ -1,6 +1,7 @@
-// Replays every kept fuzz input -- the seed corpora test/fuzz/corpus/<target>/ and the crash
-// inputs test/fuzz/regressions/<target>/ -- through the same parse entry points the libFuzzer
-// targets drive (test/fuzz/fuzz_targets.hpp). Each input must either parse or be refused with
+// Replays every kept fuzz input of the map and scenario parsers -- the seed corpora
+// test/fuzz/corpus/<target>/ and the crash inputs test/fuzz/regressions/<target>/ of fuzz_map_yaml,
+// fuzz_image, fuzz_movingai_map and fuzz_scenarios -- through the same parse entry points the
+// libFuzzer targets drive (test/fuzz/fuzz_targets.hpp). Each input must either parse or be refused with
 // InputError: no other exception, no broken invariant (and, under the sanitizer build, no
 // memory error).
 #include <gtest/gtest.h>
@@ -47,7 +48,8 @@ Replay replayFolder(const std::string& kind) {
     if (!target.is_directory()) continue;
     const std::string name = target.path().filename().string();
     const auto it = entryPoints().find(name);
-    EXPECT_NE(it, entryPoints().end()) << "folder " << target.path() << " names no fuzz target";
+    // Other modules' fuzz targets (fuzz_footprint, ...) keep folders here too; they are
+    // replayed by their own tests.
     if (it == entryPoints().end()) continue;
     for (const fs::directory_entry& f : fs::directory_iterator(target.path())) {
       if (!f.is_regular_file()) continue;
