@@ -1,0 +1,575 @@
+// The local window of the seed's navigation loop (seed 000): a square window of the C-space
+// around the robot in which the harmonic field is solved, recentred when the robot nears its
+// edge. Its goal is the navigation goal when that lies in the window, otherwise the global
+// sub-goal: the cell where the global path (Dijkstra on the whole C-space plus the laser hits)
+// leaves the window, which lies on the window's border ring. That cell is held at u = 1 (the
+// goal of the harmonic problem); obstacles and the window border at u = 0. Laser hits are
+// entered as obstacles grown by the C-space radius (kept across recentring, and in the global
+// plan, which is redone when they block it). The field is solved anytime (solve(budget), warm
+// started by updateMap when hits arrive inside the window); step(pose) gives the steering
+// direction at the robot's pose from the interpolated-gradient follower (harmonic/descent.hpp)
+// and a unicycle command within the velocity and acceleration limits.
+//
+//   navigation::LocalWindow w(cspace, options);
+//   w.setGoal(goal, robot_pose, t);                 // kUnreachable with a reason, or kRunning
+//   loop: w.addHits(points); w.solve({0, 5.0}); NavStep s = w.step(pose, t, dt);  // s.cmd
+//
+// Not thread-safe: a caller running solve() in its own thread serialises the calls.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/planning/dijkstra.hpp"
+#include "harmonic_nav/core/sim/kinematics.hpp"
+
+namespace harmonic_nav {
+namespace navigation {
+
+struct LocalWindowOptions {
+  double size = 2.0;               ///< [m] side of the square window, > 0
+  double resolution = 0.0;         ///< [m/cell] window cells; 0 = the global map's, else > 0
+  double recentre_margin = 0.5;    ///< [m] recentre when the robot is nearer the edge; [0, size/2)
+  double xy_goal_tolerance = 0.1;  ///< [m] > 0
+  double yaw_goal_tolerance = 0.1; ///< [rad] > 0
+  double lookahead = 0.25;         ///< [m] steer at the point this far along the field's path, > 0
+  double progress_distance = 0.1;  ///< [m] the remaining path must shrink by this ...
+  double progress_timeout = 15.0;  ///< [s] ... within this time, else no progress; 0 = never
+  double heading_gain = 2.0;       ///< [1/s] turn rate per heading error, > 0
+  double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
+  double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
+  double min_vel_theta = 0.2;      ///< [rad/s] smallest turn rate when turning to the goal yaw, >= 0
+  sim::KinematicsOptions limits;   ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
+  harmonic::SolverOptions solver;
+  harmonic::DescentOptions descent;
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const {
+    auto bad = [](const std::string& f, double v, const std::string& why) {
+      std::ostringstream s;
+      s << "LocalWindowOptions." << f << " " << why << " (got " << v << ")";
+      throw std::invalid_argument(s.str());
+    };
+    auto pos = [&](const char* f, double v) {
+      if (!(v > 0.0) || !std::isfinite(v)) bad(f, v, "must be a finite number > 0");
+    };
+    pos("size", size);
+    if (!(resolution >= 0.0) || !std::isfinite(resolution)) bad("resolution", resolution, "must be 0 or > 0 [m]");
+    if (!(recentre_margin >= 0.0 && recentre_margin < size / 2))
+      bad("recentre_margin", recentre_margin, "must be in [0, size/2) [m]");
+    pos("xy_goal_tolerance", xy_goal_tolerance);
+    pos("yaw_goal_tolerance", yaw_goal_tolerance);
+    pos("lookahead", lookahead);
+    pos("progress_distance", progress_distance);
+    if (!(progress_timeout >= 0.0) || !std::isfinite(progress_timeout))
+      bad("progress_timeout", progress_timeout, "must be >= 0 [s]");
+    pos("heading_gain", heading_gain);
+    if (!(turn_in_place_angle > 0.0 && turn_in_place_angle <= harmonic::kPi))
+      bad("turn_in_place_angle", turn_in_place_angle, "must be in (0, pi] [rad]");
+    pos("slowdown_distance", slowdown_distance);
+    if (!(min_vel_theta >= 0.0)) bad("min_vel_theta", min_vel_theta, "must be >= 0 [rad/s]");
+    limits.validate();
+    solver.validate();
+    descent.validate();
+  }
+};
+
+enum class NavStatus {
+  kIdle,         ///< no goal
+  kRunning,      ///< driving (cmd valid)
+  kWaiting,      ///< the field does not reach the robot yet (cmd zero; solve more)
+  kReached,      ///< within xy and yaw tolerance (cmd zero)
+  kUnreachable,  ///< goal outside the map, blocked, or not connected to the robot
+  kNoProgress,   ///< the remaining path did not shrink for progress_timeout
+};
+inline const char* toString(NavStatus s) {
+  switch (s) {
+    case NavStatus::kIdle: return "idle";
+    case NavStatus::kRunning: return "running";
+    case NavStatus::kWaiting: return "waiting";
+    case NavStatus::kReached: return "reached";
+    case NavStatus::kUnreachable: return "unreachable";
+    case NavStatus::kNoProgress: return "no_progress";
+  }
+  return "?";
+}
+
+struct NavStep {
+  NavStatus status = NavStatus::kIdle;
+  sim::Twist2D cmd;            ///< body twist (vx, wz), within the limits
+  double heading = 0.0;        ///< [rad] steering direction (map frame), when running
+  double remaining = 0.0;      ///< [m] along the global path to the goal
+  bool recentred = false;      ///< the window moved in this step
+  bool replanned = false;      ///< the global path was recomputed in this step
+  std::string summary;         ///< what happened, or why not
+};
+
+class LocalWindow {
+ public:
+  LocalWindow(const CSpace& cspace, const LocalWindowOptions& options = {}) : options_(options) {
+    options_.validate();
+    setMap(cspace);
+  }
+
+  const LocalWindowOptions& options() const { return options_; }
+  /// Replaces the options (validated); a goal in progress keeps going with them.
+  void setOptions(const LocalWindowOptions& o) {
+    o.validate();
+    const bool rebuild = o.size != options_.size || o.resolution != options_.resolution ||
+                         o.solver.method != options_.solver.method;
+    options_ = o;
+    if (rebuild) solver_.reset(), window_valid_ = false;
+  }
+
+  /// A new global C-space (map change): laser hits are dropped, the goal is kept and replanned
+  /// at the next step().
+  void setMap(const CSpace& cspace) {
+    if (cspace.cls.empty()) throw std::invalid_argument("LocalWindow: empty C-space map");
+    cls_ = cspace.cls;
+    clearance_ = cspace.clearance;
+    grow_ = cspace.grow_radius;
+    hit_blocked_ = Grid<std::uint8_t>(cls_.info(), 0);
+    search_ = std::make_unique<planning::GridSearch>(mask());
+    window_valid_ = false;
+    solver_.reset();
+    path_dirty_ = true;
+  }
+
+  /// Sets the goal; plans the global path from the robot. kUnreachable (with the reason in
+  /// the summary) when the goal is outside the map or not connected to the robot.
+  NavStep setGoal(const Pose2D& goal, const Pose2D& robot, double t) {
+    goal_ = goal;
+    has_goal_ = true;
+    xy_latched_ = false;
+    last_cmd_ = sim::Twist2D{};
+    NavStep s;
+    if (!replan(robot, s)) {
+      has_goal_ = false;
+      return s;
+    }
+    best_remaining_ = remainingAlongPath(robot);
+    best_time_ = t;
+    s.status = NavStatus::kRunning;
+    s.remaining = best_remaining_;
+    s.summary = "global path of " + std::to_string(path_.size()) + " cells";
+    return s;
+  }
+  void cancel() {
+    has_goal_ = false;
+    last_cmd_ = sim::Twist2D{};
+  }
+  bool hasGoal() const { return has_goal_; }
+  const Pose2D& goal() const { return goal_; }
+
+  /// Enters laser hits (map frame points [m]) as obstacles grown by the C-space radius. Hits on
+  /// or next to a known obstacle (clearance <= one cell) are ignored. Returns the number of
+  /// cells newly blocked.
+  std::size_t addHits(const std::vector<Pose2D>& points) {
+    const GridInfo& gi = cls_.info();
+    const double res = gi.resolution;
+    const int rc = static_cast<int>(std::ceil(grow_ / res));
+    std::vector<harmonic::CellChange> changes;
+    std::size_t added = 0;
+    for (const Pose2D& p : points) {
+      Cell h;
+      if (!gi.worldToCell(p.x, p.y, h)) continue;
+      if (!(clearance_[h] > res * 1.01)) continue;  // a known obstacle
+      for (int dy = -rc; dy <= rc; ++dy)
+        for (int dx = -rc; dx <= rc; ++dx) {
+          if (std::hypot(dx, dy) * res > grow_) continue;
+          const Cell c{h.x + dx, h.y + dy};
+          if (!gi.inBounds(c) || hit_blocked_[c]) continue;
+          hit_blocked_[c] = 1;
+          ++added;
+          if (cls_[c] != cspace::kFree) continue;
+          path_dirty_ = path_dirty_ || onPath(c);
+          if (window_valid_) markWindow(c, changes);
+        }
+    }
+    if (added) search_->updateMask(mask());
+    if (solver_ && !changes.empty()) {
+      solver_->updateMap(changes);
+      solved_ = false;
+    }
+    return added;
+  }
+  /// Forgets all laser hits (the global plan is redone at the next step()).
+  void clearHits() {
+    hit_blocked_.fill(0);
+    search_->updateMask(mask());
+    window_valid_ = false;
+    path_dirty_ = true;
+  }
+  std::size_t hitCells() const {
+    return static_cast<std::size_t>(std::count(hit_blocked_.begin(), hit_blocked_.end(), 1));
+  }
+
+  /// Runs the solver within the budget (anytime; nothing to do when there is no window yet or
+  /// the field has converged since the last change).
+  harmonic::SolveResult solve(const harmonic::Budget& budget = {}) {
+    if (!solver_) {
+      harmonic::SolveResult r;
+      r.status = harmonic::SolveStatus::kInvalidGoal;
+      return r;
+    }
+    if (solved_) return last_solve_;
+    last_solve_ = solver_->solve(budget);
+    if (last_solve_.converged()) solved_ = true;
+    field_ = solver_->logField();
+    return last_solve_;
+  }
+  bool converged() const { return solved_; }
+  const harmonic::SolveResult& lastSolve() const { return last_solve_; }
+
+  /// One control step at the robot's pose (time t [s], dt [s] since the last command, for the
+  /// acceleration limits): replans when hits block the path, recentres the window when the
+  /// robot nears its edge, moves the sub-goal, checks the tolerances and progress, and steers.
+  NavStep step(const Pose2D& robot, double t, double dt) {
+    NavStep s;
+    if (!has_goal_) {
+      s.summary = "no goal";
+      return s;
+    }
+    const double dgoal = std::hypot(goal_.x - robot.x, goal_.y - robot.y);
+    if (dgoal <= options_.xy_goal_tolerance) xy_latched_ = true;
+    if (xy_latched_ && dgoal > 2.0 * options_.xy_goal_tolerance) xy_latched_ = false;
+    if (xy_latched_) {
+      const double e = sim::wrapAngle(goal_.yaw - robot.yaw);
+      if (std::abs(e) <= options_.yaw_goal_tolerance) {
+        s.status = NavStatus::kReached;
+        s.summary = "goal reached: " + std::to_string(dgoal) + " m, heading error " + std::to_string(e) + " rad";
+        last_cmd_ = sim::Twist2D{};
+        return s;
+      }
+      sim::Twist2D c;
+      double w = options_.heading_gain * e;
+      if (std::abs(w) < options_.min_vel_theta) w = std::copysign(options_.min_vel_theta, e);
+      c.wz = w;
+      s.cmd = limit(c, dt);
+      s.status = NavStatus::kRunning;
+      s.summary = "turning to the goal heading";
+      return s;
+    }
+    if (path_dirty_) {
+      if (!replan(robot, s)) {
+        has_goal_ = false;
+        last_cmd_ = sim::Twist2D{};
+        return s;
+      }
+      s.replanned = true;
+      best_remaining_ = remainingAlongPath(robot);
+      best_time_ = t;
+    }
+    if (!window_valid_ || nearEdge(robot)) {
+      recentre(robot);
+      s.recentred = true;
+    }
+    s.remaining = remainingAlongPath(robot);
+    if (s.remaining < best_remaining_ - options_.progress_distance) {
+      best_remaining_ = s.remaining;
+      best_time_ = t;
+    } else if (options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout) {
+      s.status = NavStatus::kNoProgress;
+      s.summary = "no progress: the remaining path (" + std::to_string(s.remaining) + " m) did not shrink by " +
+                  std::to_string(options_.progress_distance) + " m in " + std::to_string(options_.progress_timeout) + " s";
+      has_goal_ = false;
+      last_cmd_ = sim::Twist2D{};
+      return s;
+    }
+    updateSubGoal();
+    if (!solver_ || field_.empty()) {
+      s.status = NavStatus::kWaiting;
+      s.summary = "no field yet";
+      s.cmd = limit(sim::Twist2D{}, dt);
+      return s;
+    }
+    double hx = 0.0, hy = 0.0;
+    if (!steeringPoint(robot, hx, hy)) {
+      s.status = NavStatus::kWaiting;
+      s.summary = "the field does not reach the robot yet";
+      s.cmd = limit(sim::Twist2D{}, dt);
+      return s;
+    }
+    s.heading = std::atan2(hy - robot.y, hx - robot.x);
+    const double e = sim::wrapAngle(s.heading - robot.yaw);
+    sim::Twist2D c;
+    c.wz = options_.heading_gain * e;
+    if (std::abs(e) < options_.turn_in_place_angle)
+      c.vx = options_.limits.max_vel_x * std::cos(e) * std::min(1.0, dgoal / options_.slowdown_distance);
+    s.cmd = limit(c, dt);
+    s.status = NavStatus::kRunning;
+    s.summary = "steering";
+    return s;
+  }
+
+  // --- state for display and tests
+  const Grid<std::uint8_t>& windowMap() const { return window_cls_; }  ///< cspace classes
+  const GridInfo& windowInfo() const { return window_cls_.info(); }
+  bool windowValid() const { return window_valid_; }
+  const Grid<double>& logField() const { return field_; }  ///< empty until the first solve
+  Cell subGoal() const { return subgoal_; }                ///< window cell held at u = 1
+  bool subGoalIsGoal() const { return subgoal_is_goal_; }
+  const std::vector<Cell>& globalPath() const { return path_; }  ///< global cells, robot to goal
+  const GridInfo& globalInfo() const { return cls_.info(); }
+  /// The global map with the laser hits: 0 free, else blocked.
+  bool globalBlocked(const Cell& c) const { return cls_[c] != cspace::kFree || hit_blocked_[c]; }
+  /// The field's path from the robot to the sub-goal (map frame points).
+  std::vector<Pose2D> localPlan(const Pose2D& robot) const {
+    std::vector<Pose2D> out;
+    if (field_.empty()) return out;
+    double gx = 0.0, gy = 0.0;
+    window_cls_.info().worldToGrid(robot.x, robot.y, gx, gy);
+    const harmonic::DescentResult d = harmonic::followGradient(field_, subgoal_, {gx, gy}, options_.descent);
+    for (const auto& p : d.points) {
+      Pose2D q;
+      window_cls_.info().gridToWorld(p.x, p.y, q.x, q.y);
+      out.push_back(q);
+    }
+    return out;
+  }
+
+ private:
+  Grid<std::uint8_t> mask() const {
+    Grid<std::uint8_t> m(cls_.info(), 0);
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] = cls_[i] == cspace::kFree && !hit_blocked_[i];
+    return m;
+  }
+  bool onPath(const Cell& c) const {
+    for (const Cell& p : path_)
+      if (p == c) return true;
+    return false;
+  }
+  sim::Twist2D limit(const sim::Twist2D& c, double dt) {
+    sim::KinematicsOptions k = options_.limits;
+    k.model = sim::DriveModel::kDifferential;
+    k.min_vel_x = 0.0;
+    last_cmd_ = sim::limitTwist(c, last_cmd_, k, dt);
+    return last_cmd_;
+  }
+
+  bool replan(const Pose2D& robot, NavStep& s) {
+    const GridInfo& gi = cls_.info();
+    Cell g, r;
+    s.status = NavStatus::kUnreachable;
+    if (!gi.worldToCell(goal_.x, goal_.y, g)) {
+      s.summary = "unreachable: the goal is outside the map";
+      return false;
+    }
+    if (!gi.worldToCell(robot.x, robot.y, r)) {
+      s.summary = "unreachable: the robot is outside the map";
+      return false;
+    }
+    if (cls_[g] != cspace::kFree) {
+      s.summary = "unreachable: the goal is in an obstacle or its margin (C-space radius " + std::to_string(grow_) + " m)";
+      return false;
+    }
+    planning::GridSearchOptions o;
+    o.clear_start = true;
+    const planning::GridPlan p = search_->dijkstra(r, g, o);
+    if (!p.found()) {
+      s.summary = std::string("unreachable: the goal is not connected to the robot in the C-space map") +
+                  (hitCells() ? " (with " + std::to_string(hitCells()) + " laser-hit cells)" : "") + ": " + p.summary;
+      return false;
+    }
+    path_ = p.cells;
+    cum_.assign(path_.size(), 0.0);
+    for (std::size_t i = path_.size() - 1; i-- > 0;)
+      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * gi.resolution;
+    path_index_ = 0;
+    path_dirty_ = false;
+    return true;
+  }
+
+  double remainingAlongPath(const Pose2D& robot) {
+    const GridInfo& gi = cls_.info();
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t bi = path_index_;
+    for (std::size_t i = path_index_; i < path_.size(); ++i) {
+      const Pose2D c = gi.cellCentre(path_[i]);
+      const double d = std::hypot(c.x - robot.x, c.y - robot.y);
+      if (d <= best) best = d, bi = i;
+      if (d > best + 2.0 * options_.size) break;  // far past the robot
+    }
+    path_index_ = bi;
+    return best + cum_[bi];
+  }
+
+  bool nearEdge(const Pose2D& robot) const {
+    const GridInfo& wi = window_cls_.info();
+    double gx = 0.0, gy = 0.0;
+    wi.worldToGrid(robot.x, robot.y, gx, gy);
+    const double m = options_.recentre_margin / wi.resolution;
+    return gx < m || gy < m || gx > wi.width - m || gy > wi.height - m;
+  }
+
+  // The window cell containing the centre of global cell c becomes blocked.
+  void markWindow(const Cell& c, std::vector<harmonic::CellChange>& changes) {
+    const Pose2D w = cls_.info().cellCentre(c);
+    Cell k;
+    if (!window_cls_.info().worldToCell(w.x, w.y, k) || window_cls_[k] != cspace::kFree) return;
+    window_cls_[k] = cspace::kObstacle;
+    if (k == subgoal_) {  // the sub-goal itself: rebuild with a new one
+      solver_.reset();
+      return;
+    }
+    changes.push_back({k, true});
+  }
+
+  void recentre(const Pose2D& robot) {
+    const GridInfo& gi = cls_.info();
+    const double res = options_.resolution > 0.0 ? options_.resolution : gi.resolution;
+    const int n = std::max(3, static_cast<int>(std::lround(options_.size / res)));
+    double gx = 0.0, gy = 0.0;
+    gi.worldToGrid(robot.x, robot.y, gx, gy);
+    // Lower-left corner on a global cell corner, the robot near the centre.
+    const double half = 0.5 * n * res / gi.resolution;
+    const double ox = std::floor(gx - half + 0.5), oy = std::floor(gy - half + 0.5);
+    GridInfo wi;
+    wi.width = n;
+    wi.height = n;
+    wi.resolution = res;
+    gi.gridToWorld(ox, oy, wi.origin.x, wi.origin.y);
+    wi.origin.yaw = gi.origin.yaw;
+    window_cls_ = Grid<std::uint8_t>(wi, cspace::kObstacle);
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const Pose2D w = wi.cellCentre(Cell{x, y});
+        Cell c;
+        if (gi.worldToCell(w.x, w.y, c) && !globalBlocked(c)) window_cls_(x, y) = cspace::kFree;
+      }
+    window_valid_ = true;
+    solver_.reset();
+    field_ = Grid<double>();
+  }
+
+  // The goal's window cell when it lies inside, else where the global path leaves the window,
+  // on the border ring; (re)builds the solver when it changed.
+  void updateSubGoal() {
+    const GridInfo& wi = window_cls_.info();
+    const GridInfo& gi = cls_.info();
+    Cell target;
+    bool is_goal = wi.worldToCell(goal_.x, goal_.y, target);
+    if (!is_goal) {
+      std::size_t j = path_index_;
+      Cell last;
+      bool have = false;
+      for (; j < path_.size(); ++j) {
+        const Pose2D c = gi.cellCentre(path_[j]);
+        Cell k;
+        if (!wi.worldToCell(c.x, c.y, k)) break;
+        last = k;
+        have = true;
+      }
+      if (!have) {  // the robot's path cell is outside the window (should not happen): centre
+        target = Cell{wi.width / 2, wi.height / 2};
+      } else {
+        target = last;
+        if (j < path_.size() && j > 0) {
+          // A window coarser than the map: push the cell outward along the exit step until it
+          // is on the border ring (with equal resolutions it already is).
+          const int sx = (path_[j].x > path_[j - 1].x) - (path_[j].x < path_[j - 1].x);
+          const int sy = (path_[j].y > path_[j - 1].y) - (path_[j].y < path_[j - 1].y);
+          auto onRing = [&](const Cell& c) {
+            return c.x == 0 || c.y == 0 || c.x == wi.width - 1 || c.y == wi.height - 1;
+          };
+          while (!onRing(target) && window_cls_(target.x + sx, target.y + sy) == cspace::kFree) {
+            target.x += sx;
+            target.y += sy;
+          }
+        }
+      }
+    }
+    if (window_cls_[target] != cspace::kFree) target = nearestFree(target);
+    if (solver_ && target == subgoal_) return;
+    subgoal_ = target;
+    subgoal_is_goal_ = is_goal;
+    solver_ = std::make_unique<harmonic::HarmonicSolver>(window_cls_, subgoal_, options_.solver);
+    solved_ = false;
+    field_ = solver_->logField();
+  }
+
+  Cell nearestFree(const Cell& c) const {
+    const GridInfo& wi = window_cls_.info();
+    Cell best = c;
+    double bd = std::numeric_limits<double>::infinity();
+    for (int y = 0; y < wi.height; ++y)
+      for (int x = 0; x < wi.width; ++x)
+        if (window_cls_(x, y) == cspace::kFree) {
+          const double d = std::hypot(x - c.x, y - c.y);
+          if (d < bd) bd = d, best = Cell{x, y};
+        }
+    return best;
+  }
+
+  // The point `lookahead` along the field's path from the robot (map frame). When the robot's
+  // cell is outside the field (a margin cell), the nearest cell the field reaches.
+  bool steeringPoint(const Pose2D& robot, double& hx, double& hy) const {
+    const GridInfo& wi = window_cls_.info();
+    double gx = 0.0, gy = 0.0;
+    wi.worldToGrid(robot.x, robot.y, gx, gy);
+    const int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
+    if (!(harmonic::detail::logAt(field_, cx, cy) > harmonic::kNegInf)) {
+      double bd = std::numeric_limits<double>::infinity();
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -3; dx <= 3; ++dx)
+          if (harmonic::detail::logAt(field_, cx + dx, cy + dy) > harmonic::kNegInf && std::hypot(dx, dy) < bd) {
+            bd = std::hypot(dx, dy);
+            wi.gridToWorld(cx + dx + 0.5, cy + dy + 0.5, hx, hy);
+          }
+      return std::isfinite(bd);
+    }
+    harmonic::DescentOptions o = options_.descent;
+    const double cells = options_.lookahead / wi.resolution;
+    o.max_steps = std::max(1L, static_cast<long>(std::ceil(cells / o.step)) * 2);
+    const harmonic::DescentResult d = harmonic::followGradient(field_, subgoal_, {gx, gy}, o);
+    if (d.points.size() < 2) return false;
+    // Walk to the lookahead distance.
+    double acc = 0.0;
+    harmonic::Point2 p = d.points.back();
+    for (std::size_t i = 1; i < d.points.size(); ++i) {
+      acc += std::hypot(d.points[i].x - d.points[i - 1].x, d.points[i].y - d.points[i - 1].y);
+      if (acc >= cells) {
+        p = d.points[i];
+        break;
+      }
+    }
+    wi.gridToWorld(p.x, p.y, hx, hy);
+    return true;
+  }
+
+  LocalWindowOptions options_;
+  Grid<std::uint8_t> cls_;
+  Grid<float> clearance_;
+  double grow_ = 0.0;
+  Grid<std::uint8_t> hit_blocked_;
+  std::unique_ptr<planning::GridSearch> search_;
+  Pose2D goal_;
+  bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true;
+  std::vector<Cell> path_;
+  std::vector<double> cum_;
+  std::size_t path_index_ = 0;
+  double best_remaining_ = 0.0, best_time_ = 0.0;
+  Grid<std::uint8_t> window_cls_;
+  bool window_valid_ = false;
+  Cell subgoal_;
+  bool subgoal_is_goal_ = false;
+  std::unique_ptr<harmonic::HarmonicSolver> solver_;
+  bool solved_ = false;
+  harmonic::SolveResult last_solve_;
+  Grid<double> field_;
+  sim::Twist2D last_cmd_;
+};
+
+}  // namespace navigation
+}  // namespace harmonic_nav

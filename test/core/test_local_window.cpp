@@ -1,0 +1,253 @@
+// The local window (core/navigation/local_window.hpp) on the real lse_arena map: the sub-goal
+// lies on the window's border ring and on the global path; recentring rebuilds the window from
+// the global C-space and keeps the laser hits; a warm-started field (hits entered after the
+// solve) equals a fresh solve of the same window; a simulated unicycle reaches the goal from
+// several starts without entering an obstacle; unreachable goals and lack of progress are
+// reported with a reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/navigation/local_window.hpp"
+#include "harmonic_nav/core/sim/kinematics.hpp"
+
+using namespace harmonic_nav;
+using navigation::LocalWindow;
+using navigation::LocalWindowOptions;
+using navigation::NavStatus;
+using navigation::NavStep;
+
+namespace {
+
+const OccupancyGrid& arena() {
+  static const OccupancyGrid g =
+      loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml").grid;
+  return g;
+}
+
+CSpace cspaceOf(double radius, double tolerance) {
+  CSpaceOptions o;
+  o.robot_radius = radius;
+  o.tolerance = tolerance;
+  return buildCSpace(arena(), o);
+}
+
+bool onRing(const Cell& c, const GridInfo& wi) {
+  return c.x == 0 || c.y == 0 || c.x == wi.width - 1 || c.y == wi.height - 1;
+}
+
+// Solves until converged (bounded).
+harmonic::SolveResult solveFully(LocalWindow& w) {
+  harmonic::SolveResult r;
+  for (int i = 0; i < 200 && !w.converged(); ++i) r = w.solve({0, 50.0});
+  return w.lastSolve();
+}
+
+}  // namespace
+
+TEST(LocalWindow, SubGoalLiesOnTheBorderRingAndOnTheGlobalPath) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.size = 1.5;
+  LocalWindow w(cs, o);
+  const Pose2D start{0.5, 0.5, 0.0}, goal{0.6, 2.5, 0.0};
+  ASSERT_EQ(w.setGoal(goal, start, 0.0).status, NavStatus::kRunning);
+  w.step(start, 0.0, 0.05);
+  ASSERT_TRUE(w.windowValid());
+  EXPECT_FALSE(w.subGoalIsGoal());
+  const GridInfo& wi = w.windowInfo();
+  const Cell sg = w.subGoal();
+  EXPECT_TRUE(onRing(sg, wi)) << sg.x << "," << sg.y;
+  // Its centre is the centre of a global path cell, and the path's next cell lies outside.
+  const Pose2D c = wi.cellCentre(sg);
+  const auto& path = w.globalPath();
+  bool found = false;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Pose2D p = w.globalInfo().cellCentre(path[i]);
+    if (std::hypot(p.x - c.x, p.y - c.y) < 1e-9) {
+      found = true;
+      const Pose2D q = w.globalInfo().cellCentre(path[i + 1]);
+      Cell k;
+      EXPECT_FALSE(wi.worldToCell(q.x, q.y, k)) << "the path goes on inside the window";
+      break;
+    }
+  }
+  EXPECT_TRUE(found) << "sub-goal not on the global path";
+  // The path from the robot to the exit stays inside the window up to the sub-goal.
+  // With the goal inside the window, the goal itself is held.
+  LocalWindow w2(cs, o);
+  const Pose2D near_goal{1.0, 0.6, 0.0};
+  ASSERT_EQ(w2.setGoal(near_goal, start, 0.0).status, NavStatus::kRunning);
+  w2.step(start, 0.0, 0.05);
+  EXPECT_TRUE(w2.subGoalIsGoal());
+  Cell gc;
+  ASSERT_TRUE(w2.windowInfo().worldToCell(near_goal.x, near_goal.y, gc));
+  EXPECT_EQ(w2.subGoal(), gc);
+}
+
+TEST(LocalWindow, RecentringRebuildsFromTheGlobalMapAndKeepsHits) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.size = 1.5;
+  o.recentre_margin = 0.4;
+  LocalWindow w(cs, o);
+  Pose2D robot{0.5, 0.5, 0.0};
+  ASSERT_EQ(w.setGoal(Pose2D{3.5, 0.5, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  NavStep s = w.step(robot, 0.0, 0.05);
+  EXPECT_TRUE(s.recentred);
+  // A laser hit (an unknown box at 1.6, 1.0), then drive east until the window recentres.
+  ASSERT_GT(w.addHits({Pose2D{1.6, 1.0, 0.0}}), 0u);
+  const Pose2D first_origin = w.windowInfo().origin;
+  s.recentred = false;
+  for (int i = 1; i < 40 && !s.recentred; ++i) {
+    robot.x += 0.05;
+    s = w.step(robot, 0.05 * i, 0.05);
+  }
+  ASSERT_TRUE(s.recentred);
+  EXPECT_GT(w.windowInfo().origin.x, first_origin.x);
+  // Every window cell is what the global map plus hits says at its centre.
+  const GridInfo& wi = w.windowInfo();
+  std::size_t blocked_by_hit = 0;
+  for (int y = 0; y < wi.height; ++y)
+    for (int x = 0; x < wi.width; ++x) {
+      const Pose2D p = wi.cellCentre(Cell{x, y});
+      Cell g;
+      const bool inside = w.globalInfo().worldToCell(p.x, p.y, g);
+      const bool blocked = !inside || w.globalBlocked(g);
+      ASSERT_EQ(w.windowMap()(x, y) != cspace::kFree, blocked) << x << "," << y;
+      if (inside && blocked && cs.cls[g] == cspace::kFree) ++blocked_by_hit;
+    }
+  EXPECT_GT(blocked_by_hit, 0u) << "the laser hit was lost in recentring";
+  // The new window's field converges with the descent certificate.
+  const harmonic::SolveResult r = solveFully(w);
+  EXPECT_TRUE(r.converged()) << r.summary();
+  EXPECT_TRUE(r.descent_certified);
+}
+
+TEST(LocalWindow, WarmStartedFieldAfterHitsEqualsAFreshSolve) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.size = 2.0;
+  o.solver.residual_tolerance = 1e-9;
+  LocalWindow w(cs, o);
+  const Pose2D robot{1.0, 0.8, 0.0};
+  ASSERT_EQ(w.setGoal(Pose2D{1.8, 0.8, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  w.step(robot, 0.0, 0.05);
+  ASSERT_TRUE(solveFully(w).converged());
+  const int before = w.lastSolve().total_iterations;
+  ASSERT_GT(w.addHits({Pose2D{1.4, 0.8, 0.0}}), 0u);  // an obstacle between robot and goal
+  EXPECT_FALSE(w.converged());
+  const harmonic::SolveResult warm = solveFully(w);
+  ASSERT_TRUE(warm.converged()) << warm.summary();
+  EXPECT_GT(warm.total_iterations, before);
+  harmonic::SolverOptions so = o.solver;
+  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), so);
+  ASSERT_TRUE(fresh.solve().converged());
+  const Grid<double> a = w.logField(), b = fresh.logField();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+    if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
+  }
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(LocalWindow, UnicycleReachesTheGoalFromSeveralStartsWithoutCollision) {
+  const double radius = 0.15;
+  const CSpace plan = cspaceOf(radius, 0.05);
+  const CSpace truth = cspaceOf(radius, 0.0);  // the robot's disk touches no obstacle cell
+  LocalWindowOptions o;
+  o.limits.max_vel_x = 0.4;
+  o.limits.max_vel_theta = 1.5;
+  const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
+  const std::vector<Pose2D> starts = {{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}, {0.4, 2.7, 0.0}};
+  for (const Pose2D& start : starts) {
+    LocalWindow w(plan, o);
+    Pose2D pose = start;
+    sim::Twist2D vel;
+    const double dt = 0.05;
+    NavStep s = w.setGoal(goal, pose, 0.0);
+    ASSERT_EQ(s.status, NavStatus::kRunning) << s.summary;
+    int steps = 0, recentres = 0;
+    for (; steps < 2400; ++steps) {
+      w.solve({0, 20.0});
+      s = w.step(pose, steps * dt, dt);
+      recentres += s.recentred;
+      if (s.status == NavStatus::kReached) break;
+      ASSERT_TRUE(s.status == NavStatus::kRunning || s.status == NavStatus::kWaiting) << s.summary;
+      sim::KinematicsOptions k = o.limits;
+      vel = sim::limitTwist(s.cmd, vel, k, dt);
+      pose = sim::integrate(pose, vel, dt);
+      ASSERT_TRUE(truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)), static_cast<int>(std::floor(pose.y / 0.05))}))
+          << "collision at (" << pose.x << ", " << pose.y << ") from (" << start.x << ", " << start.y << ")";
+    }
+    EXPECT_EQ(s.status, NavStatus::kReached) << "from (" << start.x << ", " << start.y << "): " << s.summary
+                                             << " at (" << pose.x << ", " << pose.y << ")";
+    EXPECT_LE(std::hypot(pose.x - goal.x, pose.y - goal.y), o.xy_goal_tolerance + 0.02);
+    EXPECT_LE(std::abs(sim::wrapAngle(pose.yaw - goal.yaw)), o.yaw_goal_tolerance + 0.02);
+    EXPECT_GT(recentres, 1) << "the window never moved";
+  }
+}
+
+TEST(LocalWindow, UnreachableGoalsAreReportedWithAReason) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindow w(cs);
+  const Pose2D robot{0.5, 0.5, 0.0};
+  NavStep s = w.setGoal(Pose2D{5.0, 1.0, 0.0}, robot, 0.0);
+  EXPECT_EQ(s.status, NavStatus::kUnreachable);
+  EXPECT_NE(s.summary.find("outside the map"), std::string::npos) << s.summary;
+  s = w.setGoal(Pose2D{0.02, 1.0, 0.0}, robot, 0.0);  // in the west wall's margin
+  EXPECT_EQ(s.status, NavStatus::kUnreachable);
+  EXPECT_NE(s.summary.find("obstacle"), std::string::npos) << s.summary;
+  EXPECT_FALSE(w.hasGoal());
+  // Wall the robot in with laser hits: the goal is no longer connected.
+  ASSERT_EQ(w.setGoal(Pose2D{3.0, 0.5, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  std::vector<Pose2D> ring;
+  for (int k = 0; k < 90; ++k)
+    ring.push_back(Pose2D{robot.x + 0.35 * std::cos(k * harmonic::kPi / 45), robot.y + 0.35 * std::sin(k * harmonic::kPi / 45), 0.0});
+  ASSERT_GT(w.addHits(ring), 0u);
+  s = w.step(robot, 0.1, 0.05);
+  EXPECT_EQ(s.status, NavStatus::kUnreachable) << s.summary;
+  EXPECT_NE(s.summary.find("not connected"), std::string::npos) << s.summary;
+  EXPECT_NE(s.summary.find("laser-hit"), std::string::npos) << s.summary;
+}
+
+TEST(LocalWindow, NoProgressIsReportedAfterTheTimeout) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.progress_timeout = 2.0;
+  LocalWindow w(cs, o);
+  const Pose2D robot{0.5, 0.5, 0.0};
+  ASSERT_EQ(w.setGoal(Pose2D{3.0, 0.5, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  NavStep s;
+  double t = 0.0;
+  for (; t < 5.0; t += 0.1) {  // the robot never moves (a stuck wheel)
+    w.solve({0, 20.0});
+    s = w.step(robot, t, 0.1);
+    if (s.status == NavStatus::kNoProgress) break;
+    ASSERT_EQ(s.status, NavStatus::kRunning) << s.summary;
+    EXPECT_GT(s.cmd.vx + std::abs(s.cmd.wz), 0.0);
+  }
+  EXPECT_EQ(s.status, NavStatus::kNoProgress);
+  EXPECT_GT(t, 2.0 - 1e-9);
+  EXPECT_LT(t, 2.3);
+  EXPECT_NE(s.summary.find("no progress"), std::string::npos);
+}
+
+TEST(LocalWindow, OptionsNameTheBadField) {
+  LocalWindowOptions o;
+  o.recentre_margin = 5.0;
+  try {
+    o.validate();
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("recentre_margin"), std::string::npos);
+  }
+  o = LocalWindowOptions();
+  o.limits.max_vel_x = -1.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
