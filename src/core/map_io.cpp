@@ -185,24 +185,6 @@ std::string scalarText(const YAML::Node& node) {
   return "an undefined value";
 }
 
-std::string shortValue(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= 60) {
-      out += "...";
-      break;
-    }
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u < 0x7f) {
-      out += c;
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
-      out += buf;
-    }
-  }
-  return out;
-}
 
 double toDouble(const YAML::Node& node, const std::string& key, const std::string& name) {
   if (!node.IsScalar())
@@ -210,7 +192,7 @@ double toDouble(const YAML::Node& node, const std::string& key, const std::strin
   double v = 0.0;
   if (!YAML::convert<double>::decode(node, v))
     throw InputError(name, keyWhere(key, node),
-                     "expected a number, got '" + shortValue(node.Scalar()) + "'");
+                     "expected a number, got '" + detail::printable(node.Scalar()) + "'");
   return v;
 }
 
@@ -255,7 +237,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       const double r = toDouble(node, "resolution", name);
       if (!(r > 0.0) || !std::isfinite(r))
         throw InputError(name, keyWhere("resolution", node),
-                         "must be a finite number > 0 [m/cell], got '" + shortValue(node.Scalar()) + "'");
+                         "must be a finite number > 0 [m/cell], got '" + detail::printable(node.Scalar()) + "'");
       meta.resolution = r;
     }
     // origin [x, y, yaw]
@@ -273,7 +255,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
         if (!std::isfinite(o[i]))
           throw InputError(name, keyWhere("origin", e),
                            "element " + std::to_string(i) + " must be finite, got '" +
-                               shortValue(e.Scalar()) + "'");
+                               detail::printable(e.Scalar()) + "'");
       }
       meta.origin = Pose2D{o[0], o[1], o[2]};
     }
@@ -287,13 +269,13 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       if (YAML::convert<int>::decode(node, iv)) {
         if (iv != 0 && iv != 1)
           throw InputError(name, keyWhere("negate", node),
-                           "expected 0, 1, true or false, got '" + shortValue(node.Scalar()) + "'");
+                           "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
         meta.negate = iv != 0;
       } else if (YAML::convert<bool>::decode(node, bv)) {
         meta.negate = bv;
       } else {
         throw InputError(name, keyWhere("negate", node),
-                         "expected 0, 1, true or false, got '" + shortValue(node.Scalar()) + "'");
+                         "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
       }
     }
     // thresholds
@@ -302,7 +284,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       const double v = toDouble(node, key, name);
       if (!(v >= 0.0 && v <= 1.0))
         throw InputError(name, keyWhere(key, node),
-                         "must be a probability in [0, 1], got '" + shortValue(node.Scalar()) + "'");
+                         "must be a probability in [0, 1], got '" + detail::printable(node.Scalar()) + "'");
       (std::strcmp(key, "free_thresh") == 0 ? meta.free_thresh : meta.occupied_thresh) = v;
     }
     if (!(meta.free_thresh < meta.occupied_thresh))
@@ -320,7 +302,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
           meta.mode = mapModeFromString(node.Scalar());
         } catch (const std::invalid_argument&) {
           throw InputError(name, keyWhere("mode", node),
-                           "unknown mode '" + shortValue(node.Scalar()) +
+                           "unknown mode '" + detail::printable(node.Scalar()) +
                                "' (expected trinary, scale or raw)");
         }
       }

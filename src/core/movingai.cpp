@@ -57,25 +57,8 @@ bool isBlank(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return isSpace(c); });
 }
 
-/// Printable form of a (possibly long, possibly binary) value for error messages.
-std::string shown(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= 60) {
-      out += "...";
-      break;
-    }
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u < 0x7f) {
-      out += c;
-    } else {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
-      out += buf;
-    }
-  }
-  return "'" + out + "'";
-}
+/// A value quoted for error messages.
+std::string shown(const std::string& s) { return "'" + detail::printable(s) + "'"; }
 
 bool parseInt(const std::string& s, int& v) {
   if (s.empty()) return false;

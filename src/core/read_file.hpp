@@ -1,4 +1,4 @@
-// Private to src/core: reads a whole file into memory with C stdio, refusing directories and
+// Private to src/core. readWholeFile reads a whole file into memory with C stdio, refusing directories and
 // reporting errno, so that a bad path gives an InputError instead of std::bad_alloc or a
 // libstdc++ ios failure.
 #pragma once
@@ -41,6 +41,26 @@ inline std::string readWholeFile(const std::string& path, const std::string& wha
   std::fclose(f);
   if (failed) throw InputError(path, "", "read error on " + what + ": " + std::strerror(err));
   return bytes;
+}
+
+/// A value as error messages show it: at most 60 characters, non-printable bytes as \xNN.
+inline std::string printable(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (out.size() >= 60) {
+      out += "...";
+      break;
+    }
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      out += c;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
+      out += buf;
+    }
+  }
+  return out;
 }
 
 }  // namespace detail
