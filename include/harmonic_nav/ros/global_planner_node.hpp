@@ -1,0 +1,58 @@
+// The global_planner node: the core's navigation::GlobalPlanner (Dijkstra, A*, distance or path
+// transform) on the whole C-space of the `map` topic. Plans to each goal the move_base server
+// announces (`move_base/current_goal`) from the robot's pose (tf), publishes `~plan`
+// (nav_msgs/Path), answers `~make_plan` (nav_msgs/GetPlan, tolerance 0 = default_tolerance) and
+// replans the last goal when the map changes.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/GetPlan.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/navigation/global_plan.hpp"
+
+namespace harmonic_nav_ros {
+
+/// ~planner (dijkstra | astar | distance_transform | path_transform), ~default_tolerance, ~alpha,
+/// ~influence_distance (path transform); then validate().
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::GlobalPlannerOptions& o);
+/// ~robot_radius, ~cspace_tolerance, ~occupied_threshold, ~unknown (free | obstacle | unknown),
+/// ~inflation_radius; then validate().
+void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o);
+
+class GlobalPlannerNode {
+ public:
+  GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+  bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
+  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  void planAndPublish();
+
+  ros::NodeHandle nh_, pnh_;
+  harmonic_nav::navigation::GlobalPlannerOptions options_;
+  harmonic_nav::CSpaceOptions cspace_options_;
+  std::string global_frame_ = "map", robot_base_frame_ = "base_link";
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener listener_;
+  std::mutex mutex_;
+  std::unique_ptr<harmonic_nav::navigation::GlobalPlanner> planner_;
+  bool has_goal_ = false;
+  harmonic_nav::Pose2D goal_;
+  ros::Subscriber map_sub_, goal_sub_;
+  ros::Publisher plan_pub_;
+  ros::ServiceServer make_plan_srv_;
+};
+
+}  // namespace harmonic_nav_ros

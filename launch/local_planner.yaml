@@ -1,0 +1,18 @@
+# local_planner (the move_base action server with the harmonic local window). Unset parameters
+# keep the defaults of harmonic_nav::navigation::LocalWindowOptions, CSpaceOptions,
+# harmonic_nav_ros::HarmonicControllerOptions and MoveBaseServerOptions (docs/ros.md).
+global_frame: map
+robot_base_frame: base_link
+controller_frequency: 20.0
+robot_radius: 0.15        # as sim_base.yaml
+cspace_tolerance: 0.05    # extra C-space margin [m]
+window_size: 2.0          # [m]
+recentre_margin: 0.5      # [m]
+xy_goal_tolerance: 0.1
+yaw_goal_tolerance: 0.1
+max_vel_x: 0.4
+max_vel_theta: 1.5
+acc_lim_x: 1.0
+acc_lim_theta: 3.0
+progress_timeout: 15.0    # [s] abort when the remaining path does not shrink
+solve_budget_ms: 5.0

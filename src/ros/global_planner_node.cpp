@@ -1,0 +1,151 @@
+#include "harmonic_nav/ros/global_planner_node.hpp"
+
+#include <stdexcept>
+
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/params.hpp"
+
+namespace harmonic_nav_ros {
+
+using harmonic_nav::Pose2D;
+namespace nav = harmonic_nav::navigation;
+
+void readParams(const ros::NodeHandle& nh, nav::GlobalPlannerOptions& o) {
+  std::string planner = nav::toString(o.method);
+  readParam(nh, "planner", planner);
+  o.method = nav::globalMethodFromString(planner);
+  readParam(nh, "default_tolerance", o.default_tolerance);
+  readParam(nh, "alpha", o.path_transform.alpha);
+  readParam(nh, "influence_distance", o.path_transform.influence_distance);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
+  readParam(nh, "robot_radius", o.robot_radius);
+  readParam(nh, "cspace_tolerance", o.tolerance);
+  readParam(nh, "occupied_threshold", o.occupied_threshold);
+  std::string unknown = harmonic_nav::toString(o.unknown);
+  readParam(nh, "unknown", unknown);
+  o.unknown = harmonic_nav::unknownPolicyFromString(unknown);
+  readParam(nh, "inflation_radius", o.inflation_radius);
+  o.validate();
+}
+
+GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), listener_(tf_) {
+  readParams(pnh_, options_);
+  readParams(pnh_, cspace_options_);
+  readParam(pnh_, "global_frame", global_frame_);
+  readParam(pnh_, "robot_base_frame", robot_base_frame_);
+  plan_pub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
+  map_sub_ = nh_.subscribe("map", 1, &GlobalPlannerNode::onMap, this);
+  std::string goal_topic = "move_base/current_goal";
+  readParam(pnh_, "goal_topic", goal_topic);
+  goal_sub_ = nh_.subscribe(goal_topic, 1, &GlobalPlannerNode::onGoal, this);
+  make_plan_srv_ = pnh_.advertiseService("make_plan", &GlobalPlannerNode::onMakePlan, this);
+  ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
+                                     << options_.default_tolerance << " m, robot_radius " << cspace_options_.robot_radius);
+}
+
+void GlobalPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  try {
+    const harmonic_nav::CSpace cs = harmonic_nav::buildCSpace(fromRos(*msg), cspace_options_);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (planner_)
+        planner_->setMap(cs);
+      else
+        planner_ = std::make_unique<nav::GlobalPlanner>(cs, options_);
+    }
+    ROS_INFO_STREAM("global_planner: map " << msg->info.width << " x " << msg->info.height << ": " << cs.summary());
+    planAndPublish();  // replan the last goal on the new map
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("global_planner: map refused: " << e.what());
+  }
+}
+
+bool GlobalPlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
+  try {
+    geometry_msgs::PoseStamped g = in;
+    if (!in.header.frame_id.empty() && in.header.frame_id != global_frame_)
+      g = tf_.transform(in, global_frame_, ros::Duration(0.5));
+    out = fromRos(g.pose);
+    return true;
+  } catch (const std::exception& e) {
+    error = std::string("transform to ") + global_frame_ + " failed: " + e.what();
+    return false;
+  }
+}
+
+bool GlobalPlannerNode::robotPose(Pose2D& pose, std::string& error) {
+  try {
+    pose = fromRos(tf_.lookupTransform(global_frame_, robot_base_frame_, ros::Time(0), ros::Duration(0.5)).transform);
+    return true;
+  } catch (const std::exception& e) {
+    error = std::string("robot pose unavailable: ") + e.what();
+    return false;
+  }
+}
+
+void GlobalPlannerNode::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+  std::string error;
+  Pose2D g;
+  if (!toGlobal(*msg, g, error)) {
+    ROS_WARN_STREAM("global_planner: goal refused: " << error);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    goal_ = g;
+    has_goal_ = true;
+  }
+  planAndPublish();
+}
+
+void GlobalPlannerNode::planAndPublish() {
+  Pose2D start, goal;
+  std::string error;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!has_goal_ || !planner_) return;
+    goal = goal_;
+  }
+  if (!robotPose(start, error)) {
+    ROS_WARN_STREAM("global_planner: " << error);
+    return;
+  }
+  nav::GlobalPlanResult r;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    r = planner_->plan(start, goal);
+  }
+  if (!r.found()) ROS_WARN_STREAM("global_planner: no plan: " << r.summary());
+  plan_pub_.publish(toRos(r.poses, global_frame_, ros::Time::now()));  // empty when none
+}
+
+bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
+  res.plan.header.frame_id = global_frame_;
+  res.plan.header.stamp = ros::Time::now();
+  std::string error;
+  Pose2D start, goal;
+  if (!toGlobal(req.start, start, error) || !toGlobal(req.goal, goal, error)) {
+    ROS_WARN_STREAM("global_planner: make_plan: " << error);
+    return true;  // an empty plan, as navfn answers
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!planner_) {
+    ROS_WARN("global_planner: make_plan before any map");
+    return true;
+  }
+  const nav::GlobalPlanResult r = planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
+  if (!r.found()) {
+    ROS_WARN_STREAM("global_planner: make_plan: " << r.summary());
+    return true;
+  }
+  res.plan = toRos(r.poses, global_frame_, res.plan.header.stamp);
+  return true;
+}
+
+}  // namespace harmonic_nav_ros

@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""rostest: the harmonic navigation stack (global_planner + local_planner) on lse_arena."""
+import math
+import sys
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
+from nav_msgs.srv import GetPlan
+from std_msgs.msg import Bool
+from visualization_msgs.msg import Marker
+
+XY_TOL, YAW_TOL = 0.1, 0.1  # launch/local_planner.yaml
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def stamped(x, y, yaw, frame='map'):
+    p = PoseStamped()
+    p.header.frame_id = frame
+    p.pose.position.x, p.pose.position.y = x, y
+    p.pose.orientation.z, p.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    return p
+
+
+def goal_at(x, y, yaw):
+    g = MoveBaseGoal()
+    g.target_pose = stamped(x, y, yaw)
+    return g
+
+
+class NavigationTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('navigation_test')
+        cls.truth = None
+        cls.collision_seen = False
+        cls.plans = []
+        cls.potentials = []
+        cls.windows = []
+        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
+        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        rospy.Subscriber('/global_planner/plan', Path, cls.plans.append)
+        rospy.Subscriber('/move_base/potential', OccupancyGrid, cls.potentials.append)
+        rospy.Subscriber('/move_base/window', Marker, cls.windows.append)
+        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
+        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
+        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
+        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
+        rospy.wait_for_service('/global_planner/make_plan', timeout=20)
+        rospy.sleep(1.0)  # both planners have the map
+
+    @classmethod
+    def on_truth(cls, msg):
+        cls.truth = msg
+
+    @classmethod
+    def on_collision(cls, msg):
+        cls.collision_seen = cls.collision_seen or msg.data
+
+    def pose(self):
+        p = self.truth.pose.pose
+        return p.position.x, p.position.y, yaw_of(p.orientation)
+
+    def place(self, x, y, yaw):
+        m = PoseWithCovarianceStamped()
+        m.header.frame_id = 'map'
+        m.pose.pose.position.x, m.pose.pose.position.y = x, y
+        m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        self.pose_pub.publish(m)
+        for _ in range(100):
+            px, py, _ = self.pose()
+            if abs(px - x) < 1e-6 and abs(py - y) < 1e-6:
+                rospy.sleep(0.3)
+                return
+            rospy.sleep(0.05)
+        self.fail('could not place the robot')
+
+    def test_1_reaches_a_goal_across_the_map_without_collision(self):
+        self.place(0.5, 0.5, 0.0)
+        del self.plans[:]
+        t0 = time.time()
+        # Behind the west wall (y = 1.5 m, x < 0.8 m): the path goes around its end.
+        self.client.send_goal(goal_at(0.4, 2.4, math.pi / 2))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(45)), 'no result in 45 s')
+        elapsed = time.time() - t0
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        x, y, a = self.pose()
+        self.assertLess(math.hypot(x - 0.4, y - 2.4), XY_TOL + 0.03, 'at (%.3f, %.3f)' % (x, y))
+        self.assertLess(abs(math.atan2(math.sin(a - math.pi / 2), math.cos(a - math.pi / 2))), YAW_TOL + 0.05)
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
+        rospy.loginfo('goal across lse_arena reached in %.1f s', elapsed)
+        # The global planner planned to the current goal; the local planner showed its window.
+        self.assertTrue(self.plans and len(self.plans[-1].poses) > 10, 'no ~plan for the goal')
+        end = self.plans[-1].poses[-1].pose.position
+        self.assertLess(math.hypot(end.x - 0.4, end.y - 2.4), 0.05)
+        self.assertTrue(self.potentials, 'no ~potential')
+        grid = self.potentials[-1]
+        self.assertEqual(grid.info.width, 40)
+        self.assertEqual(max(grid.data), 100)
+        self.assertEqual(min(v for v in grid.data if v >= 0), 0)
+        self.assertTrue(self.windows and len(self.windows[-1].points) == 5)
+
+    def test_2_unreachable_goal_is_aborted_with_a_reason(self):
+        self.place(0.5, 0.5, 0.0)
+        t0 = time.time()
+        self.client.send_goal(goal_at(1.98, 2.2, 0.0))  # in the middle wall
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10)))
+        self.assertLess(time.time() - t0, 5.0)
+        self.assertEqual(self.client.get_state(), GoalStatus.ABORTED)
+        self.assertIn('unreachable', self.client.get_goal_status_text())
+        self.assertIn('obstacle', self.client.get_goal_status_text())
+        self.assertFalse(self.collision_seen)
+
+    def test_3_cancel_stops_the_robot(self):
+        self.place(0.5, 0.6, 0.0)
+        self.client.send_goal(goal_at(3.5, 0.6, 0.0))
+        rospy.sleep(2.5)
+        self.assertGreater(self.pose()[0], 0.7)  # on its way
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(5)))
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        rospy.sleep(1.0)  # deceleration
+        x_stopped = self.pose()[0]
+        rospy.sleep(1.0)
+        self.assertAlmostEqual(self.pose()[0], x_stopped, places=6)
+        self.assertEqual(self.truth.twist.twist.linear.x, 0.0)
+        self.assertLess(x_stopped, 3.0)
+        self.assertFalse(self.collision_seen)
+
+    def test_4_make_plan(self):
+        make_plan = rospy.ServiceProxy('/global_planner/make_plan', GetPlan)
+        res = make_plan(stamped(0.5, 0.5, 0.0), stamped(0.4, 2.4, 0.0), 0.0)
+        self.assertGreater(len(res.plan.poses), 10)
+        pts = [(p.pose.position.x, p.pose.position.y) for p in res.plan.poses]
+        length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(pts, pts[1:]))
+        self.assertGreater(length, math.hypot(0.1, 1.9) + 0.3)  # around the wall's end
+        # A goal in the wall: empty without tolerance, a nearby free cell with 0.3 m.
+        self.assertEqual(len(make_plan(stamped(0.5, 0.5, 0.0), stamped(1.98, 2.2, 0.0), 0.0).plan.poses), 0)
+        res = make_plan(stamped(0.5, 0.5, 0.0), stamped(1.98, 2.2, 0.0), 0.3)
+        self.assertGreater(len(res.plan.poses), 0)
+        end = res.plan.poses[-1].pose.position
+        self.assertLessEqual(math.hypot(end.x - 1.98, end.y - 2.2), 0.3 + 1e-6)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('harmonic_nav', 'navigation', NavigationTest, sys.argv)
