@@ -15,6 +15,7 @@ from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from nav_msgs.srv import GetPlan
 from std_msgs.msg import Bool
 from visualization_msgs.msg import Marker
+from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 XY_TOL, YAW_TOL = 0.1, 0.1  # launch/local_planner.yaml
 
@@ -149,6 +150,39 @@ class NavigationTest(unittest.TestCase):
         self.assertGreater(len(res.plan.poses), 0)
         end = res.plan.poses[-1].pose.position
         self.assertLessEqual(math.hypot(end.x - 1.98, end.y - 2.2), 0.3 + 1e-6)
+
+    def test_5_obstacle_appearing_on_the_path_is_avoided(self):
+        # Discovery: a disc appears on the straight path while the robot drives; the laser hits
+        # enter the window, the path is replanned around it, the goal is reached, no collision.
+        self.place(0.5, 0.8, 0.0)
+        add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        self.client.send_goal(goal_at(3.4, 0.8, 0.0))
+        rospy.sleep(1.5)
+        self.assertGreater(self.pose()[0], 0.6)
+        req = AddObstacleRequest()
+        req.id = 'box'
+        req.radius = 0.15
+        req.pose.x, req.pose.y = 2.2, 0.8
+        res = add(req)
+        self.assertTrue(res.success, res.message)
+        closest = [float('inf')]
+
+        def watch(msg):
+            p = msg.pose.pose.position
+            closest[0] = min(closest[0], math.hypot(p.x - 2.2, p.y - 0.8))
+        sub = rospy.Subscriber('/sim_base/ground_truth', Odometry, watch)
+        try:
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(40)), 'no result in 40 s')
+            self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        finally:
+            sub.unregister()
+            remove('box')
+        x, y, _ = self.pose()
+        self.assertLess(math.hypot(x - 3.4, y - 0.8), XY_TOL + 0.03)
+        self.assertGreater(closest[0], 0.15 + 0.15)  # disc radius + robot radius
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
+        rospy.loginfo('passed the obstacle at %.3f m from its centre', closest[0])
 
 
 if __name__ == '__main__':
