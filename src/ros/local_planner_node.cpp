@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <visualization_msgs/Marker.h>
 
 #include "harmonic_nav/core/sim/kinematics.hpp"
@@ -67,6 +68,7 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh_.advertise<nav_msgs::Path>("global_plan", 1, true);
   window_pub_ = pnh_.advertise<visualization_msgs::Marker>("window", 1);
+  diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
   solver_thread_ = std::thread(&HarmonicController::solverLoop, this);
@@ -218,6 +220,32 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
     m.points.push_back(p);
   }
   window_pub_.publish(m);
+
+  // The solver's state on /diagnostics (at the visualisation rate).
+  const harmonic_nav::harmonic::SolveResult& r = window_->lastSolve();
+  diagnostic_msgs::DiagnosticArray d;
+  d.header.stamp = stamp;
+  diagnostic_msgs::DiagnosticStatus st;
+  st.name = ros::this_node::getName() + ": harmonic window";
+  st.hardware_id = "local_planner";
+  st.level = diagnostic_msgs::DiagnosticStatus::OK;
+  st.message = r.summary();
+  auto kv = [&st](const std::string& k, const std::string& v) {
+    diagnostic_msgs::KeyValue x;
+    x.key = k;
+    x.value = v;
+    st.values.push_back(x);
+  };
+  kv("solver status", harmonic_nav::harmonic::toString(r.status));
+  kv("iterations (total)", std::to_string(r.total_iterations));
+  kv("residual", std::to_string(r.residual));
+  kv("descent certified", r.descent_certified ? "true" : "false");
+  kv("unknowns", std::to_string(r.unknowns));
+  kv("window cells", std::to_string(wi.width) + " x " + std::to_string(wi.height));
+  kv("sub-goal is the goal", window_->subGoalIsGoal() ? "true" : "false");
+  kv("laser-hit cells", std::to_string(window_->hitCells()));
+  d.status.push_back(st);
+  diag_pub_.publish(d);
 }
 
 }  // namespace harmonic_nav_ros

@@ -6,13 +6,15 @@ import time
 import unittest
 
 import actionlib
+import rospkg
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
-from nav_msgs.srv import GetPlan
+from nav_msgs.srv import GetPlan, LoadMap
 from std_msgs.msg import Bool
 from visualization_msgs.msg import Marker
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
@@ -47,6 +49,8 @@ class NavigationTest(unittest.TestCase):
         cls.plans = []
         cls.potentials = []
         cls.windows = []
+        cls.solver_diags = []
+        rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diag)
         rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
         rospy.Subscriber('/collision', Bool, cls.on_collision)
         rospy.Subscriber('/global_planner/plan', Path, cls.plans.append)
@@ -62,6 +66,10 @@ class NavigationTest(unittest.TestCase):
     @classmethod
     def on_truth(cls, msg):
         cls.truth = msg
+
+    @classmethod
+    def on_diag(cls, msg):
+        cls.solver_diags.extend(st for st in msg.status if st.name.endswith('harmonic window'))
 
     @classmethod
     def on_collision(cls, msg):
@@ -109,6 +117,12 @@ class NavigationTest(unittest.TestCase):
         self.assertEqual(max(grid.data), 100)
         self.assertEqual(min(v for v in grid.data if v >= 0), 0)
         self.assertTrue(self.windows and len(self.windows[-1].points) == 5)
+        # The solver's state on /diagnostics: at least once certified for descent.
+        self.assertTrue(self.solver_diags, 'no harmonic window diagnostics')
+        certified = [st for st in self.solver_diags
+                     if {kv.key: kv.value for kv in st.values}.get('descent certified') == 'true']
+        self.assertTrue(certified, self.solver_diags[-1].message)
+        rospy.loginfo('solver: %s', certified[-1].message)
 
     def test_2_unreachable_goal_is_aborted_with_a_reason(self):
         self.place(0.5, 0.5, 0.0)
@@ -183,6 +197,30 @@ class NavigationTest(unittest.TestCase):
         self.assertGreater(closest[0], 0.15 + 0.15)  # disc radius + robot radius
         self.assertFalse(self.collision_seen, 'sim_base reported a collision')
         rospy.loginfo('passed the obstacle at %.3f m from its centre', closest[0])
+
+    def test_6_global_planner_replans_when_the_map_changes(self):
+        # (1.98, 1.7) is inside lse_arena's middle wall, but free in the 3 m x 2 m box.
+        make_plan = rospy.ServiceProxy('/global_planner/make_plan', GetPlan)
+        self.assertEqual(len(make_plan(stamped(0.5, 0.5, 0.0), stamped(1.98, 1.7, 0.0), 0.0).plan.poses), 0)
+        self.place(1.0, 1.0, 0.0)
+        n_plans = len(self.plans)
+        rospy.wait_for_service('/change_map', timeout=10)
+        change = rospy.ServiceProxy('/change_map', LoadMap)
+        box = rospkg.RosPack().get_path('harmonic_nav') + '/test/ros/data/box.yaml'
+        self.assertEqual(change(box).result, 0)
+        deadline = time.time() + 10
+        while time.time() < deadline and len(self.plans) == n_plans:
+            rospy.sleep(0.1)
+        self.assertGreater(len(self.plans), n_plans, 'no ~plan after the map change')
+        poses = []
+        while time.time() < deadline and not poses:
+            poses = make_plan(stamped(0.5, 0.5, 0.0), stamped(1.98, 1.7, 0.0), 0.0).plan.poses
+            rospy.sleep(0.1)
+        self.assertGreater(len(poses), 0, 'make_plan still on the old map')
+        pts = [(p.pose.position.x, p.pose.position.y) for p in poses]
+        length = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(pts, pts[1:]))
+        # An empty room: the 8-connected path is at most the octile distance (1.083 x straight).
+        self.assertLess(length, 1.09 * math.hypot(1.48, 1.2) + 0.1)
 
 
 if __name__ == '__main__':

@@ -5,7 +5,8 @@
 // control loop (controller_frequency) asks for the steering command at the robot's pose.
 // Publishes ~potential (nav_msgs/OccupancyGrid, rank scale 0..100 over the window's log u),
 // ~local_plan and ~global_plan (nav_msgs/Path) and ~window (visualization_msgs/Marker, the
-// outline) at visualization_rate.
+// outline) at visualization_rate, and the solver's state on /diagnostics (`<node>: harmonic
+// window`: status, iterations, residual, descent certificate, laser-hit cells) at the same rate.
 #pragma once
 
 #include <atomic>
@@ -70,7 +71,7 @@ class HarmonicController : public GoalController {
   std::atomic<bool> running_{true};
   std::thread solver_thread_;
   ros::Subscriber map_sub_, scan_sub_;
-  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_;
+  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, diag_pub_;
 };
 
 }  // namespace harmonic_nav_ros
