@@ -2,11 +2,13 @@
 // lies on the window's border ring and on the global path; recentring rebuilds the window from
 // the global C-space and keeps the laser hits; a warm-started field (hits entered after the
 // solve) equals a fresh solve of the same window; a simulated unicycle reaches the goal from
-// several starts without entering an obstacle; unreachable goals and lack of progress are
-// reported with a reason.
+// several starts without entering an obstacle (and on intel_lab between seeded start/goal pairs
+// 4..12 m apart); unreachable goals and lack of progress are reported with a reason.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -250,4 +252,46 @@ TEST(LocalWindow, OptionsNameTheBadField) {
   o = LocalWindowOptions();
   o.limits.max_vel_x = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+TEST(LocalWindow, UnicycleReachesSeededGoalsOnIntelLab) {
+  const OccupancyGrid map = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/intel_lab/intel.yaml").grid;
+  CSpaceOptions po, to;
+  po.robot_radius = to.robot_radius = 0.15;
+  po.tolerance = 0.05;
+  const CSpace plan = buildCSpace(map, po), truth = buildCSpace(map, to);
+  // Seeded start/goal pairs in the start's component, 4..12 m apart along the path.
+  std::mt19937 rng(7);
+  const GridInfo& gi = plan.cls.info();
+  planning::GridSearch gs(planning::maskFromCSpace(plan));
+  int runs = 0;
+  for (int attempt = 0; attempt < 20000 && runs < 6; ++attempt) {
+    const Cell s{static_cast<int>(rng() % gi.width), static_cast<int>(rng() % gi.height)};
+    const Cell g{static_cast<int>(rng() % gi.width), static_cast<int>(rng() % gi.height)};
+    if (!plan.isFree(s) || !plan.isFree(g)) continue;
+    const planning::GridPlan p = gs.dijkstra(s, g);
+    if (!p.found() || p.length_m < 4.0 || p.length_m > 12.0) continue;
+    ++runs;
+    LocalWindow w(plan);
+    Pose2D pose = gi.cellCentre(s);
+    const Pose2D goal = gi.cellCentre(g);
+    sim::Twist2D vel;
+    const double dt = 0.05;
+    NavStep st = w.setGoal(goal, pose, 0.0);
+    ASSERT_EQ(st.status, NavStatus::kRunning) << st.summary;
+    int steps = 0;
+    for (; steps < 4000; ++steps) {
+      w.solve({0, 20.0});
+      st = w.step(pose, steps * dt, dt);
+      if (st.status == NavStatus::kReached) break;
+      ASSERT_TRUE(st.status == NavStatus::kRunning || st.status == NavStatus::kWaiting) << st.summary;
+      vel = sim::limitTwist(st.cmd, vel, LocalWindowOptions().limits, dt);
+      pose = sim::integrate(pose, vel, dt);
+      Cell c;
+      ASSERT_TRUE(gi.worldToCell(pose.x, pose.y, c) && truth.isFree(c)) << "collision at (" << pose.x << ", " << pose.y << ")";
+    }
+    EXPECT_EQ(st.status, NavStatus::kReached) << st.summary << " path " << p.length_m << " m";
+    std::printf("run %d: %.2f m path, %.1f s\n", runs, p.length_m, steps * dt);
+  }
+  EXPECT_EQ(runs, 6);
 }
