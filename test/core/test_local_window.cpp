@@ -195,6 +195,38 @@ TEST(LocalWindow, UnicycleReachesTheGoalFromSeveralStartsWithoutCollision) {
   }
 }
 
+TEST(LocalWindow, HitsExpireAfterTheirLifetimeAndTheFieldFollows) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.hit_lifetime = 1.0;
+  LocalWindow w(cs, o);
+  const Pose2D robot{1.0, 0.8, 0.0};
+  ASSERT_EQ(w.setGoal(Pose2D{1.8, 0.8, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  w.step(robot, 0.0, 0.05);
+  const std::size_t added = w.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
+  ASSERT_GT(added, 0u);
+  Cell k;
+  ASSERT_TRUE(w.windowInfo().worldToCell(1.4, 0.8, k));
+  EXPECT_NE(w.windowMap()[k], cspace::kFree);
+  w.step(robot, 0.5, 0.05);  // seen 0.5 s ago: kept
+  EXPECT_EQ(w.hitCells(), added);
+  w.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.9);  // seen again: refreshed, nothing new
+  EXPECT_EQ(w.hitCells(), added);
+  w.step(robot, 1.5, 0.05);  // 0.6 s since: kept
+  EXPECT_EQ(w.hitCells(), added);
+  NavStep s = w.step(robot, 2.0, 0.05);  // 1.1 s since: freed, the path replanned
+  EXPECT_EQ(w.hitCells(), 0u);
+  EXPECT_TRUE(s.replanned);
+  EXPECT_EQ(w.windowMap()[k], cspace::kFree);
+  // The warm-started field equals a fresh solve of the freed window.
+  const harmonic::SolveResult r = solveFully(w);
+  ASSERT_TRUE(r.converged()) << r.summary();
+  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), o.solver);
+  ASSERT_TRUE(fresh.solve().converged());
+  EXPECT_TRUE(std::isfinite(w.logField()[k]));
+  EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
+}
+
 TEST(LocalWindow, UnreachableGoalsAreReportedWithAReason) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   LocalWindow w(cs);

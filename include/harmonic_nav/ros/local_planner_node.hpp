@@ -29,7 +29,7 @@ namespace harmonic_nav_ros {
 
 /// window_size, window_resolution, recentre_margin, xy_goal_tolerance, yaw_goal_tolerance,
 /// lookahead, progress_distance, progress_timeout, heading_gain, turn_in_place_angle,
-/// slowdown_distance, min_vel_theta, the kinematic limits (max_vel_x, max_vel_theta, acc_lim_*),
+/// slowdown_distance, min_vel_theta, hit_lifetime, the kinematic limits (max_vel_x, max_vel_theta, acc_lim_*),
 /// solver_method, residual_tolerance; then validate().
 void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::LocalWindowOptions& o);
 

@@ -46,6 +46,9 @@ struct LocalWindowOptions {
   double lookahead = 0.25;         ///< [m] steer at the point this far along the field's path, > 0
   double progress_distance = 0.1;  ///< [m] the remaining path must shrink by this ...
   double progress_timeout = 15.0;  ///< [s] ... within this time, else no progress; 0 = never
+  /// [s] a laser-hit cell not seen again for this long is freed (moving obstacles leave no
+  /// trail); 0 = hits stay until the map changes. >= 0.
+  double hit_lifetime = 0.0;
   double heading_gain = 2.0;       ///< [1/s] turn rate per heading error, > 0
   double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
@@ -79,6 +82,7 @@ struct LocalWindowOptions {
       bad("turn_in_place_angle", turn_in_place_angle, "must be in (0, pi] [rad]");
     pos("slowdown_distance", slowdown_distance);
     if (!(min_vel_theta >= 0.0)) bad("min_vel_theta", min_vel_theta, "must be >= 0 [rad/s]");
+    if (!(hit_lifetime >= 0.0) || !std::isfinite(hit_lifetime)) bad("hit_lifetime", hit_lifetime, "must be >= 0 [s]");
     limits.validate();
     solver.validate();
     descent.validate();
@@ -140,6 +144,7 @@ class LocalWindow {
     clearance_ = cspace.clearance;
     grow_ = cspace.grow_radius;
     hit_blocked_ = Grid<std::uint8_t>(cls_.info(), 0);
+    hit_time_ = Grid<double>(cls_.info(), 0.0);
     search_ = std::make_unique<planning::GridSearch>(mask());
     window_valid_ = false;
     solver_.reset();
@@ -174,8 +179,8 @@ class LocalWindow {
 
   /// Enters laser hits (map frame points [m]) as obstacles grown by the C-space radius. Hits on
   /// or next to a known obstacle (clearance <= one cell) are ignored. Returns the number of
-  /// cells newly blocked.
-  std::size_t addHits(const std::vector<Pose2D>& points) {
+  /// cells newly blocked. `t` [s]: when they were seen (for hit_lifetime).
+  std::size_t addHits(const std::vector<Pose2D>& points, double t = 0.0) {
     const GridInfo& gi = cls_.info();
     const double res = gi.resolution;
     const int rc = static_cast<int>(std::ceil(grow_ / res));
@@ -189,7 +194,9 @@ class LocalWindow {
         for (int dx = -rc; dx <= rc; ++dx) {
           if (std::hypot(dx, dy) * res > grow_) continue;
           const Cell c{h.x + dx, h.y + dy};
-          if (!gi.inBounds(c) || hit_blocked_[c]) continue;
+          if (!gi.inBounds(c)) continue;
+          hit_time_[c] = t;
+          if (hit_blocked_[c]) continue;
           hit_blocked_[c] = 1;
           ++added;
           if (cls_[c] != cspace::kFree) continue;
@@ -261,6 +268,7 @@ class LocalWindow {
       s.summary = "turning to the goal heading";
       return s;
     }
+    if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
     if (path_dirty_) {
       if (!replan(robot, s)) {
         has_goal_ = false;
@@ -344,6 +352,36 @@ class LocalWindow {
     Grid<std::uint8_t> m(cls_.info(), 0);
     for (std::size_t i = 0; i < m.size(); ++i) m[i] = cls_[i] == cspace::kFree && !hit_blocked_[i];
     return m;
+  }
+  // Frees the hit cells not seen for hit_lifetime; the window's cells there are freed with a
+  // warm start (the global plan is redone: a shorter way may have opened).
+  void expireHits(double t) {
+    last_expiry_ = t;
+    std::vector<Cell> freed;
+    for (std::size_t i = 0; i < hit_blocked_.size(); ++i)
+      if (hit_blocked_[i] && t - hit_time_[i] > options_.hit_lifetime) {
+        hit_blocked_[i] = 0;
+        freed.push_back(cls_.info().cellOf(i));
+      }
+    if (freed.empty()) return;
+    search_->updateMask(mask());
+    path_dirty_ = true;
+    if (!window_valid_) return;
+    std::vector<harmonic::CellChange> changes;
+    const GridInfo& wi = window_cls_.info();
+    for (const Cell& c : freed) {
+      const Pose2D w = cls_.info().cellCentre(c);
+      Cell k, g;
+      if (!wi.worldToCell(w.x, w.y, k) || window_cls_[k] == cspace::kFree) continue;
+      const Pose2D kc = wi.cellCentre(k);
+      if (!cls_.info().worldToCell(kc.x, kc.y, g) || globalBlocked(g)) continue;
+      window_cls_[k] = cspace::kFree;
+      changes.push_back({k, false});
+    }
+    if (solver_ && !changes.empty()) {
+      solver_->updateMap(changes);
+      solved_ = false;
+    }
   }
   bool onPath(const Cell& c) const {
     for (const Cell& p : path_)
@@ -553,6 +591,8 @@ class LocalWindow {
   Grid<float> clearance_;
   double grow_ = 0.0;
   Grid<std::uint8_t> hit_blocked_;
+  Grid<double> hit_time_;
+  double last_expiry_ = -std::numeric_limits<double>::infinity();
   std::unique_ptr<planning::GridSearch> search_;
   Pose2D goal_;
   bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true;
