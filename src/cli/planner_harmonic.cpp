@@ -2,18 +2,128 @@
 // interpolated-gradient follower; docs/harmonic.md.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "cli.hpp"
+#include "harmonic_nav/core/fields/grid_field.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
+#include "harmonic_nav/core/steering/rollout.hpp"
 
 namespace hn = harmonic_nav;
 namespace hh = harmonic_nav::harmonic;
 namespace cli = harmonic_nav::cli;
+namespace hs = harmonic_nav::steering;
 
 namespace {
+
+// Signed difference between the path's final heading and the goal's yaw, in degrees.
+void addFinalHeadingError(const cli::PlanContext& ctx, const std::vector<hn::Pose2D>& path) {
+  if (!ctx.goal_has_yaw || path.size() < 2) return;
+  const hn::Pose2D& a = path[path.size() - 2];
+  const hn::Pose2D& b = path.back();
+  const double heading = std::atan2(b.y - a.y, b.x - a.x);
+  ctx.json["final_heading_error_deg"] = hs::deg(hs::wrapAngle(heading - ctx.goal_pose.yaw));
+}
+
+// --law / --approach / --bias: drive the field phi = -log u with a steering law of
+// core/steering (fixed control interval), optionally through the seed's approach filter
+// (goal yaw = approach heading) or a constant trajectory-preposition bias.
+bool steeringRequested(const cli::Args& a) {
+  return a.has("law") || a.has("approach") || a.has("bias");
+}
+
+cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
+  const cli::Args& a = ctx.args;
+  const hn::GridInfo& gi = logu.info();
+  const double cell = gi.resolution;
+  hs::RolloutOptions o;
+  hs::ApproachOptions ao;
+  ao.turning_radius = 0.3;
+  ao.lookahead = 0.3;
+  double sensor_range = 2.0;
+  hs::Preposition bias = hs::Preposition::kNone;
+  try {
+    o.law = hs::parseLaw(a.get("law", "steepest"));
+    o.newton.delta = a.getDouble("delta", o.newton.delta);
+    o.step = a.getDouble("step-m", 0.5 * cell);
+    o.goal_tolerance = a.getDouble("goal-tolerance", 2.0 * cell);
+    o.max_steps = a.getInt("max-steps", o.max_steps);
+    o.validate();
+    ao.turning_radius = a.getDouble("turning-radius", ao.turning_radius);
+    ao.validate();
+    sensor_range = a.getDouble("sensor-range", sensor_range);
+    if (a.has("bias")) bias = hs::parsePreposition(a.get("bias"));
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
+  }
+  if (a.has("approach") && !ctx.goal_has_yaw)
+    throw cli::UsageError("--approach needs the goal's yaw: --goal X,Y,YAW");
+  if (a.has("approach") && a.has("bias"))
+    throw cli::UsageError("--approach and --bias exclude each other");
+
+  hn::Grid<double> phi = logu;
+  for (double& v : phi) v = std::isfinite(v) ? -v : std::numeric_limits<double>::infinity();
+  const hn::fields::GridField field(phi);
+  const hn::CSpace& cs = ctx.cspace;
+  auto free = [&](const hs::Vec2& q) {
+    hn::Cell c;
+    return gi.worldToCell(q.x(), q.y(), c) && cs.isFree(c);
+  };
+  double gx, gy;
+  gi.cellToWorld(ctx.goal, gx, gy);
+  const hs::Vec2 goal(gx, gy), start(ctx.start_pose.x, ctx.start_pose.y);
+
+  hs::RolloutResult r;
+  if (a.has("approach")) {
+    // Open space (seed 000): the goal visible within sensor range, with room to turn.
+    const hs::OpenSpaceFn sight = hs::lineOfSightOpenSpace(goal, sensor_range, free, 0.5 * cell);
+    const double room = cs.grow_radius + ao.turning_radius;
+    const hs::OpenSpaceFn open = [&](const hs::Vec2& q) {
+      hn::Cell c;
+      return gi.worldToCell(q.x(), q.y(), c) && cs.clearance[c] >= room && sight(q);
+    };
+    hs::ApproachFilter filter(goal, ctx.goal_pose.yaw, ao, open);
+    r = hs::rollout(field, start, goal, o,
+                    [&](const hs::Vec2& q, const hn::fields::FieldSample& smp) {
+                      return filter.direction(q, smp.gradient, o.step);
+                    },
+                    free);
+    ctx.json["approach_heading_deg"] = hs::deg(filter.approachHeading());
+  } else if (bias != hs::Preposition::kNone) {
+    r = hs::rollout(field, start, goal, o,
+                    [&](const hs::Vec2&, const hn::fields::FieldSample& smp) {
+                      return hs::biasedDirection(smp.gradient, bias);
+                    },
+                    free);
+    ctx.json["bias"] = hs::toString(bias);
+  } else {
+    r = hs::rollout(field, start, goal, o, free);
+  }
+  ctx.json["law"] = hs::toString(o.law);
+  ctx.json["steering_status"] = hs::toString(r.status);
+  ctx.json["steering_steps"] = r.metrics.steps;
+  ctx.json["total_turning_rad"] = r.metrics.total_turning;
+  ctx.json["zigzag"] = r.metrics.zigzag;
+  cli::PlanResult out;
+  if (r.status != hs::RolloutStatus::kReached) {
+    out.status = "error";
+    out.reason = "steering law did not reach the goal: " + r.summary();
+    return out;
+  }
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const std::size_t k0 = i + 1 < r.path.size() ? i : (i > 0 ? i - 1 : i);
+    const std::size_t k1 = i + 1 < r.path.size() ? i + 1 : i;
+    const hs::Vec2 d = r.path[k1] - r.path[k0];
+    out.path.push_back(hn::Pose2D{r.path[i].x(), r.path[i].y(), std::atan2(d.y(), d.x())});
+  }
+  addFinalHeadingError(ctx, out.path);
+  out.status = "found";
+  return out;
+}
 
 cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   const cli::Args& a = ctx.args;
@@ -129,6 +239,12 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     }
     prefix.push_back(hh::Point2{ctx.start.x + 0.5, ctx.start.y + 0.5});
   }
+  if (steeringRequested(a) && !neumann) {
+    cli::PlanResult sres = steer(ctx, logu);
+    sres.potential = std::move(res.potential);
+    sres.potential_log_scale = false;
+    return sres;
+  }
   hh::DescentResult d = hh::followGradient(logu, ctx.goal, s0, dopt);
   j["descent_status"] = hh::toString(d.status);
   j["descent_steps"] = d.steps;
@@ -154,6 +270,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     p.yaw = std::atan2(pts[k].y - pts[k0].y, pts[k].x - pts[k0].x) + gi.origin.yaw;
     res.path.push_back(p);
   }
+  addFinalHeadingError(ctx, res.path);
   if (!res.path.empty() && ctx.goal_has_yaw) res.path.back().yaw = ctx.goal_pose.yaw;
   res.status = "found";
   return res;
@@ -180,6 +297,15 @@ const cli::PlannerRegistrar kRegistrar({
         {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
         {"samples", true, "with --valid-descent: test N sampled start cells"},
         {"seed", true, "with --samples: random seed (default 1)"},
+        {"law", true, "steer the field with a control law instead of the follower: steepest|newton"},
+        {"delta", true, "modified Newton: smallest eigenvalue of eps I + H (default 1e-3)"},
+        {"step-m", true, "with --law/--approach/--bias: distance per control interval [m] (default half a cell)"},
+        {"goal-tolerance", true, "with --law/--approach/--bias: reached within this [m] (default 2 cells)"},
+        {"max-steps", true, "with --law/--approach/--bias: control intervals before giving up (default 20000)"},
+        {"approach", false, "arrive along the goal's yaw (seed 000's cocktail-party strategy; needs --goal X,Y,YAW)"},
+        {"turning-radius", true, "with --approach: turning radius of the bias [m] (default 0.3)"},
+        {"sensor-range", true, "with --approach: open space = goal visible within this range [m] (default 2)"},
+        {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
     },
     runHarmonic});
 

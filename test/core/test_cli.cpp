@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -142,6 +143,28 @@ TEST_F(Cli, GoalInInflatedSpaceIsInvalidGoalWithClearance) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "invalid_goal");
   EXPECT_NE(j["reason"].get<std::string>().find("clearance"), std::string::npos) << j.dump();
+}
+
+// The cocktail-party approach (seed 000) on the arena's open room: arriving heading east
+// (yaw 0) from a start east of the goal means looping round it. Plain descent arrives
+// heading west (error near 180 degrees); with --approach the error is within 10 degrees.
+TEST_F(Cli, ApproachStrategyReachesTheGoalHeading) {
+  const std::string base = "--map " + kArena + " --cells --start 70,10 --goal 29,18,0 --planner harmonic";
+  CliRun r = runCli(base + " --law steepest --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const double plain = j["final_heading_error_deg"].get<double>();
+  EXPECT_GT(std::abs(plain), 90.0) << j.dump();
+  r = runCli(base + " --approach --turning-radius 0.2 --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "found");
+  EXPECT_LT(std::abs(j["final_heading_error_deg"].get<double>()), 10.0) << j.dump();
+  EXPECT_GT(j["path_length_m"].get<double>(), 0.0);
+  // --approach without a goal yaw is a usage error.
+  r = runCli("--map " + kArena + " --cells --start 70,10 --goal 29,18 --planner harmonic --approach");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("goal's yaw"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, PictureIsAPng) {
