@@ -227,6 +227,39 @@ TEST(LocalWindow, HitsExpireAfterTheirLifetimeAndTheFieldFollows) {
   EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
 }
 
+TEST(LocalWindow, ExpiringHitsOnTheGoalAreWaitedForNotAborted) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.hit_lifetime = 1.0;
+  o.progress_timeout = 5.0;
+  LocalWindow w(cs, o);
+  const Pose2D robot{0.5, 0.5, 0.0}, goal{1.5, 0.5, 0.0};
+  ASSERT_EQ(w.setGoal(goal, robot, 0.0).status, NavStatus::kRunning);
+  ASSERT_GT(w.addHits({goal}, 0.0), 0u);  // something stands on the goal
+  NavStep s = w.step(robot, 0.1, 0.05);
+  EXPECT_EQ(s.status, NavStatus::kWaiting) << s.summary;
+  EXPECT_NE(s.summary.find("waiting"), std::string::npos) << s.summary;
+  EXPECT_EQ(s.cmd.vx, 0.0);
+  // It leaves: after hit_lifetime the hits expire and the robot drives again.
+  for (double t = 0.2; t < 1.6; t += 0.1) {
+    s = w.step(robot, t, 0.05);
+    w.solve({0, 20.0});
+  }
+  EXPECT_EQ(w.hitCells(), 0u);
+  EXPECT_EQ(s.status, NavStatus::kRunning) << s.summary;
+  // If it stays (seen again and again), the goal ends in no_progress after progress_timeout.
+  LocalWindow w2(cs, o);
+  ASSERT_EQ(w2.setGoal(goal, robot, 0.0).status, NavStatus::kRunning);
+  double t = 0.0;
+  for (; t < 8.0; t += 0.1) {
+    w2.addHits({goal}, t);
+    s = w2.step(robot, t, 0.05);
+    if (s.status != NavStatus::kWaiting) break;
+  }
+  EXPECT_EQ(s.status, NavStatus::kNoProgress) << s.summary;
+  EXPECT_NEAR(t, 5.0, 0.35);
+}
+
 TEST(LocalWindow, UnreachableGoalsAreReportedWithAReason) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   LocalWindow w(cs);

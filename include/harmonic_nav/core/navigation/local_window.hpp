@@ -146,6 +146,7 @@ class LocalWindow {
     hit_blocked_ = Grid<std::uint8_t>(cls_.info(), 0);
     hit_time_ = Grid<double>(cls_.info(), 0.0);
     search_ = std::make_unique<planning::GridSearch>(mask());
+    static_search_.reset();
     window_valid_ = false;
     solver_.reset();
     path_dirty_ = true;
@@ -157,6 +158,7 @@ class LocalWindow {
     goal_ = goal;
     has_goal_ = true;
     xy_latched_ = false;
+    waiting_for_hits_ = false;
     last_cmd_ = sim::Twist2D{};
     NavStep s;
     if (!replan(robot, s)) {
@@ -270,11 +272,36 @@ class LocalWindow {
     }
     if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
     if (path_dirty_) {
+      // Blocked only by laser hits that will expire (a moving obstacle on the goal or in a
+      // passage): stop and wait for them to clear (replanning every 0.25 s), up to
+      // progress_timeout.
+      auto wait = [&](const std::string& why) {
+        const bool timed_out = options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout;
+        s.status = timed_out ? NavStatus::kNoProgress : NavStatus::kWaiting;
+        s.summary = (timed_out ? "no progress: blocked for " + std::to_string(options_.progress_timeout) +
+                                     " s by laser hits: "
+                               : std::string("blocked by laser hits, waiting for them to clear: ")) + why;
+        if (timed_out) {
+          has_goal_ = false;
+          last_cmd_ = sim::Twist2D{};
+        } else {
+          s.cmd = limit(sim::Twist2D{}, dt);
+        }
+        return s;
+      };
+      if (waiting_for_hits_ && t < next_replan_) return wait(wait_reason_);
       if (!replan(robot, s)) {
+        if (options_.hit_lifetime > 0.0 && hitCells() > 0 && staticallyReachable(robot)) {
+          waiting_for_hits_ = true;
+          next_replan_ = t + 0.25;
+          wait_reason_ = s.summary;
+          return wait(wait_reason_);
+        }
         has_goal_ = false;
         last_cmd_ = sim::Twist2D{};
         return s;
       }
+      waiting_for_hits_ = false;
       s.replanned = true;
       best_remaining_ = remainingAlongPath(robot);
       best_time_ = t;
@@ -382,6 +409,20 @@ class LocalWindow {
       solver_->updateMap(changes);
       solved_ = false;
     }
+  }
+  // Whether the goal is connected to the robot on the map without the laser hits.
+  bool staticallyReachable(const Pose2D& robot) {
+    Cell r, g;
+    const GridInfo& gi = cls_.info();
+    if (!gi.worldToCell(robot.x, robot.y, r) || !gi.worldToCell(goal_.x, goal_.y, g)) return false;
+    if (!static_search_) {
+      Grid<std::uint8_t> m(gi, 0);
+      for (std::size_t i = 0; i < m.size(); ++i) m[i] = cls_[i] == cspace::kFree;
+      static_search_ = std::make_unique<planning::GridSearch>(m);
+    }
+    planning::GridSearchOptions o;
+    o.clear_start = true;
+    return static_search_->dijkstra(r, g, o).found();
   }
   bool onPath(const Cell& c) const {
     for (const Cell& p : path_)
@@ -593,7 +634,10 @@ class LocalWindow {
   Grid<std::uint8_t> hit_blocked_;
   Grid<double> hit_time_;
   double last_expiry_ = -std::numeric_limits<double>::infinity();
-  std::unique_ptr<planning::GridSearch> search_;
+  std::unique_ptr<planning::GridSearch> search_, static_search_;
+  double next_replan_ = -std::numeric_limits<double>::infinity();
+  bool waiting_for_hits_ = false;
+  std::string wait_reason_;
   Pose2D goal_;
   bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true;
   std::vector<Cell> path_;
