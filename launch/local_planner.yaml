@@ -16,4 +16,5 @@ acc_lim_x: 1.0
 acc_lim_theta: 3.0
 progress_timeout: 15.0    # [s] abort when the remaining path does not shrink
 solve_budget_ms: 5.0
+hit_radius: 0.16          # [m] laser hits grown by the robot radius + 1 cm (not the full C-space margin)
 hit_lifetime: 3.0         # [s] laser hits not seen again for this long are freed (moving obstacles)

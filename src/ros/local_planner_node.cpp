@@ -33,6 +33,7 @@ void readParams(const ros::NodeHandle& nh, nav::LocalWindowOptions& o) {
   readParam(nh, "slowdown_distance", o.slowdown_distance);
   readParam(nh, "min_vel_theta", o.min_vel_theta);
   readParam(nh, "hit_lifetime", o.hit_lifetime);
+  readParam(nh, "hit_radius", o.hit_radius);
   readParams(nh, o.limits);
   std::string method = harmonic_nav::harmonic::toString(o.solver.method);
   readParam(nh, "solver_method", method);
@@ -111,7 +112,7 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     hits.push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (window_ && window_->hasGoal()) window_->addHits(hits, (ros::WallTime::now() - start_).toSec());
+  if (window_) window_->addHits(hits, (ros::WallTime::now() - start_).toSec());
 }
 
 void HarmonicController::solverLoop() {

@@ -315,6 +315,14 @@ TEST(LocalWindow, OptionsNameTheBadField) {
     EXPECT_NE(std::string(e.what()).find("recentre_margin"), std::string::npos);
   }
   o = LocalWindowOptions();
+  o.hit_radius = -0.1;
+  try {
+    o.validate();
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hit_radius"), std::string::npos);
+  }
+  o = LocalWindowOptions();
   o.limits.max_vel_x = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }

@@ -49,6 +49,9 @@ struct LocalWindowOptions {
   /// [s] a laser-hit cell not seen again for this long is freed (moving obstacles leave no
   /// trail); 0 = hits stay until the map changes. >= 0.
   double hit_lifetime = 0.0;
+  /// [m] laser hits are grown by this (the robot centre may not come nearer); 0 = the
+  /// C-space's grow radius (robot radius + tolerance). >= 0.
+  double hit_radius = 0.0;
   double heading_gain = 2.0;       ///< [1/s] turn rate per heading error, > 0
   double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
@@ -83,6 +86,7 @@ struct LocalWindowOptions {
     pos("slowdown_distance", slowdown_distance);
     if (!(min_vel_theta >= 0.0)) bad("min_vel_theta", min_vel_theta, "must be >= 0 [rad/s]");
     if (!(hit_lifetime >= 0.0) || !std::isfinite(hit_lifetime)) bad("hit_lifetime", hit_lifetime, "must be >= 0 [s]");
+    if (!(hit_radius >= 0.0) || !std::isfinite(hit_radius)) bad("hit_radius", hit_radius, "must be >= 0 [m]");
     limits.validate();
     solver.validate();
     descent.validate();
@@ -162,6 +166,18 @@ class LocalWindow {
     last_cmd_ = sim::Twist2D{};
     NavStep s;
     if (!replan(robot, s)) {
+      if (options_.hit_lifetime > 0.0 && hitCells() > 0 && staticallyReachable(robot)) {
+        // Blocked only by expiring laser hits: step() waits for them to clear.
+        path_dirty_ = true;
+        waiting_for_hits_ = true;
+        next_replan_ = t + 0.25;
+        wait_reason_ = s.summary;
+        best_remaining_ = std::numeric_limits<double>::infinity();
+        best_time_ = t;
+        s.status = NavStatus::kWaiting;
+        s.summary = "blocked by laser hits, waiting for them to clear: " + wait_reason_;
+        return s;
+      }
       has_goal_ = false;
       return s;
     }
@@ -183,9 +199,11 @@ class LocalWindow {
   /// or next to a known obstacle (clearance <= one cell) are ignored. Returns the number of
   /// cells newly blocked. `t` [s]: when they were seen (for hit_lifetime).
   std::size_t addHits(const std::vector<Pose2D>& points, double t = 0.0) {
+    if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
     const GridInfo& gi = cls_.info();
     const double res = gi.resolution;
-    const int rc = static_cast<int>(std::ceil(grow_ / res));
+    const double hr = options_.hit_radius > 0.0 ? options_.hit_radius : grow_;
+    const int rc = static_cast<int>(std::ceil(hr / res));
     std::vector<harmonic::CellChange> changes;
     std::size_t added = 0;
     for (const Pose2D& p : points) {
@@ -194,7 +212,7 @@ class LocalWindow {
       if (!(clearance_[h] > res * 1.01)) continue;  // a known obstacle
       for (int dy = -rc; dy <= rc; ++dy)
         for (int dx = -rc; dx <= rc; ++dx) {
-          if (std::hypot(dx, dy) * res > grow_) continue;
+          if (std::hypot(dx, dy) * res > hr) continue;
           const Cell c{h.x + dx, h.y + dy};
           if (!gi.inBounds(c)) continue;
           hit_time_[c] = t;
@@ -455,7 +473,25 @@ class LocalWindow {
     }
     planning::GridSearchOptions o;
     o.clear_start = true;
-    const planning::GridPlan p = search_->dijkstra(r, g, o);
+    planning::GridPlan p = search_->dijkstra(r, g, o);
+    if (!p.found() && hitCells() > 0) {
+      // The robot may stand inside the grown margin of hits (an obstacle that stopped beside
+      // it): plan once more without the hit cells within one margin of the robot, so that the
+      // global path leads away; the window's field still keeps the robot off them.
+      Grid<std::uint8_t> m = mask();
+      const double res = gi.resolution;
+      const int rc = static_cast<int>(std::ceil((grow_ + 2.0 * res) / res));
+      for (int dy = -rc; dy <= rc; ++dy)
+        for (int dx = -rc; dx <= rc; ++dx) {
+          const Cell c{r.x + dx, r.y + dy};
+          if (gi.inBounds(c) && hit_blocked_[c] && cls_[c] == cspace::kFree &&
+              std::hypot(dx, dy) * res <= grow_ + 2.0 * res)
+            m[c] = 1;
+        }
+      search_->updateMask(m);
+      p = search_->dijkstra(r, g, o);
+      search_->updateMask(mask());
+    }
     if (!p.found()) {
       s.summary = std::string("unreachable: the goal is not connected to the robot in the C-space map") +
                   (hitCells() ? " (with " + std::to_string(hitCells()) + " laser-hit cells)" : "") + ": " + p.summary;
