@@ -319,9 +319,9 @@ class ApproachFilter {
     }
     if (phase_ == ApproachPhase::kTurning) {
       const int sense = -side_;
-      double todo = sense > 0 ? wrapAngle(theta_a_ - bias_) : -wrapAngle(theta_a_ - bias_);
-      if (todo < 0) todo += 2 * kPi;  // distance still to turn in the chosen sense, [0, 2 pi)
-      if (todo <= max_turn || todo > 2 * kPi - 1e-9) {
+      double to_turn = sense > 0 ? wrapAngle(theta_a_ - bias_) : -wrapAngle(theta_a_ - bias_);
+      if (to_turn < 0) to_turn += 2 * kPi;  // distance still to turn in the chosen sense, [0, 2 pi)
+      if (to_turn <= max_turn || to_turn > 2 * kPi - 1e-9) {
         bias_ = theta_a_;
         phase_ = ApproachPhase::kAligned;
       } else {
