@@ -186,7 +186,7 @@ std::string scalarText(const YAML::Node& node) {
 }
 
 
-double toDouble(const YAML::Node& node, const std::string& key, const std::string& name) {
+double numberAt(const YAML::Node& node, const std::string& key, const std::string& name) {
   if (!node.IsScalar())
     throw InputError(name, keyWhere(key, node), "expected a number, got " + scalarText(node));
   double v = 0.0;
@@ -234,7 +234,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
     // resolution
     {
       const YAML::Node node = requireKey(doc, "resolution", name);
-      const double r = toDouble(node, "resolution", name);
+      const double r = numberAt(node, "resolution", name);
       if (!(r > 0.0) || !std::isfinite(r))
         throw InputError(name, keyWhere("resolution", node),
                          "must be a finite number > 0 [m/cell], got '" + detail::printable(node.Scalar()) + "'");
@@ -251,7 +251,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       double o[3];
       for (std::size_t i = 0; i < 3; ++i) {
         const YAML::Node e = node[i];
-        o[i] = toDouble(e, "origin", name);
+        o[i] = numberAt(e, "origin", name);
         if (!std::isfinite(o[i]))
           throw InputError(name, keyWhere("origin", e),
                            "element " + std::to_string(i) + " must be finite, got '" +
@@ -281,7 +281,7 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
     // thresholds
     for (const char* key : {"occupied_thresh", "free_thresh"}) {
       const YAML::Node node = requireKey(doc, key, name);
-      const double v = toDouble(node, key, name);
+      const double v = numberAt(node, key, name);
       if (!(v >= 0.0 && v <= 1.0))
         throw InputError(name, keyWhere(key, node),
                          "must be a probability in [0, 1], got '" + detail::printable(node.Scalar()) + "'");

@@ -32,7 +32,7 @@ void readParams(const ros::NodeHandle& nh, KinematicsOptions& o) {
 }
 
 namespace {
-double toDouble(XmlRpc::XmlRpcValue& v, const std::string& where) {
+double numberAt(XmlRpc::XmlRpcValue& v, const std::string& where) {
   if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
   if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
   throw std::invalid_argument(where + " must be a number");
@@ -86,7 +86,7 @@ void readParams(const ros::NodeHandle& nh, Footprint& f) {
       XmlRpc::XmlRpcValue& p = v[i];
       if (p.getType() != XmlRpc::XmlRpcValue::TypeArray || p.size() != 2)
         throw std::invalid_argument(where + "[" + std::to_string(i) + "] must be a pair [x, y]");
-      f.polygon.push_back(Point2D{toDouble(p[0], where), toDouble(p[1], where)});
+      f.polygon.push_back(Point2D{numberAt(p[0], where), numberAt(p[1], where)});
     }
   } else {
     throw std::invalid_argument(where + " must be a list [[x, y], ...] or such a string");

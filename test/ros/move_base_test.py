@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """rostest: the move_base action interface (with the trivial straight-line follower)."""
 import math
+import os
 import sys
 import unittest
 
@@ -15,19 +16,17 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+
 XY_TOL, YAW_TOL = 0.05, 0.05
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def goal_at(x, y, yaw, frame='map'):
     g = MoveBaseGoal()
     g.target_pose.header.frame_id = frame
     g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    g.target_pose.pose.orientation.z = math.sin(yaw / 2)
-    g.target_pose.pose.orientation.w = math.cos(yaw / 2)
+    set_yaw(g.target_pose.pose.orientation, yaw)
     return g
 
 
@@ -59,18 +58,8 @@ class MoveBaseTest(unittest.TestCase):
         return p.position.x, p.position.y, yaw_of(p.orientation)
 
     def place(self, x, y, yaw):
-        m = PoseWithCovarianceStamped()
-        m.header.frame_id = 'map'
-        m.pose.pose.position.x, m.pose.pose.position.y = x, y
-        m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        self.pose_pub.publish(m)
-        for _ in range(100):
-            px, py, pa = self.pose()
-            if abs(px - x) < 1e-6 and abs(py - y) < 1e-6:
-                rospy.sleep(0.2)
-                return
-            rospy.sleep(0.05)
-        self.fail('could not place the robot')
+        if not place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.2):
+            self.fail('could not place the robot')
 
     def assert_at(self, x, y, yaw):
         px, py, pa = self.pose()

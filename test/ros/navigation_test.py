@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """rostest: the harmonic navigation stack (global_planner + local_planner) on lse_arena."""
 import math
+import os
 import sys
 import time
 import unittest
@@ -19,18 +20,17 @@ from std_msgs.msg import Bool
 from visualization_msgs.msg import Marker
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+
 XY_TOL, YAW_TOL = 0.1, 0.1  # launch/local_planner.yaml
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def stamped(x, y, yaw, frame='map'):
     p = PoseStamped()
     p.header.frame_id = frame
     p.pose.position.x, p.pose.position.y = x, y
-    p.pose.orientation.z, p.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    set_yaw(p.pose.orientation, yaw)
     return p
 
 
@@ -80,18 +80,8 @@ class NavigationTest(unittest.TestCase):
         return p.position.x, p.position.y, yaw_of(p.orientation)
 
     def place(self, x, y, yaw):
-        m = PoseWithCovarianceStamped()
-        m.header.frame_id = 'map'
-        m.pose.pose.position.x, m.pose.pose.position.y = x, y
-        m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        self.pose_pub.publish(m)
-        for _ in range(100):
-            px, py, _ = self.pose()
-            if abs(px - x) < 1e-6 and abs(py - y) < 1e-6:
-                rospy.sleep(0.3)
-                return
-            rospy.sleep(0.05)
-        self.fail('could not place the robot')
+        if not place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.3):
+            self.fail('could not place the robot')
 
     def test_1_reaches_a_goal_across_the_map_without_collision(self):
         self.place(0.5, 0.5, 0.0)

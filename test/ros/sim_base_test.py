@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """rostest: the simulated base seen from outside, through its topics, tf and services."""
 import math
+import os
 import sys
 import threading
 import unittest
@@ -16,12 +17,11 @@ from visualization_msgs.msg import MarkerArray
 
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_helpers import place_robot, yaw_of  # noqa: E402
+
 RADIUS = 0.2
 WALL_EAST = 2.95  # inner face of the east wall [m]
-
-
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class SimBaseTest(unittest.TestCase):
@@ -62,20 +62,8 @@ class SimBaseTest(unittest.TestCase):
 
     def place(self, x, y, yaw):
         """Teleports the base (rviz's 2D Pose Estimate) and waits until it is there."""
-        m = PoseWithCovarianceStamped()
-        m.header.frame_id = 'map'
-        m.header.stamp = rospy.Time.now()
-        m.pose.pose.position.x, m.pose.pose.position.y = x, y
-        m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        self.pose.publish(m)
-        deadline = rospy.Time.now() + rospy.Duration(5)
-        while rospy.Time.now() < deadline:
-            px, py, pa = self.true_pose()
-            if abs(px - x) < 1e-6 and abs(py - y) < 1e-6 and abs(pa - yaw) < 1e-6:
-                rospy.sleep(0.1)
-                return
-            rospy.sleep(0.02)
-        self.fail('the base did not move to (%g, %g, %g)' % (x, y, yaw))
+        if not place_robot(self.pose, self.true_pose, x, y, yaw, settle=0.1, check_yaw=True):
+            self.fail('the base did not move to (%g, %g, %g)' % (x, y, yaw))
 
     def drive(self, vx, wz, seconds, rate=20.0):
         t = Twist()
