@@ -9,8 +9,10 @@ find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS} message_g
 add_service_files(DIRECTORY srv FILES AddObstacle.srv RemoveObstacle.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
-# dynamic_reconfigure (cfg/): run-time tunables.
-generate_dynamic_reconfigure_options(cfg/StraightLine.cfg)
+# dynamic_reconfigure (cfg/*.cfg, one per node that has run-time tunables).
+file(GLOB HARMONIC_NAV_CFG RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cfg/*.cfg)
+list(SORT HARMONIC_NAV_CFG)
+generate_dynamic_reconfigure_options(${HARMONIC_NAV_CFG})
 
 catkin_package(
   INCLUDE_DIRS include
