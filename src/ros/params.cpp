@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -11,11 +12,77 @@ namespace harmonic_nav_ros {
 
 using namespace harmonic_nav::sim;
 
+namespace {
+
+const char* typeName(const XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean: return "a bool";
+    case XmlRpc::XmlRpcValue::TypeInt: return "an int";
+    case XmlRpc::XmlRpcValue::TypeDouble: return "a double";
+    case XmlRpc::XmlRpcValue::TypeString: return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct: return "a dictionary";
+    default: return "of another type";
+  }
+}
+
+[[noreturn]] void wrongType(const ros::NodeHandle& nh, const std::string& name, const char* wanted,
+                            XmlRpc::XmlRpcValue& v) {
+  throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be " + wanted + " (got " +
+                              typeName(v) + ": " + v.toXml() + ")");
+}
+
+/// The parameter's value, or false when it is not set.
+bool lookup(const ros::NodeHandle& nh, const std::string& name, XmlRpc::XmlRpcValue& v) {
+  return nh.getParam(name, v) && v.valid();
+}
+
+long long integerParam(const ros::NodeHandle& nh, const std::string& name, XmlRpc::XmlRpcValue& v) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+    const double d = static_cast<double>(v);
+    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) <= 2147483647.0) return static_cast<long long>(d);
+  }
+  wrongType(nh, name, "an integer", v);
+}
+
+}  // namespace
+
+void readParam(const ros::NodeHandle& nh, const std::string& name, double& value) {
+  XmlRpc::XmlRpcValue v;
+  if (!lookup(nh, name, v)) return;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) value = static_cast<double>(v);
+  else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) value = static_cast<int>(v);
+  else wrongType(nh, name, "a number", v);
+}
+
+void readParam(const ros::NodeHandle& nh, const std::string& name, int& value) {
+  XmlRpc::XmlRpcValue v;
+  if (!lookup(nh, name, v)) return;
+  value = static_cast<int>(integerParam(nh, name, v));
+}
+
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value) {
-  int v = static_cast<int>(value);
-  nh.param(name, v, v);
-  if (v < 0) throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0");
-  value = static_cast<std::uint32_t>(v);
+  XmlRpc::XmlRpcValue v;
+  if (!lookup(nh, name, v)) return;
+  const long long i = integerParam(nh, name, v);
+  if (i < 0)
+    throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0 (got " + std::to_string(i) + ")");
+  value = static_cast<std::uint32_t>(i);
+}
+
+void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value) {
+  XmlRpc::XmlRpcValue v;
+  if (!lookup(nh, name, v)) return;
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) wrongType(nh, name, "a bool (true or false)", v);
+  value = static_cast<bool>(v);
+}
+
+void readParam(const ros::NodeHandle& nh, const std::string& name, std::string& value) {
+  XmlRpc::XmlRpcValue v;
+  if (!lookup(nh, name, v)) return;
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeString) wrongType(nh, name, "a string", v);
+  value = static_cast<std::string>(v);
 }
 
 void readParams(const ros::NodeHandle& nh, KinematicsOptions& o) {

@@ -1,6 +1,7 @@
 // The ROS layer's conversions, against tf2 (yaw, transform composition) and nav_msgs'
 // documented layout; and parameter reading into the core's options (needs a master: rostest
 // ros_conversions.test starts one; run alone, those tests are skipped).
+#include <functional>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -219,6 +220,69 @@ TEST(Params, UnsetParametersKeepTheStructsDefaults) {
   readParams(pnh, o2);
   ASSERT_EQ(o2.footprint.polygon.size(), 3u);
   EXPECT_NEAR(o2.footprint.circumscribedRadius(), 0.3, 1e-12);
+}
+
+TEST(Params, WrongTypesAreNamedLosslessConversionsAccepted) {
+  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  ros::NodeHandle pnh("~types");
+  // Lossless: an int for a double, an integral double (as YAML writes 271.0) for an int.
+  pnh.setParam("d", 3);
+  pnh.setParam("i", 271.0);
+  pnh.setParam("u", 7.0);
+  double d = 0.5;
+  int i = 1;
+  std::uint32_t u = 2;
+  readParam(pnh, "d", d);
+  readParam(pnh, "i", i);
+  readParam(pnh, "u", u);
+  EXPECT_EQ(d, 3.0);
+  EXPECT_EQ(i, 271);
+  EXPECT_EQ(u, 7u);
+  // Unset: the default stays.
+  double unset = 0.25;
+  readParam(pnh, "not_set", unset);
+  EXPECT_EQ(unset, 0.25);
+  // Refused, naming the resolved parameter and the value: roscpp's param() keeps the default silently.
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no exception)");
+  };
+  pnh.setParam("half", 2.5);
+  pnh.setParam("text", std::string("fast"));
+  pnh.setParam("negative", -3);
+  pnh.setParam("one", 1);
+  const std::string m1 = message([&] { readParam(pnh, "half", i); });
+  EXPECT_NE(m1.find("/types/half"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("integer"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("2.5"), std::string::npos) << m1;
+  const std::string m2 = message([&] { readParam(pnh, "text", d); });
+  EXPECT_NE(m2.find("/types/text"), std::string::npos) << m2;
+  EXPECT_NE(m2.find("fast"), std::string::npos) << m2;
+  const std::string m3 = message([&] { readParam(pnh, "negative", u); });
+  EXPECT_NE(m3.find(">= 0"), std::string::npos) << m3;
+  bool b = false;
+  const std::string m4 = message([&] { readParam(pnh, "one", b); });
+  EXPECT_NE(m4.find("bool"), std::string::npos) << m4;
+  std::string s = "x";
+  const std::string m5 = message([&] { readParam(pnh, "one", s); });
+  EXPECT_NE(m5.find("string"), std::string::npos) << m5;
+  // Nothing refused changed its target.
+  EXPECT_EQ(i, 271);
+  EXPECT_EQ(d, 3.0);
+  EXPECT_EQ(u, 7u);
+  EXPECT_FALSE(b);
+  EXPECT_EQ(s, "x");
+  // Through a whole options struct: scan/num_beams given as 271.0 is read (it was ignored before).
+  ros::NodeHandle sim("~sim");
+  sim.setParam("scan/num_beams", 271.0);
+  harmonic_nav::sim::SimBaseOptions o;
+  o.laser.num_beams = 10;
+  readParams(sim, o);
+  EXPECT_EQ(o.laser.num_beams, 271);
 }
 
 int main(int argc, char** argv) {

@@ -17,11 +17,21 @@
 namespace harmonic_nav_ros {
 
 /// Reads `name` into `value` when the parameter exists; `value` is the default otherwise.
+/// A parameter that exists with the wrong type throws std::invalid_argument naming the resolved
+/// parameter, the type wanted and the value found (roscpp's param() would keep the default
+/// silently). Conversions that lose nothing are accepted: an int for a double, a double with an
+/// integral value (271.0) for an int; a double 2.5 for an int, a string for a number, or a number
+/// for a bool are refused.
+void readParam(const ros::NodeHandle& nh, const std::string& name, double& value);
+void readParam(const ros::NodeHandle& nh, const std::string& name, int& value);
+void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value);
+void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value);
+void readParam(const ros::NodeHandle& nh, const std::string& name, std::string& value);
+/// Other types (lists, maps): roscpp's param(), the default kept when unset.
 template <class T>
 void readParam(const ros::NodeHandle& nh, const std::string& name, T& value) {
   nh.param(name, value, value);
 }
-void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value);
 
 /// max_vel_x, min_vel_x, max_vel_y, max_vel_theta, acc_lim_x, acc_lim_y, acc_lim_theta and
 /// `drive` ("differential" or "holonomic").
