@@ -1,5 +1,5 @@
 // Moving obstacles of the simulator: painting, laser, collisions, bouncing, waiting for the
-// robot, random placement.
+// robot, turning away after `patience`, the gap kept to the robot, random placement.
 #include "harmonic_nav/core/sim/obstacles.hpp"
 #include "harmonic_nav/core/sim/sim_base.hpp"
 
@@ -142,6 +142,7 @@ TEST(ObstacleLayer, MovesAtItsVelocityAndBouncesOffWalls) {
 TEST(ObstacleLayer, AnObstacleWaitsRatherThanRunIntoTheRobot) {
   SimBaseOptions so;
   so.footprint.radius = 0.2;
+  so.obstacle_motion.patience = 0.0;  // waits for ever
   SimBase base(so, Pose2D{1.0, 1.0, 0.0});
   base.setMap(boxMap());
   ASSERT_EQ(base.addObstacle(disc("pusher", 2.0, 1.0, 0.15, -0.4, 0.0)), ObstacleStatus::kAdded);
@@ -155,6 +156,161 @@ TEST(ObstacleLayer, AnObstacleWaitsRatherThanRunIntoTheRobot) {
   EXPECT_EQ(base.collisionCount(), 0);
   // It stopped close in front of the robot.
   EXPECT_LT(base.obstacles()[0].pose.x, 1.0 + 0.2 + 0.15 + 0.1 + 0.02);
+}
+
+TEST(ObstacleLayer, AfterPatienceAWaitingObstacleTurnsAwayAtItsSpeed) {
+  SimBaseOptions so;
+  so.footprint.radius = 0.2;
+  so.obstacle_motion.patience = 1.0;
+  const Pose2D robot{1.0, 1.0, 0.0};
+  SimBase base(so, robot);
+  base.setMap(boxMap());
+  ASSERT_EQ(base.addObstacle(disc("pusher", 2.0, 1.0, 0.15, -0.4, 0.0)), ObstacleStatus::kAdded);
+  base.step(0.0);
+  const double dt = 0.01;
+  double first_wait = -1.0, turned_at = -1.0, closest = 10.0;
+  Twist2D turned_velocity;
+  Pose2D turned_pose;
+  for (int i = 1; i <= 800; ++i) {
+    base.step(i * dt);
+    const MovingObstacle& o = base.obstacles()[0];
+    ASSERT_FALSE(shareCell(base.map().info(), so.footprint, base.truePose(), o.shape, o.pose));
+    ASSERT_LE(o.waited, so.obstacle_motion.patience + 1e-9);
+    closest = std::min(closest, std::hypot(o.pose.x - robot.x, o.pose.y - robot.y));
+    if (first_wait < 0 && o.waited > 0) first_wait = i * dt;
+    if (turned_at < 0 && base.obstacleTurnsAway() == 1) {
+      turned_at = i * dt;
+      turned_velocity = o.velocity;
+      turned_pose = o.pose;
+    }
+  }
+  ASSERT_GT(first_wait, 0.0);
+  ASSERT_GT(turned_at, 0.0);
+  // It reached the robot (centres 0.35 m apart, less up to one 5 cm cell: the grid test) after
+  // 1.5 .. 1.625 s at 0.4 m/s, waited one patience, then turned.
+  EXPECT_GE(first_wait, (1.0 - 0.35 - 0.05) / 0.4 - 1e-9);
+  EXPECT_LE(first_wait, (1.0 - 0.35) / 0.4 + dt + 1e-9);
+  EXPECT_NEAR(turned_at - first_wait, so.obstacle_motion.patience, 2 * dt + 1e-9);
+  // At the same speed, at most 60 degrees off the direction from the robot to the obstacle.
+  EXPECT_NEAR(std::hypot(turned_velocity.vx, turned_velocity.vy), 0.4, 1e-12);
+  const double away = std::atan2(turned_pose.y - robot.y, turned_pose.x - robot.x);
+  const double off = std::abs(wrapAngle(std::atan2(turned_velocity.vy, turned_velocity.vx) - away));
+  EXPECT_LE(off, kPi / 3 + 1e-9);
+  // And it went: in the next 5 s it gets at least 0.3 m farther from the robot than it ever
+  // came (it bounces around the box).
+  EXPECT_FALSE(base.inCollision());
+  double far = 0.0;
+  for (int i = 801; i <= 1300; ++i) {
+    base.step(i * dt);
+    const Pose2D& p = base.obstacles()[0].pose;
+    far = std::max(far, std::hypot(p.x - robot.x, p.y - robot.y));
+  }
+  EXPECT_GT(far, closest + 0.3);
+}
+
+// The deadlock of the ROS demo (docs/ros.md, seed 2): obstacles bouncing in a small room around
+// a robot that stands still. Waiting for ever, some obstacle stays parked at the robot; with a
+// patience of 2 s none waits longer than that, every one keeps travelling, and the robot is
+// never touched.
+TEST(ObstacleLayer, WithPatienceNoObstacleStaysParkedAtAStandingRobot) {
+  for (const double patience : {0.0, 2.0}) {
+    int parked_runs = 0;
+    for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+      SimBaseOptions so;
+      so.footprint.radius = 0.15;
+      so.obstacle_motion.patience = patience;
+      so.obstacle_motion.seed = seed;
+      const Pose2D robot{0.6, 1.0, 0.0};  // near the west wall of the 3 m x 2 m box
+      SimBase base(so, robot);
+      base.setMap(boxMap());
+      RandomObstacleOptions r;
+      r.count = 5;
+      r.radius = 0.1;
+      r.speed = 0.3;
+      r.clearance = 0.1;
+      r.seed = seed;
+      ASSERT_EQ(base.addRandomObstacles(r), 5);
+      std::vector<double> longest(5, 0.0), travelled(5, 0.0);
+      std::vector<Pose2D> last(5);
+      for (int k = 0; k < 5; ++k) last[k] = base.obstacles()[k].pose;
+      base.step(0.0);
+      const int steps = 2000;  // 40 s at 50 Hz (sim_base's rate)
+      bool parked_at_end = false;
+      for (int i = 1; i <= steps; ++i) {
+        base.step(i * 0.02);
+        for (int k = 0; k < 5; ++k) {
+          const MovingObstacle& o = base.obstacles()[k];
+          ASSERT_FALSE(shareCell(base.map().info(), so.footprint, robot, o.shape, o.pose)) << "seed " << seed;
+          longest[k] = std::max(longest[k], o.waited);
+          if (i > steps / 2) travelled[k] += std::hypot(o.pose.x - last[k].x, o.pose.y - last[k].y);
+          last[k] = o.pose;
+          if (i == steps && o.waited > 10.0) parked_at_end = true;
+        }
+      }
+      EXPECT_FALSE(base.inCollision());
+      if (patience > 0.0) {
+        for (int k = 0; k < 5; ++k) {
+          EXPECT_LE(longest[k], patience + 0.021) << "seed " << seed << " obstacle " << k;
+          // In the last 20 s at 0.3 m/s, it moved well over a room's width.
+          EXPECT_GT(travelled[k], 3.0) << "seed " << seed << " obstacle " << k;
+        }
+        EXPECT_FALSE(parked_at_end) << "seed " << seed;
+      }
+      parked_runs += parked_at_end;
+    }
+    if (patience == 0.0) EXPECT_GT(parked_runs, 0) << "the deadlock this guards against did not occur";
+  }
+}
+
+TEST(ObstacleLayer, ObstaclesKeepTheGapToTheRobotAndTurnAwaysAreSeeded) {
+  std::vector<std::vector<double>> runs;
+  for (const std::uint32_t seed : {3u, 3u, 4u}) {
+    SimBaseOptions so;
+    so.footprint.radius = 0.15;
+    so.obstacle_motion.patience = 0.5;
+    so.obstacle_motion.robot_gap = 0.25;
+    so.obstacle_motion.seed = seed;
+    const Pose2D robot{1.5, 1.0, 0.0};
+    SimBase base(so, robot);
+    base.setMap(boxMap());
+    // Four discs heading straight at the robot from four sides (the same in every run: only
+    // the turns differ).
+    ASSERT_EQ(base.addObstacle(disc("e", 2.5, 1.0, 0.1, -0.4, 0.0)), ObstacleStatus::kAdded);
+    ASSERT_EQ(base.addObstacle(disc("w", 0.5, 1.0, 0.1, 0.4, 0.0)), ObstacleStatus::kAdded);
+    ASSERT_EQ(base.addObstacle(disc("n", 1.5, 1.8, 0.1, 0.0, -0.4)), ObstacleStatus::kAdded);
+    ASSERT_EQ(base.addObstacle(disc("s", 1.4, 0.2, 0.1, 0.05, 0.4)), ObstacleStatus::kAdded);
+    base.step(0.0);
+    std::vector<double> trace;
+    for (int i = 1; i <= 3000; ++i) {
+      base.step(i * 0.01);
+      for (const MovingObstacle& o : base.obstacles()) {
+        const double gap = std::hypot(o.pose.x - robot.x, o.pose.y - robot.y) - 0.1 - 0.15;
+        ASSERT_GE(gap, 0.25 - 1e-9) << "seed " << seed << " step " << i;
+        if (i % 100 == 0) trace.push_back(o.pose.x);
+      }
+    }
+    EXPECT_GE(base.obstacleTurnsAway(), 4) << "seed " << seed;
+    runs.push_back(trace);
+  }
+  EXPECT_EQ(runs[0], runs[1]);  // same seed, same run
+  EXPECT_NE(runs[0], runs[2]);
+}
+
+TEST(ObstacleLayer, MotionOptionsNameABadValue) {
+  ObstacleMotionOptions m;
+  m.patience = -1.0;
+  try {
+    m.validate();
+    FAIL() << "accepted a negative patience";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("patience"), std::string::npos);
+  }
+  m.patience = 1.0;
+  m.robot_gap = std::nan("");
+  EXPECT_THROW(m.validate(), std::invalid_argument);
+  SimBaseOptions so;
+  so.obstacle_motion.robot_gap = -0.1;
+  EXPECT_THROW(SimBase base(so), std::invalid_argument);
 }
 
 TEST(ObstacleLayer, RandomObstaclesAreFreeApartSeededAndAwayFromTheRobot) {

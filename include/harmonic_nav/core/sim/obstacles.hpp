@@ -3,10 +3,13 @@
 // with a seed. They are painted into a copy of the map at grid resolution (every cell their
 // shape overlaps becomes occupied), so that the laser sees them and the robot collides with
 // them exactly as with walls. An obstacle never moves into the robot: it waits while its next
-// pose would overlap the robot's footprint, so that every collision is the robot's doing.
-// ROS-free.
+// pose would overlap the robot's footprint (grown by ObstacleMotionOptions::robot_gap), so that
+// every collision is the robot's doing. One that has waited for `patience` seconds turns away
+// from the robot onto a new heading drawn from a seeded generator (so that an obstacle parked
+// beside a waiting robot does not deadlock it). ROS-free.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -26,6 +29,26 @@ struct MovingObstacle {
   Footprint shape;   ///< disc or convex polygon, in the obstacle's own frame
   Pose2D pose;       ///< [m, m, rad] in the map frame
   Twist2D velocity;  ///< vx, vy [m/s] in the MAP frame, wz [rad/s]; zero: static
+  double waited = 0.0;  ///< [s] how long it has been waiting for the robot (state, set by step())
+};
+
+/// How moving obstacles behave near the robot (every obstacle of a layer).
+struct ObstacleMotionOptions {
+  /// [s] an obstacle that has waited this long for the robot turns away onto a new heading
+  /// (seeded, at its old speed, pointing away from the robot); 0 = wait for ever.
+  double patience = 2.0;
+  /// [m] an obstacle waits when its next pose would come closer than this to the robot's
+  /// footprint, measured between circumscribed discs (0: only when it would share a grid cell
+  /// with the robot, the test at any gap).
+  double robot_gap = 0.0;
+  std::uint32_t seed = 1;  ///< the generator of the new headings
+  void validate() const {
+    if (!(patience >= 0.0) || !std::isfinite(patience))
+      throw std::invalid_argument("ObstacleMotionOptions.patience must be >= 0 (got " + std::to_string(patience) + ")");
+    if (!(robot_gap >= 0.0) || !std::isfinite(robot_gap))
+      throw std::invalid_argument("ObstacleMotionOptions.robot_gap must be >= 0 (got " + std::to_string(robot_gap) +
+                                  ")");
+  }
 };
 
 enum class ObstacleStatus {
@@ -64,6 +87,19 @@ struct RandomObstacleOptions {
 
 class ObstacleLayer {
  public:
+  ObstacleLayer() : rng_(motion_.seed) {}
+  explicit ObstacleLayer(const ObstacleMotionOptions& motion) { setMotion(motion); }
+
+  /// Replaces the motion options and reseeds the heading generator.
+  void setMotion(const ObstacleMotionOptions& motion) {
+    motion.validate();
+    motion_ = motion;
+    rng_.seed(motion_.seed);
+  }
+  const ObstacleMotionOptions& motion() const { return motion_; }
+  /// How many times an obstacle gave up waiting and turned away.
+  int turnsAway() const { return turns_away_; }
+
   /// The static map; painted obstacles are kept (repainted onto the new map).
   void setStatic(const OccupancyGrid& map) {
     static_ = map;
@@ -146,21 +182,27 @@ class ObstacleLayer {
   }
 
   /// Moves every obstacle by its velocity over `dt`. One that would overlap a static obstacle
-  /// or leave the map bounces (its velocity reverses) and stays; one that would overlap the
-  /// robot waits. Returns true when any obstacle moved.
+  /// or leave the map bounces (its velocity reverses) and stays; one that would come too close
+  /// to the robot (see ObstacleMotionOptions) waits, and after `patience` seconds of waiting
+  /// turns away (turnAway()). Returns true when any obstacle moved.
   bool step(double dt, const Footprint& robot, const Pose2D& robot_pose) {
     if (!hasMap() || !(dt > 0.0)) return false;
     bool moved = false;
     for (MovingObstacle& o : obstacles_) {
       if (o.velocity.vx == 0.0 && o.velocity.vy == 0.0 && o.velocity.wz == 0.0) continue;
-      Pose2D next{o.pose.x + o.velocity.vx * dt, o.pose.y + o.velocity.vy * dt, wrapAngle(o.pose.yaw + o.velocity.wz * dt)};
+      const Pose2D next = advance(o, dt);
       if (!freeOfStatic(o.shape, next)) {
         o.velocity.vx = -o.velocity.vx;
         o.velocity.vy = -o.velocity.vy;
         o.velocity.wz = -o.velocity.wz;
         continue;
       }
-      if (overlapsRobot(o.shape, next, robot, robot_pose)) continue;
+      if (tooClose(o.shape, next, robot, robot_pose)) {
+        o.waited += dt;
+        if (motion_.patience > 0.0 && o.waited >= motion_.patience) turnAway(o, robot, robot_pose);
+        continue;
+      }
+      o.waited = 0.0;
       o.pose = next;
       moved = true;
     }
@@ -169,6 +211,43 @@ class ObstacleLayer {
   }
 
  private:
+  static Pose2D advance(const MovingObstacle& o, double dt) {
+    return Pose2D{o.pose.x + o.velocity.vx * dt, o.pose.y + o.velocity.vy * dt,
+                  wrapAngle(o.pose.yaw + o.velocity.wz * dt)};
+  }
+  // A new heading at the old speed: the direction from the robot to the obstacle turned by up
+  // to +-60 degrees (seeded), the first of 16 draws whose pose a little ahead (one diameter,
+  // at least 0.1 m) is free of the walls and not too close to the robot; if none, straight away.
+  void turnAway(MovingObstacle& o, const Footprint& robot, const Pose2D& robot_pose) {
+    const double speed = std::hypot(o.velocity.vx, o.velocity.vy);
+    o.waited = 0.0;
+    ++turns_away_;
+    if (!(speed > 0.0)) return;  // a pure rotation: nothing to turn away
+    const double away = std::atan2(o.pose.y - robot_pose.y, o.pose.x - robot_pose.x);
+    const double ahead = std::max(2.0 * o.shape.circumscribedRadius(), 0.1);
+    std::uniform_real_distribution<double> turn(-kPi / 3.0, kPi / 3.0);
+    double heading = away;
+    for (int k = 0; k < 16; ++k) {
+      const double h = away + turn(rng_);
+      const Pose2D probe{o.pose.x + ahead * std::cos(h), o.pose.y + ahead * std::sin(h), o.pose.yaw};
+      if (freeOfStatic(o.shape, probe) && !tooClose(o.shape, probe, robot, robot_pose)) {
+        heading = h;
+        break;
+      }
+    }
+    o.velocity.vx = speed * std::cos(heading);
+    o.velocity.vy = speed * std::sin(heading);
+  }
+  static constexpr double kPi = 3.14159265358979323846;
+
+  bool tooClose(const Footprint& shape, const Pose2D& pose, const Footprint& robot, const Pose2D& robot_pose) const {
+    if (overlapsRobot(shape, pose, robot, robot_pose)) return true;
+    if (!(motion_.robot_gap > 0.0)) return false;
+    // Between the circumscribed discs: exact for discs, no more than the true distance otherwise.
+    const double d = std::hypot(pose.x - robot_pose.x, pose.y - robot_pose.y) - shape.circumscribedRadius() -
+                     robot.circumscribedRadius();
+    return d < motion_.robot_gap;
+  }
   bool freeOfStatic(const Footprint& shape, const Pose2D& pose) const {
     CollisionOptions c;
     c.outside_is_obstacle = true;
@@ -200,6 +279,9 @@ class ObstacleLayer {
       }
   }
 
+  ObstacleMotionOptions motion_;
+  std::mt19937 rng_;
+  int turns_away_ = 0;
   OccupancyGrid static_, grid_;
   std::vector<std::size_t> painted_;
   std::vector<MovingObstacle> obstacles_;

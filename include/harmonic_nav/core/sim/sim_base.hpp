@@ -64,6 +64,7 @@ struct SimBaseOptions {
   double cmd_timeout = 0.5;           ///< [s] stop when no command arrived for this long (0: never)
   double relocalization_period = 0.0; ///< [s] re-localise this often (0: never)
   bool latch_collision = true;        ///< after a collision the base stays stopped until cleared
+  ObstacleMotionOptions obstacle_motion;  ///< how the moving obstacles behave near the robot
 
   void validate() const {
     kinematics.validate();
@@ -71,6 +72,7 @@ struct SimBaseOptions {
     collision.validate();
     drift.validate();
     laser.validate();
+    obstacle_motion.validate();
     if (!std::isfinite(cmd_timeout) || cmd_timeout < 0.0)
       throw std::invalid_argument("SimBaseOptions.cmd_timeout must be >= 0 (got " +
                                   std::to_string(cmd_timeout) + ")");
@@ -114,6 +116,7 @@ class SimBase {
   explicit SimBase(const SimBaseOptions& options = SimBaseOptions(), const Pose2D& start = Pose2D())
       : options_(options), rng_(options.drift.seed), laser_rng_(options.drift.seed + 7919u) {
     options_.validate();
+    layer_.setMotion(options_.obstacle_motion);
     reset(start);
   }
 
@@ -134,6 +137,21 @@ class SimBase {
   std::size_t removeObstacle(const std::string& id) { return layer_.remove(id); }
   int addRandomObstacles(const RandomObstacleOptions& r) { return layer_.addRandom(r, options_.footprint, true_pose_); }
   const std::vector<MovingObstacle>& obstacles() const { return layer_.obstacles(); }
+  /// Removes the random obstacles ("random_*") and scatters `r.count` new ones; the obstacles'
+  /// heading generator restarts from `motion.seed`. Returns how many were placed.
+  int replaceRandomObstacles(const RandomObstacleOptions& r, const ObstacleMotionOptions& motion) {
+    r.validate();
+    motion.validate();
+    std::vector<std::string> old;
+    for (const MovingObstacle& o : layer_.obstacles())
+      if (o.id.rfind("random_", 0) == 0) old.push_back(o.id);
+    for (const std::string& id : old) layer_.remove(id);
+    options_.obstacle_motion = motion;
+    layer_.setMotion(motion);
+    return layer_.addRandom(r, options_.footprint, true_pose_);
+  }
+  /// How often an obstacle gave up waiting for the robot and turned away.
+  int obstacleTurnsAway() const { return layer_.turnsAway(); }
 
   /// Teleports the base (rviz's 2D Pose Estimate): stops it, clears a latched collision, resets
   /// the odometry to identity and localises exactly. Returns the collision state at the pose.
