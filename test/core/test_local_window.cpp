@@ -368,3 +368,129 @@ TEST(LocalWindow, UnicycleReachesSeededGoalsOnIntelLab) {
   }
   EXPECT_EQ(runs, 6);
 }
+
+// --- steering laws, the approach strategy and the bias modes (issue 7) in the local window.
+namespace {
+
+struct Drive {
+  NavStep last;
+  std::vector<Pose2D> track;  // the true poses, a new one whenever the robot moved
+  bool collided = false;
+  double headingError() const {  // direction of travel over the last 0.3 m minus `yaw`
+    double acc = 0.0;
+    std::size_t i = track.size() - 1;
+    while (i > 0 && acc < 0.3) {
+      acc += std::hypot(track[i].x - track[i - 1].x, track[i].y - track[i - 1].y);
+      --i;
+    }
+    return std::atan2(track.back().y - track[i].y, track.back().x - track[i].x);
+  }
+};
+
+// The unicycle of the tests above (0.4 m/s, 1.5 rad/s, acceleration limits) driven by the window.
+Drive drive(const LocalWindowOptions& o, const Pose2D& start, const Pose2D& goal) {
+  const CSpace plan = cspaceOf(0.15, 0.05), truth = cspaceOf(0.15, 0.0);
+  LocalWindow w(plan, o);
+  Drive d;
+  Pose2D pose = start;
+  d.track.push_back(pose);
+  sim::Twist2D vel;
+  const double dt = 0.05;
+  d.last = w.setGoal(goal, pose, 0.0);
+  for (int k = 0; k < 2400; ++k) {
+    w.solve({0, 20.0});
+    d.last = w.step(pose, k * dt, dt);
+    if (d.last.status != NavStatus::kRunning && d.last.status != NavStatus::kWaiting) break;
+    vel = sim::limitTwist(d.last.cmd, vel, o.limits, dt);
+    pose = sim::integrate(pose, vel, dt);
+    if (std::hypot(pose.x - d.track.back().x, pose.y - d.track.back().y) > 1e-4) d.track.push_back(pose);
+    d.collided = d.collided || !truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)),
+                                                  static_cast<int>(std::floor(pose.y / 0.05))});
+  }
+  return d;
+}
+
+LocalWindowOptions unicycleOptions() {
+  LocalWindowOptions o;
+  o.limits.max_vel_x = 0.4;
+  o.limits.max_vel_theta = 1.5;
+  o.hit_radius = 0.16;
+  return o;
+}
+
+}  // namespace
+
+TEST(LocalWindowSteering, ApproachArrivesAlongTheGoalYawWherePlainDescentDoesNot) {
+  // lse_arena's south room (1 m of C-space across): a goal 2 m east of the robot with a required
+  // heading of +-45 deg. Plain descent arrives travelling about east (38-52 deg off); the seed's
+  // strategy swings out first and arrives within 10 deg.
+  const std::vector<Pose2D> starts = {{0.5, 0.75, 0.0}, {0.5, 0.6, 0.0}, {0.5, 0.5, 0.0}};
+  for (const Pose2D& start : starts)
+    for (const double yaw : {harmonic::kPi / 4, -harmonic::kPi / 4}) {
+      const Pose2D goal{start.x > 0.4 && start.y == 0.5 ? 3.0 : 2.5, 0.75, yaw};
+      LocalWindowOptions o = unicycleOptions();
+      const Drive plain = drive(o, start, goal);
+      o.approach = true;
+      const Drive appr = drive(o, start, goal);
+      const std::string what = "from (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") to yaw " +
+                               std::to_string(yaw);
+      ASSERT_EQ(plain.last.status, NavStatus::kReached) << what << ": " << plain.last.summary;
+      ASSERT_EQ(appr.last.status, NavStatus::kReached) << what << ": " << appr.last.summary;
+      EXPECT_FALSE(plain.collided || appr.collided) << what;
+      const double e_plain = std::abs(sim::wrapAngle(plain.headingError() - yaw)) * 180 / harmonic::kPi;
+      const double e_appr = std::abs(sim::wrapAngle(appr.headingError() - yaw)) * 180 / harmonic::kPi;
+      std::printf("approach %s: heading error plain %.1f deg, approach %.1f deg, path %zu vs %zu poses\n",
+                  what.c_str(), e_plain, e_appr, plain.track.size(), appr.track.size());
+      EXPECT_LE(e_appr, 10.0) << what;
+      EXPECT_GE(e_plain, 30.0) << what;
+    }
+}
+
+TEST(LocalWindowSteering, ModifiedNewtonReachesTheGoalsWithoutCollision) {
+  LocalWindowOptions o = unicycleOptions();
+  o.steering_law = steering::Law::kModifiedNewton;
+  const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
+  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
+    const Drive d = drive(o, start, goal);
+    EXPECT_EQ(d.last.status, NavStatus::kReached) << "from (" << start.x << ", " << start.y << "): " << d.last.summary;
+    EXPECT_FALSE(d.collided);
+  }
+}
+
+TEST(LocalWindowSteering, PrepositionBiasBendsThePathInsideTheCone) {
+  // Across the south room, W -> E: a bias N keeps the robot north of the steepest path, S south.
+  const Pose2D start{0.5, 0.75, 0.0}, goal{3.0, 0.75, 0.0};
+  LocalWindowOptions o = unicycleOptions();
+  const Drive plain = drive(o, start, goal);
+  double y_plain = 0.0, y_n = 0.0, y_s = 0.0;
+  for (const Pose2D& p : plain.track) y_plain = std::max(y_plain, p.y);
+  o.bias = steering::Preposition::kN;
+  const Drive north = drive(o, start, goal);
+  for (const Pose2D& p : north.track) y_n = std::max(y_n, p.y);
+  o.bias = steering::Preposition::kS;
+  const Drive south = drive(o, start, goal);
+  y_s = 1e9;
+  for (const Pose2D& p : south.track) y_s = std::min(y_s, p.y);
+  double y_plain_min = 1e9;
+  for (const Pose2D& p : plain.track) y_plain_min = std::min(y_plain_min, p.y);
+  EXPECT_FALSE(plain.collided || north.collided || south.collided);
+  EXPECT_GT(y_n, y_plain + 0.1) << north.last.summary;
+  EXPECT_LT(y_s, y_plain_min - 0.1) << south.last.summary;
+  std::printf("bias: max y plain %.2f, N %.2f (%s); min y plain %.2f, S %.2f (%s)\n", y_plain, y_n,
+              toString(north.last.status), y_plain_min, y_s, toString(south.last.status));
+}
+
+TEST(LocalWindowSteering, ApproachAndBiasExcludeEachOther) {
+  LocalWindowOptions o;
+  o.approach = true;
+  o.bias = steering::Preposition::kLeft;
+  try {
+    o.validate();
+    FAIL() << "accepted approach with a bias";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("approach and bias"), std::string::npos) << e.what();
+  }
+  o.bias = steering::Preposition::kNone;
+  o.turning_radius = 0.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}

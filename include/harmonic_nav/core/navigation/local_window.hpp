@@ -10,6 +10,16 @@
 // direction at the robot's pose from the interpolated-gradient follower (harmonic/descent.hpp)
 // and a unicycle command within the velocity and acceleration limits.
 //
+// Steering (seeds 000 and 002, core/steering): `steering_law` steepest is the follower above;
+// newton rolls the modified-Newton law (steering/modified_newton.hpp) out over the GridField of
+// phi = -log u for `lookahead` and aims at its end. `approach` makes the goal's yaw the required
+// heading of travel on arrival: the seed's strategy (steering::ApproachFilter) biases the
+// direction at the robot only while the goal is in open space (in the window, within
+// `sensor_range`, in line of sight over free window cells, and the robot at least
+// `approach_clearance` beyond the C-space margin from the static obstacles), opposite first, then
+// turned within `turning_radius`, always inside the descending cone; elsewhere the law steers.
+// `bias` is the seed's whole-path preposition bias (N ... NW, LEFT, RIGHT) in the cone.
+//
 //   navigation::LocalWindow w(cspace, options);
 //   w.setGoal(goal, robot_pose, t);                 // kUnreachable with a reason, or kRunning
 //   loop: w.addHits(points); w.solve({0, 5.0}); NavStep s = w.step(pose, t, dt);  // s.cmd
@@ -28,11 +38,14 @@
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/fields/grid_field.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
+#include "harmonic_nav/core/steering/rollout.hpp"
 
 namespace harmonic_nav {
 namespace navigation {
@@ -57,8 +70,32 @@ struct LocalWindowOptions {
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
   double min_vel_theta = 0.2;      ///< [rad/s] smallest turn rate when turning to the goal yaw, >= 0
   sim::KinematicsOptions limits;   ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
+  /// kSteepestDescent: the interpolated-gradient follower; kModifiedNewton: the modified-Newton
+  /// law rolled out for `lookahead` on phi = -log u (delta in `newton`).
+  steering::Law steering_law = steering::Law::kSteepestDescent;
+  steering::ModifiedNewtonOptions newton;
+  bool approach = false;           ///< the goal's yaw is the required approach heading (seed 000)
+  double turning_radius = 0.2;     ///< [m] approach: the bias turns at most distance / radius, > 0
+  double sensor_range = 2.0;       ///< [m] approach: open space only with the goal this near, > 0
+  /// [m] approach: open space only where the robot is at least this far beyond the C-space
+  /// margin from the static obstacles (the seed's room-to-turn test), >= 0.
+  double approach_clearance = 0.05;
+  double cone_margin = 10.0 * harmonic::kPi / 180;  ///< [rad] kept from the equipotentials, [0, pi/2)
+  steering::Preposition bias = steering::Preposition::kNone;  ///< whole-path bias; not with approach
+  bool ignore_goal_yaw = false;    ///< reached on position alone (a task command without heading)
+  /// approach: a pass beyond the goal along its heading restarts the strategy this many times,
+  /// then the law steers without bias (so the goal is still reached), >= 0.
+  int approach_retries = 1;
   harmonic::SolverOptions solver;
   harmonic::DescentOptions descent;
+
+  steering::ApproachOptions approachOptions() const {
+    steering::ApproachOptions a;
+    a.cone_margin = cone_margin;
+    a.turning_radius = turning_radius;
+    a.lookahead = std::max(lookahead, turning_radius);
+    return a;
+  }
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const {
@@ -87,6 +124,17 @@ struct LocalWindowOptions {
     if (!(min_vel_theta >= 0.0)) bad("min_vel_theta", min_vel_theta, "must be >= 0 [rad/s]");
     if (!(hit_lifetime >= 0.0) || !std::isfinite(hit_lifetime)) bad("hit_lifetime", hit_lifetime, "must be >= 0 [s]");
     if (!(hit_radius >= 0.0) || !std::isfinite(hit_radius)) bad("hit_radius", hit_radius, "must be >= 0 [m]");
+    pos("turning_radius", turning_radius);
+    pos("sensor_range", sensor_range);
+    if (!(approach_clearance >= 0.0) || !std::isfinite(approach_clearance))
+      bad("approach_clearance", approach_clearance, "must be >= 0 [m]");
+    if (!(cone_margin >= 0.0 && cone_margin < harmonic::kPi / 2))
+      bad("cone_margin", cone_margin, "must be in [0, pi/2) [rad]");
+    if (approach && bias != steering::Preposition::kNone)
+      throw std::invalid_argument(std::string("LocalWindowOptions.approach and bias exclude each other (bias ") +
+                                  steering::toString(bias) + ")");
+    newton.validate();
+    if (approach_retries < 0) bad("approach_retries", approach_retries, "must be >= 0");
     limits.validate();
     solver.validate();
     descent.validate();
@@ -120,6 +168,8 @@ struct NavStep {
   double remaining = 0.0;      ///< [m] along the global path to the goal
   bool recentred = false;      ///< the window moved in this step
   bool replanned = false;      ///< the global path was recomputed in this step
+  /// approach: the filter's phase (kNoBias while the goal is not in open space)
+  steering::ApproachPhase approach_phase = steering::ApproachPhase::kNoBias;
   std::string summary;         ///< what happened, or why not
 };
 
@@ -136,8 +186,11 @@ class LocalWindow {
     o.validate();
     const bool rebuild = o.size != options_.size || o.resolution != options_.resolution ||
                          o.solver.method != options_.solver.method;
+    const bool refilter = o.approach != options_.approach || o.turning_radius != options_.turning_radius ||
+                          o.cone_margin != options_.cone_margin || o.lookahead != options_.lookahead;
     options_ = o;
-    if (rebuild) solver_.reset(), window_valid_ = false;
+    if (rebuild) solver_.reset(), window_valid_ = false, ++map_version_;
+    if (refilter) resetFilter();
   }
 
   /// A new global C-space (map change): laser hits are dropped, the goal is kept and replanned
@@ -164,6 +217,7 @@ class LocalWindow {
     xy_latched_ = false;
     waiting_for_hits_ = false;
     last_cmd_ = sim::Twist2D{};
+    resetFilter();
     NavStep s;
     if (!replan(robot, s)) {
       if (options_.hit_lifetime > 0.0 && hitCells() > 0 && staticallyReachable(robot)) {
@@ -206,6 +260,7 @@ class LocalWindow {
     const int rc = static_cast<int>(std::ceil(hr / res));
     std::vector<harmonic::CellChange> changes;
     std::size_t added = 0;
+    bool window_changed = false;
     for (const Pose2D& p : points) {
       Cell h;
       if (!gi.worldToCell(p.x, p.y, h)) continue;
@@ -221,9 +276,10 @@ class LocalWindow {
           ++added;
           if (cls_[c] != cspace::kFree) continue;
           path_dirty_ = path_dirty_ || onPath(c);
-          if (window_valid_) markWindow(c, changes);
+          if (window_valid_ && markWindow(c, changes)) window_changed = true;
         }
     }
+    if (window_changed) ++map_version_;
     if (added) search_->updateMask(mask());
     if (solver_ && !changes.empty()) {
       solver_->updateMap(changes);
@@ -254,6 +310,8 @@ class LocalWindow {
     last_solve_ = solver_->solve(budget);
     if (last_solve_.converged()) solved_ = true;
     field_ = solver_->logField();
+    phi_.reset();
+    field_version_ = map_version_;
     return last_solve_;
   }
   bool converged() const { return solved_; }
@@ -273,7 +331,7 @@ class LocalWindow {
     if (xy_latched_ && dgoal > 2.0 * options_.xy_goal_tolerance) xy_latched_ = false;
     if (xy_latched_) {
       const double e = sim::wrapAngle(goal_.yaw - robot.yaw);
-      if (std::abs(e) <= options_.yaw_goal_tolerance) {
+      if (options_.ignore_goal_yaw || std::abs(e) <= options_.yaw_goal_tolerance) {
         s.status = NavStatus::kReached;
         s.summary = "goal reached: " + std::to_string(dgoal) + " m, heading error " + std::to_string(e) + " rad";
         last_cmd_ = sim::Twist2D{};
@@ -347,14 +405,12 @@ class LocalWindow {
       s.cmd = limit(sim::Twist2D{}, dt);
       return s;
     }
-    double hx = 0.0, hy = 0.0;
-    if (!steeringPoint(robot, hx, hy)) {
+    if (!steeringHeading(robot, s)) {
       s.status = NavStatus::kWaiting;
       s.summary = "the field does not reach the robot yet";
       s.cmd = limit(sim::Twist2D{}, dt);
       return s;
     }
-    s.heading = std::atan2(hy - robot.y, hx - robot.x);
     const double e = sim::wrapAngle(s.heading - robot.yaw);
     sim::Twist2D c;
     c.wz = options_.heading_gain * e;
@@ -371,6 +427,50 @@ class LocalWindow {
   const GridInfo& windowInfo() const { return window_cls_.info(); }
   bool windowValid() const { return window_valid_; }
   const Grid<double>& logField() const { return field_; }  ///< empty until the first solve
+  /// Incremented whenever the window's cells change (laser hits in it, expiring hits,
+  /// recentring, a rebuild); fieldMapVersion() is the version the field was last solved on
+  /// (so a change is in the field once fieldMapVersion() >= the version after it).
+  std::uint64_t windowMapVersion() const { return map_version_; }
+  std::uint64_t fieldMapVersion() const { return field_version_; }
+  /// phi = -log u of the window as a Field (+inf where u = 0); null before the first field.
+  const fields::GridField* potentialField() {
+    if (field_.empty()) return nullptr;
+    if (!phi_) {
+      Grid<double> phi = field_;
+      for (double& v : phi) v = v > harmonic::kNegInf ? -v : std::numeric_limits<double>::infinity();
+      phi_ = std::make_unique<fields::GridField>(std::move(phi));
+    }
+    return phi_.get();
+  }
+  /// The unit descent direction of phi at a window point (zero where phi is flat or not
+  /// reached), as the control law would take it without bias: -grad for steepest, -B grad for
+  /// modified Newton.
+  steering::Vec2 descentDirection(const steering::Vec2& q) {
+    const fields::GridField* f = potentialField();
+    if (!f) return steering::Vec2::Zero();
+    Cell k;
+    if (!window_cls_.info().worldToCell(q.x(), q.y(), k) || !(field_[k] > harmonic::kNegInf))
+      return steering::Vec2::Zero();
+    return steering::lawDirection(options_.steering_law, f->sample(q), options_.newton);
+  }
+  /// Whether the goal counts as in open space for the approach strategy seen from q (see the
+  /// file comment).
+  bool openSpace(const steering::Vec2& q) const {
+    if (!has_goal_) return false;
+    const steering::Vec2 g(goal_.x, goal_.y);
+    const double d = (g - q).norm();
+    if (d > options_.sensor_range) return false;
+    const GridInfo& gi = cls_.info();
+    Cell c;
+    if (!gi.worldToCell(q.x(), q.y(), c) || !(clearance_[c] - grow_ >= options_.approach_clearance)) return false;
+    const int n = std::max(1, static_cast<int>(std::ceil(d / (0.5 * gi.resolution))));
+    for (int i = 0; i <= n; ++i) {
+      const steering::Vec2 p = q + (g - q) * (static_cast<double>(i) / n);
+      Cell k;
+      if (!gi.worldToCell(p.x(), p.y(), k) || globalBlocked(k)) return false;
+    }
+    return true;
+  }
   Cell subGoal() const { return subgoal_; }                ///< window cell held at u = 1
   bool subGoalIsGoal() const { return subgoal_is_goal_; }
   const std::vector<Cell>& globalPath() const { return path_; }  ///< global cells, robot to goal
@@ -423,6 +523,7 @@ class LocalWindow {
       window_cls_[k] = cspace::kFree;
       changes.push_back({k, false});
     }
+    if (!changes.empty()) ++map_version_;
     if (solver_ && !changes.empty()) {
       solver_->updateMap(changes);
       solved_ = false;
@@ -529,16 +630,18 @@ class LocalWindow {
   }
 
   // The window cell containing the centre of global cell c becomes blocked.
-  void markWindow(const Cell& c, std::vector<harmonic::CellChange>& changes) {
+  // Returns whether the window changed.
+  bool markWindow(const Cell& c, std::vector<harmonic::CellChange>& changes) {
     const Pose2D w = cls_.info().cellCentre(c);
     Cell k;
-    if (!window_cls_.info().worldToCell(w.x, w.y, k) || window_cls_[k] != cspace::kFree) return;
+    if (!window_cls_.info().worldToCell(w.x, w.y, k) || window_cls_[k] != cspace::kFree) return false;
     window_cls_[k] = cspace::kObstacle;
     if (k == subgoal_) {  // the sub-goal itself: rebuild with a new one
       solver_.reset();
-      return;
+      return true;
     }
     changes.push_back({k, true});
+    return true;
   }
 
   void recentre(const Pose2D& robot) {
@@ -566,6 +669,8 @@ class LocalWindow {
     window_valid_ = true;
     solver_.reset();
     field_ = Grid<double>();
+    phi_.reset();
+    ++map_version_;
   }
 
   // The goal's window cell when it lies inside, else where the global path leaves the window,
@@ -612,6 +717,7 @@ class LocalWindow {
     solver_ = std::make_unique<harmonic::HarmonicSolver>(window_cls_, subgoal_, options_.solver);
     solved_ = false;
     field_ = solver_->logField();
+    phi_.reset();
   }
 
   Cell nearestFree(const Cell& c) const {
@@ -625,6 +731,88 @@ class LocalWindow {
           if (d < bd) bd = d, best = Cell{x, y};
         }
     return best;
+  }
+
+  void resetFilter() {
+    filter_.reset();
+    have_last_robot_ = false;
+    approach_tries_ = 0;
+  }
+
+  // The heading to steer (map frame) into s.heading; s.approach_phase. False when the field does
+  // not reach the robot.
+  bool steeringHeading(const Pose2D& robot, NavStep& s) {
+    const double moved = have_last_robot_ ? std::hypot(robot.x - last_robot_.x, robot.y - last_robot_.y) : 0.0;
+    last_robot_ = robot;
+    have_last_robot_ = true;
+    double hx = 0.0, hy = 0.0;
+    const bool newton = options_.steering_law == steering::Law::kModifiedNewton;
+    if (!(newton ? newtonPoint(robot, hx, hy) : steeringPoint(robot, hx, hy))) return false;
+    s.heading = std::atan2(hy - robot.y, hx - robot.x);
+    if (!options_.approach && options_.bias == steering::Preposition::kNone) return true;
+    const fields::GridField* f = potentialField();
+    const steering::Vec2 q(robot.x, robot.y);
+    Cell k;
+    if (!f || !window_cls_.info().worldToCell(robot.x, robot.y, k) || !(field_[k] > harmonic::kNegInf))
+      return true;  // on a margin cell: back onto the field first
+    const steering::Vec2 g = f->sample(q).gradient;
+    if (options_.bias != steering::Preposition::kNone) {
+      steering::BiasOptions bo;
+      bo.cone_margin = options_.cone_margin;
+      const steering::Vec2 d = steering::biasedDirection(g, options_.bias, bo);
+      if (d.norm() > 0.0) s.heading = steering::headingOf(d);
+      return true;
+    }
+    if (approach_tries_ > options_.approach_retries) return true;  // given up: the law steers
+    if (filter_) s.approach_phase = filter_->phase();
+    if (!openSpace(q)) return true;  // no bias: the law steers (the filter keeps its phase)
+    if (filter_ && (filter_->phase() == steering::ApproachPhase::kTurning ||
+                    filter_->phase() == steering::ApproachPhase::kAligned)) {
+      // Missed: past the goal along the approach line (more than the xy tolerance) without
+      // reaching it. Start the strategy again, at most approach_retries times, then no bias.
+      const steering::Vec2 u = steering::unitAt(goal_.yaw);
+      if (u.dot(q - steering::Vec2(goal_.x, goal_.y)) > options_.xy_goal_tolerance) {
+        filter_.reset();
+        if (++approach_tries_ > options_.approach_retries) {
+          s.approach_phase = steering::ApproachPhase::kNoBias;
+          return true;
+        }
+      }
+    }
+    if (!filter_)
+      filter_ = std::make_unique<steering::ApproachFilter>(steering::Vec2(goal_.x, goal_.y), goal_.yaw,
+                                                           options_.approachOptions());
+    const steering::Vec2 d = filter_->direction(q, g, moved);
+    s.approach_phase = filter_->phase();
+    if (d.norm() > 0.0) s.heading = steering::headingOf(d);
+    return true;
+  }
+
+  // Modified Newton: the law rolled out from the robot over phi for `lookahead` (half-cell
+  // steps, on cells the field reaches); its end point. Off the field: as steeringPoint.
+  bool newtonPoint(const Pose2D& robot, double& hx, double& hy) {
+    const GridInfo& wi = window_cls_.info();
+    const fields::GridField* f = potentialField();
+    Cell k;
+    if (!f || !wi.worldToCell(robot.x, robot.y, k) || !(field_[k] > harmonic::kNegInf))
+      return steeringPoint(robot, hx, hy);
+    steering::RolloutOptions ro;
+    ro.law = steering::Law::kModifiedNewton;
+    ro.newton = options_.newton;
+    ro.step = 0.5 * wi.resolution;
+    ro.goal_tolerance = 0.5 * wi.resolution;
+    ro.max_steps = std::max(1, static_cast<int>(std::ceil(options_.lookahead / ro.step)));
+    const Pose2D sg = wi.cellCentre(subgoal_);
+    const Grid<double>& field = field_;
+    const steering::RolloutResult r = steering::rollout(
+        *f, steering::Vec2(robot.x, robot.y), steering::Vec2(sg.x, sg.y), ro, [&wi, &field](const steering::Vec2& p) {
+          Cell c;
+          return wi.worldToCell(p.x(), p.y(), c) && field[c] > harmonic::kNegInf;
+        });
+    if (r.path.size() < 2) return steeringPoint(robot, hx, hy);
+    hx = r.path.back().x();
+    hy = r.path.back().y();
+    return true;
   }
 
   // The point `lookahead` along the field's path from the robot (map frame). When the robot's
@@ -688,6 +876,12 @@ class LocalWindow {
   bool solved_ = false;
   harmonic::SolveResult last_solve_;
   Grid<double> field_;
+  std::unique_ptr<fields::GridField> phi_;  // -log u of field_, built on demand
+  std::uint64_t map_version_ = 0, field_version_ = 0;
+  std::unique_ptr<steering::ApproachFilter> filter_;
+  int approach_tries_ = 0;
+  Pose2D last_robot_;
+  bool have_last_robot_ = false;
   sim::Twist2D last_cmd_;
 };
 
