@@ -18,3 +18,10 @@ progress_timeout: 15.0    # [s] abort when the remaining path does not shrink
 solve_budget_ms: 5.0
 hit_radius: 0.16          # [m] laser hits grown by the robot radius + 1 cm (not the full C-space margin)
 hit_lifetime: 3.0         # [s] laser hits not seen again for this long are freed (moving obstacles)
+# Steering (issue 7; docs/steering.md "local planner"): the law on the window's potential, the
+# seed's approach strategy (the goal's yaw = heading of travel on arrival) and the bias modes.
+steering_law: steepest    # steepest (the interpolated-gradient follower) | newton
+approach: false           # true: arrive travelling along the goal's yaw where there is room
+turning_radius: 0.2       # [m] approach: how fast the bias may turn
+sensor_range: 2.0         # [m] approach: the goal must be this near and in line of sight
+bias: none                # none | N NE E SE S SW W NW | left | right (not with approach)

@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <move_base_msgs/MoveBaseActionGoal.h>
 #include <visualization_msgs/Marker.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "harmonic_nav/core/error.hpp"
 
 #include "harmonic_nav/core/sim/kinematics.hpp"
 #include "harmonic_nav/ros/conversions.hpp"
@@ -39,7 +44,35 @@ void readParams(const ros::NodeHandle& nh, nav::LocalWindowOptions& o) {
   readParam(nh, "solver_method", method);
   o.solver.method = harmonic_nav::harmonic::methodFromString(method);
   readParam(nh, "residual_tolerance", o.solver.residual_tolerance);
+  std::string law = harmonic_nav::steering::toString(o.steering_law);
+  readParam(nh, "steering_law", law);
+  o.steering_law = harmonic_nav::steering::parseLaw(law);
+  readParam(nh, "newton_delta", o.newton.delta);
+  readParam(nh, "approach", o.approach);
+  readParam(nh, "turning_radius", o.turning_radius);
+  readParam(nh, "sensor_range", o.sensor_range);
+  readParam(nh, "approach_clearance", o.approach_clearance);
+  readParam(nh, "cone_margin", o.cone_margin);
+  readParam(nh, "approach_retries", o.approach_retries);
+  std::string bias = harmonic_nav::steering::toString(o.bias);
+  readParam(nh, "bias", bias);
+  try {
+    o.bias = harmonic_nav::steering::parsePreposition(bias);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter " + nh.resolveName("bias") + ": " + e.what());
+  }
   o.validate();
+}
+
+double LatencyStats::median() const {
+  if (samples.empty()) return 0.0;
+  std::vector<double> v(samples.begin(), samples.end());
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double LatencyStats::max() const {
+  return samples.empty() ? 0.0 : *std::max_element(samples.begin(), samples.end());
 }
 
 void HarmonicControllerOptions::validate() const {
@@ -50,19 +83,23 @@ void HarmonicControllerOptions::validate() const {
     throw std::invalid_argument("HarmonicControllerOptions.visualization_rate must be >= 0 (got " +
                                 std::to_string(visualization_rate) + ")");
   if (global_frame.empty()) throw std::invalid_argument("HarmonicControllerOptions.global_frame must not be empty");
+  if (gradient_spacing < 1)
+    throw std::invalid_argument("HarmonicControllerOptions.gradient_spacing must be >= 1 (got " +
+                                std::to_string(gradient_spacing) + ")");
 }
 
 void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
   readParam(nh, "solve_budget_ms", o.solve_budget_ms);
   readParam(nh, "visualization_rate", o.visualization_rate);
+  readParam(nh, "gradient_spacing", o.gradient_spacing);
   readParam(nh, "use_scan", o.use_scan);
   readParam(nh, "global_frame", o.global_frame);
   o.validate();
 }
 
 HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), listener_(tf_) {
-  readParams(pnh_, window_options_);
+    : nh_(nh), pnh_(pnh), listener_(tf_), reconfigure_(pnh) {
+  readParams(pnh_, base_options_);
   readParams(pnh_, cspace_options_);
   readParams(pnh_, options_);
   start_ = last_update_ = last_viz_ = ros::WallTime::now();
@@ -70,10 +107,122 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh_.advertise<nav_msgs::Path>("global_plan", 1, true);
   window_pub_ = pnh_.advertise<visualization_msgs::Marker>("window", 1);
+  gradient_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("gradient", 1);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  task_status_pub_ = pnh_.advertise<std_msgs::String>("task_status", 5, true);
+  action_goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
+  task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
+  // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
+  // defaults never apply.
+  harmonic_nav::LocalPlannerConfig c;
+  c.window_size = base_options_.size;
+  c.xy_goal_tolerance = base_options_.xy_goal_tolerance;
+  c.yaw_goal_tolerance = base_options_.yaw_goal_tolerance;
+  c.max_vel_x = base_options_.limits.max_vel_x;
+  c.max_vel_theta = base_options_.limits.max_vel_theta;
+  c.lookahead = base_options_.lookahead;
+  c.steering_law = harmonic_nav::steering::toString(base_options_.steering_law);
+  c.approach = base_options_.approach;
+  reconfigure_.updateConfig(c);
+  reconfigure_.setCallback([this](harmonic_nav::LocalPlannerConfig& config, std::uint32_t level) {
+    onReconfigure(config, level);
+  });
   solver_thread_ = std::thread(&HarmonicController::solverLoop, this);
+}
+
+nav::LocalWindowOptions HarmonicController::goalOptions() const {
+  nav::LocalWindowOptions o = base_options_;
+  if (!task_.active) return o;
+  namespace hs = harmonic_nav::steering;
+  const hs::TaskCommand& t = task_.command;
+  if (t.has_approach) {
+    o.approach = true;
+    o.bias = hs::Preposition::kNone;
+  } else {
+    // No heading asked for: reached on position, no approach; LEFT / RIGHT are bias modes, other
+    // words keep the node's bias.
+    o.ignore_goal_yaw = true;
+    o.approach = false;
+    if (t.direction == hs::Preposition::kLeft || t.direction == hs::Preposition::kRight) o.bias = t.direction;
+  }
+  if (t.speed > 0.0) o.limits.max_vel_x = std::min(t.speed, base_options_.limits.max_vel_x);
+  return o;
+}
+
+void HarmonicController::onReconfigure(harmonic_nav::LocalPlannerConfig& config, std::uint32_t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  nav::LocalWindowOptions o = base_options_;
+  o.size = config.window_size;
+  o.recentre_margin = std::min(o.recentre_margin, 0.45 * o.size);
+  o.xy_goal_tolerance = config.xy_goal_tolerance;
+  o.yaw_goal_tolerance = config.yaw_goal_tolerance;
+  o.limits.max_vel_x = config.max_vel_x;
+  o.limits.max_vel_theta = config.max_vel_theta;
+  o.min_vel_theta = std::min(o.min_vel_theta, o.limits.max_vel_theta);
+  o.lookahead = config.lookahead;
+  try {
+    o.steering_law = harmonic_nav::steering::parseLaw(config.steering_law);
+    o.approach = config.approach;
+    if (o.approach) o.bias = harmonic_nav::steering::Preposition::kNone;
+    o.validate();
+    base_options_ = o;
+    if (window_) window_->setOptions(goalOptions());
+    ROS_INFO_STREAM("local_planner: reconfigured: window_size " << o.size << ", xy_goal_tolerance "
+                                                                << o.xy_goal_tolerance << ", yaw_goal_tolerance "
+                                                                << o.yaw_goal_tolerance << ", max_vel_x "
+                                                                << o.limits.max_vel_x << ", max_vel_theta "
+                                                                << o.limits.max_vel_theta << ", lookahead " << o.lookahead
+                                                                << ", steering_law " << config.steering_law
+                                                                << ", approach " << (o.approach ? "true" : "false"));
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN_STREAM("local_planner: reconfigure refused: " << e.what());
+    config.window_size = base_options_.size;
+    config.xy_goal_tolerance = base_options_.xy_goal_tolerance;
+    config.yaw_goal_tolerance = base_options_.yaw_goal_tolerance;
+    config.max_vel_x = base_options_.limits.max_vel_x;
+    config.max_vel_theta = base_options_.limits.max_vel_theta;
+    config.lookahead = base_options_.lookahead;
+    config.steering_law = harmonic_nav::steering::toString(base_options_.steering_law);
+    config.approach = base_options_.approach;
+  }
+}
+
+void HarmonicController::onTaskCommand(const std_msgs::String::ConstPtr& msg) {
+  namespace hs = harmonic_nav::steering;
+  std_msgs::String status;
+  hs::TaskCommand cmd;
+  try {
+    cmd = hs::parseTaskCommand(msg->data);
+  } catch (const std::exception& e) {
+    status.data = std::string("rejected: ") + e.what();
+    ROS_WARN_STREAM("local_planner: task command '" << msg->data << "' " << status.data);
+    task_status_pub_.publish(status);
+    return;
+  }
+  move_base_msgs::MoveBaseActionGoal g;
+  const ros::Time now = ros::Time::now();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_task_.active = true;
+    pending_task_.command = cmd;
+    // The stamp identifies the task's goal when the server hands it to beginGoal().
+    pending_task_stamp_ = now;
+    g.goal_id.id = "task_command_" + std::to_string(++task_count_);
+  }
+  g.header.stamp = now;
+  g.goal_id.stamp = now;
+  g.goal.target_pose = toRosStamped(cmd.destination, options_.global_frame, now);
+  action_goal_pub_.publish(g);
+  std::ostringstream s;
+  s << "accepted: " << g.goal_id.id << ": " << cmd.verb << " (" << cmd.destination.x << ", " << cmd.destination.y << ")";
+  if (cmd.has_approach) s << ", approach heading " << hs::deg(cmd.destination.yaw) << " deg";
+  else if (cmd.direction != hs::Preposition::kNone) s << ", bias " << hs::toString(cmd.direction);
+  if (cmd.speed > 0.0) s << ", speed " << cmd.speed << " m/s";
+  status.data = s.str();
+  ROS_INFO_STREAM("local_planner: task command '" << msg->data << "' " << status.data);
+  task_status_pub_.publish(status);
 }
 
 HarmonicController::~HarmonicController() {
@@ -88,7 +237,7 @@ void HarmonicController::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     if (window_)
       window_->setMap(cs);
     else
-      window_ = std::make_unique<nav::LocalWindow>(cs, window_options_);
+      window_ = std::make_unique<nav::LocalWindow>(cs, goalOptions());
     ROS_INFO_STREAM("local_planner: map " << msg->info.width << " x " << msg->info.height << ": " << cs.summary());
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("local_planner: map refused: " << e.what());
@@ -112,7 +261,15 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     hits.push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  if (window_) window_->addHits(hits, (ros::WallTime::now() - start_).toSec());
+  if (!window_) return;
+  const std::uint64_t before = window_->windowMapVersion();
+  window_->addHits(hits, (ros::WallTime::now() - start_).toSec());
+  // Latency: the first scan that changed the window since the last command on a field with it.
+  if (window_->hasGoal() && !goal_pending_ && window_->windowMapVersion() != before && !hit_pending_) {
+    hit_pending_ = true;
+    hit_stamp_ = msg->header.stamp;
+    hit_version_ = window_->windowMapVersion();
+  }
 }
 
 void HarmonicController::solverLoop() {
@@ -134,8 +291,23 @@ void HarmonicController::solverLoop() {
 
 void HarmonicController::setGoal(const Pose2D& goal) {
   std::lock_guard<std::mutex> lock(mutex_);
+  task_.active = false;
   goal_ = goal;
   goal_pending_ = true;
+  hit_pending_ = false;
+  if (window_) window_->cancel();
+}
+
+void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::PoseStamped& request) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // A task command's own goal (published by onTaskCommand, stamp and frame as sent)?
+  const bool is_task = pending_task_.active && request.header.stamp == pending_task_stamp_ &&
+                       (request.header.frame_id == options_.global_frame);
+  task_ = is_task ? pending_task_ : TaskOverrides{};
+  if (is_task) pending_task_.active = false;
+  goal_ = goal;
+  goal_pending_ = true;
+  hit_pending_ = false;
   if (window_) window_->cancel();
 }
 
@@ -154,6 +326,7 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     }
     if (goal_pending_) {
       goal_pending_ = false;
+      window_->setOptions(goalOptions());
       s = window_->setGoal(goal_, pose, t);
       if (s.status == nav::NavStatus::kUnreachable) {
         out.status = ControlStep::Status::kFailed;
@@ -167,6 +340,12 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       }());
     }
     s = window_->step(pose, t, dt);
+    phase_ = s.approach_phase;
+    // The command returned now goes out on cmd_vel right after (MoveBaseServer::execute).
+    if (hit_pending_ && window_->fieldMapVersion() >= hit_version_ && s.status == nav::NavStatus::kRunning) {
+      hit_pending_ = false;
+      latency_.add((ros::Time::now() - hit_stamp_).toSec() * 1e3);
+    }
   }
   out.cmd = s.cmd;
   out.message = s.summary;
@@ -223,6 +402,48 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   }
   window_pub_.publish(m);
 
+  // Gradient arrows: the law's descent direction at every gradient_spacing-th cell the field reaches.
+  if (!lu.empty()) {
+    visualization_msgs::MarkerArray arr;
+    visualization_msgs::Marker clear;
+    clear.header = m.header;
+    clear.ns = "gradient";
+    clear.action = visualization_msgs::Marker::DELETEALL;
+    arr.markers.push_back(clear);
+    const int k = options_.gradient_spacing;
+    const double len = 0.7 * k * wi.resolution;
+    int id = 0;
+    for (int y = k / 2; y < wi.height; y += k)
+      for (int x = k / 2; x < wi.width; x += k) {
+        if (!(lu(x, y) > harmonic_nav::harmonic::kNegInf)) continue;
+        const Pose2D c = wi.cellCentre(harmonic_nav::Cell{x, y});
+        const harmonic_nav::steering::Vec2 d = window_->descentDirection({c.x, c.y});
+        if (!(d.norm() > 0.0)) continue;
+        visualization_msgs::Marker a;
+        a.header = m.header;
+        a.ns = "gradient";
+        a.id = id++;
+        a.type = visualization_msgs::Marker::ARROW;
+        a.action = visualization_msgs::Marker::ADD;
+        a.pose.orientation.w = 1.0;
+        geometry_msgs::Point p0, p1;
+        p0.x = c.x;
+        p0.y = c.y;
+        p1.x = c.x + len * d.x();
+        p1.y = c.y + len * d.y();
+        a.points = {p0, p1};
+        a.scale.x = 0.01;
+        a.scale.y = 0.025;
+        a.scale.z = 0.03;
+        a.color.r = 1.0f;
+        a.color.g = 0.55f;
+        a.color.b = 0.0f;
+        a.color.a = 0.9f;
+        arr.markers.push_back(a);
+      }
+    gradient_pub_.publish(arr);
+  }
+
   // The solver's state on /diagnostics (at the visualisation rate).
   const harmonic_nav::harmonic::SolveResult& r = window_->lastSolve();
   diagnostic_msgs::DiagnosticArray d;
@@ -246,6 +467,17 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   kv("window cells", std::to_string(wi.width) + " x " + std::to_string(wi.height));
   kv("sub-goal is the goal", window_->subGoalIsGoal() ? "true" : "false");
   kv("laser-hit cells", std::to_string(window_->hitCells()));
+  const nav::LocalWindowOptions& wo = window_->options();
+  kv("window size [m]", std::to_string(wo.size));
+  kv("steering law", harmonic_nav::steering::toString(wo.steering_law));
+  kv("approach", wo.approach ? "true" : "false");
+  kv("approach phase", harmonic_nav::steering::toString(phase_));
+  kv("bias", harmonic_nav::steering::toString(wo.bias));
+  kv("max_vel_x [m/s]", std::to_string(wo.limits.max_vel_x));
+  kv("task command goal", task_.active ? "true" : "false");
+  kv("laser-to-cmd latency median [ms]", std::to_string(latency_.median()));
+  kv("laser-to-cmd latency max [ms]", std::to_string(latency_.max()));
+  kv("laser-to-cmd samples", std::to_string(latency_.total));
   d.status.push_back(st);
   diag_pub_.publish(d);
 }

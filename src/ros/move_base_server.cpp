@@ -209,7 +209,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
   Pose2D goal;
   auto start_goal = [&](const geometry_msgs::PoseStamped& target) {
     if (!toGlobal(target, goal, error)) return false;
-    controller_->setGoal(goal);
+    controller_->beginGoal(goal, target);
     current_goal_pub_.publish(toRosStamped(goal, options_.global_frame, ros::Time::now()));
     ROS_INFO_STREAM("move_base: new goal (" << goal.x << ", " << goal.y << ", " << goal.yaw << ") in "
                                             << options_.global_frame);

@@ -3,45 +3,80 @@
 // hits entered as they arrive) as a GoalController of the MoveBaseServer. The solver runs in a
 // thread of its own, continuously and anytime (budget solve_budget_ms per call); the move_base
 // control loop (controller_frequency) asks for the steering command at the robot's pose.
+//
+// Steering (issue 7): `steering_law` (steepest | newton), `approach` (the goal's yaw is the
+// required approach heading, seed 000's strategy), `bias` (none | N ... NW | left | right), and
+// `~task_command` (std_msgs/String, "goto X,Y[,YAW_DEG] [DIRECTION] [SPEED]", parsed by
+// steering::parseTaskCommand) which starts a move_base goal of its own (goal id
+// "task_command_N") with that goal's approach / bias / speed; `~task_status` (std_msgs/String)
+// says "accepted: ..." or "rejected: <reason>".
+//
 // Publishes ~potential (nav_msgs/OccupancyGrid, rank scale 0..100 over the window's log u),
-// ~local_plan and ~global_plan (nav_msgs/Path) and ~window (visualization_msgs/Marker, the
-// outline) at visualization_rate, and the solver's state on /diagnostics (`<node>: harmonic
-// window`: status, iterations, residual, descent certificate, laser-hit cells) at the same rate.
+// ~local_plan and ~global_plan (nav_msgs/Path), ~window (visualization_msgs/Marker, the
+// outline) and ~gradient (visualization_msgs/MarkerArray, sub-sampled arrows of the descent
+// direction) at visualization_rate, and the window's state on /diagnostics (`<node>: harmonic
+// window`: solver status, iterations, residual, descent certificate, laser-hit cells, steering,
+// and the latency from a laser hit to the first cmd_vel computed on a field that contains it).
+// Run-time tunables: dynamic_reconfigure cfg/LocalPlanner.cfg on the private namespace.
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 
+#include <dynamic_reconfigure/server.h>
+#include <harmonic_nav/LocalPlannerConfig.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/navigation/local_window.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/ros/move_base_server.hpp"
 
 namespace harmonic_nav_ros {
 
 /// window_size, window_resolution, recentre_margin, xy_goal_tolerance, yaw_goal_tolerance,
 /// lookahead, progress_distance, progress_timeout, heading_gain, turn_in_place_angle,
-/// slowdown_distance, min_vel_theta, hit_lifetime, the kinematic limits (max_vel_x, max_vel_theta, acc_lim_*),
-/// solver_method, residual_tolerance; then validate().
+/// slowdown_distance, min_vel_theta, hit_lifetime, hit_radius, the kinematic limits (max_vel_x,
+/// max_vel_theta, acc_lim_*), solver_method, residual_tolerance, steering_law, newton_delta,
+/// approach, turning_radius, sensor_range, approach_clearance, cone_margin [rad],
+/// approach_retries, bias; then validate().
 void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::LocalWindowOptions& o);
 
 struct HarmonicControllerOptions {
   double solve_budget_ms = 5.0;      ///< [ms] per solver call in the solver thread, > 0
-  double visualization_rate = 2.0;   ///< [Hz] ~potential, ~local_plan, ~window; 0 = off
+  double visualization_rate = 2.0;   ///< [Hz] ~potential, ~local_plan, ~window, ~gradient; 0 = off
+  int gradient_spacing = 4;          ///< [cells] between the ~gradient arrows, >= 1
   bool use_scan = true;              ///< enter the laser's hits into the window
   std::string global_frame = "map";
   void validate() const;
 };
-/// solve_budget_ms, visualization_rate, use_scan, global_frame.
+/// solve_budget_ms, visualization_rate, gradient_spacing, use_scan, global_frame.
 void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o);
+
+/// Median and maximum of a sample window (for the latency figures).
+struct LatencyStats {
+  std::deque<double> samples;  ///< [ms], the last `capacity`
+  std::size_t capacity = 1000;
+  std::size_t total = 0;
+  void add(double ms) {
+    samples.push_back(ms);
+    ++total;
+    while (samples.size() > capacity) samples.pop_front();
+  }
+  double median() const;
+  double max() const;
+};
 
 class HarmonicController : public GoalController {
  public:
@@ -49,16 +84,26 @@ class HarmonicController : public GoalController {
   ~HarmonicController() override;
   std::string name() const override { return "harmonic local window"; }
   void setGoal(const harmonic_nav::Pose2D& goal) override;
+  void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& request) override;
   ControlStep update(const harmonic_nav::Pose2D& pose) override;
 
  private:
+  // What a task command changes for its own goal.
+  struct TaskOverrides {
+    bool active = false;
+    harmonic_nav::steering::TaskCommand command;
+  };
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
+  void onTaskCommand(const std_msgs::String::ConstPtr& msg);
+  void onReconfigure(harmonic_nav::LocalPlannerConfig& config, std::uint32_t level);
   void solverLoop();
   void publishVisualization(const harmonic_nav::Pose2D& pose);
+  // base_options_ with the running goal's task overrides (mutex_ held).
+  harmonic_nav::navigation::LocalWindowOptions goalOptions() const;
 
   ros::NodeHandle nh_, pnh_;
-  harmonic_nav::navigation::LocalWindowOptions window_options_;
+  harmonic_nav::navigation::LocalWindowOptions base_options_;  // parameters + reconfigure
   harmonic_nav::CSpaceOptions cspace_options_;
   HarmonicControllerOptions options_;
   tf2_ros::Buffer tf_;
@@ -67,11 +112,22 @@ class HarmonicController : public GoalController {
   std::unique_ptr<harmonic_nav::navigation::LocalWindow> window_;
   bool goal_pending_ = false;
   harmonic_nav::Pose2D goal_;
+  TaskOverrides task_, pending_task_;
+  ros::Time pending_task_stamp_;
+  std::uint32_t task_count_ = 0;
+  harmonic_nav::steering::ApproachPhase phase_ = harmonic_nav::steering::ApproachPhase::kNoBias;
+  // Latency from a laser hit that changed the window to the first command on a field with it.
+  bool hit_pending_ = false;
+  ros::Time hit_stamp_;
+  std::uint64_t hit_version_ = 0;
+  LatencyStats latency_;
   ros::WallTime start_, last_update_, last_viz_;
   std::atomic<bool> running_{true};
   std::thread solver_thread_;
-  ros::Subscriber map_sub_, scan_sub_;
-  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, diag_pub_;
+  ros::Subscriber map_sub_, scan_sub_, task_sub_;
+  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
+      task_status_pub_, action_goal_pub_;
+  dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig> reconfigure_;
 };
 
 }  // namespace harmonic_nav_ros

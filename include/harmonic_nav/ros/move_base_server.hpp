@@ -5,9 +5,9 @@
 // preemption by a new goal stop the base; a collision reported by the base aborts the goal.
 // The control loop's achieved rate, period jitter and work time go to /diagnostics.
 //
-// Today's only controller is StraightLineController, a TRIVIAL straight-line follower without
-// obstacle handling (harmonic_nav/core/control/straight_line.hpp). The potential-field local
-// planner plugs in here as another GoalController.
+// Controllers: StraightLineController, a TRIVIAL straight-line follower without obstacle
+// handling (harmonic_nav/core/control/straight_line.hpp), and the harmonic local planner's
+// HarmonicController (harmonic_nav/ros/local_planner_node.hpp).
 #pragma once
 
 #include <atomic>
@@ -46,6 +46,11 @@ class GoalController {
   virtual ~GoalController() = default;
   virtual std::string name() const = 0;
   virtual void setGoal(const harmonic_nav::Pose2D& goal) = 0;
+  /// Called by the server for each new goal with the request as it came (frame, stamp) and the
+  /// goal transformed into the global frame; the default calls setGoal(goal).
+  virtual void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/) {
+    setGoal(goal);
+  }
   virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
 };
 
