@@ -1,6 +1,6 @@
-// Replays every kept fuzz input of the map and scenario parsers -- the seed corpora
-// test/fuzz/corpus/<target>/ and the crash inputs test/fuzz/regressions/<target>/ of fuzz_map_yaml,
-// fuzz_image, fuzz_movingai_map and fuzz_scenarios -- through the same parse entry points the
+// Replays every kept fuzz input -- the seed corpora test/fuzz/corpus/<target>/ and the crash
+// inputs test/fuzz/regressions/<target>/ of fuzz_map_yaml, fuzz_image, fuzz_movingai_map,
+// fuzz_scenarios, fuzz_footprint and fuzz_task_command -- through the same entry points the
 // libFuzzer targets drive (test/fuzz/fuzz_targets.hpp). Each input must either parse or be refused with
 // InputError: no other exception, no broken invariant (and, under the sanitizer build, no
 // memory error).
@@ -27,6 +27,8 @@ const std::map<std::string, std::function<bool(const std::uint8_t*, std::size_t)
       {"fuzz_image", hn_fuzz::image},
       {"fuzz_movingai_map", hn_fuzz::movingAiMap},
       {"fuzz_scenarios", hn_fuzz::scenarios},
+      {"fuzz_footprint", hn_fuzz::footprint},
+      {"fuzz_task_command", hn_fuzz::taskCommand},
   };
   return m;
 }
@@ -38,6 +40,7 @@ std::vector<std::uint8_t> readBytes(const fs::path& p) {
 
 struct Replay {
   std::size_t files = 0, parsed = 0;
+  std::map<std::string, std::size_t> files_of, parsed_of;  ///< per target
 };
 
 Replay replayFolder(const std::string& kind) {
@@ -48,16 +51,17 @@ Replay replayFolder(const std::string& kind) {
     if (!target.is_directory()) continue;
     const std::string name = target.path().filename().string();
     const auto it = entryPoints().find(name);
-    // Other modules' fuzz targets (fuzz_footprint, ...) keep folders here too; they are
-    // replayed by their own tests.
+    EXPECT_NE(it, entryPoints().end()) << "no replay entry point for the fuzz folder " << target.path();
     if (it == entryPoints().end()) continue;
     for (const fs::directory_entry& f : fs::directory_iterator(target.path())) {
       if (!f.is_regular_file()) continue;
       const std::vector<std::uint8_t> bytes = readBytes(f.path());
       ++r.files;
+      ++r.files_of[name];
       bool ok = false;
       EXPECT_NO_THROW(ok = it->second(bytes.data(), bytes.size())) << f.path();
       r.parsed += ok;
+      r.parsed_of[name] += ok;
     }
   }
   return r;
@@ -66,10 +70,16 @@ Replay replayFolder(const std::string& kind) {
 }  // namespace
 
 TEST(FuzzRegressions, SeedCorporaParseOrRaiseInputError) {
-  const Replay r = replayFolder("corpus");
+  Replay r = replayFolder("corpus");
   // The seed corpora exist for every target and mostly hold valid files.
   EXPECT_GE(r.files, 20u);
   EXPECT_GE(r.parsed, r.files / 2) << r.parsed << " of " << r.files << " seeds parsed";
+  // Every target has seeds, and at least one of them is accepted (else the fuzzer starts from
+  // nothing that reaches past the parser).
+  for (const auto& [name, fn] : entryPoints()) {
+    EXPECT_GE(r.files_of[name], 1u) << name << " has no seed corpus";
+    EXPECT_GE(r.parsed_of[name], 1u) << name << ": no seed parses";
+  }
 }
 
 TEST(FuzzRegressions, KeptCrashInputsParseOrRaiseInputError) {

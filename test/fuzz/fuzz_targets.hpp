@@ -4,13 +4,17 @@
 // invariant reported as std::logic_error, a sanitizer report) is a bug.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
 
+#include "harmonic_nav/core/collision/collision.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
 
 namespace hn_fuzz {
 
@@ -91,6 +95,55 @@ inline bool scenarios(const std::uint8_t* data, std::size_t size) {
     }
   }
   return any;
+}
+
+/// ROS footprint strings (collision/shapes.hpp footprintFromString; refusals are
+/// std::invalid_argument) and the collision queries on what parses: a parsed footprint must be a
+/// valid convex polygon whose distance, penetration and intersection answers agree.
+inline bool footprint(const std::uint8_t* data, std::size_t size) {
+  using namespace harmonic_nav;
+  using namespace harmonic_nav::collision;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  Shape s;
+  try {
+    s = footprintFromString(text);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  const ConvexPolygon poly(s.core());  // stored CCW and convex: must re-validate
+  check(poly.area() > 0.0, "parsed footprint has no area");
+  // Queries against a unit box placed from the input's length, far and near.
+  const Shape box = Shape::box(1.0, 1.0);
+  double scale = 0.0;
+  for (const Vec2& v : s.core()) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  if (!std::isfinite(scale) || scale > 1e6) return true;  // huge coordinates: precision is moot
+  for (double dx : {0.0, 0.3 * scale, 3.0 * scale + 2.0}) {
+    const PlacedShape a(s, Pose2D{0.0, 0.0, 0.1 * static_cast<double>(size % 7)});
+    const PlacedShape b(box, Pose2D{dx, 0.0, 0.0});
+    const Separation d = distance(a, b);
+    check(d.distance >= 0.0, "negative or NaN separation distance");
+    const Penetration p = penetration(a, b);
+    check((p.status == CollisionStatus::kIntersecting) == (d.status == CollisionStatus::kIntersecting),
+          "penetration and distance disagree on intersection");
+    check(p.status != CollisionStatus::kIntersecting || p.depth >= 0.0, "negative or NaN penetration depth");
+    (void)intersect(a, b, Algorithm::kGJK);
+    (void)intersect(a, b, Algorithm::kMPR);
+  }
+  return true;
+}
+
+/// The task-command parser (steering/approach.hpp): accepts, with a finite destination and a
+/// speed >= 0, or refuses with InputError.
+inline bool taskCommand(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const harmonic_nav::steering::TaskCommand c = harmonic_nav::steering::parseTaskCommand(text);
+    check(std::isfinite(c.destination.x) && std::isfinite(c.destination.y), "non-finite destination");
+    check(c.speed >= 0.0, "negative or NaN speed");
+    return true;
+  } catch (const harmonic_nav::InputError&) {
+    return false;
+  }
 }
 
 }  // namespace hn_fuzz
