@@ -93,6 +93,7 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
   readParam(nh, "visualization_rate", o.visualization_rate);
   readParam(nh, "gradient_spacing", o.gradient_spacing);
   readParam(nh, "use_scan", o.use_scan);
+  readParam(nh, "use_global_plan", o.use_global_plan);
   readParam(nh, "global_frame", o.global_frame);
   o.validate();
 }
@@ -114,6 +115,7 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
   task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
+  if (options_.use_global_plan) plan_sub_ = nh_.subscribe("global_planner/plan", 1, &HarmonicController::onGlobalPlan, this);
   // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
   // defaults never apply.
   harmonic_nav::LocalPlannerConfig c;
@@ -187,6 +189,16 @@ void HarmonicController::onReconfigure(harmonic_nav::LocalPlannerConfig& config,
     config.steering_law = harmonic_nav::steering::toString(base_options_.steering_law);
     config.approach = base_options_.approach;
   }
+}
+
+void HarmonicController::onGlobalPlan(const nav_msgs::Path::ConstPtr& msg) {
+  std::vector<Pose2D> pts;
+  for (const auto& p : msg->poses) pts.push_back(fromRos(p.pose));
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Only a plan made for the current goal (the planner plans on move_base/current_goal).
+  if (msg->header.frame_id != options_.global_frame || msg->header.stamp < goal_started_) return;
+  plan_ = std::move(pts);
+  plan_new_ = true;
 }
 
 void HarmonicController::onTaskCommand(const std_msgs::String::ConstPtr& msg) {
@@ -295,6 +307,8 @@ void HarmonicController::setGoal(const Pose2D& goal) {
   goal_ = goal;
   goal_pending_ = true;
   hit_pending_ = false;
+  plan_new_ = false;
+  goal_started_ = ros::Time::now();
   if (window_) window_->cancel();
 }
 
@@ -308,6 +322,8 @@ void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::Pose
   goal_ = goal;
   goal_pending_ = true;
   hit_pending_ = false;
+  plan_new_ = false;
+  goal_started_ = ros::Time::now();
   if (window_) window_->cancel();
 }
 
@@ -338,6 +354,14 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
         for (const auto& c : window_->globalPath()) pts.push_back(window_->globalInfo().cellCentre(c));
         return toRos(pts, options_.global_frame, ros::Time::now());
       }());
+    }
+    if (plan_new_ && window_->hasGoal()) {
+      plan_new_ = false;
+      std::string why;
+      if (window_->setGlobalPath(plan_, pose, why))
+        ROS_INFO_STREAM("local_planner: following global_planner/plan (" << plan_.size() << " poses)");
+      else
+        ROS_WARN_STREAM("local_planner: global_planner/plan not used (" << why << "); the window's own Dijkstra path stays");
     }
     s = window_->step(pose, t, dt);
     phase_ = s.approach_phase;
@@ -475,6 +499,7 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   kv("bias", harmonic_nav::steering::toString(wo.bias));
   kv("max_vel_x [m/s]", std::to_string(wo.limits.max_vel_x));
   kv("task command goal", task_.active ? "true" : "false");
+  kv("global path source", window_->externalPath() ? "global_planner/plan" : "own Dijkstra");
   kv("laser-to-cmd latency median [ms]", std::to_string(latency_.median()));
   kv("laser-to-cmd latency max [ms]", std::to_string(latency_.max()));
   kv("laser-to-cmd samples", std::to_string(latency_.total));

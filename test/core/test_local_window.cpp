@@ -14,6 +14,7 @@
 
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/navigation/local_window.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
 
@@ -493,4 +494,61 @@ TEST(LocalWindowSteering, ApproachAndBiasExcludeEachOther) {
   o.bias = steering::Preposition::kNone;
   o.turning_radius = 0.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+TEST(LocalWindowGlobalPath, AnExternalPlanIsFollowedUntilHitsBlockIt) {
+  // The global_planner node's plan (here the core GlobalPlanner with the path transform, which
+  // keeps off the walls, unlike the window's own Dijkstra) replaces the window's path.
+  const CSpace plan = cspaceOf(0.15, 0.05);
+  const Pose2D start{0.5, 0.5, 0.0}, goal{1.0, 2.4, harmonic::kPi / 2};
+  navigation::GlobalPlannerOptions go;
+  go.method = navigation::GlobalMethod::kPathTransform;
+  navigation::GlobalPlanner gp(plan, go);
+  const navigation::GlobalPlanResult r = gp.plan(start, goal);
+  ASSERT_TRUE(r.found()) << r.summary();
+  LocalWindowOptions o = unicycleOptions();
+  LocalWindow w(plan, o);
+  ASSERT_EQ(w.setGoal(goal, start, 0.0).status, NavStatus::kRunning);
+  const std::vector<Cell> own = w.globalPath();
+  std::string why;
+  // Refused: ends elsewhere, has a gap, starts far from the robot.
+  std::vector<Pose2D> bad(r.poses.begin(), r.poses.end() - 10);
+  EXPECT_FALSE(w.setGlobalPath(bad, start, why));
+  EXPECT_NE(why.find("from the goal"), std::string::npos) << why;
+  bad = r.poses;
+  bad.erase(bad.begin() + 5, bad.begin() + 8);
+  EXPECT_FALSE(w.setGlobalPath(bad, start, why));
+  EXPECT_NE(why.find("8-connected"), std::string::npos) << why;
+  EXPECT_FALSE(w.setGlobalPath(r.poses, Pose2D{2.0, 0.5, 0.0}, why));
+  EXPECT_NE(why.find("from the robot"), std::string::npos) << why;
+  EXPECT_FALSE(w.externalPath());
+  EXPECT_EQ(w.globalPath(), own);
+  // Accepted: the window follows the plan's cells.
+  ASSERT_TRUE(w.setGlobalPath(r.poses, start, why)) << why;
+  EXPECT_TRUE(w.externalPath());
+  EXPECT_EQ(w.globalPath(), r.plan.cells);
+  EXPECT_NE(w.globalPath(), own);
+  // Drive; laser hits on the plan make the window replan with its own Dijkstra.
+  Pose2D pose = start;
+  sim::Twist2D vel;
+  const double dt = 0.05;
+  NavStep s;
+  bool blocked = false;
+  for (int k = 0; k < 2400; ++k) {
+    if (k == 20) {
+      const Pose2D& p = gp.cspace().cls.info().cellCentre(r.plan.cells[r.plan.cells.size() / 2]);
+      EXPECT_GT(w.addHits({p}, k * dt), 0u);
+      blocked = true;
+    }
+    w.solve({0, 20.0});
+    s = w.step(pose, k * dt, dt);
+    if (blocked) {
+      EXPECT_FALSE(w.externalPath());
+    }
+    if (s.status == NavStatus::kReached) break;
+    ASSERT_TRUE(s.status == NavStatus::kRunning || s.status == NavStatus::kWaiting) << s.summary;
+    vel = sim::limitTwist(s.cmd, vel, o.limits, dt);
+    pose = sim::integrate(pose, vel, dt);
+  }
+  EXPECT_EQ(s.status, NavStatus::kReached) << s.summary;
 }

@@ -58,10 +58,13 @@ struct HarmonicControllerOptions {
   double visualization_rate = 2.0;   ///< [Hz] ~potential, ~local_plan, ~window, ~gradient; 0 = off
   int gradient_spacing = 4;          ///< [cells] between the ~gradient arrows, >= 1
   bool use_scan = true;              ///< enter the laser's hits into the window
+  /// Follow global_planner/plan (when one for the current goal arrives and is valid) instead of
+  /// the window's own Dijkstra path; the window replans itself when laser hits block it.
+  bool use_global_plan = false;
   std::string global_frame = "map";
   void validate() const;
 };
-/// solve_budget_ms, visualization_rate, gradient_spacing, use_scan, global_frame.
+/// solve_budget_ms, visualization_rate, gradient_spacing, use_scan, use_global_plan, global_frame.
 void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o);
 
 /// Median and maximum of a sample window (for the latency figures).
@@ -96,6 +99,7 @@ class HarmonicController : public GoalController {
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
   void onTaskCommand(const std_msgs::String::ConstPtr& msg);
+  void onGlobalPlan(const nav_msgs::Path::ConstPtr& msg);
   void onReconfigure(harmonic_nav::LocalPlannerConfig& config, std::uint32_t level);
   void solverLoop();
   void publishVisualization(const harmonic_nav::Pose2D& pose);
@@ -124,7 +128,11 @@ class HarmonicController : public GoalController {
   ros::WallTime start_, last_update_, last_viz_;
   std::atomic<bool> running_{true};
   std::thread solver_thread_;
-  ros::Subscriber map_sub_, scan_sub_, task_sub_;
+  // global_planner/plan (use_global_plan): the latest, and whether it still has to be offered.
+  std::vector<harmonic_nav::Pose2D> plan_;
+  bool plan_new_ = false;
+  ros::Time goal_started_;
+  ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
       task_status_pub_, action_goal_pub_;
   dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig> reconfigure_;

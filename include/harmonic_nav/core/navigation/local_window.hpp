@@ -246,6 +246,51 @@ class LocalWindow {
     has_goal_ = false;
     last_cmd_ = sim::Twist2D{};
   }
+
+  /// A global path from elsewhere (e.g. the global_planner node's ~plan; map-frame points,
+  /// robot to goal) to follow instead of the window's own Dijkstra path. Accepted when it
+  /// starts within `start_tolerance` [m] of the robot, ends within xy_goal_tolerance of the
+  /// goal, its points are cells of the global map chained 8-connected (repeats dropped), and
+  /// every cell is free in the C-space with the laser hits (cells within the C-space radius of
+  /// the robot excepted: it may stand in a margin). Else false with the reason in `why`, and
+  /// the current path stays. When hits block it later, the window replans with its own
+  /// Dijkstra (externalPath() becomes false).
+  bool setGlobalPath(const std::vector<Pose2D>& points, const Pose2D& robot, std::string& why,
+                     double start_tolerance = 0.3) {
+    auto fail = [&why](const std::string& m) {
+      why = m;
+      return false;
+    };
+    if (!has_goal_) return fail("no goal");
+    if (points.empty()) return fail("empty path");
+    const GridInfo& gi = cls_.info();
+    std::vector<Cell> cells;
+    for (const Pose2D& p : points) {
+      Cell c;
+      if (!gi.worldToCell(p.x, p.y, c)) return fail("a point is outside the map");
+      if (!cells.empty() && cells.back() == c) continue;
+      if (!cells.empty() && (std::abs(c.x - cells.back().x) > 1 || std::abs(c.y - cells.back().y) > 1))
+        return fail("not an 8-connected chain of map cells");
+      cells.push_back(c);
+    }
+    const Pose2D first = gi.cellCentre(cells.front()), last = gi.cellCentre(cells.back());
+    if (std::hypot(first.x - robot.x, first.y - robot.y) > start_tolerance)
+      return fail("starts " + std::to_string(std::hypot(first.x - robot.x, first.y - robot.y)) + " m from the robot");
+    if (std::hypot(last.x - goal_.x, last.y - goal_.y) > options_.xy_goal_tolerance)
+      return fail("ends " + std::to_string(std::hypot(last.x - goal_.x, last.y - goal_.y)) + " m from the goal");
+    for (const Cell& c : cells) {
+      const Pose2D w = gi.cellCentre(c);
+      if (globalBlocked(c) && std::hypot(w.x - robot.x, w.y - robot.y) > grow_ + gi.resolution)
+        return fail("crosses a blocked cell at (" + std::to_string(w.x) + ", " + std::to_string(w.y) + ")");
+    }
+    setPath(cells);
+    external_path_ = true;
+    waiting_for_hits_ = false;
+    best_remaining_ = std::min(best_remaining_, remainingAlongPath(robot));
+    return true;
+  }
+  /// Whether the path followed came from setGlobalPath (false: the window's own Dijkstra).
+  bool externalPath() const { return external_path_; }
   bool hasGoal() const { return has_goal_; }
   const Pose2D& goal() const { return goal_; }
 
@@ -598,13 +643,18 @@ class LocalWindow {
                   (hitCells() ? " (with " + std::to_string(hitCells()) + " laser-hit cells)" : "") + ": " + p.summary;
       return false;
     }
-    path_ = p.cells;
+    setPath(p.cells);
+    external_path_ = false;
+    return true;
+  }
+
+  void setPath(const std::vector<Cell>& cells) {
+    path_ = cells;
     cum_.assign(path_.size(), 0.0);
     for (std::size_t i = path_.size() - 1; i-- > 0;)
-      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * gi.resolution;
+      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * cls_.info().resolution;
     path_index_ = 0;
     path_dirty_ = false;
-    return true;
   }
 
   double remainingAlongPath(const Pose2D& robot) {
@@ -863,7 +913,7 @@ class LocalWindow {
   bool waiting_for_hits_ = false;
   std::string wait_reason_;
   Pose2D goal_;
-  bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true;
+  bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true, external_path_ = false;
   std::vector<Cell> path_;
   std::vector<double> cum_;
   std::size_t path_index_ = 0;
