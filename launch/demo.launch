@@ -2,7 +2,7 @@
      local_planner (the move_base action server with the harmonic local window), and rviz
      unless rviz:=false. Usage:
        scripts/run roslaunch harmonic_nav demo.launch [map:=/path/map.yaml] [rviz:=false]
-         [x:=1.0 y:=0.7 yaw:=0.0] [obstacles:=0] [obstacle_seed:=1] -->
+         [x:=0.5 y:=0.5 yaw:=0.0] [obstacles:=0] [obstacle_seed:=1] [respawn_sim:=false] -->
 <launch>
   <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
   <arg name="rviz" default="true"/>
@@ -11,6 +11,7 @@
   <arg name="yaw" default="0.0"/>
   <arg name="obstacles" default="0"/>
   <arg name="obstacle_seed" default="1"/>
+  <arg name="respawn_sim" default="false"/>
 
   <include file="$(find harmonic_nav)/launch/sim.launch">
     <arg name="map" value="$(arg map)"/>
@@ -21,6 +22,7 @@
     <arg name="obstacles" value="$(arg obstacles)"/>
     <arg name="obstacle_seed" value="$(arg obstacle_seed)"/>
     <arg name="move_base" value="false"/>
+    <arg name="respawn_sim" value="$(arg respawn_sim)"/>
   </include>
 
   <node pkg="harmonic_nav" type="global_planner" name="global_planner" output="screen">

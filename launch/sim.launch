@@ -1,7 +1,7 @@
 <!-- Map server + simulated base (+ rviz). Usage:
        scripts/run roslaunch harmonic_nav sim.launch [map:=/path/map.yaml] [rviz:=false]
          [x:=1.0 y:=0.7 yaw:=0.0] [drift:=true] [second_robot:=true] [obstacles:=3]
-         [move_base:=true] -->
+         [move_base:=true] [respawn_sim:=true] -->
 <launch>
   <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
   <arg name="rviz" default="true"/>
@@ -18,12 +18,14 @@
   <!-- The move_base action server with the TRIVIAL straight-line follower (no obstacle
        avoidance; a stand-in until the potential-field planners are wired in). -->
   <arg name="move_base" default="false"/>
+  <!-- Restart sim_base when it dies (the robot starts again at x, y, yaw). -->
+  <arg name="respawn_sim" default="false"/>
 
   <node pkg="harmonic_nav" type="map_server" name="map_server" args="$(arg map)">
     <param name="frame_id" value="map"/>
   </node>
 
-  <node pkg="harmonic_nav" type="sim_base" name="sim_base" output="screen">
+  <node pkg="harmonic_nav" type="sim_base" name="sim_base" output="screen" respawn="$(arg respawn_sim)">
     <rosparam file="$(find harmonic_nav)/launch/sim_base.yaml" command="load"/>
     <rosparam if="$(arg drift)" file="$(find harmonic_nav)/launch/sim_drift.yaml" command="load"/>
     <param name="initial_pose_x" value="$(arg x)"/>

@@ -21,3 +21,8 @@ drift:
   linear_scale_error: 0.0
   angular_bias: 0.0
 relocalization_period: 0.0
+# Moving obstacles wait when they would come within robot_gap of the robot; after patience
+# seconds of waiting they turn away on a new (seeded) heading (ObstacleMotionOptions).
+obstacle_motion:
+  patience: 2.0
+  robot_gap: 0.05

@@ -44,17 +44,10 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   readParam(pnh_, "initial_pose_a", n.initial_pose.yaw);
   readParam(pnh_, "obstacle_marker_rate", n.obstacle_marker_rate);
   n.validate();
-  {
-    const ros::NodeHandle r(pnh_, "random_obstacles");
-    readParam(r, "count", random_obstacles_.count);
-    readParam(r, "radius", random_obstacles_.radius);
-    readParam(r, "speed", random_obstacles_.speed);
-    readParam(r, "clearance", random_obstacles_.clearance);
-    readParam(r, "seed", random_obstacles_.seed);
-    random_obstacles_.validate();
-  }
+  readObstacleParams();
   SimBaseOptions o;
   readParams(pnh_, o);
+  o.obstacle_motion = obstacle_motion_;
   sim_ = std::make_unique<SimBase>(o, n.initial_pose);
 
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
@@ -62,6 +55,7 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 5);
   collision_pub_ = nh_.advertise<std_msgs::Bool>("collision", 1, true);
   footprint_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("footprint", 1, true);
+  footprint_marker_pub_ = pnh_.advertise<visualization_msgs::Marker>("footprint_marker", 1, true);
   obstacles_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacles", 1, true);
   map_sub_ = nh_.subscribe("map", 1, &SimBaseNode::onMap, this);
   cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this, ros::TransportHints().tcpNoDelay());
@@ -86,10 +80,40 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   reloc_srv_ = pnh_.advertiseService("relocalize", &SimBaseNode::onRelocalize, this);
   add_srv_ = pnh_.advertiseService("add_obstacle", &SimBaseNode::onAddObstacle, this);
   remove_srv_ = pnh_.advertiseService("remove_obstacle", &SimBaseNode::onRemoveObstacle, this);
+  reset_random_srv_ = pnh_.advertiseService("reset_random_obstacles", &SimBaseNode::onResetRandomObstacles, this);
 
   static_tf_.sendTransform(
       toRosTransformStamped(o.laser_pose, frame(n.base_frame), frame(n.laser_frame), ros::Time::now()));
-  footprint_pub_.publish(toRos(o.footprint, frame(n.base_frame), ros::Time::now()));
+  const geometry_msgs::PolygonStamped fp = toRos(o.footprint, frame(n.base_frame), ros::Time::now());
+  footprint_pub_.publish(fp);
+  {
+    // rviz's Polygon display places a message once, where its frame was when it came; a
+    // frame-locked marker follows base_link.
+    visualization_msgs::Marker m;
+    m.header.frame_id = fp.header.frame_id;  // stamp 0: the latest transform
+    m.ns = "footprint";
+    m.type = visualization_msgs::Marker::LINE_STRIP;
+    m.action = visualization_msgs::Marker::ADD;
+    m.frame_locked = true;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = 0.02;
+    m.color.r = 0.0f;
+    m.color.g = 0.67f;
+    m.color.b = 1.0f;
+    m.color.a = 1.0f;
+    for (std::size_t k = 0; k <= fp.polygon.points.size() && !fp.polygon.points.empty(); ++k) {
+      geometry_msgs::Point q;
+      q.x = fp.polygon.points[k % fp.polygon.points.size()].x;
+      q.y = fp.polygon.points[k % fp.polygon.points.size()].y;
+      m.points.push_back(q);
+    }
+    // and the heading: a line from the centre to the front
+    geometry_msgs::Point c, f;
+    f.x = o.footprint.circumscribedRadius();
+    m.points.push_back(f);
+    m.points.push_back(c);
+    footprint_marker_pub_.publish(m);
+  }
   publishCollision(false);
   step_timer_ = nh_.createTimer(ros::Duration(1.0 / n.rate), &SimBaseNode::onStep, this);
   if (n.scan_rate > 0.0) scan_timer_ = nh_.createTimer(ros::Duration(1.0 / n.scan_rate), &SimBaseNode::onScan, this);
@@ -97,6 +121,54 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
                                << n.initial_pose.y << ", " << n.initial_pose.yaw << "), footprint "
                                << (o.footprint.isPolygon() ? "polygon" : "disc r=" + std::to_string(o.footprint.radius))
                                << ", waiting for a map on " << map_sub_.getTopic());
+}
+
+void SimBaseNode::readObstacleParams() {
+  harmonic_nav::sim::RandomObstacleOptions r;
+  {
+    const ros::NodeHandle p(pnh_, "random_obstacles");
+    readParam(p, "count", r.count);
+    readParam(p, "radius", r.radius);
+    readParam(p, "speed", r.speed);
+    readParam(p, "clearance", r.clearance);
+    readParam(p, "seed", r.seed);
+    r.validate();
+  }
+  harmonic_nav::sim::ObstacleMotionOptions m;
+  m.seed = r.seed;  // unless obstacle_motion/seed says otherwise
+  {
+    const ros::NodeHandle p(pnh_, "obstacle_motion");
+    readParam(p, "patience", m.patience);
+    readParam(p, "robot_gap", m.robot_gap);
+    readParam(p, "seed", m.seed);
+    m.validate();
+  }
+  random_obstacles_ = r;
+  obstacle_motion_ = m;
+}
+
+bool SimBaseNode::onResetRandomObstacles(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  try {
+    readObstacleParams();
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    return true;
+  }
+  if (!sim_->hasMap()) {
+    res.success = false;
+    res.message = "no map yet";
+    return true;
+  }
+  random_placed_ = true;
+  const int placed = sim_->replaceRandomObstacles(random_obstacles_, obstacle_motion_);
+  res.success = placed == random_obstacles_.count;
+  res.message = std::to_string(placed) + " of " + std::to_string(random_obstacles_.count) +
+                " random obstacles placed (seed " + std::to_string(random_obstacles_.seed) + ", patience " +
+                std::to_string(obstacle_motion_.patience) + " s)";
+  ROS_INFO_STREAM("sim_base: " << res.message);
+  publishObstacles(ros::Time::now());
+  return true;
 }
 
 std::string SimBaseNode::frame(const std::string& name) const {

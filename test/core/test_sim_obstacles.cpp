@@ -139,6 +139,43 @@ TEST(ObstacleLayer, MovesAtItsVelocityAndBouncesOffWalls) {
   EXPECT_LT(min_x - 0.15, 0.05 + 0.02);  // and the west wall
 }
 
+TEST(ObstacleLayer, ADiagonalObstacleReflectsOffWallsAndCoversTheRoom) {
+  SimBase base(SimBaseOptions(), Pose2D{0.3, 1.7, 0.0});
+  base.setMap(boxMap());
+  // Heading south-east towards the south wall (inner face y = 0.05).
+  ASSERT_EQ(base.addObstacle(disc("billiard", 1.0, 0.6, 0.15, 0.3, -0.2)), ObstacleStatus::kAdded);
+  base.step(0.0);
+  bool reflected_south = false;
+  double min_x = 10, max_x = -10, min_y = 10, max_y = -10;
+  for (int i = 1; i <= 4000; ++i) {
+    const Twist2D before = base.obstacles()[0].velocity;
+    base.step(i * 0.01);
+    const MovingObstacle& o = base.obstacles()[0];
+    if (o.velocity.vx != before.vx || o.velocity.vy != before.vy) {
+      // Only the component into the wall flips, or both in a corner; the speed stays.
+      EXPECT_NEAR(std::abs(o.velocity.vx), 0.3, 1e-12);
+      EXPECT_NEAR(std::abs(o.velocity.vy), 0.2, 1e-12);
+      if (!reflected_south) {
+        EXPECT_EQ(o.velocity.vx, before.vx);  // the first wall met is the south wall
+        EXPECT_EQ(o.velocity.vy, -before.vy);
+        EXPECT_LT(o.pose.y - 0.15, 0.05 + 0.02);
+        reflected_south = true;
+      }
+    }
+    ASSERT_FALSE(checkCollision(boxMap(), o.shape, o.pose).collides());
+    min_x = std::min(min_x, o.pose.x);
+    max_x = std::max(max_x, o.pose.x);
+    min_y = std::min(min_y, o.pose.y);
+    max_y = std::max(max_y, o.pose.y);
+  }
+  EXPECT_TRUE(reflected_south);
+  // 40 s at 0.36 m/s: it reached all four walls (reversing instead would keep it on one line).
+  EXPECT_LT(min_x - 0.15, 0.05 + 0.02);
+  EXPECT_GT(max_x + 0.15, 2.95 - 0.02);
+  EXPECT_LT(min_y - 0.15, 0.05 + 0.02);
+  EXPECT_GT(max_y + 0.15, 1.95 - 0.02);
+}
+
 TEST(ObstacleLayer, AnObstacleWaitsRatherThanRunIntoTheRobot) {
   SimBaseOptions so;
   so.footprint.radius = 0.2;

@@ -4,10 +4,13 @@
 //        initialpose (geometry_msgs/PoseWithCovarianceStamped, rviz's 2D Pose Estimate)
 //   out: odom (nav_msgs/Odometry), tf odom -> base_link and map -> odom, static tf
 //        base_link -> laser, scan (sensor_msgs/LaserScan), collision (std_msgs/Bool, latched),
-//        ~ground_truth (nav_msgs/Odometry in the map frame), ~footprint (PolygonStamped)
+//        ~ground_truth (nav_msgs/Odometry in the map frame), ~footprint (PolygonStamped),
+//        ~footprint_marker (visualization_msgs/Marker, frame-locked outline for rviz)
 //        ~obstacles (visualization_msgs/MarkerArray, the moving obstacles)
 //   services: ~clear_collision, ~relocalize (std_srvs/Trigger), ~add_obstacle
-//        (harmonic_nav/AddObstacle), ~remove_obstacle (harmonic_nav/RemoveObstacle)
+//        (harmonic_nav/AddObstacle), ~remove_obstacle (harmonic_nav/RemoveObstacle),
+//        ~reset_random_obstacles (std_srvs/Trigger: re-reads ~random_obstacles/* and
+//        ~obstacle_motion/* and scatters the random obstacles anew)
 // All names are relative, so a second robot runs the same node in another namespace (with
 // ~tf_prefix set and `map` remapped to the shared /map). With ~peers (a list of other
 // sim_base nodes, e.g. [/robot2/sim_base]) each peer's footprint, at its ground-truth pose, is an
@@ -64,6 +67,10 @@ class SimBaseNode {
   bool onRelocalize(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res);
   bool onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req, harmonic_nav::RemoveObstacle::Response& res);
+  bool onResetRandomObstacles(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  /// ~random_obstacles/{count,radius,speed,clearance,seed}, ~obstacle_motion/{patience,robot_gap,seed}
+  /// (seed defaults to the random obstacles' seed); throws std::invalid_argument naming a bad one.
+  void readObstacleParams();
   void publishObstacles(const ros::Time& stamp);
   struct Peer {
     std::string prefix;                          ///< the peer node's name, e.g. /robot2/sim_base
@@ -83,9 +90,11 @@ class SimBaseNode {
   SimBaseNodeOptions node_options_;
   std::unique_ptr<harmonic_nav::sim::SimBase> sim_;
   ros::Subscriber map_sub_, cmd_sub_, pose_sub_;
-  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_, obstacles_pub_;
-  ros::ServiceServer clear_srv_, reloc_srv_, add_srv_, remove_srv_;
+  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_, footprint_marker_pub_,
+      obstacles_pub_;
+  ros::ServiceServer clear_srv_, reloc_srv_, add_srv_, remove_srv_, reset_random_srv_;
   harmonic_nav::sim::RandomObstacleOptions random_obstacles_;
+  harmonic_nav::sim::ObstacleMotionOptions obstacle_motion_;
   bool random_placed_ = false;
   std::size_t markers_shown_ = 0;
   ros::Time last_markers_;

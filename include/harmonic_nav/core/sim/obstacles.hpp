@@ -1,6 +1,7 @@
 // Moving obstacles of the simulator: convex shapes (discs or polygons) that move at a constant
-// velocity and bounce off the map's walls, added and removed at run time or scattered at random
-// with a seed. They are painted into a copy of the map at grid resolution (every cell their
+// velocity and bounce off the map's walls as billiard balls do, added and removed at run time or
+// scattered at random with a seed. They are painted into a copy of the map at grid resolution
+// (every cell their
 // shape overlaps becomes occupied), so that the laser sees them and the robot collides with
 // them exactly as with walls. An obstacle never moves into the robot: it waits while its next
 // pose would overlap the robot's footprint (grown by ObstacleMotionOptions::robot_gap), so that
@@ -182,7 +183,7 @@ class ObstacleLayer {
   }
 
   /// Moves every obstacle by its velocity over `dt`. One that would overlap a static obstacle
-  /// or leave the map bounces (its velocity reverses) and stays; one that would come too close
+  /// or leave the map bounces (reflect(): the velocity component into the wall flips) and stays; one that would come too close
   /// to the robot (see ObstacleMotionOptions) waits, and after `patience` seconds of waiting
   /// turns away (turnAway()). Returns true when any obstacle moved.
   bool step(double dt, const Footprint& robot, const Pose2D& robot_pose) {
@@ -192,9 +193,7 @@ class ObstacleLayer {
       if (o.velocity.vx == 0.0 && o.velocity.vy == 0.0 && o.velocity.wz == 0.0) continue;
       const Pose2D next = advance(o, dt);
       if (!freeOfStatic(o.shape, next)) {
-        o.velocity.vx = -o.velocity.vx;
-        o.velocity.vy = -o.velocity.vy;
-        o.velocity.wz = -o.velocity.wz;
+        reflect(o, dt);
         continue;
       }
       if (tooClose(o.shape, next, robot, robot_pose)) {
@@ -211,6 +210,22 @@ class ObstacleLayer {
   }
 
  private:
+  // Off a wall like a billiard ball off a cushion (walls of a grid are axis-aligned): the first
+  // of "flip vx", "flip vy" whose next pose is free, else the whole velocity reverses. (Reversing
+  // always would send an obstacle back and forth along one segment for ever.)
+  void reflect(MovingObstacle& o, double dt) const {
+    o.velocity.wz = -o.velocity.wz;
+    for (int axis = 0; axis < 2; ++axis) {
+      MovingObstacle t = o;
+      (axis == 0 ? t.velocity.vx : t.velocity.vy) *= -1.0;
+      if ((axis == 0 ? o.velocity.vx : o.velocity.vy) != 0.0 && freeOfStatic(t.shape, advance(t, dt))) {
+        o.velocity = t.velocity;
+        return;
+      }
+    }
+    o.velocity.vx = -o.velocity.vx;
+    o.velocity.vy = -o.velocity.vy;
+  }
   static Pose2D advance(const MovingObstacle& o, double dt) {
     return Pose2D{o.pose.x + o.velocity.vx * dt, o.pose.y + o.velocity.vy * dt,
                   wrapAngle(o.pose.yaw + o.velocity.wz * dt)};

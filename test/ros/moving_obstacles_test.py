@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""rostest: seeded random moving obstacles on lse_arena, a fixed round trip per seed, no collision."""
+import math
+import os
+import sys
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sim_helpers import set_yaw  # noqa: E402
+
+# The first seed is the launch file's (obstacle_seed:=2, the obstacles sim_base placed at its
+# start: the case whose obstacle used to park beside the robot for ever, docs/ros.md); before
+# each later one sim_base scatters them anew around the robot's pose.
+SEEDS = [2, 1, 3, 4]
+# A fixed series of goals, one per seed, back and forth along the south of lse_arena (the open
+# part below the middle wall; about 3 m each).
+GOALS = [(3.4, 0.6, 0.0), (0.5, 0.5, math.pi), (3.4, 0.6, 0.0), (0.5, 0.5, math.pi)]
+ROBOT_RADIUS, OBSTACLE_RADIUS = 0.15, 0.1  # launch/sim_base.yaml, launch/sim.launch
+GOAL_TIMEOUT = 30.0
+
+
+class MovingObstaclesTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('moving_obstacles_test')
+        cls.truth = None
+        cls.obstacles = []       # (x, y) centres of the last marker message
+        cls.collision_seen = False
+        cls.closest = float('inf')  # robot-to-obstacle surface distance [m]
+        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
+        rospy.Subscriber('/sim_base/obstacles', MarkerArray, cls.on_obstacles)
+        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
+        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
+        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
+        rospy.wait_for_service('/sim_base/reset_random_obstacles', timeout=20)
+        rospy.sleep(1.0)  # the planners have the map
+
+    @classmethod
+    def on_truth(cls, msg):
+        cls.truth = msg
+        p = msg.pose.pose.position
+        for ox, oy in cls.obstacles:
+            cls.closest = min(cls.closest, math.hypot(p.x - ox, p.y - oy) - ROBOT_RADIUS - OBSTACLE_RADIUS)
+
+    @classmethod
+    def on_obstacles(cls, msg):
+        cls.obstacles = [(m.pose.position.x, m.pose.position.y) for m in msg.markers
+                         if m.action == m.ADD and m.ns == 'obstacles']
+
+    @classmethod
+    def on_collision(cls, msg):
+        cls.collision_seen = cls.collision_seen or msg.data
+
+    def test_goals_among_moving_obstacles(self):
+        reset = rospy.ServiceProxy('/sim_base/reset_random_obstacles', Trigger)
+        t_all = time.time()
+        rows = []
+        for k, seed in enumerate(SEEDS):
+            if k > 0:
+                rospy.set_param('/sim_base/random_obstacles/seed', seed)
+                res = reset()
+                self.assertTrue(res.success, res.message)
+                rospy.sleep(0.3)  # the new markers
+            x, y, yaw = GOALS[k]
+            type(self).closest = float('inf')
+            g = MoveBaseGoal()
+            g.target_pose.header.frame_id = 'map'
+            g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+            set_yaw(g.target_pose.pose.orientation, yaw)
+            t0 = time.time()
+            self.client.send_goal(g)
+            finished = self.client.wait_for_result(rospy.Duration(GOAL_TIMEOUT))
+            if not finished:
+                self.client.cancel_goal()
+                self.client.wait_for_result(rospy.Duration(5))
+            state, text = self.client.get_state(), self.client.get_goal_status_text()
+            rows.append((seed, x, y, state, time.time() - t0, type(self).closest, text))
+            rospy.loginfo('seed %d goal (%.1f, %.1f): state %d in %.1f s, closest obstacle %.3f m %s', *rows[-1])
+            self.assertTrue(finished, 'seed %d: no result for (%.1f, %.1f) in %.0f s' % (seed, x, y, GOAL_TIMEOUT))
+            self.assertEqual(state, GoalStatus.SUCCEEDED, 'seed %d goal (%.1f, %.1f): %s' % (seed, x, y, text))
+            self.assertFalse(self.collision_seen, 'seed %d goal (%.1f, %.1f): sim_base reported a collision'
+                             % (seed, x, y))
+            self.assertGreater(type(self).closest, 0.0, 'seed %d: the robot overlapped an obstacle' % seed)
+        rospy.loginfo('%d goals among moving obstacles in %.1f s', len(rows), time.time() - t_all)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('harmonic_nav', 'moving_obstacles', MovingObstaclesTest, sys.argv)
