@@ -552,3 +552,54 @@ TEST(LocalWindowGlobalPath, AnExternalPlanIsFollowedUntilHitsBlockIt) {
   }
   EXPECT_EQ(s.status, NavStatus::kReached) << s.summary;
 }
+
+namespace {
+double trackLength(const std::vector<Pose2D>& t) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < t.size(); ++i) l += std::hypot(t[i].x - t[i - 1].x, t[i].y - t[i - 1].y);
+  return l;
+}
+}  // namespace
+
+TEST(LocalWindowSteering, ApproachInEightDirectionsReachesEveryGoalWithoutCollision) {
+  // The table of docs/steering.md "local planner": lse_arena's south room, (0.5, 0.6) ->
+  // (2.5, 0.75), each compass heading required. The room is 1 m of C-space across, so N and S
+  // (arriving across it) are where the strategy has no room; every goal is still reached.
+  const Pose2D start{0.5, 0.6, 0.0};
+  std::printf("| approach | plain err [deg] | strategy err [deg] | plain path [m] | strategy path [m] |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (const steering::Preposition p : steering::compassPrepositions()) {
+    const double yaw = steering::compassHeading(p);
+    const Pose2D goal{2.5, 0.75, yaw};
+    LocalWindowOptions o = unicycleOptions();
+    const Drive plain = drive(o, start, goal);
+    o.approach = true;
+    const Drive appr = drive(o, start, goal);
+    EXPECT_EQ(plain.last.status, NavStatus::kReached) << steering::toString(p) << ": " << plain.last.summary;
+    EXPECT_EQ(appr.last.status, NavStatus::kReached) << steering::toString(p) << ": " << appr.last.summary;
+    EXPECT_FALSE(plain.collided || appr.collided) << steering::toString(p);
+    std::printf("| %s | %.1f | %.1f | %.2f | %.2f |\n", steering::toString(p),
+                sim::wrapAngle(plain.headingError() - yaw) * 180 / harmonic::kPi,
+                sim::wrapAngle(appr.headingError() - yaw) * 180 / harmonic::kPi, trackLength(plain.track),
+                trackLength(appr.track));
+  }
+}
+
+TEST(LocalWindowSteering, NewtonAndSteepestPathFigures) {
+  // Path length, total turning and zig-zag of the unicycle's true track with each law (printed
+  // for docs/steering.md); both reach the goal.
+  const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
+  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
+    for (const steering::Law law : {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
+      LocalWindowOptions o = unicycleOptions();
+      o.steering_law = law;
+      const Drive d = drive(o, start, goal);
+      EXPECT_EQ(d.last.status, NavStatus::kReached) << d.last.summary;
+      std::vector<steering::Vec2> pts;
+      for (std::size_t i = 0; i < d.track.size(); i += 4) pts.emplace_back(d.track[i].x, d.track[i].y);  // 4 poses ~ 0.08 m
+      const steering::PathMetrics m = steering::measurePath(pts, 0.01);
+      std::printf("| (%.1f, %.1f) | %s | %.2f | %.0f | %d |\n", start.x, start.y, steering::toString(law),
+                  trackLength(d.track), m.total_turning * 180 / harmonic::kPi, m.zigzag);
+    }
+  }
+}

@@ -499,7 +499,8 @@ class LocalWindow {
     return steering::lawDirection(options_.steering_law, f->sample(q), options_.newton);
   }
   /// Whether the goal counts as in open space for the approach strategy seen from q (see the
-  /// file comment).
+  /// file comment). Once the strategy has started (a bias phase), the clearance test is dropped
+  /// (hysteresis: line of sight and range only), so that skirting the margin does not toggle it.
   bool openSpace(const steering::Vec2& q) const {
     if (!has_goal_) return false;
     const steering::Vec2 g(goal_.x, goal_.y);
@@ -507,7 +508,8 @@ class LocalWindow {
     if (d > options_.sensor_range) return false;
     const GridInfo& gi = cls_.info();
     Cell c;
-    if (!gi.worldToCell(q.x(), q.y(), c) || !(clearance_[c] - grow_ >= options_.approach_clearance)) return false;
+    const double need = filter_ && filter_->phase() != steering::ApproachPhase::kNoBias ? 0.0 : options_.approach_clearance;
+    if (!gi.worldToCell(q.x(), q.y(), c) || !(clearance_[c] - grow_ >= need)) return false;
     const int n = std::max(1, static_cast<int>(std::ceil(d / (0.5 * gi.resolution))));
     for (int i = 0; i <= n; ++i) {
       const steering::Vec2 p = q + (g - q) * (static_cast<double>(i) / n);
