@@ -45,15 +45,95 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   readParam(pnh_, "goal_topic", goal_topic);
   goal_sub_ = nh_.subscribe(goal_topic, 1, &GlobalPlannerNode::onGoal, this);
   make_plan_srv_ = pnh_.advertiseService("make_plan", &GlobalPlannerNode::onMakePlan, this);
+  double hz = planner_frequency_;
+  readParam(pnh_, "planner_frequency", hz);
+  setPlannerFrequency(hz);
+  // Start the reconfigure server from the values read (the structs' defaults), so that
+  // cfg/GlobalPlanner.cfg's defaults never apply.
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(reconfigure_mutex_, pnh_);
+  harmonic_nav::GlobalPlannerConfig c;
+  c.planner = nav::toString(options_.method);
+  c.default_tolerance = options_.default_tolerance;
+  c.alpha = options_.path_transform.alpha;
+  c.influence_distance = options_.path_transform.influence_distance;
+  c.planner_frequency = planner_frequency_;
+  c.robot_radius = cspace_options_.robot_radius;
+  c.cspace_tolerance = cspace_options_.tolerance;
+  c.inflation_radius = cspace_options_.inflation_radius;
+  reconfigure_->updateConfig(c);
+  reconfigure_->setCallback(
+      [this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });
   ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
                                      << options_.default_tolerance << " m, robot_radius " << cspace_options_.robot_radius);
 }
 
-void GlobalPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+void GlobalPlannerNode::setPlannerFrequency(double hz) {
+  if (!(hz >= 0.0) || !std::isfinite(hz))
+    throw std::invalid_argument("planner_frequency must be >= 0 [Hz] (got " + std::to_string(hz) + ")");
+  planner_frequency_ = hz;
+  replan_timer_.stop();
+  if (hz > 0.0) replan_timer_ = nh_.createTimer(ros::Duration(1.0 / hz), &GlobalPlannerNode::onReplanTimer, this);
+}
+
+void GlobalPlannerNode::onReplanTimer(const ros::TimerEvent&) { planAndPublish(); }
+
+void GlobalPlannerNode::onReconfigure(harmonic_nav::GlobalPlannerConfig& config, std::uint32_t) {
+  nav::GlobalPlannerOptions o = options_;
+  harmonic_nav::CSpaceOptions cs = cspace_options_;
   try {
-    const harmonic_nav::CSpace cs = harmonic_nav::buildCSpace(fromRos(*msg), cspace_options_);
+    o.method = nav::globalMethodFromString(config.planner);
+    o.default_tolerance = config.default_tolerance;
+    o.path_transform.alpha = config.alpha;
+    o.path_transform.influence_distance = config.influence_distance;
+    o.validate();
+    cs.robot_radius = config.robot_radius;
+    cs.tolerance = config.cspace_tolerance;
+    cs.inflation_radius = config.inflation_radius;
+    cs.validate();
+    const bool rebuild = cs.robot_radius != cspace_options_.robot_radius || cs.tolerance != cspace_options_.tolerance ||
+                         cs.inflation_radius != cspace_options_.inflation_radius;
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (planner_) {
+        const harmonic_nav::CSpace space =
+            rebuild && last_map_ ? harmonic_nav::buildCSpace(fromRos(*last_map_), cs) : planner_->cspace();
+        planner_ = std::make_unique<nav::GlobalPlanner>(space, o);
+      }
+      options_ = o;
+      cspace_options_ = cs;
+    }
+    if (config.planner_frequency != planner_frequency_) setPlannerFrequency(config.planner_frequency);
+    ROS_INFO_STREAM("global_planner: reconfigured: " << nav::toString(o.method) << ", default_tolerance "
+                                                     << o.default_tolerance << " m, planner_frequency "
+                                                     << planner_frequency_ << " Hz, robot_radius " << cs.robot_radius
+                                                     << " m" << (rebuild ? " (C-space rebuilt)" : ""));
+  } catch (const std::exception& e) {
+    ROS_WARN_STREAM("global_planner: reconfigure refused: " << e.what());
+    // Show the values in force again.
+    config.planner = nav::toString(options_.method);
+    config.default_tolerance = options_.default_tolerance;
+    config.alpha = options_.path_transform.alpha;
+    config.influence_distance = options_.path_transform.influence_distance;
+    config.planner_frequency = planner_frequency_;
+    config.robot_radius = cspace_options_.robot_radius;
+    config.cspace_tolerance = cspace_options_.tolerance;
+    config.inflation_radius = cspace_options_.inflation_radius;
+    return;
+  }
+  planAndPublish();
+}
+
+void GlobalPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  try {
+    harmonic_nav::CSpaceOptions cs_options;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      cs_options = cspace_options_;
+    }
+    const harmonic_nav::CSpace cs = harmonic_nav::buildCSpace(fromRos(*msg), cs_options);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_map_ = msg;
       if (planner_)
         planner_->setMap(cs);
       else

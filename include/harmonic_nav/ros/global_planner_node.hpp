@@ -2,14 +2,20 @@
 // transform) on the whole C-space of the `map` topic. Plans to each goal the move_base server
 // announces (`move_base/current_goal`) from the robot's pose (tf), publishes `~plan`
 // (nav_msgs/Path), answers `~make_plan` (nav_msgs/GetPlan, tolerance 0 = default_tolerance) and
-// replans the last goal when the map changes.
+// replans the last goal when the map changes, every 1/~planner_frequency s (0: never), and on a
+// dynamic_reconfigure change (cfg/GlobalPlanner.cfg: planner, default_tolerance, alpha,
+// influence_distance, planner_frequency, and the C-space's robot_radius, cspace_tolerance,
+// inflation_radius, which rebuild the C-space from the last map).
 #pragma once
 
 #include <memory>
 #include <mutex>
 #include <string>
 
+#include <boost/thread/recursive_mutex.hpp>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <harmonic_nav/GlobalPlannerConfig.h>
 #include <nav_msgs/GetPlan.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -39,6 +45,9 @@ class GlobalPlannerNode {
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
   bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
   void planAndPublish();
+  void onReconfigure(harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level);
+  void onReplanTimer(const ros::TimerEvent&);
+  void setPlannerFrequency(double hz);
 
   ros::NodeHandle nh_, pnh_;
   harmonic_nav::navigation::GlobalPlannerOptions options_;
@@ -50,6 +59,11 @@ class GlobalPlannerNode {
   std::unique_ptr<harmonic_nav::navigation::GlobalPlanner> planner_;
   bool has_goal_ = false;
   harmonic_nav::Pose2D goal_;
+  nav_msgs::OccupancyGrid::ConstPtr last_map_;  ///< to rebuild the C-space on a reconfigure
+  double planner_frequency_ = 0.0;              ///< [Hz] periodic replanning, 0 = off
+  ros::Timer replan_timer_;
+  boost::recursive_mutex reconfigure_mutex_;  ///< the server's, so that updateConfig() is safe
+  std::unique_ptr<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>> reconfigure_;
   ros::Subscriber map_sub_, goal_sub_;
   ros::Publisher plan_pub_;
   ros::ServiceServer make_plan_srv_;
