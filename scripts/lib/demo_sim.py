@@ -3,19 +3,29 @@
 planner of launch/demo.launch), waits for each result, and prints a table and a last line
 "N passed, N failed" (a goal passes when it is reached with no collision). Writes a picture of
 the run (map, obstacles, the robot's true trajectory, goals) to the PNG named by --out.
+Before that last line it prints the measurements of the run: per node the CPU time over the
+goals (/proc/<pid>/stat utime + stime, as % of one core), the local planner's control loop per
+goal (rate, period jitter, longest period, from its `<node>: control loop` diagnostics) and the
+laser-to-cmd latency (from `<node>: harmonic window`; "n/a" where the node does not report it).
 
 Run by scripts/demo inside the built ROS environment, with demo.launch already started.
 """
 import argparse
 import math
+import os
 import struct
 import sys
 import time
 import zlib
 
+import xmlrpc.client
+
 import actionlib
+import rosgraph
+import rosnode
 import rospy
 from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry
@@ -40,15 +50,65 @@ def wrap(a):
     return math.atan2(math.sin(a), math.cos(a))
 
 
+LATENCY_KEYS = ("laser-to-cmd latency median [ms]", "laser-to-cmd latency max [ms]", "laser-to-cmd samples")
+
+
+def node_pid(name):
+    """The pid of a ROS node (its getPid over XML-RPC), or None."""
+    try:
+        api = rosgraph.Master(rospy.get_name()).lookupNode(name)
+        code, _, pid = xmlrpc.client.ServerProxy(api).getPid(rospy.get_name())
+        return pid if code == 1 else None
+    except Exception:  # noqa: BLE001 -- node gone or not a ROS node
+        return None
+
+
+def cpu_seconds(pid):
+    """utime + stime of a process [s] (/proc/<pid>/stat, fields 14 and 15), or None."""
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+class CpuMeter:
+    """CPU time of every ROS node of this master (but this client) between start() and stop()."""
+
+    def start(self):
+        self.t0 = time.time()
+        self.nodes = {}
+        for name in sorted(rosnode.get_node_names()):
+            if name == rospy.get_name() or name.startswith("/rosout"):
+                continue
+            pid = node_pid(name)
+            c = cpu_seconds(pid) if pid else None
+            if c is not None:
+                self.nodes[name] = (pid, c)
+
+    def stop(self):
+        wall = time.time() - self.t0
+        rows = []
+        for name, (pid, c0) in self.nodes.items():
+            c1 = cpu_seconds(pid)
+            if c1 is not None:
+                rows.append((name, pid, c1 - c0, wall, 100.0 * (c1 - c0) / wall))
+        return rows
+
+
 class Demo:
     def __init__(self):
         self.truth = None
+        self.loop_status = None    # the last "<node>: control loop" status
+        self.window_status = None  # the last "<node>: harmonic window" status
         self.track = []
         self.collisions = 0
         self.map = None
         rospy.Subscriber("/sim_base/ground_truth", Odometry, self.on_truth)
         rospy.Subscriber("/collision", Bool, self.on_collision)
         rospy.Subscriber("/map", OccupancyGrid, self.on_map)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics)
         self.client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
 
     def on_truth(self, msg):
@@ -56,6 +116,13 @@ class Demo:
         p = msg.pose.pose.position
         if not self.track or math.hypot(p.x - self.track[-1][0], p.y - self.track[-1][1]) > 0.01:
             self.track.append((p.x, p.y))
+
+    def on_diagnostics(self, msg):
+        for st in msg.status:
+            if st.name == "/move_base: control loop":
+                self.loop_status = st
+            elif st.name == "/move_base: harmonic window":
+                self.window_status = st
 
     def on_collision(self, msg):
         self.collisions += int(msg.data)
@@ -108,6 +175,8 @@ class Demo:
                 self.client.wait_for_result(rospy.Duration(5))
                 break
         elapsed = time.time() - t0
+        rospy.sleep(0.3)  # the control loop's last diagnostics of this goal
+        loop = {kv.key: kv.value for kv in self.loop_status.values} if self.loop_status else {}
         state = self.client.get_state()
         q = self.truth.pose.pose
         seg = self.track[start:]
@@ -121,6 +190,7 @@ class Demo:
             "heading_error": math.degrees(wrap(yaw_of(q.orientation) - yaw)),
             "collisions": self.collisions - collisions0,
             "obstacle": obstacle if placed else None,
+            "loop": loop,
         }
 
 
@@ -168,6 +238,21 @@ def picture(demo, rows, path, scale=8):
     write_png(path, w, h, rgb)
 
 
+def num(text, digits):
+    """A diagnostics value with `digits` decimals, or "n/a" when absent or not a number."""
+    try:
+        return "%.*f" % (digits, float(text))
+    except (TypeError, ValueError):
+        return "n/a"
+
+
+def load_average():
+    try:
+        return " ".join(open("/proc/loadavg").read().split()[:3])
+    except OSError:
+        return "n/a"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/demo_sim.png")
@@ -176,7 +261,11 @@ def main():
     rospy.init_node("harmonic_nav_demo", anonymous=True)
     demo = Demo()
     demo.wait_ready(60.0)
+    cpu = CpuMeter()
+    cpu.start()
     rows = [demo.run_goal(*g, timeout=args.timeout) for g in GOALS]
+    cpu_rows = cpu.stop()
+    window = {kv.key: kv.value for kv in demo.window_status.values} if demo.window_status else {}
     rospy.ServiceProxy("/sim_base/remove_obstacle", RemoveObstacle)("")
     print()
     print("| goal | result | time [s] | path [m] | min clearance [m] | xy error [m] | heading error [deg] | collisions |")
@@ -188,6 +277,22 @@ def main():
         print("| %s (%.1f, %.1f, %.0f deg) | %s | %.1f | %.2f | %.3f | %.3f | %+.1f | %d |" % (
             r["goal"], r["x"], r["y"], math.degrees(r["yaw"]), r["result"] + ("" if ok else " (%s)" % r["text"]),
             r["time"], r["length"], r["clearance"], r["xy_error"], r["heading_error"], r["collisions"]))
+    print("\nCPU over the goals (/proc/<pid>/stat utime + stime; load average %s):" % load_average())
+    print("| node | pid | CPU [s] | wall [s] | % of a core |")
+    print("|---|---|---|---|---|")
+    for name, pid, c, wall, pct in cpu_rows:
+        print("| %s | %d | %.2f | %.1f | %.1f |" % (name, pid, c, wall, pct))
+    print("\nLocal planner control loop (move_base diagnostics, per goal):")
+    print("| goal | cycles | rate [Hz] | period jitter (stddev) [ms] | period min/max [ms] | work mean/max [ms] |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        lp = r["loop"]
+        print("| %s | %s | %s | %s | %s / %s | %s / %s |" % (
+            r["goal"], lp.get("cycles", "n/a"), num(lp.get("rate achieved [Hz]"), 3),
+            num(lp.get("period jitter (stddev) [ms]"), 2), num(lp.get("period min [ms]"), 1),
+            num(lp.get("period max [ms]"), 1), num(lp.get("work mean [ms]"), 2), num(lp.get("work max [ms]"), 2)))
+    print("\nLaser-to-cmd latency (move_base: harmonic window): median %s ms, max %s ms, %s samples" % (
+        num(window.get(LATENCY_KEYS[0]), 1), num(window.get(LATENCY_KEYS[1]), 1), window.get(LATENCY_KEYS[2], "n/a")))
     picture(demo, rows, args.out)
     print("\npicture  %s" % args.out)
     print("%d passed, %d failed" % (passed, len(rows) - passed))
