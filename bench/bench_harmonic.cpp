@@ -1,8 +1,15 @@
 // bench_harmonic: figures of the harmonic potential planner (docs/harmonic.md).
 //
-//   bench_harmonic [--maps NAME,NAME] [--methods gauss_seidel,sor,...] [--max-iterations N]
+//   bench_harmonic [--maps NAME,NAME] [--methods gauss_seidel,sor:scaled,multigrid,...]
+//                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
-//                  [--no-descent] [--windows] [--central-gradient]
+//                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
+//
+// A method may name its storage (sor:scaled, gauss_seidel:log); without one it uses
+// --representation (default log), multigrid always scaled. Per map, in the same run: the
+// project's Dijkstra navigation function of the map (planning/dijkstra.hpp, whole-map field
+// from the goal) as the reference for "a usable field in no more time than Dijkstra", and a
+// pure sweep timing of the scaled Gauss-Seidel sweep against the triad bandwidth bound.
 //
 // Per map (ROS maps of maps/ after C-space inflation with a 0.2 m robot radius; the MovingAI
 // maps of test/data/movingai as they are; goal: the free cell of largest clearance) and method:
@@ -30,6 +37,7 @@
 #include "harmonic_nav/core/harmonic/solver.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
+#include "harmonic_nav/core/planning/dijkstra.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::harmonic;
@@ -134,6 +142,22 @@ struct Argsish {
   bool central = false;
 };
 
+struct MethodSpec {
+  Method method;
+  Representation rep;
+  std::string label;
+};
+
+MethodSpec parseMethod(const std::string& s, Representation dflt) {
+  MethodSpec m;
+  const std::size_t colon = s.find(':');
+  m.method = methodFromString(s.substr(0, colon));
+  m.rep = colon == std::string::npos ? (m.method == Method::kMultigrid ? Representation::kScaled : dflt)
+                                     : representationFromString(s.substr(colon + 1));
+  m.label = std::string(toString(m.method)) + (m.rep == Representation::kLog ? "" : std::string(":") + toString(m.rep));
+  return m;
+}
+
 struct Row {
   std::string map, method;
   std::size_t unknowns = 0;
@@ -145,15 +169,17 @@ struct Row {
 };
 
 
-Row runOne(const BenchMap& m, Method method, const Argsish& a) {
+Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
+  const Method method = spec.method;
   Row row;
   row.map = m.name;
-  row.method = toString(method);
+  row.method = spec.label;
   std::vector<double> cert_ms, conv_ms;
   Grid<double> field;
   for (int rep = 0; rep < a.reps; ++rep) {
     SolverOptions o;
     o.method = method;
+    o.representation = spec.rep;
     o.residual_tolerance = a.residual_tolerance;
     o.max_iterations = a.max_iterations;
     o.threads = method == Method::kRedBlackSor ? std::min(2, a.threads) : 1;
@@ -227,6 +253,49 @@ Row runOne(const BenchMap& m, Method method, const Argsish& a) {
   return row;
 }
 
+// The project's Dijkstra navigation function (planning::GridSearch::potential: whole-map field
+// from the goal, 8-connected, bucket queue), mask build included: ms, median of `reps`.
+double dijkstraMs(const BenchMap& m, int reps) {
+  std::vector<double> t;
+  for (int r = 0; r < std::max(1, reps); ++r) {
+    const double t0 = now_ms();
+    Grid<std::uint8_t> mask(m.cls.info(), 0);
+    for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = m.cls[i] == 0 ? 1 : 0;
+    planning::GridSearch gs(mask);
+    gs.potential(m.goal);
+    t.push_back(now_ms() - t0);
+  }
+  return median(t);
+}
+
+// The bare sweep in scaled storage: Gauss-Seidel (40 bytes per update: 4 coefficients + w; the
+// neighbours come from cache) and SOR (+ omega: 48 bytes), timed over `sweeps` sweeps with the
+// stop rule evaluated only at the end; ns per cell update, median of 3.
+void sweepFigures(const BenchMap& m, double gbs) {
+  for (Method method : {Method::kGaussSeidel, Method::kSor, Method::kRedBlackSor}) {
+    SolverOptions o;
+    o.method = method;
+    o.representation = Representation::kScaled;
+    o.check_every = 1000000;
+    o.max_iterations = 1000000000;
+    o.threads = 1;
+    HarmonicSolver s(m.cls, m.goal, o);
+    const int sweeps = std::max(5, static_cast<int>(2e7 / std::max<std::size_t>(1, s.unknowns())));
+    std::vector<double> ns;
+    for (int r = 0; r < 3; ++r) {
+      Budget b;
+      b.iterations = sweeps;
+      const double t0 = now_ms();
+      const SolveResult res = s.solve(b);
+      ns.push_back((now_ms() - t0) * 1e6 / res.updates);
+    }
+    const double bytes = method == Method::kGaussSeidel ? 40.0 : 48.0;
+    const double bound = bytes / gbs;
+    std::printf("%-18s sweep %-13s scaled: %.2f ns per update; bandwidth bound (%.0f B at %.1f GB/s) %.2f ns; ratio %.2f\n",
+                m.name.c_str(), toString(method), median(ns), bytes, gbs, bound, median(ns) / bound);
+  }
+}
+
 // The seed's Figure 1 setting as far as the text allows: a square room (border walls), two
 // rectangular obstacles, goal near one corner; linear storage and the seed's largest-change
 // rule, as the seed computed it. Flops per cell update: GS 5 (4 adds, 1 multiply) + 2 for the
@@ -259,12 +328,12 @@ void seedFigures() {
         double omega;
       };
       for (const Run& run : {Run{Method::kGaussSeidel, 0.0}, Run{Method::kSor, 0.0}, Run{Method::kAdi, 0.0},
-                             Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}}) {
+                             Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}, Run{Method::kMultigrid, 0.0}}) {
         const Method m = run.m;
         SolverOptions o;
         o.method = m;
         o.omega = run.omega;
-        o.representation = Representation::kLinear;
+        o.representation = m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
         o.stop_rule = StopRule::kMaxChange;
         o.max_change_tolerance = tol;
         o.initial_guess = InitialGuess::kCold;
@@ -272,10 +341,15 @@ void seedFigures() {
         o.alternate_orderings = false;
         HarmonicSolver s(g, goal, o);
         const SolveResult r = s.solve();
-        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kSor ? 10.0 : 10.0);
+        // multigrid: r.updates counts every cell visit of a cycle (sweeps, residual, transfers on
+        // all levels); 8 flops per visit bounds each (GS update 7, residual 8, restriction 2,
+        // prolongation 3, largest-change test 2 per cell per cycle)
+        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kMultigrid ? 8.0 : 10.0);
         const double mflop = r.updates * per / 1e6;
         const std::string label = std::string(toString(m)) +
-                                  (run.omega > 0 ? " w=" + std::to_string(run.omega).substr(0, 5) : " auto");
+                                  (m == Method::kMultigrid ? " scaled"
+                                   : run.omega > 0          ? " w=" + std::to_string(run.omega).substr(0, 5)
+                                                            : " auto");
         std::printf("%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx\n",
                     (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, mflop,
                     seed_mflop[si], seed_mflop[si] / mflop);
@@ -287,9 +361,10 @@ void seedFigures() {
 // The local window of the planner node: crops of a map (128^2, 256^2) around its widest cell,
 // converged from the guess, then re-solved warm after one cell is blocked; against the 50 ms
 // period of a 20 Hz controller. Median of `reps`.
-void localWindows(const std::vector<BenchMap>& maps, int reps) {
+void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector<MethodSpec>& specs) {
   for (const BenchMap& m : maps) {
-    for (int side : {128, 256}) {
+    for (int side : {128, 256})
+    for (const MethodSpec& spec : specs) {
       if (m.cls.width() < side || m.cls.height() < side) continue;
       const int x0 = std::clamp(m.goal.x - side / 2, 0, m.cls.width() - side);
       const int y0 = std::clamp(m.goal.y - side / 2, 0, m.cls.height() - side);
@@ -302,6 +377,8 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
       for (int r = 0; r < reps; ++r) {
         {  // a usable field: the certificate alone (residual bound off), check every iteration
           SolverOptions oc;
+          oc.method = spec.method;
+          oc.representation = spec.rep;
           oc.residual_tolerance = 1e300;
           oc.check_every = 1;
           const double tc = now_ms();
@@ -311,6 +388,8 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
           cert_it = rcert.iterations;
         }
         SolverOptions o;
+        o.method = spec.method;
+        o.representation = spec.rep;
         const double t0 = now_ms();
         HarmonicSolver s(w, goal, o);
         const SolveResult rc = s.solve();
@@ -331,10 +410,10 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
         warm_ms.push_back(now_ms() - t1);
         warm_it = rw.iterations;
       }
-      std::printf("%-18s window %dx%d: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
+      std::printf("%-18s window %dx%d %-16s: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
                   "converged (residual 1e-6) %d it %.1f ms = %.2f; warm after a one-cell change %d it "
                   "%.1f ms = %.2f\n",
-                  m.name.c_str(), side, side, cert_it, median(cert_ms), median(cert_ms) / 50.0, cold_it,
+                  m.name.c_str(), side, side, spec.label.c_str(), cert_it, median(cert_ms), median(cert_ms) / 50.0, cold_it,
                   median(cold_ms), median(cold_ms) / 50.0, warm_it, median(warm_ms), median(warm_ms) / 50.0);
       std::fflush(stdout);
     }
@@ -345,8 +424,9 @@ void localWindows(const std::vector<BenchMap>& maps, int reps) {
 
 int main(int argc, char** argv) {
   Argsish a;
-  std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi"};
-  bool seed = true, windows = false;
+  std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
+  bool seed = true, windows = false, dijkstra = true, sweeps = true;
+  Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     auto val = [&]() -> std::string {
@@ -367,40 +447,49 @@ int main(int argc, char** argv) {
     else if (k == "--no-seed") seed = false;
     else if (k == "--windows") windows = true;
     else if (k == "--central-gradient") a.central = true;
+    else if (k == "--representation") rep = representationFromString(val());
+    else if (k == "--no-dijkstra") dijkstra = false;
+    else if (k == "--no-sweep") sweeps = false;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
     }
   }
-  std::printf("bench_harmonic: log storage, distance-transform guess, stop = descent certificate + "
-              "relative residual <= %g (max %d iterations), goal = widest free cell\n",
-              a.residual_tolerance, a.max_iterations);
+  std::printf("bench_harmonic: storage per method (default %s; multigrid scaled), distance-transform guess, "
+              "stop = descent certificate + relative residual <= %g (max %d iterations), goal = widest free cell\n",
+              toString(rep), a.residual_tolerance, a.max_iterations);
+  std::vector<MethodSpec> specs;
+  for (const std::string& mn : methods)
+    if (mn != "none") specs.push_back(parseMethod(mn, rep));
   const std::vector<BenchMap> maps = loadMaps(only);
   std::printf("%-18s %-13s %9s %8s %10s %8s %10s %8s %9s %-16s %9s %9s %9s %9s\n", "map", "method",
               "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual", "status",
               "vd_follow", "vd_pure", "vd_discr", "tested");
   for (const BenchMap& m : maps) {
     double ref_ms = 0.0;
-    for (const std::string& mn : methods) {
-      if (mn == "none") continue;
-      const Row r = runOne(m, methodFromString(mn), a);
+    if (dijkstra && !specs.empty())
+      std::printf("%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms, median of %d\n",
+                  m.name.c_str(), dijkstraMs(m, std::max(3, a.reps)), std::max(3, a.reps));
+    for (const MethodSpec& spec : specs) {
+      const Row r = runOne(m, spec, a);
       std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu",
                   r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv,
                   r.ms_conv, r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc,
                   r.tested);
-      if (mn == methods.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
-      else if (ref_ms > 0 && r.it_conv > 0) std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, methods.front().c_str());
+      if (&spec == &specs.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
+      else if (ref_ms > 0 && r.it_conv > 0) std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
       std::printf("\n");
       std::fflush(stdout);
     }
-    if (methods.size() == 1 && methods[0] == "none") continue;
+    if (specs.empty()) continue;
     const std::size_t n = m.cls.size();
     const double gbs = triadGBs(n);
-    // a point update reads v (neighbours from cache), weight and omega, writes v: ~32 bytes
-    std::printf("%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update\n",
+    // a log-space point update reads v (neighbours from cache), weight and omega, writes v: ~32 bytes
+    std::printf("%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update (32 B)\n",
                 m.name.c_str(), gbs, n, 32.0 / gbs);
+    if (sweeps) sweepFigures(m, gbs);
   }
-  if (windows) localWindows(maps, a.reps);
+  if (windows) localWindows(maps, a.reps, {parseMethod("sor", Representation::kLog), parseMethod("multigrid", rep)});
   if (seed) seedFigures();
   return 0;
 }

@@ -130,8 +130,18 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   hh::SolverOptions opt;
   hh::DescentOptions dopt;
   try {
+    // Default: multigrid on the scaled storage (docs/harmonic.md: Willow converges by the sound
+    // rule in a few seconds, where SOR in log space took ~100 s for 2000 sweeps without
+    // converging). A named method without --representation runs on the scaled storage too (the
+    // same iteration as in log space, without exp/log); --representation log|linear|... and no
+    // --method gives SOR, as before.
+    opt.representation = hh::Representation::kScaled;
+    opt.method = hh::Method::kMultigrid;
+    if (a.has("representation")) {
+      opt.representation = hh::representationFromString(a.get("representation"));
+      if (opt.representation != hh::Representation::kScaled) opt.method = hh::Method::kSor;
+    }
     if (a.has("method")) opt.method = hh::methodFromString(a.get("method"));
-    if (a.has("representation")) opt.representation = hh::representationFromString(a.get("representation"));
     if (a.has("boundary")) {
       const std::string b = a.get("boundary");
       if (b == "dirichlet") opt.boundary = hh::Boundary::kDirichlet;
@@ -143,7 +153,8 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     opt.residual_tolerance = a.getDouble("residual-tolerance", opt.residual_tolerance);
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
-    opt.max_iterations = a.getInt("max-iterations", 2000);  // the CLI caps; the field is anytime
+    // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in ~65), 2000 sweeps
+    opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? 300 : 2000);
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
     if (a.has("no-fallback")) dopt.discrete_fallback = false;
@@ -278,17 +289,17 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
 
 const cli::PlannerRegistrar kRegistrar({
     "harmonic",
-    "harmonic potential (Laplace, log space), interpolated-gradient descent",
+    "harmonic potential (Laplace; scaled storage, multigrid), interpolated-gradient descent",
     {
-        {"method", true, "jacobi|gauss_seidel|sor|red_black_sor|adi (default sor)"},
-        {"representation", true, "log|linear|linear_goal_low storage of u (default log)"},
+        {"method", true, "jacobi|gauss_seidel|sor|red_black_sor|adi|multigrid (default multigrid; sor with a non-scaled --representation)"},
+        {"representation", true, "scaled|log|linear|linear_goal_low storage of u (default scaled)"},
         {"boundary", true, "dirichlet|neumann at obstacles (default dirichlet; neumann: start is the sink)"},
         {"stop-rule", true, "descent|certificate|residual|max_change (default descent)"},
         {"guess", true, "distance_transform|summed_potential|cold initial guess (default distance_transform)"},
         {"residual-tolerance", true, "relative (log-space) residual bound (default 1e-6)"},
         {"max-change-tolerance", true, "the seed's largest-change tolerance on u (default 1e-6)"},
         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
-        {"max-iterations", true, "iteration limit (default 2000; the field is used as it is then)"},
+        {"max-iterations", true, "iteration limit (default 300 multigrid cycles, 2000 sweeps otherwise; the field is used as it is then)"},
         {"time-budget-ms", true, "anytime: stop solving after this many ms and descend the field as it is"},
         {"threads", true, "1|2 threads for red_black_sor (default 1)"},
         {"descent-step", true, "follower step [cells] (default 0.4)"},

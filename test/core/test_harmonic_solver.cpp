@@ -373,7 +373,7 @@ TEST(HarmonicSolver, InvalidInputsAreReported) {
   o.boundary = Boundary::kNeumann;
   o.representation = Representation::kLinearGoalLow;
   EXPECT_THROW(o.validate(), std::invalid_argument);
-  EXPECT_THROW(methodFromString("multigrid"), std::invalid_argument);
+  EXPECT_THROW(methodFromString("amg"), std::invalid_argument);  // multigrid exists (scaled storage)
 }
 
 // The certificate rule stops at the first usable field: certified, nothing unreached, and no

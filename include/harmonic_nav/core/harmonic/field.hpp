@@ -13,6 +13,11 @@
 //               corridor widths, far regions become exactly 0 and flat.
 //   kLinearGoalLow stores w = 1 - u (goal 0, obstacles 1), the textbook form: values crowd
 //               against 1 and the far field is exactly flat after about a dozen widths.
+//   kScaled     stores w with u = exp(-D) w, D a per-cell scale (the distance-transform guess,
+//               rebased to the field as it converges: D <- D - log w, w <- 1). The 5-point mean
+//               becomes linear in w with coefficients exp(D_i - D_n) / deg computed once, so a
+//               sweep has no exp/log (bandwidth bound) and nothing underflows. Needs the scale
+//               to read back: HarmonicSolver::logField(), not toLog() below.
 //
 // Whatever the storage, the field is handed to the descent code as log u (logField()); the
 // potential that is descended is phi = -log u >= 0 (0 at the goal, +inf on obstacles).
@@ -32,13 +37,14 @@ namespace harmonic {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 
-enum class Representation { kLog, kLinear, kLinearGoalLow };
+enum class Representation { kLog, kLinear, kLinearGoalLow, kScaled };
 
 inline const char* toString(Representation r) {
   switch (r) {
     case Representation::kLog: return "log";
     case Representation::kLinear: return "linear";
     case Representation::kLinearGoalLow: return "linear_goal_low";
+    case Representation::kScaled: return "scaled";
   }
   return "?";
 }
@@ -46,8 +52,9 @@ inline Representation representationFromString(const std::string& s) {
   if (s == "log") return Representation::kLog;
   if (s == "linear") return Representation::kLinear;
   if (s == "linear_goal_low") return Representation::kLinearGoalLow;
-  throw std::invalid_argument("representation must be log, linear or linear_goal_low (got '" + s +
-                              "')");
+  if (s == "scaled") return Representation::kScaled;
+  throw std::invalid_argument("representation must be log, linear, linear_goal_low or scaled (got '" +
+                              s + "')");
 }
 
 /// log(e^a + e^b), exact for -inf arguments.
@@ -65,10 +72,12 @@ inline double logSumExp(double a, double b, double c, double d) {
   return m + std::log(std::exp(a - m) + std::exp(b - m) + std::exp(c - m) + std::exp(d - m));
 }
 
-/// A stored value of representation `r` -> log u.
+/// A stored value of representation `r` -> log u. kScaled: the value with scale D = 0 (i.e. as
+/// kLinear); the solver applies the per-cell scale itself.
 inline double toLog(double stored, Representation r) {
   switch (r) {
     case Representation::kLog: return stored;
+    case Representation::kScaled:
     case Representation::kLinear: return stored > 0.0 ? std::log(stored) : kNegInf;
     case Representation::kLinearGoalLow: {
       const double u = 1.0 - stored;  // exactly what the stored double still carries
@@ -82,6 +91,7 @@ inline double toLog(double stored, Representation r) {
 inline double fromLog(double logu, Representation r) {
   switch (r) {
     case Representation::kLog: return logu;
+    case Representation::kScaled:
     case Representation::kLinear: return std::exp(logu);
     case Representation::kLinearGoalLow: return 1.0 - std::exp(logu);
   }

@@ -57,7 +57,7 @@
 namespace harmonic_nav {
 namespace harmonic {
 
-enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi };
+enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi, kMultigrid };
 enum class Boundary { kDirichlet, kNeumann };
 enum class StopRule { kMaxChange, kResidual, kDescent, kCertificate };
 enum class InitialGuess {
@@ -81,6 +81,7 @@ inline const char* toString(Method m) {
     case Method::kSor: return "sor";
     case Method::kRedBlackSor: return "red_black_sor";
     case Method::kAdi: return "adi";
+    case Method::kMultigrid: return "multigrid";
   }
   return "?";
 }
@@ -90,8 +91,9 @@ inline Method methodFromString(const std::string& s) {
   if (s == "sor") return Method::kSor;
   if (s == "red_black_sor" || s == "rbsor") return Method::kRedBlackSor;
   if (s == "adi") return Method::kAdi;
-  throw std::invalid_argument("method must be jacobi, gauss_seidel, sor, red_black_sor or adi (got '" +
-                              s + "')");
+  if (s == "multigrid" || s == "mg") return Method::kMultigrid;
+  throw std::invalid_argument(
+      "method must be jacobi, gauss_seidel, sor, red_black_sor, adi or multigrid (got '" + s + "')");
 }
 inline const char* toString(Boundary b) { return b == Boundary::kDirichlet ? "dirichlet" : "neumann"; }
 inline const char* toString(StopRule r) {
@@ -161,6 +163,11 @@ struct SolverOptions {
   int threads = 1;
   /// Alternate the four sweep orderings (GS, SOR); false: always +x+y (the textbook sweep).
   bool alternate_orderings = true;
+  /// kMultigrid: Gauss-Seidel sweeps before and after the coarse-grid correction on every level
+  /// (>= 1), and the factor the coarse correction is scaled by (plain aggregation under-corrects;
+  /// in (0, 2], 1.5 measured best on lse_arena and Willow, docs/harmonic.md).
+  int mg_smoothing = 2;
+  double mg_correction = 1.5;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const {
@@ -178,6 +185,13 @@ struct SolverOptions {
     if (check_every < 1) bad("check_every", check_every, "must be >= 1");
     if (max_iterations < 1) bad("max_iterations", max_iterations, "must be >= 1");
     if (threads < 1 || threads > 2) bad("threads", threads, "must be 1 or 2");
+    if (mg_smoothing < 1) bad("mg_smoothing", mg_smoothing, "must be >= 1");
+    if (!(mg_correction > 0.0 && mg_correction <= 2.0))
+      bad("mg_correction", mg_correction, "must be in (0, 2]");
+    if (method == Method::kMultigrid && representation != Representation::kScaled)
+      throw std::invalid_argument(
+          std::string("SolverOptions.method multigrid needs representation scaled (got ") +
+          toString(representation) + ")");
     if (boundary == Boundary::kNeumann && representation == Representation::kLinearGoalLow)
       throw std::invalid_argument(
           "SolverOptions.boundary neumann needs representation log or linear (goal-low storage "
@@ -205,6 +219,7 @@ struct SolveResult {
   double omega = 1.0;          ///< the relaxation factor used
   double time_ms = 0.0;        ///< this call
   double updates = 0.0;        ///< cell updates in this call (for flop counts)
+  int rebases = 0;             ///< kScaled: rebases of the scale D since construction
 
   bool converged() const { return status == SolveStatus::kConverged; }
   std::string summary() const {
@@ -305,6 +320,117 @@ struct Run {
   int line;  // row (rows) or column (columns)
   int a, b;  // [a, b) along the line
 };
+
+// One coarse level of the aggregation multigrid on the scaled system (Method::kMultigrid): a
+// padded (W+2) x (H+2) grid like the solver's; on active cells d_p x_p - sum_n c_pn x_n = b_p.
+struct MgLevel {
+  int W = 0, H = 0;
+  long S = 0;
+  std::size_t active = 0;
+  std::vector<std::uint8_t> act, inc;  // inc: the cell takes part in the next coarser aggregate
+  std::vector<double> d, cE, cW, cN, cS, x, b, r, D, rho;
+  std::size_t pad(int X, int Y) const {
+    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(S) + static_cast<std::size_t>(X + 1);
+  }
+  void alloc(int w, int h) {
+    W = w;
+    H = h;
+    S = W + 2;
+    const std::size_t n = static_cast<std::size_t>(S) * static_cast<std::size_t>(H + 2);
+    act.assign(n, 0);
+    inc.assign(n, 0);
+    for (auto* v : {&d, &cE, &cW, &cN, &cS, &x, &b, &r, &rho}) v->assign(n, 0.0);
+    D.assign(n, std::numeric_limits<double>::infinity());
+  }
+  void sweep(bool fwd) {
+    const long N = S * (H + 2);
+    double* X = x.data();
+    auto up = [&](long p) {
+      if (act[p])
+        X[p] = (b[p] + cE[p] * X[p + 1] + cW[p] * X[p - 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) / d[p];
+    };
+    if (fwd)
+      for (long p = S; p < N - S; ++p) up(p);
+    else
+      for (long p = N - S - 1; p >= S; --p) up(p);
+  }
+  void residual() {
+    const long N = S * (H + 2);
+    for (long p = S; p < N - S; ++p)
+      r[p] = act[p] ? b[p] + cE[p] * x[p + 1] + cW[p] * x[p - 1] + cN[p] * x[p + S] + cS[p] * x[p - S] -
+                          d[p] * x[p]
+                    : 0.0;
+  }
+};
+
+// The finer level seen by mgCoarsen (the solver's own arrays for the finest level: d = 1).
+struct MgFine {
+  int W, H;
+  long S;
+  const std::uint8_t* act;
+  const double* d;  // nullptr: 1 everywhere
+  const double *cE, *cW, *cN, *cS, *D;
+  std::uint8_t* inc;
+  double* rho;
+};
+
+// Galerkin coarsening by 2x2 aggregates. The coarse scale is the smallest D of the aggregate;
+// restriction weights rho_p = exp(-2 (D_p - D_I)) make the coarse operator the scaled image of
+// the symmetric u-space Galerkin product (so its diagonal is positive); prolongation is piecewise
+// constant in w. Cells whose scale lies more than `thr` above the aggregate's (the other side of
+// a thin wall, far downstream) are left out of it: a constant correction would be wrong there.
+inline void mgCoarsen(const MgFine& f, double thr, MgLevel& c) {  // c's storage is reused
+  c.active = 0;
+  c.alloc((f.W + 1) / 2, (f.H + 1) / 2);
+  auto fp = [&](int X, int Y) {
+    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(f.S) + static_cast<std::size_t>(X + 1);
+  };
+  for (int Y = 0; Y < f.H; ++Y)
+    for (int X = 0; X < f.W; ++X) {
+      const std::size_t p = fp(X, Y);
+      if (f.act[p]) {
+        const std::size_t q = c.pad(X / 2, Y / 2);
+        c.D[q] = std::min(c.D[q], f.D[p]);
+      }
+    }
+  for (int Y = 0; Y < f.H; ++Y)
+    for (int X = 0; X < f.W; ++X) {
+      const std::size_t p = fp(X, Y);
+      f.inc[p] = f.act[p] && f.D[p] - c.D[c.pad(X / 2, Y / 2)] <= thr;
+      f.rho[p] = f.inc[p] ? std::exp(-2.0 * (f.D[p] - c.D[c.pad(X / 2, Y / 2)])) : 0.0;
+    }
+  const long S = f.S;
+  for (int Y = 0; Y < f.H; ++Y)
+    for (int X = 0; X < f.W; ++X) {
+      const std::size_t p = fp(X, Y);
+      if (!f.inc[p]) continue;
+      const int CX = X / 2, CY = Y / 2;
+      const std::size_t q = c.pad(CX, CY);
+      c.act[q] = 1;
+      const double rh = f.rho[p];
+      c.d[q] += rh * (f.d ? f.d[p] : 1.0);
+      auto add = [&](double cf, int NX, int NY, std::size_t np) {
+        if (cf == 0.0 || !f.inc[np]) return;
+        cf *= rh;
+        const int DX = NX / 2 - CX, DY = NY / 2 - CY;
+        if (DX == 0 && DY == 0) c.d[q] -= cf;
+        else if (DX == 1) c.cE[q] += cf;
+        else if (DX == -1) c.cW[q] += cf;
+        else if (DY == 1) c.cN[q] += cf;
+        else c.cS[q] += cf;
+      };
+      add(f.cE[p], X + 1, Y, p + 1);
+      add(f.cW[p], X - 1, Y, p - 1);
+      add(f.cN[p], X, Y + 1, p + static_cast<std::size_t>(S));
+      add(f.cS[p], X, Y - 1, p - static_cast<std::size_t>(S));
+    }
+  for (std::size_t q = 0; q < c.act.size(); ++q) {
+    // positive in exact arithmetic (a diagonal entry of an SPD Galerkin product); a cell that
+    // rounds to <= 0 is simply left out of the coarse correction
+    if (c.act[q] && !(c.d[q] > 1e-300)) c.act[q] = 0;
+    if (c.act[q]) ++c.active;
+  }
+}
 
 }  // namespace detail
 
@@ -413,15 +539,20 @@ class HarmonicSolver {
         r.status = SolveStatus::kTimeBudget;
         break;
       }
-      const bool check = (total_iterations_ + 1) % options_.check_every == 0;
-      const double max_change_u = iterate(check);
+      // a multigrid cycle costs about as much as 8 sweeps: its stop rule is checked every cycle
+      const bool regular = (total_iterations_ + 1) % options_.check_every == 0;
+      const bool check = options_.method == Method::kMultigrid || regular;
+      // the largest change (an extra pass for multigrid) only at the regular checks or for its rule
+      const bool stats = regular || (check && options_.stop_rule == StopRule::kMaxChange);
+      const double max_change_u = iterate(stats);
       ++total_iterations_;
       ++r.iterations;
-      r.updates += static_cast<double>(unknowns_.size()) *
-                   (options_.method == Method::kAdi ? 2.0 : 1.0);
+      r.updates += options_.method == Method::kMultigrid
+                       ? mgUpdatesPerCycle()
+                       : static_cast<double>(unknowns_.size()) * (options_.method == Method::kAdi ? 2.0 : 1.0);
       if (check) {
-        r.max_change = max_change_u;
-        last_max_change_ = max_change_u;
+        if (stats) last_max_change_ = max_change_u;
+        r.max_change = last_max_change_;
         if (hasNaN()) {
           r.status = SolveStatus::kDiverged;
           break;
@@ -434,6 +565,7 @@ class HarmonicSolver {
     }
     r.total_iterations = total_iterations_;
     r.time_ms = elapsed();
+    r.rebases = rebases_;
     return r;
   }
 
@@ -459,7 +591,7 @@ class HarmonicSolver {
     for (int y = 0; y < info_.height; ++y)
       for (int x = 0; x < info_.width; ++x) {
         const std::size_t p = pad(x, y);
-        if (kind_[p] == kFree || kind_[p] == kGoal) out(x, y) = toLogValue(v_[p]);
+        if (kind_[p] == kFree || kind_[p] == kGoal) out(x, y) = logValueAt(p);
       }
     return out;
   }
@@ -472,21 +604,34 @@ class HarmonicSolver {
   }
 
   /// Replaces the field by a guess given as log u (values on blocked cells are ignored).
+  /// kScaled: the scale is rebased to the guess where it is finite (D = -log u, w = 1).
   void setLogField(const Grid<double>& log_u) {
     if (!log_u.info().sameFrame(info_) && (log_u.width() != info_.width || log_u.height() != info_.height))
       throw std::invalid_argument("HarmonicSolver::setLogField: grid size differs from the map");
+    if (scaled() && sD_.size() != v_.size()) initScale();
     for (std::size_t k : unknowns_) {
       const Cell c = unpad(k);
       double lv = log_u(c.x, c.y);
       if (!(lv <= 0.0)) lv = std::isnan(lv) ? kNegInf : std::min(lv, 0.0);
-      v_[k] = fromLogValue(lv);
+      if (scaled()) {
+        // w = exp(lv + D), kept finite; the rebase below moves the scale onto the guess
+        v_[k] = lv == kNegInf ? 0.0 : std::exp(std::clamp(lv + sD_[k], -600.0, 600.0));
+      } else {
+        v_[k] = fromLogValue(lv);
+      }
     }
+    if (scaled()) rebaseScale();
   }
 
   /// Restarts from an initial guess (iteration count kept).
   void applyInitialGuess(InitialGuess g) {
     for (std::size_t k : unknowns_) v_[k] = lowValue();
+    if (scaled()) initScale();  // the scale D is the distance-transform guess whatever the guess
     if (g == InitialGuess::kCold || !goal_valid_) return;
+    if (scaled() && g == InitialGuess::kDistanceTransform) {
+      for (std::size_t k : unknowns_) v_[k] = 1.0;  // exactly u = exp(-D)
+      return;
+    }
     setLogField(g == InitialGuess::kDistanceTransform ? distanceTransformGuess() : summedPotentialGuess());
   }
 
@@ -495,10 +640,52 @@ class HarmonicSolver {
   void updateMap(const std::vector<CellChange>& changes) {
     std::vector<double> old_log(v_.size(), kNegInf);
     for (std::size_t p = 0; p < v_.size(); ++p)
-      if (kind_[p] == kFree) old_log[p] = toLogValue(v_[p]);
+      if (kind_[p] == kFree) old_log[p] = logValueAt(p);
+    std::vector<double> old_D;
+    if (scaled()) old_D = sD_;
     for (const CellChange& ch : changes)
       if (info_.inBounds(ch.cell)) blocked_[info_.index(ch.cell)] = ch.blocked ? 1 : 0;
     setup();
+    if (scaled()) {
+      // the scale moves onto the old field (w = 1 there); cells without a finite old value keep
+      // their old scale (or, new cells, the smallest neighbour's + log 4) and start at w = 0
+      sD_.assign(v_.size(), 0.0);
+      std::vector<std::size_t> fresh;
+      for (std::size_t k : unknowns_) {
+        if (old_log[k] > kNegInf) {
+          sD_[k] = -old_log[k];
+          v_[k] = 1.0;
+        } else if (!old_D.empty() && std::isfinite(old_D[k]) && old_D[k] < 1e300) {
+          sD_[k] = old_D[k];
+          v_[k] = 0.0;
+        } else {
+          sD_[k] = std::numeric_limits<double>::infinity();
+          v_[k] = 0.0;
+          fresh.push_back(k);
+        }
+      }
+      const long S = static_cast<long>(stride_);
+      for (std::size_t pass = 0; pass < fresh.size() + 1; ++pass) {
+        bool changed = false;
+        for (std::size_t k : fresh) {
+          double best = sD_[k];
+          for (long o : {1L, -1L, S, -S}) {
+            const std::size_t q = static_cast<std::size_t>(static_cast<long>(k) + o);
+            if (kind_[q] == kGoal) best = std::min(best, std::log(4.0));
+            else if (kind_[q] == kFree && std::isfinite(sD_[q])) best = std::min(best, sD_[q] + std::log(4.0));
+          }
+          if (best < sD_[k]) {
+            sD_[k] = best;
+            changed = true;
+          }
+        }
+        if (!changed) break;
+      }
+      buildScaled();
+      for (std::size_t k : unknowns_)
+        if (v_[k] == 0.0) v_[k] = meanAt(k);
+      return;
+    }
     for (std::size_t k : unknowns_) v_[k] = fromLogValue(old_log[k]);
     // cells that were not unknowns before: one local averaging pass gives them a start value
     for (std::size_t k : unknowns_)
@@ -512,34 +699,60 @@ class HarmonicSolver {
     Grid<double> out(info_, kNegInf);
     if (!goal_valid_) return out;
     const Grid<float> clear = chamferClearance(blockedGrid());
-    std::vector<double> dist(v_.size(), std::numeric_limits<double>::infinity());
-    using Item = std::pair<double, std::size_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-    for (std::size_t p = 0; p < v_.size(); ++p)
+    const std::size_t n = v_.size();
+    const long S = static_cast<long>(stride_);
+    // half the move weight per cell, pi / (4 c): a move costs len * (h_a + h_b)
+    std::vector<double> half(n, 0.0);
+    double cmax = 1.0;
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] != kFree && kind_[p] != kGoal) continue;
+        const double c = std::max(1.0f, clear(x, y));
+        half[p] = kPi / (4.0 * c);
+        cmax = std::max(cmax, c);
+      }
+    // Dinitz's bucket queue: every move costs at least kPi / (2 cmax), so with buckets that wide
+    // every cell in the lowest non-empty bucket is final (exact Dijkstra, O(1) per cell); the
+    // buckets are used cyclically (a move spans at most sqrt2 pi / 2).
+    const double width = kPi / (2.0 * cmax) * (1.0 - 1e-9);
+    const std::size_t nb = static_cast<std::size_t>(std::ceil(1.41421356237 * kPi / 2.0 / width)) + 2;
+    std::vector<std::vector<std::size_t>> buckets(nb);
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    std::vector<std::uint8_t> done(n, 0);
+    std::size_t pending = 0;
+    for (std::size_t p = 0; p < n; ++p)
       if (kind_[p] == kGoal) {
         dist[p] = 0.0;
-        q.push({0.0, p});
+        buckets[0].push_back(p);
+        ++pending;
       }
-    const long S = static_cast<long>(stride_);
-    while (!q.empty()) {
-      const auto [d, p] = q.top();
-      q.pop();
-      if (d > dist[p]) continue;
-      const Cell c = unpad(p);
-      const double cp = std::max(1.0f, clear(c.x, c.y));
-      for (int k = 0; k < 8; ++k) {
-        const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
-        auto free_at = [&](int x, int y) {
-          return info_.inBounds(x, y) && kind_[pad(x, y)] == kFree;
-        };
-        if (!moveAllowed(free_at, c.x, c.y, dx, dy)) continue;
-        const std::size_t n = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
-        const double cn = std::max(1.0f, clear(c.x + dx, c.y + dy));
-        const double len = (dx != 0 && dy != 0) ? 1.41421356237 : 1.0;
-        const double nd = d + len * 0.5 * (kPi / (2.0 * cp) + kPi / (2.0 * cn));
-        if (nd < dist[n]) {
-          dist[n] = nd;
-          q.push({nd, n});
+    const long off[8] = {1, -1, S, -S, S + 1, S - 1, -S + 1, -S - 1};
+    const double len[8] = {1, 1, 1, 1, 1.41421356237, 1.41421356237, 1.41421356237, 1.41421356237};
+    for (std::size_t cur = 0; pending > 0; ++cur) {
+      std::vector<std::size_t>& B = buckets[cur % nb];
+      while (!B.empty()) {
+        const std::size_t p = B.back();
+        B.pop_back();
+        --pending;
+        if (done[p]) continue;
+        done[p] = 1;
+        const double d = dist[p];
+        for (int k = 0; k < 8; ++k) {
+          const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + off[k]);
+          if (kind_[q] != kFree || done[q]) continue;
+          if (k >= 4) {  // diagonal: no corner cutting (both side cells free)
+            const long dx = (k == 4 || k == 6) ? 1 : -1, dy = k < 6 ? S : -S;
+            if (kind_[static_cast<std::size_t>(static_cast<long>(p) + dx)] != kFree ||
+                kind_[static_cast<std::size_t>(static_cast<long>(p) + dy)] != kFree)
+              continue;
+          }
+          const double nd = d + len[k] * (half[p] + half[q]);
+          if (nd < dist[q]) {
+            dist[q] = nd;
+            buckets[static_cast<std::size_t>(nd / width) % nb].push_back(q);
+            ++pending;
+          }
         }
       }
     }
@@ -593,6 +806,7 @@ class HarmonicSolver {
       case Representation::kLog: return detail::LogRep::low();
       case Representation::kLinear: return detail::LinearRep::low();
       case Representation::kLinearGoalLow: return detail::LinearGoalLowRep::low();
+      case Representation::kScaled: return 0.0;
     }
     return 0.0;
   }
@@ -601,10 +815,18 @@ class HarmonicSolver {
       case Representation::kLog: return detail::LogRep::high();
       case Representation::kLinear: return detail::LinearRep::high();
       case Representation::kLinearGoalLow: return detail::LinearGoalLowRep::high();
+      case Representation::kScaled: return 1.0;
     }
     return 0.0;
   }
   double toLogValue(double v) const { return harmonic::toLog(v, options_.representation); }
+  bool scaled() const { return options_.representation == Representation::kScaled; }
+  /// log u of padded cell p (goal 0; for kScaled log w - D).
+  double logValueAt(std::size_t p) const {
+    if (kind_[p] == kGoal) return 0.0;
+    if (!scaled()) return toLogValue(v_[p]);
+    return v_[p] > 0.0 ? std::log(v_[p]) - sD_[p] : kNegInf;
+  }
   double fromLogValue(double lv) const { return harmonic::fromLog(lv, options_.representation); }
 
   // Builds the padded kind/value arrays, the connectivity, the runs and the stencil weights.
@@ -759,6 +981,7 @@ class HarmonicSolver {
     const long S = static_cast<long>(stride_);
     const double a = v_[p - 1], b = v_[p + 1], c = v_[static_cast<std::size_t>(static_cast<long>(p) - S)],
                  d = v_[static_cast<std::size_t>(static_cast<long>(p) + S)];
+    if (scaled()) return cE_[p] * b + cW_[p] * a + cS_[p] * c + cN_[p] * d;
     if (options_.representation == Representation::kLog) return detail::LogRep::mean4(a, b, c, d, weight_[p]);
     return detail::LinearRep::mean4(a, b, c, d, weight_[p]);
   }
@@ -769,6 +992,7 @@ class HarmonicSolver {
       case Representation::kLog: return iterateRep<detail::LogRep>(stats);
       case Representation::kLinear: return iterateRep<detail::LinearRep>(stats);
       case Representation::kLinearGoalLow: return iterateRep<detail::LinearGoalLowRep>(stats);
+      case Representation::kScaled: return iterateScaled(stats);
     }
     return 0.0;
   }
@@ -847,6 +1071,8 @@ class HarmonicSolver {
         lineSweep<Rep>(cols_, thomas_col_, run_singular_col_, false, stats, maxd);
         break;
       }
+      case Method::kMultigrid:  // needs kScaled (validate() refuses other storages)
+        break;
     }
     return maxd;
   }
@@ -905,9 +1131,361 @@ class HarmonicSolver {
   }
 
   bool hasNaN() const {
+    const bool sc = scaled();
     for (std::size_t p : unknowns_)
-      if (std::isnan(v_[p])) return true;
+      if (std::isnan(v_[p]) || (sc && !std::isfinite(v_[p]))) return true;
     return false;
+  }
+
+  // ---- scaled representation: u = exp(-D) w --------------------------------------------------
+  static constexpr std::size_t kMgCoarsest = 500;  // active cells on the coarsest level
+  static constexpr double kMgExclude = 3.0;        // aggregate members at most this above its D
+  static constexpr int kMgCoarseSweeps = 40;
+
+  // The scale D: the distance-transform guess on the unknowns, 0 at the goal, +inf elsewhere.
+  void initScale() {
+    sD_.assign(v_.size(), std::numeric_limits<double>::infinity());
+    for (std::size_t p = 0; p < v_.size(); ++p)
+      if (kind_[p] == kGoal) sD_[p] = 0.0;
+    if (goal_valid_ && !unknowns_.empty()) {
+      const Grid<double> g = distanceTransformGuess();
+      double dmax = 0.0;
+      for (std::size_t k : unknowns_) {
+        const Cell c = unpad(k);
+        if (std::isfinite(g(c.x, c.y))) dmax = std::max(dmax, -g(c.x, c.y));
+      }
+      for (std::size_t k : unknowns_) {
+        const Cell c = unpad(k);
+        sD_[k] = std::isfinite(g(c.x, c.y)) ? -g(c.x, c.y) : dmax + 10.0;
+      }
+    }
+    buildScaled();
+  }
+
+  // Coefficients c_pn = exp(D_p - D_n) / deg_p toward free and goal neighbours (blocked cells,
+  // sinks and the border have u = 0), exp(-D) for the linear change statistic, the hierarchy.
+  void buildScaled() {
+    const std::size_t n = v_.size();
+    for (auto* a : {&cE_, &cW_, &cN_, &cS_, &sU_, &tmp2_}) {
+      if (a->size() == n) std::fill(a->begin(), a->end(), 0.0);  // no new pages (rebases are frequent)
+      else a->assign(n, 0.0);
+    }
+    const long S = static_cast<long>(stride_);
+    auto coef = [&](std::size_t p, long o) {
+      const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + o);
+      if (kind_[q] != kFree && kind_[q] != kGoal) return 0.0;
+      return std::exp(sD_[p] - sD_[q]) * weight_[p];
+    };
+    for (std::size_t k : unknowns_) {
+      cE_[k] = coef(k, 1);
+      cW_[k] = coef(k, -1);
+      cN_[k] = coef(k, S);
+      cS_[k] = coef(k, -S);
+      sU_[k] = std::exp(-sD_[k]);
+    }
+    if (options_.method == Method::kMultigrid) mgBuild();
+  }
+
+  // D <- D - log w, w <- 1 (w kept within 1e+-250 of 1 per rebase). The coefficients follow
+  // without exp: c_pn <- c_pn s_n / s_p (s = the factor taken out of w; 1 at the goal and where
+  // w = 0), exp(-D) <- exp(-D) s.
+  void rebaseScale() {
+    ++rebases_;
+    std::vector<double>& f = tmp2_;
+    std::fill(f.begin(), f.end(), 1.0);
+    for (std::size_t k : unknowns_)
+      if (v_[k] > 0.0) {
+        const double sc = std::clamp(v_[k], 1e-250, 1e250);
+        sD_[k] -= std::log(sc);
+        v_[k] /= sc;
+        f[k] = sc;
+      }
+    const long S = static_cast<long>(stride_);
+    for (std::size_t k : unknowns_) {
+      const double inv = 1.0 / f[k];
+      cE_[k] *= f[k + 1] * inv;
+      cW_[k] *= f[k - 1] * inv;
+      cN_[k] *= f[static_cast<std::size_t>(static_cast<long>(k) + S)] * inv;
+      cS_[k] *= f[static_cast<std::size_t>(static_cast<long>(k) - S)] * inv;
+      sU_[k] *= f[k];
+    }
+    if (options_.method == Method::kMultigrid) mgBuild();
+  }
+  bool needsRebase(double lo, double hi) const {
+    for (std::size_t k : unknowns_)
+      if (v_[k] > 0.0 && (v_[k] < lo || v_[k] > hi)) return true;
+    return false;
+  }
+
+  double scaledMean(std::size_t p) const {
+    const long S = static_cast<long>(stride_);
+    return cE_[p] * v_[p + 1] + cW_[p] * v_[p - 1] + cN_[p] * v_[static_cast<std::size_t>(static_cast<long>(p) + S)] +
+           cS_[p] * v_[static_cast<std::size_t>(static_cast<long>(p) - S)];
+  }
+
+  double iterateScaled(bool stats) {
+    const long S = static_cast<long>(stride_);
+    double* v = v_.data();
+    const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
+    const double *om = omega_cell_.data(), *us = sU_.data();
+    auto g_at = [&](std::size_t p) { return ce[p] * v[p + 1] + cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]; };
+    // over-relaxation of u = over-relaxation of w (the scale is fixed); a step that would make
+    // w negative is taken unrelaxed (Gauss-Seidel), as in log space
+    auto update = [&](std::size_t p, double& md) {
+      const double g = g_at(p);
+      double nv = v[p] + om[p] * (g - v[p]);
+      if (nv < 0.0) nv = g;
+      if (stats) md = std::max(md, std::abs(nv - v[p]) * us[p]);
+      v[p] = nv;
+    };
+    double maxd = 0.0;
+    const int it = total_iterations_;
+    switch (options_.method) {
+      case Method::kJacobi: {
+        for (std::size_t p : unknowns_) tmp_[p] = g_at(p);
+        for (std::size_t p : unknowns_) {
+          if (stats) maxd = std::max(maxd, std::abs(tmp_[p] - v[p]) * us[p]);
+          v[p] = tmp_[p];
+        }
+        break;
+      }
+      case Method::kGaussSeidel:
+      case Method::kSor: {
+        const int ord = options_.alternate_orderings ? it % 4 : 0;
+        const bool fx = ord == 0 || ord == 2, fy = ord == 0 || ord == 3;
+        const std::size_t nr = rows_.size();
+        for (std::size_t r0 = 0; r0 < nr; ++r0) {
+          const detail::Run& run = rows_[fy ? r0 : nr - 1 - r0];
+          if (fx) {
+            for (int x = run.a; x < run.b; ++x) update(pad(x, run.line), maxd);
+          } else {
+            for (int x = run.b - 1; x >= run.a; --x) update(pad(x, run.line), maxd);
+          }
+        }
+        break;
+      }
+      case Method::kRedBlackSor: {
+        for (int colour = 0; colour < 2; ++colour) {
+          auto pass = [&](std::size_t r_begin, std::size_t r_end, double& md) {
+            for (std::size_t r = r_begin; r < r_end; ++r) {
+              const detail::Run& run = rows_[r];
+              for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2) update(pad(x, run.line), md);
+            }
+          };
+          if (options_.threads == 2 && unknowns_.size() > 50000) {
+            const std::size_t half = rows_.size() / 2;
+            double md1 = 0.0, md2 = 0.0;
+            std::thread t([&] { pass(half, rows_.size(), md2); });
+            pass(0, half, md1);
+            t.join();
+            maxd = std::max({maxd, md1, md2});
+          } else {
+            pass(0, rows_.size(), maxd);
+          }
+        }
+        break;
+      }
+      case Method::kAdi:
+        lineSweepScaled(rows_, true, stats, maxd);
+        lineSweepScaled(cols_, false, stats, maxd);
+        break;
+      case Method::kMultigrid:
+        return mgIterate(stats);
+    }
+    // far from 1 only after many iterations from a poor guess: move the scale onto the field
+    if (stats && needsRebase(1e-100, 1e100)) rebaseScale();
+    return maxd;
+  }
+
+  // Line relaxation in w: each run solved exactly (Thomas; the pivots are those of the u-space
+  // M-matrix, so positive) with the cells beside it fixed, then over-relaxed.
+  void lineSweepScaled(const std::vector<detail::Run>& runs, bool row, bool stats, double& maxd) {
+    const long S = static_cast<long>(stride_);
+    const long along = row ? 1 : S, across = row ? S : 1;
+    const double* cA = row ? cW_.data() : cS_.data();  // to p - along
+    const double* cB = row ? cE_.data() : cN_.data();  // to p + along
+    const double* cX1 = row ? cN_.data() : cE_.data();  // to p + across
+    const double* cX2 = row ? cS_.data() : cW_.data();  // to p - across
+    double* v = v_.data();
+    double* cp = tmp2_.data();
+    double* dp = tmp_.data();
+    const double *om = omega_cell_.data(), *us = sU_.data();
+    auto at = [](long p) { return static_cast<std::size_t>(p); };
+    for (const detail::Run& run : runs) {
+      const long p0 = static_cast<long>(row ? pad(run.a, run.line) : pad(run.line, run.a));
+      const int len = run.b - run.a;
+      bool ok = true;
+      for (int t = 0; t < len && ok; ++t) {
+        const long p = p0 + t * along;
+        double b = cX1[p] * v[at(p + across)] + cX2[p] * v[at(p - across)];
+        if (t == 0) b += cA[p] * v[at(p - along)];
+        if (t == len - 1) b += cB[p] * v[at(p + along)];
+        const double a = t == 0 ? 0.0 : cA[p];
+        const double den = 1.0 - (t == 0 ? 0.0 : a * cp[at(p - along)]);
+        if (!(den > 1e-12)) {
+          ok = false;
+          break;
+        }
+        cp[p] = (t == len - 1 ? 0.0 : cB[p]) / den;
+        dp[p] = (b + (t == 0 ? 0.0 : a * dp[at(p - along)])) / den;
+      }
+      if (!ok) {  // point relaxation instead
+        for (int t = 0; t < len; ++t) {
+          const std::size_t p = at(p0 + t * along);
+          const double g = scaledMean(p);
+          double nv = v[p] + om[p] * (g - v[p]);
+          if (nv < 0.0) nv = g;
+          if (stats) maxd = std::max(maxd, std::abs(nv - v[p]) * us[p]);
+          v[p] = nv;
+        }
+        continue;
+      }
+      double xnext = 0.0;
+      for (int t = len - 1; t >= 0; --t) {
+        const std::size_t p = at(p0 + t * along);
+        const double x = dp[p] + cp[p] * xnext;
+        xnext = x;
+        double nv = v[p] + om[p] * (x - v[p]);
+        if (nv < 0.0) nv = x;
+        if (stats) maxd = std::max(maxd, std::abs(nv - v[p]) * us[p]);
+        dp[p] = nv;
+      }
+      for (int t = 0; t < len; ++t) {
+        const std::size_t p = at(p0 + t * along);
+        v[p] = dp[p];
+      }
+    }
+  }
+
+  // Gauss-Seidel in w over the row runs, forward (+x+y) or backward (-x-y).
+  void gsScaled(bool fwd) {
+    const long S = static_cast<long>(stride_);
+    double* v = v_.data();
+    const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
+    auto up = [&](std::size_t p) { v[p] = ce[p] * v[p + 1] + cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]; };
+    const std::size_t nr = rows_.size();
+    if (fwd) {
+      for (std::size_t r = 0; r < nr; ++r)
+        for (int x = rows_[r].a; x < rows_[r].b; ++x) up(pad(x, rows_[r].line));
+    } else {
+      for (std::size_t r = nr; r-- > 0;)
+        for (int x = rows_[r].b - 1; x >= rows_[r].a; --x) up(pad(x, rows_[r].line));
+    }
+  }
+
+  // Aggregation multigrid hierarchy on the scaled system (rebuilt with every rebase).
+  void mgBuild() {
+    // keep the old levels' storage for reuse (a rebase rebuilds the hierarchy)
+    for (std::size_t i = 0; i < mg_.size(); ++i) {
+      if (mg_spare_.size() <= i) mg_spare_.resize(i + 1);
+      mg_spare_[i] = std::move(mg_[i]);
+    }
+    mg_.clear();
+    const std::size_t n = v_.size();
+    if (mg_act0_.size() != n) {
+      mg_act0_.assign(n, 0);
+      mg_inc0_.assign(n, 0);
+      mg_rho0_.assign(n, 0.0);
+    } else {
+      std::fill(mg_act0_.begin(), mg_act0_.end(), 0);
+    }
+    for (std::size_t k : unknowns_) mg_act0_[k] = 1;
+    if (unknowns_.size() <= kMgCoarsest) return;
+    detail::MgFine f{info_.width, info_.height, static_cast<long>(stride_), mg_act0_.data(), nullptr,
+                     cE_.data(), cW_.data(), cN_.data(), cS_.data(), sD_.data(), mg_inc0_.data(),
+                     mg_rho0_.data()};
+    auto next = [&]() {
+      detail::MgLevel c;
+      if (mg_.size() < mg_spare_.size()) c = std::move(mg_spare_[mg_.size()]);
+      return c;
+    };
+    {
+      detail::MgLevel c = next();
+      detail::mgCoarsen(f, kMgExclude, c);
+      mg_.push_back(std::move(c));
+    }
+    while (mg_.back().active > kMgCoarsest && mg_.back().W >= 4 && mg_.back().H >= 4 && mg_.size() < 24) {
+      detail::MgLevel& b = mg_.back();
+      detail::MgFine g{b.W, b.H, b.S, b.act.data(), b.d.data(), b.cE.data(), b.cW.data(), b.cN.data(),
+                       b.cS.data(), b.D.data(), b.inc.data(), b.rho.data()};
+      detail::MgLevel c = next();
+      detail::mgCoarsen(g, kMgExclude, c);
+      mg_.push_back(std::move(c));
+    }
+  }
+
+  double mgUpdatesPerCycle() const {
+    const double per = 2.0 * options_.mg_smoothing + 2.0;  // sweeps + residual + transfers
+    double u = static_cast<double>(unknowns_.size()) * (mg_.empty() ? 2.0 * options_.mg_smoothing : per);
+    for (std::size_t l = 0; l < mg_.size(); ++l)
+      u += static_cast<double>(mg_[l].active) * (l + 1 == mg_.size() ? kMgCoarseSweeps : per);
+    return u;
+  }
+
+  void mgCycle(std::size_t l) {
+    detail::MgLevel& f = mg_[l];
+    const int sm = options_.mg_smoothing;
+    if (l + 1 == mg_.size()) {
+      for (int k = 0; k < kMgCoarseSweeps; ++k) f.sweep(k % 2 == 0);
+      return;
+    }
+    for (int k = 0; k < sm; ++k) f.sweep(k % 2 == 0);
+    f.residual();
+    detail::MgLevel& c = mg_[l + 1];
+    std::fill(c.b.begin(), c.b.end(), 0.0);
+    std::fill(c.x.begin(), c.x.end(), 0.0);
+    for (int Y = 0; Y < f.H; ++Y)
+      for (int X = 0; X < f.W; ++X) {
+        const std::size_t p = f.pad(X, Y);
+        if (f.inc[p]) c.b[c.pad(X / 2, Y / 2)] += f.rho[p] * f.r[p];
+      }
+    mgCycle(l + 1);
+    const double alpha = options_.mg_correction;
+    for (int Y = 0; Y < f.H; ++Y)
+      for (int X = 0; X < f.W; ++X) {
+        const std::size_t p = f.pad(X, Y);
+        if (f.inc[p]) f.x[p] += alpha * c.x[c.pad(X / 2, Y / 2)];
+      }
+    for (int k = 0; k < sm; ++k) f.sweep(k % 2 == 1);
+  }
+
+  // One V-cycle: Gauss-Seidel in w, the coarse correction (limited to w/2 down and 2w up per
+  // cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a rebase
+  // when w has left [1/e, e].
+  double mgIterate(bool stats) {
+    if (stats) std::copy(v_.begin(), v_.end(), tmp2_.begin());
+    const int sm = options_.mg_smoothing;
+    for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 0);
+    if (!mg_.empty()) {
+      for (std::size_t k : unknowns_) tmp_[k] = scaledMean(k) - v_[k];
+      detail::MgLevel& c = mg_[0];
+      std::fill(c.b.begin(), c.b.end(), 0.0);
+      std::fill(c.x.begin(), c.x.end(), 0.0);
+      const int W = info_.width, H = info_.height;
+      for (int Y = 0; Y < H; ++Y)
+        for (int X = 0; X < W; ++X) {
+          const std::size_t p = pad(X, Y);
+          if (mg_inc0_[p]) c.b[c.pad(X / 2, Y / 2)] += mg_rho0_[p] * tmp_[p];
+        }
+      mgCycle(0);
+      const double alpha = options_.mg_correction;
+      for (int Y = 0; Y < H; ++Y)
+        for (int X = 0; X < W; ++X) {
+          const std::size_t p = pad(X, Y);
+          if (!mg_inc0_[p]) continue;
+          double e = alpha * c.x[c.pad(X / 2, Y / 2)];
+          const double w = v_[p];
+          if (w > 0.0 && e > 2.0 * w) e = 2.0 * w;
+          if (e < -0.5 * w) e = -0.5 * w;
+          v_[p] = w + e;
+        }
+    }
+    for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 1);
+    double maxd = 0.0;
+    if (stats)
+      for (std::size_t k : unknowns_) maxd = std::max(maxd, std::abs(v_[k] - tmp2_[k]) * sU_[k]);
+    if (needsRebase(1.0 / 2.718281828459045, 2.718281828459045)) rebaseScale();
+    return maxd;
   }
 
   // Residual and unreached count; then the stopping rule.
@@ -932,7 +1510,14 @@ class HarmonicSolver {
     for (std::size_t p : unknowns_) {
       const double g = meanAt(p);
       const double vp = v_[p];
-      if (lg) {
+      if (scaled()) {  // exactly |mean(u_n) - u_i| / u_i
+        if (vp == 0.0) {
+          ++unreached;
+          if (g != 0.0) res = std::numeric_limits<double>::infinity();
+          continue;
+        }
+        res = std::max(res, std::abs(g - vp) / vp);
+      } else if (lg) {
         if (vp == kNegInf) {
           ++unreached;
           if (g != kNegInf) res = std::numeric_limits<double>::infinity();
@@ -953,8 +1538,13 @@ class HarmonicSolver {
   bool certify(SolveResult& r) const {
     std::size_t bad = 0;
     const long S = static_cast<long>(stride_);
+    const bool sc = scaled();
+    if (sc) {
+      lg_.resize(v_.size());
+      for (std::size_t p : unknowns_) lg_[p] = logValueAt(p);
+    }
     auto lv = [&](std::size_t p) {
-      return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? toLogValue(v_[p]) : kNegInf);
+      return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? (sc ? lg_[p] : toLogValue(v_[p])) : kNegInf);
     };
     auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
     for (std::size_t p : unknowns_) {
@@ -987,6 +1577,13 @@ class HarmonicSolver {
   std::size_t stride_ = 0;
   std::vector<std::uint8_t> kind_;     // padded
   std::vector<double> v_, tmp_, weight_, thomas_row_, thomas_col_, omega_cell_;
+  // kScaled: the scale D, exp(-D), the four coefficients, scratch; kMultigrid: the hierarchy
+  std::vector<double> sD_, sU_, cE_, cW_, cN_, cS_, tmp2_;
+  mutable std::vector<double> lg_;
+  std::vector<std::uint8_t> mg_act0_, mg_inc0_;
+  std::vector<double> mg_rho0_;
+  std::vector<detail::MgLevel> mg_, mg_spare_;
+  int rebases_ = 0;
   std::vector<std::size_t> unknowns_;
   std::vector<detail::Run> rows_, cols_;
   std::vector<std::uint8_t> run_singular_row_, run_singular_col_;

@@ -1,0 +1,299 @@
+// The scaled representation (u = exp(-D) w, Representation::kScaled) and the aggregation
+// multigrid on it (Method::kMultigrid): the same fields as log storage (the independent oracle:
+// log-sum-exp sweeps, and the closed-form strip solution) on analytic problems, random maps and
+// real maps; warm start; anytime resumability; the valid-descent fraction 1.0 on Willow with a
+// converged field; options validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::harmonic;
+
+namespace {
+
+Grid<std::uint8_t> corridor(int n) {
+  Grid<std::uint8_t> g(n + 2, 3, 1.0, 1);
+  for (int x = 1; x <= n; ++x) g(x, 1) = 0;
+  return g;
+}
+double logSinh(double z) { return z + std::log1p(-std::exp(-2.0 * z)) - std::log(2.0); }
+
+Grid<std::uint8_t> randomMap(int w, int h, double density, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution blocked(density);
+  Grid<std::uint8_t> g(w, h, 1.0, 0);
+  for (auto& c : g) c = blocked(rng) ? 1 : 0;
+  return g;
+}
+
+Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
+  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
+  CSpaceOptions o;
+  o.robot_radius = 0.2;
+  return buildCSpace(lm.grid, o).cls;
+}
+
+Cell widest(const Grid<std::uint8_t>& cls) {
+  const Grid<float> c = chamferClearance(cls);
+  Cell best{0, 0};
+  float bv = -1;
+  for (int y = 0; y < cls.height(); ++y)
+    for (int x = 0; x < cls.width(); ++x)
+      if (!cls(x, y) && c(x, y) > bv) {
+        bv = c(x, y);
+        best = Cell{x, y};
+      }
+  return best;
+}
+
+// Largest |log u_a - log u_b| over cells finite in both; cells finite in one only count as inf.
+double maxLogDiff(const Grid<double>& a, const Grid<double>& b) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] == kNegInf && b[i] == kNegInf) continue;
+    if (a[i] == kNegInf || b[i] == kNegInf) return std::numeric_limits<double>::infinity();
+    m = std::max(m, std::abs(a[i] - b[i]));
+  }
+  return m;
+}
+
+SolverOptions scaledOptions(Method m, double tol) {
+  SolverOptions o;
+  o.method = m;
+  o.representation = Representation::kScaled;
+  o.stop_rule = StopRule::kResidual;
+  o.residual_tolerance = tol;
+  o.max_iterations = 200000;
+  return o;
+}
+
+}  // namespace
+
+// The exact strip solution down to u ~ e^-920 (below double's range): the scaled storage carries
+// it like log storage does, by line solves from cold and by multigrid from the guess.
+TEST(HarmonicScaled, StripMatchesExactSolutionBelowDoubleRange) {
+  const int n = 700;
+  const Grid<std::uint8_t> g = corridor(n);
+  const double k = std::acosh(2.0);
+  for (Method m : {Method::kAdi, Method::kMultigrid, Method::kGaussSeidel}) {
+    SolverOptions o = scaledOptions(m, 1e-12);
+    o.initial_guess = m == Method::kAdi ? InitialGuess::kCold : InitialGuess::kDistanceTransform;
+    HarmonicSolver s(g, Cell{1, 1}, o);
+    const SolveResult r = s.solve();
+    ASSERT_TRUE(r.converged()) << toString(m) << " " << r.summary();
+    const Grid<double> lu = s.logField();
+    double worst = 0.0;
+    for (int i = 0; i < n; ++i)
+      worst = std::max(worst, std::abs(lu(1 + i, 1) - (logSinh((n - i) * k) - logSinh(n * k))));
+    EXPECT_LT(worst, 1e-9) << toString(m);
+    EXPECT_LT(lu(n, 1), -900.0);
+  }
+}
+
+// Annulus with the outer ring as goal region: scaled multigrid gives the log-storage field.
+TEST(HarmonicScaled, AnnulusEqualsLogStorage) {
+  const int R = 24, n = 2 * R + 5;
+  const double c = (n - 1) / 2.0, r1 = 0.25 * R, r2 = R;
+  Grid<std::uint8_t> g(n, n, 1.0, 0);
+  std::vector<Cell> ring;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double r = std::hypot(x - c, y - c);
+      if (r <= r1) g(x, y) = 1;
+      else if (r >= r2) ring.push_back(Cell{x, y});
+    }
+  SolverOptions ol;
+  ol.stop_rule = StopRule::kResidual;
+  ol.residual_tolerance = 1e-11;
+  ol.max_iterations = 200000;
+  HarmonicSolver log_s(g, ring.front(), ol, {}, ring);
+  ASSERT_TRUE(log_s.solve().converged());
+  HarmonicSolver mg(g, ring.front(), scaledOptions(Method::kMultigrid, 1e-11), {}, ring);
+  const SolveResult r = mg.solve();
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_LT(maxLogDiff(mg.logField(), log_s.logField()), 1e-8);
+  // and the analytic solution as closely as the log solve does (the staircase boundary's O(h)
+  // error: 0.03 at this resolution, test_harmonic_solver shows it falling with resolution)
+  auto analyticError = [&](const Grid<double>& lu) {
+    double err = 0.0;
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const double rr = std::hypot(x - c, y - c);
+        if (rr <= r1 + 1.5 || rr >= r2 - 1.5) continue;
+        err = std::max(err, std::abs(std::exp(lu(x, y)) - std::log(rr / r1) / std::log(r2 / r1)));
+      }
+    return err;
+  };
+  const double e_mg = analyticError(mg.logField()), e_log = analyticError(log_s.logField());
+  EXPECT_NEAR(e_mg, e_log, 1e-7);
+  EXPECT_LT(e_mg, 0.05);
+}
+
+// Every method in scaled storage converges to the log-storage field (Dirichlet and Neumann).
+TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
+  Grid<std::uint8_t> g = randomMap(40, 36, 0.22, 7);
+  const Cell goal{20, 18};
+  g[goal] = 0;
+  for (Boundary bc : {Boundary::kDirichlet, Boundary::kNeumann}) {
+    SolverOptions base;
+    base.stop_rule = StopRule::kResidual;
+    base.residual_tolerance = 1e-11;
+    base.max_iterations = 200000;
+    base.boundary = bc;
+    std::vector<Cell> sinks;
+    if (bc == Boundary::kNeumann) sinks.push_back(Cell{3, 3});
+    g[Cell{3, 3}] = 0;
+    HarmonicSolver ref(g, goal, base, sinks);
+    const SolveResult rr = ref.solve();
+    ASSERT_TRUE(rr.converged()) << rr.summary();
+    const Grid<double> lref = ref.logField();
+    struct Case {
+      Method m;
+      int threads;
+    };
+    for (const Case& cs : {Case{Method::kJacobi, 1}, Case{Method::kGaussSeidel, 1}, Case{Method::kSor, 1},
+                           Case{Method::kRedBlackSor, 2}, Case{Method::kAdi, 1}, Case{Method::kMultigrid, 1}}) {
+      SolverOptions o = scaledOptions(cs.m, 1e-11);
+      o.boundary = bc;
+      o.threads = cs.threads;
+      HarmonicSolver s(g, goal, o, sinks);
+      const SolveResult r = s.solve();
+      ASSERT_TRUE(r.converged()) << toString(bc) << " " << toString(cs.m) << " " << r.summary();
+      EXPECT_LT(maxLogDiff(s.logField(), lref), 1e-8) << toString(bc) << " " << toString(cs.m);
+    }
+  }
+}
+
+// A real map (lse_arena after C-space inflation): multigrid in scaled storage converges in a
+// few dozen cycles to the field log-storage SOR converges to in hundreds of sweeps; the
+// initial guess is certified exactly as in log storage; valid descent 1.0 (exhaustive).
+TEST(HarmonicScaled, RealMapEqualsLogStorage) {
+  const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
+  const Cell goal = widest(cls);
+  SolverOptions ol;
+  ol.stop_rule = StopRule::kResidual;
+  ol.residual_tolerance = 1e-9;
+  HarmonicSolver log_s(cls, goal, ol);
+  const SolveResult rl = log_s.solve();
+  ASSERT_TRUE(rl.converged()) << rl.summary();
+  SolverOptions om = scaledOptions(Method::kMultigrid, 1e-9);
+  om.stop_rule = StopRule::kDescent;
+  HarmonicSolver mg(cls, goal, om);
+  EXPECT_TRUE(mg.evaluate().descent_certified);  // the guess itself, as in log storage
+  const SolveResult r = mg.solve();
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_TRUE(r.descent_certified);
+  EXPECT_LT(r.iterations, rl.iterations / 5) << "multigrid cycles vs SOR sweeps";
+  EXPECT_LT(maxLogDiff(mg.logField(), log_s.logField()), 1e-5);
+  const ValidDescentResult vd = validDescent(mg.logField(), cls, goal);
+  EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
+  EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
+}
+
+// Warm start: after blocking and clearing cells the previous field re-converges in fewer cycles
+// than a fresh multigrid solve, to the field of the changed map.
+TEST(HarmonicScaled, WarmStartAfterMapChange) {
+  Grid<std::uint8_t> g = randomMap(90, 80, 0.18, 11);
+  const Cell goal{45, 40};
+  g[goal] = 0;
+  for (Method m : {Method::kMultigrid, Method::kSor}) {
+    SolverOptions o = scaledOptions(m, 1e-9);
+    HarmonicSolver s(g, goal, o);
+    ASSERT_TRUE(s.solve().converged());
+    std::vector<CellChange> ch;
+    for (int x = 10; x < 80 && ch.size() < 2; ++x) {
+      if (ch.empty() && !g(x, 10) && s.connected(Cell{x, 10})) ch.push_back({Cell{x, 10}, true});
+      else if (ch.size() == 1 && g(x, 70)) ch.push_back({Cell{x, 70}, false});
+    }
+    ASSERT_EQ(ch.size(), 2u);
+    Grid<std::uint8_t> g2 = g;
+    g2[ch[0].cell] = 1;
+    g2[ch[1].cell] = 0;
+    s.updateMap(ch);
+    const SolveResult warm = s.solve();
+    ASSERT_TRUE(warm.converged()) << toString(m) << " " << warm.summary();
+    HarmonicSolver fresh(g2, goal, o);
+    const SolveResult fr = fresh.solve();
+    ASSERT_TRUE(fr.converged());
+    EXPECT_LT(warm.iterations, fr.iterations) << toString(m);
+    SolverOptions ol;
+    ol.stop_rule = StopRule::kResidual;
+    ol.residual_tolerance = 1e-10;
+    ol.max_iterations = 200000;
+    HarmonicSolver oracle(g2, goal, ol);
+    ASSERT_TRUE(oracle.solve().converged());
+    EXPECT_LT(maxLogDiff(s.logField(), oracle.logField()), 1e-5) << toString(m);
+  }
+}
+
+// Anytime: two half budgets give bit-identical fields to one budget (multigrid and SOR).
+TEST(HarmonicScaled, AnytimeBudgetsAreResumable) {
+  Grid<std::uint8_t> g = randomMap(60, 50, 0.2, 3);
+  const Cell goal{30, 25};
+  g[goal] = 0;
+  for (Method m : {Method::kMultigrid, Method::kSor}) {
+    SolverOptions o = scaledOptions(m, 1e-14);
+    HarmonicSolver a(g, goal, o), b(g, goal, o);
+    Budget full, half;
+    full.iterations = 12;
+    half.iterations = 6;
+    a.solve(full);
+    b.solve(half);
+    b.solve(half);
+    const Grid<double> fa = a.logField(), fb = b.logField();
+    for (std::size_t i = 0; i < fa.size(); ++i) ASSERT_EQ(fa[i], fb[i]) << toString(m) << " cell " << i;
+  }
+}
+
+// The full Willow Garage map: multigrid converges (relative residual 1e-6 and the certificate,
+// the sound rule) within 150 cycles, and the follower reaches the goal from every sampled cell.
+TEST(HarmonicScaled, WillowConvergesWithMultigrid) {
+  const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
+  const Cell goal = widest(cls);
+  SolverOptions o;
+  o.method = Method::kMultigrid;
+  o.representation = Representation::kScaled;
+  o.max_iterations = 150;
+  HarmonicSolver s(cls, goal, o);
+  const SolveResult r = s.solve();
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_LE(r.residual, 1e-6);
+  EXPECT_TRUE(r.descent_certified);
+  ValidDescentOptions vo;
+  vo.samples = 3000;
+  vo.threads = 2;
+  const ValidDescentResult vd = validDescent(s.logField(), cls, goal, vo);
+  EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
+  EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
+  std::printf("  %s\n  %s\n", r.summary().c_str(), vd.summary().c_str());
+}
+
+TEST(HarmonicScaled, OptionsAreValidated) {
+  const Grid<std::uint8_t> g = corridor(10);
+  SolverOptions o;
+  o.method = Method::kMultigrid;  // with log storage
+  try {
+    HarmonicSolver s(g, Cell{1, 1}, o);
+    FAIL() << "multigrid with log storage accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("multigrid"), std::string::npos) << e.what();
+  }
+  o.representation = Representation::kScaled;
+  o.mg_correction = 2.5;
+  EXPECT_THROW(HarmonicSolver(g, Cell{1, 1}, o), std::invalid_argument);
+  o.mg_correction = 1.5;
+  o.mg_smoothing = 0;
+  EXPECT_THROW(HarmonicSolver(g, Cell{1, 1}, o), std::invalid_argument);
+  EXPECT_EQ(representationFromString("scaled"), Representation::kScaled);
+  EXPECT_EQ(methodFromString("multigrid"), Method::kMultigrid);
+  EXPECT_THROW(representationFromString("scaledx"), std::invalid_argument);
+}
