@@ -46,7 +46,11 @@ void readParams(const ros::NodeHandle& nh, nav::LocalWindowOptions& o) {
   readParam(nh, "residual_tolerance", o.solver.residual_tolerance);
   std::string law = harmonic_nav::steering::toString(o.steering_law);
   readParam(nh, "steering_law", law);
-  o.steering_law = harmonic_nav::steering::parseLaw(law);
+  try {
+    o.steering_law = harmonic_nav::steering::parseLaw(law);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter " + nh.resolveName("steering_law") + ": " + e.what());
+  }
   readParam(nh, "newton_delta", o.newton.delta);
   readParam(nh, "approach", o.approach);
   readParam(nh, "turning_radius", o.turning_radius);
@@ -99,7 +103,7 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
 }
 
 HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), listener_(tf_), reconfigure_(pnh) {
+    : nh_(nh), pnh_(pnh), listener_(tf_), reconfigure_(reconfigure_mutex_, pnh) {
   readParams(pnh_, base_options_);
   readParams(pnh_, cspace_options_);
   readParams(pnh_, options_);
@@ -366,9 +370,12 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     s = window_->step(pose, t, dt);
     phase_ = s.approach_phase;
     // The command returned now goes out on cmd_vel right after (MoveBaseServer::execute).
-    if (hit_pending_ && window_->fieldMapVersion() >= hit_version_ && s.status == nav::NavStatus::kRunning) {
+    if (hit_pending_ && window_->fieldMapVersion() >= hit_version_ &&
+        (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting)) {
       hit_pending_ = false;
-      latency_.add((ros::Time::now() - hit_stamp_).toSec() * 1e3);
+      const double ms = (ros::Time::now() - hit_stamp_).toSec() * 1e3;
+      latency_.add(ms);
+      if (ms > 200.0) ROS_INFO_STREAM("local_planner: laser-to-cmd latency " << ms << " ms (" << s.summary << ")");
     }
   }
   out.cmd = s.cmd;

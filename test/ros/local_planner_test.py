@@ -246,7 +246,7 @@ class LocalPlannerTest(unittest.TestCase):
         rospy.loginfo('laser-to-cmd latency: median %.1f ms, max %.1f ms over %d samples', med, mx, n)
         self.assertGreater(n, 0)
         self.assertGreater(med, 0.0)
-        self.assertLess(mx, 1000.0)
+        self.assertLess(med, 250.0)
         self.assertFalse(self.collision_seen)
 
 

@@ -28,6 +28,7 @@
 #include <string>
 #include <thread>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <harmonic_nav/LocalPlannerConfig.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -135,6 +136,7 @@ class HarmonicController : public GoalController {
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
       task_status_pub_, action_goal_pub_;
+  boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
   dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig> reconfigure_;
 };
 
