@@ -66,6 +66,17 @@ double maxLogDiff(const Grid<double>& a, const Grid<double>& b) {
   return m;
 }
 
+// The oracle: SOR in log storage (log-sum-exp sweeps), the pre-scaled default.
+SolverOptions logOptions(double tol) {
+  SolverOptions o;
+  o.method = Method::kSor;
+  o.representation = Representation::kLog;
+  o.stop_rule = StopRule::kResidual;
+  o.residual_tolerance = tol;
+  o.max_iterations = 200000;
+  return o;
+}
+
 SolverOptions scaledOptions(Method m, double tol) {
   SolverOptions o;
   o.method = m;
@@ -111,11 +122,7 @@ TEST(HarmonicScaled, AnnulusEqualsLogStorage) {
       if (r <= r1) g(x, y) = 1;
       else if (r >= r2) ring.push_back(Cell{x, y});
     }
-  SolverOptions ol;
-  ol.stop_rule = StopRule::kResidual;
-  ol.residual_tolerance = 1e-11;
-  ol.max_iterations = 200000;
-  HarmonicSolver log_s(g, ring.front(), ol, {}, ring);
+  HarmonicSolver log_s(g, ring.front(), logOptions(1e-11), {}, ring);
   ASSERT_TRUE(log_s.solve().converged());
   HarmonicSolver mg(g, ring.front(), scaledOptions(Method::kMultigrid, 1e-11), {}, ring);
   const SolveResult r = mg.solve();
@@ -144,10 +151,7 @@ TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
   const Cell goal{20, 18};
   g[goal] = 0;
   for (Boundary bc : {Boundary::kDirichlet, Boundary::kNeumann}) {
-    SolverOptions base;
-    base.stop_rule = StopRule::kResidual;
-    base.residual_tolerance = 1e-11;
-    base.max_iterations = 200000;
+    SolverOptions base = logOptions(1e-11);
     base.boundary = bc;
     std::vector<Cell> sinks;
     if (bc == Boundary::kNeumann) sinks.push_back(Cell{3, 3});
@@ -168,7 +172,10 @@ TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
       HarmonicSolver s(g, goal, o, sinks);
       const SolveResult r = s.solve();
       ASSERT_TRUE(r.converged()) << toString(bc) << " " << toString(cs.m) << " " << r.summary();
-      EXPECT_LT(maxLogDiff(s.logField(), lref), 1e-8) << toString(bc) << " " << toString(cs.m);
+      // both stop at a relative residual of 1e-11; the Neumann problem amplifies it more (its
+      // smallest eigenvalue is set by the one sink cell)
+      EXPECT_LT(maxLogDiff(s.logField(), lref), bc == Boundary::kNeumann ? 1e-7 : 1e-8)
+          << toString(bc) << " " << toString(cs.m);
     }
   }
 }
@@ -179,10 +186,7 @@ TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
 TEST(HarmonicScaled, RealMapEqualsLogStorage) {
   const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
   const Cell goal = widest(cls);
-  SolverOptions ol;
-  ol.stop_rule = StopRule::kResidual;
-  ol.residual_tolerance = 1e-9;
-  HarmonicSolver log_s(cls, goal, ol);
+  HarmonicSolver log_s(cls, goal, logOptions(1e-9));
   const SolveResult rl = log_s.solve();
   ASSERT_TRUE(rl.converged()) << rl.summary();
   SolverOptions om = scaledOptions(Method::kMultigrid, 1e-9);
@@ -225,11 +229,7 @@ TEST(HarmonicScaled, WarmStartAfterMapChange) {
     const SolveResult fr = fresh.solve();
     ASSERT_TRUE(fr.converged());
     EXPECT_LT(warm.iterations, fr.iterations) << toString(m);
-    SolverOptions ol;
-    ol.stop_rule = StopRule::kResidual;
-    ol.residual_tolerance = 1e-10;
-    ol.max_iterations = 200000;
-    HarmonicSolver oracle(g2, goal, ol);
+    HarmonicSolver oracle(g2, goal, logOptions(1e-10));
     ASSERT_TRUE(oracle.solve().converged());
     EXPECT_LT(maxLogDiff(s.logField(), oracle.logField()), 1e-5) << toString(m);
   }
@@ -280,7 +280,8 @@ TEST(HarmonicScaled, WillowConvergesWithMultigrid) {
 TEST(HarmonicScaled, OptionsAreValidated) {
   const Grid<std::uint8_t> g = corridor(10);
   SolverOptions o;
-  o.method = Method::kMultigrid;  // with log storage
+  o.method = Method::kMultigrid;
+  o.representation = Representation::kLog;
   try {
     HarmonicSolver s(g, Cell{1, 1}, o);
     FAIL() << "multigrid with log storage accepted";
@@ -296,4 +297,11 @@ TEST(HarmonicScaled, OptionsAreValidated) {
   EXPECT_EQ(representationFromString("scaled"), Representation::kScaled);
   EXPECT_EQ(methodFromString("multigrid"), Method::kMultigrid);
   EXPECT_THROW(representationFromString("scaledx"), std::invalid_argument);
+  // the default: scaled storage, kAuto = multigrid there, SOR on the other storages
+  const SolverOptions d;
+  EXPECT_EQ(d.representation, Representation::kScaled);
+  EXPECT_EQ(HarmonicSolver(g, Cell{1, 1}, d).options().method, Method::kMultigrid);
+  SolverOptions dl;
+  dl.representation = Representation::kLog;
+  EXPECT_EQ(HarmonicSolver(g, Cell{1, 1}, dl).options().method, Method::kSor);
 }

@@ -57,7 +57,9 @@
 namespace harmonic_nav {
 namespace harmonic {
 
-enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi, kMultigrid };
+/// kAuto (the default) resolves at construction: kMultigrid on the scaled storage, kSor on the
+/// others (HarmonicSolver::options() reports the resolved method).
+enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi, kMultigrid, kAuto };
 enum class Boundary { kDirichlet, kNeumann };
 enum class StopRule { kMaxChange, kResidual, kDescent, kCertificate };
 enum class InitialGuess {
@@ -82,6 +84,7 @@ inline const char* toString(Method m) {
     case Method::kRedBlackSor: return "red_black_sor";
     case Method::kAdi: return "adi";
     case Method::kMultigrid: return "multigrid";
+    case Method::kAuto: return "auto";
   }
   return "?";
 }
@@ -92,8 +95,9 @@ inline Method methodFromString(const std::string& s) {
   if (s == "red_black_sor" || s == "rbsor") return Method::kRedBlackSor;
   if (s == "adi") return Method::kAdi;
   if (s == "multigrid" || s == "mg") return Method::kMultigrid;
+  if (s == "auto") return Method::kAuto;
   throw std::invalid_argument(
-      "method must be jacobi, gauss_seidel, sor, red_black_sor, adi or multigrid (got '" + s + "')");
+      "method must be jacobi, gauss_seidel, sor, red_black_sor, adi, multigrid or auto (got '" + s + "')");
 }
 inline const char* toString(Boundary b) { return b == Boundary::kDirichlet ? "dirichlet" : "neumann"; }
 inline const char* toString(StopRule r) {
@@ -141,8 +145,10 @@ inline const char* toString(SolveStatus s) {
 }
 
 struct SolverOptions {
-  Method method = Method::kSor;
-  Representation representation = Representation::kLog;
+  /// Defaults chosen by measurement (docs/harmonic.md "Measurements"): the scaled storage (the
+  /// same iterations as log storage without exp/log per update) and multigrid on it (kAuto).
+  Method method = Method::kAuto;
+  Representation representation = Representation::kScaled;
   Boundary boundary = Boundary::kDirichlet;
   StopRule stop_rule = StopRule::kDescent;
   InitialGuess initial_guess = InitialGuess::kDistanceTransform;
@@ -484,6 +490,8 @@ class HarmonicSolver {
                  std::vector<Cell> sinks = {}, std::vector<Cell> goal_region = {})
       : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)),
         goal_region_(std::move(goal_region)) {
+    if (options_.method == Method::kAuto)
+      options_.method = options_.representation == Representation::kScaled ? Method::kMultigrid : Method::kSor;
     options_.validate();
     blocked_.assign(cls.size(), 0);
     for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;
@@ -1072,6 +1080,7 @@ class HarmonicSolver {
         break;
       }
       case Method::kMultigrid:  // needs kScaled (validate() refuses other storages)
+      case Method::kAuto:       // resolved at construction
         break;
     }
     return maxd;
@@ -1138,9 +1147,9 @@ class HarmonicSolver {
   }
 
   // ---- scaled representation: u = exp(-D) w --------------------------------------------------
-  static constexpr std::size_t kMgCoarsest = 500;  // active cells on the coarsest level
+  static constexpr std::size_t kMgCoarsest = 64;  // active cells on the coarsest level
   static constexpr double kMgExclude = 3.0;        // aggregate members at most this above its D
-  static constexpr int kMgCoarseSweeps = 40;
+  static constexpr int kMgCoarseSweeps = 20;
 
   // The scale D: the distance-transform guess on the unknowns, 0 at the goal, +inf elsewhere.
   void initScale() {
@@ -1290,6 +1299,7 @@ class HarmonicSolver {
         lineSweepScaled(cols_, false, stats, maxd);
         break;
       case Method::kMultigrid:
+      case Method::kAuto:  // resolved at construction
         return mgIterate(stats);
     }
     // far from 1 only after many iterations from a poor guess: move the scale onto the field
