@@ -285,6 +285,8 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     hit_pending_ = true;
     hit_stamp_ = msg->header.stamp;
     hit_version_ = window_->windowMapVersion();
+    hit_seen_ = ros::Time::now();
+    hit_solved_ = ros::Time();
   }
 }
 
@@ -298,6 +300,8 @@ void HarmonicController::solverLoop() {
         b.time_ms = options_.solve_budget_ms;
         window_->solve(b);
         worked = true;
+        if (hit_pending_ && hit_solved_.isZero() && window_->fieldMapVersion() >= hit_version_)
+          hit_solved_ = ros::Time::now();
       }
     }
     if (!worked) std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -311,6 +315,7 @@ void HarmonicController::setGoal(const Pose2D& goal) {
   goal_ = goal;
   goal_pending_ = true;
   hit_pending_ = false;
+  blocked_ = false;
   plan_new_ = false;
   goal_started_ = ros::Time::now();
   if (window_) window_->cancel();
@@ -326,6 +331,7 @@ void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::Pose
   goal_ = goal;
   goal_pending_ = true;
   hit_pending_ = false;
+  blocked_ = false;
   plan_new_ = false;
   goal_started_ = ros::Time::now();
   if (window_) window_->cancel();
@@ -370,12 +376,22 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     s = window_->step(pose, t, dt);
     phase_ = s.approach_phase;
     // The command returned now goes out on cmd_vel right after (MoveBaseServer::execute).
-    if (hit_pending_ && window_->fieldMapVersion() >= hit_version_ &&
-        (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting)) {
+    // A wait for expiring hits reacts without the field: the step that starts it (the command
+    // turns to a stop) is the sample; hits seen while already waiting change no command.
+    if (hit_pending_ && s.blocked_by_hits && blocked_) hit_pending_ = false;
+    const bool reacted = s.blocked_by_hits || (window_->fieldMapVersion() >= hit_version_ &&
+                                               (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting));
+    blocked_ = s.blocked_by_hits;
+    if (hit_pending_ && reacted) {
       hit_pending_ = false;
       const double ms = (ros::Time::now() - hit_stamp_).toSec() * 1e3;
       latency_.add(ms);
-      if (ms > 200.0) ROS_INFO_STREAM("local_planner: laser-to-cmd latency " << ms << " ms (" << s.summary << ")");
+      if (ms > 200.0)
+        ROS_INFO_STREAM("local_planner: laser-to-cmd latency " << ms << " ms: scan in the window after "
+                                                             << (hit_seen_ - hit_stamp_).toSec() * 1e3
+                                                             << " ms, field solved on it after "
+                                                             << (hit_solved_.isZero() ? -1.0 : (hit_solved_ - hit_stamp_).toSec() * 1e3)
+                                                             << " ms (" << s.summary << ")");
     }
   }
   out.cmd = s.cmd;

@@ -123,8 +123,9 @@ class HarmonicController : public GoalController {
   harmonic_nav::steering::ApproachPhase phase_ = harmonic_nav::steering::ApproachPhase::kNoBias;
   // Latency from a laser hit that changed the window to the first command on a field with it.
   bool hit_pending_ = false;
-  ros::Time hit_stamp_;
+  ros::Time hit_stamp_, hit_seen_, hit_solved_;  // scan stamp, entered, first solve on it
   std::uint64_t hit_version_ = 0;
+  bool blocked_ = false;  // the last step waited for expiring hits
   LatencyStats latency_;
   ros::WallTime start_, last_update_, last_viz_;
   std::atomic<bool> running_{true};

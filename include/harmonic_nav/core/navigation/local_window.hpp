@@ -168,6 +168,7 @@ struct NavStep {
   double remaining = 0.0;      ///< [m] along the global path to the goal
   bool recentred = false;      ///< the window moved in this step
   bool replanned = false;      ///< the global path was recomputed in this step
+  bool blocked_by_hits = false;  ///< kWaiting because laser hits block the way (base stopping)
   /// approach: the filter's phase (kNoBias while the goal is not in open space)
   steering::ApproachPhase approach_phase = steering::ApproachPhase::kNoBias;
   std::string summary;         ///< what happened, or why not
@@ -230,6 +231,7 @@ class LocalWindow {
         best_time_ = t;
         s.status = NavStatus::kWaiting;
         s.summary = "blocked by laser hits, waiting for them to clear: " + wait_reason_;
+        s.blocked_by_hits = true;
         return s;
       }
       has_goal_ = false;
@@ -407,6 +409,7 @@ class LocalWindow {
           last_cmd_ = sim::Twist2D{};
         } else {
           s.cmd = limit(sim::Twist2D{}, dt);
+          s.blocked_by_hits = true;
         }
         return s;
       };
