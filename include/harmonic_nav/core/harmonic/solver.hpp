@@ -334,7 +334,7 @@ struct MgLevel {
   long S = 0;
   std::size_t active = 0;
   std::vector<std::uint8_t> act, inc;  // inc: the cell takes part in the next coarser aggregate
-  std::vector<double> d, cE, cW, cN, cS, x, b, r, D, rho;
+  std::vector<double> d, cE, cW, cN, cS, x, b, r, D, rho, id;  // id = 1 / d
   std::size_t pad(int X, int Y) const {
     return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(S) + static_cast<std::size_t>(X + 1);
   }
@@ -345,20 +345,20 @@ struct MgLevel {
     const std::size_t n = static_cast<std::size_t>(S) * static_cast<std::size_t>(H + 2);
     act.assign(n, 0);
     inc.assign(n, 0);
-    for (auto* v : {&d, &cE, &cW, &cN, &cS, &x, &b, &r, &rho}) v->assign(n, 0.0);
+    for (auto* v : {&d, &cE, &cW, &cN, &cS, &x, &b, &r, &rho, &id}) v->assign(n, 0.0);
     D.assign(n, std::numeric_limits<double>::infinity());
   }
   void sweep(bool fwd) {
     const long N = S * (H + 2);
     double* X = x.data();
-    auto up = [&](long p) {
-      if (act[p])
-        X[p] = (b[p] + cE[p] * X[p + 1] + cW[p] * X[p - 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) / d[p];
-    };
-    if (fwd)
-      for (long p = S; p < N - S; ++p) up(p);
-    else
-      for (long p = N - S - 1; p >= S; --p) up(p);
+    // the cell just updated enters last (one multiply-add on the loop-carried chain)
+    if (fwd) {
+      for (long p = S; p < N - S; ++p)
+        if (act[p]) X[p] = ((b[p] + cE[p] * X[p + 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cW[p] * X[p - 1]) * id[p];
+    } else {
+      for (long p = N - S - 1; p >= S; --p)
+        if (act[p]) X[p] = ((b[p] + cW[p] * X[p - 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cE[p] * X[p + 1]) * id[p];
+    }
   }
   void residual() {
     const long N = S * (H + 2);
@@ -434,7 +434,10 @@ inline void mgCoarsen(const MgFine& f, double thr, MgLevel& c) {  // c's storage
     // positive in exact arithmetic (a diagonal entry of an SPD Galerkin product); a cell that
     // rounds to <= 0 is simply left out of the coarse correction
     if (c.act[q] && !(c.d[q] > 1e-300)) c.act[q] = 0;
-    if (c.act[q]) ++c.active;
+    if (c.act[q]) {
+      ++c.active;
+      c.id[q] = 1.0 / c.d[q];
+    }
   }
 }
 
@@ -709,22 +712,36 @@ class HarmonicSolver {
     const Grid<float> clear = chamferClearance(blockedGrid());
     const std::size_t n = v_.size();
     const long S = static_cast<long>(stride_);
-    // half the move weight per cell, pi / (4 c): a move costs len * (h_a + h_b)
+    // half the move weight per cell: a move costs len * (h_a + h_b). The decay rate per cell in
+    // a strip of width w (w + 1 between the blocked cell centres that hold u = 0) is exactly
+    // acosh(2 - cos(pi / (w + 1))) for the 5-point stencil. The half-width (w + 1) / 2 is
+    // estimated as min(c + 1/2, (shorter run through the cell + 1) / 2), c the chamfer clearance:
+    // c alone is w / 2 in an even-width corridor (measured: a 4-cell maze corridor then decays at
+    // pi / 4 = 0.79 per cell instead of 0.60, e^-370 off after 2000 cells), the run lengths are
+    // exact across axis-aligned corridors and c + 1/2 bounds them elsewhere.
+    std::vector<int> run_x(n, 0), run_y(n, 0);
+    for (const detail::Run& r : rows_)
+      for (int t = r.a; t < r.b; ++t) run_x[pad(t, r.line)] = r.b - r.a;
+    for (const detail::Run& r : cols_)
+      for (int t = r.a; t < r.b; ++t) run_y[pad(r.line, t)] = r.b - r.a;
     std::vector<double> half(n, 0.0);
-    double cmax = 1.0;
+    double hmax = 1.0;
     for (int y = 0; y < info_.height; ++y)
       for (int x = 0; x < info_.width; ++x) {
         const std::size_t p = pad(x, y);
         if (kind_[p] != kFree && kind_[p] != kGoal) continue;
         const double c = std::max(1.0f, clear(x, y));
-        half[p] = kPi / (4.0 * c);
-        cmax = std::max(cmax, c);
+        double hw = c + 0.5;
+        if (kind_[p] == kFree) hw = std::min(hw, 0.5 * (std::min(run_x[p], run_y[p]) + 1));
+        hw = std::max(1.0, hw);
+        half[p] = 0.5 * std::acosh(2.0 - std::cos(kPi / (2.0 * hw)));
+        hmax = std::max(hmax, hw);
       }
-    // Dinitz's bucket queue: every move costs at least kPi / (2 cmax), so with buckets that wide
-    // every cell in the lowest non-empty bucket is final (exact Dijkstra, O(1) per cell); the
-    // buckets are used cyclically (a move spans at most sqrt2 pi / 2).
-    const double width = kPi / (2.0 * cmax) * (1.0 - 1e-9);
-    const std::size_t nb = static_cast<std::size_t>(std::ceil(1.41421356237 * kPi / 2.0 / width)) + 2;
+    // Dinitz's bucket queue: every move costs at least 2 * (the smallest half weight), so with
+    // buckets that wide every cell in the lowest non-empty bucket is final (exact Dijkstra, O(1)
+    // per cell); the buckets are used cyclically (a move spans at most sqrt2 * 2 * acosh(2)).
+    const double width = std::acosh(2.0 - std::cos(kPi / (2.0 * hmax))) * (1.0 - 1e-9);
+    const std::size_t nb = static_cast<std::size_t>(std::ceil(1.41421356237 * std::acosh(2.0) / width)) + 2;
     std::vector<std::vector<std::size_t>> buckets(nb);
     std::vector<double> dist(n, std::numeric_limits<double>::infinity());
     std::vector<std::uint8_t> done(n, 0);
@@ -1263,13 +1280,28 @@ class HarmonicSolver {
         const int ord = options_.alternate_orderings ? it % 4 : 0;
         const bool fx = ord == 0 || ord == 2, fy = ord == 0 || ord == 3;
         const std::size_t nr = rows_.size();
+        // The cell just updated (p - 1 going +x, p + 1 going -x) enters last, so the loop-carried
+        // chain is one multiply-add instead of the whole sum and relaxation (measured 10.7 ->
+        // see docs/harmonic.md ns per update on Willow): u' = (1 - om) u + om (rest + c v_prev).
+        auto sweepRun = [&](std::size_t p0, int len, long dir, const double* cprev, const double* cnext) {
+          double md = 0.0;
+          for (int t = 0; t < len; ++t) {
+            const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + dir * t);
+            const double rest = cnext[p] * v[p + static_cast<std::size_t>(dir)] + cn[p] * v[p + S] + cs[p] * v[p - S];
+            const double o = om[p], old = v[p];
+            const double a = (old - o * old) + o * rest;
+            const double g = rest + cprev[p] * v[p - static_cast<std::size_t>(dir)];
+            double nv = a + (o * cprev[p]) * v[p - static_cast<std::size_t>(dir)];
+            if (nv < 0.0) nv = g;
+            if (stats) md = std::max(md, std::abs(nv - old) * us[p]);
+            v[p] = nv;
+          }
+          maxd = std::max(maxd, md);
+        };
         for (std::size_t r0 = 0; r0 < nr; ++r0) {
           const detail::Run& run = rows_[fy ? r0 : nr - 1 - r0];
-          if (fx) {
-            for (int x = run.a; x < run.b; ++x) update(pad(x, run.line), maxd);
-          } else {
-            for (int x = run.b - 1; x >= run.a; --x) update(pad(x, run.line), maxd);
-          }
+          if (fx) sweepRun(pad(run.a, run.line), run.b - run.a, 1, cw, ce);
+          else sweepRun(pad(run.b - 1, run.line), run.b - run.a, -1, ce, cw);
         }
         break;
       }
@@ -1372,14 +1404,16 @@ class HarmonicSolver {
     const long S = static_cast<long>(stride_);
     double* v = v_.data();
     const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
-    auto up = [&](std::size_t p) { v[p] = ce[p] * v[p + 1] + cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]; };
+    // the freshly updated neighbour last: one multiply-add on the loop-carried chain
+    auto upF = [&](std::size_t p) { v[p] = (ce[p] * v[p + 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + cw[p] * v[p - 1]; };
+    auto upB = [&](std::size_t p) { v[p] = (cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + ce[p] * v[p + 1]; };
     const std::size_t nr = rows_.size();
     if (fwd) {
       for (std::size_t r = 0; r < nr; ++r)
-        for (int x = rows_[r].a; x < rows_[r].b; ++x) up(pad(x, rows_[r].line));
+        for (int x = rows_[r].a; x < rows_[r].b; ++x) upF(pad(x, rows_[r].line));
     } else {
       for (std::size_t r = nr; r-- > 0;)
-        for (int x = rows_[r].b - 1; x >= rows_[r].a; --x) up(pad(x, rows_[r].line));
+        for (int x = rows_[r].b - 1; x >= rows_[r].a; --x) upB(pad(x, rows_[r].line));
     }
   }
 
