@@ -27,7 +27,10 @@ SEEDS = [2, 1, 3, 4]
 # part below the middle wall; about 3 m each).
 GOALS = [(3.4, 0.6, 0.0), (0.5, 0.5, math.pi), (3.4, 0.6, 0.0), (0.5, 0.5, math.pi)]
 ROBOT_RADIUS, OBSTACLE_RADIUS = 0.15, 0.1  # launch/sim_base.yaml, launch/sim.launch
-GOAL_TIMEOUT = 30.0
+# A goal may have to wait while an obstacle crosses it (the planner waits for expiring laser hits:
+# an obstacle running along the goal's row, through it and back off the east wall, held seed
+# 2's goal for about 20 s in some runs: 39-41 s instead of 17-18 s). The 4 goals take 54-78 s.
+GOAL_TIMEOUT = 50.0
 
 
 class MovingObstaclesTest(unittest.TestCase):
@@ -81,7 +84,12 @@ class MovingObstaclesTest(unittest.TestCase):
             set_yaw(g.target_pose.pose.orientation, yaw)
             t0 = time.time()
             self.client.send_goal(g)
-            finished = self.client.wait_for_result(rospy.Duration(GOAL_TIMEOUT))
+            finished = False
+            while not finished and time.time() - t0 < GOAL_TIMEOUT:
+                finished = self.client.wait_for_result(rospy.Duration(2.0))
+                p = self.truth.pose.pose.position
+                rospy.loginfo('  %.0f s: robot (%.2f, %.2f), obstacles %s', time.time() - t0, p.x, p.y,
+                              ' '.join('(%.2f, %.2f)' % o for o in self.obstacles))
             if not finished:
                 self.client.cancel_goal()
                 self.client.wait_for_result(rospy.Duration(5))
