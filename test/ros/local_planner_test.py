@@ -249,6 +249,34 @@ class LocalPlannerTest(unittest.TestCase):
         self.assertLess(med, 250.0)
         self.assertFalse(self.collision_seen)
 
+    def test_6_newton_law_and_a_task_bias(self):
+        # steering_law newton by dynamic_reconfigure; a task command with LEFT (a bias mode,
+        # reached on position).
+        self.reconf.update_configuration({'steering_law': 'newton'})
+        try:
+            self.place(0.5, 0.5, 0.0)
+            del self.diags[:]
+            state, text, _, _ = self.drive(goal_at(0.4, 2.4, math.pi / 2))
+            self.assertEqual(state, GoalStatus.SUCCEEDED, text)
+            self.assertEqual(self.last_diag().get('steering law'), 'newton')
+        finally:
+            self.reconf.update_configuration({'steering_law': 'steepest'})
+        del self.results[:]
+        del self.diags[:]
+        self.task_pub.publish(String(data='goto 2.5,2.6 left'))
+        deadline = time.time() + 40
+        done = []
+        while time.time() < deadline and not done:
+            done = [r for r in self.results if r.status.goal_id.id.startswith('task_command')]
+            rospy.sleep(0.1)
+        self.assertTrue(done, 'no result for the task command')
+        self.assertEqual(done[-1].status.status, GoalStatus.SUCCEEDED, done[-1].status.text)
+        x, y, _ = self.pose()
+        self.assertLess(math.hypot(x - 2.5, y - 2.6), XY_TOL + 0.03, 'at (%.3f, %.3f)' % (x, y))
+        biased = [st for st in self.diags if {kv.key: kv.value for kv in st.values}.get('bias') == 'LEFT']
+        self.assertTrue(biased, 'no diagnostics with bias LEFT during the task goal')
+        self.assertFalse(self.collision_seen)
+
 
 if __name__ == '__main__':
     rostest.rosrun('harmonic_nav', 'local_planner', LocalPlannerTest, sys.argv)
