@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
@@ -425,10 +426,11 @@ TEST(LocalWindowSteering, ApproachArrivesAlongTheGoalYawWherePlainDescentDoesNot
   // lse_arena's south room (1 m of C-space across): a goal 2 m east of the robot with a required
   // heading of +-45 deg. Plain descent arrives travelling about east (38-52 deg off); the seed's
   // strategy swings out first and arrives within 10 deg.
-  const std::vector<Pose2D> starts = {{0.5, 0.75, 0.0}, {0.5, 0.6, 0.0}, {0.5, 0.5, 0.0}};
-  for (const Pose2D& start : starts)
+  const std::vector<std::pair<Pose2D, double>> cases = {  // start, goal x (goal y 0.75)
+      {{0.5, 0.75, 0.0}, 2.5}, {{0.5, 0.6, 0.0}, 2.5}, {{0.5, 0.5, 0.0}, 3.0}};
+  for (const auto& [start, goal_x] : cases)
     for (const double yaw : {harmonic::kPi / 4, -harmonic::kPi / 4}) {
-      const Pose2D goal{start.x > 0.4 && start.y == 0.5 ? 3.0 : 2.5, 0.75, yaw};
+      const Pose2D goal{goal_x, 0.75, yaw};
       LocalWindowOptions o = unicycleOptions();
       const Drive plain = drive(o, start, goal);
       o.approach = true;
