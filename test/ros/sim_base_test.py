@@ -13,7 +13,8 @@ from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Bool
-from visualization_msgs.msg import MarkerArray
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
 
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
@@ -219,6 +220,53 @@ class SimBaseTest(unittest.TestCase):
         scan = rospy.wait_for_message('/scan', LaserScan, timeout=5)
         self.assertAlmostEqual(scan.ranges[180], 1.95, places=4)
         self.assertEqual(remove('').removed, 1)
+
+    def test_8_footprint_marker_follows_base_link(self):
+        m = rospy.wait_for_message('/sim_base/footprint_marker', Marker, timeout=5)  # latched
+        self.assertEqual(m.header.frame_id, 'base_link')
+        self.assertTrue(m.frame_locked)
+        self.assertEqual(m.type, Marker.LINE_STRIP)
+        outline, heading = m.points[:-2], m.points[-2:]
+        self.assertEqual((outline[0].x, outline[0].y), (outline[-1].x, outline[-1].y))  # closed
+        for q in outline:
+            self.assertAlmostEqual(math.hypot(q.x, q.y), RADIUS, places=5)
+        self.assertAlmostEqual(heading[0].x, RADIUS, places=6)  # a line to the front
+        self.assertEqual((heading[1].x, heading[1].y), (0.0, 0.0))
+
+    def test_9_reset_random_obstacles(self):
+        self.place(1.0, 1.0, 0.0)
+        rospy.wait_for_service('/sim_base/reset_random_obstacles', timeout=5)
+        reset = rospy.ServiceProxy('/sim_base/reset_random_obstacles', Trigger)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+
+        def scatter(seed):
+            rospy.set_param('/sim_base/random_obstacles/seed', seed)
+            res = reset()
+            self.assertTrue(res.success, res.message)
+            rospy.sleep(0.3)
+            markers = rospy.wait_for_message('/sim_base/obstacles', MarkerArray, timeout=5)
+            return sorted((m.pose.position.x, m.pose.position.y) for m in markers.markers if m.action == m.ADD)
+
+        rospy.set_param('/sim_base/random_obstacles/count', 3)
+        rospy.set_param('/sim_base/random_obstacles/radius', 0.1)
+        rospy.set_param('/sim_base/random_obstacles/speed', 0.0)  # they stay where they are placed
+        rospy.set_param('/sim_base/random_obstacles/clearance', 0.3)
+        try:
+            a = scatter(5)
+            self.assertEqual(len(a), 3)
+            for x, y in a:
+                self.assertGreaterEqual(math.hypot(x - 1.0, y - 1.0), 0.1 + RADIUS + 0.3 - 1e-9)
+            self.assertEqual(scatter(5), a)  # replaced, not added: the same three again
+            self.assertNotEqual(scatter(6), a)
+            # A bad parameter is named and nothing changes.
+            rospy.set_param('/sim_base/obstacle_motion/patience', -1.0)
+            res = reset()
+            self.assertFalse(res.success)
+            self.assertIn('patience', res.message)
+        finally:
+            rospy.delete_param('/sim_base/obstacle_motion/patience')
+            rospy.set_param('/sim_base/random_obstacles/count', 0)
+            remove('')
 
 
 if __name__ == '__main__':
