@@ -18,6 +18,7 @@
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
 #include "harmonic_nav/core/render.hpp"
+#include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/core/version.hpp"
 
 using nlohmann::json;
@@ -32,6 +33,9 @@ const std::vector<cli::OptionSpec>& commonOptions() {
       {"info", false, "print the map's size, frame and cell counts as one JSON object and exit"},
       {"start", true, "start X,Y[,YAW] in metres and radians in the map frame"},
       {"goal", true, "goal X,Y[,YAW] in metres and radians in the map frame"},
+      {"task", true,
+       "seed 000's task command instead of --goal: \"goto X,Y[,YAW_DEG] [N|NE|..|NW|LEFT|RIGHT|heading=DEG] "
+       "[SPEED]\"; a direction or yaw plans with --approach, LEFT/RIGHT with --bias (planner harmonic)"},
       {"cells", false,
        "--start/--goal are cell indices: grid cells (row 0 at the bottom) for YAML maps, the "
        "file's own x,y (row 0 at the top) for MovingAI maps"},
@@ -203,7 +207,45 @@ void writeJson(const cli::Args& args, const json& j) {
   if (!f) throw hn::InputError(dest, "", "writing the JSON output failed");
 }
 
-int run(const cli::Args& args) {
+/// --task: the command's destination becomes --goal (with its approach heading as the yaw); a
+/// compass direction, heading= or a destination yaw turns on --approach, LEFT/RIGHT --bias; the
+/// planner defaults to harmonic (the only one that steers). The parsed command goes to the JSON.
+json applyTask(cli::Args& args) {
+  namespace hs = harmonic_nav::steering;
+  if (!args.has("task")) return nullptr;
+  if (args.has("goal")) throw cli::UsageError("--task and --goal exclude each other (the task names the goal)");
+  hs::TaskCommand t;
+  try {
+    t = hs::parseTaskCommand(args.get("task"));
+  } catch (const hn::InputError& e) {
+    throw cli::UsageError(std::string("--task: ") + e.what());
+  }
+  const bool bias = t.direction == hs::Preposition::kLeft || t.direction == hs::Preposition::kRight;
+  if (!args.has("planner")) args.set("planner", "harmonic");
+  if ((t.has_approach || bias) && args.get("planner") != "harmonic")
+    throw cli::UsageError("--task with a direction needs --planner harmonic (got " + args.get("planner") + ")");
+  if (t.has_approach && (args.has("approach") || args.has("bias")))
+    throw cli::UsageError("--task gives the approach direction; drop --approach/--bias");
+  if (bias && args.has("bias")) throw cli::UsageError("--task gives the bias; drop --bias");
+  char goal[128];
+  if (t.has_approach)
+    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", t.destination.x, t.destination.y, t.destination.yaw);
+  else
+    std::snprintf(goal, sizeof goal, "%.17g,%.17g", t.destination.x, t.destination.y);
+  args.set("goal", goal);
+  if (t.has_approach) args.setFlag("approach");
+  if (bias) args.set("bias", hs::toString(t.direction));
+  json j;
+  j["verb"] = t.verb;
+  j["destination"] = poseJson(t.destination);
+  j["has_approach"] = t.has_approach;
+  j["direction"] = hs::toString(t.direction);
+  if (t.has_approach) j["approach_heading_deg"] = hs::deg(t.destination.yaw);
+  j["speed_mps"] = t.speed;  // 0 = not given; offline planning does not use it
+  return j;
+}
+
+int run(cli::Args& args) {
   if (args.has("help")) {
     printUsage(std::cout);
     return 0;
@@ -216,6 +258,7 @@ int run(const cli::Args& args) {
     if (args.has(m.trigger)) return m.run(args);
 
   if (!args.has("map")) throw cli::UsageError("--map FILE is required");
+  const json task = applyTask(args);
   const std::string map_path = args.get("map");
   const bool movingai = endsWith(map_path, ".map");
 
@@ -308,6 +351,7 @@ int run(const cli::Args& args) {
       }
     }
     j["planner"] = planner->name;
+    if (!task.is_null()) j["task"] = task;
     std::string reason;
     const bool start_in = readEndpoint(args, "start", gi, movingai, start, start_pose, start_yaw, reason);
     if (!start_in) {

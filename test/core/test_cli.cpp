@@ -167,6 +167,47 @@ TEST_F(Cli, ApproachStrategyReachesTheGoalHeading) {
   EXPECT_NE(r.err.find("goal's yaw"), std::string::npos) << r.err;
 }
 
+// The task command (seed 000: verb, destination, direction, speed) in place of --goal: the same
+// approach as above when it names a direction, a bias for LEFT/RIGHT, bad tokens named.
+TEST_F(Cli, TaskCommandSetsGoalApproachAndBias) {
+  // Cell (29, 18) of lse_arena is (1.475, 0.925) m; the start is cell (70, 10).
+  const std::string base = "--map " + kArena + " --start 3.525,0.525 --turning-radius 0.2 --json - --task ";
+  CliRun r = runCli(base + "'goto 1.475,0.925 E slow'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["planner"], "harmonic");  // the default with a task
+  EXPECT_EQ(j["status"], "found");
+  EXPECT_EQ(j["task"]["direction"], "E");
+  EXPECT_TRUE(j["task"]["has_approach"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["task"]["speed_mps"].get<double>(), 0.2);
+  EXPECT_NEAR(j["goal"][0].get<double>(), 1.475, 1e-9);
+  EXPECT_NEAR(j["approach_heading_deg"].get<double>(), 0.0, 1e-9);
+  EXPECT_LT(std::abs(j["final_heading_error_deg"].get<double>()), 10.0) << j.dump();
+  // A destination yaw in degrees is the same approach heading.
+  r = runCli(base + "'goto 1.475,0.925,0'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(std::abs(nlohmann::json::parse(r.out)["final_heading_error_deg"].get<double>()), 10.0);
+  // LEFT: a bias inside the descending cone, no approach heading.
+  r = runCli(base + "'goto 1.475,0.925 left'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["bias"], "LEFT");
+  EXPECT_FALSE(j["task"]["has_approach"].get<bool>());
+  // Errors: the bad token named; a yaw that disagrees with the direction; --goal as well.
+  r = runCli(base + "'goto 1.475,0.925 NNE'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("token 3 'NNE'"), std::string::npos) << r.err;
+  r = runCli(base + "'goto 1.475,0.925,90 W'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("disagrees"), std::string::npos) << r.err;
+  r = runCli(base + "'goto 1.475,0.925' --goal 1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("exclude"), std::string::npos) << r.err;
+  r = runCli(base + "'goto 1.475,0.925 E' --planner dijkstra");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--planner harmonic"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, PictureIsAPng) {
   const std::string png = ::testing::TempDir() + "hn_cli_map.png";
   std::remove(png.c_str());
