@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -48,6 +49,13 @@ namespace {
 double now_ms() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+// Process CPU time [ms]: on this shared machine wall time is inflated by other jobs (load 2-5),
+// CPU time much less so; both are printed where it matters.
+double cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -162,7 +170,7 @@ struct Row {
   std::string map, method;
   std::size_t unknowns = 0;
   int it_cert = -1, it_conv = -1;
-  double ms_cert = 0, ms_conv = 0, ns_update = 0, residual = 0;
+  double ms_cert = 0, ms_conv = 0, ns_update = 0, residual = 0, cpu_cert = 0, cpu_conv = 0;
   std::string status;
   double vd = -1, vd_pure = -1, vd_disc = -1;
   std::size_t tested = 0;
@@ -174,7 +182,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
   Row row;
   row.map = m.name;
   row.method = spec.label;
-  std::vector<double> cert_ms, conv_ms;
+  std::vector<double> cert_ms, conv_ms, cert_cpu, conv_cpu;
   Grid<double> field;
   for (int rep = 0; rep < a.reps; ++rep) {
     SolverOptions o;
@@ -183,9 +191,10 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.residual_tolerance = a.residual_tolerance;
     o.max_iterations = a.max_iterations;
     o.threads = method == Method::kRedBlackSor ? std::min(2, a.threads) : 1;
-    const double t0 = now_ms();
+    const double t0 = now_ms(), c0 = cpu_ms();
     HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
     double solve_ms = now_ms() - t0;
+    double excluded_cpu = 0.0;  // CPU time of the extra certificate checks (not part of the solve)
     row.unknowns = s.unknowns();
     // iterate in chunks of check_every, noting when the certificate first holds (it may hold
     // for the initial guess itself: iteration 0)
@@ -198,6 +207,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
         certified = true;
         row.it_cert = 0;
         cert_ms.push_back(solve_ms);
+        cert_cpu.push_back(cpu_ms() - c0);
       }
     }
     double updates = 0.0;
@@ -216,14 +226,16 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
         if (r.converged()) {
           certified = true;
         } else {
-          const double t2 = now_ms();
+          const double t2 = now_ms(), c2 = cpu_ms();
           const SolveResult e = s.evaluate();
           solve_ms += now_ms() - t2;
           certified = e.descent_certified && e.unreached == 0;
+          if (!certified) excluded_cpu += cpu_ms() - c2;
         }
         if (certified) {
           row.it_cert = s.totalIterations();
           cert_ms.push_back(solve_ms);
+          cert_cpu.push_back(cpu_ms() - c0 - excluded_cpu);
         }
       }
       if (r.status != SolveStatus::kIterationBudget || s.totalIterations() >= o.max_iterations) break;
@@ -233,12 +245,15 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     if (r.converged()) {
       row.it_conv = s.totalIterations();
       conv_ms.push_back(solve_ms);
+      conv_cpu.push_back(cpu_ms() - c0);
     }
     row.ns_update = updates > 0 ? iter_ms * 1e6 / updates : 0.0;
     if (rep == 0) field = s.logField();
   }
   row.ms_cert = median(cert_ms);
   row.ms_conv = median(conv_ms);
+  row.cpu_cert = median(cert_cpu);
+  row.cpu_conv = median(conv_cpu);
   if (a.descent) {
     ValidDescentOptions vo;
     vo.threads = a.threads;
@@ -255,17 +270,18 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
 
 // The project's Dijkstra navigation function (planning::GridSearch::potential: whole-map field
 // from the goal, 8-connected, bucket queue), mask build included: ms, median of `reps`.
-double dijkstraMs(const BenchMap& m, int reps) {
-  std::vector<double> t;
+std::pair<double, double> dijkstraMs(const BenchMap& m, int reps) {
+  std::vector<double> t, c;
   for (int r = 0; r < std::max(1, reps); ++r) {
-    const double t0 = now_ms();
+    const double t0 = now_ms(), c0 = cpu_ms();
     Grid<std::uint8_t> mask(m.cls.info(), 0);
     for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = m.cls[i] == 0 ? 1 : 0;
     planning::GridSearch gs(mask);
     gs.potential(m.goal);
     t.push_back(now_ms() - t0);
+    c.push_back(cpu_ms() - c0);
   }
-  return median(t);
+  return {median(t), median(c)};
 }
 
 // The bare sweep in scaled storage: Gauss-Seidel (40 bytes per update: 4 coefficients + w; the
@@ -281,18 +297,21 @@ void sweepFigures(const BenchMap& m, double gbs) {
     o.threads = 1;
     HarmonicSolver s(m.cls, m.goal, o);
     const int sweeps = std::max(5, static_cast<int>(2e7 / std::max<std::size_t>(1, s.unknowns())));
-    std::vector<double> ns;
+    std::vector<double> ns, nsc;
     for (int r = 0; r < 3; ++r) {
       Budget b;
       b.iterations = sweeps;
-      const double t0 = now_ms();
+      const double t0 = now_ms(), c0 = cpu_ms();
       const SolveResult res = s.solve(b);
       ns.push_back((now_ms() - t0) * 1e6 / res.updates);
+      nsc.push_back((cpu_ms() - c0) * 1e6 / res.updates);
     }
     const double bytes = method == Method::kGaussSeidel ? 40.0 : 48.0;
     const double bound = bytes / gbs;
-    std::printf("%-18s sweep %-13s scaled: %.2f ns per update; bandwidth bound (%.0f B at %.1f GB/s) %.2f ns; ratio %.2f\n",
-                m.name.c_str(), toString(method), median(ns), bytes, gbs, bound, median(ns) / bound);
+    std::printf("%-18s sweep %-13s scaled: %.2f ns per update wall, %.2f cpu; bandwidth bound (%.0f B at %.1f GB/s) %.2f ns; "
+                "ratio %.2f (cpu %.2f)\n",
+                m.name.c_str(), toString(method), median(ns), median(nsc), bytes, gbs, bound, median(ns) / bound,
+                median(nsc) / bound);
   }
 }
 
@@ -372,7 +391,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
       for (int y = 0; y < side; ++y)
         for (int x = 0; x < side; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
       const Cell goal{m.goal.x - x0, m.goal.y - y0};
-      std::vector<double> cold_ms, warm_ms, cert_ms;
+      std::vector<double> cold_ms, warm_ms, cert_ms, cold_cpu, warm_cpu;
       int cold_it = 0, warm_it = 0, cert_it = 0;
       for (int r = 0; r < reps; ++r) {
         {  // a usable field: the certificate alone (residual bound off), check every iteration
@@ -390,10 +409,11 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
         SolverOptions o;
         o.method = spec.method;
         o.representation = spec.rep;
-        const double t0 = now_ms();
+        const double t0 = now_ms(), c0 = cpu_ms();
         HarmonicSolver s(w, goal, o);
         const SolveResult rc = s.solve();
         cold_ms.push_back(now_ms() - t0);
+        cold_cpu.push_back(cpu_ms() - c0);
         cold_it = rc.iterations;
         // block a connected cell about 20 cells from the goal
         Cell c = goal;
@@ -404,17 +424,19 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
             break;
           }
         }
-        const double t1 = now_ms();
+        const double t1 = now_ms(), c1 = cpu_ms();
         s.updateMap({{c, true}});
         const SolveResult rw = s.solve();
         warm_ms.push_back(now_ms() - t1);
+        warm_cpu.push_back(cpu_ms() - c1);
         warm_it = rw.iterations;
       }
       std::printf("%-18s window %dx%d %-16s: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
-                  "converged (residual 1e-6) %d it %.1f ms = %.2f; warm after a one-cell change %d it "
-                  "%.1f ms = %.2f\n",
+                  "converged (residual 1e-6) %d it %.1f ms = %.2f (cpu %.1f ms = %.2f); warm after a one-cell change %d it "
+                  "%.1f ms = %.2f (cpu %.1f ms = %.2f)\n",
                   m.name.c_str(), side, side, spec.label.c_str(), cert_it, median(cert_ms), median(cert_ms) / 50.0, cold_it,
-                  median(cold_ms), median(cold_ms) / 50.0, warm_it, median(warm_ms), median(warm_ms) / 50.0);
+                  median(cold_ms), median(cold_ms) / 50.0, median(cold_cpu), median(cold_cpu) / 50.0, warm_it,
+                  median(warm_ms), median(warm_ms) / 50.0, median(warm_cpu), median(warm_cpu) / 50.0);
       std::fflush(stdout);
     }
   }
@@ -468,14 +490,17 @@ int main(int argc, char** argv) {
   for (const BenchMap& m : maps) {
     double ref_ms = 0.0;
     if (dijkstra && !specs.empty())
-      std::printf("%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms, median of %d\n",
-                  m.name.c_str(), dijkstraMs(m, std::max(3, a.reps)), std::max(3, a.reps));
+    {
+      const auto dj = dijkstraMs(m, std::max(3, a.reps));
+      std::printf("%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms wall, %.1f ms cpu, median of %d\n",
+                  m.name.c_str(), dj.first, dj.second, std::max(3, a.reps));
+    }
     for (const MethodSpec& spec : specs) {
       const Row r = runOne(m, spec, a);
-      std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu",
+      std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu  cpu_cert %.1f cpu_conv %.1f",
                   r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv,
                   r.ms_conv, r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc,
-                  r.tested);
+                  r.tested, r.cpu_cert, r.cpu_conv);
       if (&spec == &specs.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
       else if (ref_ms > 0 && r.it_conv > 0) std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
       std::printf("\n");

@@ -940,8 +940,9 @@ class HarmonicSolver {
         y = b;
       }
     // Thomas multipliers m_i = 1 / (d_i - m_{i-1}) per run (geometry only)
-    thomas_row_.assign(n, 0.0);
-    thomas_col_.assign(n, 0.0);
+    const bool log_adi = options_.method == Method::kAdi && !scaled();
+    thomas_row_.assign(log_adi ? n : 0, 0.0);
+    thomas_col_.assign(log_adi ? n : 0, 0.0);
     run_singular_row_.assign(rows_.size(), 0);
     run_singular_col_.assign(cols_.size(), 0);
     auto diag = [&](std::size_t p) {
@@ -967,8 +968,10 @@ class HarmonicSolver {
         }
       }
     };
-    thomas(rows_, thomas_row_, run_singular_row_, true);
-    thomas(cols_, thomas_col_, run_singular_col_, false);
+    if (options_.method == Method::kAdi && !scaled()) {  // the scaled line solve factors on the fly
+      thomas(rows_, thomas_row_, run_singular_row_, true);
+      thomas(cols_, thomas_col_, run_singular_col_, false);
+    }
     tmp_.assign(n, 0.0);
     // Automatic omega, per cell ("local SOR"): a cell with clearance c lies in an inscribed
     // disk of radius c, whose smallest Laplace eigenvalue is (2.405 / c)^2; the Jacobi
