@@ -605,3 +605,221 @@ TEST(LocalWindowSteering, NewtonAndSteepestPathFigures) {
     }
   }
 }
+
+// --- raytrace clearing (addScan): a beam through a hit cell frees it at once.
+
+namespace {
+
+// A fan of beams from `origin` over [a0, a1] (rad), `n` beams ending `range` [m] away: the
+// points where they end.
+std::vector<Pose2D> fan(const Pose2D& origin, double a0, double a1, int n, double range) {
+  std::vector<Pose2D> out;
+  for (int i = 0; i < n; ++i) {
+    const double a = a0 + (a1 - a0) * i / (n - 1);
+    out.push_back(Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
+  }
+  return out;
+}
+
+// The hit cells (blocked in the global map with hits, free in the static C-space).
+std::vector<Cell> hitCellsOf(const LocalWindow& w, const CSpace& cs) {
+  std::vector<Cell> out;
+  const GridInfo& gi = w.globalInfo();
+  for (int y = 0; y < gi.height; ++y)
+    for (int x = 0; x < gi.width; ++x)
+      if (cs.cls(x, y) == cspace::kFree && w.globalBlocked(Cell{x, y})) out.push_back(Cell{x, y});
+  return out;
+}
+
+}  // namespace
+
+TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;  // hit_lifetime 0: hits never expire, only beams free them
+  LocalWindow w(cs, o);
+  const Pose2D robot{1.0, 0.8, 0.0}, goal{1.8, 0.8, 0.0};
+  ASSERT_EQ(w.setGoal(goal, robot, 0.0).status, NavStatus::kRunning);
+  w.step(robot, 0.0, 0.05);
+  solveFully(w);
+  const std::size_t added = w.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
+  ASSERT_GT(added, 0u);
+  const std::vector<Cell> before = hitCellsOf(w, cs);
+  ASSERT_FALSE(before.empty());
+  Cell k;
+  ASSERT_TRUE(w.windowInfo().worldToCell(1.4, 0.8, k));
+  ASSERT_NE(w.windowMap()[k], cspace::kFree);
+  w.step(robot, 0.1, 0.05);  // replanned around the hits
+  // One beam along y = 0.8 (its row's centre line) with no return, ending 1.0 m away at
+  // (2.0, 0.8), beyond the hit disc (radius 0.2 m around (1.4, 0.8)).
+  const GridInfo& gi = w.globalInfo();
+  const LocalWindow::ScanUpdate u = w.addScan(robot, {}, {Pose2D{2.0, 0.8, 0.0}}, 0.2);
+  EXPECT_EQ(u.added, 0u);
+  // Oracle: the hit cells of the beam's row between the robot and x = 2.0 are freed, and only
+  // those.
+  Cell rc;
+  ASSERT_TRUE(gi.worldToCell(robot.x, robot.y, rc));
+  std::size_t on_row = 0;
+  for (const Cell& c : before) {
+    const Pose2D p = gi.cellCentre(c);
+    const bool on_beam = c.y == rc.y && p.x > robot.x && p.x < 2.0;
+    on_row += on_beam;
+    EXPECT_EQ(w.globalBlocked(c), !on_beam) << "cell (" << c.x << ", " << c.y << ")";
+  }
+  EXPECT_GT(on_row, 3u);
+  EXPECT_EQ(u.cleared, on_row);
+  EXPECT_EQ(w.hitCells(), added - on_row);
+  EXPECT_EQ(w.windowMap()[k], cspace::kFree) << "the disc's centre row is on the beam";
+  // A fan over the whole disc frees every hit cell; the path is redone and the warm-started
+  // field equals a fresh solve of the freed window.
+  const LocalWindow::ScanUpdate v = w.addScan(robot, {}, fan(robot, -0.6, 0.6, 400, 0.75), 0.3);
+  EXPECT_EQ(v.cleared, added - on_row);
+  EXPECT_EQ(w.hitCells(), 0u);
+  const NavStep s = w.step(robot, 0.4, 0.05);
+  EXPECT_TRUE(s.replanned) << s.summary;
+  for (int y = 0; y < w.windowInfo().height; ++y)
+    for (int x = 0; x < w.windowInfo().width; ++x) {
+      const Pose2D c = w.windowInfo().cellCentre(Cell{x, y});
+      Cell g;
+      const bool free = gi.worldToCell(c.x, c.y, g) && cs.cls[g] == cspace::kFree;  // outside the map: blocked
+      EXPECT_EQ(w.windowMap()(x, y) == cspace::kFree, free) << x << "," << y;
+    }
+  const harmonic::SolveResult r = solveFully(w);
+  ASSERT_TRUE(r.converged()) << r.summary();
+  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), o.solver);
+  ASSERT_TRUE(fresh.solve().converged());
+  EXPECT_TRUE(std::isfinite(w.logField()[k]));
+  EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
+}
+
+TEST(LocalWindow, ABeamEndingInAHitCellOrNearThisScansReturnsKeepsIt) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindow w(cs, LocalWindowOptions{});
+  const Pose2D robot{1.0, 0.8, 0.0};
+  const std::size_t added = w.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
+  ASSERT_GT(added, 0u);
+  // The obstacle is still there: beams over the disc all end on it (the same return again,
+  // and returns on its near side). Nothing is freed.
+  std::vector<Pose2D> returns{Pose2D{1.4, 0.8, 0.0}};
+  for (double y = 0.7; y <= 0.9 + 1e-9; y += 0.02) returns.push_back(Pose2D{1.35, y, 0.0});
+  LocalWindow::ScanUpdate u = w.addScan(robot, returns, {}, 0.1);
+  EXPECT_EQ(u.cleared, 0u);
+  EXPECT_EQ(w.hitCells(), added + u.added);
+  // A beam that ends in a hit cell at the disc's far edge, (1.6, 0.8), 0.2 m from the first
+  // return: it passes through the disc, but every cell it passes is within the hit radius of
+  // its own return or of (1.4, 0.8) seen in the same scan, so nothing is freed either.
+  const std::size_t n = w.hitCells();
+  u = w.addScan(robot, {Pose2D{1.4, 0.8, 0.0}, Pose2D{1.6, 0.8, 0.0}}, {}, 0.2);
+  EXPECT_EQ(u.cleared, 0u);
+  EXPECT_EQ(w.hitCells(), n + u.added);
+  // The obstacle moved 0.15 m on (a return at 1.55): cells of the old disc within the hit radius
+  // of the new return stay, those the beam passes beyond it (x < 1.35) are freed.
+  const GridInfo& gi = w.globalInfo();
+  const std::vector<Cell> before = hitCellsOf(w, cs);
+  Cell rc;
+  ASSERT_TRUE(gi.worldToCell(robot.x, robot.y, rc));
+  u = w.addScan(robot, {Pose2D{1.55, 0.8, 0.0}}, {}, 0.3);
+  std::size_t freed = 0;
+  for (const Cell& c : before) {
+    const Pose2D p = gi.cellCentre(c);
+    Cell h;
+    ASSERT_TRUE(gi.worldToCell(1.55, 0.8, h));
+    const bool near_return = std::hypot(c.x - h.x, c.y - h.y) * gi.resolution <= cs.grow_radius;
+    const bool on_beam = c.y == rc.y && p.x > robot.x && p.x < 1.55;
+    if (on_beam && !near_return) {
+      EXPECT_FALSE(w.globalBlocked(c)) << "cell (" << c.x << ", " << c.y << ") on the beam";
+      ++freed;
+    } else {
+      EXPECT_TRUE(w.globalBlocked(c)) << "cell (" << c.x << ", " << c.y << ")";
+    }
+  }
+  EXPECT_GT(freed, 0u);
+  EXPECT_EQ(u.cleared, freed);
+  // With scan_clearing off, beams free nothing.
+  LocalWindowOptions off;
+  off.scan_clearing = false;
+  LocalWindow w2(cs, off);
+  const std::size_t a2 = w2.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
+  EXPECT_EQ(w2.addScan(robot, {}, fan(robot, -0.6, 0.6, 400, 0.75), 0.1).cleared, 0u);
+  EXPECT_EQ(w2.hitCells(), a2);
+}
+
+TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  const GridInfo& gi = cs.cls.info();
+  // lse_arena: a wall along row 29 (y 1.45..1.5 m) for x < 0.8 m, free space on both sides.
+  const Pose2D robot{0.5, 1.2, 0.0};
+  Cell wc;
+  ASSERT_TRUE(gi.worldToCell(0.5, 1.475, wc));
+  ASSERT_LE(cs.clearance[wc], 0.0f) << "the map changed: no wall at (0.5, 1.475)";
+  LocalWindowOptions o;
+  o.size = 3.0;
+  o.recentre_margin = 0.5;
+  LocalWindow w(cs, o);
+  ASSERT_EQ(w.setGoal(Pose2D{1.5, 1.0, 0.0}, robot, 0.0).status, NavStatus::kRunning);
+  w.step(robot, 0.0, 0.05);
+  // A hit disc behind the wall, at (0.5, 1.75): 0.3 m beyond it, in free space.
+  const std::size_t a = w.addHits({Pose2D{0.5, 1.75, 0.0}}, 0.0);
+  ASSERT_GT(a, 0u);
+  // Miss beams all round, 3 m long (through the walls' cells were they not stopped): every
+  // static obstacle and margin cell stays blocked, in the global map and the window, and the
+  // hits behind the wall stay (the beams north stop at the wall).
+  const LocalWindow::ScanUpdate u = w.addScan(robot, {}, fan(robot, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.1);
+  EXPECT_EQ(u.cleared, 0u);
+  EXPECT_EQ(w.hitCells(), a);
+  for (int y = 0; y < gi.height; ++y)
+    for (int x = 0; x < gi.width; ++x)
+      if (cs.cls(x, y) != cspace::kFree) {
+        ASSERT_TRUE(w.globalBlocked(Cell{x, y})) << x << "," << y;
+      }
+  std::size_t static_in_window = 0;
+  for (int y = 0; y < w.windowInfo().height; ++y)
+    for (int x = 0; x < w.windowInfo().width; ++x) {
+      const Pose2D c = w.windowInfo().cellCentre(Cell{x, y});
+      Cell g;
+      if (gi.worldToCell(c.x, c.y, g) && cs.cls[g] != cspace::kFree) {
+        ++static_in_window;
+        EXPECT_NE(w.windowMap()(x, y), cspace::kFree) << x << "," << y;
+      }
+    }
+  EXPECT_GT(static_in_window, 50u);
+  // The same beams from beyond the wall (north of it, at (0.5, 2.3)) do free the disc: the
+  // wall is what stopped them.
+  const Pose2D north{0.5, 2.3, 0.0};
+  const LocalWindow::ScanUpdate v = w.addScan(north, {}, fan(north, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.2);
+  EXPECT_EQ(v.cleared, a);
+  EXPECT_EQ(w.hitCells(), 0u);
+  // The ray traversal itself, against a brute-force oracle: the cells a densely sampled segment
+  // visits, in order, the end cell excluded.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-3.0, 23.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const double x0 = U(rng), y0 = U(rng), x1 = U(rng), y1 = U(rng);
+    std::vector<Cell> got;
+    LocalWindow::forEachCellOnRayForTest(x0, y0, x1, y1, 20, 20, [&](const Cell& c) {
+      got.push_back(c);
+      return true;
+    });
+    std::vector<Cell> want;
+    const Cell end{static_cast<int>(std::floor(x1)), static_cast<int>(std::floor(y1))};
+    const int m = 20000;
+    for (int i = 0; i <= m; ++i) {
+      const double t = static_cast<double>(i) / m;
+      const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+      const Cell c{static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
+      if (c == end) break;
+      if (c.x < 0 || c.y < 0 || c.x >= 20 || c.y >= 20) continue;
+      if (want.empty() || !(want.back() == c)) want.push_back(c);
+    }
+    // Corner grazes the sampling may miss: compare as sets of the sampled cells being visited.
+    std::size_t j = 0;
+    for (const Cell& c : want) {
+      while (j < got.size() && !(got[j] == c)) ++j;
+      ASSERT_LT(j, got.size()) << "trial " << trial << ": cell (" << c.x << ", " << c.y << ") not visited in order";
+    }
+    EXPECT_LE(got.size(), want.size() + 2) << "trial " << trial;
+    for (const Cell& c : got) {
+      EXPECT_TRUE(c.x >= 0 && c.y >= 0 && c.x < 20 && c.y < 20);
+      EXPECT_FALSE(c == end) << "trial " << trial;
+    }
+  }
+}

@@ -35,6 +35,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
@@ -65,6 +66,9 @@ struct LocalWindowOptions {
   /// [m] laser hits are grown by this (the robot centre may not come nearer); 0 = the
   /// C-space's grow radius (robot radius + tolerance). >= 0.
   double hit_radius = 0.0;
+  /// addScan: beams free the laser-hit cells they pass through (raytrace clearing, as
+  /// costmap_2d's); false = hits are freed only by hit_lifetime.
+  bool scan_clearing = true;
   double heading_gain = 2.0;       ///< [1/s] turn rate per heading error, > 0
   double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
@@ -334,6 +338,61 @@ class LocalWindow {
     }
     return added;
   }
+  /// What addScan did.
+  struct ScanUpdate {
+    std::size_t added = 0;    ///< hit cells newly blocked by this scan's returns
+    std::size_t cleared = 0;  ///< hit cells freed by this scan's beams passing through them
+  };
+  /// A whole laser scan: `hits` are the returns (map frame points), entered as by addHits;
+  /// `misses` are the ends of the beams without a return (at range_max). Then, when
+  /// `scan_clearing` is on, every beam's ray from `origin` (the laser, map frame) to its return
+  /// or its end frees the laser-hit cells it passes through (costmap_2d's raytrace clearing: a
+  /// moving obstacle that left stops blocking at once, not after hit_lifetime), except the
+  /// cell where the beam ends and cells within the hit radius of any of this scan's returns
+  /// (the margin of what is still seen, known obstacles' returns included). The static map's
+  /// obstacles and margins are never freed. Freed cells are freed in the window with a warm
+  /// start and the global plan is redone at the next step(), as when hits expire.
+  ScanUpdate addScan(const Pose2D& origin, const std::vector<Pose2D>& hits, const std::vector<Pose2D>& misses,
+                     double t = 0.0) {
+    ScanUpdate u;
+    u.added = addHits(hits, t);
+    if (!options_.scan_clearing) return u;
+    const GridInfo& gi = cls_.info();
+    const double res = gi.resolution;
+    const double hr = options_.hit_radius > 0.0 ? options_.hit_radius : grow_;
+    const int rc = static_cast<int>(std::ceil(hr / res));
+    // Stamp the cells within hr of this scan's returns: they are kept.
+    if (scan_stamp_.size() != cls_.size()) scan_stamp_ = Grid<std::uint32_t>(gi, 0);
+    if (++scan_id_ == 0) scan_stamp_.fill(0), scan_id_ = 1;
+    for (const Pose2D& p : hits) {
+      Cell h;
+      if (!gi.worldToCell(p.x, p.y, h)) continue;
+      for (int dy = -rc; dy <= rc; ++dy)
+        for (int dx = -rc; dx <= rc; ++dx) {
+          const Cell c{h.x + dx, h.y + dy};
+          if (gi.inBounds(c) && std::hypot(dx, dy) * res <= hr) scan_stamp_[c] = scan_id_;
+        }
+    }
+    std::vector<Cell> freed;
+    auto trace = [&](const Pose2D& end) {
+      double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+      gi.worldToGrid(origin.x, origin.y, x0, y0);
+      gi.worldToGrid(end.x, end.y, x1, y1);
+      forEachCellOnRay(x0, y0, x1, y1, gi.width, gi.height, [&](const Cell& c) {
+        if (cls_[c] == cspace::kObstacle && clearance_[c] <= 0.0f) return false;  // a wall: the beam stops
+        if (hit_blocked_[c] && scan_stamp_[c] != scan_id_) {
+          hit_blocked_[c] = 0;
+          freed.push_back(c);
+        }
+        return true;
+      });
+    };
+    for (const Pose2D& p : hits) trace(p);
+    for (const Pose2D& p : misses) trace(p);
+    u.cleared = freed.size();
+    if (!freed.empty()) freeHitCells(freed);
+    return u;
+  }
   /// Forgets all laser hits (the global plan is redone at the next step()).
   void clearHits() {
     hit_blocked_.fill(0);
@@ -521,6 +580,12 @@ class LocalWindow {
     }
     return true;
   }
+  /// The ray traversal addScan uses (for tests): f(cell) for the grid cells the segment
+  /// (x0, y0)-(x1, y1) [grid coordinates] passes through, clipped, the end cell excluded.
+  template <class F>
+  static void forEachCellOnRayForTest(double x0, double y0, double x1, double y1, int width, int height, F&& f) {
+    forEachCellOnRay(x0, y0, x1, y1, width, height, std::forward<F>(f));
+  }
   Cell subGoal() const { return subgoal_; }                ///< window cell held at u = 1
   bool subGoalIsGoal() const { return subgoal_is_goal_; }
   const std::vector<Cell>& globalPath() const { return path_; }  ///< global cells, robot to goal
@@ -559,6 +624,58 @@ class LocalWindow {
         freed.push_back(cls_.info().cellOf(i));
       }
     if (freed.empty()) return;
+    freeHitCells(freed);
+  }
+  // Calls f(cell) for the cells of the global grid a segment passes through, from (x0, y0) to
+  // (x1, y1) in grid coordinates (Amanatides-Woo traversal), clipped to the grid, the start
+  // cell included and the end cell not (the beam's return is there); stops when f is false.
+  template <class F>
+  static void forEachCellOnRay(double x0, double y0, double x1, double y1, int width, int height, F&& f) {
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
+    const double dx = x1 - x0, dy = y1 - y0;
+    // Clip the parameter range [0, 1] to the grid (Liang-Barsky).
+    double t0 = 0.0, t1 = 1.0;
+    auto clip = [&](double p, double q) {
+      if (p == 0.0) return q >= 0.0;
+      const double r = q / p;
+      if (p < 0.0) {
+        if (r > t1) return false;
+        if (r > t0) t0 = r;
+      } else {
+        if (r < t0) return false;
+        if (r < t1) t1 = r;
+      }
+      return true;
+    };
+    if (!clip(-dx, x0) || !clip(dx, width - x0) || !clip(-dy, y0) || !clip(dy, height - y0)) return;
+    const double sx = x0 + t0 * dx, sy = y0 + t0 * dy;
+    auto cellAt = [&](double v, int n) { return std::min(n - 1, std::max(0, static_cast<int>(std::floor(v)))); };
+    int cx = cellAt(sx, width), cy = cellAt(sy, height);
+    const int ex = static_cast<int>(std::floor(x1)), ey = static_cast<int>(std::floor(y1));
+    const int stepx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), stepy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+    const double inf = std::numeric_limits<double>::infinity();
+    const double tdx = stepx ? std::abs(1.0 / dx) : inf, tdy = stepy ? std::abs(1.0 / dy) : inf;
+    double tmx = stepx > 0 ? t0 + (cx + 1 - sx) * tdx : (stepx < 0 ? t0 + (sx - cx) * tdx : inf);
+    double tmy = stepy > 0 ? t0 + (cy + 1 - sy) * tdy : (stepy < 0 ? t0 + (sy - cy) * tdy : inf);
+    const long max_cells = static_cast<long>(width) + height + 2;
+    for (long n = 0; n <= max_cells; ++n) {
+      if (cx == ex && cy == ey) return;  // the end cell: not passed through
+      if (cx < 0 || cy < 0 || cx >= width || cy >= height) return;
+      if (!f(Cell{cx, cy})) return;
+      if (tmx < tmy) {
+        if (tmx > t1) return;
+        tmx += tdx;
+        cx += stepx;
+      } else {
+        if (tmy > t1) return;
+        tmy += tdy;
+        cy += stepy;
+      }
+    }
+  }
+  // Hit cells just freed (hit_blocked_ already 0): the window's cells there are freed with a
+  // warm start, the global plan is redone at the next step().
+  void freeHitCells(const std::vector<Cell>& freed) {
     search_->updateMask(mask());
     path_dirty_ = true;
     if (!window_valid_) return;
@@ -912,6 +1029,8 @@ class LocalWindow {
   double grow_ = 0.0;
   Grid<std::uint8_t> hit_blocked_;
   Grid<double> hit_time_;
+  Grid<std::uint32_t> scan_stamp_;  // addScan: cells within the hit radius of scan scan_id_'s returns
+  std::uint32_t scan_id_ = 0;
   double last_expiry_ = -std::numeric_limits<double>::infinity();
   std::unique_ptr<planning::GridSearch> search_, static_search_;
   double next_replan_ = -std::numeric_limits<double>::infinity();
