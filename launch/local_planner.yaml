@@ -18,6 +18,7 @@ progress_timeout: 15.0    # [s] abort when the remaining path does not shrink
 solve_budget_ms: 5.0
 hit_radius: 0.16          # [m] laser hits grown by the robot radius + 1 cm (not the full C-space margin)
 hit_lifetime: 3.0         # [s] laser hits not seen again for this long are freed (moving obstacles)
+scan_clearing: true       # beams free the hit cells they pass through (raytrace clearing; costmap_2d's clearing)
 # Steering (issue 7; docs/steering.md "local planner"): the law on the window's potential, the
 # seed's approach strategy (the goal's yaw = heading of travel on arrival) and the bias modes.
 steering_law: steepest    # steepest (the interpolated-gradient follower) | newton

@@ -39,6 +39,7 @@ void readParams(const ros::NodeHandle& nh, nav::LocalWindowOptions& o) {
   readParam(nh, "min_vel_theta", o.min_vel_theta);
   readParam(nh, "hit_lifetime", o.hit_lifetime);
   readParam(nh, "hit_radius", o.hit_radius);
+  readParam(nh, "scan_clearing", o.scan_clearing);
   readParams(nh, o.limits);
   std::string method = harmonic_nav::harmonic::toString(o.solver.method);
   readParam(nh, "solver_method", method);
@@ -269,17 +270,23 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     ROS_WARN_STREAM_THROTTLE(5.0, "local_planner: scan dropped: " << e.what());
     return;
   }
-  std::vector<Pose2D> hits;
+  // Returns are hits; beams without one (+inf or >= range_max) clear up to range_max (NaN and
+  // readings under range_min say nothing). Every beam clears the hit cells it passes through.
+  std::vector<Pose2D> hits, misses;
   for (std::size_t i = 0; i < msg->ranges.size(); ++i) {
-    const double r = msg->ranges[i];
-    if (!std::isfinite(r) || r < msg->range_min || r >= msg->range_max) continue;
+    double r = msg->ranges[i];
+    if (std::isnan(r) || r < msg->range_min) continue;
+    const bool miss = r >= msg->range_max;  // +inf included
+    if (miss) r = msg->range_max;
+    if (!std::isfinite(r) || !(r > 0.0)) continue;
     const double a = msg->angle_min + static_cast<double>(i) * msg->angle_increment;
-    hits.push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
+    (miss ? misses : hits).push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!window_) return;
   const std::uint64_t before = window_->windowMapVersion();
-  window_->addHits(hits, (ros::WallTime::now() - start_).toSec());
+  const nav::LocalWindow::ScanUpdate u = window_->addScan(laser, hits, misses, (ros::WallTime::now() - start_).toSec());
+  scan_cleared_ += u.cleared;
   // Latency: the first scan that changed the window since the last command on a field with it.
   if (window_->hasGoal() && !goal_pending_ && window_->windowMapVersion() != before && !hit_pending_) {
     hit_pending_ = true;
@@ -514,6 +521,7 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   kv("window cells", std::to_string(wi.width) + " x " + std::to_string(wi.height));
   kv("sub-goal is the goal", window_->subGoalIsGoal() ? "true" : "false");
   kv("laser-hit cells", std::to_string(window_->hitCells()));
+  kv("hit cells cleared by beams", std::to_string(scan_cleared_));
   const nav::LocalWindowOptions& wo = window_->options();
   kv("window size [m]", std::to_string(wo.size));
   kv("steering law", harmonic_nav::steering::toString(wo.steering_law));

@@ -48,7 +48,7 @@ namespace harmonic_nav_ros {
 
 /// window_size, window_resolution, recentre_margin, xy_goal_tolerance, yaw_goal_tolerance,
 /// lookahead, progress_distance, progress_timeout, heading_gain, turn_in_place_angle,
-/// slowdown_distance, min_vel_theta, hit_lifetime, hit_radius, the kinematic limits (max_vel_x,
+/// slowdown_distance, min_vel_theta, hit_lifetime, hit_radius, scan_clearing, the kinematic limits (max_vel_x,
 /// max_vel_theta, acc_lim_*), solver_method, residual_tolerance, steering_law, newton_delta,
 /// approach, turning_radius, sensor_range, approach_clearance, cone_margin [rad],
 /// approach_retries, bias; then validate().
@@ -125,6 +125,7 @@ class HarmonicController : public GoalController {
   bool hit_pending_ = false;
   ros::Time hit_stamp_, hit_seen_, hit_solved_;  // scan stamp, entered, first solve on it
   std::uint64_t hit_version_ = 0;
+  std::uint64_t scan_cleared_ = 0;  // hit cells freed by beams (raytrace clearing), in all
   bool blocked_ = false;  // the last step waited for expiring hits
   LatencyStats latency_;
   ros::WallTime start_, last_update_, last_viz_;
