@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -85,7 +87,11 @@ void MoveBaseServerOptions::validate() const {
     throw std::invalid_argument("MoveBaseServerOptions.controller_frequency must be > 0 (got " +
                                 std::to_string(controller_frequency) + ")");
   if (!(transform_tolerance > 0.0) || !std::isfinite(transform_tolerance))
-    throw std::invalid_argument("MoveBaseServerOptions.transform_tolerance must be > 0");
+    throw std::invalid_argument("MoveBaseServerOptions.transform_tolerance must be > 0 (got " +
+                                std::to_string(transform_tolerance) + ")");
+  if (!(pose_timeout >= transform_tolerance) || !std::isfinite(pose_timeout))
+    throw std::invalid_argument("MoveBaseServerOptions.pose_timeout must be >= transform_tolerance (" +
+                                std::to_string(transform_tolerance) + " s) (got " + std::to_string(pose_timeout) + ")");
   if (!(goal_timeout >= 0.0) || !std::isfinite(goal_timeout))
     throw std::invalid_argument("MoveBaseServerOptions.goal_timeout must be >= 0");
   if (!(diagnostics_period > 0.0) || !std::isfinite(diagnostics_period))
@@ -97,6 +103,7 @@ void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
   readParam(nh, "robot_base_frame", o.robot_base_frame);
   readParam(nh, "controller_frequency", o.controller_frequency);
   readParam(nh, "transform_tolerance", o.transform_tolerance);
+  readParam(nh, "pose_timeout", o.pose_timeout);
   readParam(nh, "goal_timeout", o.goal_timeout);
   readParam(nh, "diagnostics_period", o.diagnostics_period);
   o.validate();
@@ -163,10 +170,20 @@ bool MoveBaseServer::robotPose(Pose2D& pose, std::string& error) {
   try {
     const geometry_msgs::TransformStamped t =
         tf_.lookupTransform(options_.global_frame, options_.robot_base_frame, ros::Time(0));
+    // The latest transform of a base that stopped publishing stays in the buffer: too old is
+    // unavailable (a transform stamped 0, static, is always current).
+    const double age = t.header.stamp.isZero() ? 0.0 : (ros::Time::now() - t.header.stamp).toSec();
+    if (age > options_.transform_tolerance) {
+      std::ostringstream m;
+      m << "the transform " << options_.global_frame << " -> " << options_.robot_base_frame << " is " << std::fixed
+        << std::setprecision(2) << age << " s old (transform_tolerance " << options_.transform_tolerance << " s)";
+      error = m.str();
+      return false;
+    }
     pose = fromRos(t.transform);
     return true;
   } catch (const tf2::TransformException& e) {
-    error = e.what();
+    error = "no transform " + options_.global_frame + " -> " + options_.robot_base_frame + ": " + e.what();
     return false;
   }
 }
@@ -272,8 +289,15 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
     Pose2D pose;
     if (!robotPose(pose, error)) {
       stopBase();
-      if ((now - last_pose).toSec() > options_.transform_tolerance) {
-        server_.setAborted(result, "robot pose unavailable: " + error);
+      const double lost = (now - last_pose).toSec();
+      ROS_WARN_STREAM_THROTTLE(1.0, "move_base: robot pose unavailable, base stopped: " << error);
+      if (lost > options_.pose_timeout) {
+        std::ostringstream m;
+        m << "robot pose unavailable for " << std::fixed << std::setprecision(2) << lost << " s (pose_timeout "
+          << options_.pose_timeout << " s): " << error;
+        ROS_WARN_STREAM("move_base: aborted: " << m.str());
+        server_.setAborted(result, m.str());
+        finish("aborted: robot pose unavailable");
         return;
       }
       rate.sleep();

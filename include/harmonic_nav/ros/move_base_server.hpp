@@ -80,13 +80,18 @@ struct MoveBaseServerOptions {
   std::string global_frame = "map";
   std::string robot_base_frame = "base_link";
   double controller_frequency = 20.0;  ///< [Hz] > 0
-  double transform_tolerance = 0.5;    ///< [s] how long the robot's pose may be unavailable, > 0
+  /// [s] the robot's pose (tf global_frame -> robot_base_frame) is unavailable when its latest
+  /// transform is older than this (a base that died): the base is stopped, > 0.
+  double transform_tolerance = 0.5;
+  /// [s] a goal whose robot pose stays unavailable (stale or missing) for longer than this is
+  /// aborted with a reason naming the frames and the age, >= transform_tolerance.
+  double pose_timeout = 2.0;
   double goal_timeout = 0.0;           ///< [s] abort a goal not reached in this time (0: never)
   double diagnostics_period = 1.0;     ///< [s] /diagnostics while a goal runs, > 0
   void validate() const;
 };
-/// global_frame, robot_base_frame, controller_frequency, transform_tolerance, goal_timeout,
-/// diagnostics_period.
+/// global_frame, robot_base_frame, controller_frequency, transform_tolerance, pose_timeout,
+/// goal_timeout, diagnostics_period.
 void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o);
 
 class MoveBaseServer {
