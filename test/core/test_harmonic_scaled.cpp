@@ -5,6 +5,7 @@
 // converged field; options validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -275,6 +276,30 @@ TEST(HarmonicScaled, WillowConvergesWithMultigrid) {
   EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
   EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
   std::printf("  %s\n  %s\n", r.summary().c_str(), vd.summary().c_str());
+}
+
+// Local windows of the planner node (crops around the widest cell): the defaults (multigrid,
+// scaled) converge by the sound rule in a few dozen cycles. Regression: the 128^2 intel_lab crop
+// once settled into a 2-cycle of the limited coarse correction (residual stuck at 2.4e-2) until
+// the stagnation guard rebased it.
+TEST(HarmonicScaled, LocalWindowsConverge) {
+  for (const char* yaml : {"intel_lab/intel.yaml", "willow_full/willow-full-0.05.yaml"}) {
+    const Grid<std::uint8_t> cls = rosCSpace(yaml);
+    const Cell g = widest(cls);
+    for (int side : {128, 256}) {
+      const int x0 = std::clamp(g.x - side / 2, 0, cls.width() - side);
+      const int y0 = std::clamp(g.y - side / 2, 0, cls.height() - side);
+      Grid<std::uint8_t> w(side, side, cls.resolution(), 1);
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) w(x, y) = cls(x0 + x, y0 + y);
+      SolverOptions o;
+      o.max_iterations = 150;
+      HarmonicSolver s(w, Cell{g.x - x0, g.y - y0}, o);
+      const SolveResult r = s.solve();
+      EXPECT_TRUE(r.converged()) << yaml << " " << side << ": " << r.summary();
+      EXPECT_LT(r.iterations, 60) << yaml << " " << side;
+    }
+  }
 }
 
 TEST(HarmonicScaled, OptionsAreValidated) {

@@ -1498,7 +1498,8 @@ class HarmonicSolver {
 
   // One V-cycle: Gauss-Seidel in w, the coarse correction (limited to w/2 down and 2w up per
   // cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a rebase
-  // when w has left [1/e, e].
+  // when w has left [e^-2, e^2] (measured: [1/e, e] rebased 15 times in 63 cycles on Willow,
+  // [e^-2, e^2] 8 times in 65, 9% less CPU; on maze512 27 instead of 52 rebases, 17% less).
   double mgIterate(bool stats) {
     if (stats) std::copy(v_.begin(), v_.end(), tmp2_.begin());
     const int sm = options_.mg_smoothing;
@@ -1531,7 +1532,14 @@ class HarmonicSolver {
     double maxd = 0.0;
     if (stats)
       for (std::size_t k : unknowns_) maxd = std::max(maxd, std::abs(v_[k] - tmp2_[k]) * sU_[k]);
-    if (needsRebase(1.0 / 2.718281828459045, 2.718281828459045)) rebaseScale();
+    // Stagnation guard: the limited correction can settle into a 2-cycle (measured on a 128^2
+    // intel_lab window: residual stuck at 2.4e-2, no rebase due); a rebase rebuilds the hierarchy
+    // on the current field and breaks it. Residuals of the last three checks (every cycle).
+    const bool stagnant = res_hist_[0] < std::numeric_limits<double>::infinity() && res_hist_[2] >= 0.99 * res_hist_[0];
+    if (stagnant || needsRebase(1.0 / 7.38905609893065, 7.38905609893065)) {
+      rebaseScale();
+      res_hist_[0] = res_hist_[1] = res_hist_[2] = std::numeric_limits<double>::infinity();
+    }
     return maxd;
   }
 
@@ -1578,6 +1586,9 @@ class HarmonicSolver {
     }
     r.residual = res;
     r.unreached = unreached;
+    res_hist_[0] = res_hist_[1];
+    res_hist_[1] = res_hist_[2];
+    res_hist_[2] = res;
   }
 
   // The discrete descent certificate on log u: every unknown has an allowed 8-neighbour move to
@@ -1631,6 +1642,8 @@ class HarmonicSolver {
   std::vector<double> mg_rho0_;
   std::vector<detail::MgLevel> mg_, mg_spare_;
   int rebases_ = 0;
+  mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> unknowns_;
   std::vector<detail::Run> rows_, cols_;
   std::vector<std::uint8_t> run_singular_row_, run_singular_col_;
