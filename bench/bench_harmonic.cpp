@@ -398,6 +398,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
           SolverOptions oc;
           oc.method = spec.method;
           oc.representation = spec.rep;
+          oc.max_iterations = 20000;  // a stalled solve shows as not converged instead of hanging
           oc.residual_tolerance = 1e300;
           oc.check_every = 1;
           const double tc = now_ms();
@@ -409,6 +410,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
         SolverOptions o;
         o.method = spec.method;
         o.representation = spec.rep;
+        o.max_iterations = 20000;
         const double t0 = now_ms(), c0 = cpu_ms();
         HarmonicSolver s(w, goal, o);
         const SolveResult rc = s.solve();
