@@ -388,6 +388,14 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     if (hit_pending_ && s.blocked_by_hits && blocked_) hit_pending_ = false;
     const bool reacted = s.blocked_by_hits || (window_->fieldMapVersion() >= hit_version_ &&
                                                (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting));
+    if (s.blocked_by_hits && !blocked_) {
+      blocked_since_ = now;
+      ROS_INFO_STREAM("local_planner: base stopped, " << s.summary);
+    } else if (!s.blocked_by_hits && blocked_) {
+      ROS_INFO_STREAM("local_planner: laser hits cleared after " << (now - blocked_since_).toSec() << " s of waiting ("
+                                                                 << window_->hitCells() << " hit cells, "
+                                                                 << scan_cleared_ << " cleared by beams so far)");
+    }
     blocked_ = s.blocked_by_hits;
     if (hit_pending_ && reacted) {
       hit_pending_ = false;

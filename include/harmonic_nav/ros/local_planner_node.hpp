@@ -126,7 +126,8 @@ class HarmonicController : public GoalController {
   ros::Time hit_stamp_, hit_seen_, hit_solved_;  // scan stamp, entered, first solve on it
   std::uint64_t hit_version_ = 0;
   std::uint64_t scan_cleared_ = 0;  // hit cells freed by beams (raytrace clearing), in all
-  bool blocked_ = false;  // the last step waited for expiring hits
+  bool blocked_ = false;
+  ros::WallTime blocked_since_;  // when the current wait for expiring hits began  // the last step waited for expiring hits
   LatencyStats latency_;
   ros::WallTime start_, last_update_, last_viz_;
   std::atomic<bool> running_{true};
