@@ -174,6 +174,10 @@ struct SolverOptions {
   /// in (0, 2], 1.5 measured best on lse_arena and Willow, docs/harmonic.md).
   int mg_smoothing = 2;
   double mg_correction = 1.5;
+  /// kMultigrid: coarse-grid corrections per level, 1 = V-cycle, 2 = W-cycle (default: measured
+  /// on Willow 23 W-cycles / 1.38 s cpu against 65 V-cycles / 2.29 s, maze512 122 / 1.55 s
+  /// against 253 / 1.92 s).
+  int mg_cycle = 2;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const {
@@ -192,6 +196,7 @@ struct SolverOptions {
     if (max_iterations < 1) bad("max_iterations", max_iterations, "must be >= 1");
     if (threads < 1 || threads > 2) bad("threads", threads, "must be 1 or 2");
     if (mg_smoothing < 1) bad("mg_smoothing", mg_smoothing, "must be >= 1");
+    if (mg_cycle != 1 && mg_cycle != 2) bad("mg_cycle", mg_cycle, "must be 1 (V-cycle) or 2 (W-cycle)");
     if (!(mg_correction > 0.0 && mg_correction <= 2.0))
       bad("mg_correction", mg_correction, "must be in (0, 2]");
     if (method == Method::kMultigrid && representation != Representation::kScaled)
@@ -1464,8 +1469,11 @@ class HarmonicSolver {
   double mgUpdatesPerCycle() const {
     const double per = 2.0 * options_.mg_smoothing + 2.0;  // sweeps + residual + transfers
     double u = static_cast<double>(unknowns_.size()) * (mg_.empty() ? 2.0 * options_.mg_smoothing : per);
-    for (std::size_t l = 0; l < mg_.size(); ++l)
-      u += static_cast<double>(mg_[l].active) * (l + 1 == mg_.size() ? kMgCoarseSweeps : per);
+    double visits = 1.0;  // a W-cycle visits level l 2^l times
+    for (std::size_t l = 0; l < mg_.size(); ++l) {
+      visits *= options_.mg_cycle;
+      u += visits * static_cast<double>(mg_[l].active) * (l + 1 == mg_.size() ? kMgCoarseSweeps : per);
+    }
     return u;
   }
 
@@ -1486,7 +1494,7 @@ class HarmonicSolver {
         const std::size_t p = f.pad(X, Y);
         if (f.inc[p]) c.b[c.pad(X / 2, Y / 2)] += f.rho[p] * f.r[p];
       }
-    mgCycle(l + 1);
+    for (int k = 0; k < options_.mg_cycle; ++k) mgCycle(l + 1);  // V (1) or W (2)
     const double alpha = options_.mg_correction;
     for (int Y = 0; Y < f.H; ++Y)
       for (int X = 0; X < f.W; ++X) {
@@ -1496,7 +1504,7 @@ class HarmonicSolver {
     for (int k = 0; k < sm; ++k) f.sweep(k % 2 == 1);
   }
 
-  // One V-cycle: Gauss-Seidel in w, the coarse correction (limited to w/2 down and 2w up per
+  // One cycle (V or W, mg_cycle): Gauss-Seidel in w, the coarse correction (limited to w/2 down and 2w up per
   // cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a rebase
   // when w has left [e^-2, e^2] (measured: [1/e, e] rebased 15 times in 63 cycles on Willow,
   // [e^-2, e^2] 8 times in 65, 9% less CPU; on maze512 27 instead of 52 rebases, 17% less).
@@ -1515,7 +1523,7 @@ class HarmonicSolver {
           const std::size_t p = pad(X, Y);
           if (mg_inc0_[p]) c.b[c.pad(X / 2, Y / 2)] += mg_rho0_[p] * tmp_[p];
         }
-      mgCycle(0);
+      for (int k = 0; k < options_.mg_cycle; ++k) mgCycle(0);
       const double alpha = options_.mg_correction;
       for (int Y = 0; Y < H; ++Y)
         for (int X = 0; X < W; ++X) {
