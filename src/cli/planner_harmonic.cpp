@@ -153,7 +153,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     opt.residual_tolerance = a.getDouble("residual-tolerance", opt.residual_tolerance);
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
-    // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in ~65), 2000 sweeps
+    // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000 sweeps
     opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? 300 : 2000);
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
