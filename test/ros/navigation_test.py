@@ -12,7 +12,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from nav_msgs.srv import GetPlan, LoadMap
@@ -187,6 +187,45 @@ class NavigationTest(unittest.TestCase):
         self.assertGreater(closest[0], 0.15 + 0.15)  # disc radius + robot radius
         self.assertFalse(self.collision_seen, 'sim_base reported a collision')
         rospy.loginfo('passed the obstacle at %.3f m from its centre', closest[0])
+
+    def test_5b_a_removed_obstacle_is_cleared_by_the_laser_at_once(self):
+        # A disc stands on the goal: the goal is blocked by its laser hits and the base waits.
+        # When the disc is removed, the laser's beams pass through the hit cells and free them
+        # (raytrace clearing): the robot drives within a fraction of hit_lifetime, not after it.
+        lifetime = rospy.get_param('/move_base/hit_lifetime')
+        self.assertGreater(lifetime, 1.0)
+        self.place(0.5, 0.8, 0.0)
+        add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        req = AddObstacleRequest()
+        req.id = 'gate'
+        req.radius = 0.15
+        req.pose.x, req.pose.y = 1.45, 0.8  # its near side at x = 1.30, the goal
+        res = add(req)
+        self.assertTrue(res.success, res.message)
+        moving = []
+        sub = rospy.Subscriber('/cmd_vel', Twist,
+                               lambda m: moving.append(time.time()) if abs(m.linear.x) > 1e-6 or abs(m.angular.z) > 1e-6 else None)
+        try:
+            rospy.sleep(1.0)  # scans of it
+            self.client.send_goal(goal_at(1.3, 0.8, 0.0))
+            rospy.sleep(2.0)
+            self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE, self.client.get_goal_status_text())
+            x0 = self.pose()[0]
+            self.assertLess(abs(x0 - 0.5), 0.05, 'the robot drove at a blocked goal')
+            del moving[:]
+            t_removed = time.time()
+            remove('gate')
+            self.assertTrue(self.client.wait_for_result(rospy.Duration(15)), 'no result in 15 s')
+            self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
+        finally:
+            sub.unregister()
+            remove('gate')
+        self.assertTrue(moving, 'no motion command after the removal')
+        delay = moving[0] - t_removed
+        rospy.loginfo('first motion command %.2f s after the obstacle was removed (hit_lifetime %.1f s)', delay, lifetime)
+        self.assertLess(delay, min(1.5, 0.5 * lifetime))
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
 
     def test_6_global_planner_replans_when_the_map_changes(self):
         # (1.98, 1.7) is inside lse_arena's middle wall, but free in the 3 m x 2 m box.
