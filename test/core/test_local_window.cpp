@@ -823,3 +823,27 @@ TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
     }
   }
 }
+
+TEST(LocalWindow, AWaitForHitsOnTheGoalEndsAtTheScanThatClearsThem) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  LocalWindowOptions o;
+  o.hit_lifetime = 3.0;
+  LocalWindow w(cs, o);
+  const Pose2D robot{0.5, 0.5, 0.0}, goal{1.5, 0.5, 0.0};
+  ASSERT_GT(w.addHits({goal}, 0.0), 0u);  // something stands on the goal
+  NavStep s = w.setGoal(goal, robot, 0.0);
+  ASSERT_EQ(s.status, NavStatus::kWaiting) << s.summary;
+  s = w.step(robot, 0.05, 0.05);
+  EXPECT_EQ(s.status, NavStatus::kWaiting) << s.summary;
+  EXPECT_TRUE(s.blocked_by_hits);
+  // It left: a scan whose beams pass over the goal (returns from the far wall, at x = 3.9)
+  // frees the hits, and the next step replans and drives, long before hit_lifetime and without
+  // the 0.25 s pause between replans of a wait.
+  const LocalWindow::ScanUpdate u = w.addScan(robot, {}, fan(robot, -0.5, 0.5, 400, 3.0), 0.1);
+  EXPECT_GT(u.cleared, 0u);
+  EXPECT_EQ(w.hitCells(), 0u);
+  s = w.step(robot, 0.11, 0.05);
+  EXPECT_TRUE(s.replanned) << s.summary;
+  EXPECT_FALSE(s.blocked_by_hits) << s.summary;
+  EXPECT_NE(s.status, NavStatus::kUnreachable) << s.summary;
+}

@@ -674,10 +674,11 @@ class LocalWindow {
     }
   }
   // Hit cells just freed (hit_blocked_ already 0): the window's cells there are freed with a
-  // warm start, the global plan is redone at the next step().
+  // warm start, the global plan is redone at the next step() (a wait for hits ends its 0.25 s pause).
   void freeHitCells(const std::vector<Cell>& freed) {
     search_->updateMask(mask());
     path_dirty_ = true;
+    next_replan_ = -std::numeric_limits<double>::infinity();  // a wait for hits replans at once
     if (!window_valid_) return;
     std::vector<harmonic::CellChange> changes;
     const GridInfo& wi = window_cls_.info();
