@@ -66,6 +66,14 @@ enum class InitialGuess {
   kCold,               ///< u = 0 everywhere but the goal
   kSummedPotential,    ///< the seed's classical summed potential (conic well + Khatib repulsion)
   kDistanceTransform,  ///< log u = -(clearance-weighted geodesic distance to the goal)
+  /// The earliest usable field: log u = -kFastDecay * D, D the 8-neighbour (no corner cutting)
+  /// geodesic distance with chamfer weights 5/7 by an integer bucket queue, found in the same
+  /// pass that finds the unknowns. Certified by construction (every cell's predecessor has a
+  /// smaller D and is an allowed move). The setup refinement needs (runs, coefficients,
+  /// clearance, multigrid hierarchy) is deferred to the first call that needs it (solve,
+  /// evaluate, setLogField, applyInitialGuess, updateMap), which restarts from the
+  /// distance-transform guess (the scale multigrid needs). docs/harmonic.md "Target (a)".
+  kFastDistance,
 };
 enum class SolveStatus {
   kConverged,        ///< the stopping rule holds
@@ -122,6 +130,7 @@ inline const char* toString(InitialGuess g) {
     case InitialGuess::kCold: return "cold";
     case InitialGuess::kSummedPotential: return "summed_potential";
     case InitialGuess::kDistanceTransform: return "distance_transform";
+    case InitialGuess::kFastDistance: return "fast_distance";
   }
   return "?";
 }
@@ -129,8 +138,9 @@ inline InitialGuess initialGuessFromString(const std::string& s) {
   if (s == "cold") return InitialGuess::kCold;
   if (s == "summed_potential") return InitialGuess::kSummedPotential;
   if (s == "distance_transform") return InitialGuess::kDistanceTransform;
+  if (s == "fast_distance") return InitialGuess::kFastDistance;
   throw std::invalid_argument(
-      "initial guess must be cold, summed_potential or distance_transform (got '" + s + "')");
+      "initial guess must be cold, summed_potential, distance_transform or fast_distance (got '" + s + "')");
 }
 inline const char* toString(SolveStatus s) {
   switch (s) {
@@ -503,9 +513,19 @@ class HarmonicSolver {
     options_.validate();
     blocked_.assign(cls.size(), 0);
     for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;
-    setup();
-    applyInitialGuess(options_.initial_guess);
+    if (options_.initial_guess == InitialGuess::kFastDistance) {
+      fastSetup();  // the usable field now, the rest at the first call that needs it
+    } else {
+      setup();
+      applyInitialGuess(options_.initial_guess);
+    }
   }
+
+  /// Log u per unit of the fast guess's geodesic distance [1/cell] (kFastDistance).
+  static constexpr double kFastDecay = 0.05;
+  /// Whether the setup for refinement is still deferred (kFastDistance before the first
+  /// solve / evaluate / setLogField / applyInitialGuess / updateMap).
+  bool setupDeferred() const { return deferred_; }
 
   const SolverOptions& options() const { return options_; }
   const GridInfo& info() const { return info_; }
@@ -522,6 +542,7 @@ class HarmonicSolver {
   /// Runs iterations until the stopping rule holds or a budget ends; resumable (the state,
   /// sweep ordering included, carries over, so two half budgets give the field one budget gives).
   SolveResult solve(const Budget& budget = {}) {
+    ensureSetup();
     SolveResult r;
     r.unknowns = unknowns_.size();
     r.omega = omega_;
@@ -587,6 +608,7 @@ class HarmonicSolver {
 
   /// Evaluates the stopping quantities now (residual, unreached, descent) without iterating.
   SolveResult evaluate() {
+    ensureSetup();
     SolveResult r;
     r.unknowns = unknowns_.size();
     r.omega = omega_;
@@ -601,9 +623,40 @@ class HarmonicSolver {
     return r;
   }
 
+  /// The discrete descent certificate (and the unreached count) of the current field, without
+  /// the residual and without running a deferred setup (kFastDistance: the fast guess itself).
+  SolveResult certificate() const {
+    SolveResult r;
+    r.unknowns = unknowns_.size();
+    r.omega = omega_;
+    r.total_iterations = total_iterations_;
+    r.max_change = last_max_change_;
+    if (!goal_valid_) {
+      r.status = SolveStatus::kInvalidGoal;
+      return r;
+    }
+    std::size_t unreached = 0;
+    for (std::size_t p : unknowns_)
+      if (logValueAt(p) == kNegInf) ++unreached;
+    r.unreached = unreached;
+    certify(r);
+    return r;
+  }
+
   /// The field as log u on the grid (goal 0, -inf on blocked and unreachable cells).
   Grid<double> logField() const {
     Grid<double> out(info_, kNegInf);
+    if (deferred_ && scaled()) {  // the fast guess: log u = -D (w = 1)
+      for (int y = 0; y < info_.height; ++y) {
+        const std::size_t p0 = pad(0, y);
+        for (int x = 0; x < info_.width; ++x) {
+          const std::uint8_t k = kind_[p0 + static_cast<std::size_t>(x)];
+          if (k == kFree) out(x, y) = -sD_[p0 + static_cast<std::size_t>(x)];
+          else if (k == kGoal) out(x, y) = 0.0;
+        }
+      }
+      return out;
+    }
     for (int y = 0; y < info_.height; ++y)
       for (int x = 0; x < info_.width; ++x) {
         const std::size_t p = pad(x, y);
@@ -624,6 +677,7 @@ class HarmonicSolver {
   void setLogField(const Grid<double>& log_u) {
     if (!log_u.info().sameFrame(info_) && (log_u.width() != info_.width || log_u.height() != info_.height))
       throw std::invalid_argument("HarmonicSolver::setLogField: grid size differs from the map");
+    ensureSetup();
     if (scaled() && sD_.size() != v_.size()) initScale();
     for (std::size_t k : unknowns_) {
       const Cell c = unpad(k);
@@ -641,6 +695,13 @@ class HarmonicSolver {
 
   /// Restarts from an initial guess (iteration count kept).
   void applyInitialGuess(InitialGuess g) {
+    ensureSetup();
+    if (g == InitialGuess::kFastDistance) {
+      for (std::size_t k : unknowns_) v_[k] = lowValue();
+      if (scaled()) initScale();
+      if (goal_valid_) setLogField(fastDistanceGuess());
+      return;
+    }
     for (std::size_t k : unknowns_) v_[k] = lowValue();
     if (scaled()) initScale();  // the scale D is the distance-transform guess whatever the guess
     if (g == InitialGuess::kCold || !goal_valid_) return;
@@ -654,6 +715,7 @@ class HarmonicSolver {
   /// Warm start after a map change: the changed cells become blocked or free; the rest of the
   /// field is kept. Newly connected cells start from the mean of their neighbours.
   void updateMap(const std::vector<CellChange>& changes) {
+    ensureSetup();
     std::vector<double> old_log(v_.size(), kNegInf);
     for (std::size_t p = 0; p < v_.size(); ++p)
       if (kind_[p] == kFree) old_log[p] = logValueAt(p);
@@ -725,9 +787,11 @@ class HarmonicSolver {
     // pi / 4 = 0.79 per cell instead of 0.60, e^-370 off after 2000 cells), the run lengths are
     // exact across axis-aligned corridors and c + 1/2 bounds them elsewhere.
     std::vector<int> run_x(n, 0), run_y(n, 0);
-    for (const detail::Run& r : rows_)
+    std::vector<detail::Run> deferred_rows, deferred_cols;
+    if (deferred_) buildRuns(deferred_rows, deferred_cols);
+    for (const detail::Run& r : deferred_ ? deferred_rows : rows_)
       for (int t = r.a; t < r.b; ++t) run_x[pad(t, r.line)] = r.b - r.a;
-    for (const detail::Run& r : cols_)
+    for (const detail::Run& r : deferred_ ? deferred_cols : cols_)
       for (int t = r.a; t < r.b; ++t) run_y[pad(r.line, t)] = r.b - r.a;
     std::vector<double> half(n, 0.0);
     double hmax = 1.0;
@@ -791,6 +855,25 @@ class HarmonicSolver {
         const std::size_t p = pad(x, y);
         if (kind_[p] == kGoal) out(x, y) = 0.0;
         else if (kind_[p] == kFree && std::isfinite(dist[p])) out(x, y) = -dist[p];
+      }
+    return out;
+  }
+
+  /// The fast guess as log u (see InitialGuess::kFastDistance): -kFastDecay * D, D the 5/7
+  /// chamfer geodesic distance [cells] over the unknowns (no corner cutting).
+  Grid<double> fastDistanceGuess() const {
+    Grid<double> out(info_, kNegInf);
+    if (!goal_valid_) return out;
+    std::vector<std::uint8_t> kind = kind_;
+    for (std::uint8_t& k : kind)
+      if (k == kFree) k = kOpen;
+    std::vector<std::int32_t> dist;
+    fastDistance(kind, dist);
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] == kGoal) out(x, y) = 0.0;
+        else if (kind_[p] == kFree && dist[p] >= 0) out(x, y) = -kFastDecay * 0.2 * dist[p];
       }
     return out;
   }
@@ -859,6 +942,172 @@ class HarmonicSolver {
   }
   double fromLogValue(double lv) const { return harmonic::fromLog(lv, options_.representation); }
 
+  // The 5/7 chamfer geodesic distance from the goal cells by an exact integer bucket queue
+  // (8 cyclic buckets: a move costs at most 7), moves without corner cutting between cells whose
+  // kind is kFree, kOpen or kGoal (kOpen: free, not yet known to be goal-connected; reached
+  // cells become kFree). dist: -1 where unreached. Returns the number of cells settled.
+  static constexpr std::uint8_t kOpen = 4;
+  std::size_t fastDistance(std::vector<std::uint8_t>& kind, std::vector<std::int32_t>& dist) const {
+    const std::size_t n = kind.size();
+    dist.assign(n, -1);
+    const long S = static_cast<long>(stride_);
+    std::vector<std::uint32_t> B[8];
+    for (auto& b : B) b.reserve(4096);
+    std::size_t pending = 0, settled = 0;
+    for (std::size_t p = 0; p < n; ++p)
+      if (kind[p] == kGoal) {
+        dist[p] = 0;
+        B[0].push_back(static_cast<std::uint32_t>(p));
+        ++pending;
+      }
+    auto open = [&](std::size_t q) {
+      const std::uint8_t k = kind[q];
+      return k == kFree || k == kOpen || k == kGoal;
+    };
+    const long off[4] = {1, -1, S, -S};
+    const long dg[4] = {S + 1, S - 1, -S + 1, -S - 1};
+    const long sx[4] = {1, -1, 1, -1}, sy[4] = {S, S, -S, -S};
+    for (std::int32_t cur = 0; pending > 0; ++cur) {
+      std::vector<std::uint32_t>& b = B[cur & 7];
+      for (std::size_t i = 0; i < b.size(); ++i) {  // pushes here go to other buckets (cost >= 5)
+        const std::size_t p = b[i];
+        --pending;
+        if (dist[p] != cur) continue;  // stale entry
+        ++settled;
+        for (int k = 0; k < 4; ++k) {
+          const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + off[k]);
+          const std::uint8_t kq = kind[q];
+          if (kq == kOpen || (kq == kFree && dist[q] > cur + 5)) {
+            kind[q] = kFree;
+            dist[q] = cur + 5;
+            B[(cur + 5) & 7].push_back(static_cast<std::uint32_t>(q));
+            ++pending;
+          }
+        }
+        for (int k = 0; k < 4; ++k) {
+          const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + dg[k]);
+          const std::uint8_t kq = kind[q];
+          if (!(kq == kOpen || (kq == kFree && dist[q] > cur + 7))) continue;
+          if (!open(static_cast<std::size_t>(static_cast<long>(p) + sx[k])) ||
+              !open(static_cast<std::size_t>(static_cast<long>(p) + sy[k])))
+            continue;
+          kind[q] = kFree;
+          dist[q] = cur + 7;
+          B[(cur + 7) & 7].push_back(static_cast<std::uint32_t>(q));
+          ++pending;
+        }
+      }
+      b.clear();
+    }
+    return settled;
+  }
+
+  // The runs of unknowns along rows and columns.
+  void buildRuns(std::vector<detail::Run>& rows, std::vector<detail::Run>& cols) const {
+    const int W = info_.width, H = info_.height;
+    rows.clear();
+    cols.clear();
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W;) {
+        if (kind_[pad(x, y)] != kFree) {
+          ++x;
+          continue;
+        }
+        int b = x;
+        while (b < W && kind_[pad(b, y)] == kFree) ++b;
+        rows.push_back({y, x, b});
+        x = b;
+      }
+    for (int x = 0; x < W; ++x)
+      for (int y = 0; y < H;) {
+        if (kind_[pad(x, y)] != kFree) {
+          ++y;
+          continue;
+        }
+        int b = y;
+        while (b < H && kind_[pad(x, b)] == kFree) ++b;
+        cols.push_back({x, y, b});
+        y = b;
+      }
+  }
+
+  // kFastDistance: the padded kinds and the unknowns from the fast guess's own search (its
+  // reach over moves without corner cutting is exactly the 4-connected component of the goal),
+  // the field stored as the guess; the rest of setup() waits for ensureSetup().
+  void fastSetup() {
+    const int W = info_.width, H = info_.height;
+    stride_ = static_cast<std::size_t>(W) + 2;
+    const std::size_t n = stride_ * (static_cast<std::size_t>(H) + 2);
+    kind_.assign(n, kBlocked);
+    goal_valid_ = info_.inBounds(goal_) && !blocked_[info_.index(goal_)];
+    unknowns_.clear();
+    sink_connected_ = false;
+    omega_ = options_.omega > 0.0 ? options_.omega : 1.0;
+    deferred_ = true;
+    if (!goal_valid_) {
+      v_.assign(n, lowValue());
+      if (scaled()) sD_.assign(n, std::numeric_limits<double>::infinity());
+      return;
+    }
+    for (int y = 0; y < H; ++y) {
+      const std::uint8_t* bl = &blocked_[info_.index(0, y)];
+      std::uint8_t* kd = &kind_[pad(0, y)];
+      for (int x = 0; x < W; ++x) kd[x] = bl[x] ? static_cast<std::uint8_t>(kBlocked) : kOpen;
+    }
+    // sinks are not traversed (Dirichlet: obstacles; Neumann: held at 0)
+    std::vector<std::size_t> sink_cells;
+    for (const Cell& s : sinks_)
+      if (info_.inBounds(s) && !blocked_[info_.index(s)]) {
+        kind_[pad(s.x, s.y)] = kSink;
+        sink_cells.push_back(pad(s.x, s.y));
+      }
+    kind_[pad(goal_.x, goal_.y)] = kGoal;
+    for (const Cell& c : goal_region_)
+      if (info_.inBounds(c) && !blocked_[info_.index(c)]) kind_[pad(c.x, c.y)] = kGoal;
+    std::vector<std::int32_t> dist;
+    fastDistance(kind_, dist);
+    // goal-region cells not 4-connected to the goal stay goal cells, as in setup()
+    const long S = static_cast<long>(stride_);
+    for (std::size_t p : sink_cells) {
+      bool touched = false;
+      for (long o : {1L, -1L, S, -S}) {
+        const std::uint8_t k = kind_[static_cast<std::size_t>(static_cast<long>(p) + o)];
+        touched = touched || k == kFree || k == kGoal;
+      }
+      if (touched) sink_connected_ = true;
+      else kind_[p] = kBlocked;
+    }
+    const bool sc = scaled();
+    v_.assign(n, lowValue());
+    if (sc) sD_.assign(n, std::numeric_limits<double>::infinity());
+    for (std::size_t p = 0; p < n; ++p) {
+      std::uint8_t& k = kind_[p];
+      if (k == kOpen) {
+        k = kBlocked;
+      } else if (k == kFree) {
+        unknowns_.push_back(p);
+        const double d = kFastDecay * 0.2 * dist[p];
+        if (sc) {
+          sD_[p] = d;
+          v_[p] = 1.0;
+        } else {
+          v_[p] = fromLogValue(-d);
+        }
+      } else if (k == kGoal) {
+        v_[p] = highValue();
+        if (sc) sD_[p] = 0.0;
+      }
+    }
+  }
+
+  // The deferred part of kFastDistance: the full setup and the distance-transform guess.
+  void ensureSetup() {
+    if (!deferred_) return;
+    deferred_ = false;
+    setup();
+    applyInitialGuess(InitialGuess::kDistanceTransform);
+  }
+
   // Builds the padded kind/value arrays, the connectivity, the runs and the stencil weights.
   void setup() {
     const int W = info_.width, H = info_.height;
@@ -920,30 +1169,7 @@ class HarmonicSolver {
                                                                    : 1.0 / deg;
     }
     // runs of unknowns along rows and columns
-    rows_.clear();
-    cols_.clear();
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W;) {
-        if (kind_[pad(x, y)] != kFree) {
-          ++x;
-          continue;
-        }
-        int b = x;
-        while (b < W && kind_[pad(b, y)] == kFree) ++b;
-        rows_.push_back({y, x, b});
-        x = b;
-      }
-    for (int x = 0; x < W; ++x)
-      for (int y = 0; y < H;) {
-        if (kind_[pad(x, y)] != kFree) {
-          ++y;
-          continue;
-        }
-        int b = y;
-        while (b < H && kind_[pad(x, b)] == kFree) ++b;
-        cols_.push_back({x, y, b});
-        y = b;
-      }
+    buildRuns(rows_, cols_);
     // Thomas multipliers m_i = 1 / (d_i - m_{i-1}) per run (geometry only)
     const bool log_adi = options_.method == Method::kAdi && !scaled();
     thomas_row_.assign(log_adi ? n : 0, 0.0);
@@ -1650,6 +1876,7 @@ class HarmonicSolver {
   std::vector<double> mg_rho0_;
   std::vector<detail::MgLevel> mg_, mg_spare_;
   int rebases_ = 0;
+  bool deferred_ = false;  // kFastDistance: setup() not yet run
   mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> unknowns_;

@@ -1,0 +1,173 @@
+// The fast usable field (InitialGuess::kFastDistance, docs/harmonic.md "Target (a)"): log u =
+// -c D with D the 5/7 chamfer geodesic distance over moves without corner cutting, found in the
+// same pass as the unknowns, with the refinement setup deferred to the first solve(). Checked
+// on real maps against independent oracles: the project's Dijkstra (planning/dijkstra.hpp) for
+// D and the reached set, the exhaustive discrete certificate of the full (non-deferred) solver,
+// and the follower's valid-descent fraction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/movingai.hpp"
+#include "harmonic_nav/core/planning/dijkstra.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::harmonic;
+
+namespace {
+
+Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
+  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
+  CSpaceOptions o;
+  o.robot_radius = 0.2;
+  return buildCSpace(lm.grid, o).cls;
+}
+
+Grid<std::uint8_t> movingAi(const std::string& name) {
+  const MovingAiMap m = loadMovingAiMap(std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name);
+  Grid<std::uint8_t> cls(m.grid.info(), 0);
+  for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = m.grid[i] != 0 ? 1 : 0;
+  return cls;
+}
+
+Cell widest(const Grid<std::uint8_t>& cls) {
+  const Grid<float> c = chamferClearance(cls);
+  Cell best{0, 0};
+  float bv = -1;
+  for (int y = 0; y < cls.height(); ++y)
+    for (int x = 0; x < cls.width(); ++x)
+      if (!cls(x, y) && c(x, y) > bv) {
+        bv = c(x, y);
+        best = Cell{x, y};
+      }
+  return best;
+}
+
+// The fast field on a real map: deferred, certified by construction (checked exhaustively by
+// the certificate pass and by the full solver's evaluate() on the same field), the same
+// unknowns as the eager setup, D within the 5/7 chamfer's bounds of the project's Dijkstra
+// (straight 1, diagonal 1.4 against sqrt 2: 0.98995 D_dij <= D <= D_dij), valid descent 1.0.
+void checkFast(const Grid<std::uint8_t>& cls, Cell goal, long samples) {
+  SolverOptions o;
+  o.initial_guess = InitialGuess::kFastDistance;
+  HarmonicSolver fast(cls, goal, o);
+  ASSERT_TRUE(fast.setupDeferred());
+  const SolveResult c = fast.certificate();
+  EXPECT_TRUE(c.descent_certified) << c.no_descent << " cells without descent";
+  EXPECT_EQ(c.unreached, 0u);
+  EXPECT_TRUE(fast.setupDeferred());  // the certificate does not need the setup
+  const Grid<double> lu = fast.logField();
+
+  SolverOptions eo;  // the eager solver (default guess): unknowns and the certificate of lu
+  HarmonicSolver eager(cls, goal, eo);
+  ASSERT_EQ(fast.unknowns(), eager.unknowns());
+  eager.setLogField(lu);
+  const SolveResult e = eager.evaluate();
+  EXPECT_TRUE(e.descent_certified) << e.no_descent << " cells without descent (eager check)";
+  EXPECT_EQ(e.unreached, 0u);
+
+  Grid<std::uint8_t> mask(cls.info(), 0);
+  for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = cls[i] == 0 ? 1 : 0;
+  planning::GridSearch gs(mask);
+  gs.potential(goal);
+  const Grid<double> dj = gs.field();
+  std::size_t reached = 0;
+  for (int y = 0; y < cls.height(); ++y)
+    for (int x = 0; x < cls.width(); ++x) {
+      const bool in = fast.connected(Cell{x, y});
+      ASSERT_EQ(in, eager.connected(Cell{x, y})) << x << "," << y;
+      ASSERT_EQ(in || (x == goal.x && y == goal.y), std::isfinite(dj(x, y))) << x << "," << y;
+      if (!in) continue;
+      ++reached;
+      const double D = -lu(x, y) / HarmonicSolver::kFastDecay;
+      ASSERT_LE(D, dj(x, y) * (1 + 1e-9) + 1e-9) << x << "," << y;
+      ASSERT_GE(D, dj(x, y) * (1.4 / std::sqrt(2.0)) * (1 - 1e-9) - 1e-9) << x << "," << y;
+    }
+  EXPECT_EQ(reached, fast.unknowns());
+
+  ValidDescentOptions vo;
+  vo.samples = samples;
+  vo.threads = 2;
+  const ValidDescentResult vd = validDescent(lu, cls, goal, vo);
+  EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
+  EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
+  std::printf("  fast field: %s\n", vd.summary().c_str());
+
+  // refinement: the first solve() runs the deferred setup and restarts from the
+  // distance-transform guess, so it converges exactly as the eager default solver does
+  const SolveResult r = fast.solve();
+  EXPECT_FALSE(fast.setupDeferred());
+  ASSERT_TRUE(r.converged()) << r.summary();
+  HarmonicSolver ref(cls, goal, eo);
+  const SolveResult rr = ref.solve();
+  ASSERT_TRUE(rr.converged()) << rr.summary();
+  EXPECT_EQ(r.total_iterations, rr.total_iterations);
+  EXPECT_TRUE(r.descent_certified);
+}
+
+}  // namespace
+
+TEST(HarmonicFast, LseArenaExhaustive) {
+  const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
+  checkFast(cls, widest(cls), 0);
+}
+
+TEST(HarmonicFast, Turtlebot3WorldExhaustive) {
+  const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
+  checkFast(cls, widest(cls), 0);
+}
+
+TEST(HarmonicFast, Maze512FullSize) {
+  const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
+  checkFast(cls, widest(cls), 3000);
+}
+
+TEST(HarmonicFast, WillowFullSize) {
+  const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
+  checkFast(cls, widest(cls), 2000);
+}
+
+// The fast guess after an eager setup (applyInitialGuess): certified at iteration 0, and the
+// multigrid from it (its own scale) converges by the sound rule.
+TEST(HarmonicFast, AppliedAfterSetupIsCertifiedAndRefines) {
+  const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
+  const Cell goal = widest(cls);
+  HarmonicSolver s(cls, goal, SolverOptions{});
+  s.applyInitialGuess(InitialGuess::kFastDistance);
+  const SolveResult e = s.evaluate();
+  EXPECT_TRUE(e.descent_certified);
+  EXPECT_EQ(e.unreached, 0u);
+  const SolveResult r = s.solve();
+  EXPECT_TRUE(r.converged()) << r.summary();
+}
+
+// Other storages and methods keep the fast field too; an invalid goal gives a clear status.
+TEST(HarmonicFast, LogStorageAndInvalidGoal) {
+  const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
+  SolverOptions o;
+  o.initial_guess = InitialGuess::kFastDistance;
+  o.representation = Representation::kLog;
+  o.method = Method::kSor;
+  HarmonicSolver s(cls, widest(cls), o);
+  EXPECT_TRUE(s.certificate().descent_certified);
+  const SolveResult r = s.solve();
+  EXPECT_TRUE(r.converged()) << r.summary();
+  Cell blocked{0, 0};
+  ASSERT_NE(cls(0, 0), 0);
+  HarmonicSolver bad(cls, blocked, o);
+  EXPECT_EQ(bad.solve().status, SolveStatus::kInvalidGoal);
+  EXPECT_EQ(bad.certificate().status, SolveStatus::kInvalidGoal);
+  EXPECT_EQ(initialGuessFromString("fast_distance"), InitialGuess::kFastDistance);
+  EXPECT_STREQ(toString(InitialGuess::kFastDistance), "fast_distance");
+  try {
+    initialGuessFromString("fastest");
+    FAIL();
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("fastest"), std::string::npos);
+  }
+}
