@@ -53,6 +53,33 @@ harmonic::SolveResult solveFully(LocalWindow& w) {
 
 }  // namespace
 
+// --- raytrace clearing (addScan): a beam through a hit cell frees it at once.
+
+namespace {
+
+// A fan of beams from `origin` over [a0, a1] (rad), `n` beams ending `range` [m] away: the
+// points where they end.
+std::vector<Pose2D> fan(const Pose2D& origin, double a0, double a1, int n, double range) {
+  std::vector<Pose2D> out;
+  for (int i = 0; i < n; ++i) {
+    const double a = a0 + (a1 - a0) * i / (n - 1);
+    out.push_back(Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
+  }
+  return out;
+}
+
+// The hit cells (blocked in the global map with hits, free in the static C-space).
+std::vector<Cell> hitCellsOf(const LocalWindow& w, const CSpace& cs) {
+  std::vector<Cell> out;
+  const GridInfo& gi = w.globalInfo();
+  for (int y = 0; y < gi.height; ++y)
+    for (int x = 0; x < gi.width; ++x)
+      if (cs.cls(x, y) == cspace::kFree && w.globalBlocked(Cell{x, y})) out.push_back(Cell{x, y});
+  return out;
+}
+
+}  // namespace
+
 TEST(LocalWindow, SubGoalLiesOnTheBorderRingAndOnTheGlobalPath) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   LocalWindowOptions o;
@@ -530,6 +557,20 @@ TEST(LocalWindowGlobalPath, AnExternalPlanIsFollowedUntilHitsBlockIt) {
   EXPECT_TRUE(w.externalPath());
   EXPECT_EQ(w.globalPath(), r.plan.cells);
   EXPECT_NE(w.globalPath(), own);
+  // Hit cells off the plan (a disc at (1.4, 0.8)) freed by beams leave it followed: freeing
+  // cells cannot block it.
+  {
+    LocalWindow w2(plan, o);
+    ASSERT_EQ(w2.setGoal(goal, start, 0.0).status, NavStatus::kRunning);
+    ASSERT_GT(w2.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0), 0u);
+    w2.step(start, 0.0, 0.05);
+    ASSERT_TRUE(w2.setGlobalPath(r.poses, start, why)) << why;
+    EXPECT_GT(w2.addScan(start, {}, fan(start, 0.0, 0.6, 400, 1.5), 0.1).cleared, 0u);
+    const NavStep s2 = w2.step(start, 0.2, 0.05);
+    EXPECT_FALSE(s2.replanned) << s2.summary;
+    EXPECT_TRUE(w2.externalPath());
+    EXPECT_EQ(w2.globalPath(), r.plan.cells);
+  }
   // Drive; laser hits on the plan make the window replan with its own Dijkstra.
   Pose2D pose = start;
   sim::Twist2D vel;
@@ -605,33 +646,6 @@ TEST(LocalWindowSteering, NewtonAndSteepestPathFigures) {
     }
   }
 }
-
-// --- raytrace clearing (addScan): a beam through a hit cell frees it at once.
-
-namespace {
-
-// A fan of beams from `origin` over [a0, a1] (rad), `n` beams ending `range` [m] away: the
-// points where they end.
-std::vector<Pose2D> fan(const Pose2D& origin, double a0, double a1, int n, double range) {
-  std::vector<Pose2D> out;
-  for (int i = 0; i < n; ++i) {
-    const double a = a0 + (a1 - a0) * i / (n - 1);
-    out.push_back(Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
-  }
-  return out;
-}
-
-// The hit cells (blocked in the global map with hits, free in the static C-space).
-std::vector<Cell> hitCellsOf(const LocalWindow& w, const CSpace& cs) {
-  std::vector<Cell> out;
-  const GridInfo& gi = w.globalInfo();
-  for (int y = 0; y < gi.height; ++y)
-    for (int x = 0; x < gi.width; ++x)
-      if (cs.cls(x, y) == cspace::kFree && w.globalBlocked(Cell{x, y})) out.push_back(Cell{x, y});
-  return out;
-}
-
-}  // namespace
 
 TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
   const CSpace cs = cspaceOf(0.15, 0.05);

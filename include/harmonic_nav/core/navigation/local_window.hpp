@@ -453,6 +453,11 @@ class LocalWindow {
       return s;
     }
     if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
+    if (shorter_possible_ && t >= next_shorter_replan_) {
+      shorter_possible_ = false;
+      next_shorter_replan_ = t + 0.25;
+      path_dirty_ = true;
+    }
     if (path_dirty_) {
       // Blocked only by laser hits that will expire (a moving obstacle on the goal or in a
       // passage): stop and wait for them to clear (replanning every 0.25 s), up to
@@ -674,11 +679,17 @@ class LocalWindow {
     }
   }
   // Hit cells just freed (hit_blocked_ already 0): the window's cells there are freed with a
-  // warm start, the global plan is redone at the next step() (a wait for hits ends its 0.25 s pause).
+  // warm start. A wait for hits replans at the next step() (ending its 0.25 s pause); the
+  // window's own path is redone (a shorter way may have opened) at most every 0.25 s; a path
+  // from setGlobalPath stays (freeing cells cannot block it).
   void freeHitCells(const std::vector<Cell>& freed) {
     search_->updateMask(mask());
-    path_dirty_ = true;
-    next_replan_ = -std::numeric_limits<double>::infinity();  // a wait for hits replans at once
+    if (waiting_for_hits_) {
+      path_dirty_ = true;
+      next_replan_ = -std::numeric_limits<double>::infinity();
+    } else if (!external_path_) {
+      shorter_possible_ = true;
+    }
     if (!window_valid_) return;
     std::vector<harmonic::CellChange> changes;
     const GridInfo& wi = window_cls_.info();
@@ -778,6 +789,7 @@ class LocalWindow {
       cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * cls_.info().resolution;
     path_index_ = 0;
     path_dirty_ = false;
+    shorter_possible_ = false;
   }
 
   double remainingAlongPath(const Pose2D& robot) {
@@ -1035,6 +1047,8 @@ class LocalWindow {
   double last_expiry_ = -std::numeric_limits<double>::infinity();
   std::unique_ptr<planning::GridSearch> search_, static_search_;
   double next_replan_ = -std::numeric_limits<double>::infinity();
+  bool shorter_possible_ = false;  // hit cells were freed: the own path may shorten
+  double next_shorter_replan_ = -std::numeric_limits<double>::infinity();
   bool waiting_for_hits_ = false;
   std::string wait_reason_;
   Pose2D goal_;
