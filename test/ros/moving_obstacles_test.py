@@ -27,9 +27,10 @@ SEEDS = [2, 1, 3, 4]
 # part below the middle wall; about 3 m each).
 GOALS = [(3.4, 0.6, 0.0), (0.5, 0.5, math.pi), (3.4, 0.6, 0.0), (0.5, 0.5, math.pi)]
 ROBOT_RADIUS, OBSTACLE_RADIUS = 0.15, 0.1  # launch/sim_base.yaml, launch/sim.launch
-# A goal may have to wait while an obstacle crosses it (the planner waits for expiring laser hits:
-# an obstacle running along the goal's row, through it and back off the east wall, held seed
-# 2's goal for about 20 s in some runs: 39-41 s instead of 17-18 s). The 4 goals take 54-78 s.
+# A goal may have to wait while an obstacle crosses it. Before the local planner's laser clearing
+# (beams free the hit cells they pass through) it waited for the hits to expire: seed 2's goal
+# took 39-41 s in some runs and the 4 goals 54-78 s; with clearing 9.4-9.8 s and 43-48 s
+# (docs/ros.md). The limit keeps the margin for a loaded CI machine.
 GOAL_TIMEOUT = 50.0
 
 
