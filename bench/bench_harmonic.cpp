@@ -4,6 +4,11 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
+//                  [--fast]
+//
+// --fast: per map first the target-(a) figures of the fast usable field (InitialGuess::
+// kFastDistance) against the project's Dijkstra, alternated in the same run (median of
+// max(11, --reps)); use --methods none to print only those.
 //
 // A method may name its storage (sor:scaled, gauss_seidel:log); without one it uses
 // --representation (default log), multigrid always scaled. Per map, in the same run: the
@@ -284,6 +289,88 @@ std::pair<double, double> dijkstraMs(const BenchMap& m, int reps) {
   return {median(t), median(c)};
 }
 
+// Target (a): the usable field of InitialGuess::kFastDistance (construction = the 5/7 bucket
+// queue + the unknowns, then logField(), the grid the follower uses) against the project's
+// Dijkstra, alternated rep by rep in the same run; medians of `reps`. Beside it: the certificate
+// check (not needed, the field is certified by construction; timed separately), the previous
+// path (default construction + evaluate()), the valid-descent fraction of the fast field, and
+// the multigrid refinement: from the fast solver's first solve() (deferred setup + restart from
+// the distance-transform guess) and from the fast field itself (setLogField into a default solver).
+void fastFigures(const BenchMap& m, int reps, long samples, int threads) {
+  std::vector<double> dj_w, dj_c, dj0_c, fw, fc, cert_w, old_w, old_c;
+  Grid<double> lu;
+  std::size_t unknowns = 0;
+  bool certified = true;
+  for (int r = 0; r < std::max(1, reps); ++r) {
+    {
+      const double t0 = now_ms(), c0 = cpu_ms();
+      Grid<std::uint8_t> mask(m.cls.info(), 0);
+      for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = m.cls[i] == 0 ? 1 : 0;
+      planning::GridSearch gs(mask);
+      gs.potential(m.goal);
+      dj0_c.push_back(cpu_ms() - c0);
+      const Grid<double> f = gs.field();  // the field handed over, as logField() below
+      dj_w.push_back(now_ms() - t0);
+      dj_c.push_back(cpu_ms() - c0);
+    }
+    {
+      SolverOptions o;
+      o.initial_guess = InitialGuess::kFastDistance;
+      const double t0 = now_ms(), c0 = cpu_ms();
+      HarmonicSolver s(m.cls, m.goal, o);
+      lu = s.logField();
+      fw.push_back(now_ms() - t0);
+      fc.push_back(cpu_ms() - c0);
+      const double t1 = now_ms();
+      const SolveResult c = s.certificate();
+      cert_w.push_back(now_ms() - t1);
+      certified = certified && c.descent_certified && c.unreached == 0;
+      unknowns = s.unknowns();
+    }
+    if (r < 3) {  // the previous path: default construction (guess + setup + hierarchy) + check
+      const double t0 = now_ms(), c0 = cpu_ms();
+      HarmonicSolver s(m.cls, m.goal, SolverOptions{});
+      const SolveResult e = s.evaluate();
+      old_w.push_back(now_ms() - t0);
+      old_c.push_back(cpu_ms() - c0);
+      certified = certified && e.descent_certified;
+    }
+  }
+  std::printf("%-18s fast field: %zu unknowns, usable (construct + logField) %.2f ms wall, %.2f ms cpu; project Dijkstra "
+              "(mask + potential + field) %.2f ms wall, %.2f ms cpu (same run, alternated, median of %d): ratio %.2f wall, "
+              "%.2f cpu; certificate check %.2f ms (not needed; %s); previous path (default construct + evaluate) %.1f ms "
+              "wall, %.1f cpu (median of %zu); Dijkstra without field() %.2f ms cpu\n",
+              m.name.c_str(), unknowns, median(fw), median(fc), median(dj_w), median(dj_c), std::max(1, reps),
+              median(fw) / median(dj_w), median(fc) / median(dj_c), median(cert_w), certified ? "certified" : "NOT CERTIFIED",
+              median(old_w), median(old_c), old_w.size(), median(dj0_c));
+  ValidDescentOptions vo;
+  vo.threads = threads;
+  vo.samples = samples;
+  const ValidDescentResult vd = validDescent(lu, m.cls, m.goal, vo);
+  std::printf("%-18s fast field: vd_follow %.6f vd_pure %.6f vd_discr %.6f over %zu cells\n", m.name.c_str(), vd.fraction(),
+              vd.pureFraction(), vd.discreteFraction(), vd.cells_tested);
+  {
+    SolverOptions o;
+    o.initial_guess = InitialGuess::kFastDistance;
+    HarmonicSolver s(m.cls, m.goal, o);
+    const double t0 = now_ms(), c0 = cpu_ms();
+    const SolveResult r = s.solve();
+    std::printf("%-18s refine, fast solver's solve() (deferred setup, restart from the distance-transform guess): %s, "
+                "%d cycles, %.1f ms wall, %.1f cpu, residual %.2e\n",
+                m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0, r.residual);
+  }
+  {
+    HarmonicSolver s(m.cls, m.goal, SolverOptions{});
+    const double t0 = now_ms(), c0 = cpu_ms();
+    s.setLogField(lu);
+    const SolveResult r = s.solve();
+    std::printf("%-18s refine from the fast field itself (setLogField into a default solver): %s, %d cycles, %.1f ms wall, "
+                "%.1f cpu (after construction), residual %.2e, %d rebases\n",
+                m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0, r.residual, r.rebases);
+  }
+  std::fflush(stdout);
+}
+
 // The bare sweep in scaled storage: Gauss-Seidel (40 bytes per update: 4 coefficients + w; the
 // neighbours come from cache) and SOR (+ omega: 48 bytes), timed over `sweeps` sweeps with the
 // stop rule evaluated only at the end; ns per cell update, median of 3.
@@ -373,6 +460,42 @@ void seedFigures() {
                     (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, mflop,
                     seed_mflop[si], seed_mflop[si] / mflop);
       }
+      // From the distance-transform guess, the guess's flops counted per cell visit (a
+      // transcendental function counted as 20 flops): chamfer clearance 20 per grid cell (two
+      // passes, 5 candidates, add + min); per unknown the corridor weight 48 (run lengths, cos,
+      // acosh), the Dijkstra 34 (8 moves x (multiply, 2 adds, compare) + bucket index); the
+      // storage: linear exp(-D) 21 per unknown; scaled 4 coefficients exp(D_i - D_n) / deg
+      // (4 x 22) + exp(-D) 20 = 108 per unknown. The multigrid hierarchy build is not counted
+      // (nor is it in the cold rows above).
+      // (omega -1: the multigrid V-cycle, mg_cycle = 1)
+      for (const Run& run : {Run{Method::kAdi, w_line}, Run{Method::kSor, w_point}, Run{Method::kMultigrid, 0.0},
+                             Run{Method::kMultigrid, -1.0}}) {
+        const Method m = run.m;
+        SolverOptions o;
+        o.method = m;
+        if (run.omega < 0) o.mg_cycle = 1;
+        o.omega = std::max(0.0, run.omega);
+        o.representation = m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
+        o.stop_rule = StopRule::kMaxChange;
+        o.max_change_tolerance = tol;
+        o.initial_guess = InitialGuess::kDistanceTransform;
+        o.check_every = 1;
+        o.alternate_orderings = false;
+        HarmonicSolver s(g, goal, o);
+        const SolveResult r = s.solve();
+        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kMultigrid ? 8.0 : 10.0);
+        const double it_mflop = r.updates * per / 1e6;
+        const double unk = static_cast<double>(s.unknowns());
+        const double guess_mflop =
+            (20.0 * n * n + (48.0 + 34.0 + (m == Method::kMultigrid ? 108.0 : 21.0)) * unk) / 1e6;
+        const std::string label = std::string(toString(m)) +
+                                  (m == Method::kMultigrid ? (run.omega < 0 ? " V scaled" : " W scaled")
+                                                            : " w=" + std::to_string(run.omega).substr(0, 5)) +
+                                  " +dt";
+        std::printf("%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx   (guess+setup %.4f + iterations %.4f Mflop)\n",
+                    (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, guess_mflop + it_mflop,
+                    seed_mflop[si], seed_mflop[si] / (guess_mflop + it_mflop), guess_mflop, it_mflop);
+      }
     }
   }
 }
@@ -449,7 +572,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
 int main(int argc, char** argv) {
   Argsish a;
   std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
-  bool seed = true, windows = false, dijkstra = true, sweeps = true;
+  bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -474,6 +597,7 @@ int main(int argc, char** argv) {
     else if (k == "--representation") rep = representationFromString(val());
     else if (k == "--no-dijkstra") dijkstra = false;
     else if (k == "--no-sweep") sweeps = false;
+    else if (k == "--fast") fast = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -490,6 +614,7 @@ int main(int argc, char** argv) {
               "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual", "status",
               "vd_follow", "vd_pure", "vd_discr", "tested");
   for (const BenchMap& m : maps) {
+    if (fast) fastFigures(m, std::max(11, a.reps), a.samples, a.threads);
     double ref_ms = 0.0;
     if (dijkstra && !specs.empty())
     {

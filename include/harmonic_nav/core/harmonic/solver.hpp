@@ -646,13 +646,16 @@ class HarmonicSolver {
   /// The field as log u on the grid (goal 0, -inf on blocked and unreachable cells).
   Grid<double> logField() const {
     Grid<double> out(info_, kNegInf);
-    if (deferred_ && scaled()) {  // the fast guess: log u = -D (w = 1)
+    if (deferred_) {  // the fast guess: log u = -kFastDecay * D
+      const double c = -kFastDecay * 0.2;
       for (int y = 0; y < info_.height; ++y) {
         const std::size_t p0 = pad(0, y);
+        const std::uint8_t* kd = &kind_[p0];
+        const std::int32_t* dd = &fast_dist_[p0];
+        double* o = &out(0, y);
         for (int x = 0; x < info_.width; ++x) {
-          const std::uint8_t k = kind_[p0 + static_cast<std::size_t>(x)];
-          if (k == kFree) out(x, y) = -sD_[p0 + static_cast<std::size_t>(x)];
-          else if (k == kGoal) out(x, y) = 0.0;
+          if (kd[x] == kFree) o[x] = c * dd[x];
+          else if (kd[x] == kGoal) o[x] = 0.0;
         }
       }
       return out;
@@ -667,6 +670,16 @@ class HarmonicSolver {
   /// The field in its storage representation (see field.hpp).
   Grid<double> storedField() const {
     Grid<double> out(info_, 0.0);
+    if (deferred_) {  // the storage the deferred setup would give the fast field
+      for (int y = 0; y < info_.height; ++y)
+        for (int x = 0; x < info_.width; ++x) {
+          const std::size_t p = pad(x, y);
+          const double lv = logValueAt(p);
+          out(x, y) = scaled() ? (lv > kNegInf && kind_[p] != kBlocked ? 1.0 : 0.0)
+                               : (kind_[p] == kFree || kind_[p] == kGoal ? fromLogValue(lv) : lowValue());
+        }
+      return out;
+    }
     for (int y = 0; y < info_.height; ++y)
       for (int x = 0; x < info_.width; ++x) out(x, y) = v_[pad(x, y)];
     return out;
@@ -777,7 +790,7 @@ class HarmonicSolver {
     Grid<double> out(info_, kNegInf);
     if (!goal_valid_) return out;
     const Grid<float> clear = chamferClearance(blockedGrid());
-    const std::size_t n = v_.size();
+    const std::size_t n = kind_.size();
     const long S = static_cast<long>(stride_);
     // half the move weight per cell: a move costs len * (h_a + h_b). The decay rate per cell in
     // a strip of width w (w + 1 between the blocked cell centres that hold u = 0) is exactly
@@ -937,6 +950,7 @@ class HarmonicSolver {
   /// log u of padded cell p (goal 0; for kScaled log w - D).
   double logValueAt(std::size_t p) const {
     if (kind_[p] == kGoal) return 0.0;
+    if (deferred_) return kind_[p] == kFree ? -kFastDecay * 0.2 * fast_dist_[p] : kNegInf;
     if (!scaled()) return toLogValue(v_[p]);
     return v_[p] > 0.0 ? std::log(v_[p]) - sD_[p] : kNegInf;
   }
@@ -1044,11 +1058,7 @@ class HarmonicSolver {
     sink_connected_ = false;
     omega_ = options_.omega > 0.0 ? options_.omega : 1.0;
     deferred_ = true;
-    if (!goal_valid_) {
-      v_.assign(n, lowValue());
-      if (scaled()) sD_.assign(n, std::numeric_limits<double>::infinity());
-      return;
-    }
+    if (!goal_valid_) return;
     for (int y = 0; y < H; ++y) {
       const std::uint8_t* bl = &blocked_[info_.index(0, y)];
       std::uint8_t* kd = &kind_[pad(0, y)];
@@ -1064,8 +1074,7 @@ class HarmonicSolver {
     kind_[pad(goal_.x, goal_.y)] = kGoal;
     for (const Cell& c : goal_region_)
       if (info_.inBounds(c) && !blocked_[info_.index(c)]) kind_[pad(c.x, c.y)] = kGoal;
-    std::vector<std::int32_t> dist;
-    fastDistance(kind_, dist);
+    fastDistance(kind_, fast_dist_);
     // goal-region cells not 4-connected to the goal stay goal cells, as in setup()
     const long S = static_cast<long>(stride_);
     for (std::size_t p : sink_cells) {
@@ -1077,26 +1086,11 @@ class HarmonicSolver {
       if (touched) sink_connected_ = true;
       else kind_[p] = kBlocked;
     }
-    const bool sc = scaled();
-    v_.assign(n, lowValue());
-    if (sc) sD_.assign(n, std::numeric_limits<double>::infinity());
+    // the field stays in fast_dist_ (log u = -kFastDecay D / 5) until ensureSetup()
     for (std::size_t p = 0; p < n; ++p) {
       std::uint8_t& k = kind_[p];
-      if (k == kOpen) {
-        k = kBlocked;
-      } else if (k == kFree) {
-        unknowns_.push_back(p);
-        const double d = kFastDecay * 0.2 * dist[p];
-        if (sc) {
-          sD_[p] = d;
-          v_[p] = 1.0;
-        } else {
-          v_[p] = fromLogValue(-d);
-        }
-      } else if (k == kGoal) {
-        v_[p] = highValue();
-        if (sc) sD_[p] = 0.0;
-      }
+      if (k == kOpen) k = kBlocked;
+      else if (k == kFree) unknowns_.push_back(p);
     }
   }
 
@@ -1104,6 +1098,7 @@ class HarmonicSolver {
   void ensureSetup() {
     if (!deferred_) return;
     deferred_ = false;
+    std::vector<std::int32_t>().swap(fast_dist_);
     setup();
     applyInitialGuess(InitialGuess::kDistanceTransform);
   }
@@ -1830,9 +1825,9 @@ class HarmonicSolver {
   bool certify(SolveResult& r) const {
     std::size_t bad = 0;
     const long S = static_cast<long>(stride_);
-    const bool sc = scaled();
+    const bool sc = scaled() || deferred_;  // deferred: the field lives in fast_dist_
     if (sc) {
-      lg_.resize(v_.size());
+      lg_.resize(kind_.size());
       for (std::size_t p : unknowns_) lg_[p] = logValueAt(p);
     }
     auto lv = [&](std::size_t p) {
@@ -1877,6 +1872,7 @@ class HarmonicSolver {
   std::vector<detail::MgLevel> mg_, mg_spare_;
   int rebases_ = 0;
   bool deferred_ = false;  // kFastDistance: setup() not yet run
+  std::vector<std::int32_t> fast_dist_;  // kFastDistance while deferred: D [1/5 cell], -1 unreached
   mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> unknowns_;
