@@ -11,12 +11,12 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Bool
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
 
 
 class GlobalPlanTest(unittest.TestCase):
@@ -42,10 +42,7 @@ class GlobalPlanTest(unittest.TestCase):
             p = truth[0].pose.pose
             return p.position.x, p.position.y, yaw_of(p.orientation)
         self.assertTrue(place_robot(pose_pub, pose, 0.5, 0.5, 0.0, settle=0.5))
-        g = MoveBaseGoal()
-        g.target_pose.header.frame_id = 'map'
-        g.target_pose.pose.position.x, g.target_pose.pose.position.y = 0.4, 2.4
-        set_yaw(g.target_pose.pose.orientation, math.pi / 2)
+        g = goal_at(0.4, 2.4, math.pi / 2)
         client.send_goal(g)
         self.assertTrue(client.wait_for_result(rospy.Duration(45)))
         self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_goal_status_text())

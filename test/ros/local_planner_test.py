@@ -14,14 +14,14 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, String
 from visualization_msgs.msg import Marker, MarkerArray
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
 
 XY_TOL = 0.1  # launch/local_planner.yaml
 
@@ -29,13 +29,6 @@ XY_TOL = 0.1  # launch/local_planner.yaml
 def wrap(a):
     return math.atan2(math.sin(a), math.cos(a))
 
-
-def goal_at(x, y, yaw, frame='map'):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = frame
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    set_yaw(g.target_pose.pose.orientation, yaw)
-    return g
 
 
 def travel_heading(track, back=0.3):

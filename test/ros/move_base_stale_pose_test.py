@@ -11,21 +11,14 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import set_yaw  # noqa: E402
+from sim_helpers import goal_at  # noqa: E402
 
 TRANSFORM_TOLERANCE, POSE_TIMEOUT = 0.5, 2.0  # as in move_base_stale_pose.test
 
-
-def goal_at(x, y, yaw):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = 'map'
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    set_yaw(g.target_pose.pose.orientation, yaw)
-    return g
 
 
 class StalePoseTest(unittest.TestCase):

@@ -12,22 +12,15 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
 
 XY_TOL, YAW_TOL = 0.05, 0.05
 
-
-def goal_at(x, y, yaw, frame='map'):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = frame
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    set_yaw(g.target_pose.pose.orientation, yaw)
-    return g
 
 
 class MoveBaseTest(unittest.TestCase):

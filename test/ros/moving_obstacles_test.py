@@ -10,14 +10,14 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import set_yaw  # noqa: E402
+from sim_helpers import goal_at  # noqa: E402
 
 # The first seed is the launch file's (obstacle_seed:=2, the obstacles sim_base placed at its
 # start: the case whose obstacle used to park beside the robot for ever, docs/ros.md); before
@@ -79,10 +79,7 @@ class MovingObstaclesTest(unittest.TestCase):
                 rospy.sleep(0.3)  # the new markers
             x, y, yaw = GOALS[k]
             type(self).closest = float('inf')
-            g = MoveBaseGoal()
-            g.target_pose.header.frame_id = 'map'
-            g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-            set_yaw(g.target_pose.pose.orientation, yaw)
+            g = goal_at(x, y, yaw)
             t0 = time.time()
             self.client.send_goal(g)
             finished = False

@@ -3,6 +3,7 @@ import math
 
 import rospy
 from geometry_msgs.msg import PoseWithCovarianceStamped
+from move_base_msgs.msg import MoveBaseGoal
 
 
 def yaw_of(q):
@@ -13,6 +14,15 @@ def yaw_of(q):
 def set_yaw(q, yaw):
     """Sets a geometry_msgs/Quaternion to a rotation of `yaw` [rad] about z."""
     q.z, q.w = math.sin(yaw / 2), math.cos(yaw / 2)
+
+
+def goal_at(x, y, yaw, frame='map'):
+    """A move_base_msgs/MoveBaseGoal at (x, y) [m] with heading `yaw` [rad] in `frame`."""
+    g = MoveBaseGoal()
+    g.target_pose.header.frame_id = frame
+    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
+    set_yaw(g.target_pose.pose.orientation, yaw)
+    return g
 
 
 def place_robot(publisher, true_pose, x, y, yaw, settle, timeout=5.0, check_yaw=False):

@@ -13,23 +13,16 @@ import rosnode
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import set_yaw, yaw_of  # noqa: E402
+from sim_helpers import goal_at, yaw_of  # noqa: E402
 
 START = (0.5, 0.5)   # launch/demo.launch: where a (re)started sim_base puts the robot
 XY_TOL = 0.1         # launch/local_planner.yaml
 
-
-def goal_at(x, y, yaw):
-    g = MoveBaseGoal()
-    g.target_pose.header.frame_id = 'map'
-    g.target_pose.pose.position.x, g.target_pose.pose.position.y = x, y
-    set_yaw(g.target_pose.pose.orientation, yaw)
-    return g
 
 
 class SimRestartTest(unittest.TestCase):
