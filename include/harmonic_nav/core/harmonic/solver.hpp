@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <sstream>
 #include <stdexcept>
@@ -651,7 +652,7 @@ class HarmonicSolver {
       for (int y = 0; y < info_.height; ++y) {
         const std::size_t p0 = pad(0, y);
         const std::uint8_t* kd = &kind_[p0];
-        const std::int32_t* dd = &fast_dist_[p0];
+        const std::int32_t* dd = fast_dist_.get() + p0;
         double* o = &out(0, y);
         for (int x = 0; x < info_.width; ++x) {
           if (kd[x] == kFree) o[x] = c * dd[x];
@@ -675,7 +676,7 @@ class HarmonicSolver {
         for (int x = 0; x < info_.width; ++x) {
           const std::size_t p = pad(x, y);
           const double lv = logValueAt(p);
-          out(x, y) = scaled() ? (lv > kNegInf && kind_[p] != kBlocked ? 1.0 : 0.0)
+          out(x, y) = scaled() ? (lv > kNegInf && (kind_[p] == kFree || kind_[p] == kGoal) ? 1.0 : 0.0)
                                : (kind_[p] == kFree || kind_[p] == kGoal ? fromLogValue(lv) : lowValue());
         }
       return out;
@@ -880,13 +881,13 @@ class HarmonicSolver {
     std::vector<std::uint8_t> kind = kind_;
     for (std::uint8_t& k : kind)
       if (k == kFree) k = kOpen;
-    std::vector<std::int32_t> dist;
-    fastDistance(kind, dist);
+    std::unique_ptr<std::int32_t[]> dist;
+    fastDistance(kind, dist, nullptr);
     for (int y = 0; y < info_.height; ++y)
       for (int x = 0; x < info_.width; ++x) {
         const std::size_t p = pad(x, y);
         if (kind_[p] == kGoal) out(x, y) = 0.0;
-        else if (kind_[p] == kFree && dist[p] >= 0) out(x, y) = -kFastDecay * 0.2 * dist[p];
+        else if (kind_[p] == kFree && kind[p] == kFree) out(x, y) = -kFastDecay * 0.2 * dist[p];
       }
     return out;
   }
@@ -959,11 +960,14 @@ class HarmonicSolver {
   // The 5/7 chamfer geodesic distance from the goal cells by an exact integer bucket queue
   // (8 cyclic buckets: a move costs at most 7), moves without corner cutting between cells whose
   // kind is kFree, kOpen or kGoal (kOpen: free, not yet known to be goal-connected; reached
-  // cells become kFree). dist: -1 where unreached. Returns the number of cells settled.
+  // cells become kFree). dist: valid on the cells made kFree (and 0 on goal cells), left
+  // uninitialised elsewhere (no pass over the grid). `settled`: if given, receives the settled
+  // cells. Returns the number of cells settled.
   static constexpr std::uint8_t kOpen = 4;
-  std::size_t fastDistance(std::vector<std::uint8_t>& kind, std::vector<std::int32_t>& dist) const {
+  std::size_t fastDistance(std::vector<std::uint8_t>& kind, std::unique_ptr<std::int32_t[]>& dist,
+                           std::vector<std::size_t>* settled_cells) const {
     const std::size_t n = kind.size();
-    dist.assign(n, -1);
+    dist.reset(new std::int32_t[n]);
     const long S = static_cast<long>(stride_);
     std::vector<std::uint32_t> B[8];
     for (auto& b : B) b.reserve(4096);
@@ -988,6 +992,7 @@ class HarmonicSolver {
         --pending;
         if (dist[p] != cur) continue;  // stale entry
         ++settled;
+        if (settled_cells && kind[p] == kFree) settled_cells->push_back(p);
         for (int k = 0; k < 4; ++k) {
           const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + off[k]);
           const std::uint8_t kq = kind[q];
@@ -1074,7 +1079,7 @@ class HarmonicSolver {
     kind_[pad(goal_.x, goal_.y)] = kGoal;
     for (const Cell& c : goal_region_)
       if (info_.inBounds(c) && !blocked_[info_.index(c)]) kind_[pad(c.x, c.y)] = kGoal;
-    fastDistance(kind_, fast_dist_);
+    fastDistance(kind_, fast_dist_, &unknowns_);
     // goal-region cells not 4-connected to the goal stay goal cells, as in setup()
     const long S = static_cast<long>(stride_);
     for (std::size_t p : sink_cells) {
@@ -1086,19 +1091,15 @@ class HarmonicSolver {
       if (touched) sink_connected_ = true;
       else kind_[p] = kBlocked;
     }
-    // the field stays in fast_dist_ (log u = -kFastDecay D / 5) until ensureSetup()
-    for (std::size_t p = 0; p < n; ++p) {
-      std::uint8_t& k = kind_[p];
-      if (k == kOpen) k = kBlocked;
-      else if (k == kFree) unknowns_.push_back(p);
-    }
+    // the field stays in fast_dist_ (log u = -kFastDecay D / 5) until ensureSetup(); unreached
+    // free cells keep kind kOpen, which every reader treats as blocked (only kFree and kGoal count)
   }
 
   // The deferred part of kFastDistance: the full setup and the distance-transform guess.
   void ensureSetup() {
     if (!deferred_) return;
     deferred_ = false;
-    std::vector<std::int32_t>().swap(fast_dist_);
+    fast_dist_.reset();
     setup();
     applyInitialGuess(InitialGuess::kDistanceTransform);
   }
@@ -1872,7 +1873,7 @@ class HarmonicSolver {
   std::vector<detail::MgLevel> mg_, mg_spare_;
   int rebases_ = 0;
   bool deferred_ = false;  // kFastDistance: setup() not yet run
-  std::vector<std::int32_t> fast_dist_;  // kFastDistance while deferred: D [1/5 cell], -1 unreached
+  std::unique_ptr<std::int32_t[]> fast_dist_;  // kFastDistance while deferred: D [1/5 cell] on kFree cells
   mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> unknowns_;
