@@ -52,6 +52,15 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   // cfg/GlobalPlanner.cfg's defaults never apply.
   reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(reconfigure_mutex_, pnh_);
   harmonic_nav::GlobalPlannerConfig c;
+  currentConfig(c);
+  reconfigure_->updateConfig(c);
+  reconfigure_->setCallback(
+      [this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });
+  ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
+                                     << options_.default_tolerance << " m, robot_radius " << cspace_options_.robot_radius);
+}
+
+void GlobalPlannerNode::currentConfig(harmonic_nav::GlobalPlannerConfig& c) const {
   c.planner = nav::toString(options_.method);
   c.default_tolerance = options_.default_tolerance;
   c.alpha = options_.path_transform.alpha;
@@ -60,11 +69,6 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   c.robot_radius = cspace_options_.robot_radius;
   c.cspace_tolerance = cspace_options_.tolerance;
   c.inflation_radius = cspace_options_.inflation_radius;
-  reconfigure_->updateConfig(c);
-  reconfigure_->setCallback(
-      [this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });
-  ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
-                                     << options_.default_tolerance << " m, robot_radius " << cspace_options_.robot_radius);
 }
 
 void GlobalPlannerNode::setPlannerFrequency(double hz) {
@@ -109,15 +113,7 @@ void GlobalPlannerNode::onReconfigure(harmonic_nav::GlobalPlannerConfig& config,
                                                      << " m" << (rebuild ? " (C-space rebuilt)" : ""));
   } catch (const std::exception& e) {
     ROS_WARN_STREAM("global_planner: reconfigure refused: " << e.what());
-    // Show the values in force again.
-    config.planner = nav::toString(options_.method);
-    config.default_tolerance = options_.default_tolerance;
-    config.alpha = options_.path_transform.alpha;
-    config.influence_distance = options_.path_transform.influence_distance;
-    config.planner_frequency = planner_frequency_;
-    config.robot_radius = cspace_options_.robot_radius;
-    config.cspace_tolerance = cspace_options_.tolerance;
-    config.inflation_radius = cspace_options_.inflation_radius;
+    currentConfig(config);  // show the values in force again
     return;
   }
   planAndPublish();

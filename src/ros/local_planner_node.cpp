@@ -103,6 +103,21 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
   o.validate();
 }
 
+namespace {
+/// The run-time tunables of cfg/LocalPlanner.cfg as the options hold them (the server starts
+/// from the node's parameters, and a refused change is put back).
+void toConfig(const nav::LocalWindowOptions& o, harmonic_nav::LocalPlannerConfig& c) {
+  c.window_size = o.size;
+  c.xy_goal_tolerance = o.xy_goal_tolerance;
+  c.yaw_goal_tolerance = o.yaw_goal_tolerance;
+  c.max_vel_x = o.limits.max_vel_x;
+  c.max_vel_theta = o.limits.max_vel_theta;
+  c.lookahead = o.lookahead;
+  c.steering_law = harmonic_nav::steering::toString(o.steering_law);
+  c.approach = o.approach;
+}
+}  // namespace
+
 HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), listener_(tf_), reconfigure_(reconfigure_mutex_, pnh) {
   readParams(pnh_, base_options_);
@@ -124,14 +139,7 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
   // defaults never apply.
   harmonic_nav::LocalPlannerConfig c;
-  c.window_size = base_options_.size;
-  c.xy_goal_tolerance = base_options_.xy_goal_tolerance;
-  c.yaw_goal_tolerance = base_options_.yaw_goal_tolerance;
-  c.max_vel_x = base_options_.limits.max_vel_x;
-  c.max_vel_theta = base_options_.limits.max_vel_theta;
-  c.lookahead = base_options_.lookahead;
-  c.steering_law = harmonic_nav::steering::toString(base_options_.steering_law);
-  c.approach = base_options_.approach;
+  toConfig(base_options_, c);
   reconfigure_.updateConfig(c);
   reconfigure_.setCallback([this](harmonic_nav::LocalPlannerConfig& config, std::uint32_t level) {
     onReconfigure(config, level);
@@ -185,14 +193,7 @@ void HarmonicController::onReconfigure(harmonic_nav::LocalPlannerConfig& config,
                                                                 << ", approach " << (o.approach ? "true" : "false"));
   } catch (const std::invalid_argument& e) {
     ROS_WARN_STREAM("local_planner: reconfigure refused: " << e.what());
-    config.window_size = base_options_.size;
-    config.xy_goal_tolerance = base_options_.xy_goal_tolerance;
-    config.yaw_goal_tolerance = base_options_.yaw_goal_tolerance;
-    config.max_vel_x = base_options_.limits.max_vel_x;
-    config.max_vel_theta = base_options_.limits.max_vel_theta;
-    config.lookahead = base_options_.lookahead;
-    config.steering_law = harmonic_nav::steering::toString(base_options_.steering_law);
-    config.approach = base_options_.approach;
+    toConfig(base_options_, config);
   }
 }
 

@@ -48,6 +48,8 @@ class GlobalPlannerNode {
   void onReconfigure(harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level);
   void onReplanTimer(const ros::TimerEvent&);
   void setPlannerFrequency(double hz);
+  /// The run-time tunables of cfg/GlobalPlanner.cfg as they are in force now.
+  void currentConfig(harmonic_nav::GlobalPlannerConfig& c) const;
 
   ros::NodeHandle nh_, pnh_;
   harmonic_nav::navigation::GlobalPlannerOptions options_;
