@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "harmonic_nav/core/cspace.hpp"
@@ -169,5 +170,48 @@ TEST(HarmonicFast, LogStorageAndInvalidGoal) {
     FAIL();
   } catch (const std::invalid_argument& ex) {
     EXPECT_NE(std::string(ex.what()).find("fastest"), std::string::npos);
+  }
+}
+
+// Random maps (pockets not connected to the goal), sinks and a goal region, Dirichlet and
+// Neumann, scaled and log storage: the fast solver finds exactly the eager solver's unknowns and
+// connected sinks, its field is certified, and after solve() it is the eager solver's field.
+TEST(HarmonicFast, RandomMapsSinksGoalRegionMatchEagerSetup) {
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    std::mt19937 rng(seed);
+    std::bernoulli_distribution blocked(0.15 + 0.02 * (seed % 5));
+    Grid<std::uint8_t> g(40 + static_cast<int>(seed), 30, 1.0, 0);
+    for (auto& c : g) c = blocked(rng) ? 1 : 0;
+    const Cell goal{5, 5};
+    g(goal.x, goal.y) = 0;
+    const std::vector<Cell> sinks = {Cell{30, 20}, Cell{35, 25}, Cell{2, 28}};
+    const std::vector<Cell> region = {Cell{6, 5}, Cell{20, 10}};
+    for (const Cell& c : sinks) g(c.x, c.y) = 0;
+    for (const Cell& c : region) g(c.x, c.y) = 0;
+    for (Boundary b : {Boundary::kDirichlet, Boundary::kNeumann}) {
+      for (Representation rep : {Representation::kScaled, Representation::kLog}) {
+        SolverOptions o;
+        o.boundary = b;
+        o.representation = rep;
+        o.max_iterations = 400;  // converged or not, the two must agree step by step
+        SolverOptions of = o;
+        of.initial_guess = InitialGuess::kFastDistance;
+        HarmonicSolver eager(g, goal, o, sinks, region);
+        HarmonicSolver fast(g, goal, of, sinks, region);
+        const std::string what = "seed " + std::to_string(seed) + " " + toString(b) + " " + toString(rep);
+        ASSERT_EQ(fast.unknowns(), eager.unknowns()) << what;
+        for (int y = 0; y < g.height(); ++y)
+          for (int x = 0; x < g.width(); ++x)
+            ASSERT_EQ(fast.connected(Cell{x, y}), eager.connected(Cell{x, y})) << what << " " << x << "," << y;
+        const SolveResult c = fast.certificate();
+        EXPECT_TRUE(c.descent_certified) << what;
+        EXPECT_EQ(c.unreached, 0u) << what;
+        const SolveResult rf = fast.solve(), re = eager.solve();
+        ASSERT_EQ(rf.status, re.status) << what << ": " << rf.summary() << " / " << re.summary();
+        EXPECT_EQ(rf.total_iterations, re.total_iterations) << what;
+        const Grid<double> lf = fast.logField(), le = eager.logField();
+        for (std::size_t i = 0; i < lf.size(); ++i) ASSERT_EQ(lf[i], le[i]) << what << " cell " << i;
+      }
+    }
   }
 }
