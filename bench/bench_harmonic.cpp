@@ -80,18 +80,6 @@ struct BenchMap {
   Cell goal;
 };
 
-Cell widestCell(const Grid<std::uint8_t>& cls) {
-  const Grid<float> c = chamferClearance(cls);
-  Cell best{0, 0};
-  float bv = -1.0f;
-  for (int y = 0; y < cls.height(); ++y)
-    for (int x = 0; x < cls.width(); ++x)
-      if (!cls(x, y) && c(x, y) > bv) {
-        bv = c(x, y);
-        best = Cell{x, y};
-      }
-  return best;
-}
 
 std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
   std::vector<BenchMap> maps;
@@ -113,7 +101,7 @@ std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
     CSpaceOptions co;
     co.robot_radius = 0.2;
     const CSpace cs = buildCSpace(lm.grid, co);
-    maps.push_back({name, cs.cls, widestCell(cs.cls)});
+    maps.push_back({name, cs.cls, widestFreeCell(cs.cls)});
   }
   const fs::path mai = fs::path(HARMONIC_NAV_SOURCE_DIR) / "test" / "data" / "movingai";
   std::vector<fs::path> mfiles;
@@ -127,7 +115,7 @@ std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
     const MovingAiMap mm = loadMovingAiMap(m.string());
     Grid<std::uint8_t> cls(mm.grid.info(), 0);
     for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = mm.grid[i] != 0 ? 1 : 0;
-    maps.push_back({name, cls, widestCell(cls)});
+    maps.push_back({name, cls, widestFreeCell(cls)});
   }
   return maps;
 }

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -22,32 +23,8 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
-Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
-  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
-  CSpaceOptions o;
-  o.robot_radius = 0.2;
-  return buildCSpace(lm.grid, o).cls;
-}
-
-Grid<std::uint8_t> movingAi(const std::string& name) {
-  const MovingAiMap m = loadMovingAiMap(std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name);
-  Grid<std::uint8_t> cls(m.grid.info(), 0);
-  for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = m.grid[i] != 0 ? 1 : 0;
-  return cls;
-}
-
-Cell widest(const Grid<std::uint8_t>& cls) {
-  const Grid<float> c = chamferClearance(cls);
-  Cell best{0, 0};
-  float bv = -1;
-  for (int y = 0; y < cls.height(); ++y)
-    for (int x = 0; x < cls.width(); ++x)
-      if (!cls(x, y) && c(x, y) > bv) {
-        bv = c(x, y);
-        best = Cell{x, y};
-      }
-  return best;
-}
+using harmonic_nav_test::movingAi;
+using harmonic_nav_test::rosCSpace;
 
 // The fast field on a real map: deferred, certified by construction (checked exhaustively by
 // the certificate pass and by the full solver's evaluate() on the same field), the same
@@ -115,29 +92,29 @@ void checkFast(const Grid<std::uint8_t>& cls, Cell goal, long samples) {
 
 TEST(HarmonicFast, LseArenaExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
-  checkFast(cls, widest(cls), 0);
+  checkFast(cls, widestFreeCell(cls), 0);
 }
 
 TEST(HarmonicFast, Turtlebot3WorldExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
-  checkFast(cls, widest(cls), 0);
+  checkFast(cls, widestFreeCell(cls), 0);
 }
 
 TEST(HarmonicFast, Maze512FullSize) {
   const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
-  checkFast(cls, widest(cls), 3000);
+  checkFast(cls, widestFreeCell(cls), 3000);
 }
 
 TEST(HarmonicFast, WillowFullSize) {
   const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
-  checkFast(cls, widest(cls), 2000);
+  checkFast(cls, widestFreeCell(cls), 2000);
 }
 
 // The fast guess after an eager setup (applyInitialGuess): certified at iteration 0, and the
 // multigrid from it (its own scale) converges by the sound rule.
 TEST(HarmonicFast, AppliedAfterSetupIsCertifiedAndRefines) {
   const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
-  const Cell goal = widest(cls);
+  const Cell goal = widestFreeCell(cls);
   HarmonicSolver s(cls, goal, SolverOptions{});
   s.applyInitialGuess(InitialGuess::kFastDistance);
   const SolveResult e = s.evaluate();
@@ -154,7 +131,7 @@ TEST(HarmonicFast, LogStorageAndInvalidGoal) {
   o.initial_guess = InitialGuess::kFastDistance;
   o.representation = Representation::kLog;
   o.method = Method::kSor;
-  HarmonicSolver s(cls, widest(cls), o);
+  HarmonicSolver s(cls, widestFreeCell(cls), o);
   EXPECT_TRUE(s.certificate().descent_certified);
   const SolveResult r = s.solve();
   EXPECT_TRUE(r.converged()) << r.summary();

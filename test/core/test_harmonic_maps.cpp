@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -17,33 +18,8 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
-Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
-  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
-  CSpaceOptions o;
-  o.robot_radius = 0.2;
-  return buildCSpace(lm.grid, o).cls;
-}
-
-Grid<std::uint8_t> movingAi(const std::string& name) {
-  const MovingAiMap m = loadMovingAiMap(std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name);
-  Grid<std::uint8_t> cls(m.grid.info(), 0);
-  for (std::size_t i = 0; i < cls.size(); ++i) cls[i] = m.grid[i] != 0 ? 1 : 0;
-  return cls;
-}
-
-// The free cell of largest clearance (deep in the main free region).
-Cell widest(const Grid<std::uint8_t>& cls) {
-  const Grid<float> c = chamferClearance(cls);
-  Cell best{0, 0};
-  float bv = -1;
-  for (int y = 0; y < cls.height(); ++y)
-    for (int x = 0; x < cls.width(); ++x)
-      if (!cls(x, y) && c(x, y) > bv) {
-        bv = c(x, y);
-        best = Cell{x, y};
-      }
-  return best;
-}
+using harmonic_nav_test::movingAi;
+using harmonic_nav_test::rosCSpace;
 
 // Solves with the defaults (SOR, log storage, distance-transform guess) for at most `budget`
 // iterations (the sound rule may stop it earlier), then asserts the discrete descent certificate
@@ -73,30 +49,30 @@ void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, i
 
 TEST(HarmonicMaps, LseArenaExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
-  expectFullDescent(cls, widest(cls), 0, 400, 2000);
+  expectFullDescent(cls, widestFreeCell(cls), 0, 400, 2000);
 }
 
 TEST(HarmonicMaps, Turtlebot3WorldExhaustive) {
   const Grid<std::uint8_t> cls = rosCSpace("turtlebot3_world/map.yaml");
-  expectFullDescent(cls, widest(cls), 0, 400, 5000);
+  expectFullDescent(cls, widestFreeCell(cls), 0, 400, 5000);
 }
 
 // den520d (a Dragon Age map, 256x257) at full size; sampled start cells.
 TEST(HarmonicMaps, Den520dFullSizeSampled) {
   const Grid<std::uint8_t> cls = movingAi("den520d.map");
-  expectFullDescent(cls, widest(cls), 3000, 100, 20000);
+  expectFullDescent(cls, widestFreeCell(cls), 3000, 100, 20000);
 }
 
 // A MovingAI maze at full size (512x512, 4-cell corridors): u falls to about e^-1000 at the far
 // end, beyond double's range, so only the log storage can carry it; sampled start cells.
 TEST(HarmonicMaps, Maze512FullSizeSampled) {
   const Grid<std::uint8_t> cls = movingAi("maze512-4-0.map");
-  expectFullDescent(cls, widest(cls), 1500, 100, 100000);
+  expectFullDescent(cls, widestFreeCell(cls), 1500, 100, 100000);
 }
 
 // The Willow Garage office (1165 x 945, 5 cm) at full size: the map on which u = 1 - (obstacles 1,
 // goal 0) storage is exactly flat and goal-high linear storage stalls; sampled start cells.
 TEST(HarmonicMaps, WillowFullSizeSampled) {
   const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
-  expectFullDescent(cls, widest(cls), 400, 100, 400000);
+  expectFullDescent(cls, widestFreeCell(cls), 400, 100, 400000);
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -20,6 +21,8 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::harmonic;
 
 namespace {
+
+using harmonic_nav_test::rosCSpace;
 
 Grid<std::uint8_t> corridor(int n) {
   Grid<std::uint8_t> g(n + 2, 3, 1.0, 1);
@@ -34,26 +37,6 @@ Grid<std::uint8_t> randomMap(int w, int h, double density, std::uint32_t seed) {
   Grid<std::uint8_t> g(w, h, 1.0, 0);
   for (auto& c : g) c = blocked(rng) ? 1 : 0;
   return g;
-}
-
-Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
-  const LoadedMap lm = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
-  CSpaceOptions o;
-  o.robot_radius = 0.2;
-  return buildCSpace(lm.grid, o).cls;
-}
-
-Cell widest(const Grid<std::uint8_t>& cls) {
-  const Grid<float> c = chamferClearance(cls);
-  Cell best{0, 0};
-  float bv = -1;
-  for (int y = 0; y < cls.height(); ++y)
-    for (int x = 0; x < cls.width(); ++x)
-      if (!cls(x, y) && c(x, y) > bv) {
-        bv = c(x, y);
-        best = Cell{x, y};
-      }
-  return best;
 }
 
 // Largest |log u_a - log u_b| over cells finite in both; cells finite in one only count as inf.
@@ -186,7 +169,7 @@ TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
 // initial guess is certified exactly as in log storage; valid descent 1.0 (exhaustive).
 TEST(HarmonicScaled, RealMapEqualsLogStorage) {
   const Grid<std::uint8_t> cls = rosCSpace("lse_arena/lse_arena.yaml");
-  const Cell goal = widest(cls);
+  const Cell goal = widestFreeCell(cls);
   HarmonicSolver log_s(cls, goal, logOptions(1e-9));
   const SolveResult rl = log_s.solve();
   ASSERT_TRUE(rl.converged()) << rl.summary();
@@ -259,7 +242,7 @@ TEST(HarmonicScaled, AnytimeBudgetsAreResumable) {
 // the sound rule) within 150 cycles, and the follower reaches the goal from every sampled cell.
 TEST(HarmonicScaled, WillowConvergesWithMultigrid) {
   const Grid<std::uint8_t> cls = rosCSpace("willow_full/willow-full-0.05.yaml");
-  const Cell goal = widest(cls);
+  const Cell goal = widestFreeCell(cls);
   SolverOptions o;
   o.method = Method::kMultigrid;
   o.representation = Representation::kScaled;
@@ -285,7 +268,7 @@ TEST(HarmonicScaled, WillowConvergesWithMultigrid) {
 TEST(HarmonicScaled, LocalWindowsConverge) {
   for (const char* yaml : {"intel_lab/intel.yaml", "willow_full/willow-full-0.05.yaml"}) {
     const Grid<std::uint8_t> cls = rosCSpace(yaml);
-    const Cell g = widest(cls);
+    const Cell g = widestFreeCell(cls);
     for (int side : {128, 256}) {
       const int x0 = std::clamp(g.x - side / 2, 0, cls.width() - side);
       const int y0 = std::clamp(g.y - side / 2, 0, cls.height() - side);

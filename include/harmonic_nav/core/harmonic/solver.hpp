@@ -491,6 +491,22 @@ inline Grid<float> chamferClearance(const Grid<std::uint8_t>& blocked_mask) {
   return d;
 }
 
+/// The free cell (mask value 0) of largest chamfer clearance, the first in row-major order on
+/// ties: a goal deep in open space (the tests and benchmarks put the goal there). {0, 0} when
+/// no cell is free.
+inline Cell widestFreeCell(const Grid<std::uint8_t>& blocked_mask) {
+  const Grid<float> c = chamferClearance(blocked_mask);
+  Cell best{0, 0};
+  float bv = -1.0f;
+  for (int y = 0; y < blocked_mask.height(); ++y)
+    for (int x = 0; x < blocked_mask.width(); ++x)
+      if (!blocked_mask(x, y) && c(x, y) > bv) {
+        bv = c(x, y);
+        best = Cell{x, y};
+      }
+  return best;
+}
+
 /// Whether the 8-neighbour move from (x, y) by (dx, dy) stays in free cells (no corner cutting).
 /// `free_at(x, y)` must return false outside the grid.
 template <class FreeAt>
