@@ -295,7 +295,9 @@ TEST(ObstacleLayer, WithPatienceNoObstacleStaysParkedAtAStandingRobot) {
       }
       parked_runs += parked_at_end;
     }
-    if (patience == 0.0) EXPECT_GT(parked_runs, 0) << "the deadlock this guards against did not occur";
+    if (patience == 0.0) {
+      EXPECT_GT(parked_runs, 0) << "the deadlock this guards against did not occur";
+    }
   }
 }
 
