@@ -317,9 +317,7 @@ void HarmonicController::solverLoop() {
   }
 }
 
-void HarmonicController::setGoal(const Pose2D& goal) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  task_.active = false;
+void HarmonicController::startGoalLocked(const Pose2D& goal) {
   goal_ = goal;
   goal_pending_ = true;
   hit_pending_ = false;
@@ -329,6 +327,12 @@ void HarmonicController::setGoal(const Pose2D& goal) {
   if (window_) window_->cancel();
 }
 
+void HarmonicController::setGoal(const Pose2D& goal) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  task_.active = false;
+  startGoalLocked(goal);
+}
+
 void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::PoseStamped& request) {
   std::lock_guard<std::mutex> lock(mutex_);
   // A task command's own goal (published by onTaskCommand, stamp and frame as sent)?
@@ -336,13 +340,7 @@ void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::Pose
                        (request.header.frame_id == options_.global_frame);
   task_ = is_task ? pending_task_ : TaskOverrides{};
   if (is_task) pending_task_.active = false;
-  goal_ = goal;
-  goal_pending_ = true;
-  hit_pending_ = false;
-  blocked_ = false;
-  plan_new_ = false;
-  goal_started_ = ros::Time::now();
-  if (window_) window_->cancel();
+  startGoalLocked(goal);
 }
 
 ControlStep HarmonicController::update(const Pose2D& pose) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
 
@@ -14,11 +15,7 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
-Grid<std::uint8_t> corridor(int n) {
-  Grid<std::uint8_t> g(n + 2, 3, 1.0, 1);
-  for (int x = 1; x <= n; ++x) g(x, 1) = 0;
-  return g;
-}
+using harmonic_nav_test::corridor;
 
 }  // namespace
 

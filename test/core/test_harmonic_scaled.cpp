@@ -22,22 +22,11 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
+using harmonic_nav_test::corridor;
+using harmonic_nav_test::logSinh;
+using harmonic_nav_test::randomMap;
+
 using harmonic_nav_test::rosCSpace;
-
-Grid<std::uint8_t> corridor(int n) {
-  Grid<std::uint8_t> g(n + 2, 3, 1.0, 1);
-  for (int x = 1; x <= n; ++x) g(x, 1) = 0;
-  return g;
-}
-double logSinh(double z) { return z + std::log1p(-std::exp(-2.0 * z)) - std::log(2.0); }
-
-Grid<std::uint8_t> randomMap(int w, int h, double density, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution blocked(density);
-  Grid<std::uint8_t> g(w, h, 1.0, 0);
-  for (auto& c : g) c = blocked(rng) ? 1 : 0;
-  return g;
-}
 
 // Largest |log u_a - log u_b| over cells finite in both; cells finite in one only count as inf.
 double maxLogDiff(const Grid<double>& a, const Grid<double>& b) {

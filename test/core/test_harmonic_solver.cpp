@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
 
@@ -16,23 +17,9 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
-// A 1-cell-wide corridor of n free cells in row 1 of an (n + 2) x 3 grid; goal at x = 1.
-Grid<std::uint8_t> corridor(int n) {
-  Grid<std::uint8_t> g(n + 2, 3, 1.0, 1);
-  for (int x = 1; x <= n; ++x) g(x, 1) = 0;
-  return g;
-}
-
-// log sinh(z) for z > 0, stable for large z.
-double logSinh(double z) { return z + std::log1p(-std::exp(-2.0 * z)) - std::log(2.0); }
-
-Grid<std::uint8_t> randomMap(int w, int h, double density, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution blocked(density);
-  Grid<std::uint8_t> g(w, h, 1.0, 0);
-  for (auto& c : g) c = blocked(rng) ? 1 : 0;
-  return g;
-}
+using harmonic_nav_test::corridor;
+using harmonic_nav_test::logSinh;
+using harmonic_nav_test::randomMap;
 
 }  // namespace
 

@@ -92,6 +92,8 @@ class HarmonicController : public GoalController {
   ControlStep update(const harmonic_nav::Pose2D& pose) override;
 
  private:
+  /// A new goal (mutex_ held): pending for the next control step, waits reset, window cancelled.
+  void startGoalLocked(const harmonic_nav::Pose2D& goal);
   // What a task command changes for its own goal.
   struct TaskOverrides {
     bool active = false;
