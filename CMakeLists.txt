@@ -8,7 +8,7 @@ project(harmonic_nav VERSION 0.1.0 LANGUAGES C CXX)
 
 option(HARMONIC_NAV_WITH_ROS "Build the ROS layer and nodes (needs catkin and roscpp)" ON)
 option(HARMONIC_NAV_BUILD_TESTS "Build the core unit tests (GoogleTest)" ON)
-option(HARMONIC_NAV_BUILD_BENCHMARKS "Build the benchmark programs (Google Benchmark)" ON)
+option(HARMONIC_NAV_BUILD_BENCHMARKS "Build the benchmark programs (bench/, plain C++: they print figures)" ON)
 option(HARMONIC_NAV_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(BUILD_SHARED_LIBS "Build the libraries shared (their private dependencies stay hidden)" ON)
 
@@ -33,6 +33,23 @@ find_package(octomap REQUIRED)
 find_package(Threads REQUIRED)
 
 include(GNUInstallDirs)
+
+# A plain `cmake -S . -B build` on a machine without ROS builds the core alone instead of
+# stopping at catkin's "not found".
+if(HARMONIC_NAV_WITH_ROS)
+  find_package(catkin QUIET)
+  if(NOT catkin_FOUND)
+    message(NOTICE "harmonic_nav: catkin not found: building the core library, CLI, tools and "
+                   "tests without the ROS layer (-DHARMONIC_NAV_WITH_ROS=OFF says so; the ROS "
+                   "packages are the [ros] part of scripts/lib/deps.txt)")
+    set(HARMONIC_NAV_WITH_ROS OFF CACHE BOOL "Build the ROS layer and nodes (needs catkin and roscpp)" FORCE)
+  endif()
+endif()
+
+if(NOT HARMONIC_NAV_WITH_ROS)
+  # Installed programs find the installed library without LD_LIBRARY_PATH.
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 
 # catkin_package() must come before any target, so that catkin places them in its devel space.
 if(HARMONIC_NAV_WITH_ROS)
@@ -104,8 +121,15 @@ endif()
 # Unit tests: test/core/test_<module>.cpp, one executable each (so a module builds and runs
 # on its own: cmake --build build/core --target test_<module>).
 if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
+  find_package(GTest)
+  if(NOT GTest_FOUND)
+    message(NOTICE "harmonic_nav: GoogleTest not found: no unit tests (install googletest and "
+                   "libgtest-dev, or pass -DHARMONIC_NAV_BUILD_TESTS=OFF)")
+    set(HARMONIC_NAV_BUILD_TESTS OFF)
+  endif()
+endif()
+if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
   enable_testing()
-  find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB HARMONIC_NAV_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/core/test_*.cpp)
   foreach(src ${HARMONIC_NAV_TEST_SOURCES})

@@ -44,12 +44,12 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>rosbash</exec_depend>
   <exec_depend>rviz</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>benchmark</test_depend>
   <test_depend>python3-numpy</test_depend>
 
   <export>

@@ -2,17 +2,15 @@
 // ~make_plan; replans when the map changes (harmonic_nav/ros/global_planner_node.hpp).
 #include <ros/ros.h>
 
+#include "harmonic_nav/ros/node_main.hpp"
 #include "harmonic_nav/ros/global_planner_node.hpp"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "global_planner");
-  try {
+  return harmonic_nav_ros::runNode("global_planner", [] {
     ros::NodeHandle nh, pnh("~");
     harmonic_nav_ros::GlobalPlannerNode node(nh, pnh);
+    harmonic_nav_ros::logEffectiveParams("global_planner");
     ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL_STREAM("global_planner: " << e.what());
-    return 1;
-  }
-  return 0;
+  });
 }

@@ -16,10 +16,16 @@ HN_JOBS="${HN_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 hn_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 hn_die() { printf 'error: %s\n' "$*" >&2; exit 1; }
 
-# Install the Debian packages of scripts/lib/deps.txt that are missing (as root, or with sudo).
+# Install the Debian packages of scripts/lib/deps.txt that are missing (as root, or with sudo):
+# its parts [core] [tests] [ros], or the parts named in HN_DEPS (HN_SKIP_ROS=1: core and tests).
 hn_ensure_deps() {
+  local parts="${HN_DEPS:-core tests ros}"
+  [[ -n "${HN_SKIP_ROS:-}" && -z "${HN_DEPS:-}" ]] && parts="core tests"
   local wanted missing=() pkg status
-  mapfile -t wanted < <(grep -vE '^\s*(#|$)' "$HN_ROOT/scripts/lib/deps.txt")
+  mapfile -t wanted < <(awk -v parts=" $parts " '
+    /^[[:space:]]*(#|$)/ { next }
+    /^\[[a-z]+\]$/ { part = substr($0, 2, length($0) - 2); next }
+    index(parts, " " part " ") { print $1 }' "$HN_ROOT/scripts/lib/deps.txt")
   for pkg in "${wanted[@]}"; do
     status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
     [[ "$status" == "install ok installed" ]] || missing+=("$pkg")
@@ -82,6 +88,28 @@ hn_build_ros() {
   hn_build "$HN_BUILD/ros"
 }
 
+# The core unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (gcc, -O1; any report
+# fails the test, UBSan included: -fno-sanitize-recover).
+hn_build_asan() {
+  mkdir -p "$HN_BUILD"
+  local f="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  hn_configure "$HN_BUILD/asan" -DHARMONIC_NAV_WITH_ROS=OFF -DHARMONIC_NAV_BUILD_BENCHMARKS=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
+    "-DCMAKE_CXX_FLAGS=$f" "-DCMAKE_C_FLAGS=$f" "-DCMAKE_EXE_LINKER_FLAGS=$f" "-DCMAKE_SHARED_LINKER_FLAGS=$f"
+  hn_build "$HN_BUILD/asan"
+}
+
+# The threaded test (the local planner's solver thread against its control loop) under
+# ThreadSanitizer: only that target and the core library.
+hn_build_tsan() {
+  mkdir -p "$HN_BUILD"
+  local f="-fsanitize=thread -fno-omit-frame-pointer"
+  hn_configure "$HN_BUILD/tsan" -DHARMONIC_NAV_WITH_ROS=OFF -DHARMONIC_NAV_BUILD_BENCHMARKS=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS=$f" "-DCMAKE_C_FLAGS=$f" \
+    "-DCMAKE_EXE_LINKER_FLAGS=$f" "-DCMAKE_SHARED_LINKER_FLAGS=$f"
+  hn_build "$HN_BUILD/tsan" --target test_local_window_threads
+}
+
 # libFuzzer targets, built with clang and sanitizers.
 hn_build_fuzz() {
   mkdir -p "$HN_BUILD"
@@ -95,14 +123,50 @@ hn_build_fuzz() {
   hn_build "$HN_BUILD/fuzz"
 }
 
+# ROS 1 advertises a host name that every peer must resolve; where the machine's own name does
+# not (containers, chroots, sandboxed CI), nothing connects. So the loopback identity, unless the
+# user chose one: a robot on several machines sets ROS_HOSTNAME (or ROS_IP) to a name or address
+# the others reach, and ROS_MASTER_URI to the master's.
+hn_ros_network() {
+  if [[ -z "${ROS_HOSTNAME:-}" && -z "${ROS_IP:-}" ]]; then export ROS_HOSTNAME=localhost; fi
+}
+
+# Whether hn_isolated can give a command a network namespace of its own (root and unshare).
+hn_can_isolate() {
+  [[ -z "${HN_NO_NETNS:-}" ]] || return 1
+  [[ $(id -u) -eq 0 ]] && command -v unshare >/dev/null && command -v ip >/dev/null &&
+    unshare --net --uts true 2>/dev/null
+}
+
+# The host name inside hn_isolated: the reserved .invalid domain never resolves (RFC 6761).
+HN_ISOLATED_HOSTNAME=harmonic-nav-test.invalid
+
+# Runs a program (not a shell function) in a network namespace of its own with only loopback up
+# and a host name that resolves nowhere: nothing of ROS (which has no authentication) is
+# reachable from outside, no port clashes with a roscore of the user's, and nothing depends on
+# the machine's own name. Where that cannot be had (not root, no unshare), it runs the program as
+# it is, with a notice. HN_NO_NETNS=1 turns it off.
+hn_isolated() {
+  if hn_can_isolate; then
+    unshare --net --uts -- "$BASH" -c 'ip link set lo up && hostname "$0" && exec "$@"' \
+      "$HN_ISOLATED_HOSTNAME" "$@"
+  else
+    hn_log "notice: no private network namespace (needs root and unshare): ROS nodes listen on all interfaces as usual"
+    "$@"
+  fi
+}
+
 # Enter the built ROS environment (devel space on top of /opt-less Debian ROS).
 hn_ros_env() {
   [[ -f "$HN_BUILD/ros/devel/setup.bash" ]] || hn_die "no ROS build yet (scripts/test builds it)"
-  # setup.bash reads unset variables; relax nounset while sourcing it.
+  hn_ros_network
+  # setup.bash reads unset variables; relax nounset while sourcing it (and keep the caller's).
+  local had_nounset=0
+  [[ $- == *u* ]] && had_nounset=1
   set +u
   # shellcheck disable=SC1091
   source "$HN_BUILD/ros/devel/setup.bash"
-  set -u
+  [[ $had_nounset == 1 ]] && set -u
   export ROS_PACKAGE_PATH="$HN_ROOT${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH}"
   export ROS_PYTHON_VERSION=3
   # Scripts that say "#!/usr/bin/env python3" must get Debian's interpreter too.

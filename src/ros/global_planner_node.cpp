@@ -50,9 +50,11 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   setPlannerFrequency(hz);
   // Start the reconfigure server from the values read (the structs' defaults), so that
   // cfg/GlobalPlanner.cfg's defaults never apply.
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(reconfigure_mutex_, pnh_);
+  // A value outside the .cfg's range is refused, not clamped.
   harmonic_nav::GlobalPlannerConfig c;
   currentConfig(c);
+  checkConfigRange(pnh_, c, "cfg/GlobalPlanner.cfg");
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(reconfigure_mutex_, pnh_);
   reconfigure_->updateConfig(c);
   reconfigure_->setCallback(
       [this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });

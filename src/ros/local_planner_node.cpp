@@ -119,7 +119,7 @@ void toConfig(const nav::LocalWindowOptions& o, harmonic_nav::LocalPlannerConfig
 }  // namespace
 
 HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), listener_(tf_), reconfigure_(reconfigure_mutex_, pnh) {
+    : nh_(nh), pnh_(pnh), listener_(tf_) {
   readParams(pnh_, base_options_);
   readParams(pnh_, cspace_options_);
   readParams(pnh_, options_);
@@ -137,11 +137,13 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
   if (options_.use_global_plan) plan_sub_ = nh_.subscribe("global_planner/plan", 1, &HarmonicController::onGlobalPlan, this);
   // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
-  // defaults never apply.
+  // defaults never apply; a value outside the .cfg's range is refused, not clamped.
   harmonic_nav::LocalPlannerConfig c;
   toConfig(base_options_, c);
-  reconfigure_.updateConfig(c);
-  reconfigure_.setCallback([this](harmonic_nav::LocalPlannerConfig& config, std::uint32_t level) {
+  checkConfigRange(pnh_, c, "cfg/LocalPlanner.cfg");
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_->updateConfig(c);
+  reconfigure_->setCallback([this](harmonic_nav::LocalPlannerConfig& config, std::uint32_t level) {
     onReconfigure(config, level);
   });
   solver_thread_ = std::thread(&HarmonicController::solverLoop, this);

@@ -14,7 +14,8 @@ MapServerNode::MapServerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
     : nh_(nh), pnh_(pnh) {
   readParam(pnh_, "frame_id", frame_id_);
   std::string path = yaml_path;
-  if (path.empty()) pnh_.getParam("yaml_filename", path);
+  if (path.empty()) readParam(pnh_, "yaml_filename", path);
+  else recordParam(pnh_, "yaml_filename", "'" + path + "' (argument)", true);
   if (path.empty())
     throw std::runtime_error("no map: give the YAML file as argument or set ~yaml_filename");
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);

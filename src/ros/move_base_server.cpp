@@ -28,6 +28,7 @@ StraightLineController::StraightLineController(ros::NodeHandle pnh,
   c.yaw_goal_tolerance = o.yaw_goal_tolerance;
   c.max_vel_x = o.max_vel_x;
   c.max_vel_theta = o.max_vel_theta;
+  checkConfigRange(pnh, c, "cfg/StraightLine.cfg");
   reconfigure_.updateConfig(c);
   reconfigure_.setCallback([this](harmonic_nav::StraightLineConfig& config, std::uint32_t level) {
     onReconfigure(config, level);

@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <mutex>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <XmlRpcValue.h>
+#include <ros/console.h>
+#include <ros/this_node.h>
 
 namespace harmonic_nav_ros {
 
@@ -46,43 +51,99 @@ long long integerParam(const ros::NodeHandle& nh, const std::string& name, XmlRp
   wrongType(nh, name, "an integer", v);
 }
 
+std::mutex g_effective_mutex;
+std::vector<std::pair<std::string, std::string>> g_effective;  // name, value (in read order)
+
+template <class T>
+std::string show(const T& v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+std::string show(bool v) { return v ? "true" : "false"; }
+std::string show(const std::string& v) { return "'" + v + "'"; }
+
+template <class T>
+void record(const ros::NodeHandle& nh, const std::string& name, const T& value, bool set) {
+  recordParam(nh, name, show(value), set);
+}
+
 }  // namespace
+
+void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value, bool set) {
+  std::string key = nh.resolveName(name);
+  const std::string own = ros::this_node::getName() + "/";
+  if (key.compare(0, own.size(), own) == 0) key = key.substr(own.size());
+  std::lock_guard<std::mutex> lock(g_effective_mutex);
+  for (auto& kv : g_effective) {
+    if (kv.first == key) {  // read twice (e.g. by two option structs): the last value counts
+      kv.second = value + (set ? "*" : "");
+      return;
+    }
+  }
+  g_effective.emplace_back(key, value + (set ? "*" : ""));
+}
+
+std::string takeEffectiveParams() {
+  std::lock_guard<std::mutex> lock(g_effective_mutex);
+  std::string line;
+  for (const auto& kv : g_effective) line += (line.empty() ? "" : " ") + kv.first + "=" + kv.second;
+  g_effective.clear();
+  return line;
+}
+
+void logEffectiveParams(const std::string& node) {
+  ROS_INFO_STREAM(node << ": effective parameters (* = set, others the default): " << takeEffectiveParams());
+}
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, double& value) {
   XmlRpc::XmlRpcValue v;
-  if (!lookup(nh, name, v)) return;
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) value = static_cast<double>(v);
-  else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) value = static_cast<int>(v);
-  else wrongType(nh, name, "a number", v);
+  const bool set = lookup(nh, name, v);
+  if (set) {
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) value = static_cast<double>(v);
+    else if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) value = static_cast<int>(v);
+    else wrongType(nh, name, "a number", v);
+  }
+  record(nh, name, value, set);
 }
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, int& value) {
   XmlRpc::XmlRpcValue v;
-  if (!lookup(nh, name, v)) return;
-  value = static_cast<int>(integerParam(nh, name, v));
+  const bool set = lookup(nh, name, v);
+  if (set) value = static_cast<int>(integerParam(nh, name, v));
+  record(nh, name, value, set);
 }
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value) {
   XmlRpc::XmlRpcValue v;
-  if (!lookup(nh, name, v)) return;
-  const long long i = integerParam(nh, name, v);
-  if (i < 0)
-    throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0 (got " + std::to_string(i) + ")");
-  value = static_cast<std::uint32_t>(i);
+  const bool set = lookup(nh, name, v);
+  if (set) {
+    const long long i = integerParam(nh, name, v);
+    if (i < 0)
+      throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0 (got " + std::to_string(i) + ")");
+    value = static_cast<std::uint32_t>(i);
+  }
+  record(nh, name, value, set);
 }
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value) {
   XmlRpc::XmlRpcValue v;
-  if (!lookup(nh, name, v)) return;
-  if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) wrongType(nh, name, "a bool (true or false)", v);
-  value = static_cast<bool>(v);
+  const bool set = lookup(nh, name, v);
+  if (set) {
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) wrongType(nh, name, "a bool (true or false)", v);
+    value = static_cast<bool>(v);
+  }
+  record(nh, name, value, set);
 }
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::string& value) {
   XmlRpc::XmlRpcValue v;
-  if (!lookup(nh, name, v)) return;
-  if (v.getType() != XmlRpc::XmlRpcValue::TypeString) wrongType(nh, name, "a string", v);
-  value = static_cast<std::string>(v);
+  const bool set = lookup(nh, name, v);
+  if (set) {
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeString) wrongType(nh, name, "a string", v);
+    value = static_cast<std::string>(v);
+  }
+  record(nh, name, value, set);
 }
 
 void readParams(const ros::NodeHandle& nh, KinematicsOptions& o) {
@@ -140,10 +201,24 @@ std::vector<Point2D> parseFootprintString(const std::string& s) {
   return out;
 }
 
+namespace {
+std::string showPolygon(const std::vector<Point2D>& p) {
+  if (p.empty()) return "[]";
+  std::ostringstream s;
+  s << "[";
+  for (std::size_t i = 0; i < p.size(); ++i) s << (i ? ", " : "") << "[" << p[i].x << ", " << p[i].y << "]";
+  s << "]";
+  return s.str();
+}
+}  // namespace
+
 void readParams(const ros::NodeHandle& nh, Footprint& f) {
   readParam(nh, "robot_radius", f.radius);
   XmlRpc::XmlRpcValue v;
-  if (!nh.getParam("footprint", v)) return;
+  if (!nh.getParam("footprint", v)) {
+    recordParam(nh, "footprint", showPolygon(f.polygon), false);
+    return;
+  }
   const std::string where = nh.resolveName("footprint");
   if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
     f.polygon = parseFootprintString(static_cast<std::string>(v));
@@ -158,6 +233,7 @@ void readParams(const ros::NodeHandle& nh, Footprint& f) {
   } else {
     throw std::invalid_argument(where + " must be a list [[x, y], ...] or such a string");
   }
+  recordParam(nh, "footprint", showPolygon(f.polygon), true);
 }
 
 void readParams(const ros::NodeHandle& nh, BlockingOptions& o) {

@@ -142,7 +142,9 @@ class HarmonicController : public GoalController {
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
       task_status_pub_, action_goal_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
-  dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig> reconfigure_;
+  // Made after the parameters are read: its constructor writes the .cfg's defaults to the
+  // parameter server, so made first it would overwrite every unset parameter with them.
+  std::unique_ptr<dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig>> reconfigure_;
 };
 
 }  // namespace harmonic_nav_ros

@@ -4,8 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <boost/any.hpp>
 #include <ros/node_handle.h>
 
 #include "harmonic_nav/core/grid.hpp"
@@ -27,10 +31,50 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, int& value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t& value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::string& value);
+/// Every readParam() above records the parameter's effective value (the one set, or the
+/// default kept) for logEffectiveParams(); readers of other kinds call this themselves.
+void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value, bool set);
 /// Other types (lists, maps): roscpp's param(), the default kept when unset.
 template <class T>
 void readParam(const ros::NodeHandle& nh, const std::string& name, T& value) {
+  const bool set = nh.hasParam(name);
   nh.param(name, value, value);
+  recordParam(nh, name, set ? "(set)" : "(default)", set);
+}
+
+/// The parameters read since the last call, as one line "name=value ..." (names relative to the
+/// node's private namespace, `*` after a value that was set rather than defaulted); clears them.
+std::string takeEffectiveParams();
+/// ROS_INFO of takeEffectiveParams(): each node logs its effective parameters once at start.
+void logEffectiveParams(const std::string& node);
+
+/// Refuses a value that a dynamic_reconfigure .cfg range would clamp: the server's
+/// updateConfig() clamps to [min, max] silently, so check the values read from the parameters
+/// first. Throws std::invalid_argument naming the parameter, the range and the value.
+template <class Config>
+void checkConfigRange(const ros::NodeHandle& nh, const Config& c, const std::string& cfg_file) {
+  const Config& lo = Config::__getMin__();
+  const Config& hi = Config::__getMax__();
+  for (const auto& d : Config::__getParamDescriptions__()) {
+    boost::any v, a, b;
+    d->getValue(c, v);
+    d->getValue(lo, a);
+    d->getValue(hi, b);
+    std::ostringstream msg;
+    if (d->type == "double") {
+      const double x = boost::any_cast<double>(v), l = boost::any_cast<double>(a), h = boost::any_cast<double>(b);
+      if (x >= l && x <= h) continue;
+      msg << x << " is outside [" << l << ", " << h << "]";
+    } else if (d->type == "int") {
+      const int x = boost::any_cast<int>(v), l = boost::any_cast<int>(a), h = boost::any_cast<int>(b);
+      if (x >= l && x <= h) continue;
+      msg << x << " is outside [" << l << ", " << h << "]";
+    } else {
+      continue;  // bool, str: no range
+    }
+    throw std::invalid_argument("parameter " + nh.resolveName(d->name) + ": " + msg.str() + ", the range of " +
+                                cfg_file + " (dynamic_reconfigure would clamp it)");
+  }
 }
 
 /// max_vel_x, min_vel_x, max_vel_y, max_vel_theta, acc_lim_x, acc_lim_y, acc_lim_theta and

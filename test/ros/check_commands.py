@@ -1,0 +1,291 @@
+#!/usr/bin/python3
+"""Every command README.md and docs/ros.md show a user, run as a new user would, each for a
+bounded time; fails when one cannot start, and when a node does not exit within 2 s of SIGINT.
+
+scripts/test runs it with an empty environment (env -i, only HOME and PATH) in a network
+namespace of its own whose host name resolves nowhere, so a command passes only if it needs
+nothing from the machine's set-up. What it runs:
+
+  * each `scripts/run ...` line of a fenced code block in README.md and docs/ros.md
+    (continuation lines joined; lines with placeholders such as `[map:=...]` are skipped and
+    listed); a roslaunch gets rviz:=false (no display here);
+  * `rosrun harmonic_nav NODE` for each node in nodes/, through scripts/run, and local_planner
+    also directly in a shell that did the README's one line of set-up (`source scripts/env.sh`);
+  * `roslaunch harmonic_nav FILE rviz:=false` for each launch/*.launch;
+  * the local planner with a 20 m window solving on the Willow Garage map, stopped by SIGINT
+    mid-solve (it must exit within 2 s, solver thread included).
+
+A command that ends within its time must exit 0. A long-running one (a node, roslaunch,
+rostopic pub -r, a benchmark) must still run at the end of its time with none of the failure
+marks below in its output; then it gets SIGINT, and a node must be gone within 2 s (roslaunch
+within 10 s: it stops its nodes one by one). A roscore of the check's own serves the commands
+that need a master.
+
+  check_commands.py [--junit FILE] [--only SUBSTRING] [--list]
+"""
+import argparse
+import os
+import pathlib
+import re
+import signal
+import subprocess
+import sys
+import time
+import xml.sax.saxutils as sax
+import xmlrpc.client
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("HN_BUILD", ROOT / "build"))
+LOGS = BUILD / "results" / "commands"
+ISOLATED_HOSTNAME = "harmonic-nav-test.invalid"  # scripts/lib/common.sh, hn_isolated
+FAILURE_MARKS = ("process has died", "[FATAL]", "Traceback (most recent call last)",
+                 "Unable to contact my own server", "ERROR: Unable to communicate with master",
+                 "no program named")
+NODE_EXIT_S = 2.0
+LAUNCH_EXIT_S = 10.0
+
+
+class Check:
+    def __init__(self, name, shell, run_for, long_running, exit_bound=None, needs_master=False,
+                 node=None, wait_node=None):
+        self.name, self.shell, self.run_for = name, shell, run_for
+        self.long_running, self.exit_bound = long_running, exit_bound
+        self.needs_master, self.node, self.wait_node = needs_master, node, wait_node
+        self.ok, self.message, self.seconds = False, "", 0.0
+
+
+def documented_lines(path):
+    """`scripts/run ...` commands of the fenced code blocks of a Markdown file."""
+    out, skipped = [], []
+    in_block, pending = False, ""
+    for raw in path.read_text().splitlines():
+        if raw.strip().startswith("```"):
+            in_block, pending = not in_block, ""
+            continue
+        if not in_block:
+            continue
+        line = pending + raw.strip()
+        if line.endswith("\\"):
+            pending = line[:-1].rstrip() + " "
+            continue
+        pending = ""
+        cmd = re.sub(r"\s+#.*$", "", line).strip()  # a trailing comment
+        if not cmd.startswith("scripts/run "):
+            continue
+        if re.search(r"\[[a-z_]+:=|\.\.\.|[A-Z_]{3,}\.yaml", cmd):
+            skipped.append(f"{path.name}: {cmd}")
+            continue
+        out.append((path.name, cmd))
+    return out, skipped
+
+
+def classify(source, cmd):
+    words = cmd.split()
+    prog = words[1]
+    if prog == "roslaunch":
+        if "rviz:=" not in cmd:
+            cmd += " rviz:=false"
+        return Check(f"{source}: {cmd}", cmd, 15, True, LAUNCH_EXIT_S)
+    if prog == "rostopic" and " -r " in cmd:
+        return Check(f"{source}: {cmd}", cmd, 6, True, NODE_EXIT_S, needs_master=True)
+    if prog.startswith("bench_"):
+        return Check(f"{source}: {cmd}", cmd, 20, True, NODE_EXIT_S)
+    if prog == "rosrun":
+        return Check(f"{source}: {cmd}", cmd, 8, True, NODE_EXIT_S, needs_master=True)
+    return Check(f"{source}: {cmd}", cmd, 240, False)
+
+
+def node_programs():
+    return sorted(p.stem for p in (ROOT / "nodes").glob("*.cpp"))
+
+
+def checks():
+    found, skipped = [], []
+    for doc in (ROOT / "README.md", ROOT / "docs" / "ros.md"):
+        lines, skip = documented_lines(doc)
+        found += [classify(src, cmd) for src, cmd in lines]
+        skipped += skip
+    # Every node with rosrun (map_server needs its map argument, as docs/ros.md shows it).
+    names = {"local_planner": "/move_base", "straight_line_move_base": "/move_base"}
+    for node in node_programs():
+        arg = " maps/lse_arena/lse_arena.yaml" if node == "map_server" else ""
+        found.append(Check(f"node: scripts/run rosrun harmonic_nav {node}{arg}",
+                           f"scripts/run rosrun harmonic_nav {node}{arg}", 8, True, NODE_EXIT_S,
+                           needs_master=True, node=names.get(node, "/" + node)))
+    found.append(Check("node, README set-up: source scripts/env.sh; rosrun harmonic_nav local_planner",
+                       "source scripts/env.sh && exec rosrun harmonic_nav local_planner", 8, True,
+                       NODE_EXIT_S, needs_master=True, node="/move_base"))
+    for launch in sorted((ROOT / "launch").glob("*.launch")):
+        cmd = f"scripts/run roslaunch harmonic_nav {launch.name} rviz:=false"
+        found.append(Check(f"launch: {cmd}", cmd, 15, True, LAUNCH_EXIT_S))
+    # Shutdown mid-solve: a 20 m window at 2.5 cm (640,000 cells) on Willow, with a goal.
+    found.append(Check(
+        "shutdown: local_planner mid-solve on a 20 m window (Willow)",
+        "source scripts/env.sh && "
+        "(rosrun harmonic_nav map_server maps/willow_full/willow-full-0.05.yaml & "
+        " rosrun harmonic_nav sim_base _initial_pose_x:=12.0 _initial_pose_y:=10.5 & "
+        " sleep 4; rostopic pub -1 /move_base_simple/goal geometry_msgs/PoseStamped "
+        " '{header: {frame_id: map}, pose: {position: {x: 46.0, y: 37.0}, orientation: {w: 1.0}}}' "
+        " >/dev/null & wait) >/dev/null 2>&1 & "
+        "exec rosrun harmonic_nav local_planner _window_size:=20.0 _window_resolution:=0.025",
+        12, True, NODE_EXIT_S, needs_master=True, node="/move_base"))
+    seen, unique = set(), []
+    for c in found:  # a command shown in two places runs once
+        if c.shell not in seen:
+            seen.add(c.shell)
+            unique.append(c)
+    return unique, skipped
+
+
+def master_up(uri):
+    try:
+        code, _, _ = xmlrpc.client.ServerProxy(uri).getPid("/check_commands")
+        return code == 1
+    except OSError:
+        return False
+
+
+def node_registered(uri, name):
+    try:
+        code, _, _ = xmlrpc.client.ServerProxy(uri).lookupNode("/check_commands", name)
+        return code == 1
+    except OSError:
+        return False
+
+
+def kill_group(proc, sig):
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
+
+
+def run(check, env, uri, log_path):
+    with open(log_path, "w") as log:
+        log.write(f"$ {check.shell}\n")
+        log.flush()
+        t0 = time.monotonic()
+        proc = subprocess.Popen(["bash", "-c", check.shell], cwd=ROOT, env=env, stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+        registered = check.node is None
+        while time.monotonic() - t0 < check.run_for:
+            if proc.poll() is not None:
+                break
+            if not registered and node_registered(uri, check.node):
+                registered = True
+            time.sleep(0.2)
+        check.seconds = time.monotonic() - t0
+        text = lambda: log_path.read_text(errors="replace")
+        if proc.poll() is not None:
+            rc = proc.returncode
+            marks = [m for m in FAILURE_MARKS if m in text()]
+            if check.long_running:
+                return False, f"exited {rc} after {check.seconds:.1f} s; it should keep running" + \
+                    (f" ({marks[0]!r} in its output)" if marks else "")
+            if rc != 0:
+                return False, f"exited {rc}"
+            return True, f"exit 0 in {check.seconds:.1f} s"
+        if not check.long_running:
+            kill_group(proc, signal.SIGKILL)
+            proc.wait()
+            return False, f"still running after {check.run_for} s"
+        # Long-running and alive: the node registered, no failure marks; then SIGINT.
+        # The node is the process itself (scripts/run and rosrun exec it); other processes of the
+        # command (helpers of the shutdown check) get SIGINT after it.
+        proc.send_signal(signal.SIGINT)
+        t1 = time.monotonic()
+        try:
+            proc.wait(timeout=check.exit_bound + 20)
+        except subprocess.TimeoutExpired:
+            pass
+        exit_s = time.monotonic() - t1
+        alive = proc.poll() is None
+        kill_group(proc, signal.SIGINT)
+        time.sleep(0.5)
+        kill_group(proc, signal.SIGKILL)
+        proc.wait()
+        marks = [m for m in FAILURE_MARKS if m in text()]
+        if marks:
+            return False, f"{marks[0]!r} in its output"
+        if not registered:
+            return False, f"{check.node} never registered with the master in {check.run_for} s"
+        if alive:
+            return False, f"still running {check.exit_bound + 20:.0f} s after SIGINT"
+        if exit_s > check.exit_bound:
+            return False, f"exited {exit_s:.2f} s after SIGINT (bound {check.exit_bound:.0f} s)"
+        return True, f"ran {check.run_for} s, exited {exit_s:.2f} s after SIGINT"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--junit", help="write JUnit XML here")
+    ap.add_argument("--only", help="run only the checks whose name contains this")
+    ap.add_argument("--list", action="store_true", help="list the checks and exit")
+    args = ap.parse_args()
+
+    all_checks, skipped = checks()
+    if args.only:
+        all_checks = [c for c in all_checks if args.only in c.name]
+    if args.list:
+        for c in all_checks:
+            print(c.name)
+        for s in skipped:
+            print("skipped (placeholders):", s)
+        return 0
+    LOGS.mkdir(parents=True, exist_ok=True)
+    env = {k: os.environ[k] for k in ("HOME", "PATH") if k in os.environ}
+    if "HN_BUILD" in os.environ:
+        env["HN_BUILD"] = os.environ["HN_BUILD"]
+    isolated = os.uname().nodename == ISOLATED_HOSTNAME
+    port = 11311 if isolated else 11811  # on the host, keep clear of a roscore of the user's
+    if not isolated:
+        env["ROS_MASTER_URI"] = f"http://localhost:{port}"
+        print(f"   not in a private network namespace: the check's master on port {port}")
+    uri = f"http://localhost:{port}"
+    for s in skipped:
+        print(f"   skipped (placeholders): {s}")
+
+    roscore_log = open(LOGS / "roscore.log", "w")
+    roscore = subprocess.Popen(["bash", "-c", f"scripts/run roscore -p {port}"], cwd=ROOT, env=env,
+                               stdout=roscore_log, stderr=subprocess.STDOUT, start_new_session=True)
+    results = []
+    try:
+        t0 = time.monotonic()
+        while not master_up(uri):
+            if roscore.poll() is not None or time.monotonic() - t0 > 120:  # first call builds
+                print(f"error: no roscore on {uri} (log {LOGS / 'roscore.log'})", file=sys.stderr)
+                print((LOGS / "roscore.log").read_text()[-2000:], file=sys.stderr)
+                return 1
+            time.sleep(0.3)
+        for i, c in enumerate(all_checks):
+            log_path = LOGS / f"{i:02d}.log"
+            c.ok, c.message = run(c, env, uri, log_path)
+            print(f"   {'ok  ' if c.ok else 'FAIL'} {c.name}: {c.message}" + ("" if c.ok else f" (log {log_path})"))
+            if not c.ok:
+                print("".join("      | " + l + "\n" for l in log_path.read_text(errors="replace").splitlines()[-15:]))
+            results.append(c)
+    finally:
+        kill_group(roscore, signal.SIGINT)
+        try:
+            roscore.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            kill_group(roscore, signal.SIGKILL)
+    failed = [c for c in results if not c.ok]
+    if args.junit:
+        with open(args.junit, "w") as f:
+            f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+            f.write(f'<testsuite name="commands" tests="{len(results)}" failures="{len(failed)}">\n')
+            for c in results:
+                name = sax.quoteattr(c.name)
+                if c.ok:
+                    f.write(f'  <testcase classname="commands" name={name} time="{c.seconds:.1f}"/>\n')
+                else:
+                    f.write(f'  <testcase classname="commands" name={name} time="{c.seconds:.1f}">'
+                            f'<failure message={sax.quoteattr(c.message)}/></testcase>\n')
+            f.write("</testsuite>\n")
+    print(f"   documented commands: {len(results) - len(failed)} started, {len(failed)} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
