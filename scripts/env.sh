@@ -15,7 +15,7 @@ _hn_env_main() {
   here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
   # shellcheck source=lib/common.sh
   source "$here/lib/common.sh" || return 1
-  if [[ ! -f "$HN_BUILD/ros/devel/setup.bash" ]]; then
+  if [[ ! -f "$HN_DEVEL/setup.bash" ]]; then
     echo "scripts/env.sh: no ROS build in $HN_BUILD/ros yet: run scripts/test or scripts/demo once" >&2
     return 1
   fi

@@ -3,7 +3,7 @@
 # Layout of the build folder (git ignores build/):
 #   build/core     plain CMake build of the core, CLI, unit tests and benchmarks (no ROS)
 #   build/install  the core installed there with its CMake package config
-#   build/ros      the catkin package (core + ROS layer + nodes), devel space in build/ros/devel
+#   build/ros      the catkin package (core + ROS layer + nodes); its devel space is devel/ (below)
 #   build/fuzz     clang + libFuzzer build of the parser fuzz targets
 #   build/results  test results (JUnit XML) of the last scripts/test run
 
@@ -12,6 +12,16 @@ HN_BUILD="${HN_BUILD:-$HN_ROOT/build}"
 # catkin, rostest and rospy need Debian's interpreter, whatever python3 comes first on PATH.
 HN_PYTHON=/usr/bin/python3
 HN_JOBS="${HN_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+# The catkin devel space (setup.bash, the nodes in lib/harmonic_nav). Not below build/: rosrun
+# skips every executable under PACKAGE/build/, so it could not run the nodes from there. With
+# HN_BUILD=build/NAME the devel space is devel_NAME.
+case "$HN_BUILD/" in
+  "$HN_ROOT/build/"*)
+    _rel="${HN_BUILD#"$HN_ROOT"/build}"; _rel="${_rel#/}"; _rel="${_rel%/}"
+    HN_DEVEL="${HN_DEVEL:-$HN_ROOT/devel${_rel:+_${_rel//\//_}}}"
+    unset _rel ;;
+  *) HN_DEVEL="${HN_DEVEL:-$HN_BUILD/ros/devel}" ;;
+esac
 
 hn_log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 hn_die() { printf 'error: %s\n' "$*" >&2; exit 1; }
@@ -82,9 +92,14 @@ hn_build_core() {
 # The catkin package (core + ROS layer + nodes) with its devel space.
 hn_build_ros() {
   mkdir -p "$HN_BUILD"
+  # A build folder configured for another devel space (older layouts) is configured again.
+  if [[ -f "$HN_BUILD/ros/CMakeCache.txt" ]] &&
+     ! grep -qxF "CATKIN_DEVEL_PREFIX:PATH=$HN_DEVEL" "$HN_BUILD/ros/CMakeCache.txt"; then
+    rm -f "$HN_BUILD/ros/CMakeCache.txt"
+  fi
   hn_configure "$HN_BUILD/ros" -DHARMONIC_NAV_WITH_ROS=ON -DHARMONIC_NAV_BUILD_TESTS=OFF \
     -DHARMONIC_NAV_BUILD_BENCHMARKS=OFF -DPYTHON_EXECUTABLE="$HN_PYTHON" \
-    -DCATKIN_DEVEL_PREFIX="$HN_BUILD/ros/devel" -DCATKIN_ENABLE_TESTING=ON
+    -DCATKIN_DEVEL_PREFIX="$HN_DEVEL" -DCATKIN_ENABLE_TESTING=ON
   hn_build "$HN_BUILD/ros"
 }
 
@@ -158,14 +173,14 @@ hn_isolated() {
 
 # Enter the built ROS environment (devel space on top of /opt-less Debian ROS).
 hn_ros_env() {
-  [[ -f "$HN_BUILD/ros/devel/setup.bash" ]] || hn_die "no ROS build yet (scripts/test builds it)"
+  [[ -f "$HN_DEVEL/setup.bash" ]] || hn_die "no ROS build yet (scripts/test builds it)"
   hn_ros_network
   # setup.bash reads unset variables; relax nounset while sourcing it (and keep the caller's).
   local had_nounset=0
   [[ $- == *u* ]] && had_nounset=1
   set +u
   # shellcheck disable=SC1091
-  source "$HN_BUILD/ros/devel/setup.bash"
+  source "$HN_DEVEL/setup.bash"
   [[ $had_nounset == 1 ]] && set -u
   export ROS_PACKAGE_PATH="$HN_ROOT${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH}"
   export ROS_PYTHON_VERSION=3
@@ -174,5 +189,5 @@ hn_ros_env() {
   ln -sf "$HN_PYTHON" "$HN_BUILD/bin/python3"
   ln -sf "$HN_PYTHON" "$HN_BUILD/bin/python"
   export PATH="$HN_BUILD/bin:$PATH"
-  export PATH="$HN_BUILD/ros/devel/lib/harmonic_nav:$HN_BUILD/core:$PATH"
+  export PATH="$HN_DEVEL/lib/harmonic_nav:$HN_BUILD/core:$PATH"
 }

@@ -46,11 +46,11 @@ LAUNCH_EXIT_S = 10.0
 
 
 class Check:
-    def __init__(self, name, shell, run_for, long_running, exit_bound=None, needs_master=False,
-                 node=None, wait_node=None):
+    def __init__(self, name, shell, run_for, long_running, exit_bound=None,
+                 node=None, must_contain=None):
         self.name, self.shell, self.run_for = name, shell, run_for
         self.long_running, self.exit_bound = long_running, exit_bound
-        self.needs_master, self.node, self.wait_node = needs_master, node, wait_node
+        self.node, self.must_contain = node, must_contain
         self.ok, self.message, self.seconds = False, "", 0.0
 
 
@@ -87,11 +87,11 @@ def classify(source, cmd):
             cmd += " rviz:=false"
         return Check(f"{source}: {cmd}", cmd, 15, True, LAUNCH_EXIT_S)
     if prog == "rostopic" and " -r " in cmd:
-        return Check(f"{source}: {cmd}", cmd, 6, True, NODE_EXIT_S, needs_master=True)
+        return Check(f"{source}: {cmd}", cmd, 6, True, NODE_EXIT_S)
     if prog.startswith("bench_"):
         return Check(f"{source}: {cmd}", cmd, 20, True, NODE_EXIT_S)
     if prog == "rosrun":
-        return Check(f"{source}: {cmd}", cmd, 8, True, NODE_EXIT_S, needs_master=True)
+        return Check(f"{source}: {cmd}", cmd, 8, True, NODE_EXIT_S)
     return Check(f"{source}: {cmd}", cmd, 240, False)
 
 
@@ -111,24 +111,25 @@ def checks():
         arg = " maps/lse_arena/lse_arena.yaml" if node == "map_server" else ""
         found.append(Check(f"node: scripts/run rosrun harmonic_nav {node}{arg}",
                            f"scripts/run rosrun harmonic_nav {node}{arg}", 8, True, NODE_EXIT_S,
-                           needs_master=True, node=names.get(node, "/" + node)))
+                           node=names.get(node, "/" + node)))
     found.append(Check("node, README set-up: source scripts/env.sh; rosrun harmonic_nav local_planner",
                        "source scripts/env.sh && exec rosrun harmonic_nav local_planner", 8, True,
-                       NODE_EXIT_S, needs_master=True, node="/move_base"))
+                       NODE_EXIT_S, node="/move_base"))
     for launch in sorted((ROOT / "launch").glob("*.launch")):
         cmd = f"scripts/run roslaunch harmonic_nav {launch.name} rviz:=false"
         found.append(Check(f"launch: {cmd}", cmd, 15, True, LAUNCH_EXIT_S))
     # Shutdown mid-solve: a 20 m window at 2.5 cm (640,000 cells) on Willow, with a goal.
     found.append(Check(
         "shutdown: local_planner mid-solve on a 20 m window (Willow)",
-        "source scripts/env.sh && "
-        "(rosrun harmonic_nav map_server maps/willow_full/willow-full-0.05.yaml & "
-        " rosrun harmonic_nav sim_base _initial_pose_x:=12.0 _initial_pose_y:=10.5 & "
+        "source scripts/env.sh || exit 1; "
+        "(map_server maps/willow_full/willow-full-0.05.yaml & "  # on PATH: no rospack race
+        " sim_base _initial_pose_x:=12.0 _initial_pose_y:=10.5 & "
         " sleep 4; rostopic pub -1 /move_base_simple/goal geometry_msgs/PoseStamped "
         " '{header: {frame_id: map}, pose: {position: {x: 46.0, y: 37.0}, orientation: {w: 1.0}}}' "
         " >/dev/null & wait) >/dev/null 2>&1 & "
         "exec rosrun harmonic_nav local_planner _window_size:=20.0 _window_resolution:=0.025",
-        12, True, NODE_EXIT_S, needs_master=True, node="/move_base"))
+        12, True, NODE_EXIT_S, node="/move_base",
+        must_contain="move_base: new goal (46, 37, 0)"))  # SIGINT comes 4-8 s into the goal
     seen, unique = set(), []
     for c in found:  # a command shown in two places runs once
         if c.shell not in seen:
@@ -209,6 +210,8 @@ def run(check, env, uri, log_path):
             return False, f"{marks[0]!r} in its output"
         if not registered:
             return False, f"{check.node} never registered with the master in {check.run_for} s"
+        if check.must_contain and check.must_contain not in text():
+            return False, f"{check.must_contain!r} is not in its output"
         if alive:
             return False, f"still running {check.exit_bound + 20:.0f} s after SIGINT"
         if exit_s > check.exit_bound:
