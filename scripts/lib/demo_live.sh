@@ -39,6 +39,7 @@ launch_failed() {
   local lines
   lines=$(grep -m 12 -iE 'error|exception|fatal|died|unable|cannot|failed|traceback|invalid' "$log" || true)
   [[ -n "$lines" ]] || lines=$(tail -n 12 "$log")
+  [[ -n "$lines" ]] || lines="(the launch log is empty: roslaunch wrote nothing before it ended)"
   printf '  | %s\n' "${lines//$'\n'/$'\n'  | }" >&2
   exit 1
 }

@@ -1,8 +1,9 @@
 // The local planner's threads without ROS: LocalWindow and its solver driven from several
 // threads exactly as local_planner_node.cpp drives them (one mutex around every call; the solver
 // thread solves in budgeted slices while the window has an unconverged goal; the control loop
-// steps and integrates a unicycle; scans with a moving obstacle arrive and clear; the
-// visualisation reads the field), for a few seconds on the real lse_arena map. scripts/test
+// steps and integrates a unicycle, and gives a new goal at each arrival; scans with a moving
+// obstacle arrive and clear; the visualisation reads the field), for 3 s on the real lse_arena
+// map. scripts/test
 // runs it under ThreadSanitizer (build/tsan), where any data race fails the run; in the plain
 // build it checks that the threaded loop still drives the robot towards the goal without
 // touching an obstacle.
@@ -73,8 +74,9 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
 
   std::atomic<bool> running{true};
   std::atomic<int> solves{0}, steps{0}, scans{0}, reads{0}, collisions{0};
-  std::atomic<bool> reached{false};
+  int reached = 0;  // goals reached (the robot then drives back to the other end)
   double closest = start_distance;
+  const Pose2D ends[2] = {goal, Pose2D{0.5, 0.5, 0.0}};
 
   // The solver thread (HarmonicController::solverLoop).
   std::thread solver([&] {
@@ -150,14 +152,16 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
   const double dt = 0.05;
   sim::Twist2D vel;
   const auto wall0 = std::chrono::steady_clock::now();
-  const auto wall_limit = std::chrono::seconds(4);
-  while (std::chrono::steady_clock::now() - wall0 < wall_limit && !reached) {
+  const auto wall_limit = std::chrono::seconds(3);  // the threads run together this long
+  while (std::chrono::steady_clock::now() - wall0 < wall_limit) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       const NavStep s = window.step(pose, t, dt);
       ++steps;
       if (s.status == NavStatus::kReached) {
-        reached = true;
+        ++reached;
+        const NavStep n = window.setGoal(ends[reached % 2], pose, t);  // a new goal while solving
+        EXPECT_EQ(n.status, NavStatus::kRunning) << n.summary;
       } else {
         EXPECT_TRUE(s.status == NavStatus::kRunning || s.status == NavStatus::kWaiting) << s.summary;
         vel = sim::limitTwist(s.cmd, vel, o.limits, dt);
@@ -166,7 +170,7 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
         const GridInfo& gi = truth.cls.info();
         Cell c;
         if (!gi.worldToCell(pose.x, pose.y, c) || !truth.isFree(c)) ++collisions;
-        closest = std::min(closest, std::hypot(goal.x - pose.x, goal.y - pose.y));
+        if (reached == 0) closest = std::min(closest, std::hypot(goal.x - pose.x, goal.y - pose.y));
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -183,7 +187,7 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
   EXPECT_EQ(collisions.load(), 0);
   // The threads really ran together: the robot moved towards the goal (reached it, or at least
   // 0.3 m closer: under ThreadSanitizer the loop runs several times slower).
-  EXPECT_TRUE(reached || closest < start_distance - 0.3)
-      << "closest " << closest << " m of " << start_distance << " m, " << steps << " steps, " << solves
+  EXPECT_TRUE(reached > 0 || closest < start_distance - 0.3)
+      << reached << " goals reached, closest " << closest << " m of " << start_distance << " m, " << steps << " steps, " << solves
       << " solves, " << scans << " scans";
 }

@@ -162,12 +162,24 @@ def kill_group(proc, sig):
 
 
 def run(check, env, uri, log_path):
+    """(ok, message) of one check; nothing of the command is left running after it."""
+    procs = []
+    try:
+        return run_one(check, env, uri, log_path, procs)
+    finally:
+        for proc in procs:  # helpers of the command (same process group) too
+            kill_group(proc, signal.SIGKILL)
+            proc.wait()
+
+
+def run_one(check, env, uri, log_path, procs):
     with open(log_path, "w") as log:
         log.write(f"$ {check.shell}\n")
         log.flush()
         t0 = time.monotonic()
         proc = subprocess.Popen(["bash", "-c", check.shell], cwd=ROOT, env=env, stdout=log,
                                 stderr=subprocess.STDOUT, start_new_session=True)
+        procs.append(proc)
         registered = check.node is None
         while time.monotonic() - t0 < check.run_for:
             if proc.poll() is not None:
