@@ -74,6 +74,10 @@ target_link_libraries(harmonic_nav_core
   PRIVATE yaml-cpp PNG::PNG ccd fcl octomap)
 target_compile_definitions(harmonic_nav_core PRIVATE
   HARMONIC_NAV_VERSION="${PROJECT_VERSION}")
+# Every symbol the core uses must come from its own code or its declared dependencies.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND BUILD_SHARED_LIBS AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  target_link_options(harmonic_nav_core PRIVATE -Wl,--no-undefined)
+endif()
 
 # The offline command line planner: src/cli/*.cpp (each planner adapter in a file of its own).
 file(GLOB HARMONIC_NAV_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)

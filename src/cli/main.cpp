@@ -177,12 +177,12 @@ bool readEndpoint(const cli::Args& args, const std::string& key, const hn::GridI
 }
 
 std::string blockedReason(const std::string& key, const hn::Cell& c, const hn::CSpace& cs,
-                          const hn::OccupancyGrid& map) {
+                          const hn::OccupancyGrid& map, int occupied_threshold) {
   char buf[320];
   if (cs.cls[c] == hn::cspace::kUnknown) {
     std::snprintf(buf, sizeof buf, "%s cell (%d, %d) is in unknown space (see --unknown)",
                   key.c_str(), c.x, c.y);
-  } else if (map[c] >= 50 || map[c] < 0) {
+  } else if (map[c] >= occupied_threshold || map[c] < 0) {
     std::snprintf(buf, sizeof buf, "%s cell (%d, %d) is an obstacle in the map (value %d)",
                   key.c_str(), c.x, c.y, static_cast<int>(map[c]));
   } else {
@@ -220,21 +220,22 @@ json applyTask(cli::Args& args) {
   } catch (const hn::InputError& e) {
     throw cli::UsageError(std::string("--task: ") + e.what());
   }
-  const bool bias = t.direction == hs::Preposition::kLeft || t.direction == hs::Preposition::kRight;
+  const hs::TaskGoal g = hs::taskGoal(t);  // the rule the local planner's ~task_command follows too
+  const bool bias = g.bias != hs::Preposition::kNone;
   if (!args.has("planner")) args.set("planner", "harmonic");
-  if ((t.has_approach || bias) && args.get("planner") != "harmonic")
+  if ((g.approach || bias) && args.get("planner") != "harmonic")
     throw cli::UsageError("--task with a direction needs --planner harmonic (got " + args.get("planner") + ")");
-  if (t.has_approach && (args.has("approach") || args.has("bias")))
+  if (g.approach && (args.has("approach") || args.has("bias")))
     throw cli::UsageError("--task gives the approach direction; drop --approach/--bias");
   if (bias && args.has("bias")) throw cli::UsageError("--task gives the bias; drop --bias");
   char goal[128];
-  if (t.has_approach)
-    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", t.destination.x, t.destination.y, t.destination.yaw);
-  else
+  if (g.position_only)
     std::snprintf(goal, sizeof goal, "%.17g,%.17g", t.destination.x, t.destination.y);
+  else
+    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", t.destination.x, t.destination.y, t.destination.yaw);
   args.set("goal", goal);
-  if (t.has_approach) args.setFlag("approach");
-  if (bias) args.set("bias", hs::toString(t.direction));
+  if (g.approach) args.setFlag("approach");
+  if (bias) args.set("bias", hs::toString(g.bias));
   json j;
   j["verb"] = t.verb;
   j["destination"] = poseJson(t.destination);
@@ -377,10 +378,10 @@ int run(cli::Args& args) {
     if (start_in && goal_in) {
       if (!cs.isFree(start)) {
         result.status = "invalid_start";
-        result.reason = blockedReason("start", start, cs, map);
+        result.reason = blockedReason("start", start, cs, map, copt.occupied_threshold);
       } else if (!cs.isFree(goal)) {
         result.status = "invalid_goal";
-        result.reason = blockedReason("goal", goal, cs, map);
+        result.reason = blockedReason("goal", goal, cs, map, copt.occupied_threshold);
       } else {
         cli::PlanContext ctx{args, map_path, movingai, map, copt, cs, start, goal,
                              start_pose, goal_pose, start_yaw, goal_yaw, j};

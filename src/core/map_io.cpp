@@ -455,8 +455,8 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path, const MapS
        << "origin: [" << yamlNumber(info.origin.x) << ", " << yamlNumber(info.origin.y) << ", "
        << yamlNumber(info.origin.yaw) << "]\n"
        << "negate: 0\n"
-       << "occupied_thresh: 0.65\n"
-       << "free_thresh: 0.196\n\n";
+       << "occupied_thresh: " << occupancy::kOccupiedThresh << "\n"  // map_saver: 0.65, 0.196
+       << "free_thresh: " << occupancy::kFreeThresh << "\n\n";
   if (!yaml) throw InputError(yaml_path, "", "write error");
 }
 

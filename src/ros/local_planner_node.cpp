@@ -153,18 +153,12 @@ nav::LocalWindowOptions HarmonicController::goalOptions() const {
   nav::LocalWindowOptions o = base_options_;
   if (!task_.active) return o;
   namespace hs = harmonic_nav::steering;
-  const hs::TaskCommand& t = task_.command;
-  if (t.has_approach) {
-    o.approach = true;
-    o.bias = hs::Preposition::kNone;
-  } else {
-    // No heading asked for: reached on position, no approach; LEFT / RIGHT are bias modes, other
-    // words keep the node's bias.
-    o.ignore_goal_yaw = true;
-    o.approach = false;
-    if (t.direction == hs::Preposition::kLeft || t.direction == hs::Preposition::kRight) o.bias = t.direction;
-  }
-  if (t.speed > 0.0) o.limits.max_vel_x = std::min(t.speed, base_options_.limits.max_vel_x);
+  const hs::TaskGoal g = hs::taskGoal(task_.command);  // the rule the CLI's --task follows too
+  o.approach = g.approach;
+  o.ignore_goal_yaw = g.position_only;
+  if (g.clear_bias) o.bias = hs::Preposition::kNone;
+  if (g.bias != hs::Preposition::kNone) o.bias = g.bias;
+  if (g.speed_cap > 0.0) o.limits.max_vel_x = std::min(g.speed_cap, base_options_.limits.max_vel_x);
   return o;
 }
 

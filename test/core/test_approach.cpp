@@ -231,6 +231,32 @@ TEST(TaskCommand, ParsesTheGrammar) {
   EXPECT_NEAR(c.destination.yaw, kPi, 1e-15);
 }
 
+TEST(TaskCommand, TheGoalRuleOfTheCliAndTheLocalPlanner) {
+  // A heading: the approach, no bias, the speed as a cap.
+  TaskGoal g = taskGoal(parseTaskCommand("goto 1,2 NE 0.3"));
+  EXPECT_TRUE(g.approach);
+  EXPECT_FALSE(g.position_only);
+  EXPECT_TRUE(g.clear_bias);
+  EXPECT_EQ(g.bias, Preposition::kNone);
+  EXPECT_DOUBLE_EQ(g.speed_cap, 0.3);
+  g = taskGoal(parseTaskCommand("goto 1,2,90"));  // a yaw is a heading too
+  EXPECT_TRUE(g.approach);
+  EXPECT_DOUBLE_EQ(g.speed_cap, 0.0);
+  // No heading: position only; LEFT/RIGHT bias; NONE keeps the caller's bias.
+  g = taskGoal(parseTaskCommand("goto 1,2 left slow"));
+  EXPECT_FALSE(g.approach);
+  EXPECT_TRUE(g.position_only);
+  EXPECT_FALSE(g.clear_bias);
+  EXPECT_EQ(g.bias, Preposition::kLeft);
+  EXPECT_DOUBLE_EQ(g.speed_cap, TaskSpeeds{}.slow);
+  g = taskGoal(parseTaskCommand("goto 1,2 right"));
+  EXPECT_EQ(g.bias, Preposition::kRight);
+  g = taskGoal(parseTaskCommand("goto 1,2"));
+  EXPECT_TRUE(g.position_only);
+  EXPECT_FALSE(g.clear_bias);
+  EXPECT_EQ(g.bias, Preposition::kNone);
+}
+
 TEST(TaskCommand, ErrorsNameTheBadToken) {
   auto expectError = [](const std::string& text, const std::string& where) {
     try {

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <string>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/edt.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
@@ -60,7 +61,7 @@ constexpr std::uint8_t kUnknown = 2;    ///< unknown and kept unknown
 struct CSpaceOptions {
   double robot_radius = 0.2;          ///< [m] inscribed radius of the robot, >= 0
   double tolerance = 0.0;             ///< [m] extra growth for position uncertainty, >= 0
-  int occupied_threshold = 65;        ///< OccupancyGrid value >= this is an obstacle (1..100)
+  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is an obstacle (1..100)
   UnknownPolicy unknown = UnknownPolicy::kUnknown;
   double inflation_radius = 0.55;     ///< [m] graded cost reaches out to here (costmap_2d)
   double cost_scaling_factor = 10.0;  ///< [1/m] costmap_2d's exponential decay, >= 0

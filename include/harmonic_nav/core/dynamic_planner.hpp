@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/collision/collision.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
@@ -45,7 +46,7 @@ struct DynamicObstacle {
 
 /// Which map cells block a shape.
 struct ShapeMaskOptions {
-  int occupied_threshold = 65;  ///< OccupancyGrid value >= this is a wall (1..100)
+  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is a wall (1..100)
   bool unknown_blocks = true;   ///< unknown (-1) cells count as walls
   void validate() const {
     if (occupied_threshold < 1 || occupied_threshold > 100)

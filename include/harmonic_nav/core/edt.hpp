@@ -41,6 +41,7 @@
 #include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
 namespace harmonic_nav {
@@ -291,7 +292,7 @@ Grid<float> euclideanDistanceTransform(const GridInfo& info, IsObstacle&& is_obs
 }
 
 /// Convenience: the transform of an occupancy grid, obstacles where value >= occupied_threshold.
-inline Grid<float> euclideanDistanceTransform(const OccupancyGrid& map, int occupied_threshold = 65,
+inline Grid<float> euclideanDistanceTransform(const OccupancyGrid& map, int occupied_threshold = occupancy::kOccupiedThreshold,
                                               Grid<std::int32_t>* nearest = nullptr) {
   const std::int8_t* m = map.data().data();
   return euclideanDistanceTransform(

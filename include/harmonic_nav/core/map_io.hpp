@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
@@ -30,8 +31,8 @@ struct MapMetadata {
   double resolution = 0.05;        ///< [m/cell], > 0
   Pose2D origin;                   ///< lower-left pixel's pose in the map frame [m, m, rad]
   bool negate = false;             ///< true: white is occupied
-  double occupied_thresh = 0.65;   ///< p > occupied_thresh is occupied
-  double free_thresh = 0.196;      ///< p < free_thresh is free
+  double occupied_thresh = occupancy::kOccupiedThresh;  ///< p > occupied_thresh is occupied
+  double free_thresh = occupancy::kFreeThresh;          ///< p < free_thresh is free
   MapMode mode = MapMode::kTrinary;
 
   /// Throws std::invalid_argument naming the bad field and its value.
@@ -122,13 +123,13 @@ struct OccupancyCounts {
   std::size_t occupied = 0;  ///< value >= occupied threshold (map_saver: >= 65; trinary: 100)
   std::size_t unknown = 0;   ///< -1 and the values between
 };
-OccupancyCounts countOccupancy(const OccupancyGrid& grid, int threshold_free = 25,
-                               int threshold_occupied = 65);
+OccupancyCounts countOccupancy(const OccupancyGrid& grid, int threshold_free = occupancy::kFreeThreshold,
+                               int threshold_occupied = occupancy::kOccupiedThreshold);
 
 /// How map_saver writes a map.
 struct MapSaveOptions {
-  int threshold_free = 25;       ///< value <= this (and >= 0) is written free (254)
-  int threshold_occupied = 65;   ///< value >= this is written occupied (0); the rest 205
+  int threshold_free = occupancy::kFreeThreshold;          ///< value <= this (and >= 0) is written free (254)
+  int threshold_occupied = occupancy::kOccupiedThreshold;  ///< value >= this is written occupied (0); the rest 205
   bool png = false;              ///< write PNG instead of PGM (P5)
   void validate() const;
 };

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
@@ -153,7 +154,7 @@ inline Grid<std::uint8_t> maskFromCSpace(const CSpace& cs, bool allow_unknown = 
 
 /// An occupancy grid's cells with 0 <= value < occupied_threshold (unknown -1 blocked unless
 /// `allow_unknown`). MovingAI grids hold 0 / 100, so the default suits them.
-inline Grid<std::uint8_t> maskFromOccupancy(const OccupancyGrid& grid, int occupied_threshold = 65,
+inline Grid<std::uint8_t> maskFromOccupancy(const OccupancyGrid& grid, int occupied_threshold = occupancy::kOccupiedThreshold,
                                             bool allow_unknown = false) {
   return makeMask(grid.info(), [&](int x, int y) {
     const int v = grid(x, y);

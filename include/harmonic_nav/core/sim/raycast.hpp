@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
 namespace harmonic_nav {
@@ -21,7 +22,7 @@ namespace sim {
 
 /// Which cells stop a ray or collide with a footprint.
 struct BlockingOptions {
-  int occupied_threshold = 65;     ///< value >= this [0..100] blocks (map_saver's 0.65)
+  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< value >= this [0..100] blocks (map_saver's 0.65)
   bool unknown_is_obstacle = false;  ///< -1 cells block too
 
   void validate() const {

@@ -466,5 +466,31 @@ inline TaskCommand parseTaskCommand(const std::string& text, const TaskSpeeds& s
   return cmd;
 }
 
+/// What a task command asks of the goal it names: the one rule for the CLI (`--task`) and the
+/// local planner (`~task_command`). With a heading (a compass word, heading=DEG or a yaw) the
+/// heading is the required approach (seed 000's strategy) and no bias applies; without one the
+/// goal is reached on position alone, and LEFT / RIGHT bias the descent (other words keep the
+/// caller's bias). A speed caps the goal's top speed.
+struct TaskGoal {
+  bool approach = false;                  ///< the destination's yaw is the approach heading
+  bool position_only = false;             ///< no heading: reached on position alone
+  bool clear_bias = false;                ///< the approach replaces any bias
+  Preposition bias = Preposition::kNone;  ///< LEFT / RIGHT to set; kNone keeps the caller's
+  double speed_cap = 0.0;                 ///< [m/s] the goal's top speed; 0 = the caller's
+};
+
+inline TaskGoal taskGoal(const TaskCommand& t) {
+  TaskGoal g;
+  if (t.has_approach) {
+    g.approach = true;
+    g.clear_bias = true;
+  } else {
+    g.position_only = true;
+    if (t.direction == Preposition::kLeft || t.direction == Preposition::kRight) g.bias = t.direction;
+  }
+  g.speed_cap = t.speed;
+  return g;
+}
+
 }  // namespace steering
 }  // namespace harmonic_nav
