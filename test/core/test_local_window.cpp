@@ -809,7 +809,7 @@ TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
   for (int trial = 0; trial < 300; ++trial) {
     const double x0 = U(rng), y0 = U(rng), x1 = U(rng), y1 = U(rng);
     std::vector<Cell> got;
-    LocalWindow::forEachCellOnRayForTest(x0, y0, x1, y1, 20, 20, [&](const Cell& c) {
+    navigation::forEachCellOnRay(x0, y0, x1, y1, 20, 20, [&](const Cell& c) {
       got.push_back(c);
       return true;
     });

@@ -43,6 +43,9 @@
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/navigation/hit_layer.hpp"
+#include "harmonic_nav/core/navigation/steering_controller.hpp"
+#include "harmonic_nav/core/navigation/window_field.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
@@ -178,10 +181,17 @@ struct NavStep {
   std::string summary;         ///< what happened, or why not
 };
 
+// The coordinator: the parts it holds, each with one job, are
+//   HitLayer (hit_layer.hpp): the laser hits in the global grid, ray clearing and expiry;
+//   WindowField (window_field.hpp): the window, its sub-goal and the harmonic solver's field;
+//   SteeringController (steering_controller.hpp): steering, twist limits and goal checks;
+// and it keeps the global path itself (Dijkstra on the global map with the hits, replanned when
+// hits block it, or a path from setGlobalPath) and the wait for expiring hits.
 class LocalWindow {
  public:
   LocalWindow(const CSpace& cspace, const LocalWindowOptions& options = {}) : options_(options) {
     options_.validate();
+    applyOptions();
     setMap(cspace);
   }
 
@@ -194,23 +204,19 @@ class LocalWindow {
     const bool refilter = o.approach != options_.approach || o.turning_radius != options_.turning_radius ||
                           o.cone_margin != options_.cone_margin || o.lookahead != options_.lookahead;
     options_ = o;
-    if (rebuild) solver_.reset(), window_valid_ = false, ++map_version_;
-    if (refilter) resetFilter();
+    applyOptions();
+    if (rebuild) field_.rebuild();
+    if (refilter) ctl_.resetFilter();
   }
 
   /// A new global C-space (map change): laser hits are dropped, the goal is kept and replanned
   /// at the next step().
   void setMap(const CSpace& cspace) {
     if (cspace.cls.empty()) throw std::invalid_argument("LocalWindow: empty C-space map");
-    cls_ = cspace.cls;
-    clearance_ = cspace.clearance;
-    grow_ = cspace.grow_radius;
-    hit_blocked_ = Grid<std::uint8_t>(cls_.info(), 0);
-    hit_time_ = Grid<double>(cls_.info(), 0.0);
-    search_ = std::make_unique<planning::GridSearch>(mask());
+    hits_.setMap(cspace);
+    search_ = std::make_unique<planning::GridSearch>(hits_.mask());
     static_search_.reset();
-    window_valid_ = false;
-    solver_.reset();
+    field_.drop();
     path_dirty_ = true;
   }
 
@@ -219,10 +225,8 @@ class LocalWindow {
   NavStep setGoal(const Pose2D& goal, const Pose2D& robot, double t) {
     goal_ = goal;
     has_goal_ = true;
-    xy_latched_ = false;
     waiting_for_hits_ = false;
-    last_cmd_ = sim::Twist2D{};
-    resetFilter();
+    ctl_.reset();
     NavStep s;
     if (!replan(robot, s)) {
       if (options_.hit_lifetime > 0.0 && hitCells() > 0 && staticallyReachable(robot)) {
@@ -231,8 +235,7 @@ class LocalWindow {
         waiting_for_hits_ = true;
         next_replan_ = t + 0.25;
         wait_reason_ = s.summary;
-        best_remaining_ = std::numeric_limits<double>::infinity();
-        best_time_ = t;
+        ctl_.restartProgress(std::numeric_limits<double>::infinity(), t);
         s.status = NavStatus::kWaiting;
         s.summary = "blocked by laser hits, waiting for them to clear: " + wait_reason_;
         s.blocked_by_hits = true;
@@ -241,16 +244,15 @@ class LocalWindow {
       has_goal_ = false;
       return s;
     }
-    best_remaining_ = remainingAlongPath(robot);
-    best_time_ = t;
+    s.remaining = remainingAlongPath(robot);
+    ctl_.restartProgress(s.remaining, t);
     s.status = NavStatus::kRunning;
-    s.remaining = best_remaining_;
     s.summary = "global path of " + std::to_string(path_.size()) + " cells";
     return s;
   }
   void cancel() {
     has_goal_ = false;
-    last_cmd_ = sim::Twist2D{};
+    ctl_.stop();
   }
 
   /// A global path from elsewhere (e.g. the global_planner node's ~plan; map-frame points,
@@ -269,7 +271,7 @@ class LocalWindow {
     };
     if (!has_goal_) return fail("no goal");
     if (points.empty()) return fail("empty path");
-    const GridInfo& gi = cls_.info();
+    const GridInfo& gi = hits_.info();
     std::vector<Cell> cells;
     for (const Pose2D& p : points) {
       Cell c;
@@ -286,13 +288,13 @@ class LocalWindow {
       return fail("ends " + std::to_string(std::hypot(last.x - goal_.x, last.y - goal_.y)) + " m from the goal");
     for (const Cell& c : cells) {
       const Pose2D w = gi.cellCentre(c);
-      if (globalBlocked(c) && std::hypot(w.x - robot.x, w.y - robot.y) > grow_ + gi.resolution)
+      if (globalBlocked(c) && std::hypot(w.x - robot.x, w.y - robot.y) > hits_.growRadius() + gi.resolution)
         return fail("crosses a blocked cell at (" + std::to_string(w.x) + ", " + std::to_string(w.y) + ")");
     }
     setPath(cells);
     external_path_ = true;
     waiting_for_hits_ = false;
-    best_remaining_ = std::min(best_remaining_, remainingAlongPath(robot));
+    ctl_.notePath(remainingAlongPath(robot));
     return true;
   }
   /// Whether the path followed came from setGlobalPath (false: the window's own Dijkstra).
@@ -304,39 +306,16 @@ class LocalWindow {
   /// or next to a known obstacle (clearance <= one cell) are ignored. Returns the number of
   /// cells newly blocked. `t` [s]: when they were seen (for hit_lifetime).
   std::size_t addHits(const std::vector<Pose2D>& points, double t = 0.0) {
-    if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
-    const GridInfo& gi = cls_.info();
-    const double res = gi.resolution;
-    const double hr = options_.hit_radius > 0.0 ? options_.hit_radius : grow_;
-    const int rc = static_cast<int>(std::ceil(hr / res));
-    std::vector<harmonic::CellChange> changes;
-    std::size_t added = 0;
-    bool window_changed = false;
-    for (const Pose2D& p : points) {
-      Cell h;
-      if (!gi.worldToCell(p.x, p.y, h)) continue;
-      if (!(clearance_[h] > res * 1.01)) continue;  // a known obstacle
-      for (int dy = -rc; dy <= rc; ++dy)
-        for (int dx = -rc; dx <= rc; ++dx) {
-          if (std::hypot(dx, dy) * res > hr) continue;
-          const Cell c{h.x + dx, h.y + dy};
-          if (!gi.inBounds(c)) continue;
-          hit_time_[c] = t;
-          if (hit_blocked_[c]) continue;
-          hit_blocked_[c] = 1;
-          ++added;
-          if (cls_[c] != cspace::kFree) continue;
-          path_dirty_ = path_dirty_ || onPath(c);
-          if (window_valid_ && markWindow(c, changes)) window_changed = true;
-        }
+    expireHits(t);
+    const HitLayer::Added a = hits_.add(points, t);
+    std::vector<Pose2D> centres;
+    for (const Cell& c : a.cells) {
+      path_dirty_ = path_dirty_ || onPath(c);
+      centres.push_back(hits_.info().cellCentre(c));
     }
-    if (window_changed) ++map_version_;
-    if (added) search_->updateMask(mask());
-    if (solver_ && !changes.empty()) {
-      solver_->updateMap(changes);
-      solved_ = false;
-    }
-    return added;
+    field_.blockAt(centres);
+    if (a.count) search_->updateMask(hits_.mask());
+    return a.count;
   }
   /// What addScan did.
   struct ScanUpdate {
@@ -356,72 +335,25 @@ class LocalWindow {
                      double t = 0.0) {
     ScanUpdate u;
     u.added = addHits(hits, t);
-    if (!options_.scan_clearing) return u;
-    const GridInfo& gi = cls_.info();
-    const double res = gi.resolution;
-    const double hr = options_.hit_radius > 0.0 ? options_.hit_radius : grow_;
-    const int rc = static_cast<int>(std::ceil(hr / res));
-    // Stamp the cells within hr of this scan's returns: they are kept.
-    if (scan_stamp_.size() != cls_.size()) scan_stamp_ = Grid<std::uint32_t>(gi, 0);
-    if (++scan_id_ == 0) scan_stamp_.fill(0), scan_id_ = 1;
-    for (const Pose2D& p : hits) {
-      Cell h;
-      if (!gi.worldToCell(p.x, p.y, h)) continue;
-      for (int dy = -rc; dy <= rc; ++dy)
-        for (int dx = -rc; dx <= rc; ++dx) {
-          const Cell c{h.x + dx, h.y + dy};
-          if (gi.inBounds(c) && std::hypot(dx, dy) * res <= hr) scan_stamp_[c] = scan_id_;
-        }
-    }
-    std::vector<Cell> freed;
-    auto trace = [&](const Pose2D& end) {
-      double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
-      gi.worldToGrid(origin.x, origin.y, x0, y0);
-      gi.worldToGrid(end.x, end.y, x1, y1);
-      forEachCellOnRay(x0, y0, x1, y1, gi.width, gi.height, [&](const Cell& c) {
-        if (cls_[c] == cspace::kObstacle && clearance_[c] <= 0.0f) return false;  // a wall: the beam stops
-        if (hit_blocked_[c] && scan_stamp_[c] != scan_id_) {
-          hit_blocked_[c] = 0;
-          freed.push_back(c);
-        }
-        return true;
-      });
-    };
-    for (const Pose2D& p : hits) trace(p);
-    for (const Pose2D& p : misses) trace(p);
+    const std::vector<Cell> freed = hits_.clearAlongBeams(origin, hits, misses);
     u.cleared = freed.size();
     if (!freed.empty()) freeHitCells(freed);
     return u;
   }
   /// Forgets all laser hits (the global plan is redone at the next step()).
   void clearHits() {
-    hit_blocked_.fill(0);
-    search_->updateMask(mask());
-    window_valid_ = false;
+    hits_.clear();
+    search_->updateMask(hits_.mask());
+    field_.invalidate();
     path_dirty_ = true;
   }
-  std::size_t hitCells() const {
-    return static_cast<std::size_t>(std::count(hit_blocked_.begin(), hit_blocked_.end(), 1));
-  }
+  std::size_t hitCells() const { return hits_.count(); }
 
   /// Runs the solver within the budget (anytime; nothing to do when there is no window yet or
   /// the field has converged since the last change).
-  harmonic::SolveResult solve(const harmonic::Budget& budget = {}) {
-    if (!solver_) {
-      harmonic::SolveResult r;
-      r.status = harmonic::SolveStatus::kInvalidGoal;
-      return r;
-    }
-    if (solved_) return last_solve_;
-    last_solve_ = solver_->solve(budget);
-    if (last_solve_.converged()) solved_ = true;
-    field_ = solver_->logField();
-    phi_.reset();
-    field_version_ = map_version_;
-    return last_solve_;
-  }
-  bool converged() const { return solved_; }
-  const harmonic::SolveResult& lastSolve() const { return last_solve_; }
+  harmonic::SolveResult solve(const harmonic::Budget& budget = {}) { return field_.solve(budget); }
+  bool converged() const { return field_.converged(); }
+  const harmonic::SolveResult& lastSolve() const { return field_.lastSolve(); }
 
   /// One control step at the robot's pose (time t [s], dt [s] since the last command, for the
   /// acceleration limits): replans when hits block the path, recentres the window when the
@@ -432,27 +364,20 @@ class LocalWindow {
       s.summary = "no goal";
       return s;
     }
-    const double dgoal = std::hypot(goal_.x - robot.x, goal_.y - robot.y);
-    if (dgoal <= options_.xy_goal_tolerance) xy_latched_ = true;
-    if (xy_latched_ && dgoal > 2.0 * options_.xy_goal_tolerance) xy_latched_ = false;
-    if (xy_latched_) {
-      const double e = sim::wrapAngle(goal_.yaw - robot.yaw);
-      if (options_.ignore_goal_yaw || std::abs(e) <= options_.yaw_goal_tolerance) {
+    const SteeringController::Arrival a = ctl_.arrive(goal_, robot, dt);
+    if (a.at_goal) {
+      if (a.reached) {
         s.status = NavStatus::kReached;
-        s.summary = "goal reached: " + std::to_string(dgoal) + " m, heading error " + std::to_string(e) + " rad";
-        last_cmd_ = sim::Twist2D{};
+        s.summary = "goal reached: " + std::to_string(a.distance) + " m, heading error " +
+                    std::to_string(a.yaw_error) + " rad";
         return s;
       }
-      sim::Twist2D c;
-      double w = options_.heading_gain * e;
-      if (std::abs(w) < options_.min_vel_theta) w = std::copysign(options_.min_vel_theta, e);
-      c.wz = w;
-      s.cmd = limit(c, dt);
+      s.cmd = a.cmd;
       s.status = NavStatus::kRunning;
       s.summary = "turning to the goal heading";
       return s;
     }
-    if (options_.hit_lifetime > 0.0 && t - last_expiry_ >= 0.25) expireHits(t);
+    expireHits(t);
     if (shorter_possible_ && t >= next_shorter_replan_) {
       shorter_possible_ = false;
       next_shorter_replan_ = t + 0.25;
@@ -463,16 +388,16 @@ class LocalWindow {
       // passage): stop and wait for them to clear (replanning every 0.25 s), up to
       // progress_timeout.
       auto wait = [&](const std::string& why) {
-        const bool timed_out = options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout;
+        const bool timed_out = ctl_.timedOut(t);
         s.status = timed_out ? NavStatus::kNoProgress : NavStatus::kWaiting;
         s.summary = (timed_out ? "no progress: blocked for " + std::to_string(options_.progress_timeout) +
                                      " s by laser hits: "
                                : std::string("blocked by laser hits, waiting for them to clear: ")) + why;
         if (timed_out) {
           has_goal_ = false;
-          last_cmd_ = sim::Twist2D{};
+          ctl_.stop();
         } else {
-          s.cmd = limit(sim::Twist2D{}, dt);
+          s.cmd = ctl_.limit(sim::Twist2D{}, dt);
           s.blocked_by_hits = true;
         }
         return s;
@@ -486,238 +411,150 @@ class LocalWindow {
           return wait(wait_reason_);
         }
         has_goal_ = false;
-        last_cmd_ = sim::Twist2D{};
+        ctl_.stop();
         return s;
       }
       waiting_for_hits_ = false;
       s.replanned = true;
-      best_remaining_ = remainingAlongPath(robot);
-      best_time_ = t;
+      ctl_.restartProgress(remainingAlongPath(robot), t);
     }
-    if (!window_valid_ || nearEdge(robot)) {
-      recentre(robot);
+    if (!field_.valid() || field_.nearEdge(robot)) {
+      field_.recentre(robot, hits_.info(), BlockedAt{hits_});
       s.recentred = true;
     }
     s.remaining = remainingAlongPath(robot);
-    if (s.remaining < best_remaining_ - options_.progress_distance) {
-      best_remaining_ = s.remaining;
-      best_time_ = t;
-    } else if (options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout) {
+    if (!ctl_.progress(s.remaining, t)) {
       s.status = NavStatus::kNoProgress;
       s.summary = "no progress: the remaining path (" + std::to_string(s.remaining) + " m) did not shrink by " +
                   std::to_string(options_.progress_distance) + " m in " + std::to_string(options_.progress_timeout) + " s";
       has_goal_ = false;
-      last_cmd_ = sim::Twist2D{};
+      ctl_.stop();
       return s;
     }
-    updateSubGoal();
-    if (!solver_ || field_.empty()) {
+    field_.setSubGoal(goal_, path_, path_index_, hits_.info());
+    if (!field_.hasSolver() || field_.logField().empty()) {
       s.status = NavStatus::kWaiting;
       s.summary = "no field yet";
-      s.cmd = limit(sim::Twist2D{}, dt);
+      s.cmd = ctl_.limit(sim::Twist2D{}, dt);
       return s;
     }
-    if (!steeringHeading(robot, s)) {
+    const SteeringController::Steer st = ctl_.steer(goal_, robot, field_, hits_, dt);
+    s.cmd = st.cmd;
+    if (!st.reaches) {
       s.status = NavStatus::kWaiting;
       s.summary = "the field does not reach the robot yet";
-      s.cmd = limit(sim::Twist2D{}, dt);
       return s;
     }
-    const double e = sim::wrapAngle(s.heading - robot.yaw);
-    sim::Twist2D c;
-    c.wz = options_.heading_gain * e;
-    if (std::abs(e) < options_.turn_in_place_angle)
-      c.vx = options_.limits.max_vel_x * std::cos(e) * std::min(1.0, dgoal / options_.slowdown_distance);
-    s.cmd = limit(c, dt);
+    s.heading = st.heading;
+    s.approach_phase = st.approach_phase;
     s.status = NavStatus::kRunning;
     s.summary = "steering";
     return s;
   }
 
   // --- state for display and tests
-  const Grid<std::uint8_t>& windowMap() const { return window_cls_; }  ///< cspace classes
-  const GridInfo& windowInfo() const { return window_cls_.info(); }
-  bool windowValid() const { return window_valid_; }
-  const Grid<double>& logField() const { return field_; }  ///< empty until the first solve
+  const Grid<std::uint8_t>& windowMap() const { return field_.map(); }  ///< cspace classes
+  const GridInfo& windowInfo() const { return field_.info(); }
+  bool windowValid() const { return field_.valid(); }
+  const Grid<double>& logField() const { return field_.logField(); }  ///< empty until the first solve
   /// Incremented whenever the window's cells change (laser hits in it, expiring hits,
   /// recentring, a rebuild); fieldMapVersion() is the version the field was last solved on
   /// (so a change is in the field once fieldMapVersion() >= the version after it).
-  std::uint64_t windowMapVersion() const { return map_version_; }
-  std::uint64_t fieldMapVersion() const { return field_version_; }
+  std::uint64_t windowMapVersion() const { return field_.mapVersion(); }
+  std::uint64_t fieldMapVersion() const { return field_.fieldVersion(); }
   /// phi = -log u of the window as a Field (+inf where u = 0); null before the first field.
-  const fields::GridField* potentialField() {
-    if (field_.empty()) return nullptr;
-    if (!phi_) {
-      Grid<double> phi = field_;
-      for (double& v : phi) v = v > harmonic::kNegInf ? -v : std::numeric_limits<double>::infinity();
-      phi_ = std::make_unique<fields::GridField>(std::move(phi));
-    }
-    return phi_.get();
-  }
+  const fields::GridField* potentialField() { return field_.potentialField(); }
   /// The unit descent direction of phi at a window point (zero where phi is flat or not
   /// reached), as the control law would take it without bias: -grad for steepest, -B grad for
   /// modified Newton.
-  steering::Vec2 descentDirection(const steering::Vec2& q) {
-    const fields::GridField* f = potentialField();
-    if (!f) return steering::Vec2::Zero();
-    Cell k;
-    if (!window_cls_.info().worldToCell(q.x(), q.y(), k) || !(field_[k] > harmonic::kNegInf))
-      return steering::Vec2::Zero();
-    return steering::lawDirection(options_.steering_law, f->sample(q), options_.newton);
-  }
+  steering::Vec2 descentDirection(const steering::Vec2& q) { return field_.descentDirection(q); }
   /// Whether the goal counts as in open space for the approach strategy seen from q (see the
   /// file comment). Once the strategy has started (a bias phase), the clearance test is dropped
   /// (hysteresis: line of sight and range only), so that skirting the margin does not toggle it.
-  bool openSpace(const steering::Vec2& q) const {
-    if (!has_goal_) return false;
-    const steering::Vec2 g(goal_.x, goal_.y);
-    const double d = (g - q).norm();
-    if (d > options_.sensor_range) return false;
-    const GridInfo& gi = cls_.info();
-    Cell c;
-    const double need = filter_ && filter_->phase() != steering::ApproachPhase::kNoBias ? 0.0 : options_.approach_clearance;
-    if (!gi.worldToCell(q.x(), q.y(), c) || !(clearance_[c] - grow_ >= need)) return false;
-    const int n = std::max(1, static_cast<int>(std::ceil(d / (0.5 * gi.resolution))));
-    for (int i = 0; i <= n; ++i) {
-      const steering::Vec2 p = q + (g - q) * (static_cast<double>(i) / n);
-      Cell k;
-      if (!gi.worldToCell(p.x(), p.y(), k) || globalBlocked(k)) return false;
-    }
-    return true;
-  }
-  /// The ray traversal addScan uses (for tests): f(cell) for the grid cells the segment
-  /// (x0, y0)-(x1, y1) [grid coordinates] passes through, clipped, the end cell excluded.
-  template <class F>
-  static void forEachCellOnRayForTest(double x0, double y0, double x1, double y1, int width, int height, F&& f) {
-    forEachCellOnRay(x0, y0, x1, y1, width, height, std::forward<F>(f));
-  }
-  Cell subGoal() const { return subgoal_; }                ///< window cell held at u = 1
-  bool subGoalIsGoal() const { return subgoal_is_goal_; }
+  bool openSpace(const steering::Vec2& q) const { return has_goal_ && ctl_.openSpace(goal_, q, hits_); }
+  Cell subGoal() const { return field_.subGoal(); }  ///< window cell held at u = 1
+  bool subGoalIsGoal() const { return field_.subGoalIsGoal(); }
   const std::vector<Cell>& globalPath() const { return path_; }  ///< global cells, robot to goal
-  const GridInfo& globalInfo() const { return cls_.info(); }
+  const GridInfo& globalInfo() const { return hits_.info(); }
   /// The global map with the laser hits: 0 free, else blocked.
-  bool globalBlocked(const Cell& c) const { return cls_[c] != cspace::kFree || hit_blocked_[c]; }
+  bool globalBlocked(const Cell& c) const { return hits_.blocked(c); }
   /// The field's path from the robot to the sub-goal (map frame points).
-  std::vector<Pose2D> localPlan(const Pose2D& robot) const {
-    std::vector<Pose2D> out;
-    if (field_.empty()) return out;
-    double gx = 0.0, gy = 0.0;
-    window_cls_.info().worldToGrid(robot.x, robot.y, gx, gy);
-    const harmonic::DescentResult d = harmonic::followGradient(field_, subgoal_, {gx, gy}, options_.descent);
-    for (const auto& p : d.points) {
-      Pose2D q;
-      window_cls_.info().gridToWorld(p.x, p.y, q.x, q.y);
-      out.push_back(q);
-    }
-    return out;
-  }
+  std::vector<Pose2D> localPlan(const Pose2D& robot) const { return field_.localPlan(robot); }
 
  private:
-  Grid<std::uint8_t> mask() const {
-    Grid<std::uint8_t> m(cls_.info(), 0);
-    for (std::size_t i = 0; i < m.size(); ++i) m[i] = cls_[i] == cspace::kFree && !hit_blocked_[i];
-    return m;
+  // The parts' options from options_.
+  void applyOptions() {
+    const LocalWindowOptions& o = options_;
+    HitLayerOptions h;
+    h.hit_lifetime = o.hit_lifetime;
+    h.hit_radius = o.hit_radius;
+    h.scan_clearing = o.scan_clearing;
+    hits_.setOptions(h);
+    WindowFieldOptions f;
+    f.size = o.size;
+    f.resolution = o.resolution;
+    f.recentre_margin = o.recentre_margin;
+    f.solver = o.solver;
+    f.descent = o.descent;
+    f.steering_law = o.steering_law;
+    f.newton = o.newton;
+    field_.setOptions(f);
+    SteeringControllerOptions c;
+    c.xy_goal_tolerance = o.xy_goal_tolerance;
+    c.yaw_goal_tolerance = o.yaw_goal_tolerance;
+    c.ignore_goal_yaw = o.ignore_goal_yaw;
+    c.progress_distance = o.progress_distance;
+    c.progress_timeout = o.progress_timeout;
+    c.lookahead = o.lookahead;
+    c.heading_gain = o.heading_gain;
+    c.turn_in_place_angle = o.turn_in_place_angle;
+    c.slowdown_distance = o.slowdown_distance;
+    c.min_vel_theta = o.min_vel_theta;
+    c.limits = o.limits;
+    c.steering_law = o.steering_law;
+    c.newton = o.newton;
+    c.descent = o.descent;
+    c.approach = o.approach;
+    c.approach_options = o.approachOptions();
+    c.sensor_range = o.sensor_range;
+    c.approach_clearance = o.approach_clearance;
+    c.approach_retries = o.approach_retries;
+    c.bias = o.bias;
+    ctl_.setOptions(c);
   }
-  // Frees the hit cells not seen for hit_lifetime; the window's cells there are freed with a
-  // warm start (the global plan is redone: a shorter way may have opened).
+  // The global map with the hits at a map point (outside: blocked), for the window's cells.
+  struct BlockedAt {
+    const HitLayer& hits;
+    bool operator()(double x, double y) const { return hits.blockedAt(x, y); }
+  };
+  // The hit cells not seen for hit_lifetime are freed (every 0.25 s).
   void expireHits(double t) {
-    last_expiry_ = t;
-    std::vector<Cell> freed;
-    for (std::size_t i = 0; i < hit_blocked_.size(); ++i)
-      if (hit_blocked_[i] && t - hit_time_[i] > options_.hit_lifetime) {
-        hit_blocked_[i] = 0;
-        freed.push_back(cls_.info().cellOf(i));
-      }
-    if (freed.empty()) return;
-    freeHitCells(freed);
+    const std::vector<Cell> freed = hits_.expireDue(t);
+    if (!freed.empty()) freeHitCells(freed);
   }
-  // Calls f(cell) for the cells of the global grid a segment passes through, from (x0, y0) to
-  // (x1, y1) in grid coordinates (Amanatides-Woo traversal), clipped to the grid, the start
-  // cell included and the end cell not (the beam's return is there); stops when f is false.
-  template <class F>
-  static void forEachCellOnRay(double x0, double y0, double x1, double y1, int width, int height, F&& f) {
-    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
-    const double dx = x1 - x0, dy = y1 - y0;
-    // Clip the parameter range [0, 1] to the grid (Liang-Barsky).
-    double t0 = 0.0, t1 = 1.0;
-    auto clip = [&](double p, double q) {
-      if (p == 0.0) return q >= 0.0;
-      const double r = q / p;
-      if (p < 0.0) {
-        if (r > t1) return false;
-        if (r > t0) t0 = r;
-      } else {
-        if (r < t0) return false;
-        if (r < t1) t1 = r;
-      }
-      return true;
-    };
-    if (!clip(-dx, x0) || !clip(dx, width - x0) || !clip(-dy, y0) || !clip(dy, height - y0)) return;
-    const double sx = x0 + t0 * dx, sy = y0 + t0 * dy;
-    auto cellAt = [&](double v, int n) { return std::min(n - 1, std::max(0, static_cast<int>(std::floor(v)))); };
-    int cx = cellAt(sx, width), cy = cellAt(sy, height);
-    const int ex = static_cast<int>(std::floor(x1)), ey = static_cast<int>(std::floor(y1));
-    const int stepx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), stepy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
-    const double inf = std::numeric_limits<double>::infinity();
-    const double tdx = stepx ? std::abs(1.0 / dx) : inf, tdy = stepy ? std::abs(1.0 / dy) : inf;
-    double tmx = stepx > 0 ? t0 + (cx + 1 - sx) * tdx : (stepx < 0 ? t0 + (sx - cx) * tdx : inf);
-    double tmy = stepy > 0 ? t0 + (cy + 1 - sy) * tdy : (stepy < 0 ? t0 + (sy - cy) * tdy : inf);
-    const long max_cells = static_cast<long>(width) + height + 2;
-    for (long n = 0; n <= max_cells; ++n) {
-      if (cx == ex && cy == ey) return;  // the end cell: not passed through
-      if (cx < 0 || cy < 0 || cx >= width || cy >= height) return;
-      if (!f(Cell{cx, cy})) return;
-      if (tmx < tmy) {
-        if (tmx > t1) return;
-        tmx += tdx;
-        cx += stepx;
-      } else {
-        if (tmy > t1) return;
-        tmy += tdy;
-        cy += stepy;
-      }
-    }
-  }
-  // Hit cells just freed (hit_blocked_ already 0): the window's cells there are freed with a
-  // warm start. A wait for hits replans at the next step() (ending its 0.25 s pause); the
-  // window's own path is redone (a shorter way may have opened) at most every 0.25 s; a path
-  // from setGlobalPath stays (freeing cells cannot block it).
+  // Hit cells just freed: the window's cells there are freed with a warm start. A wait for
+  // hits replans at the next step() (ending its 0.25 s pause); the window's own path is redone
+  // (a shorter way may have opened) at most every 0.25 s; a path from setGlobalPath stays
+  // (freeing cells cannot block it).
   void freeHitCells(const std::vector<Cell>& freed) {
-    search_->updateMask(mask());
+    search_->updateMask(hits_.mask());
     if (waiting_for_hits_) {
       path_dirty_ = true;
       next_replan_ = -std::numeric_limits<double>::infinity();
     } else if (!external_path_) {
       shorter_possible_ = true;
     }
-    if (!window_valid_) return;
-    std::vector<harmonic::CellChange> changes;
-    const GridInfo& wi = window_cls_.info();
-    for (const Cell& c : freed) {
-      const Pose2D w = cls_.info().cellCentre(c);
-      Cell k, g;
-      if (!wi.worldToCell(w.x, w.y, k) || window_cls_[k] == cspace::kFree) continue;
-      const Pose2D kc = wi.cellCentre(k);
-      if (!cls_.info().worldToCell(kc.x, kc.y, g) || globalBlocked(g)) continue;
-      window_cls_[k] = cspace::kFree;
-      changes.push_back({k, false});
-    }
-    if (!changes.empty()) ++map_version_;
-    if (solver_ && !changes.empty()) {
-      solver_->updateMap(changes);
-      solved_ = false;
-    }
+    if (!field_.valid()) return;
+    std::vector<Pose2D> centres;
+    for (const Cell& c : freed) centres.push_back(hits_.info().cellCentre(c));
+    field_.freeAt(centres, BlockedAt{hits_});
   }
   // Whether the goal is connected to the robot on the map without the laser hits.
   bool staticallyReachable(const Pose2D& robot) {
     Cell r, g;
-    const GridInfo& gi = cls_.info();
+    const GridInfo& gi = hits_.info();
     if (!gi.worldToCell(robot.x, robot.y, r) || !gi.worldToCell(goal_.x, goal_.y, g)) return false;
-    if (!static_search_) {
-      Grid<std::uint8_t> m(gi, 0);
-      for (std::size_t i = 0; i < m.size(); ++i) m[i] = cls_[i] == cspace::kFree;
-      static_search_ = std::make_unique<planning::GridSearch>(m);
-    }
+    if (!static_search_) static_search_ = std::make_unique<planning::GridSearch>(hits_.staticMask());
     planning::GridSearchOptions o;
     o.clear_start = true;
     return static_search_->dijkstra(r, g, o).found();
@@ -727,16 +564,10 @@ class LocalWindow {
       if (p == c) return true;
     return false;
   }
-  sim::Twist2D limit(const sim::Twist2D& c, double dt) {
-    sim::KinematicsOptions k = options_.limits;
-    k.model = sim::DriveModel::kDifferential;
-    k.min_vel_x = 0.0;
-    last_cmd_ = sim::limitTwist(c, last_cmd_, k, dt);
-    return last_cmd_;
-  }
 
   bool replan(const Pose2D& robot, NavStep& s) {
-    const GridInfo& gi = cls_.info();
+    const GridInfo& gi = hits_.info();
+    const double grow = hits_.growRadius();
     Cell g, r;
     s.status = NavStatus::kUnreachable;
     if (!gi.worldToCell(goal_.x, goal_.y, g)) {
@@ -747,8 +578,8 @@ class LocalWindow {
       s.summary = "unreachable: the robot is outside the map";
       return false;
     }
-    if (cls_[g] != cspace::kFree) {
-      s.summary = "unreachable: the goal is in an obstacle or its margin (C-space radius " + std::to_string(grow_) + " m)";
+    if (hits_.staticClasses()[g] != cspace::kFree) {
+      s.summary = "unreachable: the goal is in an obstacle or its margin (C-space radius " + std::to_string(grow) + " m)";
       return false;
     }
     planning::GridSearchOptions o;
@@ -758,19 +589,19 @@ class LocalWindow {
       // The robot may stand inside the grown margin of hits (an obstacle that stopped beside
       // it): plan once more without the hit cells within one margin of the robot, so that the
       // global path leads away; the window's field still keeps the robot off them.
-      Grid<std::uint8_t> m = mask();
+      Grid<std::uint8_t> m = hits_.mask();
       const double res = gi.resolution;
-      const int rc = static_cast<int>(std::ceil((grow_ + 2.0 * res) / res));
+      const int rc = static_cast<int>(std::ceil((grow + 2.0 * res) / res));
       for (int dy = -rc; dy <= rc; ++dy)
         for (int dx = -rc; dx <= rc; ++dx) {
           const Cell c{r.x + dx, r.y + dy};
-          if (gi.inBounds(c) && hit_blocked_[c] && cls_[c] == cspace::kFree &&
-              std::hypot(dx, dy) * res <= grow_ + 2.0 * res)
+          if (gi.inBounds(c) && hits_.isHit(c) && hits_.staticClasses()[c] == cspace::kFree &&
+              std::hypot(dx, dy) * res <= grow + 2.0 * res)
             m[c] = 1;
         }
       search_->updateMask(m);
       p = search_->dijkstra(r, g, o);
-      search_->updateMask(mask());
+      search_->updateMask(hits_.mask());
     }
     if (!p.found()) {
       s.summary = std::string("unreachable: the goal is not connected to the robot in the C-space map") +
@@ -786,14 +617,14 @@ class LocalWindow {
     path_ = cells;
     cum_.assign(path_.size(), 0.0);
     for (std::size_t i = path_.size() - 1; i-- > 0;)
-      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * cls_.info().resolution;
+      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * hits_.info().resolution;
     path_index_ = 0;
     path_dirty_ = false;
     shorter_possible_ = false;
   }
 
   double remainingAlongPath(const Pose2D& robot) {
-    const GridInfo& gi = cls_.info();
+    const GridInfo& gi = hits_.info();
     double best = std::numeric_limits<double>::infinity();
     std::size_t bi = path_index_;
     for (std::size_t i = path_index_; i < path_.size(); ++i) {
@@ -806,245 +637,10 @@ class LocalWindow {
     return best + cum_[bi];
   }
 
-  bool nearEdge(const Pose2D& robot) const {
-    const GridInfo& wi = window_cls_.info();
-    double gx = 0.0, gy = 0.0;
-    wi.worldToGrid(robot.x, robot.y, gx, gy);
-    const double m = options_.recentre_margin / wi.resolution;
-    return gx < m || gy < m || gx > wi.width - m || gy > wi.height - m;
-  }
-
-  // The window cell containing the centre of global cell c becomes blocked.
-  // Returns whether the window changed.
-  bool markWindow(const Cell& c, std::vector<harmonic::CellChange>& changes) {
-    const Pose2D w = cls_.info().cellCentre(c);
-    Cell k;
-    if (!window_cls_.info().worldToCell(w.x, w.y, k) || window_cls_[k] != cspace::kFree) return false;
-    window_cls_[k] = cspace::kObstacle;
-    if (k == subgoal_) {  // the sub-goal itself: rebuild with a new one
-      solver_.reset();
-      return true;
-    }
-    changes.push_back({k, true});
-    return true;
-  }
-
-  void recentre(const Pose2D& robot) {
-    const GridInfo& gi = cls_.info();
-    const double res = options_.resolution > 0.0 ? options_.resolution : gi.resolution;
-    const int n = std::max(3, static_cast<int>(std::lround(options_.size / res)));
-    double gx = 0.0, gy = 0.0;
-    gi.worldToGrid(robot.x, robot.y, gx, gy);
-    // Lower-left corner on a global cell corner, the robot near the centre.
-    const double half = 0.5 * n * res / gi.resolution;
-    const double ox = std::floor(gx - half + 0.5), oy = std::floor(gy - half + 0.5);
-    GridInfo wi;
-    wi.width = n;
-    wi.height = n;
-    wi.resolution = res;
-    gi.gridToWorld(ox, oy, wi.origin.x, wi.origin.y);
-    wi.origin.yaw = gi.origin.yaw;
-    window_cls_ = Grid<std::uint8_t>(wi, cspace::kObstacle);
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const Pose2D w = wi.cellCentre(Cell{x, y});
-        Cell c;
-        if (gi.worldToCell(w.x, w.y, c) && !globalBlocked(c)) window_cls_(x, y) = cspace::kFree;
-      }
-    window_valid_ = true;
-    solver_.reset();
-    field_ = Grid<double>();
-    phi_.reset();
-    ++map_version_;
-  }
-
-  // The goal's window cell when it lies inside, else where the global path leaves the window,
-  // on the border ring; (re)builds the solver when it changed.
-  void updateSubGoal() {
-    const GridInfo& wi = window_cls_.info();
-    const GridInfo& gi = cls_.info();
-    Cell target;
-    bool is_goal = wi.worldToCell(goal_.x, goal_.y, target);
-    if (!is_goal) {
-      std::size_t j = path_index_;
-      Cell last;
-      bool have = false;
-      for (; j < path_.size(); ++j) {
-        const Pose2D c = gi.cellCentre(path_[j]);
-        Cell k;
-        if (!wi.worldToCell(c.x, c.y, k)) break;
-        last = k;
-        have = true;
-      }
-      if (!have) {  // the robot's path cell is outside the window (should not happen): centre
-        target = Cell{wi.width / 2, wi.height / 2};
-      } else {
-        target = last;
-        if (j < path_.size() && j > 0) {
-          // A window coarser than the map: push the cell outward along the exit step until it
-          // is on the border ring (with equal resolutions it already is).
-          const int sx = (path_[j].x > path_[j - 1].x) - (path_[j].x < path_[j - 1].x);
-          const int sy = (path_[j].y > path_[j - 1].y) - (path_[j].y < path_[j - 1].y);
-          auto onRing = [&](const Cell& c) {
-            return c.x == 0 || c.y == 0 || c.x == wi.width - 1 || c.y == wi.height - 1;
-          };
-          while (!onRing(target) && window_cls_(target.x + sx, target.y + sy) == cspace::kFree) {
-            target.x += sx;
-            target.y += sy;
-          }
-        }
-      }
-    }
-    if (window_cls_[target] != cspace::kFree) target = nearestFree(target);
-    if (solver_ && target == subgoal_) return;
-    subgoal_ = target;
-    subgoal_is_goal_ = is_goal;
-    solver_ = std::make_unique<harmonic::HarmonicSolver>(window_cls_, subgoal_, options_.solver);
-    solved_ = false;
-    field_ = solver_->logField();
-    phi_.reset();
-  }
-
-  Cell nearestFree(const Cell& c) const {
-    const GridInfo& wi = window_cls_.info();
-    Cell best = c;
-    double bd = std::numeric_limits<double>::infinity();
-    for (int y = 0; y < wi.height; ++y)
-      for (int x = 0; x < wi.width; ++x)
-        if (window_cls_(x, y) == cspace::kFree) {
-          const double d = std::hypot(x - c.x, y - c.y);
-          if (d < bd) bd = d, best = Cell{x, y};
-        }
-    return best;
-  }
-
-  void resetFilter() {
-    filter_.reset();
-    have_last_robot_ = false;
-    approach_tries_ = 0;
-  }
-
-  // The heading to steer (map frame) into s.heading; s.approach_phase. False when the field does
-  // not reach the robot.
-  bool steeringHeading(const Pose2D& robot, NavStep& s) {
-    const double moved = have_last_robot_ ? std::hypot(robot.x - last_robot_.x, robot.y - last_robot_.y) : 0.0;
-    last_robot_ = robot;
-    have_last_robot_ = true;
-    double hx = 0.0, hy = 0.0;
-    const bool newton = options_.steering_law == steering::Law::kModifiedNewton;
-    if (!(newton ? newtonPoint(robot, hx, hy) : steeringPoint(robot, hx, hy))) return false;
-    s.heading = std::atan2(hy - robot.y, hx - robot.x);
-    if (!options_.approach && options_.bias == steering::Preposition::kNone) return true;
-    const fields::GridField* f = potentialField();
-    const steering::Vec2 q(robot.x, robot.y);
-    Cell k;
-    if (!f || !window_cls_.info().worldToCell(robot.x, robot.y, k) || !(field_[k] > harmonic::kNegInf))
-      return true;  // on a margin cell: back onto the field first
-    const steering::Vec2 g = f->sample(q).gradient;
-    if (options_.bias != steering::Preposition::kNone) {
-      steering::BiasOptions bo;
-      bo.cone_margin = options_.cone_margin;
-      const steering::Vec2 d = steering::biasedDirection(g, options_.bias, bo);
-      if (d.norm() > 0.0) s.heading = steering::headingOf(d);
-      return true;
-    }
-    if (approach_tries_ > options_.approach_retries) return true;  // given up: the law steers
-    if (filter_) s.approach_phase = filter_->phase();
-    if (!openSpace(q)) return true;  // no bias: the law steers (the filter keeps its phase)
-    if (filter_ && (filter_->phase() == steering::ApproachPhase::kTurning ||
-                    filter_->phase() == steering::ApproachPhase::kAligned)) {
-      // Missed: past the goal along the approach line (more than the xy tolerance) without
-      // reaching it. Start the strategy again, at most approach_retries times, then no bias.
-      const steering::Vec2 u = steering::unitAt(goal_.yaw);
-      if (u.dot(q - steering::Vec2(goal_.x, goal_.y)) > options_.xy_goal_tolerance) {
-        filter_.reset();
-        if (++approach_tries_ > options_.approach_retries) {
-          s.approach_phase = steering::ApproachPhase::kNoBias;
-          return true;
-        }
-      }
-    }
-    if (!filter_)
-      filter_ = std::make_unique<steering::ApproachFilter>(steering::Vec2(goal_.x, goal_.y), goal_.yaw,
-                                                           options_.approachOptions());
-    const steering::Vec2 d = filter_->direction(q, g, moved);
-    s.approach_phase = filter_->phase();
-    if (d.norm() > 0.0) s.heading = steering::headingOf(d);
-    return true;
-  }
-
-  // Modified Newton: the law rolled out from the robot over phi for `lookahead` (half-cell
-  // steps, on cells the field reaches); its end point. Off the field: as steeringPoint.
-  bool newtonPoint(const Pose2D& robot, double& hx, double& hy) {
-    const GridInfo& wi = window_cls_.info();
-    const fields::GridField* f = potentialField();
-    Cell k;
-    if (!f || !wi.worldToCell(robot.x, robot.y, k) || !(field_[k] > harmonic::kNegInf))
-      return steeringPoint(robot, hx, hy);
-    steering::RolloutOptions ro;
-    ro.law = steering::Law::kModifiedNewton;
-    ro.newton = options_.newton;
-    ro.step = 0.5 * wi.resolution;
-    ro.goal_tolerance = 0.5 * wi.resolution;
-    ro.max_steps = std::max(1, static_cast<int>(std::ceil(options_.lookahead / ro.step)));
-    const Pose2D sg = wi.cellCentre(subgoal_);
-    const Grid<double>& field = field_;
-    const steering::RolloutResult r = steering::rollout(
-        *f, steering::Vec2(robot.x, robot.y), steering::Vec2(sg.x, sg.y), ro, [&wi, &field](const steering::Vec2& p) {
-          Cell c;
-          return wi.worldToCell(p.x(), p.y(), c) && field[c] > harmonic::kNegInf;
-        });
-    if (r.path.size() < 2) return steeringPoint(robot, hx, hy);
-    hx = r.path.back().x();
-    hy = r.path.back().y();
-    return true;
-  }
-
-  // The point `lookahead` along the field's path from the robot (map frame). When the robot's
-  // cell is outside the field (a margin cell), the nearest cell the field reaches.
-  bool steeringPoint(const Pose2D& robot, double& hx, double& hy) const {
-    const GridInfo& wi = window_cls_.info();
-    double gx = 0.0, gy = 0.0;
-    wi.worldToGrid(robot.x, robot.y, gx, gy);
-    const int cx = static_cast<int>(std::floor(gx)), cy = static_cast<int>(std::floor(gy));
-    if (!(harmonic::detail::logAt(field_, cx, cy) > harmonic::kNegInf)) {
-      double bd = std::numeric_limits<double>::infinity();
-      for (int dy = -3; dy <= 3; ++dy)
-        for (int dx = -3; dx <= 3; ++dx)
-          if (harmonic::detail::logAt(field_, cx + dx, cy + dy) > harmonic::kNegInf && std::hypot(dx, dy) < bd) {
-            bd = std::hypot(dx, dy);
-            wi.gridToWorld(cx + dx + 0.5, cy + dy + 0.5, hx, hy);
-          }
-      return std::isfinite(bd);
-    }
-    harmonic::DescentOptions o = options_.descent;
-    const double cells = options_.lookahead / wi.resolution;
-    o.max_steps = std::max(1L, static_cast<long>(std::ceil(cells / o.step)) * 2);
-    const harmonic::DescentResult d = harmonic::followGradient(field_, subgoal_, {gx, gy}, o);
-    if (d.points.size() < 2) return false;
-    // Walk to the lookahead distance.
-    double acc = 0.0;
-    harmonic::Point2 p = d.points.back();
-    for (std::size_t i = 1; i < d.points.size(); ++i) {
-      acc += std::hypot(d.points[i].x - d.points[i - 1].x, d.points[i].y - d.points[i - 1].y);
-      if (acc >= cells) {
-        p = d.points[i];
-        break;
-      }
-    }
-    wi.gridToWorld(p.x, p.y, hx, hy);
-    return true;
-  }
-
   LocalWindowOptions options_;
-  Grid<std::uint8_t> cls_;
-  Grid<float> clearance_;
-  double grow_ = 0.0;
-  Grid<std::uint8_t> hit_blocked_;
-  Grid<double> hit_time_;
-  Grid<std::uint32_t> scan_stamp_;  // addScan: cells within the hit radius of scan scan_id_'s returns
-  std::uint32_t scan_id_ = 0;
-  double last_expiry_ = -std::numeric_limits<double>::infinity();
+  HitLayer hits_;             // the laser hits in the global map
+  WindowField field_;         // the window, its sub-goal and field
+  SteeringController ctl_;    // steering, limits, goal checks
   std::unique_ptr<planning::GridSearch> search_, static_search_;
   double next_replan_ = -std::numeric_limits<double>::infinity();
   bool shorter_possible_ = false;  // hit cells were freed: the own path may shorten
@@ -1052,26 +648,10 @@ class LocalWindow {
   bool waiting_for_hits_ = false;
   std::string wait_reason_;
   Pose2D goal_;
-  bool has_goal_ = false, xy_latched_ = false, path_dirty_ = true, external_path_ = false;
+  bool has_goal_ = false, path_dirty_ = true, external_path_ = false;
   std::vector<Cell> path_;
   std::vector<double> cum_;
   std::size_t path_index_ = 0;
-  double best_remaining_ = 0.0, best_time_ = 0.0;
-  Grid<std::uint8_t> window_cls_;
-  bool window_valid_ = false;
-  Cell subgoal_;
-  bool subgoal_is_goal_ = false;
-  std::unique_ptr<harmonic::HarmonicSolver> solver_;
-  bool solved_ = false;
-  harmonic::SolveResult last_solve_;
-  Grid<double> field_;
-  std::unique_ptr<fields::GridField> phi_;  // -log u of field_, built on demand
-  std::uint64_t map_version_ = 0, field_version_ = 0;
-  std::unique_ptr<steering::ApproachFilter> filter_;
-  int approach_tries_ = 0;
-  Pose2D last_robot_;
-  bool have_last_robot_ = false;
-  sim::Twist2D last_cmd_;
 };
 
 }  // namespace navigation
