@@ -3,7 +3,10 @@
 // the global C-space and keeps the laser hits; a warm-started field (hits entered after the
 // solve) equals a fresh solve of the same window; a simulated unicycle reaches the goal from
 // several starts without entering an obstacle (and on intel_lab between seeded start/goal pairs
-// 4..12 m apart); unreachable goals and lack of progress are reported with a reason.
+// 4..12 m apart); unreachable goals and lack of progress are reported with a reason; an external
+// global plan; scans' beams free hits in the window. Its parts' own tests: test_hit_layer (the
+// hits, ray clearing and the ray traversal), test_window_field, test_steering_controller (with
+// the steering laws, approach and bias driving the window).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,27 +21,18 @@
 #include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/navigation/local_window.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
+#include "local_window_test_maps.hpp"
 
 using namespace harmonic_nav;
 using navigation::LocalWindow;
 using navigation::LocalWindowOptions;
 using navigation::NavStatus;
 using navigation::NavStep;
+using harmonic_nav_test::arena;
+using harmonic_nav_test::cspaceOf;
+using harmonic_nav_test::fan;
 
 namespace {
-
-const OccupancyGrid& arena() {
-  static const OccupancyGrid g =
-      loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml").grid;
-  return g;
-}
-
-CSpace cspaceOf(double radius, double tolerance) {
-  CSpaceOptions o;
-  o.robot_radius = radius;
-  o.tolerance = tolerance;
-  return buildCSpace(arena(), o);
-}
 
 bool onRing(const Cell& c, const GridInfo& wi) {
   return c.x == 0 || c.y == 0 || c.x == wi.width - 1 || c.y == wi.height - 1;
@@ -53,29 +47,14 @@ harmonic::SolveResult solveFully(LocalWindow& w) {
 
 }  // namespace
 
-// --- raytrace clearing (addScan): a beam through a hit cell frees it at once.
+// --- raytrace clearing (addScan): a beam through a hit cell frees it at once (the layer's
+// own tests: test_hit_layer).
 
 namespace {
 
-// A fan of beams from `origin` over [a0, a1] (rad), `n` beams ending `range` [m] away: the
-// points where they end.
-std::vector<Pose2D> fan(const Pose2D& origin, double a0, double a1, int n, double range) {
-  std::vector<Pose2D> out;
-  for (int i = 0; i < n; ++i) {
-    const double a = a0 + (a1 - a0) * i / (n - 1);
-    out.push_back(Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
-  }
-  return out;
-}
-
 // The hit cells (blocked in the global map with hits, free in the static C-space).
 std::vector<Cell> hitCellsOf(const LocalWindow& w, const CSpace& cs) {
-  std::vector<Cell> out;
-  const GridInfo& gi = w.globalInfo();
-  for (int y = 0; y < gi.height; ++y)
-    for (int x = 0; x < gi.width; ++x)
-      if (cs.cls(x, y) == cspace::kFree && w.globalBlocked(Cell{x, y})) out.push_back(Cell{x, y});
-  return out;
+  return harmonic_nav_test::hitCellsOf([&w](const Cell& c) { return w.globalBlocked(c); }, cs);
 }
 
 }  // namespace
@@ -398,118 +377,6 @@ TEST(LocalWindow, UnicycleReachesSeededGoalsOnIntelLab) {
   EXPECT_EQ(runs, 6);
 }
 
-// --- steering laws, the approach strategy and the bias modes (issue 7) in the local window.
-namespace {
-
-struct Drive {
-  NavStep last;
-  std::vector<Pose2D> track;  // the true poses, a new one whenever the robot moved
-  bool collided = false;
-  double headingError() const {  // direction of travel over the last 0.3 m minus `yaw`
-    double acc = 0.0;
-    std::size_t i = track.size() - 1;
-    while (i > 0 && acc < 0.3) {
-      acc += std::hypot(track[i].x - track[i - 1].x, track[i].y - track[i - 1].y);
-      --i;
-    }
-    return std::atan2(track.back().y - track[i].y, track.back().x - track[i].x);
-  }
-};
-
-// The unicycle of the tests above (0.4 m/s, 1.5 rad/s, acceleration limits) driven by the window.
-Drive drive(const LocalWindowOptions& o, const Pose2D& start, const Pose2D& goal) {
-  const CSpace plan = cspaceOf(0.15, 0.05), truth = cspaceOf(0.15, 0.0);
-  LocalWindow w(plan, o);
-  Drive d;
-  Pose2D pose = start;
-  d.track.push_back(pose);
-  sim::Twist2D vel;
-  const double dt = 0.05;
-  d.last = w.setGoal(goal, pose, 0.0);
-  for (int k = 0; k < 2400; ++k) {
-    w.solve({0, 20.0});
-    d.last = w.step(pose, k * dt, dt);
-    if (d.last.status != NavStatus::kRunning && d.last.status != NavStatus::kWaiting) break;
-    vel = sim::limitTwist(d.last.cmd, vel, o.limits, dt);
-    pose = sim::integrate(pose, vel, dt);
-    if (std::hypot(pose.x - d.track.back().x, pose.y - d.track.back().y) > 1e-4) d.track.push_back(pose);
-    d.collided = d.collided || !truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)),
-                                                  static_cast<int>(std::floor(pose.y / 0.05))});
-  }
-  return d;
-}
-
-LocalWindowOptions unicycleOptions() {
-  LocalWindowOptions o;
-  o.limits.max_vel_x = 0.4;
-  o.limits.max_vel_theta = 1.5;
-  o.hit_radius = 0.16;
-  return o;
-}
-
-}  // namespace
-
-TEST(LocalWindowSteering, ApproachArrivesAlongTheGoalYawWherePlainDescentDoesNot) {
-  // lse_arena's south room (1 m of C-space across): a goal 2 m east of the robot with a required
-  // heading of +-45 deg. Plain descent arrives travelling about east (38-52 deg off); the seed's
-  // strategy swings out first and arrives within 10 deg.
-  const std::vector<std::pair<Pose2D, double>> cases = {  // start, goal x (goal y 0.75)
-      {{0.5, 0.75, 0.0}, 2.5}, {{0.5, 0.6, 0.0}, 2.5}, {{0.5, 0.5, 0.0}, 3.0}};
-  for (const auto& [start, goal_x] : cases)
-    for (const double yaw : {harmonic::kPi / 4, -harmonic::kPi / 4}) {
-      const Pose2D goal{goal_x, 0.75, yaw};
-      LocalWindowOptions o = unicycleOptions();
-      const Drive plain = drive(o, start, goal);
-      o.approach = true;
-      const Drive appr = drive(o, start, goal);
-      const std::string what = "from (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") to yaw " +
-                               std::to_string(yaw);
-      ASSERT_EQ(plain.last.status, NavStatus::kReached) << what << ": " << plain.last.summary;
-      ASSERT_EQ(appr.last.status, NavStatus::kReached) << what << ": " << appr.last.summary;
-      EXPECT_FALSE(plain.collided || appr.collided) << what;
-      const double e_plain = std::abs(sim::wrapAngle(plain.headingError() - yaw)) * 180 / harmonic::kPi;
-      const double e_appr = std::abs(sim::wrapAngle(appr.headingError() - yaw)) * 180 / harmonic::kPi;
-      std::printf("approach %s: heading error plain %.1f deg, approach %.1f deg, path %zu vs %zu poses\n",
-                  what.c_str(), e_plain, e_appr, plain.track.size(), appr.track.size());
-      EXPECT_LE(e_appr, 10.0) << what;
-      EXPECT_GE(e_plain, 30.0) << what;
-    }
-}
-
-TEST(LocalWindowSteering, ModifiedNewtonReachesTheGoalsWithoutCollision) {
-  LocalWindowOptions o = unicycleOptions();
-  o.steering_law = steering::Law::kModifiedNewton;
-  const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
-  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
-    const Drive d = drive(o, start, goal);
-    EXPECT_EQ(d.last.status, NavStatus::kReached) << "from (" << start.x << ", " << start.y << "): " << d.last.summary;
-    EXPECT_FALSE(d.collided);
-  }
-}
-
-TEST(LocalWindowSteering, PrepositionBiasBendsThePathInsideTheCone) {
-  // Across the south room, W -> E: a bias N keeps the robot north of the steepest path, S south.
-  const Pose2D start{0.5, 0.75, 0.0}, goal{3.0, 0.75, 0.0};
-  LocalWindowOptions o = unicycleOptions();
-  const Drive plain = drive(o, start, goal);
-  double y_plain = 0.0, y_n = 0.0, y_s = 0.0;
-  for (const Pose2D& p : plain.track) y_plain = std::max(y_plain, p.y);
-  o.bias = steering::Preposition::kN;
-  const Drive north = drive(o, start, goal);
-  for (const Pose2D& p : north.track) y_n = std::max(y_n, p.y);
-  o.bias = steering::Preposition::kS;
-  const Drive south = drive(o, start, goal);
-  y_s = 1e9;
-  for (const Pose2D& p : south.track) y_s = std::min(y_s, p.y);
-  double y_plain_min = 1e9;
-  for (const Pose2D& p : plain.track) y_plain_min = std::min(y_plain_min, p.y);
-  EXPECT_FALSE(plain.collided || north.collided || south.collided);
-  EXPECT_GT(y_n, y_plain + 0.1) << north.last.summary;
-  EXPECT_LT(y_s, y_plain_min - 0.1) << south.last.summary;
-  std::printf("bias: max y plain %.2f, N %.2f (%s); min y plain %.2f, S %.2f (%s)\n", y_plain, y_n,
-              toString(north.last.status), y_plain_min, y_s, toString(south.last.status));
-}
-
 TEST(LocalWindowSteering, ApproachAndBiasExcludeEachOther) {
   LocalWindowOptions o;
   o.approach = true;
@@ -535,7 +402,10 @@ TEST(LocalWindowGlobalPath, AnExternalPlanIsFollowedUntilHitsBlockIt) {
   navigation::GlobalPlanner gp(plan, go);
   const navigation::GlobalPlanResult r = gp.plan(start, goal);
   ASSERT_TRUE(r.found()) << r.summary();
-  LocalWindowOptions o = unicycleOptions();
+  LocalWindowOptions o;  // the unicycle of test_steering_controller's drive()
+  o.limits.max_vel_x = 0.4;
+  o.limits.max_vel_theta = 1.5;
+  o.hit_radius = 0.16;
   LocalWindow w(plan, o);
   ASSERT_EQ(w.setGoal(goal, start, 0.0).status, NavStatus::kRunning);
   const std::vector<Cell> own = w.globalPath();
@@ -596,57 +466,6 @@ TEST(LocalWindowGlobalPath, AnExternalPlanIsFollowedUntilHitsBlockIt) {
   EXPECT_EQ(s.status, NavStatus::kReached) << s.summary;
 }
 
-namespace {
-double trackLength(const std::vector<Pose2D>& t) {
-  double l = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) l += std::hypot(t[i].x - t[i - 1].x, t[i].y - t[i - 1].y);
-  return l;
-}
-}  // namespace
-
-TEST(LocalWindowSteering, ApproachInEightDirectionsReachesEveryGoalWithoutCollision) {
-  // The table of docs/steering.md "local planner": lse_arena's south room, (0.5, 0.6) ->
-  // (2.5, 0.75), each compass heading required. The room is 1 m of C-space across, so N and S
-  // (arriving across it) are where the strategy has no room; every goal is still reached.
-  const Pose2D start{0.5, 0.6, 0.0};
-  std::printf("| approach | plain err [deg] | strategy err [deg] | plain path [m] | strategy path [m] |\n");
-  std::printf("|---|---|---|---|---|\n");
-  for (const steering::Preposition p : steering::compassPrepositions()) {
-    const double yaw = steering::compassHeading(p);
-    const Pose2D goal{2.5, 0.75, yaw};
-    LocalWindowOptions o = unicycleOptions();
-    const Drive plain = drive(o, start, goal);
-    o.approach = true;
-    const Drive appr = drive(o, start, goal);
-    EXPECT_EQ(plain.last.status, NavStatus::kReached) << steering::toString(p) << ": " << plain.last.summary;
-    EXPECT_EQ(appr.last.status, NavStatus::kReached) << steering::toString(p) << ": " << appr.last.summary;
-    EXPECT_FALSE(plain.collided || appr.collided) << steering::toString(p);
-    std::printf("| %s | %.1f | %.1f | %.2f | %.2f |\n", steering::toString(p),
-                sim::wrapAngle(plain.headingError() - yaw) * 180 / harmonic::kPi,
-                sim::wrapAngle(appr.headingError() - yaw) * 180 / harmonic::kPi, trackLength(plain.track),
-                trackLength(appr.track));
-  }
-}
-
-TEST(LocalWindowSteering, NewtonAndSteepestPathFigures) {
-  // Path length, total turning and zig-zag of the unicycle's true track with each law (printed
-  // for docs/steering.md); both reach the goal.
-  const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
-  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
-    for (const steering::Law law : {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
-      LocalWindowOptions o = unicycleOptions();
-      o.steering_law = law;
-      const Drive d = drive(o, start, goal);
-      EXPECT_EQ(d.last.status, NavStatus::kReached) << d.last.summary;
-      std::vector<steering::Vec2> pts;
-      for (std::size_t i = 0; i < d.track.size(); i += 4) pts.emplace_back(d.track[i].x, d.track[i].y);  // 4 poses ~ 0.08 m
-      const steering::PathMetrics m = steering::measurePath(pts, 0.01);
-      std::printf("| (%.1f, %.1f) | %s | %.2f | %.0f | %d |\n", start.x, start.y, steering::toString(law),
-                  trackLength(d.track), m.total_turning * 180 / harmonic::kPi, m.zigzag);
-    }
-  }
-}
-
 TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   LocalWindowOptions o;  // hit_lifetime 0: hits never expire, only beams free them
@@ -705,58 +524,6 @@ TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
   EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
 }
 
-TEST(LocalWindow, ABeamEndingInAHitCellOrNearThisScansReturnsKeepsIt) {
-  const CSpace cs = cspaceOf(0.15, 0.05);
-  LocalWindow w(cs, LocalWindowOptions{});
-  const Pose2D robot{1.0, 0.8, 0.0};
-  const std::size_t added = w.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
-  ASSERT_GT(added, 0u);
-  // The obstacle is still there: beams over the disc all end on it (the same return again,
-  // and returns on its near side). Nothing is freed.
-  std::vector<Pose2D> returns{Pose2D{1.4, 0.8, 0.0}};
-  for (double y = 0.7; y <= 0.9 + 1e-9; y += 0.02) returns.push_back(Pose2D{1.35, y, 0.0});
-  LocalWindow::ScanUpdate u = w.addScan(robot, returns, {}, 0.1);
-  EXPECT_EQ(u.cleared, 0u);
-  EXPECT_EQ(w.hitCells(), added + u.added);
-  // A beam that ends in a hit cell at the disc's far edge, (1.6, 0.8), 0.2 m from the first
-  // return: it passes through the disc, but every cell it passes is within the hit radius of
-  // its own return or of (1.4, 0.8) seen in the same scan, so nothing is freed either.
-  const std::size_t n = w.hitCells();
-  u = w.addScan(robot, {Pose2D{1.4, 0.8, 0.0}, Pose2D{1.6, 0.8, 0.0}}, {}, 0.2);
-  EXPECT_EQ(u.cleared, 0u);
-  EXPECT_EQ(w.hitCells(), n + u.added);
-  // The obstacle moved 0.15 m on (a return at 1.55): cells of the old disc within the hit radius
-  // of the new return stay, those the beam passes beyond it (x < 1.35) are freed.
-  const GridInfo& gi = w.globalInfo();
-  const std::vector<Cell> before = hitCellsOf(w, cs);
-  Cell rc;
-  ASSERT_TRUE(gi.worldToCell(robot.x, robot.y, rc));
-  u = w.addScan(robot, {Pose2D{1.55, 0.8, 0.0}}, {}, 0.3);
-  std::size_t freed = 0;
-  for (const Cell& c : before) {
-    const Pose2D p = gi.cellCentre(c);
-    Cell h;
-    ASSERT_TRUE(gi.worldToCell(1.55, 0.8, h));
-    const bool near_return = std::hypot(c.x - h.x, c.y - h.y) * gi.resolution <= cs.grow_radius;
-    const bool on_beam = c.y == rc.y && p.x > robot.x && p.x < 1.55;
-    if (on_beam && !near_return) {
-      EXPECT_FALSE(w.globalBlocked(c)) << "cell (" << c.x << ", " << c.y << ") on the beam";
-      ++freed;
-    } else {
-      EXPECT_TRUE(w.globalBlocked(c)) << "cell (" << c.x << ", " << c.y << ")";
-    }
-  }
-  EXPECT_GT(freed, 0u);
-  EXPECT_EQ(u.cleared, freed);
-  // With scan_clearing off, beams free nothing.
-  LocalWindowOptions off;
-  off.scan_clearing = false;
-  LocalWindow w2(cs, off);
-  const std::size_t a2 = w2.addHits({Pose2D{1.4, 0.8, 0.0}}, 0.0);
-  EXPECT_EQ(w2.addScan(robot, {}, fan(robot, -0.6, 0.6, 400, 0.75), 0.1).cleared, 0u);
-  EXPECT_EQ(w2.hitCells(), a2);
-}
-
 TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   const GridInfo& gi = cs.cls.info();
@@ -802,40 +569,6 @@ TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
   const LocalWindow::ScanUpdate v = w.addScan(north, {}, fan(north, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.2);
   EXPECT_EQ(v.cleared, a);
   EXPECT_EQ(w.hitCells(), 0u);
-  // The ray traversal itself, against a brute-force oracle: the cells a densely sampled segment
-  // visits, in order, the end cell excluded.
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> U(-3.0, 23.0);
-  for (int trial = 0; trial < 300; ++trial) {
-    const double x0 = U(rng), y0 = U(rng), x1 = U(rng), y1 = U(rng);
-    std::vector<Cell> got;
-    navigation::forEachCellOnRay(x0, y0, x1, y1, 20, 20, [&](const Cell& c) {
-      got.push_back(c);
-      return true;
-    });
-    std::vector<Cell> want;
-    const Cell end{static_cast<int>(std::floor(x1)), static_cast<int>(std::floor(y1))};
-    const int m = 20000;
-    for (int i = 0; i <= m; ++i) {
-      const double t = static_cast<double>(i) / m;
-      const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
-      const Cell c{static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
-      if (c == end) break;
-      if (c.x < 0 || c.y < 0 || c.x >= 20 || c.y >= 20) continue;
-      if (want.empty() || !(want.back() == c)) want.push_back(c);
-    }
-    // Corner grazes the sampling may miss: compare as sets of the sampled cells being visited.
-    std::size_t j = 0;
-    for (const Cell& c : want) {
-      while (j < got.size() && !(got[j] == c)) ++j;
-      ASSERT_LT(j, got.size()) << "trial " << trial << ": cell (" << c.x << ", " << c.y << ") not visited in order";
-    }
-    EXPECT_LE(got.size(), want.size() + 2) << "trial " << trial;
-    for (const Cell& c : got) {
-      EXPECT_TRUE(c.x >= 0 && c.y >= 0 && c.x < 20 && c.y < 20);
-      EXPECT_FALSE(c == end) << "trial " << trial;
-    }
-  }
 }
 
 TEST(LocalWindow, AWaitForHitsOnTheGoalEndsAtTheScanThatClearsThem) {
