@@ -134,16 +134,14 @@ TEST(WindowField, TheSubGoalIsTheGoalInsideElseWhereThePathLeavesOnTheRing) {
     EXPECT_EQ(f.map()[sg], cspace::kFree);
     if (res == 0.0) {  // equal resolutions: the centre of a path cell whose successor lies outside
       const Pose2D c = f.info().cellCentre(sg);
-      bool found = false;
-      for (std::size_t i = 0; i + 1 < p.cells.size() && !found; ++i) {
-        const Pose2D q = gi.cellCentre(p.cells[i]);
-        if (std::hypot(q.x - c.x, q.y - c.y) > 1e-9) continue;
-        found = true;
-        const Pose2D n = gi.cellCentre(p.cells[i + 1]);
-        Cell k;
-        EXPECT_FALSE(f.info().worldToCell(n.x, n.y, k)) << "the path goes on inside the window";
-      }
-      EXPECT_TRUE(found) << "sub-goal not on the global path";
+      const auto at = std::find_if(p.cells.begin(), p.cells.end(), [&](const Cell& pc) {
+        const Pose2D q = gi.cellCentre(pc);
+        return std::hypot(q.x - c.x, q.y - c.y) < 1e-9;
+      });
+      ASSERT_TRUE(at != p.cells.end() && at + 1 != p.cells.end()) << "sub-goal not on the global path";
+      const Pose2D n = gi.cellCentre(*(at + 1));
+      Cell k;
+      EXPECT_FALSE(f.info().worldToCell(n.x, n.y, k)) << "the path goes on inside the window";
     }
     // The same sub-goal again: the solver is kept (no rebuild, no new field).
     f.solve({5, 0.0});
