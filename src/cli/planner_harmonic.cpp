@@ -80,12 +80,8 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   hs::RolloutResult r;
   if (a.has("approach")) {
     // Open space (seed 000): the goal visible within sensor range, with room to turn.
-    const hs::OpenSpaceFn sight = hs::lineOfSightOpenSpace(goal, sensor_range, free, 0.5 * cell);
-    const double room = cs.grow_radius + ao.turning_radius;
-    const hs::OpenSpaceFn open = [&](const hs::Vec2& q) {
-      hn::Cell c;
-      return gi.worldToCell(q.x(), q.y(), c) && cs.clearance[c] >= room && sight(q);
-    };
+    const hs::OpenSpaceFn open =
+        hs::roomToTurnOpenSpace(goal, sensor_range, gi, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * cell);
     hs::ApproachFilter filter(goal, ctx.goal_pose.yaw, ao, open);
     r = hs::rollout(field, start, goal, o,
                     [&](const hs::Vec2& q, const hn::fields::FieldSample& smp) {

@@ -526,11 +526,7 @@ void sectionMaps(const std::string& yaml, int trials) {
   ApproachOptions ao;
   ao.turning_radius = 0.3;
   ao.lookahead = 0.3;
-  const OpenSpaceFn sight = lineOfSightOpenSpace(g, 2.0, free, 0.5 * res);
-  const OpenSpaceFn open = [&](const Vec2& q) {
-    Cell c;
-    return info.worldToCell(q.x(), q.y(), c) && cs.clearance[c] >= 0.2 + ao.turning_radius && sight(q);
-  };
+  const OpenSpaceFn open = roomToTurnOpenSpace(g, 2.0, info, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * res);
   RolloutOptions o;
   o.law = Law::kSteepestDescent;
   o.step = 0.5 * res;

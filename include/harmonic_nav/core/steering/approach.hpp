@@ -252,6 +252,21 @@ inline OpenSpaceFn lineOfSightOpenSpace(const Vec2& goal, double sensor_range, s
   };
 }
 
+/// Open space on a grid with a clearance map (the CLI's `--approach` and the steering tool):
+/// lineOfSightOpenSpace over the cells `free` says, and room to turn at q, `clearance` [m] at q's
+/// cell >= `room` (the C-space's grow radius + the approach's turning radius: the seed's quadtree
+/// test asks for a large free cell beside the goal's). The local planner's own test (with laser
+/// hits and hysteresis) is navigation::SteeringController::openSpace.
+inline OpenSpaceFn roomToTurnOpenSpace(const Vec2& goal, double sensor_range, const GridInfo& info,
+                                       const Grid<float>& clearance, double room,
+                                       std::function<bool(const Vec2&)> free, double sample_step) {
+  const OpenSpaceFn sight = lineOfSightOpenSpace(goal, sensor_range, std::move(free), sample_step);
+  return [sight, &info, &clearance, room](const Vec2& q) {
+    Cell c;
+    return info.worldToCell(q.x(), q.y(), c) && clearance[c] >= room && sight(q);
+  };
+}
+
 /// The seed's approach strategy as a stateful steering filter over any gradient.
 class ApproachFilter {
  public:
