@@ -13,7 +13,10 @@ nothing from the machine's set-up. What it runs:
     also directly in a shell that did the README's one line of set-up (`source scripts/env.sh`);
   * `roslaunch harmonic_nav FILE rviz:=false` for each launch/*.launch;
   * the local planner with a 20 m window solving on the Willow Garage map, stopped by SIGINT
-    mid-solve (it must exit within 2 s, solver thread included).
+    mid-solve (it must exit within 2 s, solver thread included);
+  * and each node's defaults as it logs them at start (`effective parameters`, the values not
+    set) against the defaults docs/ros.md gives in the node's section, in its tables and its
+    "`name` (default ...)" prose: a documented default that differs from the code's fails.
 
 A command that ends within its time must exit 0. A long-running one (a node, roslaunch,
 rostopic pub -r, a benchmark) must still run at the end of its time with none of the failure
@@ -42,15 +45,19 @@ FAILURE_MARKS = ("process has died", "[FATAL]", "Traceback (most recent call las
                  "Unable to contact my own server", "ERROR: Unable to communicate with master",
                  "no program named")
 NODE_EXIT_S = 2.0
+# The section of docs/ros.md that documents each node's parameters and their defaults.
+DOC_SECTIONS = {"map_server": "## map_server", "sim_base": "## sim_base",
+                "straight_line_move_base": "## move_base (straight_line_move_base)",
+                "global_planner": "## global_planner", "local_planner": "## local_planner"}
 LAUNCH_EXIT_S = 10.0
 
 
 class Check:
     def __init__(self, name, shell, run_for, long_running, exit_bound=None,
-                 node=None, must_contain=None):
+                 node=None, must_contain=None, doc_section=None):
         self.name, self.shell, self.run_for = name, shell, run_for
         self.long_running, self.exit_bound = long_running, exit_bound
-        self.node, self.must_contain = node, must_contain
+        self.node, self.must_contain, self.doc_section = node, must_contain, doc_section
         self.ok, self.message, self.seconds = False, "", 0.0
 
 
@@ -111,7 +118,7 @@ def checks():
         arg = " maps/lse_arena/lse_arena.yaml" if node == "map_server" else ""
         found.append(Check(f"node: scripts/run rosrun harmonic_nav {node}{arg}",
                            f"scripts/run rosrun harmonic_nav {node}{arg}", 8, True, NODE_EXIT_S,
-                           node=names.get(node, "/" + node)))
+                           node=names.get(node, "/" + node), doc_section=DOC_SECTIONS.get(node)))
     found.append(Check("node, README set-up: source scripts/env.sh; rosrun harmonic_nav local_planner",
                        "source scripts/env.sh && exec rosrun harmonic_nav local_planner", 8, True,
                        NODE_EXIT_S, node="/move_base"))
@@ -136,6 +143,76 @@ def checks():
             seen.add(c.shell)
             unique.append(c)
     return unique, skipped
+
+
+def doc_section_text(heading):
+    text = (ROOT / "docs" / "ros.md").read_text()
+    start = text.index(heading)
+    end = text.find("\n## ", start + len(heading))
+    return text[start:end if end >= 0 else len(text)]
+
+
+def doc_value(v):
+    """A documented default as text: `word` -> word, a leading number, true/false; else None."""
+    v = v.strip().replace("\u2212", "-")
+    m = re.match(r"`([^`]+)`", v)
+    if m:  # a word; not a type (`KinematicsOptions`) nor another parameter's name
+        word = m.group(1)
+        return None if re.match(r"[A-Z][a-z]\w*$", word) or "/" in word or "~" in word else word
+    m = re.match(r"-?\d+(\.\d+)?(e-?\d+)?", v)
+    if m:
+        return m.group(0)
+    m = re.match(r"(true|false)\b", v)
+    return m.group(1) if m else None
+
+
+def documented_defaults(section):
+    """name -> documented default, from the section's tables and its "`name` (default" prose."""
+    out = {}
+    for line in section.splitlines():
+        m = re.match(r"\|\s*((?:`[^`|]+`(?:,\s*)?)+)\s*\|\s*([^|]+)\|", line)
+        if m:
+            names = re.findall(r"`([^`]+)`", m.group(1))
+            values = [x for x in m.group(2).split(",")]
+            if len(names) == len(values):
+                for n, v in zip(names, values):
+                    if doc_value(v) is not None:
+                        out.setdefault(n, doc_value(v))
+    for m in re.finditer(r"`([a-z_/]+)`\s+\(([^)]*)\)", section.replace("\n", " ")):
+        v = doc_value(m.group(2))
+        if v is not None:
+            out.setdefault(m.group(1), v)
+    return out
+
+
+def same_value(doc, actual):
+    try:
+        a, b = float(doc), float(actual)
+        return abs(a - b) <= 1e-3 * max(1.0, abs(a), abs(b))
+    except ValueError:
+        return doc.strip().lower() == actual.strip().lower()
+
+
+def check_defaults(check, log_text):
+    """(ok, message): the node's logged defaults (values it did not get set) against docs/ros.md."""
+    log_text = re.sub(r"\x1b\[[0-9;]*m", "", log_text)  # rosconsole's colours
+    line = next((l for l in log_text.splitlines() if "effective parameters" in l), None)
+    if line is None:
+        return False, "no 'effective parameters' line in its output"
+    pairs = re.findall(r"(\S+?)=('[^']*'|\[[^\]]*\]|\S+)", line.split("):", 1)[1])
+    documented = documented_defaults(doc_section_text(check.doc_section))
+    compared, wrong = 0, []
+    for name, value in pairs:
+        if value.endswith("*"):  # set, not the default
+            continue
+        value = value.strip("'")
+        if name in documented:
+            compared += 1
+            if not same_value(documented[name], value):
+                wrong.append(f"{name}: documented {documented[name]}, the node uses {value}")
+    if wrong:
+        return False, "docs/ros.md defaults differ: " + "; ".join(wrong)
+    return True, f"{compared} documented defaults equal the node's"
 
 
 def master_up(uri):
@@ -173,6 +250,11 @@ def run(check, env, uri, log_path):
 
 
 def run_one(check, env, uri, log_path, procs):
+    if check.node:  # what earlier commands left on the parameter server is not this run's
+        try:
+            xmlrpc.client.ServerProxy(uri).deleteParam("/check_commands", check.node)
+        except OSError:
+            pass
     with open(log_path, "w") as log:
         log.write(f"$ {check.shell}\n")
         log.flush()
@@ -228,7 +310,13 @@ def run_one(check, env, uri, log_path, procs):
             return False, f"still running {check.exit_bound + 20:.0f} s after SIGINT"
         if exit_s > check.exit_bound:
             return False, f"exited {exit_s:.2f} s after SIGINT (bound {check.exit_bound:.0f} s)"
-        return True, f"ran {check.run_for} s, exited {exit_s:.2f} s after SIGINT"
+        message = f"ran {check.run_for} s, exited {exit_s:.2f} s after SIGINT"
+        if check.doc_section:
+            ok, why = check_defaults(check, text())
+            if not ok:
+                return False, why
+            message += "; " + why
+        return True, message
 
 
 def main():
