@@ -14,7 +14,6 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::control;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 struct DriveOutcome {
   bool reached = false;

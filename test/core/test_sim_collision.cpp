@@ -13,7 +13,6 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 bool pointInFootprint(const Footprint& f, const Pose2D& pose, double wx, double wy, double grow) {
   // Into the footprint's frame.

@@ -12,7 +12,6 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Reference: integrate the constant body twist with many tiny Euler steps.
 Pose2D integrateFine(Pose2D p, const Twist2D& v, double dt, int steps) {

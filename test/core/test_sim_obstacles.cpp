@@ -12,7 +12,6 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // 3 m x 2 m box, walls' inner faces at x = 0.05, 2.95 and y = 0.05, 1.95.
 OccupancyGrid boxMap() {

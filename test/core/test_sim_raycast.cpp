@@ -1,5 +1,6 @@
 // Ray casting and the simulated laser: against hand-computed wall distances and against a
 // brute-force oracle that intersects the ray with every blocking cell's square.
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/sim/raycast.hpp"
 
 #include <gtest/gtest.h>
@@ -12,7 +13,6 @@ using namespace harmonic_nav;
 using namespace harmonic_nav::sim;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Brute force: smallest entry distance of the ray into any blocking cell's square.
 double bruteForceRange(const OccupancyGrid& g, double x, double y, double angle, double max_range) {

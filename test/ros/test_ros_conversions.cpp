@@ -23,7 +23,7 @@ using harmonic_nav::OccupancyGrid;
 using harmonic_nav::Pose2D;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using harmonic_nav::kPi;
 
 tf2::Quaternion toTf(const geometry_msgs::Quaternion& q) { return tf2::Quaternion(q.x, q.y, q.z, q.w); }
 }  // namespace

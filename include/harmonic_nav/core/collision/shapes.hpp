@@ -24,13 +24,14 @@
 #include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
 namespace harmonic_nav {
 namespace collision {
 
 using Vec2 = Eigen::Vector2d;
-constexpr double kPi = 3.14159265358979323846;
+using harmonic_nav::kPi;  // core/geometry.hpp
 
 /// The orientation of a vertex list as given by the caller.
 enum class Orientation { kCounterClockwise, kClockwise };
@@ -78,16 +79,9 @@ struct Transform2D {
   Vec2 inverseApply(const Vec2& q) const { return inverseRotate(q - t); }
 };
 
-/// Composes poses: `b` expressed in frame `a` -> world (a * b).
-inline Pose2D compose(const Pose2D& a, const Pose2D& b) {
-  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-  return Pose2D{a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, a.yaw + b.yaw};
-}
-/// The inverse pose: compose(p, inverse(p)) is the identity.
-inline Pose2D inverse(const Pose2D& p) {
-  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
-  return Pose2D{-(c * p.x + s * p.y), -(-s * p.x + c * p.y), -p.yaw};
-}
+// Poses compose as everywhere in the core (core/geometry.hpp; the yaw wrapped into (-pi, pi]).
+using harmonic_nav::compose;
+using harmonic_nav::inverse;
 
 /// A convex polygon: at least 3 vertices, stored counter-clockwise, strictly convex (no
 /// repeated, collinear or reflex vertices), non-zero area.

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "harmonic_nav/core/grid.hpp"
-#include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/core/kinematics.hpp"
 
 namespace harmonic_nav {
 namespace control {
@@ -63,7 +63,7 @@ inline const char* toString(FollowStatus s) {
 
 struct FollowCommand {
   FollowStatus status = FollowStatus::kTurningToGoal;
-  sim::Twist2D cmd;
+  Twist2D cmd;
   double distance = 0.0;       ///< [m] to the goal position
   double heading_error = 0.0;  ///< [rad] to the goal heading
 };
@@ -90,7 +90,7 @@ class StraightLineFollower {
     FollowCommand c;
     const double dx = goal_.x - pose.x, dy = goal_.y - pose.y;
     c.distance = std::hypot(dx, dy);
-    c.heading_error = sim::wrapAngle(goal_.yaw - pose.yaw);
+    c.heading_error = wrapAngle(goal_.yaw - pose.yaw);
     if (c.distance <= o_.xy_goal_tolerance) at_position_ = true;
     if (at_position_) {
       if (std::abs(c.heading_error) <= o_.yaw_goal_tolerance) {
@@ -101,7 +101,7 @@ class StraightLineFollower {
       c.cmd.wz = turn(c.heading_error);
       return c;
     }
-    const double e = sim::wrapAngle(std::atan2(dy, dx) - pose.yaw);
+    const double e = wrapAngle(std::atan2(dy, dx) - pose.yaw);
     if (std::abs(e) > o_.turn_in_place_angle) {
       c.status = FollowStatus::kTurningToGoal;
       c.cmd.wz = turn(e);

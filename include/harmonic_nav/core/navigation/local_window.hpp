@@ -47,7 +47,7 @@
 #include "harmonic_nav/core/navigation/steering_controller.hpp"
 #include "harmonic_nav/core/navigation/window_field.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
-#include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/core/kinematics.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/core/steering/rollout.hpp"
 
@@ -76,7 +76,7 @@ struct LocalWindowOptions {
   double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
   double min_vel_theta = 0.2;      ///< [rad/s] smallest turn rate when turning to the goal yaw, >= 0
-  sim::KinematicsOptions limits;   ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
+  KinematicsOptions limits;   ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
   /// kSteepestDescent: the interpolated-gradient follower; kModifiedNewton: the modified-Newton
   /// law rolled out for `lookahead` on phi = -log u (delta in `newton`).
   steering::Law steering_law = steering::Law::kSteepestDescent;
@@ -170,7 +170,7 @@ inline const char* toString(NavStatus s) {
 
 struct NavStep {
   NavStatus status = NavStatus::kIdle;
-  sim::Twist2D cmd;            ///< body twist (vx, wz), within the limits
+  Twist2D cmd;            ///< body twist (vx, wz), within the limits
   double heading = 0.0;        ///< [rad] steering direction (map frame), when running
   double remaining = 0.0;      ///< [m] along the global path to the goal
   bool recentred = false;      ///< the window moved in this step
@@ -397,7 +397,7 @@ class LocalWindow {
           has_goal_ = false;
           ctl_.stop();
         } else {
-          s.cmd = ctl_.limit(sim::Twist2D{}, dt);
+          s.cmd = ctl_.limit(Twist2D{}, dt);
           s.blocked_by_hits = true;
         }
         return s;
@@ -435,7 +435,7 @@ class LocalWindow {
     if (!field_.hasSolver() || field_.logField().empty()) {
       s.status = NavStatus::kWaiting;
       s.summary = "no field yet";
-      s.cmd = ctl_.limit(sim::Twist2D{}, dt);
+      s.cmd = ctl_.limit(Twist2D{}, dt);
       return s;
     }
     const SteeringController::Steer st = ctl_.steer(goal_, robot, field_, hits_, dt);

@@ -25,7 +25,7 @@
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/navigation/hit_layer.hpp"
 #include "harmonic_nav/core/navigation/window_field.hpp"
-#include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/core/kinematics.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/core/steering/rollout.hpp"
 
@@ -44,7 +44,7 @@ struct SteeringControllerOptions {
   double turn_in_place_angle = 0.8;  ///< [rad]
   double slowdown_distance = 0.3;   ///< [m]
   double min_vel_theta = 0.2;       ///< [rad/s] when turning to the goal yaw
-  sim::KinematicsOptions limits;    ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
+  KinematicsOptions limits;    ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
   steering::Law steering_law = steering::Law::kSteepestDescent;
   steering::ModifiedNewtonOptions newton;
   harmonic::DescentOptions descent;
@@ -67,7 +67,7 @@ class SteeringController {
   /// A new goal: the arrival latch, the last command and the approach filter are reset.
   void reset() {
     xy_latched_ = false;
-    last_cmd_ = sim::Twist2D{};
+    last_cmd_ = Twist2D{};
     resetFilter();
   }
   /// The approach strategy starts again (phase, retries, the robot's last pose).
@@ -77,17 +77,17 @@ class SteeringController {
     approach_tries_ = 0;
   }
   /// The base stops: the next command's acceleration limits start from rest.
-  void stop() { last_cmd_ = sim::Twist2D{}; }
+  void stop() { last_cmd_ = Twist2D{}; }
   /// c within the velocity limits and the acceleration limits from the last command (dt [s]
   /// since it), differential drive, no reversing; it becomes the last command.
-  sim::Twist2D limit(const sim::Twist2D& c, double dt) {
-    sim::KinematicsOptions k = options_.limits;
-    k.model = sim::DriveModel::kDifferential;
+  Twist2D limit(const Twist2D& c, double dt) {
+    KinematicsOptions k = options_.limits;
+    k.model = DriveModel::kDifferential;
     k.min_vel_x = 0.0;
-    last_cmd_ = sim::limitTwist(c, last_cmd_, k, dt);
+    last_cmd_ = limitTwist(c, last_cmd_, k, dt);
     return last_cmd_;
   }
-  const sim::Twist2D& lastCommand() const { return last_cmd_; }
+  const Twist2D& lastCommand() const { return last_cmd_; }
 
   /// What arrive found.
   struct Arrival {
@@ -95,7 +95,7 @@ class SteeringController {
     bool reached = false;  ///< at_goal and within the yaw tolerance (or ignore_goal_yaw): stopped
     double distance = 0.0;   ///< [m] to the goal
     double yaw_error = 0.0;  ///< [rad] goal yaw - robot yaw, wrapped
-    sim::Twist2D cmd;        ///< at_goal, not reached: the turn on the spot to the goal's yaw
+    Twist2D cmd;        ///< at_goal, not reached: the turn on the spot to the goal's yaw
   };
   Arrival arrive(const Pose2D& goal, const Pose2D& robot, double dt) {
     Arrival a;
@@ -104,13 +104,13 @@ class SteeringController {
     if (xy_latched_ && a.distance > 2.0 * options_.xy_goal_tolerance) xy_latched_ = false;
     if (!xy_latched_) return a;
     a.at_goal = true;
-    a.yaw_error = sim::wrapAngle(goal.yaw - robot.yaw);
+    a.yaw_error = wrapAngle(goal.yaw - robot.yaw);
     if (options_.ignore_goal_yaw || std::abs(a.yaw_error) <= options_.yaw_goal_tolerance) {
       a.reached = true;
       stop();
       return a;
     }
-    sim::Twist2D c;
+    Twist2D c;
     double w = options_.heading_gain * a.yaw_error;
     if (std::abs(w) < options_.min_vel_theta) w = std::copysign(options_.min_vel_theta, a.yaw_error);
     c.wz = w;
@@ -142,20 +142,20 @@ class SteeringController {
     bool reaches = false;  ///< the field reaches the robot (else cmd brakes to zero)
     double heading = 0.0;  ///< [rad] steering direction (map frame), when it reaches
     steering::ApproachPhase approach_phase = steering::ApproachPhase::kNoBias;
-    sim::Twist2D cmd;  ///< within the limits
+    Twist2D cmd;  ///< within the limits
   };
   /// The steering heading at the robot from the field toward the sub-goal (with the approach
   /// strategy or the bias), and the command toward it.
   Steer steer(const Pose2D& goal, const Pose2D& robot, WindowField& field, const HitLayer& hits, double dt) {
     Steer s;
     if (!steeringHeading(goal, robot, field, hits, s)) {
-      s.cmd = limit(sim::Twist2D{}, dt);
+      s.cmd = limit(Twist2D{}, dt);
       return s;
     }
     s.reaches = true;
     const double dgoal = std::hypot(goal.x - robot.x, goal.y - robot.y);
-    const double e = sim::wrapAngle(s.heading - robot.yaw);
-    sim::Twist2D c;
+    const double e = wrapAngle(s.heading - robot.yaw);
+    Twist2D c;
     c.wz = options_.heading_gain * e;
     if (std::abs(e) < options_.turn_in_place_angle)
       c.vx = options_.limits.max_vel_x * std::cos(e) * std::min(1.0, dgoal / options_.slowdown_distance);
@@ -299,7 +299,7 @@ class SteeringController {
   int approach_tries_ = 0;
   Pose2D last_robot_;
   bool have_last_robot_ = false;
-  sim::Twist2D last_cmd_;
+  Twist2D last_cmd_;
 };
 
 }  // namespace navigation

@@ -253,7 +253,6 @@ class ObstacleLayer {
     o.velocity.vx = speed * std::cos(heading);
     o.velocity.vy = speed * std::sin(heading);
   }
-  static constexpr double kPi = 3.14159265358979323846;
 
   bool tooClose(const Footprint& shape, const Pose2D& pose, const Footprint& robot, const Pose2D& robot_pose) const {
     if (overlapsRobot(shape, pose, robot, robot_pose)) return true;

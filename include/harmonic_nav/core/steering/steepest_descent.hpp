@@ -13,18 +13,15 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "harmonic_nav/core/geometry.hpp"
+
 namespace harmonic_nav {
 namespace steering {
 
 using Vec2 = Eigen::Vector2d;
 using Mat2 = Eigen::Matrix2d;
-constexpr double kPi = 3.14159265358979323846;
-
-/// Angle wrapped into (-pi, pi].
-inline double wrapAngle(double a) {
-  a = std::remainder(a, 2.0 * kPi);
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
+using harmonic_nav::kPi;        // core/geometry.hpp
+using harmonic_nav::wrapAngle;  // into (-pi, pi]
 inline double headingOf(const Vec2& v) { return std::atan2(v.y(), v.x()); }
 inline Vec2 unitAt(double heading) { return Vec2(std::cos(heading), std::sin(heading)); }
 inline double deg(double rad) { return rad * 180.0 / kPi; }
