@@ -41,9 +41,20 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # The core library: algorithms in headers (include/harmonic_nav/core), compiled parts in
-# src/core (they hide yaml-cpp, libpng, libccd, FCL and OctoMap from the public headers).
+# src/core (they hide yaml-cpp, libpng, libccd, FCL and OctoMap from the public headers, and
+# hold the harmonic solver's member definitions).
 file(GLOB HARMONIC_NAV_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
-add_library(harmonic_nav_core ${HARMONIC_NAV_CORE_SOURCES})
+# The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
+# one file per concern; listed, not globbed, so that a file added there is added here on purpose.
+set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
+  src/core/harmonic/solver_certificate.cpp
+  src/core/harmonic/solver_guess.cpp
+  src/core/harmonic/solver_multigrid.cpp
+  src/core/harmonic/solver_options.cpp
+  src/core/harmonic/solver_relax.cpp
+  src/core/harmonic/solver_scaled.cpp
+  src/core/harmonic/solver_setup.cpp)
+add_library(harmonic_nav_core ${HARMONIC_NAV_CORE_SOURCES} ${HARMONIC_NAV_CORE_HARMONIC_SOURCES})
 add_library(harmonic_nav::core ALIAS harmonic_nav_core)
 set_target_properties(harmonic_nav_core PROPERTIES EXPORT_NAME core VERSION ${PROJECT_VERSION}
                                                    SOVERSION ${PROJECT_VERSION_MAJOR})
