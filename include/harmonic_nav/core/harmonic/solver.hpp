@@ -14,8 +14,8 @@
 // more sink cells u = 0 (a pure-Neumann problem has the constant solution).
 //
 // Storage (Representation, field.hpp): log u, u, 1 - u, or scaled u = exp(-D) w (the default:
-// D a fixed scale from the distance-transform guess, rebased onto the field as it converges, so
-// u down to e^-1000 is resolved without exp/log per update).
+// D a scale from the distance-transform guess, rebased onto the field as it converges; the same
+// iterations as log storage without exp/log per update).
 //
 // Methods (one iteration = one sweep over all unknowns, except ADI: one row pass + one column
 // pass, and multigrid: one cycle): Jacobi (reference), Gauss-Seidel, SOR (omega automatic per
@@ -42,13 +42,14 @@
 //   kCertificate the discrete descent certificate alone (no cell unreached): the earliest
 //               usable field (anytime use); no accuracy bound.
 //
-// This header is the API. The implementation is compiled into harmonic_nav_core, by concern:
-// src/core/harmonic/solver_setup.cpp (construction, the deferred setup, field access, warm
+// This header is the API; the implementation is compiled into harmonic_nav_core, by concern,
+// in src/core/harmonic/: solver_setup.cpp (construction, the deferred setup, field access, warm
 // starts), solver_guess.cpp (the initial guesses and their searches, chamferClearance),
-// solver_relax.cpp (solve() and the point and line relaxations of the log and linear storages),
-// solver_scaled.cpp (the scaled storage), solver_multigrid.cpp (the multigrid cycle and
-// hierarchy), solver_certificate.cpp (residual, stopping rule, descent certificate); internal
-// headers in harmonic/detail/ (storage.hpp: the storage policies; multigrid.hpp: the levels).
+// solver_relax.cpp (solve() and the relaxations of the log and linear storages),
+// solver_scaled.cpp (the scaled storage), solver_multigrid.cpp (the multigrid hierarchy and
+// cycle), solver_certificate.cpp (residual, stopping rules, descent certificate) and
+// solver_options.cpp (names, validate()). Internal headers in harmonic/detail/: storage.hpp
+// (the storage policies), multigrid.hpp (the levels), solver_inline.hpp (inline helpers).
 #pragma once
 
 #include <cmath>
@@ -56,8 +57,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
