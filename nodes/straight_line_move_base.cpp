@@ -1,5 +1,5 @@
 // move_base action server driving a TRIVIAL straight-line follower (no obstacle avoidance): a
-// stand-in to exercise the move_base interface until the potential-field planners plug in.
+// stand-in that exercises the move_base interface without a planner (tests, and clients of the action).
 #include <memory>
 
 #include <ros/ros.h>

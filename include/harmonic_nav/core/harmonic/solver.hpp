@@ -61,6 +61,7 @@
 #include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
@@ -179,9 +180,9 @@ struct CellChange {
   bool blocked = true;
 };
 
-constexpr double kPi = 3.14159265358979323846;
+using harmonic_nav::kPi;  // core/geometry.hpp
 
-/// Chamfer (3-4) distance [cells] from every cell to the nearest blocked cell or the map border
+/// Chamfer distance [cells] (unit steps 1 and sqrt 2, two raster passes) from every cell to the nearest blocked cell or the map border
 /// (the cell just outside the grid); blocked cells 0. Used by the guesses and the automatic omega.
 Grid<float> chamferClearance(const Grid<std::uint8_t>& blocked_mask);
 
@@ -189,15 +190,6 @@ Grid<float> chamferClearance(const Grid<std::uint8_t>& blocked_mask);
 /// ties: a goal deep in open space (the tests and benchmarks put the goal there). {0, 0} when
 /// no cell is free.
 Cell widestFreeCell(const Grid<std::uint8_t>& blocked_mask);
-
-/// Whether the 8-neighbour move from (x, y) by (dx, dy) stays in free cells (no corner cutting).
-/// `free_at(x, y)` must return false outside the grid.
-template <class FreeAt>
-inline bool moveAllowed(const FreeAt& free_at, int x, int y, int dx, int dy) {
-  if (!free_at(x + dx, y + dy)) return false;
-  if (dx != 0 && dy != 0) return free_at(x + dx, y) && free_at(x, y + dy);
-  return true;
-}
 
 class HarmonicSolver {
  public:
