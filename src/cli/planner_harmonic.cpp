@@ -126,18 +126,14 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   hh::SolverOptions opt;
   hh::DescentOptions dopt;
   try {
-    // Default: multigrid on the scaled storage (docs/harmonic.md: Willow converges by the sound
-    // rule in a few seconds, where SOR in log space took ~100 s for 2000 sweeps without
-    // converging). A named method without --representation runs on the scaled storage too (the
-    // same iteration as in log space, without exp/log); --representation log|linear|... and no
-    // --method gives SOR, as before.
-    opt.representation = hh::Representation::kScaled;
-    opt.method = hh::Method::kMultigrid;
-    if (a.has("representation")) {
-      opt.representation = hh::representationFromString(a.get("representation"));
-      if (opt.representation != hh::Representation::kScaled) opt.method = hh::Method::kSor;
-    }
+    // The solver's defaults: the scaled storage and Method::kAuto, i.e. multigrid on it
+    // (docs/harmonic.md: Willow converges by the sound rule in a few seconds, where SOR in log
+    // space took ~100 s for 2000 sweeps without converging). A named method without
+    // --representation runs on the scaled storage too; --representation log|linear|... and no
+    // --method gives SOR (SolverOptions::resolvedMethod).
+    if (a.has("representation")) opt.representation = hh::representationFromString(a.get("representation"));
     if (a.has("method")) opt.method = hh::methodFromString(a.get("method"));
+    opt.method = opt.resolvedMethod();
     if (a.has("boundary")) {
       const std::string b = a.get("boundary");
       if (b == "dirichlet") opt.boundary = hh::Boundary::kDirichlet;

@@ -21,8 +21,7 @@ HarmonicSolver::HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal, const S
                                std::vector<Cell> sinks, std::vector<Cell> goal_region)
     : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)),
       goal_region_(std::move(goal_region)) {
-  if (options_.method == Method::kAuto)
-    options_.method = options_.representation == Representation::kScaled ? Method::kMultigrid : Method::kSor;
+  options_.method = options_.resolvedMethod();
   options_.validate();
   blocked_.assign(cls.size(), 0);
   for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;

@@ -146,6 +146,13 @@ struct SolverOptions {
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
+
+  /// The method the solver runs: `method`, or for kAuto the one rule of this library, multigrid
+  /// on the scaled storage and SOR on the others.
+  Method resolvedMethod() const {
+    if (method != Method::kAuto) return method;
+    return representation == Representation::kScaled ? Method::kMultigrid : Method::kSor;
+  }
 };
 
 /// Limits of one solve() call; 0 means no limit of that kind (the options' max_iterations
