@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Not a test: the probe of docs/ros.md "Measured". With demo.launch running, e.g.
      ROS_MASTER_URI=http://localhost:11611 scripts/run roslaunch -p 11611 harmonic_nav demo.launch rviz:=false obstacles:=3 &
-     ROS_MASTER_URI=http://localhost:11611 scripts/run python3 test/ros/local_planner_latency.py
+     ROS_MASTER_URI=http://localhost:11611 scripts/run python3 scripts/tools/local_planner_latency.py
 sends four goals across lse_arena through move_base, prints each result, then the local
 planner's laser-to-cmd latency figures from its "harmonic window" diagnostics."""
 import math, sys, time
