@@ -60,9 +60,17 @@ endif()
 # The core library: algorithms in headers (include/harmonic_nav/core), compiled parts in
 # src/core (they hide yaml-cpp, libpng, libccd, FCL and OctoMap from the public headers, and
 # hold the harmonic solver's member definitions).
-file(GLOB HARMONIC_NAV_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
+set(HARMONIC_NAV_CORE_SOURCES
+  src/core/collision_ccd.cpp
+  src/core/collision_gjk2d.cpp
+  src/core/cspace.cpp
+  src/core/image_io.cpp
+  src/core/map_io.cpp
+  src/core/movingai.cpp
+  src/core/octomap_fcl.cpp
+  src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
-# one file per concern; listed, not globbed, so that a file added there is added here on purpose.
+# one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
 set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
   src/core/harmonic/solver_certificate.cpp
   src/core/harmonic/solver_guess.cpp
@@ -91,7 +99,12 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND BUILD_SHARED_LIBS AND NOT CMAKE_CXX_FL
 endif()
 
 # The offline command line planner: src/cli/*.cpp (each planner adapter in a file of its own).
-file(GLOB HARMONIC_NAV_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+set(HARMONIC_NAV_CLI_SOURCES
+  src/cli/cli.cpp
+  src/cli/main.cpp
+  src/cli/mode_movingai.cpp
+  src/cli/planner_harmonic.cpp
+  src/cli/planners_global.cpp)
 add_executable(harmonic_nav_plan ${HARMONIC_NAV_CLI_SOURCES})
 target_compile_options(harmonic_nav_plan PRIVATE ${HARMONIC_NAV_WARNINGS})
 target_link_libraries(harmonic_nav_plan PRIVATE harmonic_nav_core)

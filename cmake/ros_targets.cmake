@@ -1,6 +1,13 @@
 # The ROS layer: src/ros/*.cpp (message conversions, node classes) and nodes/<name>.cpp
 # (a few lines of main each). It only converts: the algorithms live in the core.
-file(GLOB HARMONIC_NAV_ROS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ros/*.cpp)
+set(HARMONIC_NAV_ROS_SOURCES
+  src/ros/conversions.cpp
+  src/ros/global_planner_node.cpp
+  src/ros/local_planner_node.cpp
+  src/ros/map_server_node.cpp
+  src/ros/move_base_server.cpp
+  src/ros/params.cpp
+  src/ros/sim_base_node.cpp)
 add_library(harmonic_nav_ros ${HARMONIC_NAV_ROS_SOURCES})
 target_compile_options(harmonic_nav_ros PRIVATE ${HARMONIC_NAV_WARNINGS})
 target_include_directories(harmonic_nav_ros PUBLIC ${PROJECT_SOURCE_DIR}/include)
