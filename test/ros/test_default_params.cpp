@@ -7,12 +7,16 @@
 // value instead of being clamped.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <unistd.h>
 
@@ -26,38 +30,62 @@
 
 namespace {
 
-using Expected = std::map<std::string, std::function<void(const std::string& param)>>;
+/// name -> a check of the parameter's value on the server: "" when it is right, else what is wrong.
+using Expected = std::map<std::string, std::function<std::string(const std::string& param)>>;
 
-void expectDouble(const std::string& param, double want) {
-  double got = -12345.0;
-  ASSERT_TRUE(ros::param::get(param, got)) << param << " is not on the parameter server";
-  EXPECT_DOUBLE_EQ(got, want) << param << ": the node runs on " << got << ", the core struct's default is " << want;
+std::string wantDouble(const std::string& param, double want) {
+  double got = 0.0;
+  if (!ros::param::get(param, got)) return param + " is not on the parameter server";
+  if (std::abs(got - want) > 1e-12 * std::max(1.0, std::abs(want)))
+    return param + ": the node runs on " + std::to_string(got) + ", the core struct's default is " + std::to_string(want);
+  return "";
 }
-void expectBool(const std::string& param, bool want) {
+std::string wantBool(const std::string& param, bool want) {
   bool got = !want;
-  ASSERT_TRUE(ros::param::get(param, got)) << param << " is not on the parameter server";
-  EXPECT_EQ(got, want) << param;
+  if (!ros::param::get(param, got)) return param + " is not on the parameter server";
+  return got == want ? "" : param + ": the node runs on " + (got ? "true" : "false");
 }
-void expectString(const std::string& param, const std::string& want) {
+std::string wantString(const std::string& param, const std::string& want) {
   std::string got;
-  ASSERT_TRUE(ros::param::get(param, got)) << param << " is not on the parameter server";
-  EXPECT_EQ(got, want) << param;
+  if (!ros::param::get(param, got)) return param + " is not on the parameter server";
+  return got == want ? "" : param + ": the node runs on '" + got + "', the core struct's default is '" + want + "'";
+}
+
+/// Whether a publisher of `topic` is registered with the master.
+bool published(const std::string& topic) {
+  ros::master::V_TopicInfo topics;
+  if (!ros::master::getTopics(topics)) return false;
+  for (const auto& t : topics)
+    if (t.name == topic) return true;
+  return false;
 }
 
 /// Every parameter of the .cfg must have an expectation, so that a tunable added to the .cfg
-/// without its default checked fails here.
+/// without its default checked fails here. `ready` is the node's sign that it has finished
+/// starting (its reconfigure server first writes the .cfg's defaults, then the node's values:
+/// the values are read after that, and again until they hold, for at most 10 s).
 template <class Config>
-void checkAll(const std::string& node, const Expected& expected) {
-  ASSERT_TRUE(ros::service::waitForService(node + "/set_parameters", ros::Duration(30.0)))
-      << node << " did not start its dynamic_reconfigure server within 30 s";
-  int checked = 0;
-  for (const auto& d : Config::__getParamDescriptions__()) {
-    auto it = expected.find(d->name);
-    ASSERT_NE(it, expected.end()) << node << ": the .cfg parameter '" << d->name << "' has no expected default here";
-    it->second(node + "/" + d->name);
-    ++checked;
+void checkAll(const std::string& node, const Expected& expected, const std::function<bool()>& ready) {
+  const ros::WallTime t0 = ros::WallTime::now();
+  while (!ready()) {
+    ASSERT_LT((ros::WallTime::now() - t0).toSec(), 30.0) << node << " did not finish starting within 30 s";
+    ros::WallDuration(0.1).sleep();
   }
-  EXPECT_EQ(checked, static_cast<int>(expected.size()));
+  std::vector<std::string> wrong;
+  const ros::WallTime t1 = ros::WallTime::now();
+  do {
+    wrong.clear();
+    for (const auto& d : Config::__getParamDescriptions__()) {
+      auto it = expected.find(d->name);
+      ASSERT_NE(it, expected.end()) << node << ": the .cfg parameter '" << d->name << "' has no expected default here";
+      const std::string why = it->second(node + "/" + d->name);
+      if (!why.empty()) wrong.push_back(why);
+    }
+    if (wrong.empty()) break;
+    ros::WallDuration(0.2).sleep();
+  } while ((ros::WallTime::now() - t1).toSec() < 10.0);
+  for (const std::string& w : wrong) ADD_FAILURE() << w;
+  EXPECT_EQ(Config::__getParamDescriptions__().size(), expected.size()) << "expectations for parameters the .cfg lacks";
 }
 
 /// Runs a program for at most `seconds`, returns its exit status and its output.
@@ -84,16 +112,17 @@ TEST(DefaultParams, LocalPlannerRunsOnTheCoreDefaults) {
   namespace nav = harmonic_nav::navigation;
   const nav::LocalWindowOptions o;
   const Expected expected = {
-      {"window_size", [&](const std::string& p) { expectDouble(p, o.size); }},
-      {"xy_goal_tolerance", [&](const std::string& p) { expectDouble(p, o.xy_goal_tolerance); }},
-      {"yaw_goal_tolerance", [&](const std::string& p) { expectDouble(p, o.yaw_goal_tolerance); }},
-      {"max_vel_x", [&](const std::string& p) { expectDouble(p, o.limits.max_vel_x); }},
-      {"max_vel_theta", [&](const std::string& p) { expectDouble(p, o.limits.max_vel_theta); }},
-      {"lookahead", [&](const std::string& p) { expectDouble(p, o.lookahead); }},
-      {"steering_law", [&](const std::string& p) { expectString(p, harmonic_nav::steering::toString(o.steering_law)); }},
-      {"approach", [&](const std::string& p) { expectBool(p, o.approach); }},
+      {"window_size", [&](const std::string& p) { return wantDouble(p, o.size); }},
+      {"xy_goal_tolerance", [&](const std::string& p) { return wantDouble(p, o.xy_goal_tolerance); }},
+      {"yaw_goal_tolerance", [&](const std::string& p) { return wantDouble(p, o.yaw_goal_tolerance); }},
+      {"max_vel_x", [&](const std::string& p) { return wantDouble(p, o.limits.max_vel_x); }},
+      {"max_vel_theta", [&](const std::string& p) { return wantDouble(p, o.limits.max_vel_theta); }},
+      {"lookahead", [&](const std::string& p) { return wantDouble(p, o.lookahead); }},
+      {"steering_law", [&](const std::string& p) { return wantString(p, harmonic_nav::steering::toString(o.steering_law)); }},
+      {"approach", [&](const std::string& p) { return wantBool(p, o.approach); }},
   };
-  checkAll<harmonic_nav::LocalPlannerConfig>("/move_base", expected);
+  // The action server comes up after the controller (and its reconfigure server) is made.
+  checkAll<harmonic_nav::LocalPlannerConfig>("/move_base", expected, [] { return published("/move_base/status"); });
 }
 
 TEST(DefaultParams, GlobalPlannerRunsOnTheCoreDefaults) {
@@ -101,16 +130,18 @@ TEST(DefaultParams, GlobalPlannerRunsOnTheCoreDefaults) {
   const nav::GlobalPlannerOptions g;
   const harmonic_nav::CSpaceOptions c;
   const Expected expected = {
-      {"planner", [&](const std::string& p) { expectString(p, nav::toString(g.method)); }},
-      {"default_tolerance", [&](const std::string& p) { expectDouble(p, g.default_tolerance); }},
-      {"alpha", [&](const std::string& p) { expectDouble(p, g.path_transform.alpha); }},
-      {"influence_distance", [&](const std::string& p) { expectDouble(p, g.path_transform.influence_distance); }},
-      {"planner_frequency", [&](const std::string& p) { expectDouble(p, 0.0); }},  // off unless asked for
-      {"robot_radius", [&](const std::string& p) { expectDouble(p, c.robot_radius); }},
-      {"cspace_tolerance", [&](const std::string& p) { expectDouble(p, c.tolerance); }},
-      {"inflation_radius", [&](const std::string& p) { expectDouble(p, c.inflation_radius); }},
+      {"planner", [&](const std::string& p) { return wantString(p, nav::toString(g.method)); }},
+      {"default_tolerance", [&](const std::string& p) { return wantDouble(p, g.default_tolerance); }},
+      {"alpha", [&](const std::string& p) { return wantDouble(p, g.path_transform.alpha); }},
+      {"influence_distance", [&](const std::string& p) { return wantDouble(p, g.path_transform.influence_distance); }},
+      {"planner_frequency", [&](const std::string& p) { return wantDouble(p, 0.0); }},  // off unless asked for
+      {"robot_radius", [&](const std::string& p) { return wantDouble(p, c.robot_radius); }},
+      {"cspace_tolerance", [&](const std::string& p) { return wantDouble(p, c.tolerance); }},
+      {"inflation_radius", [&](const std::string& p) { return wantDouble(p, c.inflation_radius); }},
   };
-  checkAll<harmonic_nav::GlobalPlannerConfig>("/global_planner", expected);
+  // The reconfigure server is the last thing the node makes.
+  checkAll<harmonic_nav::GlobalPlannerConfig>("/global_planner", expected,
+                                              [] { return published("/global_planner/parameter_updates"); });
 }
 
 TEST(DefaultParams, AValueOutsideTheCfgRangeIsRefusedNotClamped) {
