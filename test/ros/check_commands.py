@@ -36,6 +36,9 @@ import sys
 import time
 import xml.sax.saxutils as sax
 import xmlrpc.client
+import functools
+
+print = functools.partial(print, flush=True)  # progress shows as it happens, also into a log
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BUILD = pathlib.Path(os.environ.get("HN_BUILD", ROOT / "build"))
