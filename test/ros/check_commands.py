@@ -57,10 +57,11 @@ LAUNCH_EXIT_S = 10.0
 
 class Check:
     def __init__(self, name, shell, run_for, long_running, exit_bound=None,
-                 node=None, must_contain=None, doc_section=None):
+                 node=None, must_contain=None, doc_section=None, may_end=False):
         self.name, self.shell, self.run_for = name, shell, run_for
         self.long_running, self.exit_bound = long_running, exit_bound
         self.node, self.must_contain, self.doc_section = node, must_contain, doc_section
+        self.may_end = may_end  # long-running may also end within its time, then with exit 0
         self.ok, self.message, self.seconds = False, "", 0.0
 
 
@@ -98,8 +99,8 @@ def classify(source, cmd):
         return Check(f"{source}: {cmd}", cmd, 15, True, LAUNCH_EXIT_S)
     if prog == "rostopic" and " -r " in cmd:
         return Check(f"{source}: {cmd}", cmd, 6, True, NODE_EXIT_S)
-    if prog.startswith("bench_"):
-        return Check(f"{source}: {cmd}", cmd, 20, True, NODE_EXIT_S)
+    if prog.startswith("bench_"):  # ends with its figures, or is stopped after 20 s
+        return Check(f"{source}: {cmd}", cmd, 20, True, NODE_EXIT_S, may_end=True)
     if prog == "rosrun":
         return Check(f"{source}: {cmd}", cmd, 8, True, NODE_EXIT_S)
     return Check(f"{source}: {cmd}", cmd, 240, False)
@@ -277,7 +278,7 @@ def run_one(check, env, uri, log_path, procs):
         if proc.poll() is not None:
             rc = proc.returncode
             marks = [m for m in FAILURE_MARKS if m in text()]
-            if check.long_running:
+            if check.long_running and not (check.may_end and rc == 0):
                 return False, f"exited {rc} after {check.seconds:.1f} s; it should keep running" + \
                     (f" ({marks[0]!r} in its output)" if marks else "")
             if rc != 0:
