@@ -12,26 +12,7 @@ namespace harmonic_nav_ros {
 using harmonic_nav::Pose2D;
 namespace nav = harmonic_nav::navigation;
 
-void readParams(const ros::NodeHandle& nh, nav::GlobalPlannerOptions& o) {
-  std::string planner = nav::toString(o.method);
-  readParam(nh, "planner", planner);
-  o.method = nav::globalMethodFromString(planner);
-  readParam(nh, "default_tolerance", o.default_tolerance);
-  readParam(nh, "alpha", o.path_transform.alpha);
-  readParam(nh, "influence_distance", o.path_transform.influence_distance);
-  o.validate();
-}
 
-void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
-  readParam(nh, "robot_radius", o.robot_radius);
-  readParam(nh, "cspace_tolerance", o.tolerance);
-  readParam(nh, "occupied_threshold", o.occupied_threshold);
-  std::string unknown = harmonic_nav::toString(o.unknown);
-  readParam(nh, "unknown", unknown);
-  o.unknown = harmonic_nav::unknownPolicyFromString(unknown);
-  readParam(nh, "inflation_radius", o.inflation_radius);
-  o.validate();
-}
 
 GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), listener_(tf_) {

@@ -24,50 +24,6 @@ namespace harmonic_nav_ros {
 using harmonic_nav::Pose2D;
 namespace nav = harmonic_nav::navigation;
 
-void readParams(const ros::NodeHandle& nh, nav::LocalWindowOptions& o) {
-  readParam(nh, "window_size", o.size);
-  readParam(nh, "window_resolution", o.resolution);
-  readParam(nh, "recentre_margin", o.recentre_margin);
-  readParam(nh, "xy_goal_tolerance", o.xy_goal_tolerance);
-  readParam(nh, "yaw_goal_tolerance", o.yaw_goal_tolerance);
-  readParam(nh, "lookahead", o.lookahead);
-  readParam(nh, "progress_distance", o.progress_distance);
-  readParam(nh, "progress_timeout", o.progress_timeout);
-  readParam(nh, "heading_gain", o.heading_gain);
-  readParam(nh, "turn_in_place_angle", o.turn_in_place_angle);
-  readParam(nh, "slowdown_distance", o.slowdown_distance);
-  readParam(nh, "min_vel_theta", o.min_vel_theta);
-  readParam(nh, "hit_lifetime", o.hit_lifetime);
-  readParam(nh, "hit_radius", o.hit_radius);
-  readParam(nh, "scan_clearing", o.scan_clearing);
-  readParams(nh, o.limits);
-  std::string method = harmonic_nav::harmonic::toString(o.solver.method);
-  readParam(nh, "solver_method", method);
-  o.solver.method = harmonic_nav::harmonic::methodFromString(method);
-  readParam(nh, "residual_tolerance", o.solver.residual_tolerance);
-  std::string law = harmonic_nav::steering::toString(o.steering_law);
-  readParam(nh, "steering_law", law);
-  try {
-    o.steering_law = harmonic_nav::steering::parseLaw(law);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("parameter " + nh.resolveName("steering_law") + ": " + e.what());
-  }
-  readParam(nh, "newton_delta", o.newton.delta);
-  readParam(nh, "approach", o.approach);
-  readParam(nh, "turning_radius", o.turning_radius);
-  readParam(nh, "sensor_range", o.sensor_range);
-  readParam(nh, "approach_clearance", o.approach_clearance);
-  readParam(nh, "cone_margin", o.cone_margin);
-  readParam(nh, "approach_retries", o.approach_retries);
-  std::string bias = harmonic_nav::steering::toString(o.bias);
-  readParam(nh, "bias", bias);
-  try {
-    o.bias = harmonic_nav::steering::parsePreposition(bias);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("parameter " + nh.resolveName("bias") + ": " + e.what());
-  }
-  o.validate();
-}
 
 double LatencyStats::median() const {
   if (samples.empty()) return 0.0;
@@ -93,15 +49,6 @@ void HarmonicControllerOptions::validate() const {
                                 std::to_string(gradient_spacing) + ")");
 }
 
-void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
-  readParam(nh, "solve_budget_ms", o.solve_budget_ms);
-  readParam(nh, "visualization_rate", o.visualization_rate);
-  readParam(nh, "gradient_spacing", o.gradient_spacing);
-  readParam(nh, "use_scan", o.use_scan);
-  readParam(nh, "use_global_plan", o.use_global_plan);
-  readParam(nh, "global_frame", o.global_frame);
-  o.validate();
-}
 
 namespace {
 /// The run-time tunables of cfg/LocalPlanner.cfg as the options hold them (the server starts

@@ -68,17 +68,6 @@ ControlStep StraightLineController::update(const Pose2D& pose) {
   return s;
 }
 
-void readParams(const ros::NodeHandle& nh, harmonic_nav::control::StraightLineOptions& o) {
-  readParam(nh, "xy_goal_tolerance", o.xy_goal_tolerance);
-  readParam(nh, "yaw_goal_tolerance", o.yaw_goal_tolerance);
-  readParam(nh, "max_vel_x", o.max_vel_x);
-  readParam(nh, "max_vel_theta", o.max_vel_theta);
-  readParam(nh, "min_vel_theta", o.min_vel_theta);
-  readParam(nh, "heading_gain", o.heading_gain);
-  readParam(nh, "distance_gain", o.distance_gain);
-  readParam(nh, "turn_in_place_angle", o.turn_in_place_angle);
-  o.validate();
-}
 
 void MoveBaseServerOptions::validate() const {
   if (global_frame.empty()) throw std::invalid_argument("MoveBaseServerOptions.global_frame must not be empty");
@@ -99,16 +88,6 @@ void MoveBaseServerOptions::validate() const {
     throw std::invalid_argument("MoveBaseServerOptions.diagnostics_period must be > 0");
 }
 
-void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
-  readParam(nh, "global_frame", o.global_frame);
-  readParam(nh, "robot_base_frame", o.robot_base_frame);
-  readParam(nh, "controller_frequency", o.controller_frequency);
-  readParam(nh, "transform_tolerance", o.transform_tolerance);
-  readParam(nh, "pose_timeout", o.pose_timeout);
-  readParam(nh, "goal_timeout", o.goal_timeout);
-  readParam(nh, "diagnostics_period", o.diagnostics_period);
-  o.validate();
-}
 
 MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::unique_ptr<GoalController> controller)
     : nh_(nh),

@@ -1,5 +1,10 @@
 #include "harmonic_nav/ros/params.hpp"
 
+#include "harmonic_nav/ros/global_planner_node.hpp"
+#include "harmonic_nav/ros/local_planner_node.hpp"
+#include "harmonic_nav/ros/move_base_server.hpp"
+#include "harmonic_nav/ros/sim_base_node.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -274,6 +279,143 @@ void readParams(const ros::NodeHandle& nh, SimBaseOptions& o) {
   readParam(nh, "relocalization_period", o.relocalization_period);
   readParam(nh, "latch_collision", o.latch_collision);
   o.validate();
+}
+
+// --- The nodes' own options (every node's parameters are read in this file).
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::GlobalPlannerOptions& o) {
+  std::string planner = harmonic_nav::navigation::toString(o.method);
+  readParam(nh, "planner", planner);
+  o.method = harmonic_nav::navigation::globalMethodFromString(planner);
+  readParam(nh, "default_tolerance", o.default_tolerance);
+  readParam(nh, "alpha", o.path_transform.alpha);
+  readParam(nh, "influence_distance", o.path_transform.influence_distance);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
+  readParam(nh, "robot_radius", o.robot_radius);
+  readParam(nh, "cspace_tolerance", o.tolerance);
+  readParam(nh, "occupied_threshold", o.occupied_threshold);
+  std::string unknown = harmonic_nav::toString(o.unknown);
+  readParam(nh, "unknown", unknown);
+  o.unknown = harmonic_nav::unknownPolicyFromString(unknown);
+  readParam(nh, "inflation_radius", o.inflation_radius);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::LocalWindowOptions& o) {
+  readParam(nh, "window_size", o.size);
+  readParam(nh, "window_resolution", o.resolution);
+  readParam(nh, "recentre_margin", o.recentre_margin);
+  readParam(nh, "xy_goal_tolerance", o.xy_goal_tolerance);
+  readParam(nh, "yaw_goal_tolerance", o.yaw_goal_tolerance);
+  readParam(nh, "lookahead", o.lookahead);
+  readParam(nh, "progress_distance", o.progress_distance);
+  readParam(nh, "progress_timeout", o.progress_timeout);
+  readParam(nh, "heading_gain", o.heading_gain);
+  readParam(nh, "turn_in_place_angle", o.turn_in_place_angle);
+  readParam(nh, "slowdown_distance", o.slowdown_distance);
+  readParam(nh, "min_vel_theta", o.min_vel_theta);
+  readParam(nh, "hit_lifetime", o.hit_lifetime);
+  readParam(nh, "hit_radius", o.hit_radius);
+  readParam(nh, "scan_clearing", o.scan_clearing);
+  readParams(nh, o.limits);
+  std::string method = harmonic_nav::harmonic::toString(o.solver.method);
+  readParam(nh, "solver_method", method);
+  o.solver.method = harmonic_nav::harmonic::methodFromString(method);
+  readParam(nh, "residual_tolerance", o.solver.residual_tolerance);
+  std::string law = harmonic_nav::steering::toString(o.steering_law);
+  readParam(nh, "steering_law", law);
+  try {
+    o.steering_law = harmonic_nav::steering::parseLaw(law);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter " + nh.resolveName("steering_law") + ": " + e.what());
+  }
+  readParam(nh, "newton_delta", o.newton.delta);
+  readParam(nh, "approach", o.approach);
+  readParam(nh, "turning_radius", o.turning_radius);
+  readParam(nh, "sensor_range", o.sensor_range);
+  readParam(nh, "approach_clearance", o.approach_clearance);
+  readParam(nh, "cone_margin", o.cone_margin);
+  readParam(nh, "approach_retries", o.approach_retries);
+  std::string bias = harmonic_nav::steering::toString(o.bias);
+  readParam(nh, "bias", bias);
+  try {
+    o.bias = harmonic_nav::steering::parsePreposition(bias);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter " + nh.resolveName("bias") + ": " + e.what());
+  }
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
+  readParam(nh, "solve_budget_ms", o.solve_budget_ms);
+  readParam(nh, "visualization_rate", o.visualization_rate);
+  readParam(nh, "gradient_spacing", o.gradient_spacing);
+  readParam(nh, "use_scan", o.use_scan);
+  readParam(nh, "use_global_plan", o.use_global_plan);
+  readParam(nh, "global_frame", o.global_frame);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::control::StraightLineOptions& o) {
+  readParam(nh, "xy_goal_tolerance", o.xy_goal_tolerance);
+  readParam(nh, "yaw_goal_tolerance", o.yaw_goal_tolerance);
+  readParam(nh, "max_vel_x", o.max_vel_x);
+  readParam(nh, "max_vel_theta", o.max_vel_theta);
+  readParam(nh, "min_vel_theta", o.min_vel_theta);
+  readParam(nh, "heading_gain", o.heading_gain);
+  readParam(nh, "distance_gain", o.distance_gain);
+  readParam(nh, "turn_in_place_angle", o.turn_in_place_angle);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o) {
+  readParam(nh, "global_frame", o.global_frame);
+  readParam(nh, "robot_base_frame", o.robot_base_frame);
+  readParam(nh, "controller_frequency", o.controller_frequency);
+  readParam(nh, "transform_tolerance", o.transform_tolerance);
+  readParam(nh, "pose_timeout", o.pose_timeout);
+  readParam(nh, "goal_timeout", o.goal_timeout);
+  readParam(nh, "diagnostics_period", o.diagnostics_period);
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, SimBaseNodeOptions& n) {
+  readParam(nh, "rate", n.rate);
+  readParam(nh, "scan_rate", n.scan_rate);
+  readParam(nh, "map_frame", n.map_frame);
+  readParam(nh, "odom_frame", n.odom_frame);
+  readParam(nh, "base_frame", n.base_frame);
+  readParam(nh, "laser_frame", n.laser_frame);
+  readParam(nh, "tf_prefix", n.tf_prefix);
+  readParam(nh, "publish_map_to_odom", n.publish_map_to_odom);
+  readParam(nh, "initial_pose_x", n.initial_pose.x);
+  readParam(nh, "initial_pose_y", n.initial_pose.y);
+  readParam(nh, "initial_pose_a", n.initial_pose.yaw);
+  readParam(nh, "obstacle_marker_rate", n.obstacle_marker_rate);
+  n.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, RandomObstacleOptions& r, ObstacleMotionOptions& m) {
+  {
+    const ros::NodeHandle p(nh, "random_obstacles");
+    readParam(p, "count", r.count);
+    readParam(p, "radius", r.radius);
+    readParam(p, "speed", r.speed);
+    readParam(p, "clearance", r.clearance);
+    readParam(p, "seed", r.seed);
+    r.validate();
+  }
+  m.seed = r.seed;  // unless obstacle_motion/seed says otherwise
+  {
+    const ros::NodeHandle p(nh, "obstacle_motion");
+    readParam(p, "patience", m.patience);
+    readParam(p, "robot_gap", m.robot_gap);
+    readParam(p, "seed", m.seed);
+    m.validate();
+  }
 }
 
 }  // namespace harmonic_nav_ros

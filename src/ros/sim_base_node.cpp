@@ -31,19 +31,7 @@ void SimBaseNodeOptions::validate() const {
 
 SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   SimBaseNodeOptions& n = node_options_;
-  readParam(pnh_, "rate", n.rate);
-  readParam(pnh_, "scan_rate", n.scan_rate);
-  readParam(pnh_, "map_frame", n.map_frame);
-  readParam(pnh_, "odom_frame", n.odom_frame);
-  readParam(pnh_, "base_frame", n.base_frame);
-  readParam(pnh_, "laser_frame", n.laser_frame);
-  readParam(pnh_, "tf_prefix", n.tf_prefix);
-  readParam(pnh_, "publish_map_to_odom", n.publish_map_to_odom);
-  readParam(pnh_, "initial_pose_x", n.initial_pose.x);
-  readParam(pnh_, "initial_pose_y", n.initial_pose.y);
-  readParam(pnh_, "initial_pose_a", n.initial_pose.yaw);
-  readParam(pnh_, "obstacle_marker_rate", n.obstacle_marker_rate);
-  n.validate();
+  readParams(pnh_, n);
   readObstacleParams();
   SimBaseOptions o;
   readParams(pnh_, o);
@@ -125,24 +113,8 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
 void SimBaseNode::readObstacleParams() {
   harmonic_nav::sim::RandomObstacleOptions r;
-  {
-    const ros::NodeHandle p(pnh_, "random_obstacles");
-    readParam(p, "count", r.count);
-    readParam(p, "radius", r.radius);
-    readParam(p, "speed", r.speed);
-    readParam(p, "clearance", r.clearance);
-    readParam(p, "seed", r.seed);
-    r.validate();
-  }
   harmonic_nav::sim::ObstacleMotionOptions m;
-  m.seed = r.seed;  // unless obstacle_motion/seed says otherwise
-  {
-    const ros::NodeHandle p(pnh_, "obstacle_motion");
-    readParam(p, "patience", m.patience);
-    readParam(p, "robot_gap", m.robot_gap);
-    readParam(p, "seed", m.seed);
-    m.validate();
-  }
+  readParams(pnh_, r, m);
   random_obstacles_ = r;
   obstacle_motion_ = m;
 }

@@ -1,4 +1,5 @@
-// ROS parameters into the core's options structs. Each member's default is the struct's own:
+// ROS parameters into the core's options structs; every node's readParams is defined in
+// src/ros/params.cpp (the nodes' own structs declare theirs beside them). Each member's default is the struct's own:
 // a parameter that is not set leaves the member as it is, so every default is written once
 // (in the core header). After reading, the struct's validate() names a bad field.
 #pragma once
@@ -94,6 +95,11 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::DriftOptions& o);
 /// laser_y, laser_yaw, cmd_timeout, relocalization_period, latch_collision, outside_is_obstacle),
 /// then validate() (throws std::invalid_argument naming the field).
 void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::SimBaseOptions& o);
+
+/// In ~random_obstacles: count, radius, speed, clearance, seed; in ~obstacle_motion: patience,
+/// robot_gap, seed (default: random_obstacles/seed); then validate() of each.
+void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::RandomObstacleOptions& r,
+                harmonic_nav::sim::ObstacleMotionOptions& m);
 
 /// Parses costmap_2d's footprint string "[[x, y], [x, y], ...]"; throws std::invalid_argument.
 std::vector<harmonic_nav::sim::Point2D> parseFootprintString(const std::string& s);

@@ -51,6 +51,9 @@ struct SimBaseNodeOptions {
   double obstacle_marker_rate = 10.0; ///< [Hz] ~obstacles MarkerArray rate
   void validate() const;
 };
+/// rate, scan_rate, map_frame, odom_frame, base_frame, laser_frame, tf_prefix,
+/// publish_map_to_odom, initial_pose_x/_y/_a, obstacle_marker_rate; then validate().
+void readParams(const ros::NodeHandle& nh, SimBaseNodeOptions& o);
 
 class SimBaseNode {
  public:
