@@ -5,6 +5,7 @@ set(HARMONIC_NAV_ROS_SOURCES
   src/ros/global_planner_node.cpp
   src/ros/local_planner_node.cpp
   src/ros/map_server_node.cpp
+  src/ros/markers.cpp
   src/ros/move_base_server.cpp
   src/ros/params.cpp
   src/ros/sim_base_node.cpp)

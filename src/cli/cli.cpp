@@ -23,6 +23,12 @@ void registerMode(ModeEntry entry) { modeRegistry().push_back(std::move(entry));
 const std::vector<PlannerEntry>& planners() { return plannerRegistry(); }
 const std::vector<ModeEntry>& modes() { return modeRegistry(); }
 
+std::string showDefault(double v) {
+  std::ostringstream os;
+  os << v;  // %g: 0.55, 1e-06, 20000
+  return os.str();
+}
+
 double Args::getDouble(const std::string& key, double fallback) const {
   auto it = values_.find(key);
   if (it == values_.end()) return fallback;

@@ -58,6 +58,10 @@ class Args {
   std::set<std::string> flags_;
 };
 
+/// A default as the help shows it, taken from the options struct so that the help and the code
+/// cannot disagree: 0.55, 1e-06 -> "1e-06", 20000.
+std::string showDefault(double v);
+
 /// Parses "X,Y" or "X,Y,YAW" into numbers; UsageError naming `what` otherwise.
 std::vector<double> parseNumberList(const std::string& text, const std::string& what);
 

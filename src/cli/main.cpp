@@ -39,11 +39,11 @@ const std::vector<cli::OptionSpec>& commonOptions() {
       {"cells", false,
        "--start/--goal are cell indices: grid cells (row 0 at the bottom) for YAML maps, the "
        "file's own x,y (row 0 at the top) for MovingAI maps"},
-      {"robot-radius", true, "robot radius [m] for C-space growth (default 0.2; 0 for .map)"},
-      {"tolerance", true, "extra growth for position uncertainty [m] (default 0)"},
-      {"unknown", true, "unknown cells: free | obstacle | unknown (default unknown)"},
-      {"inflation-radius", true, "graded-cost radius [m] (costmap_2d, default 0.55)"},
-      {"cost-scaling-factor", true, "graded-cost decay [1/m] (costmap_2d, default 10)"},
+      {"robot-radius", true, "robot radius [m] for C-space growth (default " + cli::showDefault(hn::CSpaceOptions{}.robot_radius) + "; 0 for .map)"},
+      {"tolerance", true, "extra growth for position uncertainty [m] (default " + cli::showDefault(hn::CSpaceOptions{}.tolerance) + ")"},
+      {"unknown", true, std::string("unknown cells: free | obstacle | unknown (default ") + hn::toString(hn::CSpaceOptions{}.unknown) + ")"},
+      {"inflation-radius", true, "graded-cost radius [m] (costmap_2d; default " + cli::showDefault(hn::CSpaceOptions::kDefaultInflationRadius) + ", or the robot radius when larger)"},
+      {"cost-scaling-factor", true, "graded-cost decay [1/m] (costmap_2d, default " + cli::showDefault(hn::CSpaceOptions{}.cost_scaling_factor) + ")"},
       {"planner", true, "planner name (see below)"},
       {"out", true, "write a PNG picture: map, C-space, potential and path"},
       {"json", true, "write the JSON summary to FILE, or - for standard output"},
@@ -308,7 +308,7 @@ int run(cli::Args& args) {
       throw cli::UsageError(std::string("--unknown: ") + e.what());
     }
   }
-  copt.inflation_radius = args.getDouble("inflation-radius", std::max(copt.inflation_radius, copt.robot_radius));
+  copt.inflation_radius = args.getDouble("inflation-radius", copt.defaultInflationRadius());
   copt.cost_scaling_factor = args.getDouble("cost-scaling-factor", copt.cost_scaling_factor);
   try {
     copt.validate();

@@ -20,6 +20,15 @@ namespace hs = harmonic_nav::steering;
 
 namespace {
 
+// The CLI's own defaults (the help shows these same constants):
+constexpr int kMaxCycles = 300;   // multigrid cycles (the field is anytime; Willow converges in 23-30)
+constexpr int kMaxSweeps = 2000;  // sweeps of the other methods
+constexpr int kSeed = 1;          // --samples' random seed
+// --approach on an arbitrary map: a 0.3 m turning radius and lookahead (LocalWindowOptions has
+// the demo robot's 0.2 m), open space within 2 m of the goal.
+constexpr double kTurningRadius = 0.3;
+constexpr double kSensorRange = 2.0;
+
 // Signed difference between the path's final heading and the goal's yaw, in degrees.
 void addFinalHeadingError(const cli::PlanContext& ctx, const std::vector<hn::Pose2D>& path) {
   if (!ctx.goal_has_yaw || path.size() < 2) return;
@@ -42,12 +51,12 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   const double cell = gi.resolution;
   hs::RolloutOptions o;
   hs::ApproachOptions ao;
-  ao.turning_radius = 0.3;
-  ao.lookahead = 0.3;
-  double sensor_range = 2.0;
+  ao.turning_radius = kTurningRadius;
+  ao.lookahead = kTurningRadius;
+  double sensor_range = kSensorRange;
   hs::Preposition bias = hs::Preposition::kNone;
   try {
-    o.law = hs::parseLaw(a.get("law", "steepest"));
+    o.law = hs::parseLaw(a.get("law", hs::toString(hs::Law::kSteepestDescent)));  // the follower's law
     o.newton.delta = a.getDouble("delta", o.newton.delta);
     o.step = a.getDouble("step-m", 0.5 * cell);
     o.goal_tolerance = a.getDouble("goal-tolerance", 2.0 * cell);
@@ -146,7 +155,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
     // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000 sweeps
-    opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? 300 : 2000);
+    opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? kMaxCycles : kMaxSweeps);
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
     if (a.has("no-fallback")) dopt.discrete_fallback = false;
@@ -195,7 +204,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
     const int samples = a.getInt("samples", 0);
     if (samples < 0) throw cli::UsageError("--samples must be >= 0");
     vo.samples = samples;
-    vo.seed = static_cast<std::uint32_t>(a.getInt("seed", 1));
+    vo.seed = static_cast<std::uint32_t>(a.getInt("seed", kSeed));
     vo.threads = 2;
     vo.descent = dopt;
     const hh::ValidDescentResult vd = hh::validDescent(logu, cls, ctx.goal, vo);
@@ -283,31 +292,54 @@ const cli::PlannerRegistrar kRegistrar({
     "harmonic",
     "harmonic potential (Laplace; scaled storage, multigrid), interpolated-gradient descent",
     {
-        {"method", true, "jacobi|gauss_seidel|sor|red_black_sor|adi|multigrid (default multigrid; sor with a non-scaled --representation)"},
-        {"representation", true, "scaled|log|linear|linear_goal_low storage of u (default scaled)"},
-        {"boundary", true, "dirichlet|neumann at obstacles (default dirichlet; neumann: start is the sink)"},
-        {"stop-rule", true, "descent|certificate|residual|max_change (default descent)"},
-        {"guess", true, "distance_transform|summed_potential|cold initial guess (default distance_transform)"},
-        {"residual-tolerance", true, "relative (log-space) residual bound (default 1e-6)"},
-        {"max-change-tolerance", true, "the seed's largest-change tolerance on u (default 1e-6)"},
+        {"method", true,
+         std::string("jacobi|gauss_seidel|sor|red_black_sor|adi|multigrid (default ") +
+             hh::toString(hh::SolverOptions{}.resolvedMethod()) + "; sor with a non-scaled --representation)"},
+        {"representation", true,
+         std::string("scaled|log|linear|linear_goal_low storage of u (default ") +
+             hh::toString(hh::SolverOptions{}.representation) + ")"},
+        {"boundary", true,
+         std::string("dirichlet|neumann at obstacles (default ") + hh::toString(hh::SolverOptions{}.boundary) +
+             "; neumann: start is the sink)"},
+        {"stop-rule", true,
+         std::string("descent|certificate|residual|max_change (default ") +
+             hh::toString(hh::SolverOptions{}.stop_rule) + ")"},
+        {"guess", true,
+         std::string("distance_transform|summed_potential|cold initial guess (default ") +
+             hh::toString(hh::SolverOptions{}.initial_guess) + ")"},
+        {"residual-tolerance", true,
+         "relative (log-space) residual bound (default " +
+             cli::showDefault(hh::SolverOptions{}.residual_tolerance) + ")"},
+        {"max-change-tolerance", true,
+         "the seed's largest-change tolerance on u (default " +
+             cli::showDefault(hh::SolverOptions{}.max_change_tolerance) + ")"},
         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
-        {"max-iterations", true, "iteration limit (default 300 multigrid cycles, 2000 sweeps otherwise; the field is used as it is then)"},
+        {"max-iterations", true,
+         "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
+             cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},
         {"time-budget-ms", true, "anytime: stop solving after this many ms and descend the field as it is"},
-        {"threads", true, "1|2 threads for red_black_sor (default 1)"},
-        {"descent-step", true, "follower step [cells] (default 0.4)"},
+        {"threads", true, "1|2 threads for red_black_sor (default " + cli::showDefault(hh::SolverOptions{}.threads) + ")"},
+        {"descent-step", true, "follower step [cells] (default " + cli::showDefault(hh::DescentOptions{}.step) + ")"},
         {"no-fallback", false, "follower without the discrete fallback (pure interpolated gradient)"},
         {"central-gradient", false, "follower steps along interpolated central-difference gradients (smoother)"},
         {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
         {"samples", true, "with --valid-descent: test N sampled start cells"},
-        {"seed", true, "with --samples: random seed (default 1)"},
+        {"seed", true, "with --samples: random seed (default " + cli::showDefault(kSeed) + ")"},
         {"law", true, "steer the field with a control law instead of the follower: steepest|newton"},
-        {"delta", true, "modified Newton: smallest eigenvalue of eps I + H (default 1e-3)"},
+        {"delta", true,
+         "modified Newton: smallest eigenvalue of eps I + H (default " +
+             cli::showDefault(hs::RolloutOptions{}.newton.delta) + ")"},
         {"step-m", true, "with --law/--approach/--bias: distance per control interval [m] (default half a cell)"},
         {"goal-tolerance", true, "with --law/--approach/--bias: reached within this [m] (default 2 cells)"},
-        {"max-steps", true, "with --law/--approach/--bias: control intervals before giving up (default 20000)"},
+        {"max-steps", true,
+         "with --law/--approach/--bias: control intervals before giving up (default " +
+             cli::showDefault(hs::RolloutOptions{}.max_steps) + ")"},
         {"approach", false, "arrive along the goal's yaw (seed 000's cocktail-party strategy; needs --goal X,Y,YAW)"},
-        {"turning-radius", true, "with --approach: turning radius of the bias [m] (default 0.3)"},
-        {"sensor-range", true, "with --approach: open space = goal visible within this range [m] (default 2)"},
+        {"turning-radius", true,
+         "with --approach: turning radius of the bias [m] (default " + cli::showDefault(kTurningRadius) + ")"},
+        {"sensor-range", true,
+         "with --approach: open space = goal visible within this range [m] (default " +
+             cli::showDefault(kSensorRange) + ")"},
         {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
     },
     runHarmonic});

@@ -20,16 +20,17 @@ namespace pl = harmonic_nav::planning;
 
 namespace {
 
-pl::Connectivity connectivityArg(const cli::Args& args) {
-  const std::string c = args.get("connectivity", "8");
+// The options' own default when --connectivity is not given.
+pl::Connectivity connectivityArg(const cli::Args& args, pl::Connectivity fallback) {
+  const std::string c = args.get("connectivity", pl::toString(fallback));
   if (c == "8") return pl::Connectivity::kEight;
   if (c == "4") return pl::Connectivity::kFour;
   throw cli::UsageError("--connectivity must be 4 or 8 (got '" + c + "')");
 }
 
-pl::DistanceMetric metricArg(const cli::Args& args) {
+pl::DistanceMetric metricArg(const cli::Args& args, pl::DistanceMetric fallback) {
   try {
-    return pl::distanceMetricFromString(args.get("metric", "octile"));
+    return pl::distanceMetricFromString(args.get("metric", pl::toString(fallback)));
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(std::string("--metric: ") + e.what());
   }
@@ -62,17 +63,32 @@ cli::PlanResult finish(cli::PlanContext& ctx, const pl::GridPlan& p) {
   return r;
 }
 
+// Every planner's --connectivity (the options structs all default to 8).
+cli::OptionSpec connectivityOption(pl::Connectivity fallback) {
+  return {"connectivity", true,
+          std::string("4 or 8 (default ") + pl::toString(fallback) + "; 8 = octile moves, no corner cutting)"};
+}
+cli::OptionSpec metricOption(pl::DistanceMetric fallback) {
+  return {"metric", true, std::string("octile | chamfer34 | chamfer5711 (default ") + pl::toString(fallback) + ")"};
+}
+
+constexpr double kDefaultCostWeight = 0.0;  // --cost-weight: graded costs off
+
 const std::vector<cli::OptionSpec> kSearchOptions = {
-    {"connectivity", true, "4 or 8 (default 8; 8 = octile moves, no corner cutting)"},
-    {"goal-tolerance", true, "[m] navfn default_tolerance: nearest reachable cell within it (default 0)"},
-    {"cost-weight", true, "graded costs: a move costs length * (1 + w * mean costmap cost / 252) (default 0)"},
+    connectivityOption(pl::GridSearchOptions{}.connectivity),
+    {"goal-tolerance", true,
+     "[m] navfn default_tolerance: nearest reachable cell within it (default " +
+         cli::showDefault(pl::GridSearchOptions{}.goal_tolerance) + ")"},
+    {"cost-weight", true,
+     "graded costs: a move costs length * (1 + w * mean costmap cost / 252) (default " +
+         cli::showDefault(kDefaultCostWeight) + ")"},
 };
 
 cli::PlanResult runSearch(cli::PlanContext& ctx, bool astar) {
   pl::GridSearchOptions o;
-  o.connectivity = connectivityArg(ctx.args);
+  o.connectivity = connectivityArg(ctx.args, o.connectivity);
   o.goal_tolerance = ctx.args.getDouble("goal-tolerance", o.goal_tolerance);
-  const double cw = ctx.args.getDouble("cost-weight", 0.0);
+  const double cw = ctx.args.getDouble("cost-weight", kDefaultCostWeight);
   try {
     o.validate();
     if (!(cw >= 0.0)) throw std::invalid_argument("--cost-weight must be >= 0");
@@ -98,15 +114,15 @@ cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile he
                                  [](cli::PlanContext& ctx) { return runSearch(ctx, true); }});
 
 const std::vector<cli::OptionSpec> kTransformOptions = {
-    {"metric", true, "octile | chamfer34 | chamfer5711 (default octile)"},
-    {"connectivity", true, "4 or 8 (default 8; 8 = octile moves, no corner cutting)"},
+    metricOption(pl::DistanceTransformOptions{}.metric),
+    connectivityOption(pl::DistanceTransformOptions{}.connectivity),
 };
 
 cli::PlannerRegistrar reg_dt({"dt", "Jarvis distance transform (raster scans until no change), steepest descent",
                               kTransformOptions, [](cli::PlanContext& ctx) {
                                 pl::DistanceTransformOptions o;
-                                o.metric = metricArg(ctx.args);
-                                o.connectivity = connectivityArg(ctx.args);
+                                o.metric = metricArg(ctx.args, o.metric);
+                                o.connectivity = connectivityArg(ctx.args, o.connectivity);
                                 try {
                                   o.validate();
                                 } catch (const std::invalid_argument& e) {
@@ -126,11 +142,16 @@ cli::PlannerRegistrar reg_dt({"dt", "Jarvis distance transform (raster scans unt
 cli::PlannerRegistrar reg_pt(
     {"pt",
      "Zelinsky path transform: min length + alpha * sum obstacle(cell), steepest descent",
-     {{"alpha", true, "weight of the obstacle term [cells] (default 10; 0 = distance transform)"},
-      {"obstacle-term", true, "linear | quadratic | costmap (default quadratic)"},
-      {"influence", true, "[m] influence distance of the obstacle term (default 1.0)"},
-      {"metric", true, "octile | chamfer34 | chamfer5711 (default octile)"},
-      {"connectivity", true, "4 or 8 (default 8; 8 = octile moves, no corner cutting)"}},
+     {{"alpha", true,
+       "weight of the obstacle term [cells] (default " + cli::showDefault(pl::PathTransformOptions{}.alpha) +
+           "; 0 = distance transform)"},
+      {"obstacle-term", true,
+       std::string("linear | quadratic | costmap (default ") + pl::toString(pl::PathTransformOptions{}.term) + ")"},
+      {"influence", true,
+       "[m] influence distance of the obstacle term (default " +
+           cli::showDefault(pl::PathTransformOptions{}.influence_distance) + ")"},
+      metricOption(pl::PathTransformOptions{}.transform.metric),
+      connectivityOption(pl::PathTransformOptions{}.transform.connectivity)},
      [](cli::PlanContext& ctx) {
        pl::PathTransformOptions o;
        o.alpha = ctx.args.getDouble("alpha", o.alpha);
@@ -140,8 +161,8 @@ cli::PlannerRegistrar reg_pt(
        } catch (const std::invalid_argument& e) {
          throw cli::UsageError(std::string("--obstacle-term: ") + e.what());
        }
-       o.transform.metric = metricArg(ctx.args);
-       o.transform.connectivity = connectivityArg(ctx.args);
+       o.transform.metric = metricArg(ctx.args, o.transform.metric);
+       o.transform.connectivity = connectivityArg(ctx.args, o.transform.connectivity);
        try {
          o.validate();
        } catch (const std::invalid_argument& e) {
@@ -161,10 +182,10 @@ cli::PlannerRegistrar reg_pt(
      }});
 
 cli::PlannerRegistrar reg_wavefront({"wavefront", "wavefront numbering from the goal (breadth-first), descend the numbers",
-                                     {{"connectivity", true, "4 or 8 (default 8; 8 = octile moves, no corner cutting)"}},
+                                     {connectivityOption(pl::WavefrontOptions{}.connectivity)},
                                      [](cli::PlanContext& ctx) {
                                        pl::WavefrontOptions o;
-                                       o.connectivity = connectivityArg(ctx.args);
+                                       o.connectivity = connectivityArg(ctx.args, o.connectivity);
                                        const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
                                        const pl::Wavefront wf = pl::computeWavefront(mask, ctx.goal, o);
                                        const pl::GridPlan p = pl::descendWavefront(wf, mask, ctx.start);
@@ -179,7 +200,9 @@ cli::PlannerRegistrar reg_wavefront({"wavefront", "wavefront numbering from the 
 
 cli::PlannerRegistrar reg_voronoi(
     {"voronoi", "Voronoi roadmap (EDT ridge of maximal clearance) searched with graph Dijkstra",
-     {{"min-separation", true, "[cells] nearest obstacles of neighbouring cells this far apart make a ridge (default 2)"}},
+     {{"min-separation", true,
+       "[cells] nearest obstacles of neighbouring cells this far apart make a ridge (default " +
+           cli::showDefault(pl::VoronoiOptions{}.min_site_separation) + ")"}},
      [](cli::PlanContext& ctx) {
        pl::VoronoiOptions o;
        o.min_site_separation = ctx.args.getDouble("min-separation", o.min_site_separation);

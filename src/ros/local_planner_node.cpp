@@ -9,14 +9,13 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <move_base_msgs/MoveBaseActionGoal.h>
-#include <visualization_msgs/Marker.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include "harmonic_nav/core/error.hpp"
 
 #include "harmonic_nav/core/sim/kinematics.hpp"
 #include "harmonic_nav/ros/conversions.hpp"
 #include "harmonic_nav/ros/global_planner_node.hpp"
+#include "harmonic_nav/ros/markers.hpp"
 #include "harmonic_nav/ros/params.hpp"
 
 namespace harmonic_nav_ros {
@@ -372,81 +371,22 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   if (!window_ || !window_->windowValid()) return;
   const ros::Time stamp = ros::Time::now();
   const harmonic_nav::GridInfo& wi = window_->windowInfo();
-  // The potential on a rank scale: 0 at the goal .. 100 the farthest reached cell; -1 elsewhere.
+  std_msgs::Header header;
+  header.frame_id = options_.global_frame;
+  header.stamp = stamp;
   const harmonic_nav::Grid<double>& lu = window_->logField();
-  if (!lu.empty()) {
-    std::vector<std::pair<double, std::size_t>> v;
-    for (std::size_t i = 0; i < lu.size(); ++i)
-      if (lu[i] > harmonic_nav::harmonic::kNegInf) v.emplace_back(-lu[i], i);
-    std::sort(v.begin(), v.end());
-    harmonic_nav::OccupancyGrid g(wi, harmonic_nav::occupancy::kUnknown);
-    for (std::size_t k = 0; k < v.size(); ++k)
-      g[v[k].second] = static_cast<std::int8_t>(v.size() > 1 ? (100 * k) / (v.size() - 1) : 0);
-    potential_pub_.publish(toRos(g, options_.global_frame, stamp));
-  }
+  if (!lu.empty()) potential_pub_.publish(potentialGrid(lu, options_.global_frame, stamp));
   local_plan_pub_.publish(toRos(window_->localPlan(pose), options_.global_frame, stamp));
-  visualization_msgs::Marker m;
-  m.header.frame_id = options_.global_frame;
-  m.header.stamp = stamp;
-  m.ns = "local_window";
-  m.id = 0;
-  m.type = visualization_msgs::Marker::LINE_STRIP;
-  m.action = visualization_msgs::Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.scale.x = 0.02;
-  m.color.r = 0.1f;
-  m.color.g = 0.6f;
-  m.color.b = 1.0f;
-  m.color.a = 1.0f;
-  const double corners[5][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}};
-  for (const auto& c : corners) {
-    geometry_msgs::Point p;
-    wi.gridToWorld(c[0] * wi.width, c[1] * wi.height, p.x, p.y);
-    m.points.push_back(p);
-  }
-  window_pub_.publish(m);
-
+  window_pub_.publish(windowOutline(wi, header));
   // Gradient arrows: the law's descent direction at every gradient_spacing-th cell the field reaches.
-  if (!lu.empty()) {
-    visualization_msgs::MarkerArray arr;
-    visualization_msgs::Marker clear;
-    clear.header = m.header;
-    clear.ns = "gradient";
-    clear.action = visualization_msgs::Marker::DELETEALL;
-    arr.markers.push_back(clear);
-    const int k = options_.gradient_spacing;
-    const double len = 0.7 * k * wi.resolution;
-    int id = 0;
-    for (int y = k / 2; y < wi.height; y += k)
-      for (int x = k / 2; x < wi.width; x += k) {
-        if (!(lu(x, y) > harmonic_nav::harmonic::kNegInf)) continue;
-        const Pose2D c = wi.cellCentre(harmonic_nav::Cell{x, y});
-        const harmonic_nav::steering::Vec2 d = window_->descentDirection({c.x, c.y});
-        if (!(d.norm() > 0.0)) continue;
-        visualization_msgs::Marker a;
-        a.header = m.header;
-        a.ns = "gradient";
-        a.id = id++;
-        a.type = visualization_msgs::Marker::ARROW;
-        a.action = visualization_msgs::Marker::ADD;
-        a.pose.orientation.w = 1.0;
-        geometry_msgs::Point p0, p1;
-        p0.x = c.x;
-        p0.y = c.y;
-        p1.x = c.x + len * d.x();
-        p1.y = c.y + len * d.y();
-        a.points = {p0, p1};
-        a.scale.x = 0.01;
-        a.scale.y = 0.025;
-        a.scale.z = 0.03;
-        a.color.r = 1.0f;
-        a.color.g = 0.55f;
-        a.color.b = 0.0f;
-        a.color.a = 0.9f;
-        arr.markers.push_back(a);
-      }
-    gradient_pub_.publish(arr);
-  }
+  if (!lu.empty())
+    gradient_pub_.publish(gradientArrows(lu, options_.gradient_spacing, header, [&](double x, double y) {
+      const harmonic_nav::steering::Vec2 d = window_->descentDirection({x, y});
+      geometry_msgs::Point p;
+      p.x = d.x();
+      p.y = d.y();
+      return p;
+    }));
 
   // The solver's state on /diagnostics (at the visualisation rate).
   const harmonic_nav::harmonic::SolveResult& r = window_->lastSolve();

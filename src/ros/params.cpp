@@ -300,6 +300,7 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
   std::string unknown = harmonic_nav::toString(o.unknown);
   readParam(nh, "unknown", unknown);
   o.unknown = harmonic_nav::unknownPolicyFromString(unknown);
+  o.inflation_radius = o.defaultInflationRadius();  // unless given
   readParam(nh, "inflation_radius", o.inflation_radius);
   o.validate();
 }

@@ -9,6 +9,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/markers.hpp"
 #include "harmonic_nav/ros/params.hpp"
 
 namespace harmonic_nav_ros {
@@ -74,34 +75,7 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
       toRosTransformStamped(o.laser_pose, frame(n.base_frame), frame(n.laser_frame), ros::Time::now()));
   const geometry_msgs::PolygonStamped fp = toRos(o.footprint, frame(n.base_frame), ros::Time::now());
   footprint_pub_.publish(fp);
-  {
-    // rviz's Polygon display places a message once, where its frame was when it came; a
-    // frame-locked marker follows base_link.
-    visualization_msgs::Marker m;
-    m.header.frame_id = fp.header.frame_id;  // stamp 0: the latest transform
-    m.ns = "footprint";
-    m.type = visualization_msgs::Marker::LINE_STRIP;
-    m.action = visualization_msgs::Marker::ADD;
-    m.frame_locked = true;
-    m.pose.orientation.w = 1.0;
-    m.scale.x = 0.02;
-    m.color.r = 0.0f;
-    m.color.g = 0.67f;
-    m.color.b = 1.0f;
-    m.color.a = 1.0f;
-    for (std::size_t k = 0; k <= fp.polygon.points.size() && !fp.polygon.points.empty(); ++k) {
-      geometry_msgs::Point q;
-      q.x = fp.polygon.points[k % fp.polygon.points.size()].x;
-      q.y = fp.polygon.points[k % fp.polygon.points.size()].y;
-      m.points.push_back(q);
-    }
-    // and the heading: a line from the centre to the front
-    geometry_msgs::Point c, f;
-    f.x = o.footprint.circumscribedRadius();
-    m.points.push_back(f);
-    m.points.push_back(c);
-    footprint_marker_pub_.publish(m);
-  }
+  footprint_marker_pub_.publish(footprintMarker(fp, o.footprint.circumscribedRadius()));
   publishCollision(false);
   step_timer_ = nh_.createTimer(ros::Duration(1.0 / n.rate), &SimBaseNode::onStep, this);
   if (n.scan_rate > 0.0) scan_timer_ = nh_.createTimer(ros::Duration(1.0 / n.scan_rate), &SimBaseNode::onScan, this);
@@ -251,45 +225,12 @@ void SimBaseNode::onPeerPose(Peer& peer, const nav_msgs::Odometry::ConstPtr& msg
 }
 
 void SimBaseNode::publishObstacles(const ros::Time& stamp) {
-  visualization_msgs::MarkerArray arr;
+  std_msgs::Header header;
+  header.frame_id = node_options_.map_frame;
+  header.stamp = stamp;
   const std::vector<MovingObstacle>& obs = sim_->obstacles();
-  if (obs.size() < markers_shown_) {
-    visualization_msgs::Marker del;
-    del.action = visualization_msgs::Marker::DELETEALL;
-    arr.markers.push_back(del);
-  }
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    const MovingObstacle& o = obs[i];
-    visualization_msgs::Marker m;
-    m.header.frame_id = node_options_.map_frame;
-    m.header.stamp = stamp;
-    m.ns = "obstacles";
-    m.id = static_cast<int>(i);
-    m.action = visualization_msgs::Marker::ADD;
-    m.pose = toRos(o.pose);
-    m.color.r = 0.9f;
-    m.color.g = 0.4f;
-    m.color.b = 0.1f;
-    m.color.a = 0.9f;
-    if (o.shape.isPolygon()) {
-      m.type = visualization_msgs::Marker::LINE_STRIP;
-      m.scale.x = 0.03;
-      for (std::size_t k = 0; k <= o.shape.polygon.size(); ++k) {
-        geometry_msgs::Point p;
-        p.x = o.shape.polygon[k % o.shape.polygon.size()].x;
-        p.y = o.shape.polygon[k % o.shape.polygon.size()].y;
-        m.points.push_back(p);
-      }
-    } else {
-      m.type = visualization_msgs::Marker::CYLINDER;
-      m.scale.x = m.scale.y = 2.0 * o.shape.radius;
-      m.scale.z = 0.3;
-      m.pose.position.z = 0.15;
-    }
-    arr.markers.push_back(m);
-  }
+  obstacles_pub_.publish(obstacleMarkers(obs, header, obs.size() < markers_shown_));
   markers_shown_ = obs.size();
-  obstacles_pub_.publish(arr);
 }
 
 void SimBaseNode::publishCollision(bool in_collision) {

@@ -63,12 +63,18 @@ struct CSpaceOptions {
   double tolerance = 0.0;             ///< [m] extra growth for position uncertainty, >= 0
   int occupied_threshold = occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is an obstacle (1..100)
   UnknownPolicy unknown = UnknownPolicy::kUnknown;
-  double inflation_radius = 0.55;     ///< [m] graded cost reaches out to here (costmap_2d)
+  static constexpr double kDefaultInflationRadius = 0.55;  ///< [m] costmap_2d's default
+  /// [m] graded cost reaches out to here (costmap_2d); >= robot_radius. Where a user gives
+  /// none, the CLI and the nodes take defaultInflationRadius() (the rule lives here only).
+  double inflation_radius = kDefaultInflationRadius;
   double cost_scaling_factor = 10.0;  ///< [1/m] costmap_2d's exponential decay, >= 0
   /// false: graded cost for d <= inflation_radius, 0 beyond. true: costmap_2d's own cut-off,
   /// graded cost for d <= ceil(inflation_radius / resolution) cells (its cell_inflation_radius_),
   /// which reaches up to a cell further (0.55 m for 0.53 m at 5 cm).
   bool costmap_cell_cutoff = false;
+  /// The inflation radius when none is given: 0.55 m, or robot_radius when that is larger (a
+  /// larger robot with the default would be refused by validate()).
+  double defaultInflationRadius() const { return robot_radius > kDefaultInflationRadius ? robot_radius : kDefaultInflationRadius; }
   /// Throws std::invalid_argument naming the field and its value.
   void validate() const;
 };

@@ -11,6 +11,7 @@
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/value_scale.hpp"
 
 namespace harmonic_nav {
 namespace render {
@@ -73,29 +74,24 @@ template <class T, class Draw>
 void drawField(RgbImage& img, const Grid<T>& value, int scale, Draw&& draw, bool log_scale,
                bool rank = false) {
   const GridInfo& info = value.info();
-  auto key = [&](double v) { return log_scale ? std::log10(v) : v; };
-  std::vector<double> vals;
+  // The key of each drawn cell (NaN: not drawn), then its place on the scale.
+  Grid<double> key(info, std::numeric_limits<double>::quiet_NaN());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (int y = 0; y < info.height; ++y)
     for (int x = 0; x < info.width; ++x) {
       const double v = static_cast<double>(value(x, y));
       if (!draw(x, y) || !std::isfinite(v) || (log_scale && !(v > 0))) continue;
-      vals.push_back(key(v));
+      key(x, y) = log_scale ? std::log10(v) : v;
+      lo = std::min(lo, key(x, y));
+      hi = std::max(hi, key(x, y));
     }
-  if (vals.empty()) return;
-  std::sort(vals.begin(), vals.end());
-  const double lo = vals.front(), hi = vals.back();
+  if (!(lo <= hi)) return;
+  const Grid<double> ranks = rank ? rankScale(key) : Grid<double>();
   for (int y = 0; y < info.height; ++y)
     for (int x = 0; x < info.width; ++x) {
-      const double v = static_cast<double>(value(x, y));
-      if (!draw(x, y) || !std::isfinite(v) || (log_scale && !(v > 0))) continue;
-      const double k = key(v);
-      double t = 0.0;
-      if (rank) {
-        t = static_cast<double>(std::lower_bound(vals.begin(), vals.end(), k) - vals.begin()) /
-            std::max<double>(1.0, static_cast<double>(vals.size() - 1));
-      } else if (hi > lo) {
-        t = (k - lo) / (hi - lo);
-      }
+      const double k = key(x, y);
+      if (!std::isfinite(k)) continue;
+      const double t = rank ? ranks(x, y) : (hi > lo ? (k - lo) / (hi - lo) : 0.0);
       fillCell(img, info, scale, x, y, ramp(t));
     }
 }

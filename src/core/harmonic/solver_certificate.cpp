@@ -13,11 +13,7 @@ namespace harmonic {
 
 SolveResult HarmonicSolver::evaluate() {
   ensureSetup();
-  SolveResult r;
-  r.unknowns = unknowns_.size();
-  r.omega = omega_;
-  r.total_iterations = total_iterations_;
-  r.max_change = last_max_change_;
+  SolveResult r = resultHeader();
   if (!goal_valid_) {
     r.status = SolveStatus::kInvalidGoal;
     return r;
@@ -28,11 +24,7 @@ SolveResult HarmonicSolver::evaluate() {
 }
 
 SolveResult HarmonicSolver::certificate() const {
-  SolveResult r;
-  r.unknowns = unknowns_.size();
-  r.omega = omega_;
-  r.total_iterations = total_iterations_;
-  r.max_change = last_max_change_;
+  SolveResult r = resultHeader();
   if (!goal_valid_) {
     r.status = SolveStatus::kInvalidGoal;
     return r;

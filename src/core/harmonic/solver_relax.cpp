@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
-#include <thread>
 #include <vector>
 
+#include "harmonic_nav/core/harmonic/detail/solver_inline.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
 
@@ -146,16 +146,7 @@ double HarmonicSolver::iterateRep(bool stats) {
             }
           }
         };
-        if (options_.threads == 2 && unknowns_.size() > 50000) {  // thread start-up costs ~20 us
-          const std::size_t half = rows_.size() / 2;
-          double md1 = 0.0, md2 = 0.0;
-          std::thread t([&] { pass(half, rows_.size(), md2); });
-          pass(0, half, md1);
-          t.join();
-          maxd = std::max({maxd, md1, md2});
-        } else {
-          pass(0, rows_.size(), maxd);
-        }
+        detail::splitRows(rows_.size(), twoThreadSweep(), pass, maxd);
       }
       break;
     }

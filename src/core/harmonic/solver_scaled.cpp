@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <thread>
 #include <vector>
 
 #include "harmonic_nav/core/harmonic/detail/solver_inline.hpp"
@@ -154,16 +153,7 @@ double HarmonicSolver::iterateScaled(bool stats) {
             for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2) update(pad(x, run.line), md);
           }
         };
-        if (options_.threads == 2 && unknowns_.size() > 50000) {
-          const std::size_t half = rows_.size() / 2;
-          double md1 = 0.0, md2 = 0.0;
-          std::thread t([&] { pass(half, rows_.size(), md2); });
-          pass(0, half, md1);
-          t.join();
-          maxd = std::max({maxd, md1, md2});
-        } else {
-          pass(0, rows_.size(), maxd);
-        }
+        detail::splitRows(rows_.size(), twoThreadSweep(), pass, maxd);
       }
       break;
     }

@@ -322,6 +322,8 @@ class HarmonicSolver {
   double mgUpdatesPerCycle() const;
   void mgCycle(std::size_t l);
   double mgIterate(bool stats);
+  bool twoThreadSweep() const;       // detail/solver_inline.hpp
+  SolveResult resultHeader() const;  // detail/solver_inline.hpp
   // solver_certificate.cpp
   bool converged(SolveResult& r);
   void residualPass(SolveResult& r) const;

@@ -4,7 +4,9 @@
 // solver's sources only, after harmonic/solver.hpp.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <thread>
 
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -27,6 +29,41 @@ inline double HarmonicSolver::scaledMean(std::size_t p) const {
   const long S = static_cast<long>(stride_);
   return cE_[p] * v_[p + 1] + cW_[p] * v_[p - 1] + cN_[p] * v_[static_cast<std::size_t>(static_cast<long>(p) + S)] +
          cS_[p] * v_[static_cast<std::size_t>(static_cast<long>(p) - S)];
+}
+
+// Runs pass(begin, end, max_change) over the rows [0, rows) of one red-black colour: on two
+// threads, each with half of the rows, when options.threads == 2 and the grid is large enough for
+// that to pay (a thread's start costs about 20 us); the largest change goes into maxd. The rows of
+// one colour do not read each other's cells, so the halves are independent.
+namespace detail {
+template <class Pass>
+inline void splitRows(std::size_t rows, bool two_threads, Pass&& pass, double& maxd) {
+  if (!two_threads) {
+    pass(std::size_t{0}, rows, maxd);
+    return;
+  }
+  const std::size_t half = rows / 2;
+  double md1 = 0.0, md2 = 0.0;
+  std::thread t([&] { pass(half, rows, md2); });
+  pass(std::size_t{0}, half, md1);
+  t.join();
+  maxd = std::max({maxd, md1, md2});
+}
+}  // namespace detail
+
+// Whether a sweep splits its rows over two threads (see splitRows).
+inline bool HarmonicSolver::twoThreadSweep() const {
+  return options_.threads == 2 && unknowns_.size() > 50000;
+}
+
+// The fields every result starts with: size, omega, iterations, the last change.
+inline SolveResult HarmonicSolver::resultHeader() const {
+  SolveResult r;
+  r.unknowns = unknowns_.size();
+  r.omega = omega_;
+  r.total_iterations = total_iterations_;
+  r.max_change = last_max_change_;
+  return r;
 }
 
 }  // namespace harmonic
