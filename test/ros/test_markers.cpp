@@ -28,8 +28,8 @@ GridInfo windowInfo() {
   wi.width = 20;
   wi.height = 10;
   wi.resolution = 0.1;
-  wi.origin_x = -1.0;
-  wi.origin_y = 2.0;
+  wi.origin.x = -1.0;
+  wi.origin.y = 2.0;
   return wi;
 }
 }  // namespace
@@ -137,7 +137,7 @@ TEST(Markers, GradientArrowsStartAtEveryKthReachedCellAlongTheDirection) {
     ASSERT_EQ(m.points.size(), 2u);
     const double len = std::hypot(m.points[1].x - m.points[0].x, m.points[1].y - m.points[0].y);
     EXPECT_NEAR(len, 0.7 * k * wi.resolution, 1e-12);
-    EXPECT_LT(m.points[0].x, wi.origin_x + 10 * wi.resolution);  // only reached cells
+    EXPECT_LT(m.points[0].x, wi.origin.x + 10 * wi.resolution);  // only reached cells
   }
   EXPECT_EQ(ids.size(), a.markers.size() - 1);
   // A zero direction draws nothing.

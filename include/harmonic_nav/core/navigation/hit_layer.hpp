@@ -21,6 +21,7 @@
 
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/grid_ray.hpp"
 
 namespace harmonic_nav {
 namespace navigation {
@@ -33,45 +34,11 @@ template <class F>
 void forEachCellOnRay(double x0, double y0, double x1, double y1, int width, int height, F&& f) {
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
   const double dx = x1 - x0, dy = y1 - y0;
-  // Clip the parameter range [0, 1] to the grid (Liang-Barsky).
   double t0 = 0.0, t1 = 1.0;
-  auto clip = [&](double p, double q) {
-    if (p == 0.0) return q >= 0.0;
-    const double r = q / p;
-    if (p < 0.0) {
-      if (r > t1) return false;
-      if (r > t0) t0 = r;
-    } else {
-      if (r < t0) return false;
-      if (r < t1) t1 = r;
-    }
-    return true;
-  };
-  if (!clip(-dx, x0) || !clip(dx, width - x0) || !clip(-dy, y0) || !clip(dy, height - y0)) return;
-  const double sx = x0 + t0 * dx, sy = y0 + t0 * dy;
-  auto cellAt = [&](double v, int n) { return std::min(n - 1, std::max(0, static_cast<int>(std::floor(v)))); };
-  int cx = cellAt(sx, width), cy = cellAt(sy, height);
-  const int ex = static_cast<int>(std::floor(x1)), ey = static_cast<int>(std::floor(y1));
-  const int stepx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), stepy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double tdx = stepx ? std::abs(1.0 / dx) : inf, tdy = stepy ? std::abs(1.0 / dy) : inf;
-  double tmx = stepx > 0 ? t0 + (cx + 1 - sx) * tdx : (stepx < 0 ? t0 + (sx - cx) * tdx : inf);
-  double tmy = stepy > 0 ? t0 + (cy + 1 - sy) * tdy : (stepy < 0 ? t0 + (sy - cy) * tdy : inf);
-  const long max_cells = static_cast<long>(width) + height + 2;
-  for (long n = 0; n <= max_cells; ++n) {
-    if (cx == ex && cy == ey) return;  // the end cell: not passed through
-    if (cx < 0 || cy < 0 || cx >= width || cy >= height) return;
-    if (!f(Cell{cx, cy})) return;
-    if (tmx < tmy) {
-      if (tmx > t1) return;
-      tmx += tdx;
-      cx += stepx;
-    } else {
-      if (tmy > t1) return;
-      tmy += tdy;
-      cy += stepy;
-    }
-  }
+  if (!grid_ray::clip(x0, y0, dx, dy, width, height, t0, t1)) return;
+  const Cell end{static_cast<int>(std::floor(x1)), static_cast<int>(std::floor(y1))};
+  grid_ray::walk(x0, y0, dx, dy, grid_ray::entryCell(x0, y0, dx, dy, t0, width, height), t0, t1, width, height,
+                 [&](const Cell& c, double) { return !(c == end) && f(c); });  // the end cell: not passed
 }
 
 struct HitLayerOptions {

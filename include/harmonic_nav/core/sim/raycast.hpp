@@ -16,6 +16,7 @@
 
 #include "harmonic_nav/core/occupancy.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/grid_ray.hpp"
 
 namespace harmonic_nav {
 namespace sim {
@@ -63,52 +64,16 @@ inline RayResult castRay(const OccupancyGrid& grid, double x, double y, double a
   const double a = angle - info.origin.yaw;
   const double dx = std::cos(a), dy = std::sin(a);  // unit direction in grid units
   const double tmax = max_range / info.resolution;  // [cells]
-  const double W = info.width, H = info.height;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-
-  // Clip the ray to the grid rectangle [0, W] x [0, H] (slab method).
   double t0 = 0.0, t1 = tmax;
-  auto slab = [&](double p, double d, double hi) {
-    if (d == 0.0) return p >= 0.0 && p < hi;
-    double ta = (0.0 - p) / d, tb = (hi - p) / d;
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    return t0 <= t1;
-  };
-  if (!slab(px, dx, W) || !slab(py, dy, H)) return out;
-
-  // Entry cell (nudged inside when the ray enters through the rectangle's border).
-  const double te = t0 > 0.0 ? t0 + 1e-9 : 0.0;
-  const int ix0 = static_cast<int>(std::floor(px + te * dx));
-  const int iy0 = static_cast<int>(std::floor(py + te * dy));
-  int ix = std::clamp(ix0, 0, info.width - 1);
-  int iy = std::clamp(iy0, 0, info.height - 1);
-  const int sx = dx > 0.0 ? 1 : -1, sy = dy > 0.0 ? 1 : -1;
-  // t of the next vertical / horizontal cell boundary crossing, measured from the ray start.
-  double tx = dx != 0.0 ? ((ix + (dx > 0.0 ? 1 : 0)) - px) / dx : kInf;
-  double ty = dy != 0.0 ? ((iy + (dy > 0.0 ? 1 : 0)) - py) / dy : kInf;
-  const double ddx = dx != 0.0 ? 1.0 / std::abs(dx) : kInf;
-  const double ddy = dy != 0.0 ? 1.0 / std::abs(dy) : kInf;
-  double t = t0;
-  while (t <= tmax) {
-    if (!info.inBounds(ix, iy)) return out;
-    if (blocking.blocks(grid(ix, iy))) {
-      out.status = RayStatus::kHit;
-      out.range = t * info.resolution;
-      out.cell = Cell{ix, iy};
-      return out;
-    }
-    if (tx < ty) {
-      t = tx;
-      tx += ddx;
-      ix += sx;
-    } else {
-      t = ty;
-      ty += ddy;
-      iy += sy;
-    }
-  }
+  if (!grid_ray::clip(px, py, dx, dy, info.width, info.height, t0, t1)) return out;
+  const Cell start = grid_ray::entryCell(px, py, dx, dy, t0, info.width, info.height);
+  grid_ray::walk(px, py, dx, dy, start, t0, tmax, info.width, info.height, [&](const Cell& c, double t) {
+    if (!blocking.blocks(grid(c.x, c.y))) return true;
+    out.status = RayStatus::kHit;
+    out.range = t * info.resolution;
+    out.cell = c;
+    return false;
+  });
   return out;
 }
 
