@@ -1,13 +1,25 @@
-// The base layer's planar geometry, written once: pi, angle wrapping, and SE(2) composition of
-// poses (Pose2D itself is in grid.hpp, beside the grid's world frame). Every layer above
+// The base layer's planar geometry, written once: the vector types, pi, angle wrapping, and SE(2)
+// composition of poses (Pose2D itself is in grid.hpp, beside the grid's world frame). Every layer above
 // (sim, navigation, steering, control, collision) uses these instead of copies of its own.
 #pragma once
 
 #include <cmath>
 
+#include <Eigen/Core>
+
 #include "harmonic_nav/core/grid.hpp"
 
 namespace harmonic_nav {
+
+/// A planar vector with algebra (fields, steering, collision): Eigen's.
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+
+/// A plain planar point (polygon vertices, follower paths): two doubles, no algebra.
+struct Point2D {
+  double x = 0.0;
+  double y = 0.0;
+};
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -30,7 +30,7 @@
 namespace harmonic_nav {
 namespace collision {
 
-using Vec2 = Eigen::Vector2d;
+using harmonic_nav::Vec2;  // core/geometry.hpp
 using harmonic_nav::kPi;  // core/geometry.hpp
 
 /// The orientation of a vertex list as given by the caller.

@@ -20,11 +20,13 @@
 #include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/geometry.hpp"
+
 namespace harmonic_nav {
 namespace fields {
 
-using Vec2 = Eigen::Vector2d;
-using Mat2 = Eigen::Matrix2d;
+using harmonic_nav::Mat2;  // core/geometry.hpp
+using harmonic_nav::Vec2;
 
 /// Value, gradient and Hessian of a field at one point.
 struct FieldSample {

@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/harmonic/field.hpp"
 
@@ -82,9 +83,7 @@ inline const char* toString(DescentStatus s) {
   return "?";
 }
 
-struct Point2 {
-  double x = 0.0, y = 0.0;  ///< continuous grid coordinates [cells]
-};
+using Point2 = harmonic_nav::Point2D;  ///< continuous grid coordinates [cells] (core/geometry.hpp)
 
 struct DescentResult {
   DescentStatus status = DescentStatus::kInvalidStart;

@@ -176,13 +176,13 @@ class SteeringController {
     Cell c;
     const double need = filter_ && filter_->phase() != steering::ApproachPhase::kNoBias ? 0.0 : options_.approach_clearance;
     if (!gi.worldToCell(q.x(), q.y(), c) || !(hits.clearance()[c] - hits.growRadius() >= need)) return false;
-    const int n = std::max(1, static_cast<int>(std::ceil(d / (0.5 * gi.resolution))));
-    for (int i = 0; i <= n; ++i) {
-      const steering::Vec2 p = q + (g - q) * (static_cast<double>(i) / n);
+    // Line of sight as the CLI's test has it (steering::lineOfSightOpenSpace), over the cells
+    // free with the hits, sampled every half cell.
+    auto free = [&gi, &hits](const steering::Vec2& p) {
       Cell k;
-      if (!gi.worldToCell(p.x(), p.y(), k) || hits.blocked(k)) return false;
-    }
-    return true;
+      return gi.worldToCell(p.x(), p.y(), k) && !hits.blocked(k);
+    };
+    return steering::lineOfSightOpenSpace(g, options_.sensor_range, free, 0.5 * gi.resolution)(q);
   }
 
  private:

@@ -10,16 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/sim/raycast.hpp"
 
 namespace harmonic_nav {
 namespace sim {
 
-struct Point2D {
-  double x = 0.0;
-  double y = 0.0;
-};
+using harmonic_nav::Point2D;  // core/geometry.hpp
 
 /// The robot's outline in its own frame (base_link): a convex polygon when `polygon` has 3 or
 /// more points (either winding), else a disc of `radius` around the origin.

@@ -18,8 +18,8 @@
 namespace harmonic_nav {
 namespace steering {
 
-using Vec2 = Eigen::Vector2d;
-using Mat2 = Eigen::Matrix2d;
+using harmonic_nav::Mat2;  // core/geometry.hpp
+using harmonic_nav::Vec2;
 using harmonic_nav::kPi;        // core/geometry.hpp
 using harmonic_nav::wrapAngle;  // into (-pi, pi]
 inline double headingOf(const Vec2& v) { return std::atan2(v.y(), v.x()); }
