@@ -1,6 +1,8 @@
 // Configuration space and costmap_2d-compatible inflation costs (rules in cspace.hpp).
 #include "harmonic_nav/core/cspace.hpp"
 
+#include "harmonic_nav/core/error.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,12 +15,7 @@ namespace harmonic_nav {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return showNumber(v); }  // core/error.hpp
 
 void requireFiniteNonNegative(double v, const char* field) {
   if (!std::isfinite(v) || v < 0.0)

@@ -25,12 +25,7 @@ struct Octree::Impl {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return showNumber(v, 10); }  // core/error.hpp
 
 std::string extensionOf(const std::string& path) {
   const auto dot = path.rfind('.');

@@ -1,10 +1,20 @@
 // Errors of the core: exceptions that name the file, the place in it and the bad value.
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace harmonic_nav {
+
+/// A number as error messages show it: all its digits by default (0.1 + 0.2 reads
+/// 0.30000000000000004), so that the value named is the value that was refused.
+inline std::string showNumber(double v, int precision = 17) {
+  std::ostringstream s;
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
 
 /// Bad input data (a map, a scenario file, an image). what() reads
 /// "FILE: WHERE: MESSAGE", where WHERE is "line N", "key 'name'" or similar.

@@ -115,8 +115,8 @@ double HarmonicSolver::iterateRep(bool stats) {
     }
     case Method::kGaussSeidel:
     case Method::kSor: {
-      const int ord = options_.alternate_orderings ? it % 4 : 0;
-      const bool fx = ord == 0 || ord == 2, fy = ord == 0 || ord == 3;
+      const detail::SweepOrder order = detail::sweepOrder(options_.alternate_orderings, it);
+      const bool fx = order.forward_x, fy = order.forward_y;
       const std::size_t nr = rows_.size();
       // rows_ is sorted by y then x: reverse the run order for -y, each run's order for -x
       for (std::size_t r0 = 0; r0 < nr; ++r0) {

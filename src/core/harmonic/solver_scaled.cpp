@@ -117,8 +117,8 @@ double HarmonicSolver::iterateScaled(bool stats) {
     }
     case Method::kGaussSeidel:
     case Method::kSor: {
-      const int ord = options_.alternate_orderings ? it % 4 : 0;
-      const bool fx = ord == 0 || ord == 2, fy = ord == 0 || ord == 3;
+      const detail::SweepOrder order = detail::sweepOrder(options_.alternate_orderings, it);
+      const bool fx = order.forward_x, fy = order.forward_y;
       const std::size_t nr = rows_.size();
       // The cell just updated (p - 1 going +x, p + 1 going -x) enters last, so the loop-carried
       // chain is one multiply-add instead of the whole sum and relaxation (measured 10.7 ->

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/geometry.hpp"
+#include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/grid.hpp"
 
 namespace harmonic_nav {
@@ -41,12 +42,7 @@ inline const char* toString(Orientation o) {
 
 namespace detail {
 inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-inline std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+inline std::string fmt(double v) { return showNumber(v); }  // core/error.hpp
 inline std::string fmt(const Vec2& p) { return "(" + fmt(p.x()) + ", " + fmt(p.y()) + ")"; }
 inline void requireFinite(const Vec2& p, const std::string& what) {
   if (!std::isfinite(p.x()) || !std::isfinite(p.y()))

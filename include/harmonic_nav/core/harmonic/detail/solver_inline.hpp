@@ -36,6 +36,17 @@ inline double HarmonicSolver::scaledMean(std::size_t p) const {
 // that to pay (a thread's start costs about 20 us); the largest change goes into maxd. The rows of
 // one colour do not read each other's cells, so the halves are independent.
 namespace detail {
+// The direction of a Gauss-Seidel / SOR sweep: +x or -x within each run, +y or -y over the runs
+// (rows_ is sorted by y then x). With alternate orderings the four combinations take turns by
+// iteration (+x+y, -x-y, +x-y, -x+y), which removes the bias of one fixed ordering.
+struct SweepOrder {
+  bool forward_x = true, forward_y = true;
+};
+inline SweepOrder sweepOrder(bool alternate, int iteration) {
+  const int ord = alternate ? iteration % 4 : 0;
+  return SweepOrder{ord == 0 || ord == 2, ord == 0 || ord == 3};
+}
+
 template <class Pass>
 inline void splitRows(std::size_t rows, bool two_threads, Pass&& pass, double& maxd) {
   if (!two_threads) {
