@@ -63,6 +63,7 @@ endif()
 set(HARMONIC_NAV_CORE_SOURCES
   src/core/collision_ccd.cpp
   src/core/collision_gjk2d.cpp
+  src/core/collision_warm.cpp
   src/core/cspace.cpp
   src/core/image_io.cpp
   src/core/map_io.cpp

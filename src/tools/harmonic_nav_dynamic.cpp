@@ -4,10 +4,15 @@
 // neighbour that none of the 9 possible next positions of any moving obstacle collides with
 // (GJK), or waits. N convex obstacles random-walk one cell per step, respecting walls and
 // each other (and, unless --blind-obstacles, not stepping onto the robot), placed along the
-// robot's static path so that they get in its way.
+// robot's static path so that they get in its way. Each run also reports the compute time of
+// the planner's decisions (the run replayed, median of --repeat K) and GJK's temporal-coherence
+// warm start against cold starts (dynamic/replay.hpp). --scene seed10x10 is the seed's Figs. 3-4
+// world (dynamic/seed_scene.hpp); --robot firebird runs the Fire Bird V with its IR threshold
+// rules in continuous space instead (dynamic/firebird_mode.hpp, core/sim/firebird_sim.hpp).
 //
-//   harmonic_nav_dynamic --map FILE.yaml --robot triangle|square|disc --obstacles N --seed S
-//                        [--steps MAX] [--out PNG_PREFIX] --json FILE|-
+//   harmonic_nav_dynamic --map FILE.yaml | --scene seed10x10
+//                        --robot triangle|square|disc|firebird --obstacles N --seed S
+//                        [--steps MAX] [--repeat K] [--out PNG_PREFIX] --json FILE|-
 //
 // Exit codes: 0 reached without collision, 1 error (bad map, failed write), 2 bad command
 // line, 3 not reached or a collision happened.
@@ -29,18 +34,30 @@
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/planning/distance_transform.hpp"
 #include "harmonic_nav/core/render.hpp"
+#include "dynamic/firebird_mode.hpp"
+#include "dynamic/replay.hpp"
+#include "dynamic/seed_scene.hpp"
 
 namespace hn = harmonic_nav;
 namespace dyn = harmonic_nav::dynamic;
+namespace tool = hn_dynamic_tool;
 using nlohmann::json;
 
 namespace {
 
 const char* kUsage =
-    "usage: harmonic_nav_dynamic --map FILE.yaml --json FILE|- [options]\n"
-    "  --map FILE          map_server YAML map (required)\n"
+    "usage: harmonic_nav_dynamic --map FILE.yaml | --scene seed10x10 --json FILE|- [options]\n"
+    "  --map FILE          map_server YAML map (this or --scene is required)\n"
+    "  --scene seed10x10   seed 003's Figs. 3-4 world: 10x10 unit cells, its triangle or a unit\n"
+    "                      square robot from (2,3), its quadrilateral obstacle, goal (9,9)\n"
     "  --json FILE|-       write the JSON summary to FILE, or stdout for - (required)\n"
-    "  --robot KIND        triangle | square | disc (default triangle)\n"
+    "  --robot KIND        triangle | square | disc | firebird (default triangle); firebird: the\n"
+    "                      Fire Bird V with 8 IR sensors and the seed's threshold rules, moving\n"
+    "                      continuously among disc obstacles (--obstacle-size is their radius)\n"
+    "  --obstacle-speed V  firebird only: obstacle speed [m/s] (default 0.1)\n"
+    "  --max-time S        firebird only: simulated seconds before giving up (default 300)\n"
+    "  --repeat K          replay the run's decisions K times, report the median time (default 1;\n"
+    "                      101 with --scene)\n"
     "  --robot-size M      robot size [m]: side of the square, diameter of the disc, length of\n"
     "                      the triangle (default 0.3)\n"
     "  --obstacles N       moving convex obstacles (default 5)\n"
@@ -97,7 +114,7 @@ hn::collision::Shape robotShape(const std::string& kind, double size) {
   if (kind == "square") return Shape::box(size, size);
   if (kind == "triangle")  // isosceles, pointing along +x, centred on its bounding circle
     return Shape::polygon({{0.5 * size, 0.0}, {-0.5 * size, 0.35 * size}, {-0.5 * size, -0.35 * size}});
-  throw UsageError("--robot: expected triangle, square or disc (got '" + kind + "')");
+  throw UsageError("--robot: expected triangle, square, disc or firebird (got '" + kind + "')");
 }
 
 /// Labels of the 8-connected components of the traversable cells; returns the largest's label.
@@ -143,14 +160,29 @@ void drawOutline(hn::RgbImage& img, const hn::GridInfo& info, int scale, const s
     const auto& q = pts[(i + 1) % pts.size()];
     info.worldToGrid(p.x(), p.y(), ax, ay);
     info.worldToGrid(q.x(), q.y(), bx, by);
-    hn::render::drawSegment(img, info, scale, ax, ay, bx, by, col, std::max(1, scale / 2));
+    hn::render::drawSegment(img, info, scale, ax, ay, bx, by, col, std::clamp(scale / 2, 1, 3));
   }
+}
+
+bool writeJson(const std::string& where, const json& j) {
+  const std::string text = j.dump(2) + "\n";
+  if (where == "-") {
+    std::cout << text;
+    return true;
+  }
+  std::ofstream f(where);
+  if (!(f << text)) {
+    std::cerr << "harmonic_nav_dynamic: cannot write " << where << "\n";
+    return false;
+  }
+  return true;
 }
 
 int run(int argc, char** argv) {
   std::map<std::string, std::string> a;
   const std::vector<std::string> valued = {"map", "json", "robot", "robot-size", "obstacles", "obstacle-size", "seed",
-                                           "steps", "start", "goal", "margin", "out", "frames"};
+                                           "steps", "start", "goal", "margin", "out", "frames", "scene",
+                                           "obstacle-speed", "max-time", "repeat"};
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
     if (k == "--help" || k == "-h") {
@@ -167,13 +199,25 @@ int run(int argc, char** argv) {
     if (i + 1 >= argc) throw UsageError("--" + k + " needs a value");
     a[k] = argv[++i];
   }
-  if (!a.count("map")) throw UsageError("--map is required");
+  const bool scene = a.count("scene") > 0;
+  if (scene && a["scene"] != "seed10x10") throw UsageError("--scene: expected seed10x10 (got '" + a["scene"] + "')");
+  if (scene && a.count("map")) throw UsageError("--map and --scene exclude each other");
+  if (!scene && !a.count("map")) throw UsageError("--map (or --scene) is required");
   if (!a.count("json")) throw UsageError("--json is required (a file, or - for stdout)");
   const std::string kind = a.count("robot") ? a["robot"] : "triangle";
   const double size = a.count("robot-size") ? parseDouble("robot-size", a["robot-size"]) : 0.3;
   if (!(size > 0.0)) throw UsageError("--robot-size must be > 0");
-  const int n_obst = static_cast<int>(a.count("obstacles") ? parseInt("obstacles", a["obstacles"], 0, 1000) : 5);
-  const double obst_size = a.count("obstacle-size") ? parseDouble("obstacle-size", a["obstacle-size"]) : 0.2;
+  const bool firebird = kind == "firebird";
+  if (scene && firebird) throw UsageError("--robot: the seed10x10 scene has a triangle or a square robot (got 'firebird')");
+  const int n_obst = static_cast<int>(a.count("obstacles") ? parseInt("obstacles", a["obstacles"], 0, 1000) : scene ? 1 : 5);
+  if (scene && n_obst != 1) throw UsageError("--obstacles: the seed10x10 scene has one obstacle (got " + a["obstacles"] + ")");
+  const double obst_size =
+      a.count("obstacle-size") ? parseDouble("obstacle-size", a["obstacle-size"]) : firebird ? 0.1 : 0.2;
+  const double obst_speed = a.count("obstacle-speed") ? parseDouble("obstacle-speed", a["obstacle-speed"]) : 0.1;
+  if (!(obst_speed >= 0.0)) throw UsageError("--obstacle-speed must be >= 0");
+  const double max_time = a.count("max-time") ? parseDouble("max-time", a["max-time"]) : 300.0;
+  if (!(max_time > 0.0)) throw UsageError("--max-time must be > 0");
+  const int repeats = static_cast<int>(a.count("repeat") ? parseInt("repeat", a["repeat"], 1, 100000) : scene ? 101 : 1);
   if (!(obst_size > 0.0)) throw UsageError("--obstacle-size must be > 0");
   const unsigned seed = static_cast<unsigned>(a.count("seed") ? parseInt("seed", a["seed"], 0, 4294967295L) : 1);
   const int max_steps = static_cast<int>(a.count("steps") ? parseInt("steps", a["steps"], 1, 100000000) : 20000);
@@ -183,12 +227,16 @@ int run(int argc, char** argv) {
   popt.safety_margin = a.count("margin") ? parseDouble("margin", a["margin"]) : 0.0;
   if (popt.safety_margin < 0.0) throw UsageError("--margin must be >= 0");
   popt.use_libccd = a.count("libccd") > 0;
-  const hn::collision::Shape robot = robotShape(kind, size);
+  const hn::collision::Shape robot =
+      scene ? tool::seedSceneRobot(kind)
+            : firebird ? hn::collision::Shape::disc(hn::sim::FireBirdOptions().radius + tool::kFireBirdPathClearance)
+                       : robotShape(kind, size);
 
   const auto t0 = std::chrono::steady_clock::now();
   hn::LoadedMap m;
   try {
-    m = hn::loadMap(a["map"]);
+    if (scene) m.grid = tool::seedSceneMap();
+    else m = hn::loadMap(a["map"]);
   } catch (const std::exception& e) {
     std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
     return 1;
@@ -214,7 +262,7 @@ int run(int argc, char** argv) {
   for (std::size_t i = 0; i < label.size(); ++i)
     if (label[i] == comp) comp_cells.push_back(i);
   auto randomCell = [&]() { return info.cellOf(comp_cells[std::uniform_int_distribution<std::size_t>(0, comp_cells.size() - 1)(rng)]); };
-  const hn::Cell goal = a.count("goal") ? cellAt("goal") : randomCell();
+  const hn::Cell goal = a.count("goal") ? cellAt("goal") : scene ? tool::kSeedSceneGoal : randomCell();
   if (!mask.inBounds(goal) || !mask[goal]) {
     std::cerr << "harmonic_nav_dynamic: the robot does not fit at the goal\n";
     return 3;
@@ -233,6 +281,8 @@ int run(int argc, char** argv) {
   hn::Cell start;
   if (a.count("start")) {
     start = cellAt("start");
+  } else if (scene) {
+    start = tool::kSeedSceneStart;
   } else {  // far from the goal: among the cells beyond half the largest finite distance
     double far = 0.0;
     for (double v : dist) if (std::isfinite(v)) far = std::max(far, v);
@@ -257,7 +307,32 @@ int run(int argc, char** argv) {
     if (best == c) break;
     path.push_back(c = best);
   }
+  if (firebird) {
+    tool::FireBirdModeInput in;
+    in.map = &map;
+    in.goal_distance = dist;
+    in.path = path;
+    in.obstacles = n_obst;
+    in.obstacle_radius = obst_size;
+    in.obstacle_speed = obst_speed;
+    in.seed = seed;
+    in.max_time = max_time;
+    in.out = a.count("out") ? a["out"] : "";
+    json j;
+    j["map"] = a["map"];
+    int rc = 0;
+    try {
+      rc = tool::runFireBirdMode(in, j);
+    } catch (const std::exception& e) {
+      std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
+      return 1;
+    }
+    j["seed"] = seed;
+    j["total_time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return writeJson(a["json"], j) ? rc : 1;
+  }
   std::vector<dyn::DynamicObstacle> obstacles;
+  if (scene) obstacles.push_back(tool::seedSceneObstacle());
   const hn::collision::Shape probe = hn::collision::Shape::disc(obst_size);
   auto overlapsAny = [&](const hn::collision::Shape& s, const hn::Cell& c) {
     using hn::collision::PlacedShape;
@@ -267,7 +342,7 @@ int run(int argc, char** argv) {
       if (hn::collision::distance(p, PlacedShape(o.shape, dyn::cellPose(info, o.cell))).distance <= info.resolution) return true;
     return false;
   };
-  for (int i = 0, tries = 0; i < n_obst && tries < 100000; ++tries) {
+  for (int i = 0, tries = 0; !scene && i < n_obst && tries < 100000; ++tries) {
     const hn::collision::Shape s = dyn::randomConvexShape(rng, obst_size);
     hn::Cell c;
     if (tries < 2000 && path.size() > 20) {  // near the path, 15% .. 85% of the way
@@ -289,9 +364,16 @@ int run(int argc, char** argv) {
   so.obstacles_avoid_robot = a.count("blind-obstacles") == 0;
   const dyn::ScenarioResult r = dyn::runScenario(planner, start, obstacles, so);
   const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const tool::DecisionTiming timing = tool::timeDecisions(planner, r, initial, repeats);
+  const tool::WarmStartFigure warm = tool::measureWarmStart(planner, r, initial);
 
   json j;
-  j["map"] = a["map"];
+  if (scene) {
+    j["scene"] = a["scene"];
+    j["paper_time_s"] = tool::seedScenePaperTime(kind);
+  } else {
+    j["map"] = a["map"];
+  }
   j["robot"] = kind;
   j["robot_size_m"] = size;
   j["obstacles"] = static_cast<int>(obstacles.size());
@@ -319,6 +401,15 @@ int run(int argc, char** argv) {
   j["distance_transform"] = {{"metric", "octile"}, {"passes", dt_passes}, {"time_ms", dt_ms}};
   j["scenario_time_ms"] = r.time_ms;
   j["total_time_ms"] = total_ms;
+  j["decision_time_ms"] = {{"median", timing.median_ms}, {"min", timing.min_ms}, {"max", timing.max_ms},
+                            {"repeats", timing.repeats}, {"decisions", timing.decisions},
+                            {"matches_run", timing.matches_run}};
+  j["planning_time_ms"] = timing.median_ms + dt_ms;  // the DT once + every step's decision
+  j["gjk_warm_start"] = {{"queries", warm.queries}, {"support_calls_default_start", warm.calls_default},
+                         {"support_calls_centres_start", warm.calls_centres}, {"support_calls_warm", warm.calls_warm},
+                         {"saved_vs_default_pct", warm.savedPercent(warm.calls_default)},
+                         {"saved_vs_centres_pct", warm.savedPercent(warm.calls_centres)},
+                         {"verdict_mismatches", warm.mismatches}};
   j["summary"] = r.summary;
 
   // A picture of the run up to step `upto`: map, obstacle start outlines (grey), trails
@@ -327,6 +418,11 @@ int run(int argc, char** argv) {
   const int scale = hn::render::autoScale(info);
   auto picture = [&](std::size_t upto) {
     hn::RgbImage img = hn::render::drawOccupancy(map, scale);
+    if (scale >= 16)  // a grid this coarse (the seed10x10 scene): its cell borders
+      for (int k = 0; k <= std::max(info.width, info.height); ++k) {
+        hn::render::drawSegment(img, info, scale, k, 0, k, info.height, {215, 215, 215}, 1);
+        hn::render::drawSegment(img, info, scale, 0, k, info.width, k, {215, 215, 215}, 1);
+      }
     for (std::size_t i = 0; i < r.obstacle_paths.size(); ++i) {
       const auto& op = r.obstacle_paths[i];
       const std::size_t last = std::min(upto, op.size() - 1);
@@ -343,7 +439,7 @@ int run(int argc, char** argv) {
     const std::size_t last = std::min(upto, r.robot_path.size() - 1);
     std::vector<hn::Pose2D> trail;
     for (std::size_t k = 0; k <= last; ++k) trail.push_back(info.cellCentre(r.robot_path[k]));
-    hn::render::drawPath(img, info, scale, trail);
+    hn::render::drawPath(img, info, scale, trail, {20, 60, 230}, std::clamp(scale / 2 + 1, 3, 5));
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, start)), {20, 170, 40});
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path[last])), {20, 60, 230});
     hn::render::drawMarker(img, info, scale, gp, {220, 30, 30}, std::max(2, scale));
@@ -371,16 +467,7 @@ int run(int argc, char** argv) {
     std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
     return 1;
   }
-  const std::string text = j.dump(2) + "\n";
-  if (a["json"] == "-") {
-    std::cout << text;
-  } else {
-    std::ofstream f(a["json"]);
-    if (!(f << text)) {
-      std::cerr << "harmonic_nav_dynamic: cannot write " << a["json"] << "\n";
-      return 1;
-    }
-  }
+  if (!writeJson(a["json"], j)) return 1;
   return r.status == dyn::ScenarioStatus::kReached && r.collisions == 0 ? 0 : 3;
 }
 
