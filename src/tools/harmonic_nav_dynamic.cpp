@@ -202,7 +202,7 @@ int run(int argc, char** argv) {
   const bool scene = a.count("scene") > 0;
   if (scene && a["scene"] != "seed10x10") throw UsageError("--scene: expected seed10x10 (got '" + a["scene"] + "')");
   if (scene && a.count("map")) throw UsageError("--map and --scene exclude each other");
-  if (!scene && !a.count("map")) throw UsageError("--map (or --scene) is required");
+  if (!scene && !a.count("map")) throw UsageError("--map is required (or --scene seed10x10)");
   if (!a.count("json")) throw UsageError("--json is required (a file, or - for stdout)");
   const std::string kind = a.count("robot") ? a["robot"] : "triangle";
   const double size = a.count("robot-size") ? parseDouble("robot-size", a["robot-size"]) : 0.3;
@@ -409,7 +409,8 @@ int run(int argc, char** argv) {
                          {"support_calls_centres_start", warm.calls_centres}, {"support_calls_warm", warm.calls_warm},
                          {"saved_vs_default_pct", warm.savedPercent(warm.calls_default)},
                          {"saved_vs_centres_pct", warm.savedPercent(warm.calls_centres)},
-                         {"verdict_mismatches", warm.mismatches}};
+                         {"verdict_mismatches", warm.mismatches},
+                         {"verdict_mismatches_touching", warm.mismatches_touching}};
   j["summary"] = r.summary;
 
   // A picture of the run up to step `upto`: map, obstacle start outlines (grey), trails

@@ -307,7 +307,7 @@ TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
   EXPECT_NE(err.find("--map is required"), std::string::npos) << err;
   const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   EXPECT_EQ(runTool("--map " + map + " --json - --robot hexagon", out, err), 2);
-  EXPECT_NE(err.find("--robot: expected triangle, square or disc"), std::string::npos) << err;
+  EXPECT_NE(err.find("--robot: expected triangle, square, disc or firebird"), std::string::npos) << err;
   EXPECT_EQ(runTool("--map " + map + " --json - --obstacles many", out, err), 2);
   EXPECT_EQ(runTool("--map " + map + " --frobnicate 1 --json -", out, err), 2);
   EXPECT_NE(err.find("unknown option --frobnicate"), std::string::npos) << err;
@@ -338,4 +338,43 @@ TEST(DynamicTool, TurtlebotWorldRunReachesWithoutCollisions) {
     EXPECT_EQ(std::string(sig + 1, 3), "PNG");
   }
   std::remove((png + ".png").c_str());
+}
+
+// Seed 003's Figs. 3-4 world and the Fire Bird V, through the tool.
+TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
+  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
+    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
+  std::string out, err;
+  EXPECT_EQ(runTool("--scene seed9x9 --json -", out, err), 2);
+  EXPECT_NE(err.find("--scene: expected seed10x10"), std::string::npos) << err;
+  const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
+  EXPECT_EQ(runTool("--scene seed10x10 --map " + map + " --json -", out, err), 2);
+  EXPECT_EQ(runTool("--scene seed10x10 --robot disc --json -", out, err), 2);
+  EXPECT_EQ(runTool("--scene seed10x10 --robot firebird --json -", out, err), 2);
+  EXPECT_EQ(runTool("--scene seed10x10 --obstacles 2 --json -", out, err), 2);
+  EXPECT_EQ(runTool("--scene seed10x10 --repeat 0 --json -", out, err), 2);
+  EXPECT_EQ(runTool("--map " + map + " --robot firebird --obstacle-speed -1 --json -", out, err), 2);
+  for (const char* robot : {"triangle", "square"}) {
+    ASSERT_EQ(runTool(std::string("--scene seed10x10 --robot ") + robot + " --seed 3 --repeat 5 --json -", out, err), 0)
+        << robot << ": " << err << out;
+    const nlohmann::json j = nlohmann::json::parse(out);
+    EXPECT_TRUE(j["reached"].get<bool>());
+    EXPECT_EQ(j["collisions"].get<int>(), 0);
+    EXPECT_EQ(j["obstacles"].get<int>(), 1);
+    EXPECT_EQ(j["goal"]["cell"], nlohmann::json({9, 9}));
+    EXPECT_EQ(j["start"]["cell"], nlohmann::json({2, 3}));
+    EXPECT_DOUBLE_EQ(j["paper_time_s"].get<double>(), std::string(robot) == "square" ? 0.29 : 0.32);
+    EXPECT_TRUE(j["decision_time_ms"]["matches_run"].get<bool>());
+    EXPECT_EQ(j["decision_time_ms"]["repeats"].get<int>(), 5);
+    EXPECT_GT(j["decision_time_ms"]["median"].get<double>(), 0.0);
+    EXPECT_GT(j["gjk_warm_start"]["queries"].get<long>(), 0);
+  }
+  ASSERT_EQ(runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --json -", out, err), 0) << err << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["robot"], "firebird");
+  EXPECT_TRUE(j["reached"].get<bool>());
+  EXPECT_EQ(j["bumps"].get<int>(), 0);
+  EXPECT_LE(j["ir_model"]["table1_max_counts"].get<double>(), 3.0);
+  EXPECT_EQ(j["thresholds"]["ir3"].get<int>(), 229);
+  EXPECT_LE(j["goal_error_m"].get<double>(), 0.15);
 }

@@ -65,6 +65,7 @@ struct WarmStartFigure {
   long calls_centres = 0;  ///< first direction from the robot's centre to the obstacle's
   long calls_warm = 0;     ///< the same query's last direction one time step earlier
   long mismatches = 0;     ///< queries whose warm verdict differs from the default's
+  long mismatches_touching = 0;  ///< of those, pairs that exactly touch (EPA depth < 1e-9)
   double savedPercent(long cold) const { return cold > 0 ? 100.0 * (cold - calls_warm) / cold : 0.0; }
 };
 
@@ -103,7 +104,10 @@ inline WarmStartFigure measureWarmStart(const dyn::DynamicPlanner& planner, cons
           f.calls_default += d.support_calls;
           f.calls_centres += ce.support_calls;
           f.calls_warm += warm.supportCalls() - before;
-          if (w != d.status) ++f.mismatches;
+          if (w != d.status) {
+            ++f.mismatches;
+            if (col::distance(a, b).distance == 0.0 && col::penetrationEpa2D(a, b).depth < 1e-9) ++f.mismatches_touching;
+          }
         }
       }
     }

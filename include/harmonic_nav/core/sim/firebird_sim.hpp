@@ -12,7 +12,9 @@
 //  - speed up: this step forward at max_speed (the chapter's top speed, 0.24 m/s).
 //  - follow: pure pursuit of the point `lookahead` metres down the goal distance's steepest
 //    descent from the robot's cell, at cruise_speed; on the spot when the heading error > 60 deg.
-//  - the side of a plain front turn (rule 5) is the side that target point lies on.
+//  - the side of a plain front turn (rule 5), and of a turn after a bump, is the side of the
+//    previous turn when that began less than side_memory seconds ago (so that the robot keeps
+//    going round an obstacle instead of swinging back into it), else the side the target lies on.
 // A motion that would make the robot overlap a wall or an obstacle is refused (the robot stays
 // and the step counts as a bump), so that the run measures how often the rules fail to keep it
 // clear; the next step then turns as on a plain front threshold (chosen: a single IR3 ray misses
@@ -45,6 +47,7 @@ struct FireBirdSimOptions {
   double lookahead = 0.30;       ///< [m] pure-pursuit target distance along the path
   double turn_angle = kPi / 4;   ///< [rad] least rotation of a left/right turn decision
   double dodge_distance = 0.12;  ///< [m] straight drive after a turn
+  double side_memory = 5.0;      ///< [s] a new plain turn keeps the side of a turn this recent
   double goal_radius = 0.10;     ///< [m] the white disc painted round the goal
   double white_line_noise = 2.0; ///< [counts]
   unsigned seed = 1;             ///< the sensor noise
@@ -60,6 +63,7 @@ struct FireBirdSimOptions {
     pos(turn_angle, "turn_angle");
     pos(dodge_distance, "dodge_distance");
     pos(goal_radius, "goal_radius");
+    pos(side_memory, "side_memory");
     if (!(white_line_noise >= 0.0) || !std::isfinite(white_line_noise))
       throw InputError("FireBirdSimOptions", "key 'white_line_noise'",
                        "must be a finite number >= 0 (got " + std::to_string(white_line_noise) + ")");
@@ -146,6 +150,7 @@ class FireBirdSim {
     enum class Mode { kFollow, kTurning, kDodge } mode = Mode::kFollow;
     double turn_left = 0.0, turn_sign = 1.0, dodge_left = 0.0;
     bool was_fast = false, bumped = false;
+    double last_turn_t = -std::numeric_limits<double>::infinity();
     auto record = [&]() {
       r.trail.push_back(pose);
       r.obstacle_trails.resize(layer.obstacles().size());
@@ -166,7 +171,9 @@ class FireBirdSim {
       const int white = readWhiteLine(floor_, pose, opt_.white_line_noise, rng);
       const Pose2D t = target(pose);
       const double err = wrapAngle(std::atan2(t.y - pose.y, t.x - pose.x) - pose.yaw);
-      const FireBirdDecision d = decideFireBird(ir, white, thr_, err >= 0.0);
+      const double now = r.steps * opt_.dt;
+      const bool left = now - last_turn_t < opt_.side_memory ? turn_sign > 0.0 : err >= 0.0;
+      const FireBirdDecision d = decideFireBird(ir, white, thr_, left);
       ++r.rule_steps[static_cast<int>(d.rule)];
       if (d.action == FireBirdAction::kStop) {
         r.status = FireBirdStatus::kReached;
@@ -174,7 +181,7 @@ class FireBirdSim {
       }
       FireBirdDecision d2 = d;
       if (bumped && d.rule == FireBirdRule::kNone) {  // handled like rule 5
-        d2.action = err >= 0.0 ? FireBirdAction::kTurnLeft : FireBirdAction::kTurnRight;
+        d2.action = left ? FireBirdAction::kTurnLeft : FireBirdAction::kTurnRight;
         if (mode != Mode::kTurning) ++r.bump_turns;
       }
       const bool turn = d2.action == FireBirdAction::kTurnLeft || d2.action == FireBirdAction::kTurnRight ||
@@ -183,6 +190,7 @@ class FireBirdSim {
         mode = Mode::kTurning;
         turn_sign = d2.action == FireBirdAction::kTurnRight ? -1.0 : 1.0;
         turn_left = d2.action == FireBirdAction::kTurnBack ? kPi : opt_.turn_angle;
+        last_turn_t = now;
         if (d.rule != FireBirdRule::kNone) ++r.rule_events[static_cast<int>(d.rule)];
       }
       Twist2D cmd;
