@@ -416,9 +416,10 @@ int run(int argc, char** argv) {
   // A picture of the run up to step `upto`: map, obstacle start outlines (grey), trails
   // (light) and outlines at `upto`, the robot's trail (blue), start (green), outline at `upto`
   // (blue) and the goal (red).
-  const int scale = hn::render::autoScale(info);
+  const int scale = scene ? 48 : hn::render::autoScale(info);
   auto picture = [&](std::size_t upto) {
     hn::RgbImage img = hn::render::drawOccupancy(map, scale);
+    if (scene) hn::render::fillCell(img, info, scale, goal.x, goal.y, {120, 220, 120});  // the seed's green goal
     if (scale >= 16)  // a grid this coarse (the seed10x10 scene): its cell borders
       for (int k = 0; k <= std::max(info.width, info.height); ++k) {
         hn::render::drawSegment(img, info, scale, k, 0, k, info.height, {215, 215, 215}, 1);
@@ -443,7 +444,7 @@ int run(int argc, char** argv) {
     hn::render::drawPath(img, info, scale, trail, {20, 60, 230}, std::clamp(scale / 2 + 1, 3, 5));
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, start)), {20, 170, 40});
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path[last])), {20, 60, 230});
-    hn::render::drawMarker(img, info, scale, gp, {220, 30, 30}, std::max(2, scale));
+    hn::render::drawMarker(img, info, scale, gp, {220, 30, 30}, scene ? 8 : std::max(2, scale));
     return img;
   };
   try {

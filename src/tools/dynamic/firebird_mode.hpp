@@ -83,7 +83,6 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
       if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) < 2.0 * in.obstacle_radius + 0.05) apart = false;
     if (apart && layer.add(o, body, start) == hn::sim::ObstacleStatus::kAdded) ++placed;
   }
-  const std::vector<hn::sim::MovingObstacle> initial = layer.obstacles();
   const hn::sim::FireBirdRun r = sim.run(start, layer);
 
   auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
@@ -117,27 +116,42 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   j["start"] = {{"m", {start.x, start.y, start.yaw}}};
   j["goal"] = {{"m", {goal.x, goal.y}}};
   j["summary"] = r.summary();
-  if (!in.out.empty()) {
-    const int scale = hn::render::autoScale(info);
-    hn::RgbImage img = hn::render::drawOccupancy(map, scale);
+  if (!in.out.empty()) {  // the known part of the map (and 10 cells round it)
+    int x0 = info.width, y0 = info.height, x1 = -1, y1 = -1;
     for (int y = 0; y < info.height; ++y)
       for (int x = 0; x < info.width; ++x)
-        if (sim.floor()(x, y) > 128) hn::render::fillCell(img, info, scale, x, y, {250, 235, 120});
+        if (map(x, y) >= 0) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+    if (x1 < 0 || info.origin.yaw != 0.0) x0 = y0 = 0, x1 = info.width - 1, y1 = info.height - 1;
+    x0 = std::max(0, x0 - 10), y0 = std::max(0, y0 - 10);
+    x1 = std::min(info.width - 1, x1 + 10), y1 = std::min(info.height - 1, y1 + 10);
+    hn::GridInfo ci = info;
+    ci.width = x1 - x0 + 1;
+    ci.height = y1 - y0 + 1;
+    const hn::Pose2D o = info.cellCentre(hn::Cell{x0, y0});
+    ci.origin.x = o.x - 0.5 * info.resolution;  // axis-aligned maps (the tool's maps are)
+    ci.origin.y = o.y - 0.5 * info.resolution;
+    hn::OccupancyGrid crop(ci, hn::occupancy::kUnknown);
+    for (int y = 0; y < ci.height; ++y)
+      for (int x = 0; x < ci.width; ++x) crop(x, y) = map(x + x0, y + y0);
+    const int scale = hn::render::autoScale(ci, 768);
+    hn::RgbImage img = hn::render::drawOccupancy(crop, scale);
+    for (int y = 0; y < ci.height; ++y)
+      for (int x = 0; x < ci.width; ++x)
+        if (sim.floor()(x + x0, y + y0) > 128) hn::render::fillCell(img, ci, scale, x, y, {250, 235, 120});
     std::vector<hn::Pose2D> dt;
-    for (const hn::Cell& c : in.path) dt.push_back(info.cellCentre(c));
-    hn::render::drawPath(img, info, scale, dt, {170, 200, 170}, 1);
+    for (const hn::Cell& c : in.path) dt.push_back(ci.cellCentre(hn::Cell{c.x - x0, c.y - y0}));
+    hn::render::drawPath(img, ci, scale, dt, {170, 200, 170}, 1);
     const hn::render::Colour oc[] = {{230, 80, 40}, {200, 40, 160}, {240, 150, 20}, {150, 60, 200}};
     for (std::size_t i = 0; i < r.obstacle_trails.size(); ++i) {
-      hn::render::drawPath(img, info, scale, r.obstacle_trails[i], oc[i % 4], 1);
-      const int px = std::max(2, static_cast<int>(in.obstacle_radius / info.resolution * scale));
-      hn::render::drawMarker(img, info, scale, r.obstacle_trails[i].back(), oc[i % 4], px);
-      (void)initial;
+      hn::render::drawPath(img, ci, scale, r.obstacle_trails[i], oc[i % 4], 1);
+      const int px = std::max(2, static_cast<int>(in.obstacle_radius / ci.resolution * scale));
+      hn::render::drawMarker(img, ci, scale, r.obstacle_trails[i].back(), oc[i % 4], px);
     }
-    hn::render::drawPath(img, info, scale, r.trail);
-    const int rp = std::max(2, static_cast<int>(robot.radius / info.resolution * scale));
-    hn::render::drawMarker(img, info, scale, r.trail.front(), {20, 170, 40}, rp, true);
-    hn::render::drawMarker(img, info, scale, r.trail.back(), {20, 60, 230}, rp, true);
-    hn::render::drawMarker(img, info, scale, goal, {220, 30, 30}, std::max(2, scale));
+    hn::render::drawPath(img, ci, scale, r.trail);
+    const int rp = std::max(2, static_cast<int>(robot.radius / ci.resolution * scale));
+    hn::render::drawMarker(img, ci, scale, r.trail.front(), {20, 170, 40}, rp, true);
+    hn::render::drawMarker(img, ci, scale, r.trail.back(), {20, 60, 230}, rp, true);
+    hn::render::drawMarker(img, ci, scale, goal, {220, 30, 30}, std::max(2, scale));
     const std::string png = in.out + ".png";
     hn::writePng(img, png);
     j["picture"] = png;
