@@ -17,9 +17,9 @@ namespace {
 
 struct Body {
   const PlacedShape* s;
-  double h;                       // prism half height
-  std::array<double, 3> first;    // first direction (A only)
-  mutable int calls = 0;          // support calls (A only: one per support of A - B)
+  double h;                     // prism half height
+  std::array<double, 3> first;  // first direction (A only)
+  mutable int calls = 0;        // support calls (A only: one per support of A - B)
   mutable std::array<double, 3> last{1, 0, 0};
 };
 
@@ -46,8 +46,10 @@ void bodyFirstDir(const void* obj1, const void*, ccd_vec3_t* dir) {
 
 GjkTrace intersectGjkTraced(const PlacedShape& a, const PlacedShape& b, GjkStart start,
                             const std::array<double, 3>& dir) {
-  if (a.shape() == nullptr || b.shape() == nullptr) throw std::invalid_argument("intersectGjkTraced: shape is null");
-  if (!a.finite() || !b.finite()) throw std::invalid_argument("intersectGjkTraced: pose is not finite");
+  if (a.shape() == nullptr || b.shape() == nullptr)
+    throw std::invalid_argument("intersectGjkTraced: shape is null");
+  if (!a.finite() || !b.finite())
+    throw std::invalid_argument("intersectGjkTraced: pose is not finite");
   const double h = 2.0 * (a.boundingRadius() + b.boundingRadius()) + 1.0;
   Body A{&a, h, {1, 0, 0}}, B{&b, 0.5 * h, {1, 0, 0}};
   if (start == GjkStart::kCentres) {
@@ -64,7 +66,8 @@ GjkTrace intersectGjkTraced(const PlacedShape& a, const PlacedShape& b, GjkStart
   ccd.first_dir = bodyFirstDir;
   ccd.max_iterations = 1000;
   GjkTrace t;
-  t.status = ccdGJKIntersect(&A, &B, &ccd) ? CollisionStatus::kIntersecting : CollisionStatus::kSeparated;
+  t.status =
+      ccdGJKIntersect(&A, &B, &ccd) ? CollisionStatus::kIntersecting : CollisionStatus::kSeparated;
   t.support_calls = A.calls;
   t.last_dir = A.last;
   return t;

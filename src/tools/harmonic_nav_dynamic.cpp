@@ -30,13 +30,13 @@
 #include <string>
 #include <vector>
 
+#include "dynamic/firebird_mode.hpp"
+#include "dynamic/replay.hpp"
+#include "dynamic/seed_scene.hpp"
 #include "harmonic_nav/core/dynamic_planner.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/planning/distance_transform.hpp"
 #include "harmonic_nav/core/render.hpp"
-#include "dynamic/firebird_mode.hpp"
-#include "dynamic/replay.hpp"
-#include "dynamic/seed_scene.hpp"
 
 namespace hn = harmonic_nav;
 namespace dyn = harmonic_nav::dynamic;
@@ -180,9 +180,10 @@ bool writeJson(const std::string& where, const json& j) {
 
 int run(int argc, char** argv) {
   std::map<std::string, std::string> a;
-  const std::vector<std::string> valued = {"map", "json", "robot", "robot-size", "obstacles", "obstacle-size", "seed",
-                                           "steps", "start", "goal", "margin", "out", "frames", "scene",
-                                           "obstacle-speed", "max-time", "repeat"};
+  const std::vector<std::string> valued = {
+      "map",    "json",  "robot",          "robot-size", "obstacles", "obstacle-size",
+      "seed",   "steps", "start",          "goal",       "margin",    "out",
+      "frames", "scene", "obstacle-speed", "max-time",   "repeat"};
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
     if (k == "--help" || k == "-h") {
@@ -200,7 +201,8 @@ int run(int argc, char** argv) {
     a[k] = argv[++i];
   }
   const bool scene = a.count("scene") > 0;
-  if (scene && a["scene"] != "seed10x10") throw UsageError("--scene: expected seed10x10 (got '" + a["scene"] + "')");
+  if (scene && a["scene"] != "seed10x10")
+    throw UsageError("--scene: expected seed10x10 (got '" + a["scene"] + "')");
   if (scene && a.count("map")) throw UsageError("--map and --scene exclude each other");
   if (!scene && !a.count("map")) throw UsageError("--map is required (or --scene seed10x10)");
   if (!a.count("json")) throw UsageError("--json is required (a file, or - for stdout)");
@@ -208,16 +210,29 @@ int run(int argc, char** argv) {
   const double size = a.count("robot-size") ? parseDouble("robot-size", a["robot-size"]) : 0.3;
   if (!(size > 0.0)) throw UsageError("--robot-size must be > 0");
   const bool firebird = kind == "firebird";
-  if (scene && firebird) throw UsageError("--robot: the seed10x10 scene has a triangle or a square robot (got 'firebird')");
-  const int n_obst = static_cast<int>(a.count("obstacles") ? parseInt("obstacles", a["obstacles"], 0, 1000) : scene ? 1 : 5);
-  if (scene && n_obst != 1) throw UsageError("--obstacles: the seed10x10 scene has one obstacle (got " + a["obstacles"] + ")");
-  const double obst_size =
-      a.count("obstacle-size") ? parseDouble("obstacle-size", a["obstacle-size"]) : firebird ? 0.1 : 0.2;
-  const double obst_speed = a.count("obstacle-speed") ? parseDouble("obstacle-speed", a["obstacle-speed"]) : 0.1;
+  if (scene && firebird)
+    throw UsageError(
+        "--robot: the seed10x10 scene has a triangle or a square robot (got 'firebird')");
+  const int n_obst =
+      static_cast<int>(a.count("obstacles") ? parseInt("obstacles", a["obstacles"], 0, 1000)
+                       : scene              ? 1
+                                            : 5);
+  if (scene && n_obst != 1)
+    throw UsageError("--obstacles: the seed10x10 scene has one obstacle (got " + a["obstacles"] +
+                     ")");
+  const double obst_size = a.count("obstacle-size")
+                               ? parseDouble("obstacle-size", a["obstacle-size"])
+                           : firebird ? 0.1
+                                      : 0.2;
+  const double obst_speed =
+      a.count("obstacle-speed") ? parseDouble("obstacle-speed", a["obstacle-speed"]) : 0.1;
   if (!(obst_speed >= 0.0)) throw UsageError("--obstacle-speed must be >= 0");
   const double max_time = a.count("max-time") ? parseDouble("max-time", a["max-time"]) : 300.0;
   if (!(max_time > 0.0)) throw UsageError("--max-time must be > 0");
-  const int repeats = static_cast<int>(a.count("repeat") ? parseInt("repeat", a["repeat"], 1, 100000) : scene ? 101 : 1);
+  const int repeats =
+      static_cast<int>(a.count("repeat") ? parseInt("repeat", a["repeat"], 1, 100000)
+                       : scene           ? 101
+                                         : 1);
   if (!(obst_size > 0.0)) throw UsageError("--obstacle-size must be > 0");
   const unsigned seed = static_cast<unsigned>(a.count("seed") ? parseInt("seed", a["seed"], 0, 4294967295L) : 1);
   const int max_steps = static_cast<int>(a.count("steps") ? parseInt("steps", a["steps"], 1, 100000000) : 20000);
@@ -228,15 +243,18 @@ int run(int argc, char** argv) {
   if (popt.safety_margin < 0.0) throw UsageError("--margin must be >= 0");
   popt.use_libccd = a.count("libccd") > 0;
   const hn::collision::Shape robot =
-      scene ? tool::seedSceneRobot(kind)
-            : firebird ? hn::collision::Shape::disc(hn::sim::FireBirdOptions().radius + tool::kFireBirdPathClearance)
-                       : robotShape(kind, size);
+      scene      ? tool::seedSceneRobot(kind)
+      : firebird ? hn::collision::Shape::disc(hn::sim::FireBirdOptions().radius +
+                                              tool::kFireBirdPathClearance)
+                 : robotShape(kind, size);
 
   const auto t0 = std::chrono::steady_clock::now();
   hn::LoadedMap m;
   try {
-    if (scene) m.grid = tool::seedSceneMap();
-    else m = hn::loadMap(a["map"]);
+    if (scene)
+      m.grid = tool::seedSceneMap();
+    else
+      m = hn::loadMap(a["map"]);
   } catch (const std::exception& e) {
     std::cerr << "harmonic_nav_dynamic: " << e.what() << "\n";
     return 1;
@@ -262,7 +280,9 @@ int run(int argc, char** argv) {
   for (std::size_t i = 0; i < label.size(); ++i)
     if (label[i] == comp) comp_cells.push_back(i);
   auto randomCell = [&]() { return info.cellOf(comp_cells[std::uniform_int_distribution<std::size_t>(0, comp_cells.size() - 1)(rng)]); };
-  const hn::Cell goal = a.count("goal") ? cellAt("goal") : scene ? tool::kSeedSceneGoal : randomCell();
+  const hn::Cell goal = a.count("goal") ? cellAt("goal")
+                        : scene         ? tool::kSeedSceneGoal
+                                        : randomCell();
   if (!mask.inBounds(goal) || !mask[goal]) {
     std::cerr << "harmonic_nav_dynamic: the robot does not fit at the goal\n";
     return 3;
@@ -328,7 +348,8 @@ int run(int argc, char** argv) {
       return 1;
     }
     j["seed"] = seed;
-    j["total_time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    j["total_time_ms"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return writeJson(a["json"], j) ? rc : 1;
   }
   std::vector<dyn::DynamicObstacle> obstacles;
@@ -401,12 +422,14 @@ int run(int argc, char** argv) {
   j["distance_transform"] = {{"metric", "octile"}, {"passes", dt_passes}, {"time_ms", dt_ms}};
   j["scenario_time_ms"] = r.time_ms;
   j["total_time_ms"] = total_ms;
-  j["decision_time_ms"] = {{"median", timing.median_ms}, {"min", timing.min_ms}, {"max", timing.max_ms},
-                            {"repeats", timing.repeats}, {"decisions", timing.decisions},
-                            {"matches_run", timing.matches_run}};
+  j["decision_time_ms"] = {{"median", timing.median_ms},    {"min", timing.min_ms},
+                           {"max", timing.max_ms},          {"repeats", timing.repeats},
+                           {"decisions", timing.decisions}, {"matches_run", timing.matches_run}};
   j["planning_time_ms"] = timing.median_ms + dt_ms;  // the DT once + every step's decision
-  j["gjk_warm_start"] = {{"queries", warm.queries}, {"support_calls_default_start", warm.calls_default},
-                         {"support_calls_centres_start", warm.calls_centres}, {"support_calls_warm", warm.calls_warm},
+  j["gjk_warm_start"] = {{"queries", warm.queries},
+                         {"support_calls_default_start", warm.calls_default},
+                         {"support_calls_centres_start", warm.calls_centres},
+                         {"support_calls_warm", warm.calls_warm},
                          {"saved_vs_default_pct", warm.savedPercent(warm.calls_default)},
                          {"saved_vs_centres_pct", warm.savedPercent(warm.calls_centres)},
                          {"verdict_mismatches", warm.mismatches},
@@ -419,7 +442,9 @@ int run(int argc, char** argv) {
   const int scale = scene ? 48 : hn::render::autoScale(info);
   auto picture = [&](std::size_t upto) {
     hn::RgbImage img = hn::render::drawOccupancy(map, scale);
-    if (scene) hn::render::fillCell(img, info, scale, goal.x, goal.y, {120, 220, 120});  // the seed's green goal
+    if (scene)
+      hn::render::fillCell(img, info, scale, goal.x, goal.y,
+                           {120, 220, 120});  // the seed's green goal
     if (scale >= 16)  // a grid this coarse (the seed10x10 scene): its cell borders
       for (int k = 0; k <= std::max(info.width, info.height); ++k) {
         hn::render::drawSegment(img, info, scale, k, 0, k, info.height, {215, 215, 215}, 1);

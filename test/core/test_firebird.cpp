@@ -49,7 +49,8 @@ TEST(FireBirdIr, FitReproducesTable1WithinThreeCounts) {
   EXPECT_LE(fit.rms_error, 1.5);
   for (int k = 0; k < kTable1Rows; ++k)
     for (int i = 0; i < kFireBirdIrCount; ++i)
-      EXPECT_NEAR(fit.model.expected(i, fit.ranges[k][i]), kTable1[k][i], 3.5) << kTable1Situations[k] << " IR" << i + 1;
+      EXPECT_NEAR(fit.model.expected(i, fit.ranges[k][i]), kTable1[k][i], 3.5)
+          << kTable1Situations[k] << " IR" << i + 1;
   // The facing sensor sees its board at exactly d_ref (the scene's construction).
   EXPECT_NEAR(fit.ranges[1][2], 0.10, 1e-9);  // front: IR3
   EXPECT_NEAR(fit.ranges[4][0], 0.10, 1e-9);  // left: IR1
@@ -58,8 +59,10 @@ TEST(FireBirdIr, FitReproducesTable1WithinThreeCounts) {
   // Monotone: never a lower reading for a farther return; no return reads the base.
   for (int i = 0; i < kFireBirdIrCount; ++i) {
     EXPECT_GE(fit.model.drop[i], 0.0);
-    for (double d = 0.0; d < 0.8; d += 0.005) EXPECT_LE(fit.model.expected(i, d), fit.model.expected(i, d + 0.005) + 1e-12);
-    EXPECT_NEAR(fit.model.expected(i, std::numeric_limits<double>::infinity()), fit.model.base[i], 1e-12);
+    for (double d = 0.0; d < 0.8; d += 0.005)
+      EXPECT_LE(fit.model.expected(i, d), fit.model.expected(i, d + 0.005) + 1e-12);
+    EXPECT_NEAR(fit.model.expected(i, std::numeric_limits<double>::infinity()), fit.model.base[i],
+                1e-12);
   }
 }
 
@@ -72,9 +75,10 @@ TEST(FireBirdIr, ModelledScenesFireTheRulesTheTextAssigns) {
   FireBirdOptions clean = o;
   clean.ir_noise = 0.0;
   std::mt19937 rng(1);
-  const FireBirdRule expect[kTable1Rows] = {FireBirdRule::kNone,      FireBirdRule::kFront, FireBirdRule::kFrontLeft,
-                                            FireBirdRule::kFrontRight, FireBirdRule::kNone,  FireBirdRule::kNone,
-                                            FireBirdRule::kFrontLeftRight, FireBirdRule::kBack};
+  const FireBirdRule expect[kTable1Rows] = {
+      FireBirdRule::kNone,           FireBirdRule::kFront, FireBirdRule::kFrontLeft,
+      FireBirdRule::kFrontRight,     FireBirdRule::kNone,  FireBirdRule::kNone,
+      FireBirdRule::kFrontLeftRight, FireBirdRule::kBack};
   for (int k = 0; k < kTable1Rows; ++k) {
     Pose2D robot;
     const OccupancyGrid g = table1Scene(kTable1Sides[k], o, robot);
@@ -83,17 +87,18 @@ TEST(FireBirdIr, ModelledScenesFireTheRulesTheTextAssigns) {
   }
 }
 
-// ---- The rules, one by one at the printed thresholds ---------------------------------------------
+// ---- The rules, one by one at the printed thresholds
+// ---------------------------------------------
 
 TEST(FireBirdRules, PrintedTableRowsDecideAsTheText) {
   const FireBirdThresholds t;
-  EXPECT_EQ(decideFireBird(row(0), 0, t).action, FireBirdAction::kFollow);      // no obstacle
-  EXPECT_EQ(decideFireBird(row(1), 0, t).rule, FireBirdRule::kFront);           // IR3 = 229
-  EXPECT_EQ(decideFireBird(row(2), 0, t).action, FireBirdAction::kTurnRight);   // IR1 228, IR3 229
-  EXPECT_EQ(decideFireBird(row(3), 0, t).action, FireBirdAction::kTurnLeft);    // IR5 242, IR3 229
-  EXPECT_EQ(decideFireBird(row(4), 0, t).action, FireBirdAction::kFollow);      // left only
-  EXPECT_EQ(decideFireBird(row(5), 0, t).action, FireBirdAction::kFollow);      // right only
-  EXPECT_EQ(decideFireBird(row(7), 0, t).action, FireBirdAction::kSpeedUp);     // IR7 = 246
+  EXPECT_EQ(decideFireBird(row(0), 0, t).action, FireBirdAction::kFollow);     // no obstacle
+  EXPECT_EQ(decideFireBird(row(1), 0, t).rule, FireBirdRule::kFront);          // IR3 = 229
+  EXPECT_EQ(decideFireBird(row(2), 0, t).action, FireBirdAction::kTurnRight);  // IR1 228, IR3 229
+  EXPECT_EQ(decideFireBird(row(3), 0, t).action, FireBirdAction::kTurnLeft);   // IR5 242, IR3 229
+  EXPECT_EQ(decideFireBird(row(4), 0, t).action, FireBirdAction::kFollow);     // left only
+  EXPECT_EQ(decideFireBird(row(5), 0, t).action, FireBirdAction::kFollow);     // right only
+  EXPECT_EQ(decideFireBird(row(7), 0, t).action, FireBirdAction::kSpeedUp);    // IR7 = 246
   // The printed "front, left and right" row has IR3 = 231, above 229: no front rule fires.
   EXPECT_EQ(decideFireBird(row(6), 0, t).action, FireBirdAction::kFollow);
 }
@@ -115,9 +120,11 @@ TEST(FireBirdRules, FrontAndLeftTurnsRightAtIr1Of228) {
   IrReadings ir = row(0);
   ir[2] = 229;
   ir[0] = 229;
-  EXPECT_EQ(decideFireBird(ir, 0, t, true).action, FireBirdAction::kTurnLeft);  // IR1 not yet: plain front
+  EXPECT_EQ(decideFireBird(ir, 0, t, true).action,
+            FireBirdAction::kTurnLeft);  // IR1 not yet: plain front
   ir[0] = 228;
-  EXPECT_EQ(decideFireBird(ir, 0, t, true).action, FireBirdAction::kTurnRight);  // even when left is preferred
+  EXPECT_EQ(decideFireBird(ir, 0, t, true).action,
+            FireBirdAction::kTurnRight);  // even when left is preferred
   EXPECT_EQ(decideFireBird(ir, 0, t, true).rule, FireBirdRule::kFrontLeft);
   ir[2] = 230;  // left alone does not turn
   EXPECT_EQ(decideFireBird(ir, 0, t).action, FireBirdAction::kFollow);
@@ -233,7 +240,8 @@ struct Hall {
   }
 };
 
-MovingObstacle disc(const std::string& id, double x, double y, double vx, double vy, double r = 0.1) {
+MovingObstacle disc(const std::string& id, double x, double y, double vx, double vy,
+                    double r = 0.1) {
   MovingObstacle o;
   o.id = id;
   o.shape.radius = r;
@@ -271,7 +279,8 @@ TEST(FireBirdSim, ObstacleAheadTurnsAtTheIr3ThresholdAndIsPassed) {
   MovingObstacle o = disc("block", 2.0, 1.0, 0.0, 0.0, 0.12);
   ASSERT_EQ(layer.add(o, body, Pose2D{0.5, 1.0, 0.0}), ObstacleStatus::kAdded);
   const FireBirdRun r = sim.run(Pose2D{0.5, 1.0, 0.0}, layer);
-  std::printf("obstacle ahead: %s, min clearance %.3f m\n", r.summary().c_str(), r.min_obstacle_clearance_m);
+  std::printf("obstacle ahead: %s, min clearance %.3f m\n", r.summary().c_str(),
+              r.min_obstacle_clearance_m);
   EXPECT_EQ(r.status, FireBirdStatus::kReached);
   EXPECT_GE(r.rule_events[static_cast<int>(FireBirdRule::kFront)], 1);
   EXPECT_GT(r.min_obstacle_clearance_m, 0.0);
@@ -295,7 +304,8 @@ TEST(FireBirdSim, ObstacleFromBehindMakesItSpeedUp) {
   Footprint body;
   body.radius = 0.08;
   // Faster than the robot's cruise, right behind it, same direction.
-  ASSERT_EQ(layer.add(disc("chaser", 0.3, 1.0, 0.2, 0.0, 0.08), body, Pose2D{0.6, 1.0, 0.0}), ObstacleStatus::kAdded);
+  ASSERT_EQ(layer.add(disc("chaser", 0.3, 1.0, 0.2, 0.0, 0.08), body, Pose2D{0.6, 1.0, 0.0}),
+            ObstacleStatus::kAdded);
   const FireBirdRun r = sim.run(Pose2D{0.6, 1.0, 0.0}, layer);
   std::printf("chased: %s\n", r.summary().c_str());
   EXPECT_EQ(r.status, FireBirdStatus::kReached);
@@ -326,18 +336,22 @@ TEST(FireBirdSim, CrossingObstaclesSeededRunsReach) {
     body.radius = 0.08;
     layer.addRandom(ro, body, Pose2D{0.5, 1.0, 0.0});
     const FireBirdRun r = sim.run(Pose2D{0.5, 1.0, 0.0}, layer);
-    std::printf("seed %u: %s, min obstacle clearance %.3f m\n", seed, r.summary().c_str(), r.min_obstacle_clearance_m);
+    std::printf("seed %u: %s, min obstacle clearance %.3f m\n", seed, r.summary().c_str(),
+                r.min_obstacle_clearance_m);
     reached += r.status == FireBirdStatus::kReached ? 1 : 0;
     EXPECT_GE(r.min_obstacle_clearance_m, 0.0);
+    EXPECT_LE(r.bumps, 5);  // a single IR3 ray misses off-centre obstacles now and then
   }
   EXPECT_EQ(reached, 6);
 }
 
-// ---- Figs. 3-4: the 10x10 grid world with the triangular and the square robot --------------------
+// ---- Figs. 3-4: the 10x10 grid world with the triangular and the square robot
+// --------------------
 
 namespace {
 
-std::vector<collision::Vec2> pts(std::initializer_list<std::pair<double, double>> l, double dx, double dy) {
+std::vector<collision::Vec2> pts(std::initializer_list<std::pair<double, double>> l, double dx,
+                                 double dy) {
   std::vector<collision::Vec2> o;
   for (const auto& p : l) o.emplace_back(p.first + dx, p.second + dy);
   return o;
@@ -356,9 +370,12 @@ TEST(SeedFigures, TenByTenScenesReachTheGoalWithoutCollisionForBothShapes) {
   info.resolution = 1.0;
   info.origin.x = info.origin.y = -0.5;
   const OccupancyGrid map(info, occupancy::kFree);
-  const Shape triangle = Shape::polygon(ConvexPolygon::hullOf(pts({{1, 2}, {0, 3}, {2, 3}}, -2, -3)));
-  const Shape square = Shape::polygon(ConvexPolygon::hullOf(pts({{1, 2}, {2, 2}, {2, 3}, {1, 3}}, -2, -3)));
-  const Shape quad = Shape::polygon(ConvexPolygon::hullOf(pts({{3, 2}, {4, 1}, {3, 4}, {5, 3}}, -3, -2)));
+  const Shape triangle =
+      Shape::polygon(ConvexPolygon::hullOf(pts({{1, 2}, {0, 3}, {2, 3}}, -2, -3)));
+  const Shape square =
+      Shape::polygon(ConvexPolygon::hullOf(pts({{1, 2}, {2, 2}, {2, 3}, {1, 3}}, -2, -3)));
+  const Shape quad =
+      Shape::polygon(ConvexPolygon::hullOf(pts({{3, 2}, {4, 1}, {3, 4}, {5, 3}}, -3, -2)));
   const Cell start{2, 3}, goal{9, 9};
   const dynamic::GoalDistanceFn dt = [](const Grid<std::uint8_t>& m, const Cell& g) {
     return planning::distanceTransform(m, {g}).value;
@@ -381,7 +398,8 @@ TEST(SeedFigures, TenByTenScenesReachTheGoalWithoutCollisionForBothShapes) {
       EXPECT_GE(r.moves, 7);
       waits += r.waits;
     }
-    std::printf("%s: 30 seeds reached, %d waits in all\n", robot == &triangle ? "triangle" : "square", waits);
+    std::printf("%s: 30 seeds reached, %d waits in all\n",
+                robot == &triangle ? "triangle" : "square", waits);
   }
 }
 
@@ -391,13 +409,16 @@ TEST(SeedFigures, WarmStartedGjkAgreesWithTheColdStartAndNeedsFewerSupportCalls)
   using collision::PlacedShape;
   using collision::Shape;
   const Shape a = Shape::box(0.3, 0.3);
-  const Shape b = Shape::polygon(collision::ConvexPolygon::hullOf(pts({{0.2, 0}, {-0.1, 0.15}, {-0.1, -0.15}}, 0, 0)));
+  const Shape b = Shape::polygon(
+      collision::ConvexPolygon::hullOf(pts({{0.2, 0}, {-0.1, 0.15}, {-0.1, -0.15}}, 0, 0)));
   collision::GjkWarmStart warm;
   long cold = 0;
   for (int k = 0; k <= 200; ++k) {
     const double x = -1.0 + 0.01 * k;
-    const PlacedShape pa(a, Pose2D{0, 0, 0}), pb(b, Pose2D{x, 0.1 + 0.2 * std::sin(0.05 * k), 0.02 * k});
-    const collision::GjkTrace c = collision::intersectGjkTraced(pa, pb, collision::GjkStart::kDefault);
+    const PlacedShape pa(a, Pose2D{0, 0, 0}),
+        pb(b, Pose2D{x, 0.1 + 0.2 * std::sin(0.05 * k), 0.02 * k});
+    const collision::GjkTrace c =
+        collision::intersectGjkTraced(pa, pb, collision::GjkStart::kDefault);
     const collision::CollisionStatus w = warm.intersect(0, pa, pb);
     ASSERT_EQ(c.status, w) << "step " << k;
     // Against the project's exact GJK distance, away from touching.

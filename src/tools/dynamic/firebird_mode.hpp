@@ -26,14 +26,14 @@ constexpr double kFireBirdPathClearance = 0.05;
 
 struct FireBirdModeInput {
   const hn::OccupancyGrid* map = nullptr;
-  hn::Grid<double> goal_distance;   ///< the DT, in cells
-  std::vector<hn::Cell> path;       ///< the static steepest-descent path, start first
+  hn::Grid<double> goal_distance;  ///< the DT, in cells
+  std::vector<hn::Cell> path;      ///< the static steepest-descent path, start first
   int obstacles = 3;
-  double obstacle_radius = 0.1;     ///< [m]
-  double obstacle_speed = 0.1;      ///< [m/s]
+  double obstacle_radius = 0.1;  ///< [m]
+  double obstacle_speed = 0.1;   ///< [m/s]
   unsigned seed = 1;
-  double max_time = 300.0;          ///< [s]
-  std::string out;                  ///< PNG prefix, or empty
+  double max_time = 300.0;  ///< [s]
+  std::string out;          ///< PNG prefix, or empty
 };
 
 /// Runs it; fills `j` and returns the exit code (0 reached with no bump, 3 otherwise).
@@ -51,7 +51,8 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   so.seed = in.seed;
   so.max_time = in.max_time;
   const hn::sim::IrFit fit = hn::sim::fitTable1(robot);
-  const hn::sim::FireBirdSim sim(map, in.goal_distance, goal, robot, hn::sim::FireBirdThresholds(), so, &fit.model);
+  const hn::sim::FireBirdSim sim(map, in.goal_distance, goal, robot, hn::sim::FireBirdThresholds(),
+                                 so, &fit.model);
   hn::sim::Footprint body;
   body.radius = robot.radius;
   hn::sim::ObstacleMotionOptions mo;
@@ -63,7 +64,8 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   std::uniform_real_distribution<double> heading(-hn::kPi, hn::kPi);
   int placed = 0;
   for (int tries = 0; placed < in.obstacles && tries < 4000; ++tries) {
-    const std::size_t k = in.path.size() * 20 / 100 + (in.path.size() * 60 / 100) * (placed + 1) / (in.obstacles + 1);
+    const std::size_t k =
+        in.path.size() * 20 / 100 + (in.path.size() * 60 / 100) * (placed + 1) / (in.obstacles + 1);
     const int spread = 2 + tries / 50;
     std::uniform_int_distribution<int> off(-spread, spread);
     const hn::Cell c{in.path[k].x + off(rng), in.path[k].y + off(rng)};
@@ -76,16 +78,23 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
     o.velocity = hn::Twist2D{in.obstacle_speed * std::cos(h), in.obstacle_speed * std::sin(h), 0.0};
     hn::sim::CollisionOptions co;
     if (hn::sim::checkCollision(map, o.shape, o.pose, co).collides()) continue;
-    if (std::hypot(o.pose.x - start.x, o.pose.y - start.y) < in.obstacle_radius + robot.radius + 0.3) continue;
-    if (std::hypot(o.pose.x - goal.x, o.pose.y - goal.y) < in.obstacle_radius + so.goal_radius + 0.1) continue;
+    if (std::hypot(o.pose.x - start.x, o.pose.y - start.y) <
+        in.obstacle_radius + robot.radius + 0.3)
+      continue;
+    if (std::hypot(o.pose.x - goal.x, o.pose.y - goal.y) <
+        in.obstacle_radius + so.goal_radius + 0.1)
+      continue;
     bool apart = true;
     for (const auto& e : layer.obstacles())
-      if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) < 2.0 * in.obstacle_radius + 0.05) apart = false;
+      if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) < 2.0 * in.obstacle_radius + 0.05)
+        apart = false;
     if (apart && layer.add(o, body, start) == hn::sim::ObstacleStatus::kAdded) ++placed;
   }
   const hn::sim::FireBirdRun r = sim.run(start, layer);
 
-  auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto finiteOrNull = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   j["robot"] = "firebird";
   j["status"] = hn::sim::toString(r.status);
   j["reached"] = r.status == hn::sim::FireBirdStatus::kReached;
@@ -108,11 +117,18 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   }
   j["rule_steps"] = rs;
   j["rule_events"] = re;
-  j["ir_model"] = {{"exponent", fit.model.exponent}, {"base", fit.model.base}, {"drop", fit.model.drop},
-                   {"d_ref_m", fit.model.d_ref}, {"table1_rms_counts", fit.rms_error},
+  j["ir_model"] = {{"exponent", fit.model.exponent},
+                   {"base", fit.model.base},
+                   {"drop", fit.model.drop},
+                   {"d_ref_m", fit.model.d_ref},
+                   {"table1_rms_counts", fit.rms_error},
                    {"table1_max_counts", fit.max_error}};
   const hn::sim::FireBirdThresholds th;
-  j["thresholds"] = {{"ir1", th.ir1}, {"ir3", th.ir3}, {"ir5", th.ir5}, {"ir7", th.ir7}, {"white_line", th.white_line}};
+  j["thresholds"] = {{"ir1", th.ir1},
+                     {"ir3", th.ir3},
+                     {"ir5", th.ir5},
+                     {"ir7", th.ir7},
+                     {"white_line", th.white_line}};
   j["start"] = {{"m", {start.x, start.y, start.yaw}}};
   j["goal"] = {{"m", {goal.x, goal.y}}};
   j["summary"] = r.summary();
@@ -120,7 +136,8 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
     int x0 = info.width, y0 = info.height, x1 = -1, y1 = -1;
     for (int y = 0; y < info.height; ++y)
       for (int x = 0; x < info.width; ++x)
-        if (map(x, y) >= 0) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        if (map(x, y) >= 0)
+          x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
     if (x1 < 0 || info.origin.yaw != 0.0) x0 = y0 = 0, x1 = info.width - 1, y1 = info.height - 1;
     x0 = std::max(0, x0 - 10), y0 = std::max(0, y0 - 10);
     x1 = std::min(info.width - 1, x1 + 10), y1 = std::min(info.height - 1, y1 + 10);
@@ -137,7 +154,8 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
     hn::RgbImage img = hn::render::drawOccupancy(crop, scale);
     for (int y = 0; y < ci.height; ++y)
       for (int x = 0; x < ci.width; ++x)
-        if (sim.floor()(x + x0, y + y0) > 128) hn::render::fillCell(img, ci, scale, x, y, {250, 235, 120});
+        if (sim.floor()(x + x0, y + y0) > 128)
+          hn::render::fillCell(img, ci, scale, x, y, {250, 235, 120});
     std::vector<hn::Pose2D> dt;
     for (const hn::Cell& c : in.path) dt.push_back(ci.cellCentre(hn::Cell{c.x - x0, c.y - y0}));
     hn::render::drawPath(img, ci, scale, dt, {170, 200, 170}, 1);

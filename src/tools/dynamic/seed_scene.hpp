@@ -28,30 +28,41 @@ inline hn::OccupancyGrid seedSceneMap() {
   return hn::OccupancyGrid(info, hn::occupancy::kFree);
 }
 
-inline std::vector<hn::collision::Vec2> shiftedPoints(const std::vector<hn::collision::Vec2>& p, double dx, double dy) {
+inline std::vector<hn::collision::Vec2> shiftedPoints(const std::vector<hn::collision::Vec2>& p,
+                                                      double dx, double dy) {
   std::vector<hn::collision::Vec2> o;
   for (const auto& q : p) o.emplace_back(q.x() + dx, q.y() + dy);
   return o;
 }
 
-/// "triangle" or "square" (throws std::invalid_argument otherwise), reference vertex (2,3) at the origin.
+/// "triangle" or "square" (throws std::invalid_argument otherwise), reference vertex (2,3) at the
+/// origin.
 inline hn::collision::Shape seedSceneRobot(const std::string& kind) {
   using hn::collision::ConvexPolygon;
-  if (kind == "triangle") return hn::collision::Shape::polygon(ConvexPolygon::hullOf(shiftedPoints({{1, 2}, {0, 3}, {2, 3}}, -2, -3)));
-  if (kind == "square") return hn::collision::Shape::polygon(ConvexPolygon::hullOf(shiftedPoints({{1, 2}, {2, 2}, {2, 3}, {1, 3}}, -2, -3)));
-  throw std::invalid_argument("--robot: the seed10x10 scene has a triangle or a square robot (got '" + kind + "')");
+  if (kind == "triangle")
+    return hn::collision::Shape::polygon(
+        ConvexPolygon::hullOf(shiftedPoints({{1, 2}, {0, 3}, {2, 3}}, -2, -3)));
+  if (kind == "square")
+    return hn::collision::Shape::polygon(
+        ConvexPolygon::hullOf(shiftedPoints({{1, 2}, {2, 2}, {2, 3}, {1, 3}}, -2, -3)));
+  throw std::invalid_argument(
+      "--robot: the seed10x10 scene has a triangle or a square robot (got '" + kind + "')");
 }
 
 inline hn::dynamic::DynamicObstacle seedSceneObstacle() {
   using hn::collision::ConvexPolygon;
-  return {hn::collision::Shape::polygon(ConvexPolygon::hullOf(shiftedPoints({{3, 2}, {4, 1}, {3, 4}, {5, 3}}, -3, -2))),
+  return {hn::collision::Shape::polygon(
+              ConvexPolygon::hullOf(shiftedPoints({{3, 2}, {4, 1}, {3, 4}, {5, 3}}, -3, -2))),
           hn::Cell{3, 2}};
 }
 
 constexpr hn::Cell kSeedSceneStart{2, 3};
 constexpr hn::Cell kSeedSceneGoal{9, 9};
 
-/// The chapter's "time taken for the mobile robot to reach the target" [s]: Fig. 3 (triangle) 0.32, Fig. 4 (square) 0.29.
-inline double seedScenePaperTime(const std::string& kind) { return kind == "square" ? 0.29 : 0.32; }
+/// The chapter's "time taken for the mobile robot to reach the target" [s]: Fig. 3 (triangle) 0.32,
+/// Fig. 4 (square) 0.29.
+inline double seedScenePaperTime(const std::string& kind) {
+  return kind == "square" ? 0.29 : 0.32;
+}
 
 }  // namespace hn_dynamic_tool

@@ -29,7 +29,7 @@ enum class GjkStart {
 /// One traced libccd GJK intersection query.
 struct GjkTrace {
   CollisionStatus status = CollisionStatus::kSeparated;
-  int support_calls = 0;                  ///< support mappings of A - B evaluated
+  int support_calls = 0;                    ///< support mappings of A - B evaluated
   std::array<double, 3> last_dir{1, 0, 0};  ///< the last search direction (to warm the next query)
 };
 

@@ -66,8 +66,8 @@ constexpr int kTable1[kTable1Rows][kFireBirdIrCount] = {
 /// Which sides hold an obstacle in each Table 1 row: bits 1 front, 2 left, 4 right, 8 back.
 constexpr int kTable1Sides[kTable1Rows] = {0, 1, 3, 5, 2, 4, 7, 8};
 constexpr const char* kTable1Situations[kTable1Rows] = {
-    "no obstacle", "front", "front and left", "front and right", "left only", "right only",
-    "front, left and right", "back"};
+    "no obstacle", "front",      "front and left",        "front and right",
+    "left only",   "right only", "front, left and right", "back"};
 
 /// The robot and its sensors.
 struct FireBirdOptions {
@@ -104,10 +104,11 @@ struct FireBirdOptions {
                        "must be <= max_speed (got " + std::to_string(cruise_speed) + ")");
     if (!(ir_reference > ir_min_range && ir_reference < ir_max_range))
       throw InputError("FireBirdOptions", "key 'ir_reference'",
-                       "must lie between ir_min_range and ir_max_range (got " + std::to_string(ir_reference) + ")");
+                       "must lie between ir_min_range and ir_max_range (got " +
+                           std::to_string(ir_reference) + ")");
     if (!(ir_noise >= 0.0) || !std::isfinite(ir_noise))
-      throw InputError("FireBirdOptions", "key 'ir_noise'", "must be a finite number >= 0 (got " +
-                                                               std::to_string(ir_noise) + ")");
+      throw InputError("FireBirdOptions", "key 'ir_noise'",
+                       "must be a finite number >= 0 (got " + std::to_string(ir_noise) + ")");
     blocking.validate();
   }
 };
@@ -138,12 +139,12 @@ struct IrModel {
 
 /// Ranges [m] of the eight sensors (infinity: no return within ir_max_range), cast from the rim.
 inline std::array<double, kFireBirdIrCount> irRanges(const OccupancyGrid& grid, const Pose2D& pose,
-                                                      const FireBirdOptions& o) {
+                                                     const FireBirdOptions& o) {
   std::array<double, kFireBirdIrCount> r{};
   for (int i = 0; i < kFireBirdIrCount; ++i) {
     const double a = pose.yaw + FireBirdOptions::sensorAngle(i);
-    const RayResult ray = castRay(grid, pose.x + o.radius * std::cos(a), pose.y + o.radius * std::sin(a), a,
-                                  o.ir_max_range, o.blocking);
+    const RayResult ray = castRay(grid, pose.x + o.radius * std::cos(a),
+                                  pose.y + o.radius * std::sin(a), a, o.ir_max_range, o.blocking);
     r[i] = ray.status == RayStatus::kHit ? ray.range : std::numeric_limits<double>::infinity();
   }
   return r;
@@ -151,8 +152,8 @@ inline std::array<double, kFireBirdIrCount> irRanges(const OccupancyGrid& grid, 
 
 /// The eight readings at `pose`; noise o.ir_noise from `rng`.
 template <class Rng>
-IrReadings readIr(const IrModel& m, const OccupancyGrid& grid, const Pose2D& pose, const FireBirdOptions& o,
-                  Rng& rng) {
+IrReadings readIr(const IrModel& m, const OccupancyGrid& grid, const Pose2D& pose,
+                  const FireBirdOptions& o, Rng& rng) {
   const auto d = irRanges(grid, pose, o);
   IrReadings out{};
   for (int i = 0; i < kFireBirdIrCount; ++i) out[i] = m.reading(i, d[i], o.ir_noise, rng);
@@ -203,8 +204,8 @@ inline OccupancyGrid table1Scene(int sides, const FireBirdOptions& o, Pose2D& ro
 /// The fitted model and how well it reproduces Table 1 (noise-free readings, rounded).
 struct IrFit {
   IrModel model;
-  double rms_error = 0.0;   ///< [counts] over the 64 entries, of the rounded readings
-  double max_error = 0.0;   ///< [counts]
+  double rms_error = 0.0;  ///< [counts] over the 64 entries, of the rounded readings
+  double max_error = 0.0;  ///< [counts]
   std::array<std::array<double, kFireBirdIrCount>, kTable1Rows> ranges{};  ///< [m] per row, sensor
   std::string summary() const {
     return "IR model p = " + std::to_string(model.exponent) + ", Table 1 reproduced with rms " +
@@ -240,7 +241,8 @@ inline IrFit fitTable1(const FireBirdOptions& o = FireBirdOptions()) {
       std::array<double, kTable1Rows> gs{};
       for (int k = 0; k < kTable1Rows; ++k) {
         const double d = fit.ranges[k][i];
-        gs[k] = d <= o.ir_max_range ? std::pow(o.ir_reference / std::max(d, o.ir_min_range), p) : 0.0;
+        gs[k] =
+            d <= o.ir_max_range ? std::pow(o.ir_reference / std::max(d, o.ir_min_range), p) : 0.0;
         sg += gs[k], sgg += gs[k] * gs[k], sr += kTable1[k][i], srg += kTable1[k][i] * gs[k];
       }
       const double n = kTable1Rows, det = n * sgg - sg * sg;
@@ -290,27 +292,48 @@ struct FireBirdThresholds {
 enum class FireBirdAction { kFollow, kTurnLeft, kTurnRight, kTurnBack, kSpeedUp, kStop };
 inline const char* toString(FireBirdAction a) {
   switch (a) {
-    case FireBirdAction::kFollow: return "follow";
-    case FireBirdAction::kTurnLeft: return "turn_left";
-    case FireBirdAction::kTurnRight: return "turn_right";
-    case FireBirdAction::kTurnBack: return "turn_back";
-    case FireBirdAction::kSpeedUp: return "speed_up";
-    case FireBirdAction::kStop: return "stop";
+    case FireBirdAction::kFollow:
+      return "follow";
+    case FireBirdAction::kTurnLeft:
+      return "turn_left";
+    case FireBirdAction::kTurnRight:
+      return "turn_right";
+    case FireBirdAction::kTurnBack:
+      return "turn_back";
+    case FireBirdAction::kSpeedUp:
+      return "speed_up";
+    case FireBirdAction::kStop:
+      return "stop";
   }
   return "?";
 }
 
 /// Which rule decided (for counting and tests).
-enum class FireBirdRule { kNone, kWhiteLine, kFrontLeftRight, kFrontLeft, kFrontRight, kFront, kBack };
+enum class FireBirdRule {
+  kNone,
+  kWhiteLine,
+  kFrontLeftRight,
+  kFrontLeft,
+  kFrontRight,
+  kFront,
+  kBack
+};
 inline const char* toString(FireBirdRule r) {
   switch (r) {
-    case FireBirdRule::kNone: return "none";
-    case FireBirdRule::kWhiteLine: return "white_line";
-    case FireBirdRule::kFrontLeftRight: return "front_left_right";
-    case FireBirdRule::kFrontLeft: return "front_left";
-    case FireBirdRule::kFrontRight: return "front_right";
-    case FireBirdRule::kFront: return "front";
-    case FireBirdRule::kBack: return "back";
+    case FireBirdRule::kNone:
+      return "none";
+    case FireBirdRule::kWhiteLine:
+      return "white_line";
+    case FireBirdRule::kFrontLeftRight:
+      return "front_left_right";
+    case FireBirdRule::kFrontLeft:
+      return "front_left";
+    case FireBirdRule::kFrontRight:
+      return "front_right";
+    case FireBirdRule::kFront:
+      return "front";
+    case FireBirdRule::kBack:
+      return "back";
   }
   return "?";
 }
@@ -331,14 +354,16 @@ struct FireBirdDecision {
 ///     choice, e.g. the side the global path bends to), else right.
 ///  6. IR7 <= ir7: speed up (an obstacle approaches from behind).
 ///  7. otherwise follow the global (DT) path.
-inline FireBirdDecision decideFireBird(const IrReadings& ir, int white_line, const FireBirdThresholds& t,
-                                       bool preferred_left = true) {
+inline FireBirdDecision decideFireBird(const IrReadings& ir, int white_line,
+                                       const FireBirdThresholds& t, bool preferred_left = true) {
   const bool front = ir[2] <= t.ir3, left = ir[0] <= t.ir1, right = ir[4] <= t.ir5;
   if (white_line >= t.white_line) return {FireBirdAction::kStop, FireBirdRule::kWhiteLine};
   if (front && left && right) return {FireBirdAction::kTurnBack, FireBirdRule::kFrontLeftRight};
   if (front && left) return {FireBirdAction::kTurnRight, FireBirdRule::kFrontLeft};
   if (front && right) return {FireBirdAction::kTurnLeft, FireBirdRule::kFrontRight};
-  if (front) return {preferred_left ? FireBirdAction::kTurnLeft : FireBirdAction::kTurnRight, FireBirdRule::kFront};
+  if (front)
+    return {preferred_left ? FireBirdAction::kTurnLeft : FireBirdAction::kTurnRight,
+            FireBirdRule::kFront};
   if (ir[6] <= t.ir7) return {FireBirdAction::kSpeedUp, FireBirdRule::kBack};
   return {FireBirdAction::kFollow, FireBirdRule::kNone};
 }

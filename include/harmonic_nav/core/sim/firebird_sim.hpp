@@ -42,15 +42,15 @@ namespace harmonic_nav {
 namespace sim {
 
 struct FireBirdSimOptions {
-  double dt = 0.05;              ///< [s] control period
-  double max_time = 300.0;       ///< [s] simulated time before giving up
-  double lookahead = 0.30;       ///< [m] pure-pursuit target distance along the path
-  double turn_angle = kPi / 4;   ///< [rad] least rotation of a left/right turn decision
-  double dodge_distance = 0.12;  ///< [m] straight drive after a turn
-  double side_memory = 5.0;      ///< [s] a new plain turn keeps the side of a turn this recent
-  double goal_radius = 0.10;     ///< [m] the white disc painted round the goal
-  double white_line_noise = 2.0; ///< [counts]
-  unsigned seed = 1;             ///< the sensor noise
+  double dt = 0.05;               ///< [s] control period
+  double max_time = 300.0;        ///< [s] simulated time before giving up
+  double lookahead = 0.15;        ///< [m] pure-pursuit target distance along the path
+  double turn_angle = kPi / 4;    ///< [rad] least rotation of a left/right turn decision
+  double dodge_distance = 0.12;   ///< [m] straight drive after a turn
+  double side_memory = 5.0;       ///< [s] a new plain turn keeps the side of a turn this recent
+  double goal_radius = 0.10;      ///< [m] the white disc painted round the goal
+  double white_line_noise = 2.0;  ///< [counts]
+  unsigned seed = 1;              ///< the sensor noise
   void validate() const {
     auto pos = [](double v, const char* key) {
       if (!(v > 0.0) || !std::isfinite(v))
@@ -65,32 +65,37 @@ struct FireBirdSimOptions {
     pos(goal_radius, "goal_radius");
     pos(side_memory, "side_memory");
     if (!(white_line_noise >= 0.0) || !std::isfinite(white_line_noise))
-      throw InputError("FireBirdSimOptions", "key 'white_line_noise'",
-                       "must be a finite number >= 0 (got " + std::to_string(white_line_noise) + ")");
+      throw InputError(
+          "FireBirdSimOptions", "key 'white_line_noise'",
+          "must be a finite number >= 0 (got " + std::to_string(white_line_noise) + ")");
   }
 };
 
 enum class FireBirdStatus { kReached, kTimeout };
-inline const char* toString(FireBirdStatus s) { return s == FireBirdStatus::kReached ? "reached" : "timeout"; }
+inline const char* toString(FireBirdStatus s) {
+  return s == FireBirdStatus::kReached ? "reached" : "timeout";
+}
 
 struct FireBirdRun {
   FireBirdStatus status = FireBirdStatus::kTimeout;
-  double time_s = 0.0;                ///< simulated time to the stop
+  double time_s = 0.0;  ///< simulated time to the stop
   int steps = 0;
-  int bumps = 0;                      ///< refused motions (the robot would have overlapped something)
+  int bumps = 0;  ///< refused motions (the robot would have overlapped something)
   double path_length_m = 0.0;
-  double goal_error_m = 0.0;          ///< distance from the goal where it stopped
+  double goal_error_m = 0.0;  ///< distance from the goal where it stopped
   double min_obstacle_clearance_m = std::numeric_limits<double>::infinity();
-  double min_wall_clearance_m = std::numeric_limits<double>::infinity();  ///< IR-independent: exact ray fan
-  std::array<int, kFireBirdRuleCount> rule_steps{};  ///< steps on which each FireBirdRule decided
-  std::array<int, kFireBirdRuleCount> rule_events{}; ///< times each rule started a manoeuvre
+  double min_wall_clearance_m =
+      std::numeric_limits<double>::infinity();        ///< IR-independent: exact ray fan
+  std::array<int, kFireBirdRuleCount> rule_steps{};   ///< steps on which each FireBirdRule decided
+  std::array<int, kFireBirdRuleCount> rule_events{};  ///< times each rule started a manoeuvre
   int speed_up_steps = 0;
-  int bump_turns = 0;                                 ///< turns started by a bump
-  std::vector<Pose2D> trail;                          ///< robot pose after each step (start first)
-  std::vector<std::vector<Pose2D>> obstacle_trails;   ///< per obstacle
+  int bump_turns = 0;                                ///< turns started by a bump
+  std::vector<Pose2D> trail;                         ///< robot pose after each step (start first)
+  std::vector<std::vector<Pose2D>> obstacle_trails;  ///< per obstacle
   std::string summary() const {
-    return std::string(toString(status)) + " after " + std::to_string(time_s) + " s (" + std::to_string(steps) +
-           " steps), " + std::to_string(bumps) + " bumps, path " + std::to_string(path_length_m) + " m, " +
+    return std::string(toString(status)) + " after " + std::to_string(time_s) + " s (" +
+           std::to_string(steps) + " steps), " + std::to_string(bumps) + " bumps, path " +
+           std::to_string(path_length_m) + " m, " +
            std::to_string(rule_events[static_cast<int>(FireBirdRule::kFront)] +
                           rule_events[static_cast<int>(FireBirdRule::kFrontLeft)] +
                           rule_events[static_cast<int>(FireBirdRule::kFrontRight)] +
@@ -106,7 +111,12 @@ class FireBirdSim {
   FireBirdSim(const OccupancyGrid& map, Grid<double> goal_distance, const Pose2D& goal,
               const FireBirdOptions& robot = {}, const FireBirdThresholds& thresholds = {},
               const FireBirdSimOptions& options = {}, const IrModel* model = nullptr)
-      : map_(map), dist_(std::move(goal_distance)), goal_(goal), robot_(robot), thr_(thresholds), opt_(options) {
+      : map_(map),
+        dist_(std::move(goal_distance)),
+        goal_(goal),
+        robot_(robot),
+        thr_(thresholds),
+        opt_(options) {
     robot_.validate();
     thr_.validate();
     opt_.validate();
@@ -128,7 +138,8 @@ class FireBirdSim {
   Pose2D target(const Pose2D& p) const {
     Cell c;
     if (!dist_.info().worldToCell(p.x, p.y, c)) return goal_;
-    const int n = std::max(1, static_cast<int>(std::lround(opt_.lookahead / dist_.info().resolution)));
+    const int n =
+        std::max(1, static_cast<int>(std::lround(opt_.lookahead / dist_.info().resolution)));
     for (int k = 0; k < n; ++k) {
       Cell best = c;
       for (int m = 0; m < 8; ++m) {
@@ -142,7 +153,8 @@ class FireBirdSim {
     return dist_.info().cellCentre(c);
   }
 
-  /// Runs from `start` among `layer`'s obstacles (stepped in place; its static map should be `map`).
+  /// Runs from `start` among `layer`'s obstacles (stepped in place; its static map should be
+  /// `map`).
   FireBirdRun run(const Pose2D& start, ObstacleLayer& layer) const {
     FireBirdRun r;
     std::mt19937 rng(opt_.seed);
@@ -154,12 +166,14 @@ class FireBirdSim {
     auto record = [&]() {
       r.trail.push_back(pose);
       r.obstacle_trails.resize(layer.obstacles().size());
-      for (std::size_t i = 0; i < layer.obstacles().size(); ++i) r.obstacle_trails[i].push_back(layer.obstacles()[i].pose);
+      for (std::size_t i = 0; i < layer.obstacles().size(); ++i)
+        r.obstacle_trails[i].push_back(layer.obstacles()[i].pose);
     };
     auto clearance = [&](const Pose2D& p) {
       double best = std::numeric_limits<double>::infinity();
       for (const MovingObstacle& o : layer.obstacles())
-        best = std::min(best, std::hypot(o.pose.x - p.x, o.pose.y - p.y) - o.shape.circumscribedRadius() - robot_.radius);
+        best = std::min(best, std::hypot(o.pose.x - p.x, o.pose.y - p.y) -
+                                  o.shape.circumscribedRadius() - robot_.radius);
       return best;
     };
     CollisionOptions co;
@@ -184,7 +198,8 @@ class FireBirdSim {
         d2.action = left ? FireBirdAction::kTurnLeft : FireBirdAction::kTurnRight;
         if (mode != Mode::kTurning) ++r.bump_turns;
       }
-      const bool turn = d2.action == FireBirdAction::kTurnLeft || d2.action == FireBirdAction::kTurnRight ||
+      const bool turn = d2.action == FireBirdAction::kTurnLeft ||
+                        d2.action == FireBirdAction::kTurnRight ||
                         d2.action == FireBirdAction::kTurnBack;
       if (turn && mode != Mode::kTurning) {
         mode = Mode::kTurning;
@@ -235,11 +250,13 @@ class FireBirdSim {
   }
 
  private:
-  // Distance from the body to the nearest wall cell: a fan of 72 rays from the centre, less the radius.
+  // Distance from the body to the nearest wall cell: a fan of 72 rays from the centre, less the
+  // radius.
   double wallClearance(const Pose2D& p) const {
     double best = std::numeric_limits<double>::infinity();
     for (int k = 0; k < 72; ++k) {
-      const RayResult ray = castRay(map_, p.x, p.y, k * kPi / 36, robot_.radius + 0.5, robot_.blocking);
+      const RayResult ray =
+          castRay(map_, p.x, p.y, k * kPi / 36, robot_.radius + 0.5, robot_.blocking);
       if (ray.status == RayStatus::kHit) best = std::min(best, ray.range - robot_.radius);
     }
     return best;
