@@ -41,13 +41,19 @@ GjkTrace intersectGjkTraced(const PlacedShape& a, const PlacedShape& b, GjkStart
 /// Warm starts across time steps: slot -> the last search direction of that slot's previous query.
 class GjkWarmStart {
  public:
-  /// Queries A against B for `slot`, from the slot's previous direction (cold, kDefault, when
-  /// the slot is new), and remembers the new one.
+  /// Queries A against B for `slot`: from the slot's previous direction when its previous
+  /// query found the pair apart (then that direction separates, and GJK usually confirms it
+  /// at once), else from the centres (kCentres; libccd's fixed (1, 0, 0) is worse on average,
+  /// see docs/firebird.md). Remembers the new direction, or forgets it when they intersect.
   CollisionStatus intersect(std::size_t slot, const PlacedShape& a, const PlacedShape& b) {
     const auto it = dirs_.find(slot);
-    const GjkTrace t = it == dirs_.end() ? intersectGjkTraced(a, b, GjkStart::kDefault)
+    const GjkTrace t = it == dirs_.end() ? intersectGjkTraced(a, b, GjkStart::kCentres)
                                          : intersectGjkTraced(a, b, GjkStart::kGiven, it->second);
-    dirs_[slot] = t.last_dir;
+    if (t.status == CollisionStatus::kSeparated) {
+      dirs_[slot] = t.last_dir;
+    } else if (it != dirs_.end()) {
+      dirs_.erase(it);
+    }
     ++queries_;
     support_calls_ += t.support_calls;
     return t.status;
