@@ -110,6 +110,7 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   j["min_obstacle_clearance_m"] = finiteOrNull(r.min_obstacle_clearance_m);
   j["min_wall_clearance_m"] = finiteOrNull(r.min_wall_clearance_m);
   j["speed_up_steps"] = r.speed_up_steps;
+  j["bump_turns"] = r.bump_turns;
   nlohmann::json rs, re;
   for (int k = 0; k < hn::sim::kFireBirdRuleCount; ++k) {
     rs[hn::sim::toString(static_cast<hn::sim::FireBirdRule>(k))] = r.rule_steps[k];
