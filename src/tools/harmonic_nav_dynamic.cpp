@@ -56,6 +56,7 @@ const char* kUsage =
     "                      continuously among disc obstacles (--obstacle-size is their radius)\n"
     "  --obstacle-speed V  firebird only: obstacle speed [m/s] (default 0.1)\n"
     "  --max-time S        firebird only: simulated seconds before giving up (default 300)\n"
+    "  --no-ir-rules       firebird only: ignore the IR threshold rules (the DT path alone)\n"
     "  --repeat K          replay the run's decisions K times, report the median time (default 1;\n"
     "                      101 with --scene)\n"
     "  --robot-size M      robot size [m]: side of the square, diameter of the disc, length of\n"
@@ -192,7 +193,7 @@ int run(int argc, char** argv) {
     }
     if (k.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + k + "'");
     k = k.substr(2);
-    if (k == "libccd" || k == "blind-obstacles") {
+    if (k == "libccd" || k == "blind-obstacles" || k == "no-ir-rules") {
       a[k] = "1";
       continue;
     }
@@ -338,6 +339,7 @@ int run(int argc, char** argv) {
     in.seed = seed;
     in.max_time = max_time;
     in.out = a.count("out") ? a["out"] : "";
+    in.ir_rules = a.count("no-ir-rules") == 0;
     json j;
     j["map"] = a["map"];
     int rc = 0;

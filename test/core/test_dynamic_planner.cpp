@@ -377,4 +377,13 @@ TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
   EXPECT_LE(j["ir_model"]["table1_max_counts"].get<double>(), 3.0);
   EXPECT_EQ(j["thresholds"]["ir3"].get<int>(), 229);
   EXPECT_LE(j["goal_error_m"].get<double>(), 0.15);
+  EXPECT_TRUE(j["ir_rules"].get<bool>());
+  // Without the rules: no rule-made turn or speed-up, only the white line stop.
+  runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --no-ir-rules --json -", out, err);
+  const nlohmann::json k = nlohmann::json::parse(out);
+  EXPECT_FALSE(k["ir_rules"].get<bool>());
+  EXPECT_TRUE(k["reached"].get<bool>());
+  for (const char* rule : {"front", "front_left", "front_right", "front_left_right", "back"})
+    EXPECT_EQ(k["rule_events"][rule].get<int>(), 0) << rule;
+  EXPECT_EQ(k["speed_up_steps"].get<int>(), 0);
 }

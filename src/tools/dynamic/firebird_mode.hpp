@@ -34,6 +34,7 @@ struct FireBirdModeInput {
   unsigned seed = 1;
   double max_time = 300.0;  ///< [s]
   std::string out;          ///< PNG prefix, or empty
+  bool ir_rules = true;     ///< false: the DT path alone (a bump still turns)
 };
 
 /// Runs it; fills `j` and returns the exit code (0 reached with no bump, 3 otherwise).
@@ -50,6 +51,7 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
   hn::sim::FireBirdSimOptions so;
   so.seed = in.seed;
   so.max_time = in.max_time;
+  so.ir_rules = in.ir_rules;
   const hn::sim::IrFit fit = hn::sim::fitTable1(robot);
   const hn::sim::FireBirdSim sim(map, in.goal_distance, goal, robot, hn::sim::FireBirdThresholds(),
                                  so, &fit.model);
@@ -96,6 +98,7 @@ inline int runFireBirdMode(const FireBirdModeInput& in, nlohmann::json& j) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
   j["robot"] = "firebird";
+  j["ir_rules"] = in.ir_rules;
   j["status"] = hn::sim::toString(r.status);
   j["reached"] = r.status == hn::sim::FireBirdStatus::kReached;
   j["obstacles"] = placed;

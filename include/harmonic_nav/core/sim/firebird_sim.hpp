@@ -51,6 +51,7 @@ struct FireBirdSimOptions {
   double goal_radius = 0.10;      ///< [m] the white disc painted round the goal
   double white_line_noise = 2.0;  ///< [counts]
   unsigned seed = 1;              ///< the sensor noise
+  bool ir_rules = true;           ///< false: only the white line rule (the DT path alone)
   void validate() const {
     auto pos = [](double v, const char* key) {
       if (!(v > 0.0) || !std::isfinite(v))
@@ -187,7 +188,8 @@ class FireBirdSim {
       const double err = wrapAngle(std::atan2(t.y - pose.y, t.x - pose.x) - pose.yaw);
       const double now = r.steps * opt_.dt;
       const bool left = now - last_turn_t < opt_.side_memory ? turn_sign > 0.0 : err >= 0.0;
-      const FireBirdDecision d = decideFireBird(ir, white, thr_, left);
+      FireBirdDecision d = decideFireBird(ir, white, thr_, left);
+      if (!opt_.ir_rules && d.rule != FireBirdRule::kWhiteLine) d = FireBirdDecision();
       ++r.rule_steps[static_cast<int>(d.rule)];
       if (d.action == FireBirdAction::kStop) {
         r.status = FireBirdStatus::kReached;
