@@ -307,7 +307,8 @@ TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
   EXPECT_NE(err.find("--map is required"), std::string::npos) << err;
   const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   EXPECT_EQ(runTool("--map " + map + " --json - --robot hexagon", out, err), 2);
-  EXPECT_NE(err.find("--robot: expected triangle, square, disc or firebird"), std::string::npos) << err;
+  EXPECT_NE(err.find("--robot: expected triangle, square, disc or firebird"), std::string::npos)
+      << err;
   EXPECT_EQ(runTool("--map " + map + " --json - --obstacles many", out, err), 2);
   EXPECT_EQ(runTool("--map " + map + " --frobnicate 1 --json -", out, err), 2);
   EXPECT_NE(err.find("unknown option --frobnicate"), std::string::npos) << err;
@@ -353,9 +354,13 @@ TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
   EXPECT_EQ(runTool("--scene seed10x10 --robot firebird --json -", out, err), 2);
   EXPECT_EQ(runTool("--scene seed10x10 --obstacles 2 --json -", out, err), 2);
   EXPECT_EQ(runTool("--scene seed10x10 --repeat 0 --json -", out, err), 2);
-  EXPECT_EQ(runTool("--map " + map + " --robot firebird --obstacle-speed -1 --json -", out, err), 2);
+  EXPECT_EQ(runTool("--map " + map + " --robot firebird --obstacle-speed -1 --json -", out, err),
+            2);
   for (const char* robot : {"triangle", "square"}) {
-    ASSERT_EQ(runTool(std::string("--scene seed10x10 --robot ") + robot + " --seed 3 --repeat 5 --json -", out, err), 0)
+    ASSERT_EQ(
+        runTool(std::string("--scene seed10x10 --robot ") + robot + " --seed 3 --repeat 5 --json -",
+                out, err),
+        0)
         << robot << ": " << err << out;
     const nlohmann::json j = nlohmann::json::parse(out);
     EXPECT_TRUE(j["reached"].get<bool>());
@@ -369,7 +374,9 @@ TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
     EXPECT_GT(j["decision_time_ms"]["median"].get<double>(), 0.0);
     EXPECT_GT(j["gjk_warm_start"]["queries"].get<long>(), 0);
   }
-  ASSERT_EQ(runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --json -", out, err), 0) << err << out;
+  ASSERT_EQ(runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --json -", out, err),
+            0)
+      << err << out;
   const nlohmann::json j = nlohmann::json::parse(out);
   EXPECT_EQ(j["robot"], "firebird");
   EXPECT_TRUE(j["reached"].get<bool>());
@@ -379,7 +386,8 @@ TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
   EXPECT_LE(j["goal_error_m"].get<double>(), 0.15);
   EXPECT_TRUE(j["ir_rules"].get<bool>());
   // Without the rules: no rule-made turn or speed-up, only the white line stop.
-  runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --no-ir-rules --json -", out, err);
+  runTool("--map " + map + " --robot firebird --obstacles 3 --seed 1 --no-ir-rules --json -", out,
+          err);
   const nlohmann::json k = nlohmann::json::parse(out);
   EXPECT_FALSE(k["ir_rules"].get<bool>());
   EXPECT_TRUE(k["reached"].get<bool>());
