@@ -22,7 +22,8 @@
 //    which the robot must turn, as the text says the rows are at the thresholds), in the
 //    80 cm x 75 cm arena of Table 1's caption. fitTable1() rebuilds those 8 scenes, casts the
 //    rays and fits base_i, drop_i >= 0 (least squares per sensor) and the shared exponent p
-//    (grid search): the 45-degree sensors, which see a board at about 1.4 d_ref, fix p.
+//    (grid search): the arena walls in range and the 45-degree sensors, which see a board at
+//    about 1.4 d_ref, pin p (fitted: p = 1.15, Table 1 within 3 counts, rms 1.2).
 //  - Noise: Gaussian, in counts (default 1), from a caller's seeded generator, then rounded.
 //  - White line sensor: the floor's reflectance under the robot's centre, 0..255 (a Grid),
 //    white >= 128 (chosen; the chapter gives no value), marks the target: the robot stops.
