@@ -68,6 +68,7 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/map_io.cpp
   src/core/movingai.cpp
   src/core/octomap_fcl.cpp
+  src/core/sphere_world_io.cpp
   src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
