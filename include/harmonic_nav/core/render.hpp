@@ -120,6 +120,72 @@ inline void drawSegment(RgbImage& img, const GridInfo& info, int scale, double g
   }
 }
 
+/// `n` contour levels at the (i + 1) / (n + 1) quantiles of the finite values of the cells that
+/// `draw(x, y)` accepts (so on fields spanning many orders of magnitude the lines spread over
+/// the picture as the rank-scaled colours do); fewer when values repeat.
+template <class T, class Draw>
+std::vector<double> quantileLevels(const Grid<T>& value, int n, Draw&& draw) {
+  std::vector<double> vals, out;
+  const GridInfo& info = value.info();
+  for (int y = 0; y < info.height; ++y)
+    for (int x = 0; x < info.width; ++x) {
+      const double v = static_cast<double>(value(x, y));
+      if (draw(x, y) && std::isfinite(v)) vals.push_back(v);
+    }
+  if (vals.empty() || n <= 0) return out;
+  std::sort(vals.begin(), vals.end());
+  for (int i = 0; i < n; ++i) {
+    const double l = vals[static_cast<std::size_t>((i + 1.0) / (n + 1.0) * (vals.size() - 1))];
+    if (out.empty() || l > out.back()) out.push_back(l);
+  }
+  return out;
+}
+
+/// Iso-lines of a grid field at `levels` (marching squares over the cell centres: a level crosses
+/// the edge between two neighbouring centres where the linear interpolation of their values
+/// equals it, and each square's crossings are joined by straight segments; a square with four
+/// crossings is split by its mean value). Squares with a non-finite corner value or a corner that
+/// `draw(x, y)` rejects are skipped.
+template <class T, class Draw>
+void drawContours(RgbImage& img, const Grid<T>& value, int scale, const std::vector<double>& levels,
+                  Draw&& draw, Colour c = Colour{255, 255, 255}, int thickness = 1) {
+  const GridInfo& info = value.info();
+  for (int y = 0; y + 1 < info.height; ++y)
+    for (int x = 0; x + 1 < info.width; ++x) {
+      // corners counter-clockwise: (x, y), (x+1, y), (x+1, y+1), (x, y+1)
+      const int cx[4] = {x, x + 1, x + 1, x}, cy[4] = {y, y, y + 1, y + 1};
+      double v[4];
+      bool ok = true;
+      for (int i = 0; i < 4 && ok; ++i) {
+        v[i] = static_cast<double>(value(cx[i], cy[i]));
+        ok = std::isfinite(v[i]) && draw(cx[i], cy[i]);
+      }
+      if (!ok) continue;
+      for (double level : levels) {
+        double px[4], py[4];
+        int n = 0;
+        for (int e = 0; e < 4; ++e) {
+          const int i = e, j = (e + 1) % 4;
+          if ((v[i] >= level) == (v[j] >= level)) continue;
+          const double t = (level - v[i]) / (v[j] - v[i]);
+          px[n] = cx[i] + 0.5 + t * (cx[j] - cx[i]);
+          py[n] = cy[i] + 0.5 + t * (cy[j] - cy[i]);
+          ++n;
+        }
+        if (n == 2) {
+          drawSegment(img, info, scale, px[0], py[0], px[1], py[1], c, thickness);
+        } else if (n == 4) {
+          // Corner 0 joined to corner 2 through the centre when the mean is on its side: the
+          // lines then cut off corners 1 and 3 (edges 0-1 and 2-3), else corners 0 and 2.
+          const bool joined = ((v[0] + v[1] + v[2] + v[3]) / 4 >= level) == (v[0] >= level);
+          const int a = joined ? 0 : 3, b = joined ? 1 : 0, cc = joined ? 2 : 1, d = joined ? 3 : 2;
+          drawSegment(img, info, scale, px[a], py[a], px[b], py[b], c, thickness);
+          drawSegment(img, info, scale, px[cc], py[cc], px[d], py[d], c, thickness);
+        }
+      }
+    }
+}
+
 /// Draws a path given in map-frame poses.
 inline void drawPath(RgbImage& img, const GridInfo& info, int scale, const std::vector<Pose2D>& path,
                      Colour c = Colour{20, 60, 230}, int thickness = 0) {
