@@ -105,6 +105,7 @@ set(HARMONIC_NAV_CLI_SOURCES
   src/cli/main.cpp
   src/cli/mode_movingai.cpp
   src/cli/planner_harmonic.cpp
+  src/cli/planner_navfunction.cpp
   src/cli/planners_global.cpp)
 add_executable(harmonic_nav_plan ${HARMONIC_NAV_CLI_SOURCES})
 target_compile_options(harmonic_nav_plan PRIVATE ${HARMONIC_NAV_WARNINGS})

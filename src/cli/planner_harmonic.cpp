@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "harmonic_nav/core/fields/grid_field.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_nav/core/render.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/core/steering/rollout.hpp"
 
@@ -121,10 +123,89 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   return out;
 }
 
+cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<double>>& logu_out,
+                                hh::DescentOptions& dopt);
+
+// --figure PNG with --contours N / --starts N (seed 000's Figure 1): the map, the rank-scaled
+// field phi = -log u, N iso-lines of phi at its quantiles over the goal-connected free cells,
+// and the follower's descent paths from N starts spread over them (farthest-point sampling:
+// each next start the connected free cell farthest from the goal and the starts so far), plus
+// the planned path when there is one.
+void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::DescentOptions& dopt,
+                const std::vector<hn::Pose2D>& path) {
+  const cli::Args& a = ctx.args;
+  const int ncont = a.getInt("contours", 0), nstarts = a.getInt("starts", 0);
+  const hn::GridInfo& gi = logu.info();
+  const hn::Grid<double> phi = hh::potentialForDisplay(logu);
+  auto connected = [&](int x, int y) { return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y)); };
+  const int scale = hn::render::autoScale(gi);
+  hn::RgbImage img = hn::render::drawOccupancy(ctx.map, scale);
+  hn::render::drawGrownObstacles(img, ctx.map, ctx.cspace, scale);
+  hn::render::drawField(img, phi, scale, connected, false, /*rank=*/true);
+  const std::vector<double> levels = hn::render::quantileLevels(phi, ncont, connected);
+  hn::render::drawContours(img, phi, scale, levels, connected, hn::render::Colour{255, 255, 255},
+                           std::max(1, scale / 3));
+  // spread starts over a subsample of at most ~40000 candidate cells
+  std::vector<hn::Cell> cand;
+  const int stride = std::max(1, static_cast<int>(std::sqrt(gi.width * 1.0 * gi.height / 40000.0)));
+  for (int y = 0; y < gi.height; y += stride)
+    for (int x = 0; x < gi.width; x += stride)
+      if (connected(x, y)) cand.push_back(hn::Cell{x, y});
+  std::vector<double> dmin(cand.size());
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    dmin[i] = std::hypot(cand[i].x - ctx.goal.x, cand[i].y - ctx.goal.y);
+  int reached = 0, drawn = 0;
+  nlohmann::json starts = nlohmann::json::array();
+  for (int n = 0; n < nstarts && !cand.empty(); ++n) {
+    const std::size_t best = static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
+    if (!(dmin[best] > 0.0)) break;
+    const hn::Cell c = cand[best];
+    for (std::size_t i = 0; i < cand.size(); ++i)
+      dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
+    const hh::DescentResult d = hh::followGradient(logu, ctx.goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
+    reached += d.reached();
+    ++drawn;
+    std::vector<hn::Pose2D> poses;
+    for (const hh::Point2& p : d.points) {
+      hn::Pose2D q;
+      gi.gridToWorld(p.x, p.y, q.x, q.y);
+      poses.push_back(q);
+    }
+    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0}, std::max(1, scale / 2));
+    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0}, std::max(2, scale));
+    starts.push_back({c.x, c.y});
+  }
+  if (!path.empty()) hn::render::drawPath(img, gi, scale, path);
+  const int r = std::max(6, scale * 2);
+  hn::render::drawMarker(img, gi, scale, ctx.goal_pose, {220, 30, 30}, r);
+  hn::writePng(img, a.get("figure"));
+  ctx.json["figure"] = a.get("figure");
+  ctx.json["figure_contour_levels"] = levels;
+  ctx.json["figure_starts"] = starts;
+  ctx.json["figure_starts_reached"] = reached;
+  ctx.json["figure_starts_drawn"] = drawn;
+}
+
 cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   const cli::Args& a = ctx.args;
-  hh::SolverOptions opt;
+  if (a.has("contours") || a.has("starts") || a.has("figure")) {
+    if (!a.has("figure")) throw cli::UsageError("--contours/--starts draw on --figure PNG: give --figure");
+    if (a.getInt("contours", 0) < 0 || a.getInt("contours", 0) > 1000)
+      throw cli::UsageError("--contours must be in 0..1000 (got '" + a.get("contours") + "')");
+    if (a.getInt("starts", 0) < 0 || a.getInt("starts", 0) > 1000)
+      throw cli::UsageError("--starts must be in 0..1000 (got '" + a.get("starts") + "')");
+  }
+  std::optional<hn::Grid<double>> logu;
   hh::DescentOptions dopt;
+  cli::PlanResult res = solveAndDescend(ctx, logu, dopt);
+  if (a.has("figure") && logu) drawFigure(ctx, *logu, dopt, res.path);
+  return res;
+}
+
+cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<double>>& logu_out,
+                                hh::DescentOptions& dopt) {
+  const cli::Args& a = ctx.args;
+  hh::SolverOptions opt;
   try {
     // The solver's defaults: the scaled storage and Method::kAuto, i.e. multigrid on it
     // (docs/harmonic.md: Willow converges by the sound rule in a few seconds, where SOR in log
@@ -167,6 +248,7 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
   const hh::SolveResult sr = solver.solve(budget);
   const hn::Grid<double> logu = solver.logField();
+  logu_out = logu;
   const hh::SolveResult ev = solver.evaluate();  // certificate and residual of the field as it is
 
   nlohmann::json& j = ctx.json;
@@ -309,6 +391,9 @@ const cli::PlannerRegistrar kRegistrar({
         {"turning-radius", true, "with --approach: turning radius of the bias [m] (default 0.3)"},
         {"sensor-range", true, "with --approach: open space = goal visible within this range [m] (default 2)"},
         {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
+        {"figure", true, "write seed 000's Figure 1 picture here: field, --contours, --starts paths (PNG)"},
+        {"contours", true, "with --figure: N iso-lines of phi = -log u at its quantiles (default 0)"},
+        {"starts", true, "with --figure: descent paths from N spread starts (default 0)"},
     },
     runHarmonic});
 
