@@ -104,6 +104,7 @@ set(HARMONIC_NAV_CLI_SOURCES
   src/cli/cli.cpp
   src/cli/main.cpp
   src/cli/mode_movingai.cpp
+  src/cli/planner_apf.cpp
   src/cli/planner_harmonic.cpp
   src/cli/planner_navfunction.cpp
   src/cli/planners_global.cpp)
@@ -172,7 +173,7 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       HARMONIC_NAV_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data"
       HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps"
       HARMONIC_NAV_CLI_PATH="$<TARGET_FILE:harmonic_nav_plan>")
-    if(name STREQUAL "test_cli" OR name STREQUAL "test_movingai_benchmarks")
+    if(name STREQUAL "test_cli" OR name STREQUAL "test_cli_nav" OR name STREQUAL "test_movingai_benchmarks")
       add_dependencies(${name} harmonic_nav_plan)  # runs the CLI
     elseif(name STREQUAL "test_dynamic_planner")
       add_dependencies(${name} harmonic_nav_dynamic)  # runs the tool

@@ -122,7 +122,9 @@ TEST(NavigationFunction, ValueMatchesDefinitionAndGradientMatchesDifferences) {
     for (int i = 0; i < 200; ++i) {
       const Vec2 q(u(rng), u(rng));
       if (!w.isFree(q) || (q - goal).norm() < 0.5) {
-        if (!w.isFree(q)) EXPECT_EQ(nf.value(q), 1.0);
+        if (!w.isFree(q)) {
+          EXPECT_EQ(nf.value(q), 1.0);
+        }
         continue;
       }
       const double v = phiDirect(w, goal, k, q);
@@ -137,7 +139,9 @@ TEST(NavigationFunction, ValueMatchesDefinitionAndGradientMatchesDifferences) {
       // psi and its gradient: same critical points, same direction
       Vec2 gp;
       EXPECT_NEAR(nf.psi(q, &gp), psiDirect(w, goal, k, q), 1e-9);
-      if (g.norm() > 1e-12) EXPECT_GT(g.normalized().dot(gp.normalized()), 1.0 - 1e-9);
+      if (g.norm() > 1e-12) {
+        EXPECT_GT(g.normalized().dot(gp.normalized()), 1.0 - 1e-9);
+      }
       ++checked;
     }
   }

@@ -292,7 +292,7 @@ inline NavDescentResult descend(const NavigationFunction& nf, const Vec2& start,
     }
     const Vec2 d = -g / gn;
     double t = std::min({o.step, 0.5 * w.clearance(q), (q - nf.goal()).norm()});
-    Vec2 next, gnext;
+    Vec2 next = q, gnext = Vec2::Zero();
     double pnext = p;
     for (; t >= o.min_step; t *= 0.5) {
       next = q + t * d;

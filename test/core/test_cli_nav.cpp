@@ -1,0 +1,129 @@
+// harmonic_nav_plan's planners of issue 17 parts 3, 4, 6 as a user runs them: --world ...
+// --planner navfunction, --planner apf, and the harmonic planner's --figure/--contours/--starts.
+// The binary: $HARMONIC_NAV_CLI when set, else the one built beside this test.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+  nlohmann::json json() const { return nlohmann::json::parse(out); }
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string tmp(const std::string& suffix) {
+  return ::testing::TempDir() + "hn_cli_nav_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+         suffix;
+}
+
+CliRun runCli(const std::string& args) {
+  const char* env = std::getenv("HARMONIC_NAV_CLI");
+  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
+  CliRun r;
+  const std::string cmd = cli + " " + args + " >" + tmp(".out") + " 2>" + tmp(".err");
+  const int status = std::system(cmd.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(tmp(".out"));
+  r.err = slurp(tmp(".err"));
+  return r;
+}
+
+const std::string kSrc = HARMONIC_NAV_SOURCE_DIR;
+const std::string kShadow = kSrc + "/maps/sphere_worlds/shadow.yaml";
+const std::string kArena = kSrc + "/maps/lse_arena/lse_arena.yaml";
+const std::string kFig1 = kSrc + "/maps/seed000_figure1/figure1_64.yaml";
+
+}  // namespace
+
+TEST(CliNavFunction, SearchesKAndReachesTheGoal) {
+  const CliRun r = runCli("--world " + kShadow + " --planner navfunction --out " + tmp(".png") + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["status"], "found");
+  EXPECT_EQ(j["k"], 2.0);
+  ASSERT_EQ(j["k_trials"].size(), 2u);
+  EXPECT_LT(j["k_trials"][0]["reached"].get<int>(), 100);
+  EXPECT_EQ(j["k_trials"][1]["reached"].get<int>(), 100);
+  const auto& last = j["path"].back();
+  EXPECT_NEAR(last[0].get<double>(), 8.0, 0.02);
+  EXPECT_NEAR(last[1].get<double>(), 0.0, 0.02);
+  EXPECT_GT(slurp(tmp(".png")).size(), 1000u);
+}
+
+TEST(CliNavFunction, TooSmallKIsStuckAndBadOptionsAreNamed) {
+  CliRun r = runCli("--world " + kShadow + " --planner navfunction --k 1 --json -");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.json()["status"], "error");
+  EXPECT_NE(r.json()["reason"].get<std::string>().find("stuck"), std::string::npos);
+  r = runCli("--world " + kShadow + " --planner navfunction --k 0.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--k"), std::string::npos);
+  r = runCli("--world random --world-obstacles 500 --goal 0,0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--world-obstacles"), std::string::npos);
+  r = runCli("--map " + kArena + " --planner navfunction --start 1,1 --goal 2,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--world"), std::string::npos);
+  r = runCli("--world " + kShadow + " --planner navfunction --goal 3,0 --json -");  // inside the obstacle
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.json()["status"], "invalid_goal");
+  r = runCli("--world " + kSrc + "/maps/lse_arena/lse_arena.yaml --planner navfunction");
+  EXPECT_EQ(r.code, 1);  // not a sphere world: the file and the key are named
+  EXPECT_NE(r.err.find("lse_arena.yaml"), std::string::npos);
+}
+
+TEST(CliApf, PlansOnARealMapAndNamesBadOptions) {
+  // From the west room to the east room of lse_arena: plain APF and with the vortex escape.
+  const std::string se = " --start 0.525,0.525 --goal 3.475,0.475 --json -";
+  CliRun r = runCli("--map " + kArena + " --planner apf --gnron --escape vortex" + se);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  nlohmann::json j = r.json();
+  EXPECT_EQ(j["escape"], "vortex");
+  EXPECT_EQ(j["gnron"], true);
+  if (r.code == 0) {
+    EXPECT_EQ(j["status"], "found");
+    EXPECT_GE(j["clearance_min_m"].get<double>(), 0.2);  // every point in free C-space
+  }
+  r = runCli("--map " + kArena + " --planner apf --escape sideways" + se);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("sideways"), std::string::npos);
+  r = runCli("--map " + kArena + " --planner apf --rho0 -1" + se);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("rho0"), std::string::npos);
+  r = runCli("--map " + kArena + " --planner apf --alpha 3" + se);  // an option of planner pt
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
+  const CliRun r = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+                          " --figure " + tmp(".png") + " --contours 12 --starts 16 --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["figure_contour_levels"].size(), 12u);
+  EXPECT_EQ(j["figure_starts_drawn"], 16);
+  EXPECT_EQ(j["figure_starts_reached"], 16);  // the harmonic field has no spurious minimum
+  EXPECT_GT(slurp(tmp(".png")).size(), 1000u);
+  CliRun bad = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+                      " --contours 12");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--figure"), std::string::npos);
+  bad = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+               " --figure " + tmp("2.png") + " --starts -3");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--starts"), std::string::npos);
+}
