@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -88,17 +89,24 @@ TEST(CliNavFunction, TooSmallKIsStuckAndBadOptionsAreNamed) {
 }
 
 TEST(CliApf, PlansOnARealMapAndNamesBadOptions) {
-  // From the west room to the east room of lse_arena: plain APF and with the vortex escape.
-  const std::string se = " --start 0.525,0.525 --goal 3.475,0.475 --json -";
-  CliRun r = runCli("--map " + kArena + " --planner apf --gnron --escape vortex" + se);
-  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  // lse_arena, (0.5, 0.6) -> (0.5, 2.5): plain APF stops at a local minimum (exit 1), GNRON +
+  // vortex escapes it and arrives with every point in free C-space.
+  const std::string se = " --start 0.5,0.6 --goal 0.5,2.5 --json -";
+  CliRun r = runCli("--map " + kArena + " --planner apf" + se);
+  EXPECT_EQ(r.code, 1) << r.err;
   nlohmann::json j = r.json();
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["apf_status"], "stuck");
+  EXPECT_GE(j["local_minima"].get<int>(), 1);
+  r = runCli("--map " + kArena + " --planner apf --gnron --escape vortex" + se);
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = r.json();
+  EXPECT_EQ(j["status"], "found");
   EXPECT_EQ(j["escape"], "vortex");
-  EXPECT_EQ(j["gnron"], true);
-  if (r.code == 0) {
-    EXPECT_EQ(j["status"], "found");
-    EXPECT_GE(j["clearance_min_m"].get<double>(), 0.2);  // every point in free C-space
-  }
+  EXPECT_GE(j["escapes"].get<int>(), 1);
+  EXPECT_GE(j["clearance_min_m"].get<double>(), 0.2);  // robot radius: every point in free C-space
+  const auto& last = j["path"].back();
+  EXPECT_LE(std::hypot(last[0].get<double>() - 0.525, last[1].get<double>() - 2.525), 0.1 + 1e-9);
   r = runCli("--map " + kArena + " --planner apf --escape sideways" + se);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("sideways"), std::string::npos);
