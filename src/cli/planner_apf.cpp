@@ -39,7 +39,8 @@ cli::PlanResult runApf(cli::PlanContext& ctx) {
     if (a.has("escape")) o.escape.escape = hs::parseEscape(a.get("escape"));
     if (a.has("law")) o.escape.rollout.law = hs::parseLaw(a.get("law"));
     o.escape.rollout.step = a.getDouble("step-m", o.escape.rollout.step);
-    o.escape.rollout.goal_tolerance = a.getDouble("goal-tolerance", o.escape.rollout.goal_tolerance);
+    o.escape.rollout.goal_tolerance =
+        a.getDouble("goal-tolerance", o.escape.rollout.goal_tolerance);
     o.escape.rollout.max_steps = a.getInt("max-steps", o.escape.rollout.max_steps);
     o.escape.max_escapes = a.getInt("max-escapes", o.escape.max_escapes);
     o.escape.seed = static_cast<unsigned>(a.getInt("seed", static_cast<int>(o.escape.seed)));
@@ -78,7 +79,7 @@ cli::PlanResult runApf(cli::PlanContext& ctx) {
     for (int x = 0; x < gi.width; ++x) {
       const hn::Pose2D c = gi.cellCentre(hn::Cell{x, y});
       u(x, y) = ctx.cspace.isFree(x, y) ? u(x, y) + att.value(hf::Vec2(c.x, c.y))
-                                         : std::numeric_limits<double>::infinity();
+                                        : std::numeric_limits<double>::infinity();
     }
   out.potential = std::move(u);
   out.potential_log_scale = false;
@@ -96,7 +97,8 @@ cli::PlanResult runApf(cli::PlanContext& ctx) {
   double cmin = std::numeric_limits<double>::infinity();
   for (const hf::Vec2& p : r.nav.path) {
     hn::Cell c;
-    if (gi.worldToCell(p.x(), p.y(), c)) cmin = std::min(cmin, static_cast<double>(ctx.cspace.clearance[c]));
+    if (gi.worldToCell(p.x(), p.y(), c))
+      cmin = std::min(cmin, static_cast<double>(ctx.cspace.clearance[c]));
   }
   j["clearance_min_m"] = cmin;
   j["length_m"] = r.nav.metrics.length;
@@ -104,25 +106,28 @@ cli::PlanResult runApf(cli::PlanContext& ctx) {
   return out;
 }
 
-const cli::PlannerRegistrar kRegistrar({
-    "apf",
-    "classical APF: combined well + Khatib repulsion on the C-space EDT, escapes (seed 001)",
-    {
-        {"escape", true, "none|vortex|random_walk|backtrack at a detected local minimum (default none)"},
-        {"gnron", false, "GNRON: repulsion times (|q - goal| / 1 m)^n, so the goal is the global minimum"},
-        {"gnron-n", true, "GNRON exponent n (default 2)"},
-        {"well", true, "parabolic|conic|combined attractive well (default combined)"},
-        {"gain", true, "well gain K (default 1)"},
-        {"switch-distance", true, "combined well's d* [m] (default 1 m at 5 cm cells, scaled with the cell size)"},
-        {"zeta", true, "Khatib gain (default 0.02 at 5 cm cells, times (cell / 5 cm)^4)"},
-        {"rho0", true, "repulsion influence distance [m] (default 0.5 m at 5 cm cells, scaled)"},
-        {"law", true, "steepest|newton (default steepest)"},
-        {"step-m", true, "distance per control interval [m] (default half a cell)"},
-        {"goal-tolerance", true, "reached within this [m] (default 2 cells)"},
-        {"max-steps", true, "control intervals before giving up (default 20000)"},
-        {"max-escapes", true, "escapes before giving up (default 20)"},
-        {"seed", true, "random-walk seed (default 1)"},
-    },
-    runApf});
+const cli::PlannerRegistrar kRegistrar(
+    {"apf",
+     "classical APF: combined well + Khatib repulsion on the C-space EDT, escapes (seed 001)",
+     {
+         {"escape", true,
+          "none|vortex|random_walk|backtrack at a detected local minimum (default none)"},
+         {"gnron", false,
+          "GNRON: repulsion times (|q - goal| / 1 m)^n, so the goal is the global minimum"},
+         {"gnron-n", true, "GNRON exponent n (default 2)"},
+         {"well", true, "parabolic|conic|combined attractive well (default combined)"},
+         {"gain", true, "well gain K (default 1)"},
+         {"switch-distance", true,
+          "combined well's d* [m] (default 1 m at 5 cm cells, scaled with the cell size)"},
+         {"zeta", true, "Khatib gain (default 0.02 at 5 cm cells, times (cell / 5 cm)^4)"},
+         {"rho0", true, "repulsion influence distance [m] (default 0.5 m at 5 cm cells, scaled)"},
+         {"law", true, "steepest|newton (default steepest)"},
+         {"step-m", true, "distance per control interval [m] (default half a cell)"},
+         {"goal-tolerance", true, "reached within this [m] (default 2 cells)"},
+         {"max-steps", true, "control intervals before giving up (default 20000)"},
+         {"max-escapes", true, "escapes before giving up (default 20)"},
+         {"seed", true, "random-walk seed (default 1)"},
+     },
+     runApf});
 
 }  // namespace

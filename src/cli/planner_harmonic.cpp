@@ -137,7 +137,9 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
   const int ncont = a.getInt("contours", 0), nstarts = a.getInt("starts", 0);
   const hn::GridInfo& gi = logu.info();
   const hn::Grid<double> phi = hh::potentialForDisplay(logu);
-  auto connected = [&](int x, int y) { return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y)); };
+  auto connected = [&](int x, int y) {
+    return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y));
+  };
   const int scale = hn::render::autoScale(gi);
   hn::RgbImage img = hn::render::drawOccupancy(ctx.map, scale);
   hn::render::drawGrownObstacles(img, ctx.map, ctx.cspace, scale);
@@ -157,12 +159,14 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
   int reached = 0, drawn = 0;
   nlohmann::json starts = nlohmann::json::array();
   for (int n = 0; n < nstarts && !cand.empty(); ++n) {
-    const std::size_t best = static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
+    const std::size_t best =
+        static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
     if (!(dmin[best] > 0.0)) break;
     const hn::Cell c = cand[best];
     for (std::size_t i = 0; i < cand.size(); ++i)
       dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
-    const hh::DescentResult d = hh::followGradient(logu, ctx.goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
+    const hh::DescentResult d =
+        hh::followGradient(logu, ctx.goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
     reached += d.reached();
     ++drawn;
     std::vector<hn::Pose2D> poses;
@@ -171,8 +175,10 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
       gi.gridToWorld(p.x, p.y, q.x, q.y);
       poses.push_back(q);
     }
-    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0}, std::max(1, scale / 2));
-    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0}, std::max(2, scale));
+    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0},
+                         std::max(1, scale / 2));
+    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0},
+                           std::max(2, scale));
     starts.push_back({c.x, c.y});
   }
   if (!path.empty()) hn::render::drawPath(img, gi, scale, path);
@@ -189,7 +195,8 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
 cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   const cli::Args& a = ctx.args;
   if (a.has("contours") || a.has("starts") || a.has("figure")) {
-    if (!a.has("figure")) throw cli::UsageError("--contours/--starts draw on --figure PNG: give --figure");
+    if (!a.has("figure"))
+      throw cli::UsageError("--contours/--starts draw on --figure PNG: give --figure");
     if (a.getInt("contours", 0) < 0 || a.getInt("contours", 0) > 1000)
       throw cli::UsageError("--contours must be in 0..1000 (got '" + a.get("contours") + "')");
     if (a.getInt("starts", 0) < 0 || a.getInt("starts", 0) > 1000)

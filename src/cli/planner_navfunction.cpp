@@ -32,8 +32,8 @@ hf::Vec2 pointArg(const cli::Args& a, const std::string& key) {
 
 // The picture: phi's rank-scaled colours over free space (psi is monotone in phi and keeps its
 // resolution where phi is 1 - 1e-16), 12 iso-lines, the path, start (green) and goal (red).
-void drawWorld(const hf::NavigationFunction& nf, const hf::NavDescentResult* d, const hf::Vec2* start,
-               const std::string& path) {
+void drawWorld(const hf::NavigationFunction& nf, const hf::NavDescentResult* d,
+               const hf::Vec2* start, const std::string& path) {
   const hf::SphereWorld& w = nf.world();
   const double R = w.boundary.radius;
   hn::GridInfo gi;
@@ -61,14 +61,17 @@ void drawWorld(const hf::NavigationFunction& nf, const hf::NavDescentResult* d, 
     for (const hf::Vec2& p : d->path) poses.push_back(hn::Pose2D{p.x(), p.y(), 0.0});
     hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{20, 60, 230}, 3);
   }
-  if (start) hn::render::drawMarker(img, gi, scale, hn::Pose2D{start->x(), start->y(), 0}, {20, 170, 40}, 6);
-  hn::render::drawMarker(img, gi, scale, hn::Pose2D{nf.goal().x(), nf.goal().y(), 0}, {220, 30, 30}, 6);
+  if (start)
+    hn::render::drawMarker(img, gi, scale, hn::Pose2D{start->x(), start->y(), 0}, {20, 170, 40}, 6);
+  hn::render::drawMarker(img, gi, scale, hn::Pose2D{nf.goal().x(), nf.goal().y(), 0}, {220, 30, 30},
+                         6);
   hn::writePng(img, path);
 }
 
 int runWorld(const cli::Args& a) {
   if (a.get("planner", "navfunction") != "navfunction")
-    throw cli::UsageError("--world plans with --planner navfunction only (got '" + a.get("planner") + "')");
+    throw cli::UsageError("--world plans with --planner navfunction only (got '" +
+                          a.get("planner") + "')");
   if (a.has("map")) throw cli::UsageError("--world and --map exclude each other");
   json j;
   j["planner"] = "navfunction";
@@ -92,9 +95,11 @@ int runWorld(const cli::Args& a) {
   }
   j["world"] = wname;
   const hf::SphereWorld& w = wf.world;
-  j["boundary"] = {{"centre", {w.boundary.centre.x(), w.boundary.centre.y()}}, {"radius", w.boundary.radius}};
+  j["boundary"] = {{"centre", {w.boundary.centre.x(), w.boundary.centre.y()}},
+                   {"radius", w.boundary.radius}};
   json obs = json::array();
-  for (const hf::Sphere& s : w.obstacles) obs.push_back({{"centre", {s.centre.x(), s.centre.y()}}, {"radius", s.radius}});
+  for (const hf::Sphere& s : w.obstacles)
+    obs.push_back({{"centre", {s.centre.x(), s.centre.y()}}, {"radius", s.radius}});
   j["obstacles"] = obs;
 
   if (a.has("start")) wf.start = pointArg(a, "start");
@@ -113,7 +118,8 @@ int runWorld(const cli::Args& a) {
   const double kgiven = a.getDouble("k", 0.0);
   try {
     ko.validate();
-    if (a.has("k") && !(kgiven >= 1.0)) throw std::invalid_argument("--k must be >= 1 (got " + a.get("k") + ")");
+    if (a.has("k") && !(kgiven >= 1.0))
+      throw std::invalid_argument("--k must be >= 1 (got " + a.get("k") + ")");
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(e.what());
   }
@@ -125,7 +131,8 @@ int runWorld(const cli::Args& a) {
     reason = "goal is not in free space (clearance " + std::to_string(w.clearance(goal)) + " m)";
   } else if (wf.start && !w.isFree(*wf.start)) {
     status = "invalid_start";
-    reason = "start is not in free space (clearance " + std::to_string(w.clearance(*wf.start)) + " m)";
+    reason =
+        "start is not in free space (clearance " + std::to_string(w.clearance(*wf.start)) + " m)";
   }
   if (!status.empty()) {
     j["status"] = status;
@@ -138,9 +145,10 @@ int runWorld(const cli::Args& a) {
     } else {
       const hf::KSearchResult ks = hf::searchK(w, goal, ko);
       json trials = json::array();
-      for (const hf::KTrial& t : ks.trials) trials.push_back({{"k", t.k}, {"reached", t.reached}, {"tried", t.tried}});
-      j["k_rule"] = "searched: smallest integer k whose descents from " + std::to_string(ko.starts) +
-                    " sampled starts all reach the goal";
+      for (const hf::KTrial& t : ks.trials)
+        trials.push_back({{"k", t.k}, {"reached", t.reached}, {"tried", t.tried}});
+      j["k_rule"] = "searched: smallest integer k whose descents from " +
+                    std::to_string(ko.starts) + " sampled starts all reach the goal";
       j["k_trials"] = trials;
       j["k_search"] = ks.summary();
       if (!ks.found) {
@@ -168,9 +176,10 @@ int runWorld(const cli::Args& a) {
           j["path_poses"] = d->path.size();
         } else {
           j["status"] = "error";
-          j["reason"] = "descent " + d->summary() + (d->status == hf::NavDescentStatus::kStuck
-                                                           ? " (a spurious critical point: k too small?)"
-                                                           : "");
+          j["reason"] = "descent " + d->summary() +
+                        (d->status == hf::NavDescentStatus::kStuck
+                             ? " (a spurious critical point: k too small?)"
+                             : "");
           code = 1;
         }
       } else {
@@ -194,35 +203,39 @@ int runWorld(const cli::Args& a) {
     std::cout << "status: " << j["status"].get<std::string>();
     if (j.contains("k")) std::cout << ", k " << j["k"].get<double>();
     if (j.contains("reason")) std::cout << " (" << j["reason"].get<std::string>() << ")";
-    if (j.contains("path_length_m")) std::cout << ", path " << j["path_length_m"].get<double>() << " m";
+    if (j.contains("path_length_m"))
+      std::cout << ", path " << j["path_length_m"].get<double>() << " m";
     std::cout << "\n";
   }
   return code;
 }
 
-const cli::ModeRegistrar kMode({
-    "world",
-    "navigation function on a sphere world: --world FILE.yaml|random --planner navfunction",
-    {
-        {"world", true, "sphere world YAML (boundary, obstacles, optional start/goal; docs/global_planning.md) or 'random'"},
-        {"world-seed", true, "with --world random: seed (default 1)"},
-        {"world-obstacles", true, "with --world random: number of disc obstacles (default 6)"},
-        {"k", true, "the navigation function's k (>= 1); default: searched"},
-        {"k-max", true, "largest integer k the search tries (default 40)"},
-        {"k-starts", true, "sampled starts the k search descends from, per k (default 100)"},
-        {"k-seed", true, "seed of the k search's sampled starts (default 1)"},
-        {"nf-step", true, "descent step [m] (default 0.05; at most half the clearance)"},
-        {"nf-goal-tolerance", true, "descent reaches the goal within this [m] (default 0.02)"},
-    },
-    runWorld});
+const cli::ModeRegistrar kMode(
+    {"world",
+     "navigation function on a sphere world: --world FILE.yaml|random --planner navfunction",
+     {
+         {"world", true,
+          "sphere world YAML (boundary, obstacles, optional start/goal; docs/global_planning.md) "
+          "or 'random'"},
+         {"world-seed", true, "with --world random: seed (default 1)"},
+         {"world-obstacles", true, "with --world random: number of disc obstacles (default 6)"},
+         {"k", true, "the navigation function's k (>= 1); default: searched"},
+         {"k-max", true, "largest integer k the search tries (default 40)"},
+         {"k-starts", true, "sampled starts the k search descends from, per k (default 100)"},
+         {"k-seed", true, "seed of the k search's sampled starts (default 1)"},
+         {"nf-step", true, "descent step [m] (default 0.05; at most half the clearance)"},
+         {"nf-goal-tolerance", true, "descent reaches the goal within this [m] (default 0.02)"},
+     },
+     runWorld});
 
-const cli::PlannerRegistrar kPlanner({"navfunction",
-                                      "Rimon-Koditschek navigation function, sphere worlds only (use --world, not --map)",
-                                      {},
-                                      [](cli::PlanContext&) -> cli::PlanResult {
-                                        throw cli::UsageError(
-                                            "--planner navfunction plans on a sphere world: give --world "
-                                            "FILE.yaml|random instead of --map");
-                                      }});
+const cli::PlannerRegistrar kPlanner(
+    {"navfunction",
+     "Rimon-Koditschek navigation function, sphere worlds only (use --world, not --map)",
+     {},
+     [](cli::PlanContext&) -> cli::PlanResult {
+       throw cli::UsageError(
+           "--planner navfunction plans on a sphere world: give --world "
+           "FILE.yaml|random instead of --map");
+     }});
 
 }  // namespace

@@ -85,13 +85,18 @@ void runMap(const std::string& path, int npairs) {
       if (p.found()) pairs.push_back(Pair{a, b, p.length_m});
     }
   }
-  std::printf("\n### %s: %d x %d cells at %.3g m, %zu pairs\n\n", path.c_str(), info.width, info.height,
-              info.resolution, pairs.size());
-  std::printf("| method                | success        | median length / shortest | median ms | failed: stuck / blocked / max_steps / flat |\n");
-  std::printf("|-----------------------|----------------|--------------------------|-----------|--------------------------------------------|\n");
-  const char* names[5] = {"APF", "APF+GNRON", "APF+GNRON+vortex", "APF+GNRON+random walk", "APF+GNRON+backtrack"};
-  const hs::Escape esc[5] = {hs::Escape::kNone, hs::Escape::kNone, hs::Escape::kVortex, hs::Escape::kRandomWalk,
-                             hs::Escape::kBacktrack};
+  std::printf("\n### %s: %d x %d cells at %.3g m, %zu pairs\n\n", path.c_str(), info.width,
+              info.height, info.resolution, pairs.size());
+  std::printf(
+      "| method                | success        | median length / shortest | median ms | failed: "
+      "stuck / blocked / max_steps / flat |\n");
+  std::printf(
+      "|-----------------------|----------------|--------------------------|-----------|-----------"
+      "---------------------------------|\n");
+  const char* names[5] = {"APF", "APF+GNRON", "APF+GNRON+vortex", "APF+GNRON+random walk",
+                          "APF+GNRON+backtrack"};
+  const hs::Escape esc[5] = {hs::Escape::kNone, hs::Escape::kNone, hs::Escape::kVortex,
+                             hs::Escape::kRandomWalk, hs::Escape::kBacktrack};
   for (int m = 0; m < 5; ++m) {
     int ok = 0, fail[5] = {0, 0, 0, 0, 0};
     std::vector<double> ratio, ms;
@@ -103,7 +108,8 @@ void runMap(const std::string& path, int npairs) {
       const Pose2D s = info.cellCentre(pairs[k].start), g = info.cellCentre(pairs[k].goal);
       const auto t0 = std::chrono::steady_clock::now();
       const nav::ApfPlanResult r = nav::planApf(cs, hf::Vec2(s.x, s.y), hf::Vec2(g.x, g.y), o);
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       ++fail[static_cast<int>(r.nav.status)];
       if (r.reached()) {
         ++ok;
@@ -113,8 +119,8 @@ void runMap(const std::string& path, int npairs) {
     const int n = static_cast<int>(pairs.size());
     std::printf("| %-21s | %3d/%-3d (%3d%%) | %24.2f | %9.1f | %42s |\n", names[m], ok, n,
                 n ? (100 * ok + n / 2) / n : 0, median(ratio), median(ms),
-                (std::to_string(fail[1]) + " / " + std::to_string(fail[3]) + " / " + std::to_string(fail[2]) + " / " +
-                 std::to_string(fail[4]))
+                (std::to_string(fail[1]) + " / " + std::to_string(fail[3]) + " / " +
+                 std::to_string(fail[2]) + " / " + std::to_string(fail[4]))
                     .c_str());
     std::fflush(stdout);
   }
@@ -131,24 +137,30 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       const long v = std::strtol(argv[++i], &end, 10);
       if (*end != '\0' || v < 1 || v > 100000) {
-        std::fprintf(stderr, "harmonic_nav_apf_rates: --pairs expects an integer >= 1, got '%s'\n", argv[i]);
+        std::fprintf(stderr, "harmonic_nav_apf_rates: --pairs expects an integer >= 1, got '%s'\n",
+                     argv[i]);
         return 2;
       }
       npairs = static_cast<int>(v);
     } else if (a == "--map" && i + 1 < argc) {
       maps.push_back(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: harmonic_nav_apf_rates [--pairs N] [--map FILE.yaml|FILE.map]...\n");
+      std::fprintf(stderr,
+                   "usage: harmonic_nav_apf_rates [--pairs N] [--map FILE.yaml|FILE.map]...\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
   if (maps.empty())
-    maps = {"maps/lse_arena/lse_arena.yaml", "maps/turtlebot3_world/map.yaml", "maps/intel_lab/intel.yaml",
-            "test/data/movingai/32room_000.map", "test/data/movingai/den520d.map"};
-  std::printf("APF (core/navigation/apf_planner.hpp, apfDefaultsForResolution: combined well K 1, d* 1 m,\n"
-              "Khatib zeta 0.02, rho0 0.5 m on the EDT distance to the grown obstacles, GNRON n 2 over 1 m,\n"
-              "steepest descent, step half a cell, tolerance 2 cells, 20000 steps, at most 20 escapes;\n"
-              "lengths scaled by cell / 5 cm and zeta by its 4th power); %d pairs per map\n", npairs);
+    maps = {"maps/lse_arena/lse_arena.yaml", "maps/turtlebot3_world/map.yaml",
+            "maps/intel_lab/intel.yaml", "test/data/movingai/32room_000.map",
+            "test/data/movingai/den520d.map"};
+  std::printf(
+      "APF (core/navigation/apf_planner.hpp, apfDefaultsForResolution: combined well K 1, d* 1 m,\n"
+      "Khatib zeta 0.02, rho0 0.5 m on the EDT distance to the grown obstacles, GNRON n 2 over 1 "
+      "m,\n"
+      "steepest descent, step half a cell, tolerance 2 cells, 20000 steps, at most 20 escapes;\n"
+      "lengths scaled by cell / 5 cm and zeta by its 4th power); %d pairs per map\n",
+      npairs);
   try {
     for (const std::string& m : maps) runMap(m, npairs);
   } catch (const std::exception& e) {

@@ -47,33 +47,43 @@ int main(int argc, char** argv) {
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
-  std::printf("seed 002 Figure 2: paper 115 (Newton) vs 335 (steepest descent) control intervals, ratio 2.91\n\n");
-  std::printf("| sigma_a | w    | gap [m] | newton | steepest | ratio | steepest progress when newton arrives |\n");
-  std::printf("|---------|------|---------|--------|----------|-------|---------------------------------------|\n");
+  std::printf(
+      "seed 002 Figure 2: paper 115 (Newton) vs 335 (steepest descent) control intervals, ratio "
+      "2.91\n\n");
+  std::printf(
+      "| sigma_a | w    | gap [m] | newton | steepest | ratio | steepest progress when newton "
+      "arrives |\n");
+  std::printf(
+      "|---------|------|---------|--------|----------|-------|------------------------------------"
+      "---|\n");
   for (double sa : {3.0, 5.0, 8.0})
     for (double w : {0.2, 0.4, 0.6})
       for (double gap : {0.4, 0.6, 0.8, 1.0}) {
         const PaperScene sc(sa, 1.0, w, gap);
         const RolloutResult n = run(sc, Law::kModifiedNewton), s = run(sc, Law::kSteepestDescent);
-        const bool nr = n.status == RolloutStatus::kReached, sr = s.status == RolloutStatus::kReached;
+        const bool nr = n.status == RolloutStatus::kReached,
+                   sr = s.status == RolloutStatus::kReached;
         char ns[16], ss[16], rs[16];
         std::snprintf(ns, sizeof ns, nr ? "%d" : "(%d)", n.metrics.steps);
         std::snprintf(ss, sizeof ss, sr ? "%d" : "(%d)", s.metrics.steps);
-        std::snprintf(rs, sizeof rs, nr && sr ? "%.2f" : "-", static_cast<double>(s.metrics.steps) / n.metrics.steps);
+        std::snprintf(rs, sizeof rs, nr && sr ? "%.2f" : "-",
+                      static_cast<double>(s.metrics.steps) / n.metrics.steps);
         char ps[16] = "-";
         if (nr) std::snprintf(ps, sizeof ps, "%.0f%%", 100.0 * progress(sc, s, n.metrics.steps));
-        std::printf("| %7.0f | %4.1f | %7.1f | %6s | %8s | %5s | %37s |%s\n", sa, w, gap, ns, ss, rs, ps,
-                    sa == 5.0 && w == 0.4 && gap == 0.6 ? "  <- chosen" : "");
+        std::printf("| %7.0f | %4.1f | %7.1f | %6s | %8s | %5s | %37s |%s\n", sa, w, gap, ns, ss,
+                    rs, ps, sa == 5.0 && w == 0.4 && gap == 0.6 ? "  <- chosen" : "");
       }
   std::printf("\n(n) = not reached in 5000 intervals\n");
 
   const PaperScene sc;
   const RolloutResult n = run(sc, Law::kModifiedNewton), s = run(sc, Law::kSteepestDescent);
   const std::size_t k = std::min(s.path.size() - 1, static_cast<std::size_t>(n.metrics.steps));
-  std::printf("\nchosen scene: newton %d, steepest %d intervals; at interval %d the steepest-descent robot is at "
-              "(%.2f, %.2f), %.0f %% of the way\n",
-              n.metrics.steps, s.metrics.steps, n.metrics.steps, s.path[k].x(), s.path[k].y(),
-              100.0 * progress(sc, s, n.metrics.steps));
+  std::printf(
+      "\nchosen scene: newton %d, steepest %d intervals; at interval %d the steepest-descent robot "
+      "is at "
+      "(%.2f, %.2f), %.0f %% of the way\n",
+      n.metrics.steps, s.metrics.steps, n.metrics.steps, s.path[k].x(), s.path[k].y(),
+      100.0 * progress(sc, s, n.metrics.steps));
   const View v{0, 0, 9, 6, 0.015};
   RgbImage img = drawScene(sc.field, v, {});
   drawTrack(img, v, s.path, kRed);

@@ -18,7 +18,8 @@ namespace {
 // A 6 x 4 m room (5 cm cells) with border walls and, when `trap`, a U open toward the west
 // around x 3.0-3.6, y 1.2-2.8.
 OccupancyGrid room(bool trap, double resolution = 0.05) {
-  const int W = static_cast<int>(std::lround(6.0 / resolution)), H = static_cast<int>(std::lround(4.0 / resolution));
+  const int W = static_cast<int>(std::lround(6.0 / resolution)),
+            H = static_cast<int>(std::lround(4.0 / resolution));
   OccupancyGrid g(W, H, resolution, 0);
   auto block = [&](double x0, double y0, double x1, double y1) {
     for (int y = 0; y < H; ++y)
@@ -91,9 +92,11 @@ TEST(ApfPlanner, DefaultsScaledWithTheCellSizeGiveTheSamePathInCells) {
   OccupancyGrid big = room(false, r0);
   GridInfo bi = big.info();
   bi.resolution = r1;
-  const CSpace cs1 = buildCSpace(OccupancyGrid(bi, std::vector<std::int8_t>(big.begin(), big.end())), c1);
+  const CSpace cs1 =
+      buildCSpace(OccupancyGrid(bi, std::vector<std::int8_t>(big.begin(), big.end())), c1);
   const hf::Vec2 start0(0.6, 0.6), goal0(5.2, 3.1);
-  nav::ApfPlanOptions o0 = nav::apfDefaultsForResolution(r0), o1 = nav::apfDefaultsForResolution(r1);
+  nav::ApfPlanOptions o0 = nav::apfDefaultsForResolution(r0),
+                      o1 = nav::apfDefaultsForResolution(r1);
   o0.gnron = o1.gnron = true;
   EXPECT_DOUBLE_EQ(o1.rho0, o0.rho0 * s);
   EXPECT_DOUBLE_EQ(o1.zeta, o0.zeta * s * s * s * s);

@@ -2,8 +2,8 @@
 // --planner navfunction, --planner apf, and the harmonic planner's --figure/--contours/--starts.
 // The binary: $HARMONIC_NAV_CLI when set, else the one built beside this test.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -28,8 +28,8 @@ std::string slurp(const std::string& path) {
 }
 
 std::string tmp(const std::string& suffix) {
-  return ::testing::TempDir() + "hn_cli_nav_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-         suffix;
+  return ::testing::TempDir() + "hn_cli_nav_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix;
 }
 
 CliRun runCli(const std::string& args) {
@@ -52,7 +52,8 @@ const std::string kFig1 = kSrc + "/maps/seed000_figure1/figure1_64.yaml";
 }  // namespace
 
 TEST(CliNavFunction, SearchesKAndReachesTheGoal) {
-  const CliRun r = runCli("--world " + kShadow + " --planner navfunction --out " + tmp(".png") + " --json -");
+  const CliRun r =
+      runCli("--world " + kShadow + " --planner navfunction --out " + tmp(".png") + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = r.json();
   EXPECT_EQ(j["status"], "found");
@@ -80,7 +81,8 @@ TEST(CliNavFunction, TooSmallKIsStuckAndBadOptionsAreNamed) {
   r = runCli("--map " + kArena + " --planner navfunction --start 1,1 --goal 2,1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--world"), std::string::npos);
-  r = runCli("--world " + kShadow + " --planner navfunction --goal 3,0 --json -");  // inside the obstacle
+  r = runCli("--world " + kShadow +
+             " --planner navfunction --goal 3,0 --json -");  // inside the obstacle
   EXPECT_EQ(r.code, 3);
   EXPECT_EQ(r.json()["status"], "invalid_goal");
   r = runCli("--world " + kSrc + "/maps/lse_arena/lse_arena.yaml --planner navfunction");
@@ -118,20 +120,25 @@ TEST(CliApf, PlansOnARealMapAndNamesBadOptions) {
 }
 
 TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
-  const CliRun r = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
-                          " --figure " + tmp(".png") + " --contours 12 --starts 16 --json -");
+  const CliRun r = runCli("--map " + kFig1 +
+                          " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+                          " --figure " +
+                          tmp(".png") + " --contours 12 --starts 16 --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = r.json();
   EXPECT_EQ(j["figure_contour_levels"].size(), 12u);
   EXPECT_EQ(j["figure_starts_drawn"], 16);
   EXPECT_EQ(j["figure_starts_reached"], 16);  // the harmonic field has no spurious minimum
   EXPECT_GT(slurp(tmp(".png")).size(), 1000u);
-  CliRun bad = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+  CliRun bad = runCli("--map " + kFig1 +
+                      " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
                       " --contours 12");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--figure"), std::string::npos);
-  bad = runCli("--map " + kFig1 + " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
-               " --figure " + tmp("2.png") + " --starts -3");
+  bad = runCli("--map " + kFig1 +
+               " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+               " --figure " +
+               tmp("2.png") + " --starts -3");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--starts"), std::string::npos);
 }

@@ -42,7 +42,8 @@ double psiDirect(const SphereWorld& w, const Vec2& goal, double k, const Vec2& q
   return k * std::log((q - goal).squaredNorm()) + s;
 }
 
-// Grid points strictly below all 8 neighbours (all in free space), farther than 0.2 m from the goal.
+// Grid points strictly below all 8 neighbours (all in free space), farther than 0.2 m from the
+// goal.
 std::vector<Vec2> gridMinima(const SphereWorld& w, const Vec2& goal, double k, double h) {
   std::vector<Vec2> out;
   const double R = w.boundary.radius;
@@ -67,14 +68,16 @@ std::vector<Vec2> refinedMinima(const SphereWorld& w, const Vec2& goal, double k
   auto f = [&](const Vec2& q) { return psiDirect(w, goal, k, q); };
   const double e = 1e-4;
   auto grad = [&](const Vec2& q) {
-    return Vec2((f(q + Vec2(e, 0)) - f(q - Vec2(e, 0))) / (2 * e), (f(q + Vec2(0, e)) - f(q - Vec2(0, e))) / (2 * e));
+    return Vec2((f(q + Vec2(e, 0)) - f(q - Vec2(e, 0))) / (2 * e),
+                (f(q + Vec2(0, e)) - f(q - Vec2(0, e))) / (2 * e));
   };
   auto hess = [&](const Vec2& q) {
     Mat2 H;
     H(0, 0) = (f(q + Vec2(e, 0)) - 2 * f(q) + f(q - Vec2(e, 0))) / (e * e);
     H(1, 1) = (f(q + Vec2(0, e)) - 2 * f(q) + f(q - Vec2(0, e))) / (e * e);
     H(0, 1) = H(1, 0) =
-        (f(q + Vec2(e, e)) - f(q + Vec2(e, -e)) - f(q + Vec2(-e, e)) + f(q + Vec2(-e, -e))) / (4 * e * e);
+        (f(q + Vec2(e, e)) - f(q + Vec2(e, -e)) - f(q + Vec2(-e, e)) + f(q + Vec2(-e, -e))) /
+        (4 * e * e);
     return H;
   };
   std::vector<Vec2> out;
@@ -132,8 +135,10 @@ TEST(NavigationFunction, ValueMatchesDefinitionAndGradientMatchesDifferences) {
       EXPECT_GE(nf.value(q), 0.0);
       EXPECT_LE(nf.value(q), 1.0);
       const double h = 1e-6;
-      const Vec2 gd((phiDirect(w, goal, k, q + Vec2(h, 0)) - phiDirect(w, goal, k, q - Vec2(h, 0))) / (2 * h),
-                    (phiDirect(w, goal, k, q + Vec2(0, h)) - phiDirect(w, goal, k, q - Vec2(0, h))) / (2 * h));
+      const Vec2 gd(
+          (phiDirect(w, goal, k, q + Vec2(h, 0)) - phiDirect(w, goal, k, q - Vec2(h, 0))) / (2 * h),
+          (phiDirect(w, goal, k, q + Vec2(0, h)) - phiDirect(w, goal, k, q - Vec2(0, h))) /
+              (2 * h));
       const Vec2 g = nf.gradient(q);
       EXPECT_LT((g - gd).norm(), 1e-6 * (1.0 + gd.norm())) << "k " << k << " at " << q.transpose();
       // psi and its gradient: same critical points, same direction
@@ -205,7 +210,8 @@ TEST(NavigationFunction, TooSmallKLeavesASpuriousMinimumFoundByAnIndependentScan
   for (const Vec2& s : ks.trials[0].stuck_at) {
     double best = std::numeric_limits<double>::infinity();
     for (const Vec2& m : minima) best = std::min(best, (s - m).norm());
-    EXPECT_LT(best, 0.1) << "a failed descent ended at " << s.transpose() << ", not at a scanned minimum";
+    EXPECT_LT(best, 0.1) << "a failed descent ended at " << s.transpose()
+                         << ", not at a scanned minimum";
   }
   EXPECT_TRUE(refinedMinima(w, goal, 2.0, 0.05).empty());
 }
@@ -217,13 +223,14 @@ TEST(NavigationFunction, OptionsAndWorldsAreValidated) {
   w = constructedWorld();
   w.obstacles.push_back(Sphere{Vec2(9.5, 0), 1.0});  // crosses the boundary
   EXPECT_THROW(w.validate(), std::invalid_argument);
-  EXPECT_THROW(NavigationFunction(constructedWorld(), Vec2(3, 0), 2), std::invalid_argument);  // goal in obstacle
+  EXPECT_THROW(NavigationFunction(constructedWorld(), Vec2(3, 0), 2),
+               std::invalid_argument);  // goal in obstacle
   EXPECT_THROW(NavigationFunction(constructedWorld(), Vec2(8, 0), 0.5), std::invalid_argument);
   NavDescentOptions o;
   o.step = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
-  const NavDescentResult d = descend(NavigationFunction(constructedWorld(), kConstructedGoal, 2), Vec2(3, 0),
-                                     NavDescentOptions());
+  const NavDescentResult d = descend(NavigationFunction(constructedWorld(), kConstructedGoal, 2),
+                                     Vec2(3, 0), NavDescentOptions());
   EXPECT_EQ(d.status, NavDescentStatus::kInvalidStart);
 }
 
@@ -249,14 +256,20 @@ TEST(SphereWorldIo, ParsesTheDocumentedFormatAndNamesBadKeys) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("boundary: {centre: [0, 0], radius: x}\n").find("boundary.radius"), std::string::npos);
-  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\nobstacles: [{centre: [1, 0], radius: 9}]\n")
-                .find("not strictly inside"),
+  EXPECT_NE(message("boundary: {centre: [0, 0], radius: x}\n").find("boundary.radius"),
             std::string::npos);
-  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\nwalls: []\n").find("walls"), std::string::npos);
+  EXPECT_NE(
+      message("boundary: {centre: [0, 0], radius: 5}\nobstacles: [{centre: [1, 0], radius: 9}]\n")
+          .find("not strictly inside"),
+      std::string::npos);
+  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\nwalls: []\n").find("walls"),
+            std::string::npos);
   EXPECT_NE(message("obstacles: []\n").find("boundary"), std::string::npos);
-  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\ngoal: [1]\n").find("goal"), std::string::npos);
-  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\nobstacles: [{centre: [1, 0], radius: 1, r: 2}]\n")
-                .find("obstacles[0].r"),
+  EXPECT_NE(message("boundary: {centre: [0, 0], radius: 5}\ngoal: [1]\n").find("goal"),
             std::string::npos);
+  EXPECT_NE(
+      message(
+          "boundary: {centre: [0, 0], radius: 5}\nobstacles: [{centre: [1, 0], radius: 1, r: 2}]\n")
+          .find("obstacles[0].r"),
+      std::string::npos);
 }

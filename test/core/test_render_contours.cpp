@@ -66,7 +66,8 @@ TEST(RenderContours, LinearFieldPixelsLieOnTheLevelsAndEveryCrossingIsDrawn) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int XX = X + dx, YY = Y + dy;
-          if (XX >= 0 && YY >= 0 && XX < img.width && YY < img.height) found = found || isRed(img, XX, YY);
+          if (XX >= 0 && YY >= 0 && XX < img.width && YY < img.height)
+            found = found || isRed(img, XX, YY);
         }
       EXPECT_TRUE(found) << "level " << l << " at row " << y;
     }

@@ -62,20 +62,24 @@ struct SphereWorld {
     };
     auto finite = [](const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); };
     if (!finite(boundary.centre) || !(boundary.radius > 0.0) || !std::isfinite(boundary.radius))
-      throw std::invalid_argument("SphereWorld.boundary: centre must be finite and radius a finite number > 0 (got " +
-                                  num(boundary.radius) + ")");
+      throw std::invalid_argument(
+          "SphereWorld.boundary: centre must be finite and radius a finite number > 0 (got " +
+          num(boundary.radius) + ")");
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const Sphere& o = obstacles[i];
       const std::string name = "SphereWorld.obstacles[" + std::to_string(i) + "]";
       if (!finite(o.centre) || !(o.radius > 0.0) || !std::isfinite(o.radius))
-        throw std::invalid_argument(name + ": centre must be finite and radius a finite number > 0 (got " +
+        throw std::invalid_argument(name +
+                                    ": centre must be finite and radius a finite number > 0 (got " +
                                     num(o.radius) + ")");
       if (!((o.centre - boundary.centre).norm() + o.radius < boundary.radius))
-        throw std::invalid_argument(name + " (centre " + num(o.centre.x()) + "," + num(o.centre.y()) + ", radius " +
-                                    num(o.radius) + ") is not strictly inside the boundary");
+        throw std::invalid_argument(name + " (centre " + num(o.centre.x()) + "," +
+                                    num(o.centre.y()) + ", radius " + num(o.radius) +
+                                    ") is not strictly inside the boundary");
       for (std::size_t j = 0; j < i; ++j)
         if (!((o.centre - obstacles[j].centre).norm() > o.radius + obstacles[j].radius))
-          throw std::invalid_argument(name + " overlaps or touches obstacles[" + std::to_string(j) + "]");
+          throw std::invalid_argument(name + " overlaps or touches obstacles[" + std::to_string(j) +
+                                      "]");
     }
   }
 
@@ -93,16 +97,20 @@ struct SphereWorld {
 struct RandomSphereWorldOptions {
   std::uint32_t seed = 1;
   int count = 6;
-  double boundary_radius = 10.0;  ///< [m], centred at the origin
+  double boundary_radius = 10.0;                         ///< [m], centred at the origin
   double min_radius = 0.8, max_radius = 2.0, gap = 0.5;  ///< [m]
   void validate() const {
     if (count < 0 || count > 200)
-      throw std::invalid_argument("RandomSphereWorldOptions.count must be in 0..200 (got " + std::to_string(count) + ")");
+      throw std::invalid_argument("RandomSphereWorldOptions.count must be in 0..200 (got " +
+                                  std::to_string(count) + ")");
     if (!(boundary_radius > 0.0) || !std::isfinite(boundary_radius))
-      throw std::invalid_argument("RandomSphereWorldOptions.boundary_radius must be a finite number > 0");
-    if (!(min_radius > 0.0) || !(max_radius >= min_radius) || !(2 * max_radius + 2 * gap < boundary_radius))
       throw std::invalid_argument(
-          "RandomSphereWorldOptions: need 0 < min_radius <= max_radius and 2 (max_radius + gap) < boundary_radius");
+          "RandomSphereWorldOptions.boundary_radius must be a finite number > 0");
+    if (!(min_radius > 0.0) || !(max_radius >= min_radius) ||
+        !(2 * max_radius + 2 * gap < boundary_radius))
+      throw std::invalid_argument(
+          "RandomSphereWorldOptions: need 0 < min_radius <= max_radius and 2 (max_radius + gap) < "
+          "boundary_radius");
     if (!(gap >= 0.0)) throw std::invalid_argument("RandomSphereWorldOptions.gap must be >= 0");
   }
 };
@@ -112,7 +120,8 @@ inline SphereWorld randomSphereWorld(const RandomSphereWorldOptions& o) {
   SphereWorld w;
   w.boundary = Sphere{Vec2::Zero(), o.boundary_radius};
   std::mt19937 rng(o.seed);
-  std::uniform_real_distribution<double> ur(o.min_radius, o.max_radius), uc(-o.boundary_radius, o.boundary_radius);
+  std::uniform_real_distribution<double> ur(o.min_radius, o.max_radius),
+      uc(-o.boundary_radius, o.boundary_radius);
   for (int tries = 0; static_cast<int>(w.obstacles.size()) < o.count; ++tries) {
     if (tries > 100000)
       throw std::invalid_argument("randomSphereWorld: could not place " + std::to_string(o.count) +
@@ -120,7 +129,8 @@ inline SphereWorld randomSphereWorld(const RandomSphereWorldOptions& o) {
     const Sphere s{Vec2(uc(rng), uc(rng)), ur(rng)};
     if (s.centre.norm() + s.radius + o.gap >= o.boundary_radius) continue;
     bool ok = true;
-    for (const Sphere& t : w.obstacles) ok = ok && (s.centre - t.centre).norm() > s.radius + t.radius + o.gap;
+    for (const Sphere& t : w.obstacles)
+      ok = ok && (s.centre - t.centre).norm() > s.radius + t.radius + o.gap;
     if (ok) w.obstacles.push_back(s);
   }
   return w;
@@ -130,11 +140,14 @@ inline SphereWorld randomSphereWorld(const RandomSphereWorldOptions& o) {
 /// free space), gradient() its analytic gradient, hessian() central differences of it.
 class NavigationFunction : public Field {
  public:
-  NavigationFunction(SphereWorld world, const Vec2& goal, double k) : w_(std::move(world)), goal_(goal), k_(k) {
+  NavigationFunction(SphereWorld world, const Vec2& goal, double k)
+      : w_(std::move(world)), goal_(goal), k_(k) {
     w_.validate();
     if (!(k_ >= 1.0) || !std::isfinite(k_))
-      throw std::invalid_argument("NavigationFunction: k must be a finite number >= 1 (got " + std::to_string(k_) + ")");
-    if (!w_.isFree(goal_)) throw std::invalid_argument("NavigationFunction: the goal is not in free space");
+      throw std::invalid_argument("NavigationFunction: k must be a finite number >= 1 (got " +
+                                  std::to_string(k_) + ")");
+    if (!w_.isFree(goal_))
+      throw std::invalid_argument("NavigationFunction: the goal is not in free space");
   }
   const SphereWorld& world() const { return w_; }
   const Vec2& goal() const { return goal_; }
@@ -208,7 +221,9 @@ class NavigationFunction : public Field {
     if (grad) grad->setZero();
     return -std::numeric_limits<double>::infinity();
   }
-  static double softplus(double x) { return x > 30.0 ? x : std::log1p(std::exp(x)); }  // log(1 + e^x)
+  static double softplus(double x) {
+    return x > 30.0 ? x : std::log1p(std::exp(x));
+  }  // log(1 + e^x)
 
   SphereWorld w_;
   Vec2 goal_;
@@ -219,14 +234,18 @@ struct NavDescentOptions {
   double step = 0.05;            ///< largest step [m]; also at most half the clearance
   double goal_tolerance = 0.02;  ///< reached within this [m]
   int max_steps = 20000;
-  double min_step = 1e-9;        ///< stuck when no step this long decreases psi [m]
+  double min_step = 1e-9;  ///< stuck when no step this long decreases psi [m]
   void validate() const {
     if (!(step > 0.0) || !std::isfinite(step))
-      throw std::invalid_argument("NavDescentOptions.step must be a finite number > 0 [m] (got " + std::to_string(step) + ")");
+      throw std::invalid_argument("NavDescentOptions.step must be a finite number > 0 [m] (got " +
+                                  std::to_string(step) + ")");
     if (!(goal_tolerance > 0.0) || !std::isfinite(goal_tolerance))
-      throw std::invalid_argument("NavDescentOptions.goal_tolerance must be a finite number > 0 [m] (got " +
-                                  std::to_string(goal_tolerance) + ")");
-    if (max_steps < 1) throw std::invalid_argument("NavDescentOptions.max_steps must be >= 1 (got " + std::to_string(max_steps) + ")");
+      throw std::invalid_argument(
+          "NavDescentOptions.goal_tolerance must be a finite number > 0 [m] (got " +
+          std::to_string(goal_tolerance) + ")");
+    if (max_steps < 1)
+      throw std::invalid_argument("NavDescentOptions.max_steps must be >= 1 (got " +
+                                  std::to_string(max_steps) + ")");
     if (!(min_step > 0.0) || !(min_step < step))
       throw std::invalid_argument("NavDescentOptions.min_step must be in (0, step) [m]");
   }
@@ -235,25 +254,29 @@ struct NavDescentOptions {
 enum class NavDescentStatus { kReached, kStuck, kMaxSteps, kInvalidStart };
 inline const char* toString(NavDescentStatus s) {
   switch (s) {
-    case NavDescentStatus::kReached: return "reached";
-    case NavDescentStatus::kStuck: return "stuck";
-    case NavDescentStatus::kMaxSteps: return "max_steps";
-    case NavDescentStatus::kInvalidStart: return "invalid_start";
+    case NavDescentStatus::kReached:
+      return "reached";
+    case NavDescentStatus::kStuck:
+      return "stuck";
+    case NavDescentStatus::kMaxSteps:
+      return "max_steps";
+    case NavDescentStatus::kInvalidStart:
+      return "invalid_start";
   }
   return "?";
 }
 
 struct NavDescentResult {
   NavDescentStatus status = NavDescentStatus::kMaxSteps;
-  std::vector<Vec2> path;   ///< start first; the goal last when reached
+  std::vector<Vec2> path;  ///< start first; the goal last when reached
   int steps = 0;
-  double length = 0.0;      ///< [m]
+  double length = 0.0;                                             ///< [m]
   double min_clearance = std::numeric_limits<double>::infinity();  ///< along the path's points [m]
   bool reached() const { return status == NavDescentStatus::kReached; }
   std::string summary() const {
     std::ostringstream s;
-    s << toString(status) << ": " << steps << " steps, length " << length << " m, min clearance " << min_clearance
-      << " m";
+    s << toString(status) << ": " << steps << " steps, length " << length << " m, min clearance "
+      << min_clearance << " m";
     if (!path.empty()) s << ", ends at (" << path.back().x() << ", " << path.back().y() << ")";
     return s.str();
   }
@@ -263,7 +286,8 @@ struct NavDescentResult {
 /// the clearance, distance to the goal), halved until psi decreases (so psi decreases
 /// monotonically and every point is in free space). Stuck when no step >= min_step decreases
 /// psi: a critical point other than the goal (a spurious minimum, or a saddle reached exactly).
-inline NavDescentResult descend(const NavigationFunction& nf, const Vec2& start, const NavDescentOptions& o) {
+inline NavDescentResult descend(const NavigationFunction& nf, const Vec2& start,
+                                const NavDescentOptions& o) {
   o.validate();
   NavDescentResult r;
   const SphereWorld& w = nf.world();
@@ -316,8 +340,8 @@ inline NavDescentResult descend(const NavigationFunction& nf, const Vec2& start,
 
 /// Free points spread over the world: uniform in the boundary disc, rejected within `margin`
 /// [m] of the boundary of free space or of the goal (deterministic for a seed).
-inline std::vector<Vec2> sampleFreeStarts(const SphereWorld& w, const Vec2& goal, int n, std::uint32_t seed,
-                                          double margin = 0.05) {
+inline std::vector<Vec2> sampleFreeStarts(const SphereWorld& w, const Vec2& goal, int n,
+                                          std::uint32_t seed, double margin = 0.05) {
   std::vector<Vec2> out;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ua(0.0, 2.0 * 3.14159265358979323846), u01(0.0, 1.0);
@@ -336,9 +360,11 @@ struct KSearchOptions {
   NavDescentOptions descent;
   void validate() const {
     if (k_min < 1 || k_max < k_min)
-      throw std::invalid_argument("KSearchOptions: need 1 <= k_min <= k_max (got " + std::to_string(k_min) + ", " +
-                                  std::to_string(k_max) + ")");
-    if (starts < 1) throw std::invalid_argument("KSearchOptions.starts must be >= 1 (got " + std::to_string(starts) + ")");
+      throw std::invalid_argument("KSearchOptions: need 1 <= k_min <= k_max (got " +
+                                  std::to_string(k_min) + ", " + std::to_string(k_max) + ")");
+    if (starts < 1)
+      throw std::invalid_argument("KSearchOptions.starts must be >= 1 (got " +
+                                  std::to_string(starts) + ")");
     descent.validate();
   }
 };
@@ -355,8 +381,10 @@ struct KSearchResult {
   std::vector<KTrial> trials;  ///< one per k tried
   std::string summary() const {
     std::ostringstream s;
-    if (found) s << "k = " << k << ": all " << trials.back().tried << " sampled descents reach the goal";
-    else s << "no k in the range: best " << (trials.empty() ? 0 : trials.back().reached) << " reached";
+    if (found)
+      s << "k = " << k << ": all " << trials.back().tried << " sampled descents reach the goal";
+    else
+      s << "no k in the range: best " << (trials.empty() ? 0 : trials.back().reached) << " reached";
     s << " (" << trials.size() << " values of k tried)";
     return s.str();
   }
@@ -375,8 +403,10 @@ inline KSearchResult searchK(const SphereWorld& w, const Vec2& goal, const KSear
     for (const Vec2& s : starts) {
       const NavDescentResult d = descend(nf, s, o.descent);
       ++t.tried;
-      if (d.reached()) ++t.reached;
-      else t.stuck_at.push_back(d.path.back());
+      if (d.reached())
+        ++t.reached;
+      else
+        t.stuck_at.push_back(d.path.back());
     }
     res.trials.push_back(t);
     if (t.reached == t.tried) {

@@ -26,7 +26,8 @@ struct SphereWorldFile {
 };
 
 /// Parses the YAML text (`name` is used in errors); validates the world.
-SphereWorldFile parseSphereWorld(const std::string& text, const std::string& name = "<sphere world>");
+SphereWorldFile parseSphereWorld(const std::string& text,
+                                 const std::string& name = "<sphere world>");
 /// Reads and parses a file.
 SphereWorldFile loadSphereWorld(const std::string& path);
 

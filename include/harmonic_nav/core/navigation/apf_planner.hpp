@@ -39,7 +39,7 @@ struct ApfPlanOptions {
   double min_distance = 0.02;    ///< [m] linear continuation below it
   bool gnron = false;            ///< repulsion times |q - goal|^n (seed 001, Eq. 3.11)
   double n = 2.0;
-  double gnron_length = 1.0;     ///< [m] the GNRON factor is (|q - goal| / gnron_length)^n
+  double gnron_length = 1.0;       ///< [m] the GNRON factor is (|q - goal| / gnron_length)^n
   steering::EscapeOptions escape;  ///< escape kind, rollout (law, step, tolerance, steps), detector
   /// rollout.step / goal_tolerance <= 0 mean half a cell / two cells of the map.
   ApfPlanOptions() {
@@ -58,8 +58,10 @@ struct ApfPlanOptions {
     if (!(switch_distance > 0.0) || !std::isfinite(switch_distance))
       bad("switch_distance", switch_distance, "must be a finite distance > 0 [m]");
     if (!(zeta > 0.0) || !std::isfinite(zeta)) bad("zeta", zeta, "must be a finite number > 0");
-    if (!(rho0 > 0.0) || !std::isfinite(rho0)) bad("rho0", rho0, "must be a finite distance > 0 [m]");
-    if (!(min_distance > 0.0) || !(min_distance < rho0)) bad("min_distance", min_distance, "must be in (0, rho0) [m]");
+    if (!(rho0 > 0.0) || !std::isfinite(rho0))
+      bad("rho0", rho0, "must be a finite distance > 0 [m]");
+    if (!(min_distance > 0.0) || !(min_distance < rho0))
+      bad("min_distance", min_distance, "must be in (0, rho0) [m]");
     if (gnron && (!(n > 0.0) || !std::isfinite(n))) bad("n", n, "must be a finite number > 0");
     if (!(gnron_length > 0.0) || !std::isfinite(gnron_length))
       bad("gnron_length", gnron_length, "must be a finite distance > 0 [m]");
@@ -69,7 +71,8 @@ struct ApfPlanOptions {
   ApfPlanOptions resolved(double resolution) const {
     ApfPlanOptions o = *this;
     if (!(o.escape.rollout.step > 0.0)) o.escape.rollout.step = 0.5 * resolution;
-    if (!(o.escape.rollout.goal_tolerance > 0.0)) o.escape.rollout.goal_tolerance = 2.0 * resolution;
+    if (!(o.escape.rollout.goal_tolerance > 0.0))
+      o.escape.rollout.goal_tolerance = 2.0 * resolution;
     return o;
   }
 };
@@ -77,7 +80,8 @@ struct ApfPlanOptions {
 /// The defaults with every length scaled by s = resolution / 0.05 m (and zeta by s^4, which
 /// keeps the ratio of repulsive to attractive gradients): the same field in cells on a 5 cm
 /// map_server map and on a 1 m MovingAI map. Lengths: switch_distance 1 m, rho0 0.5 m,
-/// min_distance 0.02 m, gnron_length 1 m, vortex_leave_margin 0.3 m, memory_radius 0.5 m (at 5 cm cells).
+/// min_distance 0.02 m, gnron_length 1 m, vortex_leave_margin 0.3 m, memory_radius 0.5 m (at 5 cm
+/// cells).
 inline ApfPlanOptions apfDefaultsForResolution(double resolution) {
   ApfPlanOptions o;
   const double s = resolution / 0.05;
@@ -92,7 +96,8 @@ inline ApfPlanOptions apfDefaultsForResolution(double resolution) {
 }
 
 /// The repulsive potential at every cell centre (GNRON factor included when set).
-inline Grid<double> apfRepulsionGrid(const CSpace& cs, const fields::Vec2& goal, const ApfPlanOptions& o) {
+inline Grid<double> apfRepulsionGrid(const CSpace& cs, const fields::Vec2& goal,
+                                     const ApfPlanOptions& o) {
   const GridInfo& info = cs.clearance.info();
   Grid<double> rep(info, 0.0);
   auto R = [&](double rho) {
