@@ -31,7 +31,8 @@ hf::Vec2 pointArg(const cli::Args& a, const std::string& key) {
 }
 
 // The picture: phi's rank-scaled colours over free space (psi is monotone in phi and keeps its
-// resolution where phi is 1 - 1e-16), 12 iso-lines, the path, start (green) and goal (red).
+// resolution where phi is 1 - 1e-16), 12 iso-lines, the path, start (green) and goal (red),
+// saddles (black) and spurious minima (magenta).
 void drawWorld(const hf::NavigationFunction& nf, const hf::NavDescentResult* d,
                const hf::Vec2* start, const std::string& path) {
   const hf::SphereWorld& w = nf.world();
@@ -61,11 +62,27 @@ void drawWorld(const hf::NavigationFunction& nf, const hf::NavDescentResult* d,
     for (const hf::Vec2& p : d->path) poses.push_back(hn::Pose2D{p.x(), p.y(), 0.0});
     hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{20, 60, 230}, 3);
   }
+  const hf::CriticalPoints cp = hf::findCriticalPoints(nf, 2.0 * R / 400);
+  for (const hf::Vec2& q : cp.saddles)
+    hn::render::drawMarker(img, gi, scale, hn::Pose2D{q.x(), q.y(), 0}, {0, 0, 0}, 4);
+  for (const hf::Vec2& q : cp.minima)
+    hn::render::drawMarker(img, gi, scale, hn::Pose2D{q.x(), q.y(), 0}, {200, 0, 200}, 6);
   if (start)
     hn::render::drawMarker(img, gi, scale, hn::Pose2D{start->x(), start->y(), 0}, {20, 170, 40}, 6);
   hn::render::drawMarker(img, gi, scale, hn::Pose2D{nf.goal().x(), nf.goal().y(), 0}, {220, 30, 30},
                          6);
   hn::writePng(img, path);
+}
+
+// Counts, the Morse sum (1 - obstacles for a Morse function) and where the spurious minima are.
+json criticalJson(const hf::CriticalPoints& c) {
+  json m = json::array();
+  for (const hf::Vec2& q : c.minima) m.push_back({q.x(), q.y()});
+  return {{"spurious_minima", m},
+          {"saddles", c.saddles.size()},
+          {"maxima", c.maxima.size()},
+          {"degenerate", c.degenerate.size()},
+          {"euler_sum", c.eulerSum()}};
 }
 
 int runWorld(const cli::Args& a) {
@@ -115,6 +132,7 @@ int runWorld(const cli::Args& a) {
   ko.seed = static_cast<std::uint32_t>(a.getInt("k-seed", 1));
   ko.descent.step = a.getDouble("nf-step", ko.descent.step);
   ko.descent.goal_tolerance = a.getDouble("nf-goal-tolerance", ko.descent.goal_tolerance);
+  if (a.has("no-critical-check")) ko.check_critical_points = false;
   const double kgiven = a.getDouble("k", 0.0);
   try {
     ko.validate();
@@ -145,10 +163,16 @@ int runWorld(const cli::Args& a) {
     } else {
       const hf::KSearchResult ks = hf::searchK(w, goal, ko);
       json trials = json::array();
-      for (const hf::KTrial& t : ks.trials)
-        trials.push_back({{"k", t.k}, {"reached", t.reached}, {"tried", t.tried}});
+      for (const hf::KTrial& t : ks.trials) {
+        json jt = {{"k", t.k}, {"reached", t.reached}, {"tried", t.tried}};
+        if (t.checked) jt["critical_points"] = criticalJson(t.critical);
+        trials.push_back(jt);
+      }
       j["k_rule"] = "searched: smallest integer k whose descents from " +
-                    std::to_string(ko.starts) + " sampled starts all reach the goal";
+                    std::to_string(ko.starts) + " sampled starts all reach the goal" +
+                    (ko.check_critical_points
+                         ? " and whose critical points besides the goal are non-degenerate saddles"
+                         : "");
       j["k_trials"] = trials;
       j["k_search"] = ks.summary();
       if (!ks.found) {
@@ -161,6 +185,9 @@ int runWorld(const cli::Args& a) {
     if (code == 0) {
       j["k"] = k;
       const hf::NavigationFunction nf(w, goal, k);
+      if (a.has("k") && ko.check_critical_points)
+        j["critical_points"] =
+            criticalJson(hf::findCriticalPoints(nf, 2.0 * w.boundary.radius / 400));
       std::optional<hf::NavDescentResult> d;
       if (wf.start) {
         d = hf::descend(nf, *wf.start, ko.descent);
@@ -225,6 +252,9 @@ const cli::ModeRegistrar kMode(
          {"k-seed", true, "seed of the k search's sampled starts (default 1)"},
          {"nf-step", true, "descent step [m] (default 0.05; at most half the clearance)"},
          {"nf-goal-tolerance", true, "descent reaches the goal within this [m] (default 0.02)"},
+         {"no-critical-check", false,
+          "k search by the sampled descents only (default: also no spurious minimum or degenerate "
+          "critical point in a scan of the world)"},
      },
      runWorld});
 

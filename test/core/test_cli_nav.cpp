@@ -61,6 +61,14 @@ TEST(CliNavFunction, SearchesKAndReachesTheGoal) {
   ASSERT_EQ(j["k_trials"].size(), 2u);
   EXPECT_LT(j["k_trials"][0]["reached"].get<int>(), 100);
   EXPECT_EQ(j["k_trials"][1]["reached"].get<int>(), 100);
+  // k = 1: one spurious minimum behind the obstacle; k = 2: one saddle, nothing else
+  const nlohmann::json c1 = j["k_trials"][0]["critical_points"],
+                       c2 = j["k_trials"][1]["critical_points"];
+  ASSERT_EQ(c1["spurious_minima"].size(), 1u);
+  EXPECT_NEAR(c1["spurious_minima"][0][0].get<double>(), -4.706, 0.01);
+  EXPECT_EQ(c2["spurious_minima"].size(), 0u);
+  EXPECT_EQ(c2["saddles"], 1);
+  EXPECT_EQ(c2["euler_sum"], 0);
   const auto& last = j["path"].back();
   EXPECT_NEAR(last[0].get<double>(), 8.0, 0.02);
   EXPECT_NEAR(last[1].get<double>(), 0.0, 0.02);

@@ -273,3 +273,46 @@ TEST(SphereWorldIo, ParsesTheDocumentedFormatAndNamesBadKeys) {
           .find("obstacles[0].r"),
       std::string::npos);
 }
+
+TEST(NavigationFunction, CriticalPointsObeyTheMorseCountAndTheSearchedKLeavesSaddlesOnly) {
+  // Morse theory on the disc with M holes: minima - saddles + maxima = 1 - M (Euler
+  // characteristic), the goal counted as a minimum; a navigation function has M saddles.
+  RandomSphereWorldOptions ro;
+  ro.seed = 3;
+  const SphereWorld w = randomSphereWorld(ro);
+  const int M = static_cast<int>(w.obstacles.size());
+  const Vec2 goal(0, 0);
+  const KSearchResult ks = searchK(w, goal, KSearchOptions());
+  ASSERT_TRUE(ks.found) << ks.summary();
+  for (const KTrial& t : ks.trials) {
+    ASSERT_TRUE(t.checked);
+    EXPECT_EQ(t.critical.eulerSum(), 1 - M) << "k " << t.k;
+    EXPECT_TRUE(t.critical.degenerate.empty());
+    // the independent scan agrees on the spurious minima
+    const std::vector<Vec2> own = refinedMinima(w, goal, t.k, 0.05);
+    EXPECT_EQ(own.size(), t.critical.minima.size()) << "k " << t.k;
+    for (const Vec2& m : t.critical.minima) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Vec2& q : own) best = std::min(best, (q - m).norm());
+      EXPECT_LT(best, 1e-3);
+    }
+  }
+  const KTrial& last = ks.trials.back();
+  EXPECT_TRUE(last.critical.minima.empty());
+  EXPECT_EQ(static_cast<int>(last.critical.saddles.size()), M);
+  EXPECT_FALSE(ks.trials.front().critical.minima.empty());  // k = 1 is not enough here
+
+  // The shadow world at k = 1: one spurious minimum (the test's own scan finds it too) and two
+  // saddles; at k = 2 one saddle and no minimum.
+  const SphereWorld sw = constructedWorld();
+  const CriticalPoints c1 = findCriticalPoints(NavigationFunction(sw, kConstructedGoal, 1), 0.05);
+  ASSERT_EQ(c1.minima.size(), 1u);
+  EXPECT_EQ(c1.saddles.size(), 2u);
+  const std::vector<Vec2> own1 = refinedMinima(sw, kConstructedGoal, 1.0, 0.05);
+  ASSERT_EQ(own1.size(), 1u);
+  EXPECT_LT((own1[0] - c1.minima[0]).norm(), 1e-3);
+  const CriticalPoints c2 = findCriticalPoints(NavigationFunction(sw, kConstructedGoal, 2), 0.05);
+  EXPECT_TRUE(c2.minima.empty());
+  EXPECT_EQ(c2.saddles.size(), 1u);
+  EXPECT_EQ(c2.eulerSum(), 0);
+}

@@ -353,10 +353,117 @@ inline std::vector<Vec2> sampleFreeStarts(const SphereWorld& w, const Vec2& goal
   return out;
 }
 
+/// Critical points of phi (= those of psi) in free space, other than the goal.
+struct CriticalPoints {
+  std::vector<Vec2> minima;      ///< spurious local minima (Hessian of psi positive definite)
+  std::vector<Vec2> saddles;     ///< Hessian indefinite
+  std::vector<Vec2> maxima;      ///< Hessian negative definite
+  std::vector<Vec2> degenerate;  ///< |det H| below 1e-9 of |H|^2: not Morse
+  /// Sum of (-1)^index with the goal as one more minimum: 1 - obstacles for a Morse function
+  /// on a sphere world (Euler characteristic of the disc with holes).
+  int eulerSum() const {
+    return 1 + static_cast<int>(minima.size()) - static_cast<int>(saddles.size()) +
+           static_cast<int>(maxima.size());
+  }
+};
+
+/// Finds the critical points by a grid scan (spacing `h` [m] over the boundary's square; a
+/// cell whose four corner gradients of psi change sign in both components seeds Newton's method
+/// on grad psi, Hessian by central differences of the analytic gradient), classified by the
+/// Hessian there and merged within h / 2. Seeds within 2 h of the goal are skipped (the goal is
+/// the one minimum a navigation function has).
+inline CriticalPoints findCriticalPoints(const NavigationFunction& nf, double h) {
+  if (!(h > 0.0) || !std::isfinite(h))
+    throw std::invalid_argument("findCriticalPoints: spacing must be a finite number > 0 [m]");
+  const SphereWorld& w = nf.world();
+  const double R = w.boundary.radius;
+  const int n = static_cast<int>(std::ceil(2.0 * R / h)) + 1;
+  if (n > 4000)
+    throw std::invalid_argument("findCriticalPoints: spacing too small (> 4000 x 4000 nodes)");
+  const Vec2 o = w.boundary.centre - Vec2(R, R);
+  std::vector<Vec2> g(static_cast<std::size_t>(n) * n);
+  std::vector<char> ok(g.size(), 0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Vec2 q = o + h * Vec2(i, j);
+      Vec2 gr;
+      const double p = nf.psi(q, &gr);
+      const std::size_t k = static_cast<std::size_t>(j) * n + i;
+      ok[k] = std::isfinite(p);
+      g[k] = gr;
+    }
+  const double e = 1e-6 * R;
+  auto grad = [&](const Vec2& q) {
+    Vec2 gr;
+    nf.psi(q, &gr);
+    return gr;
+  };
+  auto hess = [&](const Vec2& q) {
+    Mat2 H;
+    H.col(0) = (grad(q + Vec2(e, 0)) - grad(q - Vec2(e, 0))) / (2 * e);
+    H.col(1) = (grad(q + Vec2(0, e)) - grad(q - Vec2(0, e))) / (2 * e);
+    return Mat2(0.5 * (H + H.transpose()));
+  };
+  CriticalPoints cp;
+  std::vector<Vec2> found;
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const double inf = std::numeric_limits<double>::infinity();
+      double lo[2] = {inf, inf}, hi[2] = {-inf, -inf};
+      bool all = true;
+      for (int c = 0; c < 4 && all; ++c) {
+        const std::size_t k = static_cast<std::size_t>(j + c / 2) * n + i + c % 2;
+        all = ok[k] != 0;
+        for (int d = 0; d < 2 && all; ++d) {
+          lo[d] = std::min(lo[d], g[k][d]);
+          hi[d] = std::max(hi[d], g[k][d]);
+        }
+      }
+      if (!all || !(lo[0] <= 0 && hi[0] >= 0 && lo[1] <= 0 && hi[1] >= 0)) continue;
+      Vec2 q = o + h * Vec2(i + 0.5, j + 0.5);
+      if ((q - nf.goal()).norm() < 2 * h) continue;
+      bool conv = false;
+      for (int it = 0; it < 40 && w.isFree(q); ++it) {
+        const Mat2 H = hess(q);
+        const double det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0);
+        if (!(std::abs(det) > 0.0)) break;
+        const Vec2 gq = grad(q);
+        const Vec2 dq((H(1, 1) * gq.x() - H(0, 1) * gq.y()) / det,
+                      (-H(1, 0) * gq.x() + H(0, 0) * gq.y()) / det);
+        q -= dq;
+        if (dq.norm() < 1e-12 * R) {
+          conv = true;
+          break;
+        }
+      }
+      const Vec2 seed = o + h * Vec2(i + 0.5, j + 0.5);
+      if (!conv || !w.isFree(q) || (q - seed).norm() > 2 * h || (q - nf.goal()).norm() < h)
+        continue;
+      bool dup = false;
+      for (const Vec2& f : found) dup = dup || (f - q).norm() < 0.5 * h;
+      if (dup) continue;
+      found.push_back(q);
+      const Mat2 H = hess(q);
+      const double det = H(0, 0) * H(1, 1) - H(0, 1) * H(1, 0), sz = H.squaredNorm();
+      if (std::abs(det) <= 1e-9 * sz)
+        cp.degenerate.push_back(q);
+      else if (det < 0)
+        cp.saddles.push_back(q);
+      else if (H(0, 0) > 0)
+        cp.minima.push_back(q);
+      else
+        cp.maxima.push_back(q);
+    }
+  return cp;
+}
+
 struct KSearchOptions {
   int k_min = 1, k_max = 40;  ///< integer k tried in order
   int starts = 100;           ///< sampled starts descended for each k
   std::uint32_t seed = 1;
+  /// Also require that findCriticalPoints finds no spurious minimum and no degenerate point.
+  bool check_critical_points = true;
+  double critical_spacing = 0.0;  ///< [m] its grid spacing; 0 = the boundary's diameter / 400
   NavDescentOptions descent;
   void validate() const {
     if (k_min < 1 || k_max < k_min)
@@ -373,25 +480,37 @@ struct KTrial {
   int k = 0;
   int reached = 0, tried = 0;
   std::vector<Vec2> stuck_at;  ///< where the failed descents ended
+  bool checked = false;        ///< critical points searched (KSearchOptions::check_critical_points)
+  CriticalPoints critical;
+  bool passed() const {
+    return reached == tried &&
+           (!checked || (critical.minima.empty() && critical.degenerate.empty()));
+  }
 };
 
 struct KSearchResult {
   bool found = false;
-  int k = 0;                   ///< the smallest k whose sampled descents all reached the goal
+  int k = 0;                   ///< the smallest k that passed (KTrial::passed)
   std::vector<KTrial> trials;  ///< one per k tried
   std::string summary() const {
     std::ostringstream s;
-    if (found)
-      s << "k = " << k << ": all " << trials.back().tried << " sampled descents reach the goal";
-    else
-      s << "no k in the range: best " << (trials.empty() ? 0 : trials.back().reached) << " reached";
+    if (found) {
+      const KTrial& t = trials.back();
+      s << "k = " << k << ": all " << t.tried << " sampled descents reach the goal";
+      if (t.checked)
+        s << "; critical points besides the goal: " << t.critical.saddles.size()
+          << " non-degenerate saddles, no minimum";
+    } else {
+      s << "no k in the range: last " << (trials.empty() ? 0 : trials.back().reached) << " reached";
+    }
     s << " (" << trials.size() << " values of k tried)";
     return s.str();
   }
 };
 
 /// The rule: the smallest integer k in [k_min, k_max] for which gradient descent reaches the
-/// goal from every one of `starts` sampled free starts.
+/// goal from every one of `starts` sampled free starts and (check_critical_points) the
+/// critical points other than the goal are non-degenerate saddles only.
 inline KSearchResult searchK(const SphereWorld& w, const Vec2& goal, const KSearchOptions& o) {
   o.validate();
   KSearchResult res;
@@ -408,8 +527,14 @@ inline KSearchResult searchK(const SphereWorld& w, const Vec2& goal, const KSear
       else
         t.stuck_at.push_back(d.path.back());
     }
+    if (o.check_critical_points) {
+      t.checked = true;
+      const double h =
+          o.critical_spacing > 0.0 ? o.critical_spacing : 2.0 * w.boundary.radius / 400.0;
+      t.critical = findCriticalPoints(nf, h);
+    }
     res.trials.push_back(t);
-    if (t.reached == t.tried) {
+    if (t.passed()) {
       res.found = true;
       res.k = k;
       break;
