@@ -2,8 +2,8 @@
 // 001 on real maps, over many start/goal pairs -- the same planner as harmonic_nav_plan
 // --planner apf (core/navigation/apf_planner.hpp, defaults scaled with the cell size).
 //
-//   harmonic_nav_apf_rates [--pairs N] [--map FILE]...   (default: the maps/ maps and two
-//                                                          MovingAI maps of test/data)
+//   harmonic_nav_apf_rates [--pairs N] [--map FILE]...   (default: the four maps/ maps and
+//                                                          the four MovingAI maps of test/data)
 //
 // Pairs: map_server maps: random free C-space cells (robot radius 0.2 m) at least 40 cells
 // apart and connected (grid Dijkstra, which gives the reference length); MovingAI maps: N
@@ -151,9 +151,10 @@ int main(int argc, char** argv) {
     }
   }
   if (maps.empty())
-    maps = {"maps/lse_arena/lse_arena.yaml", "maps/turtlebot3_world/map.yaml",
-            "maps/intel_lab/intel.yaml", "test/data/movingai/32room_000.map",
-            "test/data/movingai/den520d.map"};
+    maps = {"maps/lse_arena/lse_arena.yaml",       "maps/turtlebot3_world/map.yaml",
+            "maps/intel_lab/intel.yaml",           "maps/willow_full/willow-full-0.05.yaml",
+            "test/data/movingai/32room_000.map",   "test/data/movingai/den520d.map",
+            "test/data/movingai/Boston_0_512.map", "test/data/movingai/maze512-4-0.map"};
   std::printf(
       "APF (core/navigation/apf_planner.hpp, apfDefaultsForResolution: combined well K 1, d* 1 m,\n"
       "Khatib zeta 0.02, rho0 0.5 m on the EDT distance to the grown obstacles, GNRON n 2 over 1 "
