@@ -255,7 +255,7 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
   const hh::SolveResult sr = solver.solve(budget);
   const hn::Grid<double> logu = solver.logField();
-  logu_out = logu;
+  if (a.has("figure")) logu_out = logu;  // only the figure needs it after the plan
   const hh::SolveResult ev = solver.evaluate();  // certificate and residual of the field as it is
 
   nlohmann::json& j = ctx.json;
