@@ -22,6 +22,7 @@
 
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/map_io.hpp"
 
 namespace harmonic_nav {
 namespace cli {
@@ -87,6 +88,9 @@ struct PlanResult {
   std::vector<Pose2D> path;             ///< map frame [m]; empty when not found
   std::optional<Grid<double>> potential;  ///< drawn by --out when present (any monotone scale)
   bool potential_log_scale = true;      ///< draw log10 of the potential
+  /// When set, --out calls it after drawing the field and before the path and the markers (the
+  /// harmonic planner's --contours and --starts).
+  std::function<void(RgbImage& img, int scale)> decorate;
 };
 
 struct PlannerEntry {

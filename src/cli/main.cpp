@@ -410,6 +410,7 @@ int run(cli::Args& args) {
       hn::render::drawField(img, *result.potential, scale,
                             [&](int x, int y) { return cs.isFree(x, y); },
                             result.potential_log_scale, /*rank=*/true);
+    if (result.decorate) result.decorate(img, scale);
     if (!result.path.empty()) hn::render::drawPath(img, gi, scale, result.path);
     const int r = std::max(6, scale * 2);
     if (plan && j.contains("start"))

@@ -140,19 +140,12 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
 // and the follower's descent paths from N starts spread over them (farthest-point sampling:
 // each next start the connected free cell farthest from the goal and the starts so far), plus
 // the planned path when there is one.
-void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::DescentOptions& dopt,
-                const std::vector<hn::Pose2D>& path) {
-  const cli::Args& a = ctx.args;
-  const int ncont = a.getInt("contours", 0), nstarts = a.getInt("starts", 0);
+void drawContoursAndStarts(hn::RgbImage& img, int scale, const hn::CSpace& cspace, const hn::Grid<double>& logu,
+                           const hn::Cell& goal, int ncont, int nstarts, const hh::DescentOptions& dopt,
+                           nlohmann::json& json) {
   const hn::GridInfo& gi = logu.info();
   const hn::Grid<double> phi = hh::potentialForDisplay(logu);
-  auto connected = [&](int x, int y) {
-    return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y));
-  };
-  const int scale = hn::render::autoScale(gi);
-  hn::RgbImage img = hn::render::drawOccupancy(ctx.map, scale);
-  hn::render::drawGrownObstacles(img, ctx.map, ctx.cspace, scale);
-  hn::render::drawField(img, phi, scale, connected, false, /*rank=*/true);
+  auto connected = [&](int x, int y) { return cspace.isFree(x, y) && std::isfinite(phi(x, y)); };
   const std::vector<double> levels = hn::render::quantileLevels(phi, ncont, connected);
   hn::render::drawContours(img, phi, scale, levels, connected, hn::render::Colour{255, 255, 255},
                            std::max(1, scale / 3));
@@ -163,19 +156,15 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
     for (int x = 0; x < gi.width; x += stride)
       if (connected(x, y)) cand.push_back(hn::Cell{x, y});
   std::vector<double> dmin(cand.size());
-  for (std::size_t i = 0; i < cand.size(); ++i)
-    dmin[i] = std::hypot(cand[i].x - ctx.goal.x, cand[i].y - ctx.goal.y);
+  for (std::size_t i = 0; i < cand.size(); ++i) dmin[i] = std::hypot(cand[i].x - goal.x, cand[i].y - goal.y);
   int reached = 0, drawn = 0;
   nlohmann::json starts = nlohmann::json::array();
   for (int n = 0; n < nstarts && !cand.empty(); ++n) {
-    const std::size_t best =
-        static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
+    const std::size_t best = static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
     if (!(dmin[best] > 0.0)) break;
     const hn::Cell c = cand[best];
-    for (std::size_t i = 0; i < cand.size(); ++i)
-      dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
-    const hh::DescentResult d =
-        hh::followGradient(logu, ctx.goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
+    for (std::size_t i = 0; i < cand.size(); ++i) dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
+    const hh::DescentResult d = hh::followGradient(logu, goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
     reached += d.reached();
     ++drawn;
     std::vector<hn::Pose2D> poses;
@@ -184,28 +173,41 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
       gi.gridToWorld(p.x, p.y, q.x, q.y);
       poses.push_back(q);
     }
-    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0},
-                         std::max(1, scale / 2));
-    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0},
-                           std::max(2, scale));
+    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0}, std::max(1, scale / 2));
+    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0}, std::max(2, scale));
     starts.push_back({c.x, c.y});
   }
+  json["figure_contour_levels"] = levels;
+  json["figure_starts"] = starts;
+  json["figure_starts_reached"] = reached;
+  json["figure_starts_drawn"] = drawn;
+}
+
+// --figure PNG: the picture above on its own (map, grown obstacles, the rank-scaled phi, the
+// contours and starts, the planned path and the goal).
+void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::DescentOptions& dopt,
+                const std::vector<hn::Pose2D>& path) {
+  const cli::Args& a = ctx.args;
+  const hn::GridInfo& gi = logu.info();
+  const hn::Grid<double> phi = hh::potentialForDisplay(logu);
+  const int scale = hn::render::autoScale(gi);
+  hn::RgbImage img = hn::render::drawOccupancy(ctx.map, scale);
+  hn::render::drawGrownObstacles(img, ctx.map, ctx.cspace, scale);
+  hn::render::drawField(img, phi, scale, [&](int x, int y) { return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y)); },
+                        false, /*rank=*/true);
+  drawContoursAndStarts(img, scale, ctx.cspace, logu, ctx.goal, a.getInt("contours", 0), a.getInt("starts", 0), dopt,
+                        ctx.json);
   if (!path.empty()) hn::render::drawPath(img, gi, scale, path);
-  const int r = std::max(6, scale * 2);
-  hn::render::drawMarker(img, gi, scale, ctx.goal_pose, {220, 30, 30}, r);
+  hn::render::drawMarker(img, gi, scale, ctx.goal_pose, {220, 30, 30}, std::max(6, scale * 2));
   hn::writePng(img, a.get("figure"));
   ctx.json["figure"] = a.get("figure");
-  ctx.json["figure_contour_levels"] = levels;
-  ctx.json["figure_starts"] = starts;
-  ctx.json["figure_starts_reached"] = reached;
-  ctx.json["figure_starts_drawn"] = drawn;
 }
 
 cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   const cli::Args& a = ctx.args;
   if (a.has("contours") || a.has("starts") || a.has("figure")) {
-    if (!a.has("figure"))
-      throw cli::UsageError("--contours/--starts draw on --figure PNG: give --figure");
+    if (!a.has("figure") && !a.has("out"))
+      throw cli::UsageError("--contours/--starts draw on the picture: give --out PNG (or --figure PNG)");
     if (a.getInt("contours", 0) < 0 || a.getInt("contours", 0) > 1000)
       throw cli::UsageError("--contours must be in 0..1000 (got '" + a.get("contours") + "')");
     if (a.getInt("starts", 0) < 0 || a.getInt("starts", 0) > 1000)
@@ -215,6 +217,14 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   hh::DescentOptions dopt;
   cli::PlanResult res = solveAndDescend(ctx, logu, dopt);
   if (a.has("figure") && logu) drawFigure(ctx, *logu, dopt, res.path);
+  if (a.has("out") && logu && (a.has("contours") || a.has("starts"))) {
+    // --out: main.cpp draws the map and the field, then this, then the path and the markers.
+    nlohmann::json& json = ctx.json;  // main's, alive while it draws (ctx and its copies are not)
+    res.decorate = [cspace = ctx.cspace, &json, field = *logu, goal = ctx.goal, ncont = a.getInt("contours", 0),
+                    nstarts = a.getInt("starts", 0), dopt](hn::RgbImage& img, int scale) {
+      drawContoursAndStarts(img, scale, cspace, field, goal, ncont, nstarts, dopt, json);
+    };
+  }
   return res;
 }
 
@@ -264,7 +274,7 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
   const hh::SolveResult sr = solver.solve(budget);
   const hn::Grid<double> logu = solver.logField();
-  if (a.has("figure")) logu_out = logu;  // only the figure needs it after the plan
+  if (a.has("figure") || a.has("contours") || a.has("starts")) logu_out = logu;  // the pictures need it after the plan
   const hh::SolveResult ev = solver.evaluate();  // certificate and residual of the field as it is
 
   nlohmann::json& j = ctx.json;
@@ -431,8 +441,8 @@ const cli::PlannerRegistrar kRegistrar({
              cli::showDefault(kSensorRange) + ")"},
         {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
         {"figure", true, "write seed 000's Figure 1 picture here: field, --contours, --starts paths (PNG)"},
-        {"contours", true, "with --figure: N iso-lines of phi = -log u at its quantiles (default 0)"},
-        {"starts", true, "with --figure: descent paths from N spread starts (default 0)"},
+        {"contours", true, "on --out (and --figure): N iso-lines of phi = -log u at its quantiles (default 0)"},
+        {"starts", true, "on --out (and --figure): descent paths from N spread starts (default 0)"},
     },
     runHarmonic});
 

@@ -142,7 +142,19 @@ TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
                       " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
                       " --contours 12");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--figure"), std::string::npos);
+  EXPECT_NE(bad.err.find("--out"), std::string::npos);
+  // On --out: the same contours and starts drawn on the CLI's picture.
+  const CliRun out = runCli("--map " + kFig1 +
+                            " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+                            " --out " +
+                            tmp("3.png") + " --contours 12 --starts 16 --json -");
+  ASSERT_EQ(out.code, 0) << out.err;
+  const nlohmann::json jo = out.json();
+  EXPECT_EQ(jo["figure_contour_levels"], j["figure_contour_levels"]);
+  EXPECT_EQ(jo["figure_starts_reached"], 16);
+  EXPECT_EQ(jo["out"], tmp("3.png"));
+  EXPECT_FALSE(jo.contains("figure"));
+  EXPECT_GT(slurp(tmp("3.png")).size(), 1000u);
   bad = runCli("--map " + kFig1 +
                " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
                " --figure " +
