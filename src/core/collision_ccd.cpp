@@ -1,4 +1,5 @@
-// The only place where libccd's C API is used. 2D shapes become thin prisms: libccd works in
+// libccd's C API for the queries of collision.hpp (collision_warm.cpp has the warm-started GJK of
+// gjk_warm.hpp, the only other user). 2D shapes become thin prisms: libccd works in
 // 3D, so each shape is extruded along z (A to [-h, h], B to [-h/2, h/2]). h is larger than any planar
 // penetration of the pair, so that EPA and MPR never prefer the z direction.
 #include <ccd/ccd.h>

@@ -6,7 +6,7 @@
 //                    (libccd 2.1 has no distance query; tests check it against libccd's
 //                    intersection verdict and an exact polygon-polygon distance oracle).
 //
-// libccd's C API is used only in src/core/collision_ccd.cpp; this header uses the standard
+// libccd's C API is used only in src/core/collision_ccd.cpp and collision_warm.cpp; this header uses the standard
 // library and Eigen only. Non-finite poses throw std::invalid_argument naming the pose.
 #pragma once
 
