@@ -1,6 +1,7 @@
 // harmonic_nav_plan --planner harmonic: the harmonic potential planner (seed 000) with the
 // interpolated-gradient follower; docs/harmonic.md.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -271,11 +272,22 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   std::vector<hn::Cell> sinks;
   if (opt.boundary == hh::Boundary::kNeumann) sinks.push_back(ctx.start);  // the start is the sink
 
+  const auto t0 = std::chrono::steady_clock::now();
   hh::HarmonicSolver solver(cls, ctx.goal, opt, sinks);
-  const hh::SolveResult sr = solver.solve(budget);
+  // --time-budget-ms 0 given: the initial field alone, no refinement (with --guess fast_distance
+  // the solver's setup is never run: the fast field and its descent certificate, in Dijkstra
+  // time). Not given: no time limit.
+  const bool guess_only = a.has("time-budget-ms") && budget.time_ms == 0.0;
+  hh::SolveResult sr = guess_only ? solver.certificate() : solver.solve(budget);
+  if (guess_only) {
+    sr.status = hh::SolveStatus::kIterationBudget;
+    sr.time_ms = 0.0;  // no relaxation
+  }
+  const double field_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const hn::Grid<double> logu = solver.logField();
   if (a.has("figure") || a.has("contours") || a.has("starts")) logu_out = logu;  // the pictures need it after the plan
-  const hh::SolveResult ev = solver.evaluate();  // certificate and residual of the field as it is
+  // certificate and residual of the field as it is (the guess alone: the certificate, no residual)
+  const hh::SolveResult ev = guess_only ? sr : solver.evaluate();
 
   nlohmann::json& j = ctx.json;
   j["method"] = hh::toString(opt.method);
@@ -293,6 +305,8 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   j["descent_certified"] = ev.descent_certified;
   j["cells_without_descent"] = ev.no_descent;
   j["solve_time_ms"] = sr.time_ms;
+  j["field_ms"] = field_ms;  // construction (the initial field) + solve
+  j["refined"] = !guess_only;
 
   cli::PlanResult res;
   res.potential = hh::potentialForDisplay(logu);
@@ -416,7 +430,9 @@ const cli::PlannerRegistrar kRegistrar({
         {"max-iterations", true,
          "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
              cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},
-        {"time-budget-ms", true, "anytime: stop solving after this many ms and descend the field as it is"},
+        {"time-budget-ms", true,
+         "anytime: stop solving after this many ms and descend the field as it is; 0 = the initial field alone "
+         "(with --guess fast_distance: in Dijkstra time); not given = no limit"},
         {"threads", true, "1|2 threads for red_black_sor (default " + cli::showDefault(hh::SolverOptions{}.threads) + ")"},
         {"descent-step", true, "follower step [cells] (default " + cli::showDefault(hh::DescentOptions{}.step) + ")"},
         {"no-fallback", false, "follower without the discrete fallback (pure interpolated gradient)"},

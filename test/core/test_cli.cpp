@@ -219,3 +219,24 @@ TEST_F(Cli, PictureIsAPng) {
 }
 
 }  // namespace
+
+// --time-budget-ms 0: the initial field alone, not refined; the fast field carries the descent
+// certificate by construction, so the follower reaches the goal on it. Without the option the
+// same query is refined (iterations > 0) to the sound stop rule.
+TEST_F(Cli, TimeBudgetZeroGivesTheFastFieldAlone) {
+  const std::string q = "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
+  const CliRun fast = runCli(q + " --guess fast_distance --time-budget-ms 0");
+  ASSERT_EQ(fast.code, 0) << fast.err;
+  const auto jf = nlohmann::json::parse(fast.out);
+  EXPECT_EQ(jf["iterations"], 0);
+  EXPECT_EQ(jf["refined"], false);
+  EXPECT_EQ(jf["descent_certified"], true);
+  EXPECT_EQ(jf["status"], "found");
+  EXPECT_TRUE(jf["residual"].is_null());  // not computed for the guess alone
+  const CliRun full = runCli(q + " --guess fast_distance");
+  ASSERT_EQ(full.code, 0) << full.err;
+  const auto jr = nlohmann::json::parse(full.out);
+  EXPECT_GT(jr["iterations"].get<int>(), 0);
+  EXPECT_EQ(jr["refined"], true);
+  EXPECT_EQ(jr["solver_status"], "converged");
+}
