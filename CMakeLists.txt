@@ -68,6 +68,8 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/map_io.cpp
   src/core/movingai.cpp
   src/core/octomap_fcl.cpp
+  src/core/planning/cell_decomposition.cpp
+  src/core/planning/visibility.cpp
   src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
@@ -103,7 +105,9 @@ set(HARMONIC_NAV_CLI_SOURCES
   src/cli/cli.cpp
   src/cli/main.cpp
   src/cli/mode_movingai.cpp
+  src/cli/planner_cells.cpp
   src/cli/planner_harmonic.cpp
+  src/cli/planner_visibility.cpp
   src/cli/planners_global.cpp)
 add_executable(harmonic_nav_plan ${HARMONIC_NAV_CLI_SOURCES})
 target_compile_options(harmonic_nav_plan PRIVATE ${HARMONIC_NAV_WARNINGS})
@@ -170,7 +174,8 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       HARMONIC_NAV_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data"
       HARMONIC_NAV_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps"
       HARMONIC_NAV_CLI_PATH="$<TARGET_FILE:harmonic_nav_plan>")
-    if(name STREQUAL "test_cli" OR name STREQUAL "test_movingai_benchmarks")
+    if(name STREQUAL "test_cli" OR name STREQUAL "test_movingai_benchmarks" OR
+       name STREQUAL "test_visibility" OR name STREQUAL "test_cell_decomposition")
       add_dependencies(${name} harmonic_nav_plan)  # runs the CLI
     elseif(name STREQUAL "test_dynamic_planner")
       add_dependencies(${name} harmonic_nav_dynamic)  # runs the tool
