@@ -165,40 +165,59 @@ bool segmentFree(const Grid<std::uint8_t>& m, const HalfPoint& a, const HalfPoin
     if ((a.x & 1) && (a.y & 1)) return !blocked(m, (a.x - 1) / 2, (a.y - 1) / 2);
     return true;
   }
-  thread_local std::vector<double> ts;
-  ts.clear();
-  ts.push_back(0.0);
-  ts.push_back(1.0);
-  auto evenAbove = [](std::int64_t v) { return (v % 2 == 0) ? v + 2 : v + 1; };  // v >= 0
-  const std::int64_t x0 = std::min(a.x, b.x), x1 = std::max(a.x, b.x);
-  const std::int64_t y0 = std::min(a.y, b.y), y1 = std::max(a.y, b.y);
-  if (dx != 0)
-    for (std::int64_t X = evenAbove(x0); X < x1; X += 2) ts.push_back(double(X - a.x) / double(dx));
-  if (dy != 0)
-    for (std::int64_t Y = evenAbove(y0); Y < y1; Y += 2) ts.push_back(double(Y - a.y) / double(dy));
-  std::sort(ts.begin(), ts.end());
-  const bool on_x_line = dx == 0 && a.x % 2 == 0, on_y_line = dy == 0 && a.y % 2 == 0;
-  for (std::size_t i = 1; i < ts.size(); ++i) {
-    if (ts[i] - ts[i - 1] < 1e-12) continue;
-    const double tm = 0.5 * (ts[i] + ts[i - 1]);
-    const double x = double(a.x) + tm * double(dx), y = double(a.y) + tm * double(dy);
-    if (on_x_line) {  // along a vertical grid line: blocked only between two blocked cells
-      const std::int64_t X = a.x / 2, cy = floorDiv2(y);
-      if (blocked(m, X - 1, cy) && blocked(m, X, cy)) return false;
-    } else if (on_y_line) {
-      const std::int64_t Y = a.y / 2, cx = floorDiv2(x);
-      if (blocked(m, cx, Y - 1) && blocked(m, cx, Y)) return false;
-    } else if (blocked(m, floorDiv2(x), floorDiv2(y))) {
-      return false;
+  auto isPinch = [&](std::int64_t X, std::int64_t Y) {
+    const int q = quadrants(m, X, Y);
+    return q == 6 || q == 9;
+  };
+  // Along a grid line: blocked only between two blocked cells; no pinch on the way.
+  if ((dx == 0 && a.x % 2 == 0) || (dy == 0 && a.y % 2 == 0)) {
+    const bool vertical = dx == 0;
+    const std::int64_t line = (vertical ? a.x : a.y) / 2;
+    const std::int64_t lo = vertical ? std::min(a.y, b.y) : std::min(a.x, b.x);
+    const std::int64_t hi = vertical ? std::max(a.y, b.y) : std::max(a.x, b.x);
+    for (std::int64_t c = floorDiv2(double(lo)); 2 * c < hi; ++c) {
+      if (2 * c + 2 <= lo) continue;
+      const bool both = vertical ? blocked(m, line - 1, c) && blocked(m, line, c)
+                                 : blocked(m, c, line - 1) && blocked(m, c, line);
+      if (both) return false;
+      if (2 * c > lo && (vertical ? isPinch(line, c) : isPinch(c, line))) return false;
+    }
+    return true;
+  }
+  // Otherwise walk the cells in order (exact integer comparisons of the crossing parameters),
+  // stopping at the first blocked one.
+  const std::int64_t sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0), sy = dy > 0 ? 1 : (dy < 0 ? -1 : 0);
+  const std::int64_t adx = dx * sx, ady = dy * sy;
+  auto startCell = [](std::int64_t v, std::int64_t s) {
+    if (v % 2 != 0) return (v - 1) / 2;  // inside a cell (v >= 0)
+    return s > 0 ? v / 2 : v / 2 - 1;    // on a line: the cell the segment goes into
+  };
+  std::int64_t cx = startCell(a.x, sx), cy = startCell(a.y, sy);
+  // Next grid lines ahead (half units) and the distances to them along each axis.
+  std::int64_t X = sx > 0 ? 2 * (cx + 1) : 2 * cx, Y = sy > 0 ? 2 * (cy + 1) : 2 * cy;
+  for (;;) {
+    if (blocked(m, cx, cy)) return false;
+    const std::int64_t nx = (X - a.x) * sx, ny = (Y - a.y) * sy;  // >= 0
+    // t_x = nx / adx, t_y = ny / ady (infinite when the axis does not move)
+    const bool x_ends = sx == 0 || nx >= adx, y_ends = sy == 0 || ny >= ady;
+    if (x_ends && y_ends) return true;  // the segment ends in (or on the border of) this cell
+    int step;  // 1 x, 2 y, 3 both (through a corner)
+    if (x_ends) step = 2;
+    else if (y_ends) step = 1;
+    else {
+      const std::int64_t l = nx * ady, r = ny * adx;
+      step = l < r ? 1 : (l > r ? 2 : 3);
+    }
+    if (step == 3 && isPinch(X / 2, Y / 2)) return false;
+    if (step & 1) {
+      cx += sx;
+      X += 2 * sx;
+    }
+    if (step & 2) {
+      cy += sy;
+      Y += 2 * sy;
     }
   }
-  // No pass through a pinch (a corner strictly inside the segment, found exactly).
-  bool pinch = false;
-  forCornersInside(a, b, [&](std::int64_t X, std::int64_t Y) {
-    const int q = quadrants(m, X, Y);
-    if (q == 6 || q == 9) pinch = true;
-  });
-  return !pinch;
 }
 
 VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start, const Cell& goal,
@@ -273,14 +292,28 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
     ++r.expansions;
     if (u == G) break;
     const Node& nu = nodes[uu];
+    // Taut paths only: at a convex corner reached from p, the path turns around the corner's
+    // blocked cell (towards it) or goes straight on. A turn the other way can be shortened, so
+    // the end of such a step is reached more cheaply through other nodes.
+    std::int64_t inx = 0, iny = 0, side = 0;
+    if (nu.kind == 0 && parent[uu] >= 0) {
+      const Node& np = nodes[static_cast<std::size_t>(parent[uu])];
+      inx = nu.p.x - np.p.x;
+      iny = nu.p.y - np.p.y;
+      side = inx * nu.qy - iny * nu.qx;  // cross(in, blocked direction)
+    }
     for (std::size_t w = 0; w < N; ++w) {
       if (closed[w] || static_cast<int>(w) == S) continue;
       const Node& nw = nodes[w];
-      const double nd = g[uu] + dist(nu.p, nw.p);
-      if (!(nd < g[w] - 1e-12)) continue;
       const std::int64_t dx = nw.p.x - nu.p.x, dy = nw.p.y - nu.p.y;
       if (dx == 0 && dy == 0) continue;
+      if (side != 0) {
+        const std::int64_t turn = inx * dy - iny * dx;
+        if ((turn > 0 && side < 0) || (turn < 0 && side > 0)) continue;
+      }
       if (!tangentAt(nu, dx, dy) || !tangentAt(nw, -dx, -dy)) continue;
+      const double nd = g[uu] + dist(nu.p, nw.p);
+      if (!(nd < g[w] - 1e-12)) continue;
       ++r.segment_tests;
       if (!segmentFree(mask, nu.p, nw.p)) continue;
       ++r.edges_visible;

@@ -21,7 +21,8 @@
 //     turns. Edges are bitangent: the line through both ends leaves the obstacles on one side at
 //     each end, and the segment is free on the grid (segmentFree, exact integer arithmetic).
 //  4. A* (Dijkstra with the consistent Euclidean heuristic) on that graph with the start and
-//     goal cell centres, edges found lazily at each settled node.
+//     goal cell centres, edges found lazily at each settled node; only taut continuations
+//     (turning around the corner's blocked cell) are tried, which loses no shortest path.
 // The points returned are the nodes and every convex corner a segment touches on its way, each
 // nudged 1e-4 cells off its corner into the free cell opposite (a reader that maps a point to
 // its cell sees free space, and the nudged segments keep off the corners).
