@@ -21,8 +21,14 @@ namespace {
 cli::PlannerRegistrar reg_cells(
     {"cells",
      "cell decomposition (trapezoidal or quadtree), Dijkstra over the cells' portals",
-     {{"decomposition", true, "trapezoidal (exact vertical cells) | quadtree (mixed cells) (default trapezoidal)"},
-      {"min-leaf", true, "quadtree: mixed squares of this side [cells] or less count as blocked (default 1 = exact)"}},
+     {{"decomposition", true,
+       "trapezoidal (exact vertical cells) | quadtree (mixed cells) (default trapezoidal)"},
+      {"min-leaf", true,
+       "quadtree: mixed squares of this side [cells] or less count as blocked (default 1 = "
+       "exact)"},
+      {"portal-span", true,
+       "[cells] shared edges longer than this are cut into portals of at most this length "
+       "(default 16; 0 = one per shared edge)"}},
      [](cli::PlanContext& ctx) {
        pl::CellDecompositionOptions o;
        try {
@@ -31,6 +37,10 @@ cli::PlannerRegistrar reg_cells(
          throw cli::UsageError(std::string("--decomposition: ") + e.what());
        }
        o.min_leaf = ctx.args.getInt("min-leaf", o.min_leaf);
+       o.portal_span = ctx.args.getInt("portal-span", o.portal_span);
+       if (o.portal_span < 0)
+         throw cli::UsageError("--portal-span must be >= 0 (got " + ctx.args.get("portal-span") +
+                               ")");
        if (ctx.args.has("min-leaf") && o.method != pl::Decomposition::kQuadtree)
          throw cli::UsageError("--min-leaf applies to --decomposition quadtree only");
        try {
@@ -57,6 +67,7 @@ cli::PlannerRegistrar reg_cells(
          ctx.json["cells_passed"] = p.cells.size();
        }
        ctx.json["decomposition"] = pl::toString(o.method);
+       ctx.json["portal_span"] = o.portal_span;
        if (o.method == pl::Decomposition::kQuadtree) ctx.json["min_leaf"] = o.min_leaf;
        ctx.json["cells"] = dec.cells.size();
        ctx.json["portals"] = dec.portals.size();
@@ -72,7 +83,8 @@ cli::PlannerRegistrar reg_cells(
        hn::Grid<double> shade(dec.cell_of.info(), std::numeric_limits<double>::infinity());
        for (std::size_t i = 0; i < shade.size(); ++i)
          if (dec.cell_of[i] >= 0)
-           shade[i] = static_cast<double>((static_cast<std::uint32_t>(dec.cell_of[i]) * 2654435761u) >> 8);
+           shade[i] =
+               static_cast<double>((static_cast<std::uint32_t>(dec.cell_of[i]) * 2654435761u) >> 8);
        r.potential = std::move(shade);
        r.potential_log_scale = false;
        return r;

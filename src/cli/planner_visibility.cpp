@@ -15,8 +15,10 @@ namespace {
 
 cli::PlannerRegistrar reg_visibility(
     {"visibility",
-     "reduced visibility graph of the C-space's obstacle polygons (bitangent edges), A*: any-angle shortest path",
-     {{"simplify", true, "[m] Douglas-Peucker tolerance of the obstacle polygons (default 0 = exact)"}},
+     "reduced visibility graph of the C-space's obstacle polygons (bitangent edges), A*: any-angle "
+     "shortest path",
+     {{"simplify", true,
+       "[m] Douglas-Peucker tolerance of the obstacle polygons (default 0 = exact)"}},
      [](cli::PlanContext& ctx) {
        pl::VisibilityOptions o;
        o.simplify_tolerance = ctx.args.getDouble("simplify", o.simplify_tolerance);
@@ -29,8 +31,10 @@ cli::PlannerRegistrar reg_visibility(
        const pl::VisibilityPlan p = pl::planVisibility(mask, ctx.start, ctx.goal, o);
        cli::PlanResult r;
        r.status = pl::toString(p.status);
-       if (!p.found()) r.reason = p.summary;
-       else cli::addPolylinePath(ctx, p.xs, p.ys, r);
+       if (!p.found())
+         r.reason = p.summary;
+       else
+         cli::addPolylinePath(ctx, p.xs, p.ys, r);
        if (p.found()) {
          ctx.json["length_m"] = p.length_m;
          ctx.json["length_cells"] = p.length;

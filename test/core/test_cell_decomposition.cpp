@@ -5,14 +5,14 @@
 //    runs of neighbouring columns that overlap one-to-one - recomputed here - share a cell);
 //  - quadtree cells: aligned power-of-two squares;
 //  - adjacency: the portal pairs are exactly the pairs of cells that hold two 4-adjacent free
-//    cells (brute force), symmetric in portals_of;
+//    cells (brute force), symmetric in portals_of, each portal at most portal_span edges;
 //  - the path: found exactly when grid Dijkstra finds one (min_leaf 1), every segment free on
 //    the grid (sampled every 0.01 cells, and segmentFree), no shorter than the any-angle
 //    optimum (visibility planner);
 // plus harmonic_nav_plan --planner cells (picture, JSON, bad options).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -64,23 +64,28 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
   Grid<int> count(m.info(), 0);
   for (std::size_t i = 0; i < d.cells.size(); ++i) {
     const DecompCell& c = d.cells[i];
-    if (c.x1 < c.x0 || c.lo.size() != static_cast<std::size_t>(c.x1 - c.x0 + 1)) return "cell " + std::to_string(i) + " has no columns";
+    if (c.x1 < c.x0 || c.lo.size() != static_cast<std::size_t>(c.x1 - c.x0 + 1))
+      return "cell " + std::to_string(i) + " has no columns";
     for (int x = c.x0; x <= c.x1; ++x) {
-      const int lo = c.lo[static_cast<std::size_t>(x - c.x0)], hi = c.hi[static_cast<std::size_t>(x - c.x0)];
+      const int lo = c.lo[static_cast<std::size_t>(x - c.x0)],
+                hi = c.hi[static_cast<std::size_t>(x - c.x0)];
       if (lo > hi) return "empty column";
       if (x > c.x0) {
-        const int plo = c.lo[static_cast<std::size_t>(x - 1 - c.x0)], phi = c.hi[static_cast<std::size_t>(x - 1 - c.x0)];
+        const int plo = c.lo[static_cast<std::size_t>(x - 1 - c.x0)],
+                  phi = c.hi[static_cast<std::size_t>(x - 1 - c.x0)];
         if (lo > phi || plo > hi) return "cell " + std::to_string(i) + ": columns do not overlap";
       }
       for (int y = lo; y <= hi; ++y) {
-        if (!m.inBounds(x, y) || !m(x, y)) return "cell " + std::to_string(i) + " holds a blocked cell";
+        if (!m.inBounds(x, y) || !m(x, y))
+          return "cell " + std::to_string(i) + " holds a blocked cell";
         if (d.cell_of(x, y) != static_cast<int>(i)) return "cell_of disagrees with the spans";
         ++count(x, y);
       }
     }
     if (d.method == Decomposition::kQuadtree) {
       const int s = c.x1 - c.x0 + 1;
-      if ((s & (s - 1)) != 0 || c.x0 % s != 0 || c.lo[0] % s != 0) return "not an aligned power-of-two square";
+      if ((s & (s - 1)) != 0 || c.x0 % s != 0 || c.lo[0] % s != 0)
+        return "not an aligned power-of-two square";
       for (std::size_t k = 0; k < c.lo.size(); ++k)
         if (c.lo[k] != c.lo[0] || c.hi[k] != c.lo[0] + s - 1) return "not a square";
     }
@@ -93,7 +98,8 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
   if (d.method == Decomposition::kTrapezoidal || min_leaf == 1) {
     if (lost != 0) return std::to_string(lost) + " free cells not covered";
   } else if (lost != d.mixed_free_cells) {
-    return "lost " + std::to_string(lost) + " free cells, mixed leaves say " + std::to_string(d.mixed_free_cells);
+    return "lost " + std::to_string(lost) + " free cells, mixed leaves say " +
+           std::to_string(d.mixed_free_cells);
   }
   // Adjacency by brute force.
   std::set<std::pair<int, int>> pairs, portal_pairs;
@@ -110,11 +116,15 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
   for (std::size_t k = 0; k < d.portals.size(); ++k) {
     const Portal& p = d.portals[k];
     if (d.cell_of[p.ca] != p.a || d.cell_of[p.cb] != p.b) return "portal cells not in its cells";
-    if (std::abs(p.ca.x - p.cb.x) + std::abs(p.ca.y - p.cb.y) != 1) return "portal cells not 4-adjacent";
+    if (std::abs(p.ca.x - p.cb.x) + std::abs(p.ca.y - p.cb.y) != 1)
+      return "portal cells not 4-adjacent";
+    if (p.length < 1 || p.length > CellDecompositionOptions{}.portal_span)
+      return "portal piece of " + std::to_string(p.length) + " edges";
     portal_pairs.insert({std::min(p.a, p.b), std::max(p.a, p.b)});
     for (const int c : {p.a, p.b}) {
       const auto& l = d.portals_of[static_cast<std::size_t>(c)];
-      if (std::count(l.begin(), l.end(), static_cast<int>(k)) != 1) return "portals_of not symmetric";
+      if (std::count(l.begin(), l.end(), static_cast<int>(k)) != 1)
+        return "portals_of not symmetric";
     }
   }
   std::size_t listed = 0;
@@ -126,7 +136,10 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
     auto runs = [&](int x) {
       std::vector<std::pair<int, int>> r;
       for (int y = 0; y < m.height();) {
-        if (!m(x, y)) { ++y; continue; }
+        if (!m(x, y)) {
+          ++y;
+          continue;
+        }
         const int lo = y;
         while (y < m.height() && m(x, y)) ++y;
         r.push_back({lo, y - 1});
@@ -135,7 +148,9 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
     };
     for (int x = 0; x + 1 < m.width(); ++x) {
       const auto A = runs(x), B = runs(x + 1);
-      auto ov = [](std::pair<int, int> a, std::pair<int, int> b) { return a.first <= b.second && b.first <= a.second; };
+      auto ov = [](std::pair<int, int> a, std::pair<int, int> b) {
+        return a.first <= b.second && b.first <= a.second;
+      };
       for (const auto& a : A)
         for (const auto& b : B) {
           if (!ov(a, b)) continue;
@@ -143,7 +158,8 @@ std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int mi
           for (const auto& bb : B) na += ov(a, bb);
           for (const auto& aa : A) nb += ov(aa, b);
           const bool same = d.cell_of(x, a.first) == d.cell_of(x + 1, b.first);
-          if ((na == 1 && nb == 1) != same) return "trapezoid cells not maximal / wrongly merged at column " + std::to_string(x);
+          if ((na == 1 && nb == 1) != same)
+            return "trapezoid cells not maximal / wrongly merged at column " + std::to_string(x);
         }
     }
   }
@@ -162,7 +178,8 @@ std::string pathProblem(const Mask& m, const CellPlan& p) {
       const double x = a.x + 0.5 + t * (b.x - a.x), y = a.y + 0.5 + t * (b.y - a.y);
       const double fx = std::floor(x), fy = std::floor(y);
       if (x == fx || y == fy) continue;  // on a grid line: segmentFree decided it
-      if (!m(static_cast<int>(fx), static_cast<int>(fy))) return "segment " + std::to_string(i) + " crosses a blocked cell";
+      if (!m(static_cast<int>(fx), static_cast<int>(fy)))
+        return "segment " + std::to_string(i) + " crosses a blocked cell";
     }
   }
   return "";
@@ -198,7 +215,7 @@ TEST(CellDecomposition, RandomMapsCoverAdjacencyAndPaths) {
   }
   EXPECT_GE(found, 100);
   // Portal paths are not optimal (a short hop between two cells can detour to a portal's middle),
-  // 1.39 on average on these small cluttered maps when written (portal midpoints zig-zag).
+  // 1.33 on average on these small cluttered maps when written (portal midpoints zig-zag).
   EXPECT_LT(ratio_sum / found, 1.6);
   std::printf("mean length / any-angle optimum: %.3f over %d paths\n", ratio_sum / found, found);
 }
@@ -275,7 +292,8 @@ CliRun runCli(const std::string& args) {
   CliRun r;
   const std::string base = ::testing::TempDir() + "hn_cells_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status = std::system((cli + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  const int status =
+      std::system((cli + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(base + ".out");
   r.err = slurp(base + ".err");
@@ -288,7 +306,8 @@ TEST(CellsCli, BothDecompositionsPlanAndDrawAndBadOptionsAreNamed) {
   for (const std::string dec : {"trapezoidal", "quadtree"}) {
     const std::string png = ::testing::TempDir() + "hn_cells_" + dec + ".png";
     std::remove(png.c_str());
-    const CliRun r = runCli("--planner cells --decomposition " + dec + ends + " --json - --out " + png);
+    const CliRun r =
+        runCli("--planner cells --decomposition " + dec + ends + " --json - --out " + png);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["status"], "found");

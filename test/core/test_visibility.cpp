@@ -9,8 +9,8 @@
 //  - a simplification tolerance only removes nodes: never shorter, still collision-free.
 // Plus harmonic_nav_plan --planner visibility (JSON, a bad --simplify).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -42,11 +42,16 @@ Mask parseMask(const std::vector<std::string>& rows) {  // top row first, '#' bl
   Mask m(info, 1);
   for (int y = 0; y < info.height; ++y)
     for (int x = 0; x < info.width; ++x)
-      m(x, y) = rows[static_cast<std::size_t>(info.height - 1 - y)][static_cast<std::size_t>(x)] == '#' ? 0 : 1;
+      m(x, y) =
+          rows[static_cast<std::size_t>(info.height - 1 - y)][static_cast<std::size_t>(x)] == '#'
+              ? 0
+              : 1;
   return m;
 }
 
-bool blockedAt(const Mask& m, int x, int y) { return !m.inBounds(x, y) || !m(x, y); }
+bool blockedAt(const Mask& m, int x, int y) {
+  return !m.inBounds(x, y) || !m(x, y);
+}
 
 bool isPinch(const Mask& m, int X, int Y) {
   const bool a = blockedAt(m, X - 1, Y - 1), b = blockedAt(m, X, Y - 1), c = blockedAt(m, X - 1, Y),
@@ -57,8 +62,10 @@ bool isPinch(const Mask& m, int X, int Y) {
 // Brute force, written independently of segmentFree: every cell and corner of the bounding box.
 bool oracleFree(const Mask& m, const HalfPoint& p, const HalfPoint& q) {
   const double px = double(p.x), py = double(p.y), dx = double(q.x - p.x), dy = double(q.y - p.y);
-  const int cx0 = static_cast<int>(std::min(p.x, q.x) / 2) - 1, cx1 = static_cast<int>(std::max(p.x, q.x) / 2) + 1;
-  const int cy0 = static_cast<int>(std::min(p.y, q.y) / 2) - 1, cy1 = static_cast<int>(std::max(p.y, q.y) / 2) + 1;
+  const int cx0 = static_cast<int>(std::min(p.x, q.x) / 2) - 1,
+            cx1 = static_cast<int>(std::max(p.x, q.x) / 2) + 1;
+  const int cy0 = static_cast<int>(std::min(p.y, q.y) / 2) - 1,
+            cy1 = static_cast<int>(std::max(p.y, q.y) / 2) + 1;
   auto slab = [](double p0, double d, double lo, double hi, double& t0, double& t1) {
     if (d == 0.0) return lo < p0 && p0 < hi;
     double a = (lo - p0) / d, b = (hi - p0) / d;
@@ -155,7 +162,8 @@ std::string sampledCollision(const Mask& m, const VisibilityPlan& p) {
     const int k = std::max(1, static_cast<int>(len * 100.0));
     for (int j = 0; j <= k; ++j) {
       const double t = double(j) / k;
-      const double x = p.xs[i] + t * (p.xs[i + 1] - p.xs[i]), y = p.ys[i] + t * (p.ys[i + 1] - p.ys[i]);
+      const double x = p.xs[i] + t * (p.xs[i + 1] - p.xs[i]),
+                   y = p.ys[i] + t * (p.ys[i + 1] - p.ys[i]);
       const int cx = static_cast<int>(std::floor(x)), cy = static_cast<int>(std::floor(y));
       if (blockedAt(m, cx, cy))
         return "segment " + std::to_string(i) + " sample (" + std::to_string(x) + ", " +
@@ -195,14 +203,14 @@ TEST(SegmentFree, TouchingAllowedEnteringPinchAndCornerPassForbidden) {
       "......",
   });  // blocked (1, 2) and (2, 1): a pinch at corner (2, 2)
   auto H = [](std::int64_t x, std::int64_t y) { return HalfPoint{x, y}; };
-  EXPECT_FALSE(segmentFree(m, H(1, 1), H(7, 7)));    // through the pinch (2, 2) = (4, 4)
-  EXPECT_TRUE(segmentFree(m, H(4, 4), H(1, 1)));     // ends at it, from a free side
-  EXPECT_FALSE(segmentFree(m, H(1, 5), H(7, 5)));    // through the blocked cell (1, 2)
-  EXPECT_TRUE(segmentFree(m, H(4, 2), H(6, 2)));     // along the bottom of (2, 1): touching
-  EXPECT_FALSE(segmentFree(m, H(4, 1), H(4, 7)));    // through the pinch along x = 2
-  EXPECT_TRUE(segmentFree(m, H(4, 2), H(10, 2)));    // ... on past its corner (3, 1)
-  EXPECT_TRUE(segmentFree(m, H(5, 5), H(7, 3)));     // touching corner (3, 2) of (2, 1) on the way
-  EXPECT_FALSE(segmentFree(m, H(5, 3), H(7, 5)));    // through (2, 1) near that corner
+  EXPECT_FALSE(segmentFree(m, H(1, 1), H(7, 7)));  // through the pinch (2, 2) = (4, 4)
+  EXPECT_TRUE(segmentFree(m, H(4, 4), H(1, 1)));   // ends at it, from a free side
+  EXPECT_FALSE(segmentFree(m, H(1, 5), H(7, 5)));  // through the blocked cell (1, 2)
+  EXPECT_TRUE(segmentFree(m, H(4, 2), H(6, 2)));   // along the bottom of (2, 1): touching
+  EXPECT_FALSE(segmentFree(m, H(4, 1), H(4, 7)));  // through the pinch along x = 2
+  EXPECT_TRUE(segmentFree(m, H(4, 2), H(10, 2)));  // ... on past its corner (3, 1)
+  EXPECT_TRUE(segmentFree(m, H(5, 5), H(7, 3)));   // touching corner (3, 2) of (2, 1) on the way
+  EXPECT_FALSE(segmentFree(m, H(5, 3), H(7, 5)));  // through (2, 1) near that corner
   int agree = 0;
   for (std::int64_t ax = 0; ax <= 12; ++ax)
     for (std::int64_t ay = 0; ay <= 8; ++ay)
@@ -210,7 +218,8 @@ TEST(SegmentFree, TouchingAllowedEnteringPinchAndCornerPassForbidden) {
         for (std::int64_t by = 0; by <= 8; ++by) {
           const HalfPoint a{ax, ay}, b{bx, by};
           if (ax == bx && ay == by) continue;
-          EXPECT_EQ(segmentFree(m, a, b), oracleFree(m, a, b)) << ax << "," << ay << " " << bx << "," << by;
+          EXPECT_EQ(segmentFree(m, a, b), oracleFree(m, a, b))
+              << ax << "," << ay << " " << bx << "," << by;
           ++agree;
         }
   EXPECT_EQ(agree, 117 * 116);
@@ -232,13 +241,15 @@ TEST(Visibility, RandomMapsAgainstDijkstraAndExactOracle) {
       ++compared;
       EXPECT_EQ(sampledCollision(m, p), "") << "map " << map;
       for (std::size_t i = 1; i < p.points.size(); ++i)
-        EXPECT_TRUE(oracleFree(m, p.points[i - 1], p.points[i])) << "map " << map << " segment " << i;
+        EXPECT_TRUE(oracleFree(m, p.points[i - 1], p.points[i]))
+            << "map " << map << " segment " << i;
       EXPECT_LE(p.length, d.length + 1e-9) << "map " << map;
       EXPECT_GE(p.length, std::hypot(g.x - s.x, g.y - s.y) - 1e-9);
       const double opt = oracleLength(m, s, g);
       EXPECT_LE(p.length, opt + 1e-9) << "map " << map;
       if (!pinch) {
-        EXPECT_NEAR(p.length, opt, 1e-9) << "map " << map << " " << s.x << "," << s.y << " -> " << g.x << "," << g.y;
+        EXPECT_NEAR(p.length, opt, 1e-9)
+            << "map " << map << " " << s.x << "," << s.y << " -> " << g.x << "," << g.y;
         ++exact_compared;
       }
     }
@@ -250,8 +261,10 @@ TEST(Visibility, RandomMapsAgainstDijkstraAndExactOracle) {
 TEST(Visibility, RingsAreTracedAndSimplificationOnlyRemovesNodes) {
   // A diagonal staircase wall: 10 steps of one cell.
   std::vector<std::string> rows(14, std::string(14, '.'));
-  for (int i = 0; i < 10; ++i) rows[static_cast<std::size_t>(2 + i)][static_cast<std::size_t>(2 + i)] = '#';
-  for (int i = 0; i < 9; ++i) rows[static_cast<std::size_t>(3 + i)][static_cast<std::size_t>(2 + i)] = '#';
+  for (int i = 0; i < 10; ++i)
+    rows[static_cast<std::size_t>(2 + i)][static_cast<std::size_t>(2 + i)] = '#';
+  for (int i = 0; i < 9; ++i)
+    rows[static_cast<std::size_t>(3 + i)][static_cast<std::size_t>(2 + i)] = '#';
   const Mask m = parseMask(rows);
   const ObstacleRings exact = traceObstacleRings(m, 0.0);
   ASSERT_EQ(exact.rings.size(), 2u);  // the wall and the map border
@@ -270,9 +283,13 @@ TEST(Visibility, RingsAreTracedAndSimplificationOnlyRemovesNodes) {
   EXPECT_NEAR(p0.length, oracleLength(m, s, g), 1e-9);
 }
 
-std::string dataPath(const std::string& name) { return std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name; }
+std::string dataPath(const std::string& name) {
+  return std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name;
+}
 
-Mask maskOf(const MovingAiMap& map) { return maskFromOccupancy(map.grid); }
+Mask maskOf(const MovingAiMap& map) {
+  return maskFromOccupancy(map.grid);
+}
 
 TEST(Visibility, MovingAiScenariosWithinOnePercentOfTheAnyAngleOptimum) {
   int checked = 0;
@@ -292,8 +309,10 @@ TEST(Visibility, MovingAiScenariosWithinOnePercentOfTheAnyAngleOptimum) {
       EXPECT_EQ(sampledCollision(m, p), "");
       // Crop: every path no longer than the octile optimum stays within that distance of s.
       const int r = static_cast<int>(std::ceil(sc.optimal_length)) + 1;
-      const int x0 = std::max(0, std::min(s.x, g.x) - r), x1 = std::min(m.width() - 1, std::max(s.x, g.x) + r);
-      const int y0 = std::max(0, std::min(s.y, g.y) - r), y1 = std::min(m.height() - 1, std::max(s.y, g.y) + r);
+      const int x0 = std::max(0, std::min(s.x, g.x) - r),
+                x1 = std::min(m.width() - 1, std::max(s.x, g.x) + r);
+      const int y0 = std::max(0, std::min(s.y, g.y) - r),
+                y1 = std::min(m.height() - 1, std::max(s.y, g.y) + r);
       GridInfo ci;
       ci.width = x1 - x0 + 1;
       ci.height = y1 - y0 + 1;
@@ -302,7 +321,8 @@ TEST(Visibility, MovingAiScenariosWithinOnePercentOfTheAnyAngleOptimum) {
         for (int x = x0; x <= x1; ++x) crop(x - x0, y - y0) = m(x, y);
       const double opt = oracleLength(crop, Cell{s.x - x0, s.y - y0}, Cell{g.x - x0, g.y - y0});
       EXPECT_LE(p.length, opt * 1.01) << name << " line " << sc.line;
-      EXPECT_GE(p.length, opt * 0.99 - 1e-9) << name << " line " << sc.line << " (pinch-free oracle is an upper bound only)";
+      EXPECT_GE(p.length, opt * 0.99 - 1e-9)
+          << name << " line " << sc.line << " (pinch-free oracle is an upper bound only)";
       ++checked;
     }
   }
@@ -319,7 +339,8 @@ TEST(Visibility, LongMovingAiScenariosNoLongerThanOctileOptimum) {
     const VisibilityPlan p = planVisibility(m, sc.startCell(), sc.goalCell());
     ASSERT_TRUE(p.found()) << "line " << sc.line << ": " << p.summary;
     EXPECT_LE(p.length, sc.optimal_length + 1e-3) << "line " << sc.line;
-    EXPECT_GE(p.length, 0.92 * sc.optimal_length) << "line " << sc.line;  // octile <= 1.083 x Euclidean
+    EXPECT_GE(p.length, 0.92 * sc.optimal_length)
+        << "line " << sc.line;  // octile <= 1.083 x Euclidean
     EXPECT_EQ(sampledCollision(m, p), "") << "line " << sc.line;
     ++checked;
   }
@@ -357,7 +378,8 @@ CliRun runCli(const std::string& args) {
   CliRun r;
   const std::string base = ::testing::TempDir() + "hn_vis_" +
                            ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status = std::system((cli + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  const int status =
+      std::system((cli + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(base + ".out");
   r.err = slurp(base + ".err");

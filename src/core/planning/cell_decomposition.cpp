@@ -27,8 +27,12 @@ Decomposition decompositionFromString(const std::string& s) {
 
 void CellDecompositionOptions::validate() const {
   if (min_leaf < 1 || min_leaf > 4096)
-    throw std::invalid_argument("CellDecompositionOptions.min_leaf must be in 1..4096 [cells] (got " +
-                                std::to_string(min_leaf) + ")");
+    throw std::invalid_argument(
+        "CellDecompositionOptions.min_leaf must be in 1..4096 [cells] (got " +
+        std::to_string(min_leaf) + ")");
+  if (portal_span < 0)
+    throw std::invalid_argument("CellDecompositionOptions.portal_span must be >= 0 [cells] (got " +
+                                std::to_string(portal_span) + ")");
 }
 
 std::size_t DecompCell::area() const {
@@ -102,7 +106,8 @@ void quadtree(const Grid<std::uint8_t>& mask, int min_leaf, CellDecomposition& d
   // Integral image of free cells: I(x, y) = free cells in [0, x) x [0, y).
   std::vector<std::int64_t> I(static_cast<std::size_t>(W + 1) * static_cast<std::size_t>(H + 1), 0);
   auto at = [&](int x, int y) -> std::int64_t& {
-    return I[static_cast<std::size_t>(y) * static_cast<std::size_t>(W + 1) + static_cast<std::size_t>(x)];
+    return I[static_cast<std::size_t>(y) * static_cast<std::size_t>(W + 1) +
+             static_cast<std::size_t>(x)];
   };
   for (int y = 1; y <= H; ++y)
     for (int x = 1; x <= W; ++x)
@@ -147,8 +152,8 @@ void quadtree(const Grid<std::uint8_t>& mask, int min_leaf, CellDecomposition& d
   }
 }
 
-// Portals: maximal runs of same-pair edges along each grid line.
-void buildPortals(CellDecomposition& d) {
+// Portals: maximal runs of same-pair edges along each grid line, cut into pieces of <= span.
+void buildPortals(CellDecomposition& d, int span) {
   const Grid<int>& co = d.cell_of;
   const int W = co.width(), H = co.height();
   auto flush = [&](int a, int b, int len, Cell ca, Cell cb) {
@@ -172,10 +177,16 @@ void buildPortals(CellDecomposition& d) {
         }
         if (a != run_a || b != run_b) {
           if (run_a >= 0) {
-            const int m = (start + t - 1) / 2;
-            const Cell ca = pass == 0 ? Cell{l, m} : Cell{m, l};
-            const Cell cb = pass == 0 ? Cell{l + 1, m} : Cell{m, l + 1};
-            flush(run_a, run_b, t - start, ca, cb);
+            // A run longer than `span` edges: equal pieces of at most `span`, one portal each.
+            const int len = t - start;
+            const int pieces = span > 0 ? (len + span - 1) / span : 1;
+            for (int k = 0; k < pieces; ++k) {
+              const int p0 = start + k * len / pieces, p1 = start + (k + 1) * len / pieces;
+              const int m = (p0 + p1 - 1) / 2;
+              const Cell ca = pass == 0 ? Cell{l, m} : Cell{m, l};
+              const Cell cb = pass == 0 ? Cell{l + 1, m} : Cell{m, l + 1};
+              flush(run_a, run_b, p1 - p0, ca, cb);
+            }
           }
           run_a = a;
           run_b = b;
@@ -186,13 +197,15 @@ void buildPortals(CellDecomposition& d) {
   }
 }
 
-HalfPoint centre(const Cell& c) { return HalfPoint{2 * c.x + 1, 2 * c.y + 1}; }
+HalfPoint centre(const Cell& c) {
+  return HalfPoint{2 * c.x + 1, 2 * c.y + 1};
+}
 
 // Cell centres from p to q inside cell c: the straight segment when it is free on the grid,
 // else a staircase (move in the column into the overlap with the next column, step across),
 // string-pulled with the same segment test. Appends the turning points after p.
-void connectInCell(const DecompCell& c, const Grid<std::uint8_t>& mask, const Cell& p, const Cell& q,
-                   std::vector<Cell>& out) {
+void connectInCell(const DecompCell& c, const Grid<std::uint8_t>& mask, const Cell& p,
+                   const Cell& q, std::vector<Cell>& out) {
   if (segmentFree(mask, centre(p), centre(q))) {
     out.push_back(q);
     return;
@@ -223,16 +236,19 @@ void connectInCell(const DecompCell& c, const Grid<std::uint8_t>& mask, const Ce
 
 }  // namespace
 
-CellDecomposition decompose(const Grid<std::uint8_t>& mask, const CellDecompositionOptions& options) {
+CellDecomposition decompose(const Grid<std::uint8_t>& mask,
+                            const CellDecompositionOptions& options) {
   options.validate();
   const auto t0 = std::chrono::steady_clock::now();
   CellDecomposition d;
   d.method = options.method;
   d.cell_of = Grid<int>(mask.info(), -1);
-  if (options.method == Decomposition::kTrapezoidal) trapezoidal(mask, d);
-  else quadtree(mask, options.min_leaf, d);
+  if (options.method == Decomposition::kTrapezoidal)
+    trapezoidal(mask, d);
+  else
+    quadtree(mask, options.min_leaf, d);
   d.portals_of.assign(d.cells.size(), {});
-  buildPortals(d);
+  buildPortals(d, options.portal_span);
   d.time_ms = msSince(t0);
   return d;
 }
@@ -287,14 +303,17 @@ CellPlan planCells(const CellDecomposition& dec, const Grid<std::uint8_t>& mask,
   r.expansions = gp.expansions;
   if (gp.status != PlanStatus::kFound) {
     r.status = PlanStatus::kUnreachable;
-    r.summary = "goal's cell not connected to the start's in the adjacency graph (" + dec.summary() + ")";
+    r.summary =
+        "goal's cell not connected to the start's in the adjacency graph (" + dec.summary() + ")";
     r.time_ms = msSince(t0);
     return r;
   }
   // The cell of each step: the cell both nodes border.
   auto cellsOf = [&](int n, int out[2]) {
-    if (n == S) out[0] = out[1] = sc;
-    else if (n == G) out[0] = out[1] = gc;
+    if (n == S)
+      out[0] = out[1] = sc;
+    else if (n == G)
+      out[0] = out[1] = gc;
     else {
       out[0] = dec.portals[static_cast<std::size_t>(n)].a;
       out[1] = dec.portals[static_cast<std::size_t>(n)].b;
@@ -342,7 +361,8 @@ CellPlan planCells(const CellDecomposition& dec, const Grid<std::uint8_t>& mask,
     if (w.size() >= 2) {
       const Cell& a = w[w.size() - 2];
       const Cell& b = w.back();
-      if (static_cast<long long>(b.x - a.x) * (c.y - b.y) == static_cast<long long>(b.y - a.y) * (c.x - b.x) &&
+      if (static_cast<long long>(b.x - a.x) * (c.y - b.y) ==
+              static_cast<long long>(b.y - a.y) * (c.x - b.x) &&
           (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) > 0)
         w.pop_back();
     }
@@ -350,7 +370,8 @@ CellPlan planCells(const CellDecomposition& dec, const Grid<std::uint8_t>& mask,
   }
   r.waypoints = std::move(w);
   for (std::size_t i = 1; i < r.waypoints.size(); ++i)
-    r.length += std::hypot(r.waypoints[i].x - r.waypoints[i - 1].x, r.waypoints[i].y - r.waypoints[i - 1].y);
+    r.length += std::hypot(r.waypoints[i].x - r.waypoints[i - 1].x,
+                           r.waypoints[i].y - r.waypoints[i - 1].y);
   r.length_m = r.length * mask.info().resolution;
   r.status = PlanStatus::kFound;
   std::ostringstream s;

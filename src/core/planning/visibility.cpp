@@ -40,9 +40,13 @@ int quadrants(const Grid<std::uint8_t>& m, std::int64_t X, std::int64_t Y) {
 }
 
 // A convex obstacle corner (one blocked cell of four) or a pinch (a diagonal pair).
-bool isCornerOrPinch(int q) { return q == 1 || q == 2 || q == 4 || q == 8 || q == 9 || q == 6; }
+bool isCornerOrPinch(int q) {
+  return q == 1 || q == 2 || q == 4 || q == 8 || q == 9 || q == 6;
+}
 
-std::int64_t floorDiv2(double v) { return static_cast<std::int64_t>(std::floor(v / 2.0)); }
+std::int64_t floorDiv2(double v) {
+  return static_cast<std::int64_t>(std::floor(v / 2.0));
+}
 
 struct Node {
   HalfPoint p;
@@ -87,8 +91,9 @@ void forCornersInside(const HalfPoint& a, const HalfPoint& b, F&& f) {
 
 void VisibilityOptions::validate() const {
   if (!(simplify_tolerance >= 0.0) || !std::isfinite(simplify_tolerance))
-    throw std::invalid_argument("VisibilityOptions.simplify_tolerance must be finite and >= 0 [m] (got " +
-                                std::to_string(simplify_tolerance) + ")");
+    throw std::invalid_argument(
+        "VisibilityOptions.simplify_tolerance must be finite and >= 0 [m] (got " +
+        std::to_string(simplify_tolerance) + ")");
 }
 
 ObstacleRings traceObstacleRings(const Grid<std::uint8_t>& mask, double tolerance_cells) {
@@ -109,7 +114,8 @@ ObstacleRings traceObstacleRings(const Grid<std::uint8_t>& mask, double toleranc
       if (blocked(mask, x, y + 1)) edges.push_back({vid(x + 1, y + 1), vid(x, y + 1), -1, 0});
       if (blocked(mask, x - 1, y)) edges.push_back({vid(x, y + 1), vid(x, y), 0, -1});
     }
-  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.from < b.from; });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return a.from < b.from; });
   std::vector<std::uint8_t> used(edges.size(), 0);
   // The successor of an edge: the edge leaving its end, the left turn at a pinch (two leave),
   // which keeps the two free sides of a pinch in separate rings.
@@ -150,7 +156,8 @@ ObstacleRings traceObstacleRings(const Grid<std::uint8_t>& mask, double toleranc
       bg::simplify(line, simple, tolerance_cells);
       std::vector<Cell> kept;
       for (std::size_t i = 0; i + 1 < simple.size(); ++i)
-        kept.push_back(Cell{static_cast<int>(std::lround(simple[i].x())), static_cast<int>(std::lround(simple[i].y()))});
+        kept.push_back(Cell{static_cast<int>(std::lround(simple[i].x())),
+                            static_cast<int>(std::lround(simple[i].y()))});
       ring = std::move(kept);
     }
     out.kept += ring.size();
@@ -201,9 +208,11 @@ bool segmentFree(const Grid<std::uint8_t>& m, const HalfPoint& a, const HalfPoin
     // t_x = nx / adx, t_y = ny / ady (infinite when the axis does not move)
     const bool x_ends = sx == 0 || nx >= adx, y_ends = sy == 0 || ny >= ady;
     if (x_ends && y_ends) return true;  // the segment ends in (or on the border of) this cell
-    int step;  // 1 x, 2 y, 3 both (through a corner)
-    if (x_ends) step = 2;
-    else if (y_ends) step = 1;
+    int step;                           // 1 x, 2 y, 3 both (through a corner)
+    if (x_ends)
+      step = 2;
+    else if (y_ends)
+      step = 1;
     else {
       const std::int64_t l = nx * ady, r = ny * adx;
       step = l < r ? 1 : (l > r ? 2 : 3);
@@ -251,10 +260,18 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
     const int q = quadrants(mask, X, Y);
     const HalfPoint p{2 * X, 2 * Y};
     switch (q) {
-      case 1: nodes.push_back({p, 0, -1, -1}); break;
-      case 2: nodes.push_back({p, 0, 1, -1}); break;
-      case 4: nodes.push_back({p, 0, -1, 1}); break;
-      case 8: nodes.push_back({p, 0, 1, 1}); break;
+      case 1:
+        nodes.push_back({p, 0, -1, -1});
+        break;
+      case 2:
+        nodes.push_back({p, 0, 1, -1});
+        break;
+      case 4:
+        nodes.push_back({p, 0, -1, 1});
+        break;
+      case 8:
+        nodes.push_back({p, 0, 1, 1});
+        break;
       case 9:  // (-,-) and (+,+) blocked: free sides (+,-) and (-,+)
         nodes.push_back({p, 1, 1, -1});
         nodes.push_back({p, 1, -1, 1});
@@ -263,7 +280,8 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
         nodes.push_back({p, 1, 1, 1});
         nodes.push_back({p, 1, -1, -1});
         break;
-      default: break;  // a corner of a concave turn or a straight wall: never a turning point
+      default:
+        break;  // a corner of a concave turn or a straight wall: never a turning point
     }
   }
   // Deterministic order (the hash set's is not).
@@ -349,7 +367,8 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
         const std::int64_t t = std::abs(2 * X - a.x) + std::abs(2 * Y - a.y);  // order along it
         touch.push_back({t, Node{HalfPoint{2 * X, 2 * Y}, 0, qx, qy}});
       });
-      std::sort(touch.begin(), touch.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+      std::sort(touch.begin(), touch.end(),
+                [](const auto& u, const auto& v) { return u.first < v.first; });
       for (const auto& t : touch) path.push_back(t.second);
     }
     path.push_back(n);

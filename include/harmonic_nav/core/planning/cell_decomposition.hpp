@@ -12,11 +12,14 @@
 //    while it holds free and blocked cells; an all-free square is a free cell, an all-blocked one
 //    is dropped, and a mixed square of side <= min_leaf is not split further and counts as
 //    blocked (the approximation: min_leaf 1, the default, is exact on the grid).
-// Portals: maximal runs of grid edges between two cells along one grid line; the graph's nodes
-// are the portals (plus the start and the goal), joined when they border the same cell, with the
-// distance between the midpoints of the runs as the weight. The path: the start cell centre, the
-// two cells across the middle of each portal, the goal; within a cell the straight segment when
-// it is free on the grid (segmentFree of visibility.hpp), else a staircase walk inside the cell.
+// Portals: maximal runs of grid edges between two cells along one grid line, a run longer than
+// portal_span cut into equal pieces (the midpoint of a long shared edge can be far from where a
+// good path crosses it: on Willow one midpoint per run gives paths 2.2x the shortest); the
+// graph's nodes are the portals (plus the start and the goal), joined when they border the same
+// cell, with the distance between the portals' midpoints as the weight. The path: the start cell
+// centre, the two cells across the middle of each portal, the goal; within a cell the straight
+// segment when it is free on the grid (segmentFree of visibility.hpp), else a staircase walk inside
+// the cell.
 #pragma once
 
 #include <cstddef>
@@ -36,7 +39,11 @@ Decomposition decompositionFromString(const std::string& s);  ///< "trapezoidal"
 
 struct CellDecompositionOptions {
   Decomposition method = Decomposition::kTrapezoidal;
-  int min_leaf = 1;  ///< quadtree: mixed squares of this side [cells] or less stay blocked (1..4096)
+  /// quadtree: mixed squares of this side [cells] or less stay blocked (1..4096)
+  int min_leaf = 1;
+  /// [cells] a shared edge run longer than this is cut into equal pieces of at most this many
+  /// edges, each a portal (a graph node); 0 = one portal per run (midpoints only)
+  int portal_span = 16;
   void validate() const;  ///< throws std::invalid_argument naming the key and value
 };
 
@@ -62,7 +69,7 @@ struct Portal {
 struct CellDecomposition {
   Decomposition method = Decomposition::kTrapezoidal;
   std::vector<DecompCell> cells;
-  Grid<int> cell_of;                         ///< cell index; -1 blocked or in a mixed leaf
+  Grid<int> cell_of;  ///< cell index; -1 blocked or in a mixed leaf
   std::vector<Portal> portals;
   std::vector<std::vector<int>> portals_of;  ///< per cell, the portals on its border
   std::size_t mixed_leaves = 0;              ///< quadtree: mixed squares left blocked
@@ -71,16 +78,17 @@ struct CellDecomposition {
   std::string summary() const;
 };
 
-CellDecomposition decompose(const Grid<std::uint8_t>& mask, const CellDecompositionOptions& options = {});
+CellDecomposition decompose(const Grid<std::uint8_t>& mask,
+                            const CellDecompositionOptions& options = {});
 
 struct CellPlan {
   PlanStatus status = PlanStatus::kUnreachable;
   std::string summary;
-  std::vector<int> cells;         ///< decomposition cells passed, start's ... goal's
-  std::vector<Cell> waypoints;    ///< cell centres of the path's turning points, start ... goal
-  double length = 0.0;            ///< [cells] Euclidean length of the polyline
+  std::vector<int> cells;       ///< decomposition cells passed, start's ... goal's
+  std::vector<Cell> waypoints;  ///< cell centres of the path's turning points, start ... goal
+  double length = 0.0;          ///< [cells] Euclidean length of the polyline
   double length_m = 0.0;
-  std::size_t expansions = 0;     ///< graph nodes settled
+  std::size_t expansions = 0;  ///< graph nodes settled
   std::size_t graph_nodes = 0, graph_edges = 0;
   double time_ms = 0.0;
   bool found() const { return status == PlanStatus::kFound; }

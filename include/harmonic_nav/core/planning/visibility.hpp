@@ -72,10 +72,10 @@ struct VisibilityPlan {
   double length = 0.0;            ///< [cells] exact length of `points`
   double length_m = 0.0;
   std::size_t rings = 0, ring_corners = 0, kept_corners = 0;
-  std::size_t nodes = 0;            ///< graph nodes (kept convex corners, pinch sides twice)
-  std::size_t expansions = 0;       ///< nodes settled by A*
-  std::size_t segment_tests = 0;    ///< segmentFree calls (edges examined)
-  std::size_t edges_visible = 0;    ///< of those, free
+  std::size_t nodes = 0;          ///< graph nodes (kept convex corners, pinch sides twice)
+  std::size_t expansions = 0;     ///< nodes settled by A*
+  std::size_t segment_tests = 0;  ///< segmentFree calls (edges examined)
+  std::size_t edges_visible = 0;  ///< of those, free
   double time_ms = 0.0;
   bool found() const { return status == PlanStatus::kFound; }
 };
