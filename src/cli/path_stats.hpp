@@ -1,6 +1,6 @@
 // Statistics of an any-angle path (points in grid cells, not cell centres) for the CLI's JSON:
 // the path in the map frame, and the clearance of the C-space along it, sampled every quarter
-// cell (the cells the path crosses, not only its turning points).
+// cell (the cells the path crosses, not only its turning points; samples on grid lines skipped).
 #pragma once
 
 #include <algorithm>
@@ -26,6 +26,9 @@ inline void addPolylinePath(PlanContext& ctx, const std::vector<double>& xs,
   double cmin = std::numeric_limits<double>::infinity(), csum = 0.0;
   std::size_t n = 0;
   auto sample = [&](double x, double y) {
+    // A sample exactly on a grid line (a path through cell centres crosses corners) would be
+    // charged to whichever cell floor() picks, possibly a blocked one the path only touches.
+    if (x == std::floor(x) || y == std::floor(y)) return;
     const Cell c{static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
     if (!gi.inBounds(c)) return;
     const double d = ctx.cspace.clearance[c];

@@ -392,14 +392,13 @@ TEST(VisibilityCli, ShorterThanDijkstraOnTheArenaAndBadSimplifyIsNamed) {
   const CliRun v = runCli("--planner visibility" + ends);
   const CliRun d = runCli("--planner dijkstra" + ends);
   ASSERT_EQ(v.code, d.code) << v.err << d.err;
-  if (d.code == 0) {
-    const auto jv = nlohmann::json::parse(v.out), jd = nlohmann::json::parse(d.out);
-    EXPECT_EQ(jv["status"], "found");
-    EXPECT_LE(jv["length_m"].get<double>(), jd["length_m"].get<double>() + 1e-9);
-    EXPECT_NEAR(jv["path_length_m"].get<double>(), jv["length_m"].get<double>(), 1e-3);
-    EXPECT_GT(jv["nodes"].get<int>(), 0);
-    EXPECT_GT(jv["clearance_min_m"].get<double>(), 0.0);
-  }
+  ASSERT_EQ(d.code, 0) << d.err;
+  const auto jv = nlohmann::json::parse(v.out), jd = nlohmann::json::parse(d.out);
+  EXPECT_EQ(jv["status"], "found");
+  EXPECT_LT(jv["length_m"].get<double>(), jd["length_m"].get<double>());  // 3.38 vs 3.60 m
+  EXPECT_NEAR(jv["path_length_m"].get<double>(), jv["length_m"].get<double>(), 1e-3);
+  EXPECT_GT(jv["nodes"].get<int>(), 0);
+  EXPECT_GT(jv["clearance_min_m"].get<double>(), 0.2);  // outside the 0.2 m growth
   const CliRun bad = runCli("--planner visibility --simplify -0.5" + ends);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--simplify"), std::string::npos) << bad.err;
