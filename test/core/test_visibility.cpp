@@ -6,7 +6,8 @@
 //    blocked square met, no edge between two blocked cells followed, no pinch corner touched)
 //    passes, Dijkstra over all of it - on random maps and on MovingAI scenarios (cropped to the
 //    region any shorter path must stay in);
-//  - a simplification tolerance only removes nodes: never shorter, still collision-free.
+//  - a simplification tolerance only removes nodes: never shorter, still collision-free;
+//  - the rings' convex corners match a cell-by-cell count.
 // Plus harmonic_nav_plan --planner visibility (JSON, a bad --simplify).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -231,6 +232,23 @@ TEST(Visibility, RandomMapsAgainstDijkstraAndExactOracle) {
   for (int map = 0; map < 30; ++map) {
     const Mask m = randomRectangles(rng, 24, 18, 14);
     const bool pinch = anyPinch(m);
+    // Rings: their convex corners are exactly the grid corners with one blocked cell of four,
+    // and each pinch twice (once per free side), counted here cell by cell.
+    std::size_t convex = 0, ring_convex = 0;
+    for (int Y = 0; Y <= m.height(); ++Y)
+      for (int X = 0; X <= m.width(); ++X) {
+        int nb = 0;
+        for (int k = 0; k < 4; ++k) nb += blockedAt(m, X - 1 + (k & 1), Y - 1 + (k >> 1)) ? 1 : 0;
+        convex += nb == 1 ? 1 : (isPinch(m, X, Y) ? 2 : 0);
+      }
+    for (const auto& ring : traceObstacleRings(m).rings)
+      for (const Cell& c : ring) {
+        int nb = 0;
+        for (int k = 0; k < 4; ++k)
+          nb += blockedAt(m, c.x - 1 + (k & 1), c.y - 1 + (k >> 1)) ? 1 : 0;
+        ring_convex += (nb == 1 || isPinch(m, c.x, c.y)) ? 1 : 0;
+      }
+    EXPECT_EQ(ring_convex, convex) << "map " << map;
     GridSearch gs(m);
     for (int q = 0; q < 4; ++q) {
       const Cell s = randomFree(rng, m), g = randomFree(rng, m);
@@ -293,6 +311,7 @@ Mask maskOf(const MovingAiMap& map) {
 
 TEST(Visibility, MovingAiScenariosWithinOnePercentOfTheAnyAngleOptimum) {
   int checked = 0;
+  double worst = 0.0;
   for (const char* name : {"32room_000.map", "den520d.map"}) {
     const MovingAiMap map = loadMovingAiMap(dataPath(name));
     const ScenarioFile sf = loadScenarios(dataPath(std::string(name) + ".scen"), &map);
@@ -321,12 +340,15 @@ TEST(Visibility, MovingAiScenariosWithinOnePercentOfTheAnyAngleOptimum) {
         for (int x = x0; x <= x1; ++x) crop(x - x0, y - y0) = m(x, y);
       const double opt = oracleLength(crop, Cell{s.x - x0, s.y - y0}, Cell{g.x - x0, g.y - y0});
       EXPECT_LE(p.length, opt * 1.01) << name << " line " << sc.line;
+      worst = std::max(worst, std::abs(p.length - opt) / opt);
       EXPECT_GE(p.length, opt * 0.99 - 1e-9)
           << name << " line " << sc.line << " (pinch-free oracle is an upper bound only)";
       ++checked;
     }
   }
   EXPECT_GE(checked, 10);
+  std::printf("%d MovingAI scenarios: largest relative difference from the oracle %.3g\n", checked,
+              worst);
 }
 
 TEST(Visibility, LongMovingAiScenariosNoLongerThanOctileOptimum) {
@@ -345,6 +367,35 @@ TEST(Visibility, LongMovingAiScenariosNoLongerThanOctileOptimum) {
     ++checked;
   }
   EXPECT_GE(checked, 5);
+}
+
+TEST(Visibility, SimplifiedMovingAiMapNeverShorterStillFree) {
+  const MovingAiMap map = loadMovingAiMap(dataPath("den520d.map"));
+  const ScenarioFile sf = loadScenarios(dataPath("den520d.map.scen"), &map);
+  const Mask m = maskOf(map);
+  VisibilityOptions o;
+  o.simplify_tolerance = 1.0;  // [m] = 1 cell on MovingAI maps
+  int found = 0, tried = 0;
+  double worst = 1.0;
+  std::size_t nodes_exact = 0, nodes_simple = 0;
+  for (const Scenario& sc : sf.scenarios) {
+    if (sc.line % 151 != 0) continue;
+    ++tried;
+    const VisibilityPlan exact = planVisibility(m, sc.startCell(), sc.goalCell());
+    const VisibilityPlan simple = planVisibility(m, sc.startCell(), sc.goalCell(), o);
+    ASSERT_TRUE(exact.found());
+    EXPECT_LT(simple.nodes, exact.nodes);
+    if (!simple.found()) continue;  // allowed: a needed corner dropped
+    ++found;
+    EXPECT_GE(simple.length, exact.length - 1e-9) << "line " << sc.line;
+    EXPECT_EQ(sampledCollision(m, simple), "") << "line " << sc.line;
+    worst = std::max(worst, simple.length / exact.length);
+    nodes_exact = exact.nodes;
+    nodes_simple = simple.nodes;
+  }
+  EXPECT_GE(found, 3);
+  std::printf("den520d simplified at 1 m: %zu of %zu nodes, %d of %d found, longest %.4fx\n",
+              nodes_simple, nodes_exact, found, tried, worst);
 }
 
 TEST(Visibility, InvalidEndsAndOptions) {
