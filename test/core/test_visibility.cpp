@@ -405,6 +405,9 @@ TEST(Visibility, InvalidEndsAndOptions) {
   VisibilityOptions o;
   o.simplify_tolerance = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  const VisibilityPlan same = planVisibility(m, Cell{0, 0}, Cell{0, 0});
+  ASSERT_TRUE(same.found()) << same.summary;
+  EXPECT_EQ(same.length, 0.0);
   const Mask walled = parseMask({".#.", ".#.", ".#."});
   EXPECT_EQ(planVisibility(walled, Cell{0, 0}, Cell{2, 2}).status, PlanStatus::kUnreachable);
 }

@@ -324,7 +324,7 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
       if (closed[w] || static_cast<int>(w) == S) continue;
       const Node& nw = nodes[w];
       const std::int64_t dx = nw.p.x - nu.p.x, dy = nw.p.y - nu.p.y;
-      if (dx == 0 && dy == 0) continue;
+      if (dx == 0 && dy == 0 && static_cast<int>(w) != G) continue;  // a pinch's other side
       if (side != 0) {
         const std::int64_t turn = inx * dy - iny * dx;
         if ((turn > 0 && side < 0) || (turn < 0 && side > 0)) continue;
