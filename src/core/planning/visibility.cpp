@@ -332,6 +332,9 @@ VisibilityPlan planVisibility(const Grid<std::uint8_t>& mask, const Cell& start,
       if (!tangentAt(nu, dx, dy) || !tangentAt(nw, -dx, -dy)) continue;
       const double nd = g[uu] + dist(nu.p, nw.p);
       if (!(nd < g[w] - 1e-12)) continue;
+      // No use for a node whose best path to the goal cannot beat the goal's tentative cost.
+      if (!(nd + dist(nw.p, nodes[static_cast<std::size_t>(G)].p) < g[static_cast<std::size_t>(G)]))
+        continue;
       ++r.segment_tests;
       if (!segmentFree(mask, nu.p, nw.p)) continue;
       ++r.edges_visible;
