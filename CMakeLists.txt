@@ -68,6 +68,9 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/map_io.cpp
   src/core/movingai.cpp
   src/core/octomap_fcl.cpp
+  src/core/swarm/controller.cpp
+  src/core/swarm/scenarios.cpp
+  src/core/swarm/simulator.cpp
   src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
@@ -174,6 +177,8 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       add_dependencies(${name} harmonic_nav_plan)  # runs the CLI
     elseif(name STREQUAL "test_dynamic_planner")
       add_dependencies(${name} harmonic_nav_dynamic)  # runs the tool
+    elseif(name STREQUAL "test_swarm_cli")
+      add_dependencies(${name} harmonic_nav_swarm)  # runs the tool
     endif()
     gtest_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "HARMONIC_NAV_CLI=$<TARGET_FILE:harmonic_nav_plan>")

@@ -1,0 +1,152 @@
+// bench_swarm: the figures of docs/swarm.md. The seed's three-way comparison (Figs. 14-16:
+// neither function / partition only / partition + escape) on fig11 and fig13 over many seeds at
+// the same N, d_u and initial distribution, then the simulator's cost for N = 10 ... 100.
+//
+//   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--threads T]
+//
+// Prints markdown tables; never fails.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "harmonic_nav/core/swarm/simulator.hpp"
+
+namespace sw = harmonic_nav::swarm;
+
+namespace {
+
+struct Stat {
+  std::vector<double> v;
+  double median() const {
+    if (v.empty()) return 0.0;
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    const std::size_t n = s.size();
+    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+  }
+  double lo() const { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+  double hi() const { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
+  double sum() const {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return s;
+  }
+};
+
+/// Runs `count` seeds (1..count) of one configuration on `threads` threads.
+std::vector<sw::SimResult> runSeeds(const sw::Scenario& sc, sw::SimOptions so, int count,
+                                    int threads) {
+  std::vector<sw::SimResult> out(static_cast<std::size_t>(count));
+  so.record = false;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (int k = t; k < count; k += threads) {
+        sw::SimOptions o = so;
+        o.seed = static_cast<std::uint32_t>(k + 1);
+        out[static_cast<std::size_t>(k)] = sw::runSwarm(sc, o);
+      }
+    });
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int seeds = 20, robots = 20, threads = 2;
+  bool table = true, scale = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--seeds" && i + 1 < argc)
+      seeds = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--robots" && i + 1 < argc)
+      robots = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--scale-only")
+      table = false;
+    else if (a == "--table-only")
+      scale = false;
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_swarm [--seeds K] [--robots N] [--threads T] "
+                   "[--scale-only|--table-only]\n");
+      return 2;
+    }
+  }
+  if (table) {
+    std::printf("## Three-way comparison: N = %d, d_u = 1 m, SB = 2.5 m, seeds 1..%d\n\n", robots,
+                seeds);
+    std::printf(
+        "| scenario | functions | reached median [range] | trapped median [range] | all reached | "
+        "collisions (sum) | min separation [m] | spacing error median [m] | groups max median | "
+        "traps median | time median [s] |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    struct Cfg {
+      const char* name;
+      bool partition, escape;
+    };
+    const Cfg cfgs[] = {{"neither", false, false},
+                        {"partition only", true, false},
+                        {"partition + escape", true, true}};
+    for (const char* name : {"fig11", "fig13"}) {
+      const sw::Scenario sc = sw::scenarioByName(name);
+      for (const Cfg& c : cfgs) {
+        sw::SimOptions so;
+        so.robots = robots;
+        so.robot.partition = c.partition;
+        so.robot.escape = c.escape;
+        const auto res = runSeeds(sc, so, seeds, threads);
+        Stat reached, trapped, coll, sep, err, groups, traps, time;
+        int all = 0;
+        for (const auto& r : res) {
+          reached.v.push_back(r.reached);
+          trapped.v.push_back(r.trapped);
+          coll.v.push_back(r.collisions);
+          sep.v.push_back(r.min_separation);
+          if (r.neighbour_pairs > 0) err.v.push_back(r.spacing_error);
+          groups.v.push_back(r.groups_max);
+          traps.v.push_back(r.traps);
+          time.v.push_back(r.time);
+          all += r.reached == r.robots ? 1 : 0;
+        }
+        std::printf(
+            "| %s | %s | %.0f [%.0f, %.0f] | %.0f [%.0f, %.0f] | %d/%d | %.0f | %.3f | %.3f | %.0f "
+            "| %.0f | %.1f |\n",
+            name, c.name, reached.median(), reached.lo(), reached.hi(), trapped.median(),
+            trapped.lo(), trapped.hi(), all, seeds, coll.sum(), sep.lo(), err.median(),
+            groups.median(), traps.median(), time.median());
+        std::fflush(stdout);
+      }
+    }
+    std::printf("\n");
+  }
+  if (scale) {
+    std::printf(
+        "## Cost of the simulator (fig11, all functions on, seed 1, 30 simulated seconds, 1 "
+        "thread)\n\n");
+    std::printf("| N | steps | wall [s] | wall per simulated second [ms] |\n|---|---|---|---|\n");
+    for (int n : {10, 25, 50, 100}) {
+      sw::SimOptions so;
+      so.robots = n;
+      so.time_limit = 30.0;
+      so.record = false;
+      so.settle_time = 1e9;
+      Stat wall;
+      sw::SimResult r;
+      for (int rep = 0; rep < 3; ++rep) {
+        r = sw::runSwarm(sw::scenarioFig11(), so);
+        wall.v.push_back(r.wall_seconds);
+      }
+      std::printf("| %d | %d | %.3f | %.1f |\n", n, r.steps, wall.median(),
+                  1000.0 * wall.median() / r.time);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

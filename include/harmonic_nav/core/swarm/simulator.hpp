@@ -1,0 +1,147 @@
+// A seeded headless simulator for the swarm controller (controller.hpp): N disc robots with the
+// project's kinematics (core/kinematics.hpp, holonomic), footprints (sim/footprint.hpp) and ray
+// casting (sim/raycast.hpp). Each step every robot senses (neighbours within SB in its own
+// frame, a 360-degree scan cut at SB, the goal when it is one of the goal sensors, its
+// odometry), all controllers run on the same snapshot, then all robots move. The scenarios of
+// seed 003 (Fig. 11, Fig. 13) are maps built in code; any map_server or MovingAI map works too.
+// ROS-free.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/kinematics.hpp"
+#include "harmonic_nav/core/swarm/controller.hpp"
+
+namespace harmonic_nav {
+namespace swarm {
+
+/// An axis-aligned box [x0, x1] x [y0, y1] in the map frame [m].
+struct Box {
+  double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+  bool contains(const Vec2& p) const {
+    return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1;
+  }
+};
+
+/// A map with where the swarm starts, where the goal is, and where the dead ends are.
+struct Scenario {
+  std::string name;
+  OccupancyGrid map;
+  Vec2 start = Vec2::Zero();   ///< centre of the initial distribution [m]
+  Vec2 goal = Vec2::Zero();    ///< [m]
+  std::vector<Box> dead_ends;  ///< regions that count as "trapped" at the end (may be empty)
+  std::vector<std::array<Vec2, 2>> obstacle_segments;  ///< outlines, for pictures only
+};
+
+/// Seed 003's Fig. 11: a triangular obstacle with a dead-end passageway beside it.
+Scenario scenarioFig11();
+/// Seed 003's Fig. 13: the two-obstacle course (a rectangle, then a cup-shaped dead end).
+Scenario scenarioFig13();
+/// "fig11" or "fig13"; throws InputError naming the name otherwise.
+Scenario scenarioByName(const std::string& name);
+/// A scenario on a loaded map, with a start and a goal in the map frame.
+Scenario scenarioFromMap(OccupancyGrid map, const std::string& name, const Vec2& start,
+                         const Vec2& goal);
+
+struct SimOptions {
+  SwarmOptions robot;         ///< the controller's parameters (spacing, functions on/off ...)
+  int robots = 20;            ///< N, >= 1
+  std::uint32_t seed = 1;     ///< initial jitter and headings, which robots sense the goal
+  double time_limit = 300.0;  ///< [s] simulated, > 0
+  double goal_sensing = 0.3;  ///< share of the robots that sense the goal from anywhere, (0, 1]
+  double goal_detect_factor =
+      1.0;                    ///< every robot within the goal region + this * SB senses it, >= 0
+  int beams = 90;             ///< range scan beams over 360 degrees, >= 8
+  double start_jitter = 0.1;  ///< initial positions: hexagonal lattice + uniform jitter * d_u
+  double goal_radius = 0.0;   ///< [m] "reached" region; 0: d_u * (1.5 + 0.55 sqrt(N))
+  double settle_time = 3.0;   ///< [s] the run ends when all have been in the goal region this long
+  bool record = true;         ///< keep every robot's trajectory
+  double goalRadius() const;
+  KinematicsOptions kinematics()
+      const;  ///< holonomic, the controller's max speed, fast accelerations
+  /// Throws harmonic_nav::InputError naming the key and value.
+  void validate() const;
+};
+
+/// One robot's state in the simulator (the true pose; the controller never sees it).
+struct RobotState {
+  Pose2D pose;
+  Vec2 velocity = Vec2::Zero();  ///< world frame [m/s], last step
+  Twist2D twist;                 ///< body twist, last step
+  RobotMemory memory;
+  bool senses_goal = false;
+  Mode mode = Mode::kHold;
+  bool in_contact = false;   ///< touching an obstacle (for counting new contacts)
+  double still_since = 0.0;  ///< [s] time since it last moved 0.5 d_u (file maps' "trapped")
+  Vec2 still_anchor = Vec2::Zero();
+};
+
+enum class SimStatus { kReached, kIncomplete, kCollision };
+const char* toString(SimStatus s);
+
+struct SimResult {
+  SimStatus status = SimStatus::kIncomplete;
+  int robots = 0;
+  int reached = 0;              ///< in the goal region at the end
+  int trapped = 0;              ///< in a dead end at the end (see docs/swarm.md for file maps)
+  int collisions = 0;           ///< new contacts robot-obstacle and robot-robot
+  double min_separation = 0.0;  ///< [m] smallest centre distance between two robots seen
+  double spacing_error =
+      0.0;  ///< [m] mean |d - d_u| over neighbour pairs (< 1.5 d_u) in the goal region at the end
+  int neighbour_pairs = 0;  ///< pairs behind spacing_error
+  int groups_max = 0;       ///< largest number of groups (links <= 2 d_u) seen
+  int traps = 0;            ///< trapped events (escapes begun)
+  double time = 0.0;        ///< [s] simulated: when all had reached, else the end
+  int steps = 0;
+  double wall_seconds = 0.0;
+  std::vector<std::vector<Vec2>> trajectories;  ///< per robot, one point per step (record)
+  std::string summary() const;
+};
+
+/// The simulator: construct, then step() or run().
+class Simulator {
+ public:
+  Simulator(Scenario scenario, SimOptions options);
+  const Scenario& scenario() const { return scenario_; }
+  const SimOptions& options() const { return options_; }
+  const std::vector<RobotState>& robots() const { return robots_; }
+  double time() const { return time_; }
+  /// What robot i senses now (own frame).
+  Perception sense(std::size_t i) const;
+  /// One control period for every robot.
+  void step();
+  /// Steps until every robot has settled in the goal region or the time limit.
+  SimResult run();
+  /// Number of groups now (robots linked when within 2 d_u).
+  int groups() const;
+  /// Places robots explicitly (tests): poses in the map frame, the goal sensors flagged.
+  void setRobots(const std::vector<Pose2D>& poses, const std::vector<bool>& senses_goal);
+
+ private:
+  void placeInitial();
+  SimResult finish(double wall) const;
+
+  Scenario scenario_;
+  SimOptions options_;
+  std::vector<RobotState> robots_;
+  std::vector<std::vector<Vec2>> trajectories_;
+  std::vector<std::uint8_t> pair_contact_;
+  double time_ = 0.0;
+  int steps_ = 0;
+  int collisions_ = 0;
+  int traps_ = 0;
+  int groups_max_ = 0;
+  double min_separation_ = 0.0;
+  double all_reached_since_ = -1.0;
+};
+
+/// Convenience: Simulator(scenario, options).run().
+SimResult runSwarm(const Scenario& scenario, const SimOptions& options);
+
+}  // namespace swarm
+}  // namespace harmonic_nav

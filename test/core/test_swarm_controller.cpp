@@ -1,0 +1,163 @@
+// The swarm controller (core/swarm/controller.hpp) as a pure function of one robot's senses:
+// option checks, the local triangle, frame invariance (rotating everything the robot senses
+// rotates its twist), purity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "harmonic_nav/core/error.hpp"
+#include "harmonic_nav/core/geometry.hpp"
+#include "harmonic_nav/core/swarm/controller.hpp"
+
+namespace hn = harmonic_nav;
+namespace sw = harmonic_nav::swarm;
+
+namespace {
+
+sw::Vec2 rot(const sw::Vec2& v, double a) {
+  return sw::Vec2(std::cos(a) * v.x() - std::sin(a) * v.y(),
+                  std::sin(a) * v.x() + std::cos(a) * v.y());
+}
+
+/// Ranges of an n-beam scan from the origin to the line through `p` with normal `nrm` (unit),
+/// cut at sb: the oracle is the ray-line intersection.
+std::vector<double> wallScan(int n, const sw::Vec2& p, const sw::Vec2& nrm, double sb) {
+  std::vector<double> r(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  for (int k = 0; k < n; ++k) {
+    const double a =
+        sw::Perception::beamAngle(static_cast<std::size_t>(k), static_cast<std::size_t>(n));
+    const sw::Vec2 d(std::cos(a), std::sin(a));
+    const double den = d.dot(nrm);
+    if (std::abs(den) < 1e-12) continue;
+    const double t = p.dot(nrm) / den;
+    if (t > 0.0 && t < sb) r[static_cast<std::size_t>(k)] = t;
+  }
+  return r;
+}
+
+sw::Perception randomPerception(std::mt19937& rng, int beams, double sb) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  sw::Perception s;
+  const int n = 2 + static_cast<int>(rng() % 5);
+  for (int j = 0; j < n; ++j) {
+    sw::SensedNeighbour nb;
+    do nb.position = sw::Vec2(sb * u(rng), sb * u(rng));
+    while (nb.position.norm() > sb || nb.position.norm() < 0.5);
+    nb.velocity = sw::Vec2(0.4 * u(rng), 0.4 * u(rng));
+    s.neighbours.push_back(nb);
+  }
+  const double wall_angle = hn::kPi * u(rng);
+  const sw::Vec2 nrm(std::cos(wall_angle), std::sin(wall_angle));
+  s.ranges = wallScan(beams, (0.8 + 0.6 * (u(rng) + 1.0)) * nrm, nrm, sb);
+  if (rng() % 2) {
+    s.goal_sensed = true;
+    s.goal = sw::Vec2(20.0 * u(rng), 20.0 * u(rng));
+  }
+  s.odometry = sw::Vec2(0.3 * u(rng), 0.3 * u(rng));
+  return s;
+}
+
+}  // namespace
+
+TEST(SwarmOptions, ValidateNamesTheKeyAndValue) {
+  sw::SwarmOptions o;
+  EXPECT_NO_THROW(o.validate());
+  o.spacing = -1.0;
+  try {
+    o.validate();
+    FAIL() << "no error for spacing -1";
+  } catch (const hn::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("spacing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
+  }
+  o = sw::SwarmOptions();
+  o.robot_radius = 0.6;  // wider than half the spacing
+  EXPECT_THROW(o.validate(), hn::InputError);
+  o = sw::SwarmOptions();
+  o.max_speed = 0.1;  // below travel_speed
+  EXPECT_THROW(o.validate(), hn::InputError);
+}
+
+TEST(SwarmController, TrianglePointIsAtTheSpacingFromBothNeighbours) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int i = 0; i < 200; ++i) {
+    const sw::Vec2 a(u(rng), u(rng)), b(u(rng), u(rng));
+    if ((a - b).norm() > 1.9 || (a - b).norm() < 0.05) continue;
+    const sw::Vec2 p = sw::trianglePoint(a, b, 1.0, sw::Vec2::Zero());
+    EXPECT_NEAR((p - a).norm(), 1.0, 1e-9);
+    EXPECT_NEAR((p - b).norm(), 1.0, 1e-9);
+    // The nearer of the two candidates: the mirror image across ab is not closer to the origin.
+    const sw::Vec2 ab = (b - a).normalized();
+    const sw::Vec2 m = a + ab * (p - a).dot(ab);
+    EXPECT_LE(p.norm(), (2.0 * m - p).norm() + 1e-9);
+  }
+  // Too far apart for a triangle: d_u from the first toward the robot.
+  const sw::Vec2 p = sw::trianglePoint(sw::Vec2(3, 0), sw::Vec2(-3, 0), 1.0, sw::Vec2(3, -2));
+  EXPECT_NEAR((p - sw::Vec2(3, 0)).norm(), 1.0, 1e-12);
+}
+
+TEST(SwarmController, RotatingWhatTheRobotSensesRotatesItsTwist) {
+  const sw::SwarmOptions o;
+  const int beams = 90;
+  const double inc = 2.0 * hn::kPi / beams;
+  std::mt19937 rng(11);
+  int moving = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const sw::Perception s = randomPerception(rng, beams, o.sensingBoundary());
+    sw::RobotMemory mem;
+    mem.travel = sw::Vec2(1.0, 0.0);
+    mem.dead_ends = {sw::Vec2(-3.0, 1.0)};
+    const sw::ControlOutput a = sw::control(o, s, mem);
+    const int shift = 1 + static_cast<int>(rng() % (beams - 1));
+    const double ang = shift * inc;
+    sw::Perception r = s;
+    for (auto& nb : r.neighbours)
+      nb.position = rot(nb.position, ang), nb.velocity = rot(nb.velocity, ang);
+    for (int k = 0; k < beams; ++k)
+      r.ranges[static_cast<std::size_t>((k + shift) % beams)] =
+          s.ranges[static_cast<std::size_t>(k)];
+    r.goal = rot(s.goal, ang);
+    r.odometry = rot(s.odometry, ang);
+    sw::RobotMemory rm = mem;
+    rm.travel = rot(mem.travel, ang);
+    rm.dead_ends = {rot(mem.dead_ends[0], ang)};
+    const sw::ControlOutput b = sw::control(o, r, rm);
+    const sw::Vec2 va(a.twist.vx, a.twist.vy), vb(b.twist.vx, b.twist.vy);
+    EXPECT_LT((rot(va, ang) - vb).norm(), 1e-6) << "trial " << trial << " shift " << shift;
+    EXPECT_EQ(a.mode, b.mode) << "trial " << trial;
+    EXPECT_EQ(a.n1, b.n1);
+    EXPECT_EQ(a.n2, b.n2);
+    EXPECT_DOUBLE_EQ(a.twist.wz, 0.0);
+    if (va.norm() > 0.05) ++moving;
+  }
+  EXPECT_GT(moving, 30);  // the comparisons were not all of zero twists
+}
+
+TEST(SwarmController, PureAndWithinTheSpeedLimit) {
+  const sw::SwarmOptions o;
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const sw::Perception s = randomPerception(rng, 90, o.sensingBoundary());
+    const sw::ControlOutput a = sw::control(o, s, sw::RobotMemory());
+    const sw::ControlOutput b = sw::control(o, s, sw::RobotMemory());
+    EXPECT_EQ(a.twist.vx, b.twist.vx);
+    EXPECT_EQ(a.twist.vy, b.twist.vy);
+    EXPECT_LE(std::hypot(a.twist.vx, a.twist.vy), o.max_speed + 1e-9);
+  }
+}
+
+TEST(SwarmController, NeverClosesOnAWallOrANeighbourFasterThanTheGapAllows) {
+  sw::SwarmOptions o;
+  // A wall 0.3 m ahead (+x) and a neighbour 0.45 m to the left; the goal straight through both.
+  sw::Perception s;
+  s.ranges = wallScan(90, sw::Vec2(0.3, 0.0), sw::Vec2(1.0, 0.0), o.sensingBoundary());
+  s.neighbours.push_back({sw::Vec2(0.0, 0.45), sw::Vec2::Zero()});
+  s.goal_sensed = true;
+  s.goal = sw::Vec2(10.0, 3.0);
+  const sw::ControlOutput c = sw::control(o, s, sw::RobotMemory());
+  const double dt = o.dt;
+  EXPECT_LE(c.twist.vx * dt, 0.3 - o.robot_radius - o.safety_margin + 1e-9);
+  EXPECT_LE(c.twist.vy * dt, 0.5 * (0.45 - 2.0 * o.robot_radius - o.safety_margin) + 1e-9);
+}
