@@ -66,6 +66,10 @@ Vec2 favouriteDirection(const SwarmOptions& o, const std::vector<Beam>& beams, c
   }
   std::sort(area.begin(), area.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
+  // A beam toward a known dead end is no way: it ends a run like a hit does.
+  std::vector<char> open(area.size());
+  for (std::size_t k = 0; k < area.size(); ++k)
+    open[k] = area[k].second->free && !towardDeadEnd(o, bars, area[k].second->dir);
   auto edge = [&](double rel) {
     const double a = axis_angle + rel;
     return Vec2(sb * std::cos(a), sb * std::sin(a));
@@ -76,12 +80,12 @@ Vec2 favouriteDirection(const SwarmOptions& o, const std::vector<Beam>& beams, c
   double best_value = 0.0;
   std::size_t i = 0;
   while (i < area.size()) {
-    if (!area[i].second->free) {
+    if (!open[i]) {
       ++i;
       continue;
     }
     std::size_t j = i;
-    while (j + 1 < area.size() && area[j + 1].second->free) ++j;
+    while (j + 1 < area.size() && open[j + 1]) ++j;
     const Vec2 lo = i > 0 ? area[i - 1].second->point() : edge(-0.5 * kPi);
     const Vec2 hi = j + 1 < area.size() ? area[j + 1].second->point() : edge(0.5 * kPi);
     const double w = (hi - lo).norm();
@@ -89,7 +93,7 @@ Vec2 favouriteDirection(const SwarmOptions& o, const std::vector<Beam>& beams, c
     // obstacle's corner); d_j is the distance to the chord's centre.
     const Vec2 dir = area[(i + j) / 2].second->dir;
     const double d = std::max(0.5 * (hi + lo).norm(), 1e-3);
-    if (w >= min_width && !towardDeadEnd(o, bars, dir)) {
+    if (w >= min_width) {
       const double f = w / d;
       if (f > best_value) {
         best_value = f;
@@ -245,18 +249,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     mem.escape_dir = unit(0.7 * mem.escape_dir + 0.3 * dir);
     T = mem.escape_dir;
     speed = o.travel_speed;
-    // Still between walls (hits on both sides of the way out)? Then the passage is part of the
-    // dead end: drop a dead-end mark every 1.5 s, and keep escaping until out of it.
-    bool left = false, right = false;
-    const Vec2 side(-T.y(), T.x());
-    for (const Beam& b : beams)
-      if (!b.free && angleBetween(b.dir, side) < kPi / 4.0)
-        left = true;
-      else if (!b.free && angleBetween(b.dir, -side) < kPi / 4.0)
-        right = true;
-    const bool passage = left && right;
+    // The way out is part of the dead end: drop a dead-end mark every second while escaping.
     mem.escape_elapsed += dt;
-    if (passage && mem.escape_elapsed - mem.last_mark >= 1.5) {
+    if (mem.escape_elapsed - mem.last_mark >= 1.0 - 1e-9) {
       mem.dead_ends.push_back(Vec2::Zero());
       mem.last_mark = mem.escape_elapsed;
     }
@@ -289,8 +284,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     if (mean.norm() > 0.2 * o.travel_speed) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
-    } else if (mem.travel.norm() > 0.0 && cand.empty()) {
-      // Alone: keep on, slowly, the way the group last went.
+    } else if (mem.travel.norm() > 0.0 && (cand.empty() || mem.traps > 0)) {
+      // Alone, or out of a dead end and nobody moves: keep on, slowly, the way last taken (the
+      // way out of the dead end) until a moving group or the goal is met.
       T = mem.travel;
       speed = 0.5 * o.travel_speed;
     }
@@ -299,6 +295,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
 
   // --- the way blocked? partition -------------------------------------------------------------
   const Vec2 wish = T.norm() > 0.0 ? T : mem.travel;
+  bool backing = false;  // a detour away from a known dead end: not a heading to remember
   if (wish.norm() > 0.0 && !escaping)
     out.blocked = corridorBlocked(o, beams, wish) || (!at_goal && towardDeadEnd(o, bars, wish));
   if (T.norm() > 0.0 && out.blocked && o.partition && !escaping && !at_goal) {
@@ -309,7 +306,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     } else if (towardDeadEnd(o, bars, T)) {
       // Only the known dead end lies ahead: back away from it along the best way behind.
       const Vec2 back = favouriteDirection(o, beams, -T, bars);
-      if (back.norm() > 0.0) T = back, out.mode = Mode::kPartition;
+      if (back.norm() > 0.0) T = back, out.mode = Mode::kPartition, backing = true;
     }
   } else if (T.norm() > 0.0 && !o.partition && !escaping && towardDeadEnd(o, bars, T)) {
     // Without partition the only way to avoid a known dead end is to turn from it.
@@ -459,7 +456,11 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   while (static_cast<int>(mem.dead_ends.size()) > o.max_dead_ends)
     mem.dead_ends.erase(mem.dead_ends.begin());
 
-  if (T.norm() > 0.0 && !escaping && !out.trapped_now) mem.travel = T;
+  // The heading memory: from the goal, a favourite vector or the group's motion; a robot that
+  // has escaped a dead end keeps its way out instead of its neighbours' motion.
+  const bool from_group = !s.goal_sensed && out.mode != Mode::kPartition;
+  if (T.norm() > 0.0 && !escaping && !out.trapped_now && !backing && !(from_group && mem.traps > 0))
+    mem.travel = T;
   out.travel = T;
   out.twist.vx = v.x();
   out.twist.vy = v.y();

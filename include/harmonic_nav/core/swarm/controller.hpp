@@ -44,7 +44,7 @@ struct SwarmOptions {
   double dead_end_angle = 0.87;   ///< [rad] half-angle of the cone a near dead end bars, (0, pi)
   double dead_end_radius = 0.8;   ///< a dead-end mark bars a disc of this * SB, > 0
   double dead_end_range_factor = 4;  ///< dead ends are remembered within this * SB, >= 1
-  int max_dead_ends = 8;             ///< dead ends remembered, >= 1
+  int max_dead_ends = 16;            ///< dead ends remembered, >= 1
 
   double sensingBoundary() const { return sensing_factor * spacing; }
   double virtualDistance() const { return virtual_factor * spacing; }
