@@ -64,7 +64,7 @@ TEST(SwarmSim, MaintenanceConvergesThreeRobotsToTheSpacing) {
       sw::scenarioFromMap(arena(20, 20), "open", sw::Vec2(10, 10), sw::Vec2(18.5, 18.5)), so);
   // No goal sensor, far from the goal: maintenance alone. Start far from the triangle of sides d_u.
   sim.setRobots({{9.0, 9.0, 0.3}, {10.7, 9.3, -2.0}, {9.6, 10.5, 1.1}}, {false, false, false});
-  for (int k = 0; k < 300; ++k) sim.step();
+  for (int k = 0; k < 150; ++k) sim.step();  // 15 s, within lost_time (20 s) of rest
   const auto& r = sim.robots();
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = i + 1; j < 3; ++j)

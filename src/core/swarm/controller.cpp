@@ -149,6 +149,7 @@ void SwarmOptions::validate() const {
           dead_end_range_factor, "must be >= 1");
   require(fin(dead_end_radius) && dead_end_radius > 0.0, "dead_end_radius", dead_end_radius,
           "must be > 0");
+  require(fin(lost_time) && lost_time > 0.0, "lost_time", lost_time, "must be > 0");
   require(max_dead_ends >= 1, "max_dead_ends", max_dead_ends, "must be >= 1");
 }
 
@@ -258,7 +259,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     mem.escape_left -= dt;
     // Escape lasts escape_time, then until a way toward the robot's wish opens that is not
     // the dead end (or 4 x escape_time).
-    const Vec2 aim = s.goal_sensed && s.goal.norm() > 1e-9 ? Vec2(unit(s.goal)) : mem.travel;
+    const Vec2 aim = s.goal_sensed && s.goal.norm() > 1e-9 ? Vec2(unit(s.goal))
+                     : mem.heading.norm() > 0.5            ? Vec2(unit(mem.heading))
+                                                           : mem.travel;
     if (mem.escape_left <= 0.0 && mem.escape_elapsed < 4.0 * o.escape_time && aim.norm() > 0.0) {
       const Vec2 way = favouriteDirection(o, beams, aim, mem.dead_ends);
       if (way.norm() == 0.0 || corridorBlocked(o, beams, way))
@@ -284,14 +287,18 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     if (mean.norm() > 0.2 * o.travel_speed) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
-    } else if (mem.travel.norm() > 0.0 && (cand.empty() || mem.traps > 0)) {
-      // Alone, or out of a dead end and nobody moves: keep on, slowly, the way last taken (the
-      // way out of the dead end) until a moving group or the goal is met.
-      T = mem.travel;
+    } else if ((cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time) &&
+               (mem.heading.norm() > 0.5 || mem.travel.norm() > 0.0)) {
+      // Alone, out of a dead end, or lost (no goal and nobody moving for lost_time): keep on,
+      // slowly, the way the swarm was going (the long-term heading) until a moving group or
+      // the goal is met.
+      T = mem.heading.norm() > 0.5 ? Vec2(unit(mem.heading)) : mem.travel;
       speed = 0.5 * o.travel_speed;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
+    mem.idle = mean.norm() > 0.2 * o.travel_speed ? 0.0 : mem.idle + dt;
   }
+  if (s.goal_sensed) mem.idle = 0.0;
 
   // --- the way blocked? partition -------------------------------------------------------------
   const Vec2 wish = T.norm() > 0.0 ? T : mem.travel;
@@ -461,6 +468,12 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   const bool from_group = !s.goal_sensed && out.mode != Mode::kPartition;
   if (T.norm() > 0.0 && !escaping && !out.trapped_now && !backing && !(from_group && mem.traps > 0))
     mem.travel = T;
+  // The long-term heading: where the swarm was going before any dead end (the goal, or the
+  // group's motion while none was found), a slow average.
+  // Only in the open (no obstacle within SB): the swarm's course, not its moves around walls.
+  if (T.norm() > 0.0 && !escaping && !backing && mem.traps == 0 && out.mode != Mode::kPartition &&
+      out.mode != Mode::kAtGoal && !obstacle_near)
+    mem.heading = 0.98 * mem.heading + 0.02 * T;
   out.travel = T;
   out.twist.vx = v.x();
   out.twist.vy = v.y();

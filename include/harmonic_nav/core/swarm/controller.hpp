@@ -44,6 +44,7 @@ struct SwarmOptions {
   double dead_end_angle = 0.87;   ///< [rad] half-angle of the cone a near dead end bars, (0, pi)
   double dead_end_radius = 0.8;   ///< a dead-end mark bars a disc of this * SB, > 0
   double dead_end_range_factor = 4;  ///< dead ends are remembered within this * SB, >= 1
+  double lost_time = 20.0;           ///< [s] idle this long without the goal: set off, > 0
   int max_dead_ends = 16;            ///< dead ends remembered, >= 1
 
   double sensingBoundary() const { return sensing_factor * spacing; }
@@ -78,6 +79,8 @@ const char* toString(Mode m);
 /// The robot's own memory between steps (own frame; dead-reckoned with its odometry).
 struct RobotMemory {
   Vec2 travel = Vec2::Zero();             ///< last non-zero traveling direction (unit) or 0
+  Vec2 heading = Vec2::Zero();            ///< slow average of T_i in the open, before any dead end
+  double idle = 0.0;                      ///< [s] without the goal and without moving neighbours
   Vec2 smoothed_velocity = Vec2::Zero();  ///< exponential average of the odometry
   int stalled = 0;                        ///< consecutive stalled steps with an obstacle ahead
   double escape_left = 0.0;               ///< [s] > 0 while escaping
