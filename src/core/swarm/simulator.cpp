@@ -243,8 +243,8 @@ void Simulator::step() {
       r.twist = tw;
     }
   }
-  time_ += dt;
   ++steps_;
+  time_ = steps_ * dt;  // not a running sum: no drift
   const double contact = 2.0 * options_.robot.robot_radius;
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
