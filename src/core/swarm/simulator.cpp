@@ -216,20 +216,28 @@ int Simulator::groups() const {
 }
 
 void Simulator::step() {
+  const std::size_t n = robots_.size();
+  std::vector<Twist2D> commands(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    ControlOutput out = control(options_.robot, sense(i), robots_[i].memory);
+    robots_[i].memory = std::move(out.memory);
+    robots_[i].mode = out.mode;
+    if (out.trapped_now) ++traps_;
+    commands[i] = out.twist;
+  }
+  apply(commands);
+}
+
+void Simulator::apply(const std::vector<Twist2D>& commands) {
   const double dt = options_.robot.dt;
   const std::size_t n = robots_.size();
-  std::vector<ControlOutput> outs(n);
-  for (std::size_t i = 0; i < n; ++i)
-    outs[i] = control(options_.robot, sense(i), robots_[i].memory);
   const KinematicsOptions kin = options_.kinematics();
   sim::Footprint fp;
   fp.radius = options_.robot.robot_radius;
   for (std::size_t i = 0; i < n; ++i) {
     RobotState& r = robots_[i];
-    r.memory = std::move(outs[i].memory);
-    r.mode = outs[i].mode;
-    if (outs[i].trapped_now) ++traps_;
-    const Twist2D tw = limitTwist(outs[i].twist, r.twist, kin, dt);
+    const Twist2D cmd = i < commands.size() ? commands[i] : Twist2D();
+    const Twist2D tw = limitTwist(cmd, r.twist, kin, dt);
     const Pose2D next = integrate(r.pose, tw, dt);
     if (sim::checkCollision(scenario_.map, fp, next).collides()) {
       if (!r.in_contact) ++collisions_;
@@ -269,6 +277,15 @@ void Simulator::step() {
     all_reached_since_ = -1.0;
   else if (all_reached_since_ < 0.0)
     all_reached_since_ = time_;
+}
+
+bool Simulator::done() const {
+  return time_ >= options_.time_limit - 1e-9 ||
+         (all_reached_since_ >= 0.0 && time_ - all_reached_since_ >= options_.settle_time - 1e-9);
+}
+
+SimResult Simulator::result() const {
+  return finish(0.0);
 }
 
 SimResult Simulator::run() {

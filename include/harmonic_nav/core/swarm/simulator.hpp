@@ -113,8 +113,16 @@ class Simulator {
   double time() const { return time_; }
   /// What robot i senses now (own frame).
   Perception sense(std::size_t i) const;
-  /// One control period for every robot.
+  /// One control period for every robot: sense, control (the robots' memories are kept
+  /// here), apply.
   void step();
+  /// One period with the body twists computed elsewhere (one per robot, e.g. by ROS nodes
+  /// that run control() on what sense() gave them); missing ones are zero.
+  void apply(const std::vector<Twist2D>& commands);
+  /// The time limit is reached, or every robot has settled in the goal region.
+  bool done() const;
+  /// The figures so far (wall time 0).
+  SimResult result() const;
   /// Steps until every robot has settled in the goal region or the time limit.
   SimResult run();
   /// Number of groups now (robots linked when within 2 d_u).
