@@ -6,7 +6,8 @@ a Markdown table: status, path length [m], minimum and mean clearance [m] along 
 planner's own JSON keys: clearance_min_m / clearance_mean_m, or the harmonic planner's
 min_clearance_m / mean_clearance_m), and the median of the CLI's time_ms (the planner call,
 after the map is loaded and its C-space built). The planners are read from --help, so planners
-added later (apf, navfunction, ...) are picked up; `cells` runs once per decomposition.
+added later are picked up; `cells` runs once per decomposition; `navfunction`, which plans on
+sphere worlds (--world) and not on grid maps, is left out.
 
 usage: scripts/tools/bench_planners.py [--cli build/core/harmonic_nav_plan] [--repeats 3]
                                         [--timeout 120] [--maps NAME,...] [--planners NAME,...]
@@ -50,6 +51,10 @@ def last_scenario(map_path):
     return ["--cells", "--start", f"{sx},{sy}", "--goal", f"{gx},{gy}"], opt
 
 
+# Planners that take no grid map.
+GRIDLESS = {"navfunction"}
+
+
 def planners(cli):
     out = subprocess.run([cli, "--help"], capture_output=True, text=True).stdout
     names, on = [], False
@@ -65,7 +70,7 @@ def planners(cli):
             m = re.match(r"^  ([a-z][a-z0-9_-]*)\s", line)
             if m:
                 names.append(m.group(1))
-    return names
+    return [n for n in names if n not in GRIDLESS]
 
 
 def run(cli, args, timeout):
