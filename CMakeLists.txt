@@ -88,6 +88,9 @@ set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
   src/core/harmonic/solver_setup.cpp)
 add_library(harmonic_nav_core ${HARMONIC_NAV_CORE_SOURCES} ${HARMONIC_NAV_CORE_HARMONIC_SOURCES})
 add_library(harmonic_nav::core ALIAS harmonic_nav_core)
+# Boost 1.74's Boost.Geometry (visibility.cpp, swarm/scenarios.cpp) includes a header Boost itself
+# marks deprecated, which prints a note per file; the use is Boost's own, so keep the log clean.
+target_compile_definitions(harmonic_nav_core PRIVATE BOOST_ALLOW_DEPRECATED_HEADERS)
 set_target_properties(harmonic_nav_core PROPERTIES EXPORT_NAME core VERSION ${PROJECT_VERSION}
                                                    SOVERSION ${PROJECT_VERSION_MAJOR})
 target_compile_features(harmonic_nav_core PUBLIC cxx_std_17)

@@ -419,4 +419,31 @@ void readParams(const ros::NodeHandle& nh, RandomObstacleOptions& r, ObstacleMot
   }
 }
 
+void readParams(const ros::NodeHandle& nh, harmonic_nav::swarm::SwarmOptions& o) {
+  readParam(nh, "spacing", o.spacing);
+  readParam(nh, "partition", o.partition);
+  readParam(nh, "escape", o.escape);
+  readParam(nh, "unification", o.unification);
+  o.travel_speed *= o.spacing;  // speeds scale with the spacing (harmonic_nav_swarm --spacing)
+  o.max_speed *= o.spacing;
+  o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, SwarmSimParams& p, harmonic_nav::swarm::SimOptions& so) {
+  readParam(nh, "scenario", p.scenario);
+  readParam(nh, "robots", p.robots);
+  readParam(nh, "seed", so.seed);
+  readParam(nh, "time_limit", so.time_limit);
+  readParam(nh, "goal_sensing", so.goal_sensing);
+  readParam(nh, "real_time_factor", p.real_time_factor);
+  if (p.robots < 1 || p.robots > 16)
+    throw std::invalid_argument("parameter " + nh.resolveName("robots") + " must be in 1 .. 16 (got " +
+                                std::to_string(p.robots) + ")");
+  if (!(p.real_time_factor >= 0.0) || !std::isfinite(p.real_time_factor))
+    throw std::invalid_argument("parameter " + nh.resolveName("real_time_factor") + " must be >= 0 (got " +
+                                std::to_string(p.real_time_factor) + ")");
+  readParams(nh, so.robot);
+  so.robots = p.robots;
+}
+
 }  // namespace harmonic_nav_ros

@@ -51,7 +51,8 @@ NODE_EXIT_S = 2.0
 # The section of docs/ros.md that documents each node's parameters and their defaults.
 DOC_SECTIONS = {"map_server": "## map_server", "sim_base": "## sim_base",
                 "straight_line_move_base": "## move_base (straight_line_move_base)",
-                "global_planner": "## global_planner", "local_planner": "## local_planner"}
+                "global_planner": "## global_planner", "local_planner": "## local_planner",
+                "swarm_sim": "## swarm_sim and swarm_robot", "swarm_robot": "## swarm_sim and swarm_robot"}
 LAUNCH_EXIT_S = 10.0
 
 

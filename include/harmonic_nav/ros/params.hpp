@@ -18,6 +18,7 @@
 #include "harmonic_nav/core/sim/kinematics.hpp"
 #include "harmonic_nav/core/sim/raycast.hpp"
 #include "harmonic_nav/core/sim/sim_base.hpp"
+#include "harmonic_nav/core/swarm/simulator.hpp"
 
 namespace harmonic_nav_ros {
 
@@ -103,5 +104,20 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::RandomObstacleOpti
 
 /// Parses costmap_2d's footprint string "[[x, y], [x, y], ...]"; throws std::invalid_argument.
 std::vector<harmonic_nav::sim::Point2D> parseFootprintString(const std::string& s);
+
+/// Seed 003's swarm controller (swarm_robot, and swarm_sim for its robots): `spacing`,
+/// `partition`, `escape`, `unification`; the speeds scale with the spacing, as harmonic_nav_swarm's
+/// --spacing does. Then SwarmOptions::validate().
+void readParams(const ros::NodeHandle& nh, harmonic_nav::swarm::SwarmOptions& o);
+
+/// swarm_sim's own parameters (the rest of the run is SimOptions).
+struct SwarmSimParams {
+  std::string scenario = "fig11";  ///< fig11 | fig13 (harmonic_nav::swarm::scenarioByName)
+  int robots = 8;                  ///< N, 1 .. 16 (the launch file's namespaces)
+  double real_time_factor = 1.0;   ///< 1: real time; 0: as fast as the robots answer
+};
+/// `scenario`, `robots`, `seed`, `time_limit`, `goal_sensing`, `real_time_factor` and the
+/// controller's (readParams(SwarmOptions)); validates both.
+void readParams(const ros::NodeHandle& nh, SwarmSimParams& p, harmonic_nav::swarm::SimOptions& so);
 
 }  // namespace harmonic_nav_ros

@@ -41,42 +41,30 @@
 
 #include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/swarm/simulator.hpp"
+#include "harmonic_nav/ros/params.hpp"
 
 namespace harmonic_nav_ros {
 
 namespace sw = harmonic_nav::swarm;
 
-/// The controller's options from a node's private parameters (defaults: the struct's).
+/// The controller's options from a node's private parameters (readParams in src/ros/params.cpp;
+/// defaults: the struct's), logged as the node's effective parameters.
 inline sw::SwarmOptions readSwarmOptions(const ros::NodeHandle& pnh) {
   sw::SwarmOptions o;
-  pnh.param("spacing", o.spacing, o.spacing);
-  pnh.param("partition", o.partition, o.partition);
-  pnh.param("escape", o.escape, o.escape);
-  pnh.param("unification", o.unification, o.unification);
-  // Speeds scale with the spacing, as in harmonic_nav_swarm --spacing.
-  o.travel_speed *= o.spacing;
-  o.max_speed *= o.spacing;
-  o.validate();
+  readParams(pnh, o);
   return o;
 }
 
 class SwarmSimNode {
  public:
   SwarmSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh) {
-    std::string scenario = "fig11";
-    int robots = 8, seed = 1;
+    SwarmSimParams p;
     sw::SimOptions so;
-    pnh.param("scenario", scenario, scenario);
-    pnh.param("robots", robots, robots);
-    pnh.param("seed", seed, seed);
-    pnh.param("time_limit", so.time_limit, so.time_limit);
-    pnh.param("goal_sensing", so.goal_sensing, so.goal_sensing);
-    pnh.param("real_time_factor", pace_, 1.0);
-    so.robot = readSwarmOptions(pnh);
-    so.robots = robots;
-    so.seed = static_cast<std::uint32_t>(seed);
+    readParams(pnh, p, so);  // src/ros/params.cpp
+    logEffectiveParams("swarm_sim");
+    pace_ = p.real_time_factor;
     so.record = false;
-    sim_ = std::make_unique<sw::Simulator>(sw::scenarioByName(scenario), so);
+    sim_ = std::make_unique<sw::Simulator>(sw::scenarioByName(p.scenario), so);
     const std::size_t n = sim_->robots().size();
     for (std::size_t i = 0; i < n; ++i) {
       const std::string ns = "robot_" + std::to_string(i) + "/";
@@ -96,7 +84,7 @@ class SwarmSimNode {
     markers_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1);
     timer_ = nh_.createWallTimer(ros::WallDuration(0.001),
                                  [this](const ros::WallTimerEvent&) { tick(); });
-    ROS_INFO_STREAM("swarm_sim: " << scenario << ", " << n << " robots, seed " << seed);
+    ROS_INFO_STREAM("swarm_sim: " << p.scenario << ", " << n << " robots, seed " << so.seed);
   }
 
  private:
@@ -272,6 +260,7 @@ class SwarmSimNode {
 class SwarmRobotNode {
  public:
   SwarmRobotNode(ros::NodeHandle nh, ros::NodeHandle pnh) : options_(readSwarmOptions(pnh)) {
+    logEffectiveParams("swarm_robot");
     scan_sub_ = nh.subscribe<sensor_msgs::LaserScan>(
         "scan", 2, [this](const sensor_msgs::LaserScanConstPtr& m) {
           scan_ = m;
