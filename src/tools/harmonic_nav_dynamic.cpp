@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "common/args.hpp"
 #include "dynamic/firebird_mode.hpp"
 #include "dynamic/replay.hpp"
 #include "dynamic/seed_scene.hpp"
@@ -75,39 +76,10 @@ const char* kUsage =
     "  --frames K          with --out, also an animation: PREFIX_NNNNN.png every K steps\n"
     "  --help              this text\n";
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double parseDouble(const std::string& key, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0.0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(d)) throw UsageError("--" + key + ": not a number: '" + v + "'");
-  return d;
-}
-long parseInt(const std::string& key, const std::string& v, long lo, long hi) {
-  std::size_t used = 0;
-  long d = 0;
-  try {
-    d = std::stol(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || d < lo || d > hi)
-    throw UsageError("--" + key + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-                     " (got '" + v + "')");
-  return d;
-}
-std::pair<double, double> parseXY(const std::string& key, const std::string& v) {
-  const auto c = v.find(',');
-  if (c == std::string::npos) throw UsageError("--" + key + ": expected X,Y (got '" + v + "')");
-  return {parseDouble(key, v.substr(0, c)), parseDouble(key, v.substr(c + 1))};
-}
+using harmonic_nav::tools::parseDouble;  // src/tools/common/args.hpp
+using harmonic_nav::tools::parseInt;
+using harmonic_nav::tools::parseXY;
+using harmonic_nav::tools::UsageError;
 
 hn::collision::Shape robotShape(const std::string& kind, double size) {
   using hn::collision::Shape;
