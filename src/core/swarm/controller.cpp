@@ -120,6 +120,16 @@ bool corridorBlocked(const SwarmOptions& o, const std::vector<Beam>& beams, cons
   return false;
 }
 
+/// The way along the robot's course: the long-term heading, turned back toward the course line
+/// (through `course` along the heading) by up to 45 degrees when the robot is off it.
+Vec2 courseDirection(const RobotMemory& m, double du) {
+  const Vec2 h = unit(m.heading);
+  if (!m.course_fixed) return h;
+  const Vec2 c = m.course;
+  const Vec2 perp = c - c.dot(h) * h;  // from the robot to the line, across the heading
+  return unit(h + std::min(1.0, perp.norm() / (2.0 * du)) * unit(perp));
+}
+
 }  // namespace
 
 void SwarmOptions::validate() const {
@@ -197,6 +207,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
 
   // --- memory: dead-reckon the dead ends, smooth the odometry --------------------------------
   for (Vec2& d : mem.dead_ends) d -= odo * dt;
+  mem.course -= odo * dt;
   mem.dead_ends.erase(
       std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
                      [&](const Vec2& d) { return d.norm() > o.dead_end_range_factor * sb; }),
@@ -260,7 +271,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // Escape lasts escape_time, then until a way toward the robot's wish opens that is not
     // the dead end (or 4 x escape_time).
     const Vec2 aim = s.goal_sensed && s.goal.norm() > 1e-9 ? Vec2(unit(s.goal))
-                     : mem.heading.norm() > 0.5            ? Vec2(unit(mem.heading))
+                     : mem.heading.norm() > 0.2            ? courseDirection(mem, du)
                                                            : mem.travel;
     if (mem.escape_left <= 0.0 && mem.escape_elapsed < 4.0 * o.escape_time && aim.norm() > 0.0) {
       const Vec2 way = favouriteDirection(o, beams, aim, mem.dead_ends);
@@ -283,20 +294,23 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     Vec2 mean = Vec2::Zero();
     for (int j : cand) mean += s.neighbours[static_cast<std::size_t>(j)].velocity;
     if (!cand.empty()) mean /= static_cast<double>(cand.size());
-    // Damped (0.85), so that a group of followers alone comes to rest.
-    if (mean.norm() > 0.2 * o.travel_speed) {
+    // Damped (0.85), so that a group of followers alone comes to rest. A lost robot (alone,
+    // out of a dead end, or idle for lost_time) follows only a group that moves with purpose
+    // (faster than its own course speed), so that lost ones do not hold each other up.
+    const bool lost = cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time;
+    const double follow_min = (lost ? 0.6 : 0.2) * o.travel_speed;
+    if (mean.norm() > follow_min) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
-    } else if ((cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time) &&
-               (mem.heading.norm() > 0.5 || mem.travel.norm() > 0.0)) {
+    } else if (lost && (mem.heading.norm() > 0.2 || mem.travel.norm() > 0.0)) {
       // Alone, out of a dead end, or lost (no goal and nobody moving for lost_time): keep on,
       // slowly, the way the swarm was going (the long-term heading) until a moving group or
       // the goal is met.
-      T = mem.heading.norm() > 0.5 ? Vec2(unit(mem.heading)) : mem.travel;
+      T = mem.heading.norm() > 0.2 ? courseDirection(mem, du) : mem.travel;
       speed = 0.5 * o.travel_speed;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
-    mem.idle = mean.norm() > 0.2 * o.travel_speed ? 0.0 : mem.idle + dt;
+    mem.idle = mean.norm() > follow_min ? 0.0 : mem.idle + dt;
   }
   if (s.goal_sensed) mem.idle = 0.0;
 
@@ -394,7 +408,11 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   } else if (have_p1 && n1 >= 0) {
     target = p1 - du * unit(p1);
   }
-  if (have_p1 && (n1 >= 0 || n2 >= 0)) v += o.gain * target;
+  // Near the goal the swarm gathers: the triangle does not push a robot away from the goal
+  // (it would hold the last ones out of the goal region behind a loose packing).
+  Vec2 pull = target;
+  if (at_goal && T.norm() > 0.0) pull -= std::min(0.0, pull.dot(T)) * T;
+  if (have_p1 && (n1 >= 0 || n2 >= 0)) v += o.gain * pull;
   out.target = target;
 
   // Keep off every robot closer than 0.8 d_u, and off obstacles closer than d_u / 2.
@@ -471,9 +489,14 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // The long-term heading: where the swarm was going before any dead end (the goal, or the
   // group's motion while none was found), a slow average.
   // Only in the open (no obstacle within SB): the swarm's course, not its moves around walls.
+  // It is frozen at the first obstacle met (once it is long enough), and the course line is the
+  // line through that point along it.
   if (T.norm() > 0.0 && !escaping && !backing && mem.traps == 0 && out.mode != Mode::kPartition &&
-      out.mode != Mode::kAtGoal && !obstacle_near)
+      out.mode != Mode::kAtGoal && !obstacle_near) {
     mem.heading = 0.98 * mem.heading + 0.02 * T;
+    mem.course = Vec2::Zero();
+    mem.course_fixed = mem.heading.norm() > 0.5;
+  }
   out.travel = T;
   out.twist.vx = v.x();
   out.twist.vy = v.y();
