@@ -452,7 +452,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // --- escape: stalled with an obstacle on the way -> trapped ---------------------------------
   if (o.escape && !escaping && !at_goal) {
     const bool stalled = mem.smoothed_velocity.norm() < o.stall_speed;
-    if (stalled && obstacle_near && wish.norm() > 0.0 && corridorBlocked(o, beams, wish))
+    // Blocked by a wall or by a dead end already known (a robot that dithers in front of a
+    // known dead end is as trapped as one pressed against a wall).
+    if (stalled && obstacle_near && wish.norm() > 0.0 &&
+        (corridorBlocked(o, beams, wish) || towardDeadEnd(o, bars, wish)))
       ++mem.stalled;
     else
       mem.stalled = 0;
