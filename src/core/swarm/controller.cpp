@@ -213,7 +213,6 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
                      [&](const Vec2& d) { return d.norm() > o.dead_end_range_factor * sb; }),
       mem.dead_ends.end());
   mem.smoothed_velocity = 0.95 * mem.smoothed_velocity + 0.05 * odo;  // ~2 s at dt = 0.1
-  const std::vector<Vec2>& bars = o.escape ? mem.dead_ends : std::vector<Vec2>();
 
   // --- the scan, cut at SB -------------------------------------------------------------------
   std::vector<Beam> beams;
@@ -231,6 +230,15 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     beams.push_back(b);
   }
   const bool obstacle_near = std::isfinite(nearest_range);
+  // A mark the robot stands near with no wall within SB is no dead end (a queue, or the trail
+  // of an escape in the open): forget it.
+  if (!obstacle_near && !(o.escape && mem.escape_left > 0.0))
+    mem.dead_ends.erase(std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
+                                       [&](const Vec2& d) {
+                                         return d.norm() < o.dead_end_radius * sb;
+                                       }),
+                        mem.dead_ends.end());
+  const std::vector<Vec2>& bars = o.escape ? mem.dead_ends : std::vector<Vec2>();
 
   // Neighbours that count: with escape, those near a known dead end are left out (they are
   // trapped ones this robot has already left).
@@ -248,6 +256,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   Vec2 T = Vec2::Zero();
   double speed = 0.0;
   bool at_goal = false;
+  bool on_course = false;  // T is the robot's own course (a lost follower)
   const bool escaping = o.escape && mem.escape_left > 0.0;
   if (escaping) {
     // Steer out along the freest beam within 60 degrees of the escape direction.
@@ -308,6 +317,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
       // the goal is met.
       T = mem.heading.norm() > 0.2 ? courseDirection(mem, du) : mem.travel;
       speed = 0.5 * o.travel_speed;
+      on_course = true;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
     mem.idle = mean.norm() > follow_min ? 0.0 : mem.idle + dt;
@@ -334,6 +344,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     const Vec2 f = favouriteDirection(o, beams, T, bars);
     if (f.norm() > 0.0) T = f;
   }
+
+  // A lost robot turned from its course by a wall or a dead end moves its course line to where
+  // it is: the line must not pull it back in front of what blocks it.
+  if (on_course && out.mode == Mode::kPartition) mem.course = Vec2::Zero();
 
   // --- neighbour selection: r_n1 in A_T (or A_U, A_E), else the virtual point; then r_n2 ------
   auto pos = [&](int j) { return s.neighbours[static_cast<std::size_t>(j)].position; };
