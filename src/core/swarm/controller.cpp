@@ -327,8 +327,11 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // --- the way blocked? partition -------------------------------------------------------------
   const Vec2 wish = T.norm() > 0.0 ? T : mem.travel;
   bool backing = false;  // a detour away from a known dead end: not a heading to remember
-  if (wish.norm() > 0.0 && !escaping)
-    out.blocked = corridorBlocked(o, beams, wish) || (!at_goal && towardDeadEnd(o, bars, wish));
+  bool barred = false;   // a known dead end lies along the wish
+  if (wish.norm() > 0.0 && !escaping) {
+    barred = !at_goal && towardDeadEnd(o, bars, wish);
+    out.blocked = corridorBlocked(o, beams, wish) || barred;
+  }
   if (T.norm() > 0.0 && out.blocked && o.partition && !escaping && !at_goal) {
     const Vec2 f = favouriteDirection(o, beams, T, bars);
     if (f.norm() > 0.0) {
@@ -347,7 +350,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
 
   // A lost robot turned from its course by a wall or a dead end moves its course line to where
   // it is: the line must not pull it back in front of what blocks it.
-  if (on_course && out.mode == Mode::kPartition) mem.course = Vec2::Zero();
+  if (on_course && out.mode == Mode::kPartition && barred) mem.course = Vec2::Zero();
 
   // --- neighbour selection: r_n1 in A_T (or A_U, A_E), else the virtual point; then r_n2 ------
   auto pos = [&](int j) { return s.neighbours[static_cast<std::size_t>(j)].position; };
