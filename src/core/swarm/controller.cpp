@@ -307,7 +307,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // out of a dead end, or idle for lost_time) follows only a group that moves with purpose
     // (faster than its own course speed), so that lost ones do not hold each other up.
     const bool lost = cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time;
-    const double follow_min = (lost ? 0.6 : 0.2) * o.travel_speed;
+    const double follow_min = (lost ? 0.75 : 0.2) * o.travel_speed;
     if (mean.norm() > follow_min) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
@@ -316,7 +316,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
       // slowly, the way the swarm was going (the long-term heading) until a moving group or
       // the goal is met.
       T = mem.heading.norm() > 0.2 ? courseDirection(mem, du) : mem.travel;
-      speed = 0.5 * o.travel_speed;
+      speed = o.travel_speed;
       on_course = true;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
