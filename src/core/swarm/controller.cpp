@@ -320,7 +320,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
       on_course = true;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
-    mem.idle = mean.norm() > follow_min ? 0.0 : mem.idle + dt;
+    // Idle: no group to follow, or one that goes nowhere (the robot itself makes no headway).
+    const bool headway = mem.smoothed_velocity.norm() >= o.stall_speed;
+    mem.idle = mean.norm() > follow_min && headway ? 0.0 : mem.idle + dt;
   }
   if (s.goal_sensed) mem.idle = 0.0;
 
