@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "harmonic_nav/core/error.hpp"
@@ -160,4 +161,49 @@ TEST(SwarmController, NeverClosesOnAWallOrANeighbourFasterThanTheGapAllows) {
   const double dt = o.dt;
   EXPECT_LE(c.twist.vx * dt, 0.3 - o.robot_radius - o.safety_margin + 1e-9);
   EXPECT_LE(c.twist.vy * dt, 0.5 * (0.45 - 2.0 * o.robot_radius - o.safety_margin) + 1e-9);
+}
+
+// A lost follower (no goal, nobody moving with purpose, idle for lost_time) keeps its course at
+// the travel speed, turned back toward its course line; one not yet lost holds; the course
+// memory rotates with the robot's frame.
+TEST(SwarmController, ALostFollowerKeepsItsCourseBackTowardItsLine) {
+  const sw::SwarmOptions o;
+  sw::Perception s;
+  s.ranges.assign(90, std::numeric_limits<double>::infinity());
+  sw::SensedNeighbour nb;  // a resting neighbour behind, 1 m away
+  nb.position = sw::Vec2(-1.0, 0.0);
+  s.neighbours.push_back(nb);
+  sw::RobotMemory mem;
+  mem.heading = sw::Vec2(0.9, 0.0);
+  mem.course_fixed = true;
+  mem.course = sw::Vec2(3.0, 2.0);  // the line y = 2 (robot frame), 2 m to its left
+  mem.travel = sw::Vec2(1.0, 0.0);
+  // Not yet lost: it waits for its group.
+  const sw::ControlOutput wait = sw::control(o, s, mem);
+  EXPECT_EQ(wait.mode, sw::Mode::kHold);
+  EXPECT_NEAR(wait.travel.norm(), 0.0, 1e-12);
+  // Lost: along the heading and toward the line, 45 degrees at 2 d_u off it.
+  mem.idle = o.lost_time;
+  const sw::ControlOutput go = sw::control(o, s, mem);
+  ASSERT_GT(go.travel.norm(), 0.5);
+  EXPECT_NEAR(std::atan2(go.travel.y(), go.travel.x()), 0.25 * hn::kPi, 1e-9);
+  EXPECT_GT(go.twist.vx, 0.2);
+  EXPECT_GT(go.twist.vy, 0.2);
+  EXPECT_EQ(go.memory.idle, o.lost_time + o.dt);  // the resting neighbour gives no headway
+  // On its line: straight along the heading.
+  mem.course = sw::Vec2(3.0, 0.0);
+  EXPECT_NEAR(sw::control(o, s, mem).travel.y(), 0.0, 1e-12);
+  // Rotating the senses and the memory rotates the twist.
+  mem.course = sw::Vec2(3.0, 2.0);
+  for (double ang : {0.7, 2.1, -2.9}) {
+    sw::Perception r = s;
+    r.neighbours[0].position = rot(nb.position, ang);
+    sw::RobotMemory rm = mem;
+    rm.heading = rot(mem.heading, ang);
+    rm.course = rot(mem.course, ang);
+    rm.travel = rot(mem.travel, ang);
+    const sw::ControlOutput b = sw::control(o, r, rm);
+    const sw::Vec2 va(go.twist.vx, go.twist.vy), vb(b.twist.vx, b.twist.vy);
+    EXPECT_LT((rot(va, ang) - vb).norm(), 1e-6) << ang;
+  }
 }

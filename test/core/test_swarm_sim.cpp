@@ -217,3 +217,21 @@ TEST(SwarmSim, OptionsAndRoomAreChecked) {
       sw::Simulator(sw::scenarioFromMap(arena(4, 4), "box", sw::Vec2(2, 2), sw::Vec2(3, 3)), so),
       hn::InputError);
 }
+
+// Followers that escape a dead end after the goal sensors have gone on find their own way: on
+// fig11 (seed 7) some of them are trapped at least once, none of them senses the goal from
+// afar, and still every robot reaches the goal region without a collision.
+TEST(SwarmSim, FollowersThatEscapeADeadEndStillReachTheGoal) {
+  sw::SimOptions so;
+  so.seed = 7;
+  so.record = false;
+  sw::Simulator sim(sw::scenarioFig11(), so);
+  const sw::SimResult r = sim.run();
+  int escaped_followers = 0;
+  for (const sw::RobotState& rb : sim.robots())
+    if (!rb.senses_goal && rb.memory.traps > 0) ++escaped_followers;
+  EXPECT_GE(escaped_followers, 1);
+  EXPECT_EQ(r.reached, r.robots) << r.summary();
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.status, sw::SimStatus::kReached);
+}
