@@ -233,11 +233,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // A mark the robot stands near with no wall within SB is no dead end (a queue, or the trail
   // of an escape in the open): forget it.
   if (!obstacle_near && !(o.escape && mem.escape_left > 0.0))
-    mem.dead_ends.erase(std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
-                                       [&](const Vec2& d) {
-                                         return d.norm() < o.dead_end_radius * sb;
-                                       }),
-                        mem.dead_ends.end());
+    mem.dead_ends.erase(
+        std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
+                       [&](const Vec2& d) { return d.norm() < o.dead_end_radius * sb; }),
+        mem.dead_ends.end());
   const std::vector<Vec2>& bars = o.escape ? mem.dead_ends : std::vector<Vec2>();
 
   // Neighbours that count: with escape, those near a known dead end are left out (they are

@@ -81,7 +81,7 @@ struct RobotMemory {
   Vec2 travel = Vec2::Zero();             ///< last non-zero traveling direction (unit) or 0
   Vec2 heading = Vec2::Zero();            ///< slow average of T_i in the open, before any dead end
   bool course_fixed = false;              ///< heading frozen at the first obstacle met
-  Vec2 course = Vec2::Zero();  ///< a point of the course line (own frame, dead-reckoned)
+  Vec2 course = Vec2::Zero();             ///< a point of the course line (own frame, dead-reckoned)
   double idle = 0.0;                      ///< [s] without the goal and without moving neighbours
   Vec2 smoothed_velocity = Vec2::Zero();  ///< exponential average of the odometry
   int stalled = 0;                        ///< consecutive stalled steps with an obstacle ahead
