@@ -120,6 +120,16 @@ bool corridorBlocked(const SwarmOptions& o, const std::vector<Beam>& beams, cons
   return false;
 }
 
+/// The way along the robot's course: the long-term heading, turned back toward the course line
+/// (through `course` along the heading) by up to 45 degrees when the robot is off it.
+Vec2 courseDirection(const RobotMemory& m, double du) {
+  const Vec2 h = unit(m.heading);
+  if (!m.course_fixed) return h;
+  const Vec2 c = m.course;
+  const Vec2 perp = c - c.dot(h) * h;  // from the robot to the line, across the heading
+  return unit(h + std::min(1.0, perp.norm() / (2.0 * du)) * unit(perp));
+}
+
 }  // namespace
 
 void SwarmOptions::validate() const {
@@ -197,12 +207,12 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
 
   // --- memory: dead-reckon the dead ends, smooth the odometry --------------------------------
   for (Vec2& d : mem.dead_ends) d -= odo * dt;
+  mem.course -= odo * dt;
   mem.dead_ends.erase(
       std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
                      [&](const Vec2& d) { return d.norm() > o.dead_end_range_factor * sb; }),
       mem.dead_ends.end());
   mem.smoothed_velocity = 0.95 * mem.smoothed_velocity + 0.05 * odo;  // ~2 s at dt = 0.1
-  const std::vector<Vec2>& bars = o.escape ? mem.dead_ends : std::vector<Vec2>();
 
   // --- the scan, cut at SB -------------------------------------------------------------------
   std::vector<Beam> beams;
@@ -220,6 +230,14 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     beams.push_back(b);
   }
   const bool obstacle_near = std::isfinite(nearest_range);
+  // A mark the robot stands near with no wall within SB is no dead end (a queue, or the trail
+  // of an escape in the open): forget it.
+  if (!obstacle_near && !(o.escape && mem.escape_left > 0.0))
+    mem.dead_ends.erase(
+        std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
+                       [&](const Vec2& d) { return d.norm() < o.dead_end_radius * sb; }),
+        mem.dead_ends.end());
+  const std::vector<Vec2>& bars = o.escape ? mem.dead_ends : std::vector<Vec2>();
 
   // Neighbours that count: with escape, those near a known dead end are left out (they are
   // trapped ones this robot has already left).
@@ -237,6 +255,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   Vec2 T = Vec2::Zero();
   double speed = 0.0;
   bool at_goal = false;
+  bool on_course = false;  // T is the robot's own course (a lost follower)
   const bool escaping = o.escape && mem.escape_left > 0.0;
   if (escaping) {
     // Steer out along the freest beam within 60 degrees of the escape direction.
@@ -260,7 +279,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // Escape lasts escape_time, then until a way toward the robot's wish opens that is not
     // the dead end (or 4 x escape_time).
     const Vec2 aim = s.goal_sensed && s.goal.norm() > 1e-9 ? Vec2(unit(s.goal))
-                     : mem.heading.norm() > 0.5            ? Vec2(unit(mem.heading))
+                     : mem.heading.norm() > 0.2            ? courseDirection(mem, du)
                                                            : mem.travel;
     if (mem.escape_left <= 0.0 && mem.escape_elapsed < 4.0 * o.escape_time && aim.norm() > 0.0) {
       const Vec2 way = favouriteDirection(o, beams, aim, mem.dead_ends);
@@ -283,28 +302,37 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     Vec2 mean = Vec2::Zero();
     for (int j : cand) mean += s.neighbours[static_cast<std::size_t>(j)].velocity;
     if (!cand.empty()) mean /= static_cast<double>(cand.size());
-    // Damped (0.85), so that a group of followers alone comes to rest.
-    if (mean.norm() > 0.2 * o.travel_speed) {
+    // Damped (0.85), so that a group of followers alone comes to rest. A lost robot (alone,
+    // out of a dead end, or idle for lost_time) follows only a group that moves with purpose
+    // (faster than its own course speed), so that lost ones do not hold each other up.
+    const bool lost = cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time;
+    const double follow_min = (lost ? 0.75 : 0.2) * o.travel_speed;
+    if (mean.norm() > follow_min) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
-    } else if ((cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time) &&
-               (mem.heading.norm() > 0.5 || mem.travel.norm() > 0.0)) {
+    } else if (lost && (mem.heading.norm() > 0.2 || mem.travel.norm() > 0.0)) {
       // Alone, out of a dead end, or lost (no goal and nobody moving for lost_time): keep on,
       // slowly, the way the swarm was going (the long-term heading) until a moving group or
       // the goal is met.
-      T = mem.heading.norm() > 0.5 ? Vec2(unit(mem.heading)) : mem.travel;
-      speed = 0.5 * o.travel_speed;
+      T = mem.heading.norm() > 0.2 ? courseDirection(mem, du) : mem.travel;
+      speed = o.travel_speed;
+      on_course = true;
     }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
-    mem.idle = mean.norm() > 0.2 * o.travel_speed ? 0.0 : mem.idle + dt;
+    // Idle: no group to follow, or one that goes nowhere (the robot itself makes no headway).
+    const bool headway = mem.smoothed_velocity.norm() >= o.stall_speed;
+    mem.idle = mean.norm() > follow_min && headway ? 0.0 : mem.idle + dt;
   }
   if (s.goal_sensed) mem.idle = 0.0;
 
   // --- the way blocked? partition -------------------------------------------------------------
   const Vec2 wish = T.norm() > 0.0 ? T : mem.travel;
   bool backing = false;  // a detour away from a known dead end: not a heading to remember
-  if (wish.norm() > 0.0 && !escaping)
-    out.blocked = corridorBlocked(o, beams, wish) || (!at_goal && towardDeadEnd(o, bars, wish));
+  bool barred = false;   // a known dead end lies along the wish
+  if (wish.norm() > 0.0 && !escaping) {
+    barred = !at_goal && towardDeadEnd(o, bars, wish);
+    out.blocked = corridorBlocked(o, beams, wish) || barred;
+  }
   if (T.norm() > 0.0 && out.blocked && o.partition && !escaping && !at_goal) {
     const Vec2 f = favouriteDirection(o, beams, T, bars);
     if (f.norm() > 0.0) {
@@ -320,6 +348,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     const Vec2 f = favouriteDirection(o, beams, T, bars);
     if (f.norm() > 0.0) T = f;
   }
+
+  // A lost robot turned from its course by a wall or a dead end moves its course line to where
+  // it is: the line must not pull it back in front of what blocks it.
+  if (on_course && out.mode == Mode::kPartition && barred) mem.course = Vec2::Zero();
 
   // --- neighbour selection: r_n1 in A_T (or A_U, A_E), else the virtual point; then r_n2 ------
   auto pos = [&](int j) { return s.neighbours[static_cast<std::size_t>(j)].position; };
@@ -394,7 +426,11 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   } else if (have_p1 && n1 >= 0) {
     target = p1 - du * unit(p1);
   }
-  if (have_p1 && (n1 >= 0 || n2 >= 0)) v += o.gain * target;
+  // Near the goal the swarm gathers: the triangle does not push a robot away from the goal
+  // (it would hold the last ones out of the goal region behind a loose packing).
+  Vec2 pull = target;
+  if (at_goal && T.norm() > 0.0) pull -= std::min(0.0, pull.dot(T)) * T;
+  if (have_p1 && (n1 >= 0 || n2 >= 0)) v += o.gain * pull;
   out.target = target;
 
   // Keep off every robot closer than 0.8 d_u, and off obstacles closer than d_u / 2.
@@ -434,7 +470,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // --- escape: stalled with an obstacle on the way -> trapped ---------------------------------
   if (o.escape && !escaping && !at_goal) {
     const bool stalled = mem.smoothed_velocity.norm() < o.stall_speed;
-    if (stalled && obstacle_near && wish.norm() > 0.0 && corridorBlocked(o, beams, wish))
+    // Blocked by a wall or by a dead end already known (a robot that dithers in front of a
+    // known dead end is as trapped as one pressed against a wall).
+    if (stalled && obstacle_near && wish.norm() > 0.0 &&
+        (corridorBlocked(o, beams, wish) || towardDeadEnd(o, bars, wish)))
       ++mem.stalled;
     else
       mem.stalled = 0;
@@ -471,9 +510,14 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // The long-term heading: where the swarm was going before any dead end (the goal, or the
   // group's motion while none was found), a slow average.
   // Only in the open (no obstacle within SB): the swarm's course, not its moves around walls.
+  // It is frozen at the first obstacle met (once it is long enough), and the course line is the
+  // line through that point along it.
   if (T.norm() > 0.0 && !escaping && !backing && mem.traps == 0 && out.mode != Mode::kPartition &&
-      out.mode != Mode::kAtGoal && !obstacle_near)
+      out.mode != Mode::kAtGoal && !obstacle_near) {
     mem.heading = 0.98 * mem.heading + 0.02 * T;
+    mem.course = Vec2::Zero();
+    mem.course_fixed = mem.heading.norm() > 0.5;
+  }
   out.travel = T;
   out.twist.vx = v.x();
   out.twist.vy = v.y();
