@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/args.hpp"
 #include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
@@ -49,44 +50,13 @@ const char* kUsage =
     "  --json FILE|-       the summary as JSON (- for stdout)\n"
     "  --help              this text\n";
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double parseDouble(const std::string& key, const std::string& v) {
-  std::size_t used = 0;
-  double d = 0.0;
-  try {
-    d = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(d))
-    throw UsageError("--" + key + ": not a number: '" + v + "'");
-  return d;
-}
-long parseInt(const std::string& key, const std::string& v, long lo, long hi) {
-  std::size_t used = 0;
-  long d = 0;
-  try {
-    d = std::stol(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || d < lo || d > hi)
-    throw UsageError("--" + key + ": expected an integer in " + std::to_string(lo) + ".." +
-                     std::to_string(hi) + " (got '" + v + "')");
-  return d;
-}
-bool parseOnOff(const std::string& key, const std::string& v) {
-  if (v == "on") return true;
-  if (v == "off") return false;
-  throw UsageError("--" + key + ": expected on or off (got '" + v + "')");
-}
+using harmonic_nav::tools::parseDouble;  // src/tools/common/args.hpp
+using harmonic_nav::tools::parseInt;
+using harmonic_nav::tools::parseOnOff;
+using harmonic_nav::tools::UsageError;
 sw::Vec2 parseXY(const std::string& key, const std::string& v) {
-  const auto c = v.find(',');
-  if (c == std::string::npos) throw UsageError("--" + key + ": expected X,Y (got '" + v + "')");
-  return sw::Vec2(parseDouble(key, v.substr(0, c)), parseDouble(key, v.substr(c + 1)));
+  const std::pair<double, double> xy = harmonic_nav::tools::parseXY(key, v);
+  return sw::Vec2(xy.first, xy.second);
 }
 
 bool endsWith(const std::string& s, const std::string& tail) {
