@@ -30,6 +30,8 @@
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/planning/visibility.hpp"
 
+#include "cli_run.hpp"
+
 using namespace harmonic_nav;
 using namespace harmonic_nav::planning;
 
@@ -274,31 +276,9 @@ TEST(CellDecomposition, MovingAiMapDecomposesAndPlans) {
 
 // --- the CLI -------------------------------------------------------------------------------
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-CliRun runCli(const std::string& args) {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-  CliRun r;
-  const std::string base = ::testing::TempDir() + "hn_cells_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status =
-      std::system((cli + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+using harmonic_nav_test::CliRun;  // cli_run.hpp
+using harmonic_nav_test::runCli;
+using harmonic_nav_test::slurp;
 
 TEST(CellsCli, BothDecompositionsPlanAndDrawAndBadOptionsAreNamed) {
   const std::string arena = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml";

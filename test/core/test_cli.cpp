@@ -11,33 +11,13 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
+
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-CliRun runCli(const std::string& args) {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-  CliRun r;
-  const std::string base = ::testing::TempDir() + "hn_cli_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::string cmd = cli + " " + args + " >" + base + ".out 2>" + base + ".err";
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+using harmonic_nav_test::CliRun;  // cli_run.hpp
+using harmonic_nav_test::runCli;
+using harmonic_nav_test::slurp;
 
 const std::string kSrc = HARMONIC_NAV_SOURCE_DIR;
 const std::string kArena = kSrc + "/maps/lse_arena/lse_arena.yaml";

@@ -12,36 +12,17 @@
 #include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
+
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-  nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using harmonic_nav_test::CliRun;  // cli_run.hpp
+using harmonic_nav_test::runCli;
+using harmonic_nav_test::slurp;
 
 std::string tmp(const std::string& suffix) {
   return ::testing::TempDir() + "hn_cli_nav_" +
          ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix;
-}
-
-CliRun runCli(const std::string& args) {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-  const std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-  CliRun r;
-  const std::string cmd = cli + " " + args + " >" + tmp(".out") + " 2>" + tmp(".err");
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(tmp(".out"));
-  r.err = slurp(tmp(".err"));
-  return r;
 }
 
 const std::string kSrc = HARMONIC_NAV_SOURCE_DIR;
