@@ -31,24 +31,32 @@ using nlohmann::json;
 
 namespace {
 
-const char* kUsage =
-    "usage: harmonic_nav_swarm (--scenario fig11|fig13 | --map FILE --start X,Y --goal X,Y) "
-    "[options]\n"
-    "  --scenario NAME     seed 003's Fig. 11 (triangle + dead end) or Fig. 13 (two obstacles)\n"
-    "  --map FILE          a map_server YAML map or a MovingAI .map (with --start and --goal)\n"
-    "  --start X,Y         centre of the initial distribution [m] (default: the scenario's)\n"
-    "  --goal X,Y          the goal [m] (default: the scenario's)\n"
-    "  --robots N          swarm size (default 20)\n"
-    "  --spacing D_U       desired spacing d_u [m] (default 1.0; SB = 2.5 d_u)\n"
-    "  --partition on|off  partition function (default on)\n"
-    "  --escape on|off     escape function (default on)\n"
-    "  --unification on|off  unification function (default on)\n"
-    "  --goal-sensing F    share of the robots that sense the goal, (0, 1] (default 0.3)\n"
-    "  --seed S            initial jitter, headings and goal sensors (default 1)\n"
-    "  --time-limit S      simulated seconds (default 300)\n"
-    "  --out PNG           trajectories, obstacles and goal (the seed's Fig. 12)\n"
-    "  --json FILE|-       the summary as JSON (- for stdout)\n"
-    "  --help              this text\n";
+// The help, its defaults taken from the options structs (core/swarm/).
+std::string usage() {
+  const sw::SimOptions so;
+  const sw::SwarmOptions& o = so.robot;
+  auto num = [](double v) { return hn::showNumber(v, 6); };
+  auto onOff = [](bool b) { return b ? "on" : "off"; };
+  return "usage: harmonic_nav_swarm (--scenario fig11|fig13 | --map FILE --start X,Y --goal X,Y) "
+         "[options]\n"
+         "  --scenario NAME     seed 003's Fig. 11 (triangle + dead end) or Fig. 13 (two obstacles)\n"
+         "  --map FILE          a map_server YAML map or a MovingAI .map (with --start and --goal)\n"
+         "  --start X,Y         centre of the initial distribution [m] (default: the scenario's)\n"
+         "  --goal X,Y          the goal [m] (default: the scenario's)\n"
+         "  --robots N          swarm size (default " + std::to_string(so.robots) + ")\n"
+         "  --spacing D_U       desired spacing d_u [m] (default " + num(o.spacing) + "; SB = " +
+         num(o.sensing_factor) + " d_u)\n"
+         "  --partition on|off  partition function (default " + onOff(o.partition) + ")\n"
+         "  --escape on|off     escape function (default " + onOff(o.escape) + ")\n"
+         "  --unification on|off  unification function (default " + onOff(o.unification) + ")\n"
+         "  --goal-sensing F    share of the robots that sense the goal, (0, 1] (default " +
+         num(so.goal_sensing) + ")\n"
+         "  --seed S            initial jitter, headings and goal sensors (default " + std::to_string(so.seed) + ")\n"
+         "  --time-limit S      simulated seconds (default " + num(so.time_limit) + ")\n"
+         "  --out PNG           trajectories, obstacles and goal (the seed's Fig. 12)\n"
+         "  --json FILE|-       the summary as JSON (- for stdout)\n"
+         "  --help              this text\n";
+}
 
 using harmonic_nav::tools::parseDouble;  // src/tools/common/args.hpp
 using harmonic_nav::tools::parseInt;
@@ -71,7 +79,7 @@ int run(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
+      std::cout << usage();
       return 0;
     }
     if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
@@ -182,7 +190,7 @@ int main(int argc, char** argv) {
   try {
     return run(argc, argv);
   } catch (const UsageError& e) {
-    std::cerr << "harmonic_nav_swarm: " << e.what() << "\n" << kUsage;
+    std::cerr << "harmonic_nav_swarm: " << e.what() << "\n" << usage();
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "harmonic_nav_swarm: " << e.what() << "\n";
