@@ -68,6 +68,7 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/image_io.cpp
   src/core/map_io.cpp
   src/core/movingai.cpp
+  src/core/navigation/global_plan.cpp
   src/core/octomap_fcl.cpp
   src/core/planning/cell_decomposition.cpp
   src/core/planning/visibility.cpp

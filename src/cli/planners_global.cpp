@@ -1,5 +1,6 @@
-// harmonic_nav_plan adapters of the global grid planners (include/harmonic_nav/core/planning/):
-// dijkstra, astar, dt, pt, wavefront, voronoi. Each plans on the C-space's free cells, fills
+// harmonic_nav_plan adapters of the global grid planners: dijkstra, astar, dt, pt, wavefront,
+// voronoi, each run through navigation::GlobalPlanner (the global_planner node's dispatcher,
+// include/harmonic_nav/core/navigation/global_plan.hpp). Each plans on the C-space's free cells, fills
 // the path (cell centres in the map frame), the status, and adds JSON keys: length_m,
 // length_cells, expansions, plan_ms, clearance_min_m / clearance_mean_m (along the path) and
 // planner-specific ones; the picture shows the planner's field.
@@ -8,11 +9,8 @@
 #include <string>
 
 #include "cli.hpp"
-#include "harmonic_nav/core/planning/dijkstra.hpp"
+#include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/planning/distance_transform.hpp"
-#include "harmonic_nav/core/planning/path_transform.hpp"
-#include "harmonic_nav/core/planning/voronoi.hpp"
-#include "harmonic_nav/core/planning/wavefront.hpp"
 
 namespace hn = harmonic_nav;
 namespace cli = harmonic_nav::cli;
@@ -72,71 +70,94 @@ cli::OptionSpec metricOption(pl::DistanceMetric fallback) {
   return {"metric", true, std::string("octile | chamfer34 | chamfer5711 (default ") + pl::toString(fallback) + ")"};
 }
 
-constexpr double kDefaultCostWeight = 0.0;  // --cost-weight: graded costs off
+namespace nav = harmonic_nav::navigation;
 
-const std::vector<cli::OptionSpec> kSearchOptions = {
-    connectivityOption(pl::GridSearchOptions{}.connectivity),
-    {"goal-tolerance", true,
-     "[m] navfn default_tolerance: nearest reachable cell within it (default " +
-         cli::showDefault(pl::GridSearchOptions{}.goal_tolerance) + ")"},
-    {"cost-weight", true,
-     "graded costs: a move costs length * (1 + w * mean costmap cost / 252) (default " +
-         cli::showDefault(kDefaultCostWeight) + ")"},
-};
+cli::OptionSpec toleranceOption() {
+  return {"goal-tolerance", true,
+          "[m] navfn default_tolerance: nearest reachable cell within it (default " +
+              cli::showDefault(nav::GlobalPlannerOptions{}.default_tolerance) + ")"};
+}
 
-cli::PlanResult runSearch(cli::PlanContext& ctx, bool astar) {
-  pl::GridSearchOptions o;
-  o.connectivity = connectivityArg(ctx.args, o.connectivity);
-  o.goal_tolerance = ctx.args.getDouble("goal-tolerance", o.goal_tolerance);
-  const double cw = ctx.args.getDouble("cost-weight", kDefaultCostWeight);
+/// Runs one method through navigation::GlobalPlanner (the global_planner node's dispatcher and
+/// start/goal rule; the CLI has already refused a blocked start or goal) and reports it.
+cli::PlanResult runGlobal(cli::PlanContext& ctx, nav::GlobalPlannerOptions o) {
+  o.default_tolerance = ctx.args.getDouble("goal-tolerance", o.default_tolerance);
+  o.clear_start = false;
   try {
     o.validate();
-    if (!(cw >= 0.0)) throw std::invalid_argument("--cost-weight must be >= 0");
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(e.what());
   }
-  const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
-  hn::Grid<float> pen;
-  if (cw > 0.0) pen = pl::penaltyFromCostmap(ctx.cspace, cw);
-  pl::GridSearch gs(mask, cw > 0.0 ? &pen : nullptr);
-  const pl::GridPlan p = astar ? gs.astar(ctx.start, ctx.goal, o) : gs.dijkstra(ctx.start, ctx.goal, o);
+  nav::GlobalPlanner gp(ctx.cspace, o);
+  nav::GlobalPlanResult g = gp.plan(ctx.start_pose, ctx.goal_pose, -1.0, true);
+  const pl::GridPlan& p = g.plan;
+  switch (o.method) {
+    case nav::GlobalMethod::kDistanceTransform:
+      ctx.json["passes"] = p.passes;
+      ctx.json["metric"] = pl::toString(o.path_transform.transform.metric);
+      break;
+    case nav::GlobalMethod::kPathTransform:
+      ctx.json["passes"] = p.passes;
+      ctx.json["alpha"] = o.path_transform.alpha;
+      ctx.json["obstacle_term"] = pl::toString(o.path_transform.term);
+      break;
+    case nav::GlobalMethod::kVoronoi:
+      ctx.json["ridge_nodes"] = g.stats.ridge_nodes;
+      ctx.json["ridge_edges"] = g.stats.ridge_edges;
+      ctx.json["roadmap_ms"] = g.stats.roadmap_ms;
+      break;
+    default: break;
+  }
   cli::PlanResult r = finish(ctx, p);
-  r.potential = gs.field();  // cost from the start over the cells the search settled
+  if (!g.field.empty()) r.potential = std::move(g.field);
   r.potential_log_scale = false;
   return r;
 }
 
-cli::PlannerRegistrar reg_dijkstra({"dijkstra",
-                                    "grid Dijkstra (exact bucket queue), octile moves without corner cutting",
-                                    kSearchOptions, [](cli::PlanContext& ctx) { return runSearch(ctx, false); }});
+nav::GlobalPlannerOptions withMethod(nav::GlobalMethod m) {
+  nav::GlobalPlannerOptions o;
+  o.method = m;
+  return o;
+}
 
-cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic", kSearchOptions,
-                                 [](cli::PlanContext& ctx) { return runSearch(ctx, true); }});
-
-const std::vector<cli::OptionSpec> kTransformOptions = {
-    metricOption(pl::DistanceTransformOptions{}.metric),
-    connectivityOption(pl::DistanceTransformOptions{}.connectivity),
+const std::vector<cli::OptionSpec> kSearchOptions = {
+    connectivityOption(nav::GlobalPlannerOptions{}.connectivity),
+    toleranceOption(),
+    {"cost-weight", true,
+     "graded costs: a move costs length * (1 + w * mean costmap cost / 252) (default " +
+         cli::showDefault(nav::GlobalPlannerOptions::kDefaultCostWeight) + ")"},
 };
 
+cli::PlanResult runSearch(cli::PlanContext& ctx, nav::GlobalMethod m) {
+  nav::GlobalPlannerOptions o = withMethod(m);
+  o.connectivity = connectivityArg(ctx.args, o.connectivity);
+  o.cost_weight = ctx.args.getDouble("cost-weight", o.cost_weight);
+  return runGlobal(ctx, o);
+}
+
+cli::PlannerRegistrar reg_dijkstra({"dijkstra",
+                                    "grid Dijkstra (exact bucket queue), octile moves without corner cutting",
+                                    kSearchOptions,
+                                    [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kDijkstra); }});
+
+cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic", kSearchOptions,
+                                 [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kAStar); }});
+
+/// --metric and --connectivity of the transforms (path_transform.transform).
+void readTransform(const cli::Args& args, pl::DistanceTransformOptions& t) {
+  t.metric = metricArg(args, t.metric);
+  t.connectivity = connectivityArg(args, t.connectivity);
+}
+
+const pl::DistanceTransformOptions kTransformDefaults = nav::GlobalPlannerOptions{}.path_transform.transform;
+
 cli::PlannerRegistrar reg_dt({"dt", "Jarvis distance transform (raster scans until no change), steepest descent",
-                              kTransformOptions, [](cli::PlanContext& ctx) {
-                                pl::DistanceTransformOptions o;
-                                o.metric = metricArg(ctx.args, o.metric);
-                                o.connectivity = connectivityArg(ctx.args, o.connectivity);
-                                try {
-                                  o.validate();
-                                } catch (const std::invalid_argument& e) {
-                                  throw cli::UsageError(e.what());
-                                }
-                                const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
-                                const pl::DistanceTransform dt = pl::distanceTransform(mask, {ctx.goal}, o);
-                                const pl::GridPlan p = pl::descendTransform(dt, mask, ctx.start);
-                                ctx.json["passes"] = dt.passes;
-                                ctx.json["metric"] = pl::toString(o.metric);
-                                cli::PlanResult r = finish(ctx, p);
-                                r.potential = dt.value;
-                                r.potential_log_scale = false;
-                                return r;
+                              {metricOption(kTransformDefaults.metric), connectivityOption(kTransformDefaults.connectivity),
+                               toleranceOption()},
+                              [](cli::PlanContext& ctx) {
+                                nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kDistanceTransform);
+                                readTransform(ctx.args, o.path_transform.transform);
+                                return runGlobal(ctx, o);
                               }});
 
 cli::PlannerRegistrar reg_pt(
@@ -150,80 +171,40 @@ cli::PlannerRegistrar reg_pt(
       {"influence", true,
        "[m] influence distance of the obstacle term (default " +
            cli::showDefault(pl::PathTransformOptions{}.influence_distance) + ")"},
-      metricOption(pl::PathTransformOptions{}.transform.metric),
-      connectivityOption(pl::PathTransformOptions{}.transform.connectivity)},
+      metricOption(kTransformDefaults.metric), connectivityOption(kTransformDefaults.connectivity),
+      toleranceOption()},
      [](cli::PlanContext& ctx) {
-       pl::PathTransformOptions o;
-       o.alpha = ctx.args.getDouble("alpha", o.alpha);
-       o.influence_distance = ctx.args.getDouble("influence", o.influence_distance);
+       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kPathTransform);
+       pl::PathTransformOptions& pt = o.path_transform;
+       pt.alpha = ctx.args.getDouble("alpha", pt.alpha);
+       pt.influence_distance = ctx.args.getDouble("influence", pt.influence_distance);
        try {
-         if (ctx.args.has("obstacle-term")) o.term = pl::obstacleTermFromString(ctx.args.get("obstacle-term"));
+         if (ctx.args.has("obstacle-term")) pt.term = pl::obstacleTermFromString(ctx.args.get("obstacle-term"));
        } catch (const std::invalid_argument& e) {
          throw cli::UsageError(std::string("--obstacle-term: ") + e.what());
        }
-       o.transform.metric = metricArg(ctx.args, o.transform.metric);
-       o.transform.connectivity = connectivityArg(ctx.args, o.transform.connectivity);
-       try {
-         o.validate();
-       } catch (const std::invalid_argument& e) {
-         throw cli::UsageError(e.what());
-       }
-       const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
-       const hn::Grid<double> cost = pl::pathTransformCellCost(ctx.cspace, o);
-       const pl::DistanceTransform pt = pl::pathTransform(mask, {ctx.goal}, cost, o.transform);
-       const pl::GridPlan p = pl::descendPathTransform(pt, mask, cost, ctx.start);
-       ctx.json["passes"] = pt.passes;
-       ctx.json["alpha"] = o.alpha;
-       ctx.json["obstacle_term"] = pl::toString(o.term);
-       cli::PlanResult r = finish(ctx, p);
-       r.potential = pt.value;
-       r.potential_log_scale = false;
-       return r;
+       readTransform(ctx.args, pt.transform);
+       return runGlobal(ctx, o);
      }});
 
 cli::PlannerRegistrar reg_wavefront({"wavefront", "wavefront numbering from the goal (breadth-first), descend the numbers",
-                                     {connectivityOption(pl::WavefrontOptions{}.connectivity)},
+                                     {connectivityOption(nav::GlobalPlannerOptions{}.connectivity), toleranceOption()},
                                      [](cli::PlanContext& ctx) {
-                                       pl::WavefrontOptions o;
+                                       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kWavefront);
                                        o.connectivity = connectivityArg(ctx.args, o.connectivity);
-                                       const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
-                                       const pl::Wavefront wf = pl::computeWavefront(mask, ctx.goal, o);
-                                       const pl::GridPlan p = pl::descendWavefront(wf, mask, ctx.start);
-                                       cli::PlanResult r = finish(ctx, p);
-                                       hn::Grid<double> f(wf.number.info(), std::numeric_limits<double>::infinity());
-                                       for (std::size_t i = 0; i < f.size(); ++i)
-                                         if (wf.number[i] >= 0) f[i] = wf.number[i];
-                                       r.potential = std::move(f);
-                                       r.potential_log_scale = false;
-                                       return r;
+                                       return runGlobal(ctx, o);
                                      }});
 
 cli::PlannerRegistrar reg_voronoi(
     {"voronoi", "Voronoi roadmap (EDT ridge of maximal clearance) searched with graph Dijkstra",
      {{"min-separation", true,
        "[cells] nearest obstacles of neighbouring cells this far apart make a ridge (default " +
-           cli::showDefault(pl::VoronoiOptions{}.min_site_separation) + ")"}},
+           cli::showDefault(pl::VoronoiOptions{}.min_site_separation) + ")"},
+      toleranceOption()},
      [](cli::PlanContext& ctx) {
-       pl::VoronoiOptions o;
-       o.min_site_separation = ctx.args.getDouble("min-separation", o.min_site_separation);
-       try {
-         o.validate();
-       } catch (const std::invalid_argument& e) {
-         throw cli::UsageError(e.what());
-       }
-       const hn::Grid<std::uint8_t> mask = pl::maskFromCSpace(ctx.cspace);
-       const pl::VoronoiRoadmap rm = pl::buildVoronoiRoadmap(mask, o);
-       const pl::GridPlan p = pl::planVoronoi(rm, mask, ctx.start, ctx.goal);
-       ctx.json["ridge_nodes"] = rm.graph.size();
-       ctx.json["ridge_edges"] = rm.edges;
-       ctx.json["roadmap_ms"] = rm.time_ms;
-       cli::PlanResult r = finish(ctx, p);
-       hn::Grid<double> f(rm.clearance.info(), std::numeric_limits<double>::infinity());
-       for (std::size_t i = 0; i < f.size(); ++i)
-         if (rm.ridge[i]) f[i] = rm.clearance[i];  // the ridge, coloured by clearance
-       r.potential = std::move(f);
-       r.potential_log_scale = false;
-       return r;
+       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kVoronoi);
+       o.voronoi.min_site_separation = ctx.args.getDouble("min-separation", o.voronoi.min_site_separation);
+       return runGlobal(ctx, o);
      }});
 
 }  // namespace

@@ -1,5 +1,5 @@
-// navigation::GlobalPlanner on lse_arena: the four methods find paths from the same start to the
-// same goal; Dijkstra's and A*'s lengths agree (both optimal) and the transforms are no shorter;
+// navigation::GlobalPlanner on lse_arena: the six methods find paths from the same start to the
+// same goal; Dijkstra's and A*'s lengths agree (both optimal) and the others are no shorter;
 // every path is a valid chain of free cells; a goal in an obstacle is refused without tolerance
 // and replaced by a free cell within the tolerance with it.
 #include <gtest/gtest.h>
@@ -9,6 +9,10 @@
 
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/navigation/global_plan.hpp"
+#include "harmonic_nav/core/planning/distance_transform.hpp"
+#include "harmonic_nav/core/planning/path_transform.hpp"
+#include "harmonic_nav/core/planning/voronoi.hpp"
+#include "harmonic_nav/core/planning/wavefront.hpp"
 
 using namespace harmonic_nav;
 using navigation::GlobalMethod;
@@ -28,10 +32,12 @@ TEST(GlobalPlanner, MethodsAgreeOnOptimalLengthAndGiveValidPaths) {
   const CSpace cs = arenaCSpace();
   const Grid<std::uint8_t> mask = planning::maskFromCSpace(cs);
   const Pose2D start{0.5, 0.5, 0.0}, goal{0.31, 2.41, 1.0};
-  double lengths[4] = {0, 0, 0, 0};
-  const GlobalMethod methods[4] = {GlobalMethod::kDijkstra, GlobalMethod::kAStar, GlobalMethod::kDistanceTransform,
-                                   GlobalMethod::kPathTransform};
-  for (int i = 0; i < 4; ++i) {
+  constexpr int kMethods = 6;
+  double lengths[kMethods] = {};
+  const GlobalMethod methods[kMethods] = {GlobalMethod::kDijkstra,          GlobalMethod::kAStar,
+                                          GlobalMethod::kDistanceTransform, GlobalMethod::kPathTransform,
+                                          GlobalMethod::kWavefront,         GlobalMethod::kVoronoi};
+  for (int i = 0; i < kMethods; ++i) {
     GlobalPlannerOptions o;
     o.method = methods[i];
     GlobalPlanner gp(cs, o);
@@ -50,7 +56,7 @@ TEST(GlobalPlanner, MethodsAgreeOnOptimalLengthAndGiveValidPaths) {
   }
   EXPECT_NEAR(lengths[0], lengths[1], 1e-9);
   EXPECT_GE(lengths[2], lengths[0] - 1e-9);
-  EXPECT_GE(lengths[3], lengths[0] - 1e-9);
+  for (int i = 2; i < kMethods; ++i) EXPECT_GE(lengths[i], lengths[0] - 1e-9) << toString(methods[i]);
   // The path has to go around the west wall (y = 1.5, x < 0.8): longer than the straight line.
   EXPECT_GT(lengths[0], std::hypot(0.2, 1.91) + 0.2);
 }
@@ -69,4 +75,76 @@ TEST(GlobalPlanner, GoalToleranceReplacesABlockedGoal) {
   GlobalPlannerOptions bad;
   bad.default_tolerance = -1.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(GlobalPlanner, EachMethodIsTheSameAsItsPlannerCalledDirectly) {
+  // The dispatcher adds the start/goal rule and nothing else: with a free start and goal, each
+  // method's path is the one its planner (planning/) gives on the same mask.
+  const CSpace cs = arenaCSpace();
+  const Grid<std::uint8_t> mask = planning::maskFromCSpace(cs);
+  const Pose2D start{0.5, 0.5, 0.0}, goal{2.3, 2.4, 0.0};
+  Cell s, g;
+  ASSERT_TRUE(cs.cls.info().worldToCell(start.x, start.y, s));
+  ASSERT_TRUE(cs.cls.info().worldToCell(goal.x, goal.y, g));
+  ASSERT_TRUE(cs.isFree(s) && cs.isFree(g));
+  auto cells = [&](GlobalMethod m) {
+    GlobalPlannerOptions o;
+    o.method = m;
+    GlobalPlanner gp(cs, o);
+    const navigation::GlobalPlanResult r = gp.plan(start, goal, 0.0, true);
+    EXPECT_TRUE(r.found()) << toString(m) << ": " << r.summary();
+    EXPECT_EQ(r.field.width(), mask.width()) << toString(m) << ": the field was asked for";
+    return r.plan.cells;
+  };
+  planning::GridSearch gs(mask);
+  EXPECT_EQ(cells(GlobalMethod::kDijkstra), gs.dijkstra(s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kAStar), gs.astar(s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kDistanceTransform), planning::planDistanceTransform(mask, s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kPathTransform), planning::planPathTransform(cs, mask, s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kWavefront), planning::planWavefront(mask, s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kVoronoi), planning::planVoronoi(planning::buildVoronoiRoadmap(mask), mask, s, g).cells);
+}
+
+TEST(GlobalPlanner, StartInTheMarginIsClearedOrRefusedAsAsked) {
+  const CSpace cs = arenaCSpace();
+  // A cell in the margin: blocked in the C-space, free on the map (its own clearance > 0),
+  // next to a free cell.
+  Cell margin{-1, -1};
+  for (int y = 1; y + 1 < cs.cls.height() && margin.x < 0; ++y)
+    for (int x = 1; x + 1 < cs.cls.width(); ++x)
+      if (cs.cls(x, y) == cspace::kObstacle && cs.clearance(x, y) > 0.0f && cs.isFree(x + 1, y)) {
+        margin = Cell{x, y};
+        break;
+      }
+  ASSERT_GE(margin.x, 0) << "lse_arena's C-space has no margin cell";
+  const Pose2D start = cs.cls.info().cellCentre(margin), goal{2.3, 2.4, 0.0};
+  for (GlobalMethod m : {GlobalMethod::kDijkstra, GlobalMethod::kDistanceTransform, GlobalMethod::kWavefront}) {
+    GlobalPlannerOptions o;
+    o.method = m;
+    const navigation::GlobalPlanResult cleared = GlobalPlanner(cs, o).plan(start, goal);
+    ASSERT_TRUE(cleared.found()) << toString(m) << ": " << cleared.summary();
+    EXPECT_EQ(cleared.plan.cells.front(), margin) << toString(m) << ": the path starts where the robot is";
+    o.clear_start = false;
+    EXPECT_EQ(GlobalPlanner(cs, o).plan(start, goal).plan.status, planning::PlanStatus::kInvalidStart) << toString(m);
+  }
+}
+
+TEST(GlobalPlanner, GradedCostsKeepTheDijkstraPathFartherFromWalls) {
+  const CSpace cs = arenaCSpace();
+  const Pose2D start{0.5, 0.5, 0.0}, goal{0.31, 2.41, 0.0};
+  auto meanClearance = [&](double w) {
+    GlobalPlannerOptions o;
+    o.cost_weight = w;
+    const navigation::GlobalPlanResult r = GlobalPlanner(cs, o).plan(start, goal);
+    EXPECT_TRUE(r.found()) << r.summary();
+    double sum = 0.0;
+    for (const Cell& c : r.plan.cells) sum += cs.clearance[c];
+    return sum / static_cast<double>(r.plan.cells.size());
+  };
+  EXPECT_GT(meanClearance(20.0), meanClearance(0.0));
+  GlobalPlannerOptions bad;
+  bad.cost_weight = -0.5;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  EXPECT_THROW(navigation::globalMethodFromString("navfn"), std::invalid_argument);
+  EXPECT_EQ(navigation::globalMethodFromString("voronoi"), GlobalMethod::kVoronoi);
 }

@@ -27,7 +27,7 @@
 
 namespace harmonic_nav_ros {
 
-/// ~planner (dijkstra | astar | distance_transform | path_transform), ~default_tolerance, ~alpha,
+/// ~planner (dijkstra | astar | distance_transform | path_transform | wavefront | voronoi), ~default_tolerance, ~alpha,
 /// ~influence_distance (path transform); then validate().
 void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::GlobalPlannerOptions& o);
 /// ~robot_radius, ~cspace_tolerance, ~occupied_threshold, ~unknown (free | obstacle | unknown),

@@ -1,133 +1,106 @@
-// The global planner behind the global_planner node: one of the grid planners (Dijkstra, A*,
-// distance transform, path transform) on the whole C-space map, with navfn's goal tolerance
-// (a blocked or unreachable goal is replaced by the nearest reachable free cell within the
-// tolerance) and the start cleared when the robot stands in the C-space margin.
+// The global planner: one dispatcher over the whole-map grid planners, used by the
+// global_planner node and by harmonic_nav_plan (dijkstra, astar, dt, pt, wavefront, voronoi).
+// One start/goal rule for all of them:
+//   - start and goal outside the map: invalid_start / invalid_goal;
+//   - a blocked or unreachable goal is replaced by the nearest reachable free cell within the
+//     goal tolerance (navfn's default_tolerance), found by Dijkstra from the start;
+//   - a start in the C-space margin is cleared for the query when clear_start is on (the
+//     robot may leave the margin, as navfn lets it), else it is invalid_start.
+// The transforms, the wavefront and the Voronoi roadmap then plan from that start to that goal.
 //
 //   navigation::GlobalPlanner gp(cspace, options);
 //   GlobalPlanResult r = gp.plan(start_pose, goal_pose, tolerance);   // r.poses in the map frame
 #pragma once
 
-#include <cmath>
-#include <limits>
+#include <cstdint>
 #include <memory>
-#include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/planning/common.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
-#include "harmonic_nav/core/planning/distance_transform.hpp"
 #include "harmonic_nav/core/planning/path_transform.hpp"
+#include "harmonic_nav/core/planning/voronoi.hpp"
 
 namespace harmonic_nav {
 namespace navigation {
 
-enum class GlobalMethod { kDijkstra, kAStar, kDistanceTransform, kPathTransform };
-inline const char* toString(GlobalMethod m) {
-  switch (m) {
-    case GlobalMethod::kDijkstra: return "dijkstra";
-    case GlobalMethod::kAStar: return "astar";
-    case GlobalMethod::kDistanceTransform: return "distance_transform";
-    case GlobalMethod::kPathTransform: return "path_transform";
-  }
-  return "?";
-}
-inline GlobalMethod globalMethodFromString(const std::string& s) {
-  if (s == "dijkstra") return GlobalMethod::kDijkstra;
-  if (s == "astar") return GlobalMethod::kAStar;
-  if (s == "distance_transform" || s == "dt") return GlobalMethod::kDistanceTransform;
-  if (s == "path_transform" || s == "pt") return GlobalMethod::kPathTransform;
-  throw std::invalid_argument("planner must be dijkstra, astar, distance_transform or path_transform (got '" + s + "')");
-}
+enum class GlobalMethod { kDijkstra, kAStar, kDistanceTransform, kPathTransform, kWavefront, kVoronoi };
+const char* toString(GlobalMethod m);
+/// "dijkstra", "astar", "distance_transform" (or "dt"), "path_transform" (or "pt"),
+/// "wavefront", "voronoi"; throws std::invalid_argument naming the value otherwise.
+GlobalMethod globalMethodFromString(const std::string& s);
 
 struct GlobalPlannerOptions {
+  /// Graded costs off: a move costs its length alone.
+  static constexpr double kDefaultCostWeight = 0.0;
+
   GlobalMethod method = GlobalMethod::kDijkstra;
   double default_tolerance = 0.0;  ///< [m] goal tolerance when a request gives none, >= 0
+  /// A start cell in the C-space margin is made traversable for the query (the node: the
+  /// robot may leave it); off, such a start is invalid_start.
+  bool clear_start = true;
+  /// Dijkstra, A* and the wavefront (the transforms use path_transform.transform's).
+  planning::Connectivity connectivity = planning::Connectivity::kEight;
+  /// Dijkstra and A*: a move costs length * (1 + w * mean costmap cost / 252); 0 = length only.
+  double cost_weight = kDefaultCostWeight;
+  /// The path transform's options; its `transform` (metric, connectivity) is the distance
+  /// transform's too.
   planning::PathTransformOptions path_transform;
+  planning::VoronoiOptions voronoi;
 
-  void validate() const {
-    if (!(default_tolerance >= 0.0) || !std::isfinite(default_tolerance))
-      throw std::invalid_argument("GlobalPlannerOptions.default_tolerance must be finite and >= 0 [m] (got " +
-                                  std::to_string(default_tolerance) + ")");
-    path_transform.validate();
-  }
+  void validate() const;
+};
+
+/// What a plan's method reports besides GridPlan (zero where it does not apply).
+struct GlobalPlanStats {
+  std::size_t ridge_nodes = 0;  ///< voronoi: ridge cells of the roadmap
+  std::size_t ridge_edges = 0;
+  double roadmap_ms = 0.0;      ///< voronoi: time to build the roadmap (once per map)
 };
 
 struct GlobalPlanResult {
-  planning::GridPlan plan;    ///< status, cells, goal_used, length, time
+  planning::GridPlan plan;    ///< status, cells, goal_used, length, cost, expansions, time
   std::vector<Pose2D> poses;  ///< cell centres in the map frame, start to goal; the last has the goal's yaw
+  GlobalPlanStats stats;
+  /// With plan(..., with_field = true): the method's field. Dijkstra and A*: cost from the start
+  /// over the cells the search settled; the transforms: value to the goal; wavefront: the
+  /// numbers; voronoi: the ridge coloured by clearance [m]. Infinite elsewhere.
+  Grid<double> field;
   bool found() const { return plan.found(); }
   const std::string& summary() const { return plan.summary; }
 };
 
 class GlobalPlanner {
  public:
-  GlobalPlanner(const CSpace& cs, const GlobalPlannerOptions& options = {}) : options_(options) {
-    options_.validate();
-    setMap(cs);
-  }
-  void setMap(const CSpace& cs) {
-    cs_ = cs;
-    mask_ = planning::maskFromCSpace(cs_);
-    search_ = std::make_unique<planning::GridSearch>(mask_);
-  }
+  explicit GlobalPlanner(const CSpace& cs, const GlobalPlannerOptions& options = {});
+  ~GlobalPlanner();
+  GlobalPlanner(const GlobalPlanner&) = delete;
+  GlobalPlanner& operator=(const GlobalPlanner&) = delete;
+
+  /// A new map (the buffers are rebuilt; the Voronoi roadmap, if used, too).
+  void setMap(const CSpace& cs);
   const CSpace& cspace() const { return cs_; }
   const GlobalPlannerOptions& options() const { return options_; }
+  /// The traversable cells the planner searches (the C-space's free cells).
+  const Grid<std::uint8_t>& mask() const { return mask_; }
 
   /// Plans from `start` to `goal` (map frame). tolerance < 0: options.default_tolerance.
-  GlobalPlanResult plan(const Pose2D& start, const Pose2D& goal, double tolerance = -1.0) {
-    if (tolerance < 0.0) tolerance = options_.default_tolerance;
-    const GridInfo& gi = mask_.info();
-    GlobalPlanResult r;
-    Cell s, g;
-    if (!gi.worldToCell(start.x, start.y, s)) {
-      r.plan.status = planning::PlanStatus::kInvalidStart;
-      r.plan.summary = "the start is outside the map";
-      return r;
-    }
-    if (!gi.worldToCell(goal.x, goal.y, g)) {
-      r.plan.status = planning::PlanStatus::kInvalidGoal;
-      r.plan.summary = "the goal is outside the map";
-      return r;
-    }
-    planning::GridSearchOptions o;
-    o.goal_tolerance = tolerance;
-    o.clear_start = true;
-    if (options_.method == GlobalMethod::kDijkstra || options_.method == GlobalMethod::kAStar) {
-      r.plan = options_.method == GlobalMethod::kDijkstra ? search_->dijkstra(s, g, o) : search_->astar(s, g, o);
-    } else {
-      // The transforms need a free goal and start: take the goal Dijkstra would use within the
-      // tolerance, and start from the nearest free cell when the robot is in the margin.
-      planning::GridPlan probe = search_->dijkstra(s, g, o);
-      if (!probe.found()) {
-        r.plan = probe;
-        return r;
-      }
-      const Cell gu = probe.goal_used;
-      Cell su = s;
-      if (!mask_[s] && probe.cells.size() > 1) su = probe.cells[1];
-      if (options_.method == GlobalMethod::kDistanceTransform)
-        r.plan = planning::planDistanceTransform(mask_, su, gu, options_.path_transform.transform);
-      else
-        r.plan = planning::planPathTransform(cs_, mask_, su, gu, options_.path_transform);
-      if (r.plan.found() && !(su == s)) r.plan.cells.insert(r.plan.cells.begin(), s);
-    }
-    if (!r.plan.found()) return r;
-    for (const Cell& c : r.plan.cells) r.poses.push_back(gi.cellCentre(c));
-    for (std::size_t i = 0; i + 1 < r.poses.size(); ++i)
-      r.poses[i].yaw = std::atan2(r.poses[i + 1].y - r.poses[i].y, r.poses[i + 1].x - r.poses[i].x);
-    if (!r.poses.empty()) r.poses.back().yaw = goal.yaw;
-    return r;
-  }
+  GlobalPlanResult plan(const Pose2D& start, const Pose2D& goal, double tolerance = -1.0,
+                        bool with_field = false);
 
  private:
+  GlobalPlanResult planCells(const Cell& s, const Cell& g, double tolerance, bool with_field);
+
   GlobalPlannerOptions options_;
   CSpace cs_;
   Grid<std::uint8_t> mask_;
+  Grid<float> penalty_;  ///< the graded costs (cost_weight > 0)
   std::unique_ptr<planning::GridSearch> search_;
+  std::unique_ptr<planning::VoronoiRoadmap> roadmap_;  ///< built on the first voronoi plan
 };
 
 }  // namespace navigation
