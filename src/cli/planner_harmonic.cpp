@@ -27,9 +27,8 @@ namespace {
 constexpr int kMaxCycles = 300;   // multigrid cycles (the field is anytime; Willow converges in 23-30)
 constexpr int kMaxSweeps = 2000;  // sweeps of the other methods
 constexpr int kSeed = 1;          // --samples' random seed
-// --approach on an arbitrary map: a 0.3 m turning radius and lookahead (LocalWindowOptions has
-// the demo robot's 0.2 m), open space within 2 m of the goal.
-constexpr double kTurningRadius = 0.3;
+// --approach on an arbitrary map: ApproachOptions' turning radius and lookahead, open space
+// within 2 m of the goal.
 constexpr double kSensorRange = 2.0;
 
 // Signed difference between the path's final heading and the goal's yaw, in degrees.
@@ -54,8 +53,6 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   const double cell = gi.resolution;
   hs::RolloutOptions o;
   hs::ApproachOptions ao;
-  ao.turning_radius = kTurningRadius;
-  ao.lookahead = kTurningRadius;
   double sensor_range = kSensorRange;
   hs::Preposition bias = hs::Preposition::kNone;
   try {
@@ -451,7 +448,7 @@ const cli::PlannerRegistrar kRegistrar({
              cli::showDefault(hs::RolloutOptions{}.max_steps) + ")"},
         {"approach", false, "arrive along the goal's yaw (seed 000's cocktail-party strategy; needs --goal X,Y,YAW)"},
         {"turning-radius", true,
-         "with --approach: turning radius of the bias [m] (default " + cli::showDefault(kTurningRadius) + ")"},
+         "with --approach: turning radius of the bias [m] (default " + cli::showDefault(hs::ApproachOptions::kDefaultTurningRadius) + ")"},
         {"sensor-range", true,
          "with --approach: open space = goal visible within this range [m] (default " +
              cli::showDefault(kSensorRange) + ")"},

@@ -264,7 +264,10 @@ void sectionApproach() {
   o.step = 0.02;
   o.goal_tolerance = 0.08;
   o.max_steps = 5000;
-  const ApproachOptions ao;
+  // The open-field figure of docs/steering.md was made with a 0.5 m radius and lookahead.
+  ApproachOptions ao;
+  ao.turning_radius = 0.5;
+  ao.lookahead = 0.5;
   std::printf("step 0.02 m, goal tolerance 0.08 m, cone margin %.0f°, turning radius %.2f m, switch angle %.0f°;\n"
               "heading error = heading of the last step minus the required approach heading\n\n",
               deg(ao.cone_margin), ao.turning_radius, deg(ao.switch_angle));
@@ -448,9 +451,7 @@ void sectionMaps(const std::string& yaml, int trials) {
   // The 8 approach directions into the goal, open space = visible within 2 m.
   // Open space: the goal visible within 2 m, and room to turn (clearance >= robot radius +
   // turning radius) -- the seed's quadtree test asks for a large free cell next to the goal's.
-  ApproachOptions ao;
-  ao.turning_radius = 0.3;
-  ao.lookahead = 0.3;
+  const ApproachOptions ao;
   const OpenSpaceFn open = roomToTurnOpenSpace(g, 2.0, info, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * res);
   RolloutOptions o;
   o.law = Law::kSteepestDescent;

@@ -82,7 +82,8 @@ struct LocalWindowOptions {
   steering::Law steering_law = steering::Law::kSteepestDescent;
   steering::ModifiedNewtonOptions newton;
   bool approach = false;           ///< the goal's yaw is the required approach heading (seed 000)
-  double turning_radius = 0.2;     ///< [m] approach: the bias turns at most distance / radius, > 0
+  /// [m] approach: the bias turns at most distance / radius, > 0
+  double turning_radius = steering::ApproachOptions::kDefaultTurningRadius;
   double sensor_range = 2.0;       ///< [m] approach: open space only with the goal this near, > 0
   /// [m] approach: open space only where the robot is at least this far beyond the C-space
   /// margin from the static obstacles (the seed's room-to-turn test), >= 0.

@@ -202,11 +202,14 @@ inline Vec2 biasedDirection(const Vec2& gradient, Preposition p, const BiasOptio
 }
 
 struct ApproachOptions {
+  /// [m] the one default turning radius of the approach (the CLI, the local planner, the tools).
+  static constexpr double kDefaultTurningRadius = 0.3;
+
   double cone_margin = 10.0 * kPi / 180;       ///< [rad] kept from the equipotential directions
-  double turning_radius = 0.5;                 ///< [m]; the bias turns at most step / radius per step
+  double turning_radius = kDefaultTurningRadius;  ///< [m]; the bias turns at most step / radius per step
   double aligned_tolerance = 15.0 * kPi / 180; ///< [rad] steepest this close to theta_a: no opposite phase
   double switch_angle = 20.0 * kPi / 180;      ///< [rad] turn at the latest when steepest is this close to theta_a
-  double lookahead = 0.5;                      ///< [m] approach-line guidance of the ALIGNED phase
+  double lookahead = kDefaultTurningRadius;    ///< [m] approach-line guidance of the ALIGNED phase
   void validate() const {
     if (!(cone_margin >= 0.0) || !(cone_margin < kPi / 2))
       throw std::invalid_argument("ApproachOptions.cone_margin must be in [0, pi/2) rad");
