@@ -2,6 +2,8 @@
 // Minkowski-point test, and seeded random-walk scenarios on a synthetic and a real map.
 #include <gtest/gtest.h>
 
+#include "cli_run.hpp"
+
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -215,7 +217,7 @@ TEST(DynamicPlanner, RealMapScenario) {
   try {
     m = loadMap(yaml);
   } catch (const std::exception& e) {
-    GTEST_SKIP() << "cannot load " << yaml << ": " << e.what();
+    FAIL() << "cannot load " << yaml << " (a map of the repository): " << e.what();
   }
   const Shape robot = Shape::disc(0.1);
   // Goal and start: the traversable cells farthest apart along x in the middle rows.
@@ -267,41 +269,20 @@ TEST(DynamicPlanner, BadInput) {
 }
 
 // ---- The tool harmonic_nav_dynamic, as a user runs it ------------------------------------------
-// Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives); skipped when
-// it has not been built.
+// Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives; test/core/cli_run.hpp).
 namespace {
 
-std::string toolPath() {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-#ifdef HARMONIC_NAV_CLI_PATH
-  std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-#else
-  std::string cli = env ? env : "";
-#endif
-  const auto slash = cli.rfind('/');
-  return slash == std::string::npos ? std::string() : cli.substr(0, slash) + "/harmonic_nav_dynamic";
-}
-
+// The tool's exit code; its standard output and error in `out` and `err`.
 int runTool(const std::string& args, std::string& out, std::string& err) {
-  const std::string base = ::testing::TempDir() + "hn_dyn_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status = std::system((toolPath() + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  };
-  out = slurp(base + ".out");
-  err = slurp(base + ".err");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const harmonic_nav_test::CliRun r = harmonic_nav_test::runTool("harmonic_nav_dynamic", args);
+  out = r.out;
+  err = r.err;
+  return r.code;
 }
 
 }  // namespace
 
 TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
-  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
-    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
   std::string out, err;
   EXPECT_EQ(runTool("", out, err), 2);
   EXPECT_NE(err.find("--map is required"), std::string::npos) << err;
@@ -318,8 +299,6 @@ TEST(DynamicTool, UsageErrorsExitTwoWithAMessage) {
 }
 
 TEST(DynamicTool, TurtlebotWorldRunReachesWithoutCollisions) {
-  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
-    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
   const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   const std::string png = ::testing::TempDir() + "hn_dyn_" + std::to_string(::getpid());
   for (const char* robot : {"triangle", "square", "disc"}) {
@@ -343,8 +322,6 @@ TEST(DynamicTool, TurtlebotWorldRunReachesWithoutCollisions) {
 
 // Seed 003's Figs. 3-4 world and the Fire Bird V, through the tool.
 TEST(DynamicTool, SeedSceneAndFireBirdRuns) {
-  if (toolPath().empty() || ::access(toolPath().c_str(), X_OK) != 0)
-    GTEST_SKIP() << "harmonic_nav_dynamic not built (looked for '" << toolPath() << "')";
   std::string out, err;
   EXPECT_EQ(runTool("--scene seed9x9 --json -", out, err), 2);
   EXPECT_NE(err.find("--scene: expected seed10x10"), std::string::npos) << err;

@@ -1,7 +1,9 @@
 // The tool harmonic_nav_swarm, as a user runs it: usage errors exit 2 naming the option, a run
 // prints the JSON keys of docs/swarm.md and writes the picture. Found beside harmonic_nav_plan
-// ($HARMONIC_NAV_CLI, or the path CMake gives); skipped when it has not been built.
+// ($HARMONIC_NAV_CLI, or the path CMake gives) (test/core/cli_run.hpp).
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
@@ -13,42 +15,17 @@
 
 namespace {
 
-std::string toolPath() {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-#ifdef HARMONIC_NAV_CLI_PATH
-  std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-#else
-  std::string cli = env ? env : "";
-#endif
-  const auto slash = cli.rfind('/');
-  return slash == std::string::npos ? std::string() : cli.substr(0, slash) + "/harmonic_nav_swarm";
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
+// The tool's exit code; its standard output and error in `out` and `err`.
 int runTool(const std::string& args, std::string& out, std::string& err) {
-  const std::string base = ::testing::TempDir() + "hn_swarm_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status =
-      std::system((toolPath() + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
-  out = slurp(base + ".out");
-  err = slurp(base + ".err");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-bool built() {
-  return !toolPath().empty() && ::access(toolPath().c_str(), X_OK) == 0;
+  const harmonic_nav_test::CliRun r = harmonic_nav_test::runTool("harmonic_nav_swarm", args);
+  out = r.out;
+  err = r.err;
+  return r.code;
 }
 
 }  // namespace
 
 TEST(SwarmTool, UsageErrorsExitTwoNamingTheOption) {
-  if (!built()) GTEST_SKIP() << "harmonic_nav_swarm not built (looked for '" << toolPath() << "')";
   std::string out, err;
   EXPECT_EQ(runTool("", out, err), 2);
   EXPECT_NE(err.find("exactly one of --scenario and --map"), std::string::npos) << err;
@@ -70,7 +47,6 @@ TEST(SwarmTool, UsageErrorsExitTwoNamingTheOption) {
 }
 
 TEST(SwarmTool, RunPrintsTheJsonKeysAndWritesThePicture) {
-  if (!built()) GTEST_SKIP() << "harmonic_nav_swarm not built (looked for '" << toolPath() << "')";
   const std::string png = ::testing::TempDir() + "hn_swarm_" + std::to_string(::getpid()) + ".png";
   std::string out, err;
   const int code = runTool(
@@ -84,14 +60,13 @@ TEST(SwarmTool, RunPrintsTheJsonKeysAndWritesThePicture) {
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_EQ(code == 0, j["status"].get<std::string>() == "reached");
   EXPECT_LE(j["time_s"].get<double>(), 15.0 + 1e-9);
-  const std::string bytes = slurp(png);
+  const std::string bytes = harmonic_nav_test::slurp(png);
   ASSERT_GT(bytes.size(), 8u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
   std::remove(png.c_str());
 }
 
 TEST(SwarmTool, RunsOnAMapServerMap) {
-  if (!built()) GTEST_SKIP() << "harmonic_nav_swarm not built (looked for '" << toolPath() << "')";
   const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   std::string out, err;
   const int code = runTool("--map " + map +
