@@ -30,6 +30,8 @@
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/planning/visibility.hpp"
 
+#include "random_masks.hpp"
+
 #include "cli_run.hpp"
 
 using namespace harmonic_nav;
@@ -37,29 +39,10 @@ using namespace harmonic_nav::planning;
 
 namespace {
 
+using harmonic_nav_test::randomRectangles;
+using harmonic_nav_test::randomFree;
+
 using Mask = Grid<std::uint8_t>;
-
-Mask randomRectangles(std::mt19937& rng, int w, int h, int rects) {
-  GridInfo info;
-  info.width = w;
-  info.height = h;
-  Mask m(info, 1);
-  std::uniform_int_distribution<int> X(0, w - 1), Y(0, h - 1), S(1, 6);
-  for (int r = 0; r < rects; ++r) {
-    const int x0 = X(rng), y0 = Y(rng), sx = S(rng), sy = S(rng);
-    for (int y = y0; y < std::min(h, y0 + sy); ++y)
-      for (int x = x0; x < std::min(w, x0 + sx); ++x) m(x, y) = 0;
-  }
-  return m;
-}
-
-Cell randomFree(std::mt19937& rng, const Mask& m) {
-  std::uniform_int_distribution<int> X(0, m.width() - 1), Y(0, m.height() - 1);
-  for (;;) {
-    const Cell c{X(rng), Y(rng)};
-    if (m[c]) return c;
-  }
-}
 
 /// Checks coverage, the cell shapes and the adjacency; returns "" or the first problem.
 std::string checkDecomposition(const Mask& m, const CellDecomposition& d, int min_leaf) {
@@ -192,7 +175,7 @@ TEST(CellDecomposition, RandomMapsCoverAdjacencyAndPaths) {
   int found = 0;
   double ratio_sum = 0.0;
   for (int map = 0; map < 25; ++map) {
-    const Mask m = randomRectangles(rng, 37, 29, 18);
+    const Mask m = randomRectangles(rng, 37, 29, 18, 6);
     GridSearch gs(m);
     for (const Decomposition method : {Decomposition::kTrapezoidal, Decomposition::kQuadtree}) {
       CellDecompositionOptions o;
@@ -200,7 +183,7 @@ TEST(CellDecomposition, RandomMapsCoverAdjacencyAndPaths) {
       const CellDecomposition d = decompose(m, o);
       ASSERT_EQ(checkDecomposition(m, d, 1), "") << "map " << map << " " << toString(method);
       for (int q = 0; q < 3; ++q) {
-        const Cell s = randomFree(rng, m), g = randomFree(rng, m);
+        const Cell s = randomFree(m, rng), g = randomFree(m, rng);
         const CellPlan p = planCells(d, m, s, g);
         ASSERT_EQ(p.found(), gs.dijkstra(s, g).found()) << p.summary;
         if (!p.found()) continue;
@@ -225,7 +208,7 @@ TEST(CellDecomposition, RandomMapsCoverAdjacencyAndPaths) {
 TEST(CellDecomposition, QuadtreeMixedLeavesLoseExactlyTheirFreeCells) {
   std::mt19937 rng(5);
   for (int map = 0; map < 10; ++map) {
-    const Mask m = randomRectangles(rng, 40, 33, 20);
+    const Mask m = randomRectangles(rng, 40, 33, 20, 6);
     for (const int leaf : {2, 4, 8}) {
       CellDecompositionOptions o;
       o.method = Decomposition::kQuadtree;
@@ -234,7 +217,7 @@ TEST(CellDecomposition, QuadtreeMixedLeavesLoseExactlyTheirFreeCells) {
       ASSERT_EQ(checkDecomposition(m, d, leaf), "") << "map " << map << " min_leaf " << leaf;
       EXPECT_GT(d.mixed_leaves, 0u);
       for (int q = 0; q < 3; ++q) {
-        const Cell s = randomFree(rng, m), g = randomFree(rng, m);
+        const Cell s = randomFree(m, rng), g = randomFree(m, rng);
         const CellPlan p = planCells(d, m, s, g);
         if (d.cell_of[s] < 0) {
           EXPECT_EQ(p.status, PlanStatus::kInvalidStart);

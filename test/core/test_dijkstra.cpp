@@ -4,6 +4,8 @@
 // tolerance and start clearing.
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 
+#include "random_masks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,14 +18,10 @@ using namespace harmonic_nav::planning;
 
 namespace {
 
-const double kInf = std::numeric_limits<double>::infinity();
+using harmonic_nav_test::randomMask;
+using harmonic_nav_test::randomFree;
 
-Grid<std::uint8_t> randomMask(int w, int h, double p_blocked, std::mt19937& rng) {
-  std::bernoulli_distribution blocked(p_blocked);
-  Grid<std::uint8_t> m(w, h, 0.05, 1);
-  for (auto& v : m) v = blocked(rng) ? 0 : 1;
-  return m;
-}
+const double kInf = std::numeric_limits<double>::infinity();
 
 // Bellman-Ford from `src`: relax every allowed move of every cell until nothing changes.
 // Written from the move rules alone (moveAllowed), independent of GridSearch's inner loop.
@@ -64,19 +62,11 @@ double costOf(const std::vector<Cell>& cells, const Grid<float>* pen) {
   return c;
 }
 
-Cell randomFree(const Grid<std::uint8_t>& m, std::mt19937& rng) {
-  std::uniform_int_distribution<int> ux(0, m.width() - 1), uy(0, m.height() - 1);
-  for (;;) {
-    const Cell c{ux(rng), uy(rng)};
-    if (m[c]) return c;
-  }
-}
-
 TEST(GridDijkstra, MatchesBellmanFordOnRandomGrids) {
   std::mt19937 rng(20261213);
   int compared = 0, unreachable = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const Grid<std::uint8_t> m = randomMask(17, 13, 0.3, rng);
+    const Grid<std::uint8_t> m = randomMask(17, 13, 0.3, rng, 0.05);
     GridSearch gs(m);
     for (Connectivity conn : {Connectivity::kEight, Connectivity::kFour}) {
       const Cell s = randomFree(m, rng), g = randomFree(m, rng);
@@ -113,7 +103,7 @@ TEST(GridDijkstra, GradedCostsMatchBellmanFord) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> up(0.0f, 3.0f);
   for (int trial = 0; trial < 30; ++trial) {
-    const Grid<std::uint8_t> m = randomMask(15, 15, 0.2, rng);
+    const Grid<std::uint8_t> m = randomMask(15, 15, 0.2, rng, 0.05);
     Grid<float> pen(m.info(), 0.0f);
     for (auto& v : pen) v = up(rng);
     GridSearch gs(m, &pen);
@@ -136,7 +126,7 @@ TEST(GridDijkstra, GradedCostsMatchBellmanFord) {
 
 TEST(GridDijkstra, WholeMapPotentialEqualsOracleEverywhereAndDescends) {
   std::mt19937 rng(99);
-  const Grid<std::uint8_t> m = randomMask(30, 24, 0.25, rng);
+  const Grid<std::uint8_t> m = randomMask(30, 24, 0.25, rng, 0.05);
   const Cell goal = randomFree(m, rng);
   GridSearch gs(m);
   gs.potential(goal);

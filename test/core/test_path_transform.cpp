@@ -15,22 +15,17 @@
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 
+#include "random_masks.hpp"
+
 using namespace harmonic_nav;
 using namespace harmonic_nav::planning;
 
 namespace {
 
+using harmonic_nav_test::randomMask;
+using harmonic_nav_test::freeAt;
+
 const double kInf = std::numeric_limits<double>::infinity();
-
-Grid<std::uint8_t> randomMask(int w, int h, double p, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::bernoulli_distribution b(p);
-  Grid<std::uint8_t> m(w, h, 1.0, 1);
-  for (auto& v : m) v = b(rng) ? 0 : 1;
-  return m;
-}
-
-bool freeAt(const Grid<std::uint8_t>& m, int x, int y) { return m.inBounds(x, y) && m(x, y); }
 
 TEST(PathTransform, AlphaZeroIsTheDistanceTransform) {
   const Grid<std::uint8_t> m = randomMask(40, 30, 0.25, 5);

@@ -29,12 +29,17 @@
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/planning/visibility.hpp"
 
+#include "random_masks.hpp"
+
 #include "cli_run.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::planning;
 
 namespace {
+
+using harmonic_nav_test::randomRectangles;
+using harmonic_nav_test::randomFree;
 
 using Mask = Grid<std::uint8_t>;
 
@@ -176,28 +181,6 @@ std::string sampledCollision(const Mask& m, const VisibilityPlan& p) {
   return "";
 }
 
-Mask randomRectangles(std::mt19937& rng, int w, int h, int rects) {
-  GridInfo info;
-  info.width = w;
-  info.height = h;
-  Mask m(info, 1);
-  std::uniform_int_distribution<int> X(0, w - 1), Y(0, h - 1), S(1, 5);
-  for (int r = 0; r < rects; ++r) {
-    const int x0 = X(rng), y0 = Y(rng), sx = S(rng), sy = S(rng);
-    for (int y = y0; y < std::min(h, y0 + sy); ++y)
-      for (int x = x0; x < std::min(w, x0 + sx); ++x) m(x, y) = 0;
-  }
-  return m;
-}
-
-Cell randomFree(std::mt19937& rng, const Mask& m) {
-  std::uniform_int_distribution<int> X(0, m.width() - 1), Y(0, m.height() - 1);
-  for (;;) {
-    const Cell c{X(rng), Y(rng)};
-    if (m[c]) return c;
-  }
-}
-
 TEST(SegmentFree, TouchingAllowedEnteringPinchAndCornerPassForbidden) {
   const Mask m = parseMask({
       "......",
@@ -232,7 +215,7 @@ TEST(Visibility, RandomMapsAgainstDijkstraAndExactOracle) {
   std::mt19937 rng(17);
   int compared = 0, exact_compared = 0;
   for (int map = 0; map < 30; ++map) {
-    const Mask m = randomRectangles(rng, 24, 18, 14);
+    const Mask m = randomRectangles(rng, 24, 18, 14, 5);
     const bool pinch = anyPinch(m);
     // Rings: their convex corners are exactly the grid corners with one blocked cell of four,
     // and each pinch twice (once per free side), counted here cell by cell.
@@ -253,7 +236,7 @@ TEST(Visibility, RandomMapsAgainstDijkstraAndExactOracle) {
     EXPECT_EQ(ring_convex, convex) << "map " << map;
     GridSearch gs(m);
     for (int q = 0; q < 4; ++q) {
-      const Cell s = randomFree(rng, m), g = randomFree(rng, m);
+      const Cell s = randomFree(m, rng), g = randomFree(m, rng);
       const VisibilityPlan p = planVisibility(m, s, g);
       const GridPlan d = gs.dijkstra(s, g);
       ASSERT_EQ(p.found(), d.found()) << "map " << map << ": " << p.summary << " / " << d.summary;
