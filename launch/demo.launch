@@ -1,11 +1,12 @@
 <!-- The navigation demo: map_server + sim_base (launch/sim.launch) + global_planner +
      local_planner (the move_base action server with the harmonic local window), and rviz
      unless rviz:=false. Usage:
-       scripts/run roslaunch harmonic_nav demo.launch [map:=/path/map.yaml] [rviz:=false]
+       scripts/run roslaunch harmonic_nav demo.launch [map:=/path/map.yaml] [rviz:=false] [rviz_view:=map|follow]
          [x:=0.5 y:=0.5 yaw:=0.0] [obstacles:=0] [obstacle_seed:=1] [respawn_sim:=false] -->
 <launch>
   <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
   <arg name="rviz" default="true"/>
+  <arg name="rviz_view" default="map"/>
   <arg name="x" default="0.5"/>
   <arg name="y" default="0.5"/>
   <arg name="yaw" default="0.0"/>
@@ -16,6 +17,7 @@
   <include file="$(find harmonic_nav)/launch/sim.launch">
     <arg name="map" value="$(arg map)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rviz_view" value="$(arg rviz_view)"/>
     <arg name="x" value="$(arg x)"/>
     <arg name="y" value="$(arg y)"/>
     <arg name="yaw" value="$(arg yaw)"/>

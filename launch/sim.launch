@@ -1,10 +1,12 @@
 <!-- Map server + simulated base (+ rviz). Usage:
-       scripts/run roslaunch harmonic_nav sim.launch [map:=/path/map.yaml] [rviz:=false]
+       scripts/run roslaunch harmonic_nav sim.launch [map:=/path/map.yaml] [rviz:=false] [rviz_view:=map|follow]
          [x:=1.0 y:=0.7 yaw:=0.0] [drift:=true] [second_robot:=true] [obstacles:=3]
          [move_base:=true] [respawn_sim:=true] -->
 <launch>
   <arg name="map" default="$(find harmonic_nav)/maps/lse_arena/lse_arena.yaml"/>
   <arg name="rviz" default="true"/>
+  <!-- rviz's view: the whole map (map) or centred on the robot (follow). -->
+  <arg name="rviz_view" default="map"/>
   <arg name="x" default="1.0"/>
   <arg name="y" default="0.7"/>
   <arg name="yaw" default="0.0"/>
@@ -55,6 +57,8 @@
     </node>
   </group>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find harmonic_nav)/rviz/harmonic_nav.rviz"/>
+  <!-- rviz/harmonic_nav.rviz, its view framed on the map (rviz_view:=map) or following the
+       robot (rviz_view:=follow): scripts/ros/rviz_framed.py. -->
+  <node if="$(arg rviz)" pkg="harmonic_nav" type="rviz_framed.py" name="rviz"
+        args="--map $(arg map) --view $(arg rviz_view)"/>
 </launch>
