@@ -3,6 +3,7 @@
 set(HARMONIC_NAV_ROS_SOURCES
   src/ros/conversions.cpp
   src/ros/global_planner_node.cpp
+  src/ros/goal_queue.cpp
   src/ros/local_planner_node.cpp
   src/ros/map_server_node.cpp
   src/ros/markers.cpp

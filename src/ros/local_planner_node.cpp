@@ -77,7 +77,6 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   gradient_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("gradient", 1);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   task_status_pub_ = pnh_.advertise<std_msgs::String>("task_status", 5, true);
-  action_goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
   task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
@@ -161,22 +160,24 @@ void HarmonicController::onTaskCommand(const std_msgs::String::ConstPtr& msg) {
     task_status_pub_.publish(status);
     return;
   }
-  move_base_msgs::MoveBaseActionGoal g;
-  const ros::Time now = ros::Time::now();
+  if (!submit_goal_) {
+    status.data = "rejected: no move_base server runs this controller";
+    task_status_pub_.publish(status);
+    return;
+  }
+  std::string id;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pending_task_.active = true;
     pending_task_.command = cmd;
-    // The stamp identifies the task's goal when the server hands it to beginGoal().
-    pending_task_stamp_ = now;
-    g.goal_id.id = "task_command_" + std::to_string(++task_count_);
+    // The goal id identifies the task's goal when the server hands it to beginGoal().
+    id = "task_command_" + std::to_string(++task_count_);
+    pending_task_id_ = id;
   }
-  g.header.stamp = now;
-  g.goal_id.stamp = now;
-  g.goal.target_pose = toRosStamped(cmd.destination, options_.global_frame, now);
-  action_goal_pub_.publish(g);
+  // In-process: the goal runs like a client's (action status, feedback, cancel by its id).
+  submit_goal_(toRosStamped(cmd.destination, options_.global_frame, ros::Time::now()), id);
   std::ostringstream s;
-  s << "accepted: " << g.goal_id.id << ": " << cmd.verb << " (" << cmd.destination.x << ", " << cmd.destination.y << ")";
+  s << "accepted: " << id << ": " << cmd.verb << " (" << cmd.destination.x << ", " << cmd.destination.y << ")";
   if (cmd.has_approach) s << ", approach heading " << hs::deg(cmd.destination.yaw) << " deg";
   else if (cmd.direction != hs::Preposition::kNone) s << ", bias " << hs::toString(cmd.direction);
   if (cmd.speed > 0.0) s << ", speed " << cmd.speed << " m/s";
@@ -275,11 +276,11 @@ void HarmonicController::setGoal(const Pose2D& goal) {
   startGoalLocked(goal);
 }
 
-void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::PoseStamped& request) {
+void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/,
+                                   const std::string& goal_id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  // A task command's own goal (published by onTaskCommand, stamp and frame as sent)?
-  const bool is_task = pending_task_.active && request.header.stamp == pending_task_stamp_ &&
-                       (request.header.frame_id == options_.global_frame);
+  // A task command's own goal (submitted by onTaskCommand under its id)?
+  const bool is_task = pending_task_.active && goal_id == pending_task_id_;
   task_ = is_task ? pending_task_ : TaskOverrides{};
   if (is_task) pending_task_.active = false;
   startGoalLocked(goal);

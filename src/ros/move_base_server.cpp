@@ -94,15 +94,19 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
       pnh_(pnh),
       controller_(std::move(controller)),
       listener_(tf_),
-      server_(
-          nh_, "move_base", [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false) {
+      server_(nh_, "move_base",
+              [this](const move_base_msgs::MoveBaseGoal& g, const std::string& id) { execute(g, id); }) {
   readParams(pnh_, options_);
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
-  goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   current_goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MoveBaseServer::onSimpleGoal, this);
   collision_sub_ = nh_.subscribe("collision", 1, &MoveBaseServer::onCollision, this);
+  controller_->setGoalSubmitter([this](const geometry_msgs::PoseStamped& target, const std::string& id) {
+    move_base_msgs::MoveBaseGoal g;
+    g.target_pose = target;
+    server_.submit(g, id);
+  });
   server_.start();
   ROS_INFO_STREAM("move_base: action server up, controller " << controller_->name() << ", "
                                                              << options_.controller_frequency << " Hz");
@@ -111,11 +115,11 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
 MoveBaseServer::~MoveBaseServer() { server_.shutdown(); }
 
 void MoveBaseServer::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
-  // As move_base does: wrap the pose into an action goal sent to our own server.
-  move_base_msgs::MoveBaseActionGoal g;
-  g.header.stamp = ros::Time::now();
-  g.goal.target_pose = *msg;
-  goal_pub_.publish(g);
+  // As move_base does: the pose becomes a goal of the action (in-process; it shows in the
+  // action's status as "simple_goal_N" and can be canceled like any other).
+  move_base_msgs::MoveBaseGoal g;
+  g.target_pose = *msg;
+  server_.submit(g, "simple_goal_" + std::to_string(++simple_goals_));
 }
 
 bool MoveBaseServer::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
@@ -200,19 +204,19 @@ void MoveBaseServer::publishDiagnostics(const std::string& state) {
   diag_pub_.publish(arr);
 }
 
-void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_goal) {
+void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, const std::string& first_id) {
   move_base_msgs::MoveBaseResult result;
   std::string error;
   Pose2D goal;
-  auto start_goal = [&](const geometry_msgs::PoseStamped& target) {
+  auto start_goal = [&](const geometry_msgs::PoseStamped& target, const std::string& id) {
     if (!toGlobal(target, goal, error)) return false;
-    controller_->beginGoal(goal, target);
+    controller_->beginGoal(goal, target, id);
     current_goal_pub_.publish(toRosStamped(goal, options_.global_frame, ros::Time::now()));
-    ROS_INFO_STREAM("move_base: new goal (" << goal.x << ", " << goal.y << ", " << goal.yaw << ") in "
-                                            << options_.global_frame);
+    ROS_INFO_STREAM("move_base: new goal " << id << " (" << goal.x << ", " << goal.y << ", " << goal.yaw
+                                            << ") in " << options_.global_frame);
     return true;
   };
-  if (!start_goal(first_goal->target_pose)) {
+  if (!start_goal(first_goal.target_pose, first_id)) {
     ROS_WARN_STREAM("move_base: goal rejected: " << error);
     server_.setAborted(result, error);
     return;
@@ -238,8 +242,9 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
     }
     if (server_.isPreemptRequested()) {
       if (server_.isNewGoalAvailable()) {
-        const move_base_msgs::MoveBaseGoalConstPtr next = server_.acceptNewGoal();
-        if (!start_goal(next->target_pose)) {
+        std::string id;
+        const move_base_msgs::MoveBaseGoal next = server_.acceptNewGoal(id);
+        if (!start_goal(next.target_pose, id)) {
           stopBase();
           server_.setAborted(result, error);
           return;

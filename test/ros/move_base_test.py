@@ -3,16 +3,17 @@
 import math
 import os
 import sys
+import time
 import unittest
 
 import actionlib
 import dynamic_reconfigure.client
 import rospy
 import rostest
-from actionlib_msgs.msg import GoalStatus
+from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction
+from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
@@ -150,6 +151,38 @@ class MoveBaseTest(unittest.TestCase):
                 break
             rospy.sleep(0.1)
         self.assert_at(0.6, 0.5, math.pi)
+
+    def test_6b_simple_goal_shows_in_the_action_and_cancels_by_its_id(self):
+        # A /move_base_simple/goal starts in-process as an action goal of its own id
+        # (simple_goal_N): it shows in /move_base/status and /move_base/cancel stops it by that id.
+        self.place(0.5, 0.5, 0.0)
+        statuses, results = [], []
+        s1 = rospy.Subscriber('/move_base/status', GoalStatusArray, statuses.append)
+        s2 = rospy.Subscriber('/move_base/result', MoveBaseActionResult, results.append)
+        cancel = rospy.Publisher('/move_base/cancel', GoalID, queue_size=1, latch=True)
+        p = PoseStamped()
+        p.header.frame_id = 'map'
+        p.pose.position.x, p.pose.position.y = 3.0, 2.4
+        p.pose.orientation.w = 1.0
+        self.simple.publish(p)
+        active = None
+        deadline = time.time() + 10
+        while time.time() < deadline and active is None:
+            for arr in list(statuses):
+                for st in arr.status_list:
+                    if st.goal_id.id.startswith('simple_goal_') and st.status == GoalStatus.ACTIVE:
+                        active = st.goal_id.id
+            time.sleep(0.05)
+        self.assertIsNotNone(active, 'no ACTIVE simple_goal_N in /move_base/status')
+        cancel.publish(GoalID(id=active))
+        deadline = time.time() + 10
+        while time.time() < deadline and not [r for r in results if r.status.goal_id.id == active]:
+            time.sleep(0.05)
+        s1.unregister()
+        s2.unregister()
+        done = [r for r in results if r.status.goal_id.id == active]
+        self.assertTrue(done, 'no result for %s after its cancel' % active)
+        self.assertEqual(done[-1].status.status, GoalStatus.PREEMPTED, done[-1].status.text)
 
     def test_7_dynamic_reconfigure_changes_the_speed(self):
         client = dynamic_reconfigure.client.Client('move_base', timeout=10)

@@ -7,8 +7,8 @@
 // Steering (issue 7): `steering_law` (steepest | newton), `approach` (the goal's yaw is the
 // required approach heading, seed 000's strategy), `bias` (none | N ... NW | left | right), and
 // `~task_command` (std_msgs/String, "goto X,Y[,YAW_DEG] [DIRECTION] [SPEED]", parsed by
-// steering::parseTaskCommand) which starts a move_base goal of its own (goal id
-// "task_command_N") with that goal's approach / bias / speed; `~task_status` (std_msgs/String)
+// steering::parseTaskCommand) which starts a move_base goal of its own in-process (goal id
+// "task_command_N", through the server's GoalSubmitter) with that goal's approach / bias / speed; `~task_status` (std_msgs/String)
 // says "accepted: ..." or "rejected: <reason>".
 //
 // Publishes ~potential (nav_msgs/OccupancyGrid, rank scale 0..100 over the window's log u),
@@ -88,7 +88,8 @@ class HarmonicController : public GoalController {
   ~HarmonicController() override;
   std::string name() const override { return "harmonic local window"; }
   void setGoal(const harmonic_nav::Pose2D& goal) override;
-  void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& request) override;
+  void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& request,
+                 const std::string& goal_id) override;
   ControlStep update(const harmonic_nav::Pose2D& pose) override;
 
  private:
@@ -120,7 +121,7 @@ class HarmonicController : public GoalController {
   bool goal_pending_ = false;
   harmonic_nav::Pose2D goal_;
   TaskOverrides task_, pending_task_;
-  ros::Time pending_task_stamp_;
+  std::string pending_task_id_;
   std::uint32_t task_count_ = 0;
   harmonic_nav::steering::ApproachPhase phase_ = harmonic_nav::steering::ApproachPhase::kNoBias;
   // Latency from a laser hit that changed the window to the first command on a field with it.
@@ -140,7 +141,7 @@ class HarmonicController : public GoalController {
   ros::Time goal_started_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
-      task_status_pub_, action_goal_pub_;
+      task_status_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
   // Made after the parameters are read: its constructor writes the .cfg's defaults to the
   // parameter server, so made first it would overwrite every unset parameter with them.

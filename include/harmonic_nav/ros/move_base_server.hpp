@@ -11,11 +11,12 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 
-#include <actionlib/server/simple_action_server.h>
 #include <dynamic_reconfigure/server.h>
 #include <harmonic_nav/StraightLineConfig.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -29,6 +30,7 @@
 #include "harmonic_nav/core/control/straight_line.hpp"
 #include "harmonic_nav/core/grid.hpp"
 #include "harmonic_nav/core/sim/kinematics.hpp"
+#include "harmonic_nav/ros/goal_queue.hpp"
 
 namespace harmonic_nav_ros {
 
@@ -40,18 +42,28 @@ struct ControlStep {
   std::string message;  ///< why it failed, or what it is doing
 };
 
+/// Starts a move_base goal in-process (target pose, goal id); given to the controller by the server.
+using GoalSubmitter = std::function<void(const geometry_msgs::PoseStamped& target, const std::string& id)>;
+
 /// Steers toward a goal in the global frame. Called from the action's thread only.
 class GoalController {
  public:
   virtual ~GoalController() = default;
   virtual std::string name() const = 0;
   virtual void setGoal(const harmonic_nav::Pose2D& goal) = 0;
-  /// Called by the server for each new goal with the request as it came (frame, stamp) and the
-  /// goal transformed into the global frame; the default calls setGoal(goal).
-  virtual void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/) {
+  /// Called by the server for each new goal with the request as it came (frame, stamp), its
+  /// goal id and the goal transformed into the global frame; the default calls setGoal(goal).
+  virtual void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/,
+                         const std::string& /*goal_id*/) {
     setGoal(goal);
   }
+  /// The server hands the controller a way to start goals of its own (e.g. a task command's),
+  /// which then run like any client's goal (status, feedback, cancel by id).
+  void setGoalSubmitter(GoalSubmitter submit) { submit_goal_ = std::move(submit); }
   virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
+
+ protected:
+  GoalSubmitter submit_goal_;
 };
 
 /// The trivial straight-line follower as a GoalController (parameters: see readParams below;
@@ -100,7 +112,7 @@ class MoveBaseServer {
   ~MoveBaseServer();
 
  private:
-  void execute(const move_base_msgs::MoveBaseGoalConstPtr& goal);
+  void execute(const move_base_msgs::MoveBaseGoal& goal, const std::string& id);
   bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
   void stopBase();
@@ -113,12 +125,13 @@ class MoveBaseServer {
   std::unique_ptr<GoalController> controller_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  ros::Publisher cmd_pub_, goal_pub_, current_goal_pub_, diag_pub_;
+  ros::Publisher cmd_pub_, current_goal_pub_, diag_pub_;
   harmonic_nav::control::LoopStats stats_;
   ros::WallTime last_diag_;
   ros::Subscriber simple_goal_sub_, collision_sub_;
   std::atomic<bool> collision_{false};
-  actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> server_;
+  std::uint32_t simple_goals_ = 0;  // /move_base_simple/goal goals started ("simple_goal_N")
+  MoveBaseGoalQueue server_;
 };
 
 }  // namespace harmonic_nav_ros
