@@ -141,7 +141,7 @@ def checks():
         " >/dev/null & wait) >/dev/null 2>&1 & "
         "exec rosrun harmonic_nav local_planner _window_size:=20.0 _window_resolution:=0.025",
         12, True, NODE_EXIT_S, node="/move_base",
-        must_contain="move_base: new goal (46, 37, 0)"))  # SIGINT comes 4-8 s into the goal
+        must_contain="move_base: new goal simple_goal_1 (46, 37, 0)"))  # SIGINT comes 4-8 s into the goal
     seen, unique = set(), []
     for c in found:  # a command shown in two places runs once
         if c.shell not in seen:
