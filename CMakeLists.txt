@@ -82,6 +82,7 @@ set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
   src/core/harmonic/solver_certificate.cpp
   src/core/harmonic/solver_guess.cpp
   src/core/harmonic/solver_multigrid.cpp
+  src/core/harmonic/solver_krylov.cpp
   src/core/harmonic/solver_options.cpp
   src/core/harmonic/solver_relax.cpp
   src/core/harmonic/solver_scaled.cpp

@@ -4,7 +4,11 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast]
+//                  [--fast] [--history]
+//
+// --history: the relative residual after every iteration (multigrid: every cycle), first rep.
+// Multigrid variants: multigrid/k8 (mg_krylov 8), /s3 (mg_smoothing), /a1.0 (mg_correction),
+// /c1 (mg_cycle), combinable: multigrid/k8/a1.0.
 //
 // --fast: per map first the target-(a) figures of the fast usable field (InitialGuess::
 // kFastDistance) against the project's Dijkstra, alternated in the same run (median of
@@ -141,21 +145,44 @@ struct Argsish {
   long samples = 0;
   bool descent = true;
   bool central = false;
+  bool history = false;  // print the residual after every iteration (first rep)
 };
 
 struct MethodSpec {
   Method method;
   Representation rep;
   std::string label;
+  SolverOptions mg;  // the multigrid settings (defaults unless the name gives /kN /sN /aX /cN)
 };
 
-MethodSpec parseMethod(const std::string& s, Representation dflt) {
+// name[:storage][/kN][/sN][/aX][/cN]: multigrid with mg_krylov N, mg_smoothing N, mg_correction X,
+// mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0).
+MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
+  const std::vector<std::string> parts = [&] {
+    std::vector<std::string> out;
+    std::stringstream ss(full);
+    std::string t;
+    while (std::getline(ss, t, '/')) out.push_back(t);
+    return out;
+  }();
+  const std::string s = parts.empty() ? full : parts[0];
   const std::size_t colon = s.find(':');
   m.method = methodFromString(s.substr(0, colon));
   m.rep = colon == std::string::npos ? (m.method == Method::kMultigrid ? Representation::kScaled : dflt)
                                      : representationFromString(s.substr(colon + 1));
   m.label = std::string(toString(m.method)) + (m.rep == Representation::kLog ? "" : std::string(":") + toString(m.rep));
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    const std::string& t = parts[i];
+    if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
+    const std::string v = t.substr(1);
+    if (t[0] == 'k') m.mg.mg_krylov = std::stoi(v);
+    else if (t[0] == 's') m.mg.mg_smoothing = std::stoi(v);
+    else if (t[0] == 'a') m.mg.mg_correction = std::stod(v);
+    else if (t[0] == 'c') m.mg.mg_cycle = std::stoi(v);
+    else throw std::invalid_argument("bad method suffix /" + t);
+    m.label += "/" + t;
+  }
   return m;
 }
 
@@ -184,6 +211,12 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.residual_tolerance = a.residual_tolerance;
     o.max_iterations = a.max_iterations;
     o.threads = method == Method::kRedBlackSor ? std::min(2, a.threads) : 1;
+    o.mg_krylov = spec.mg.mg_krylov;
+    o.mg_smoothing = spec.mg.mg_smoothing;
+    o.mg_correction = spec.mg.mg_correction;
+    o.mg_cycle = spec.mg.mg_cycle;
+    const bool history = a.history && rep == 0;
+    if (history) std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(), spec.label.c_str());
     const double t0 = now_ms(), c0 = cpu_ms();
     HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
     double solve_ms = now_ms() - t0;
@@ -208,10 +241,11 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     SolveResult r;
     for (;;) {
       Budget b;
-      b.iterations = o.check_every;
+      b.iterations = history ? 1 : o.check_every;
       const double t1 = now_ms();
       r = s.solve(b);
       const double dt = now_ms() - t1;
+      if (history) std::printf(" %d:%.2e,%d", s.totalIterations(), r.residual, r.rebases);
       solve_ms += dt;
       iter_ms += dt;
       updates += r.updates;
@@ -233,6 +267,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
       }
       if (r.status != SolveStatus::kIterationBudget || s.totalIterations() >= o.max_iterations) break;
     }
+    if (history) std::printf("\n");
     row.status = toString(r.status);
     row.residual = r.residual;
     if (r.converged()) {
@@ -579,6 +614,7 @@ int main(int argc, char** argv) {
     else if (k == "--threads") a.threads = std::stoi(val());
     else if (k == "--samples") a.samples = std::stol(val());
     else if (k == "--no-descent") a.descent = false;
+    else if (k == "--history") a.history = true;
     else if (k == "--no-seed") seed = false;
     else if (k == "--windows") windows = true;
     else if (k == "--central-gradient") a.central = true;

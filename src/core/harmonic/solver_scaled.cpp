@@ -55,6 +55,7 @@ void HarmonicSolver::buildScaled() {
     sU_[k] = std::exp(-sD_[k]);
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  kr_.restartFromPlain();  // a new scale or field: GMRES starts over after a plain cycle
 }
 
 // D <- D - log w, w <- 1 (w kept within 1e+-250 of 1 per rebase). The coefficients follow
@@ -81,6 +82,7 @@ void HarmonicSolver::rebaseScale() {
     sU_[k] *= f[k];
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  kr_.reset();  // a diagonal similarity of the system: GMRES restarts
 }
 
 bool HarmonicSolver::needsRebase(double lo, double hi) const {
@@ -163,7 +165,7 @@ double HarmonicSolver::iterateScaled(bool stats) {
       break;
     case Method::kMultigrid:
     case Method::kAuto:  // resolved at construction
-      return mgIterate(stats);
+      return options_.mg_krylov > 0 ? krylovIterate(stats) : mgIterate(stats);
   }
   // far from 1 only after many iterations from a poor guess: move the scale onto the field
   if (stats && needsRebase(1e-100, 1e100)) rebaseScale();

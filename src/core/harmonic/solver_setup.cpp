@@ -74,6 +74,7 @@ void HarmonicSolver::setLogField(const Grid<double>& log_u) {
     }
   }
   if (scaled()) rebaseScale();
+  kr_.restartFromPlain();  // mg_krylov: a new field, plain cycles first
 }
 
 void HarmonicSolver::applyInitialGuess(InitialGuess g) {

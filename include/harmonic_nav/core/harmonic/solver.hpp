@@ -143,6 +143,13 @@ struct SolverOptions {
   /// on Willow 23 W-cycles / 1.38 s cpu against 65 V-cycles / 2.29 s, maze512 122 / 1.55 s
   /// against 253 / 1.92 s).
   int mg_cycle = 2;
+  /// kMultigrid: Krylov acceleration. 0 (default): plain cycles. m > 0: flexible GMRES with
+  /// restart length m, right-preconditioned by one (unlimited, linear) cycle per iteration, in
+  /// w-space (the system is non-symmetric in w; its symmetric form weights cells by exp(-2 D),
+  /// which underflows far from the goal, so CG does not apply). It takes over from the plain
+  /// cycles once the residual is below 1e-2 (measured: docs/harmonic.md "Multigrid convergence:
+  /// what was tried"); one iteration is still one cycle.
+  int mg_krylov = 0;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -322,6 +329,10 @@ class HarmonicSolver {
   double mgUpdatesPerCycle() const;
   void mgCycle(std::size_t l);
   double mgIterate(bool stats);
+  // solver_krylov.cpp: FGMRES(mg_krylov) preconditioned by one cycle
+  void gsCorrection(double* e, const double* q, bool fwd) const;
+  void mgPrecondition(const double* q, double* e);
+  double krylovIterate(bool stats);
   bool twoThreadSweep() const;       // detail/solver_inline.hpp
   SolveResult resultHeader() const;  // detail/solver_inline.hpp
   // solver_certificate.cpp
@@ -345,6 +356,7 @@ class HarmonicSolver {
   std::vector<std::uint8_t> mg_act0_, mg_inc0_;
   std::vector<double> mg_rho0_;
   std::vector<detail::MgLevel> mg_, mg_spare_;
+  detail::KrylovState kr_;
   int rebases_ = 0;
   bool deferred_ = false;  // kFastDistance: setup() not yet run
   std::unique_ptr<std::int32_t[]> fast_dist_;  // kFastDistance while deferred: D [1/5 cell] on kFree cells

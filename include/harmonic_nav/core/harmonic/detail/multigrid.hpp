@@ -50,6 +50,25 @@ struct MgFine {
   double* rho;
 };
 
+// The state of flexible GMRES (SolverOptions::mg_krylov) between iterations: the Krylov basis V
+// and the preconditioned vectors Z (compact: by unknown index), the Hessenberg matrix in
+// Givens-rotated form, the rotations, the rotated right-hand side g, the start x0 of the
+// restart and the step j within it (j < 0: restart before the next step).
+struct KrylovState {
+  int m = 0, j = -1;
+  bool active = false;  // taken over from the plain cycles
+  bool fresh = true;    // the last residual check predates the field: one plain cycle first
+  std::vector<std::vector<double>> V, Z;
+  std::vector<double> H, cs, sn, g, y, x0, w;
+  std::vector<double> pq, pe;  // padded scratch: preconditioner input and output
+  void reset() { j = -1; }
+  void restartFromPlain() {
+    j = -1;
+    active = false;
+    fresh = true;
+  }
+};
+
 // Galerkin coarsening by 2x2 aggregates. The coarse scale is the smallest D of the aggregate;
 // restriction weights rho_p = exp(-2 (D_p - D_I)) make the coarse operator the scaled image of
 // the symmetric u-space Galerkin product (so its diagonal is positive); prolongation is piecewise
