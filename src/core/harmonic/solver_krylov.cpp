@@ -91,8 +91,8 @@ double HarmonicSolver::krylovIterate(bool stats) {
   const std::size_t m1 = static_cast<std::size_t>(m) + 1;
   if (K.m != m || K.x0.size() != nu) {
     K.m = m;
-    K.V.assign(m1, std::vector<double>(nu, 0.0));
-    K.Z.assign(static_cast<std::size_t>(m), std::vector<double>(nu, 0.0));
+    K.V.assign(m1, std::vector<float>(nu, 0.0f));
+    K.Z.assign(static_cast<std::size_t>(m), std::vector<float>(nu, 0.0f));
     K.H.assign(m1 * static_cast<std::size_t>(m), 0.0);
     K.cs.assign(m1, 0.0);
     K.sn.assign(m1, 0.0);
@@ -107,21 +107,21 @@ double HarmonicSolver::krylovIterate(bool stats) {
     K.pe.assign(v_.size(), 0.0);
   }
   if (stats) std::copy(v_.begin(), v_.end(), tmp2_.begin());
-  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) {
+  auto dot = [&](const auto& a, const auto& b) {
     double s = 0.0;
-    for (std::size_t i = 0; i < nu; ++i) s += a[i] * b[i];
+    for (std::size_t i = 0; i < nu; ++i) s += static_cast<double>(a[i]) * static_cast<double>(b[i]);
     return s;
   };
   if (K.j < 0) {  // restart: x0 = w, v_0 = (b - A x0) / |b - A x0|
-    std::vector<double>& v0 = K.V[0];
     for (std::size_t i = 0; i < nu; ++i) {
       const std::size_t p = unknowns_[i];
       K.x0[i] = v_[p];
-      v0[i] = scaledMean(p) - v_[p];
+      K.w[i] = scaledMean(p) - v_[p];
     }
-    const double beta = std::sqrt(dot(v0, v0));
+    const double beta = std::sqrt(dot(K.w, K.w));
     if (!(beta > 0.0)) return 0.0;
-    for (double& x : v0) x /= beta;
+    std::vector<float>& v0 = K.V[0];
+    for (std::size_t i = 0; i < nu; ++i) v0[i] = static_cast<float>(K.w[i] / beta);
     std::fill(K.g.begin(), K.g.end(), 0.0);
     K.g[0] = beta;
     K.j = 0;
@@ -134,23 +134,27 @@ double HarmonicSolver::krylovIterate(bool stats) {
   for (std::size_t i = 0; i < nu; ++i) pq[unknowns_[i]] = K.V[ju][i];
   mgPrecondition(pq, pe);
   const long S = static_cast<long>(stride_);
-  std::vector<double>& z = K.Z[ju];
+  std::vector<float>& z = K.Z[ju];
   for (std::size_t i = 0; i < nu; ++i) {
     const std::size_t p = unknowns_[i];
-    z[i] = pe[p];
+    z[i] = static_cast<float>(pe[p]);
+    pe[p] = z[i];  // A is applied to the direction as stored
+  }
+  for (std::size_t i = 0; i < nu; ++i) {
+    const std::size_t p = unknowns_[i];
     K.w[i] = pe[p] - (cE_[p] * pe[p + 1] + cW_[p] * pe[p - 1] + cN_[p] * pe[p + S] + cS_[p] * pe[p - S]);
   }
   // modified Gram-Schmidt; column j of H
   double* h = K.H.data() + ju * m1;
   for (std::size_t i = 0; i <= ju; ++i) {
     h[i] = dot(K.w, K.V[i]);
-    const std::vector<double>& vi = K.V[i];
-    for (std::size_t t = 0; t < nu; ++t) K.w[t] -= h[i] * vi[t];
+    const std::vector<float>& vi = K.V[i];
+    for (std::size_t t = 0; t < nu; ++t) K.w[t] -= h[i] * static_cast<double>(vi[t]);
   }
   const double hn = std::sqrt(dot(K.w, K.w));
   h[ju + 1] = hn;
   if (hn > 0.0 && ju + 1 < m1)
-    for (std::size_t t = 0; t < nu; ++t) K.V[ju + 1][t] = K.w[t] / hn;
+    for (std::size_t t = 0; t < nu; ++t) K.V[ju + 1][t] = static_cast<float>(K.w[t] / hn);
   // the previous rotations on column j, then the new one
   for (std::size_t i = 0; i < ju; ++i) {
     const double a = h[i], b = h[i + 1];
@@ -174,7 +178,7 @@ double HarmonicSolver::krylovIterate(bool stats) {
   bool positive = true;
   for (std::size_t i = 0; i < nu; ++i) {
     double x = K.x0[i];
-    for (std::size_t k = 0; k <= ju; ++k) x += K.y[k] * K.Z[k][i];
+    for (std::size_t k = 0; k <= ju; ++k) x += K.y[k] * static_cast<double>(K.Z[k][i]);
     if (!(x > 0.0)) positive = false;
     v_[unknowns_[i]] = x;
   }
