@@ -253,6 +253,7 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     opt.residual_tolerance = a.getDouble("residual-tolerance", opt.residual_tolerance);
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
+    opt.mg_krylov = a.getInt("mg-krylov", opt.mg_krylov);
     // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000 sweeps
     opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? kMaxCycles : kMaxSweeps);
     opt.threads = a.getInt("threads", opt.threads);
@@ -291,6 +292,7 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
 
   nlohmann::json& j = ctx.json;
   j["method"] = hh::toString(opt.method);
+  j["mg_krylov"] = opt.mg_krylov;
   j["representation"] = hh::toString(opt.representation);
   j["boundary"] = hh::toString(opt.boundary);
   j["stop_rule"] = hh::toString(opt.stop_rule);
@@ -427,6 +429,9 @@ const cli::PlannerRegistrar kRegistrar({
          "the seed's largest-change tolerance on u (default " +
              cli::showDefault(hh::SolverOptions{}.max_change_tolerance) + ")"},
         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
+        {"mg-krylov", true,
+         "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles (default " +
+             cli::showDefault(hh::SolverOptions{}.mg_krylov) + ")"},
         {"max-iterations", true,
          "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
              cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},

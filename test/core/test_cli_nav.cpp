@@ -143,3 +143,23 @@ TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--starts"), std::string::npos);
 }
+
+// --mg-krylov: the Krylov-accelerated multigrid from the CLI converges by the sound rule on
+// lse_arena in fewer cycles than the default plain cycle; a bad value is exit 2 naming it.
+TEST(CliHarmonicKrylov, ConvergesInFewerCyclesAndBadValuesAreNamed) {
+  const std::string q = "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
+  CliRun plain = runCli(q);
+  CliRun k = runCli(q + " --mg-krylov 8");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  ASSERT_EQ(k.code, 0) << k.err;
+  const nlohmann::json jp = plain.json(), jk = k.json();
+  EXPECT_EQ(jk["status"], "found");
+  EXPECT_EQ(jk["solver_status"], "converged");
+  EXPECT_EQ(jk["mg_krylov"], 8);
+  EXPECT_EQ(jp["mg_krylov"], 0);
+  EXPECT_LT(jk["iterations"].get<int>(), jp["iterations"].get<int>());
+  EXPECT_LE(jk["residual"].get<double>(), 1e-6);
+  CliRun bad = runCli(q + " --mg-krylov 51");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("mg_krylov"), std::string::npos) << bad.err;
+}
