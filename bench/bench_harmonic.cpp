@@ -216,7 +216,9 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.mg_correction = spec.mg.mg_correction;
     o.mg_cycle = spec.mg.mg_cycle;
     const bool history = a.history && rep == 0;
-    if (history) std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(), spec.label.c_str());
+    if (history)
+      std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(),
+                  spec.label.c_str());
     const double t0 = now_ms(), c0 = cpu_ms();
     HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
     double solve_ms = now_ms() - t0;

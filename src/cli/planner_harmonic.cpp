@@ -430,7 +430,8 @@ const cli::PlannerRegistrar kRegistrar({
              cli::showDefault(hh::SolverOptions{}.max_change_tolerance) + ")"},
         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
         {"mg-krylov", true,
-         "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles (default " +
+         "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles "
+         "(default " +
              cli::showDefault(hh::SolverOptions{}.mg_krylov) + ")"},
         {"max-iterations", true,
          "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "harmonic_test_maps.hpp"
 #include "harmonic_nav/core/harmonic/descent.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_test_maps.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::harmonic;
@@ -46,7 +46,8 @@ double independentResidual(const Grid<double>& lu, Cell goal) {
       const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
       for (int k = 0; k < 4; ++k) {
         const int nx = x + dx[k], ny = y + dy[k];
-        if (nx < 0 || ny < 0 || nx >= lu.width() || ny >= lu.height() || lu(nx, ny) == kNegInf) continue;
+        if (nx < 0 || ny < 0 || nx >= lu.width() || ny >= lu.height() || lu(nx, ny) == kNegInf)
+          continue;
         s += std::exp(lu(nx, ny) - lu(x, y));
       }
       res = std::max(res, std::abs(0.25 * s - 1.0));
@@ -93,7 +94,8 @@ TEST(HarmonicKrylov, RealMapsConvergeInFewerCyclesToTheSorField) {
     HarmonicSolver p(cls, goal, plain);
     const SolveResult rp = p.solve();
     ASSERT_TRUE(rp.converged()) << yaml;
-    EXPECT_LT(rk.iterations, rp.iterations) << yaml << ": Krylov " << rk.iterations << " plain " << rp.iterations;
+    EXPECT_LT(rk.iterations, rp.iterations)
+        << yaml << ": Krylov " << rk.iterations << " plain " << rp.iterations;
     HarmonicSolver oracle(cls, goal, logSor(1e-11));
     ASSERT_TRUE(oracle.solve().converged()) << yaml;
     EXPECT_LT(maxLogDiff(lu, oracle.logField()), 1e-6) << yaml;

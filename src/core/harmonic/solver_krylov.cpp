@@ -33,8 +33,12 @@ constexpr double kKrylovStart = 1e-2;
 void HarmonicSolver::gsCorrection(double* e, const double* q, bool fwd) const {
   const long S = static_cast<long>(stride_);
   const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
-  auto upF = [&](std::size_t p) { e[p] = (q[p] + ce[p] * e[p + 1] + cn[p] * e[p + S] + cs[p] * e[p - S]) + cw[p] * e[p - 1]; };
-  auto upB = [&](std::size_t p) { e[p] = (q[p] + cw[p] * e[p - 1] + cn[p] * e[p + S] + cs[p] * e[p - S]) + ce[p] * e[p + 1]; };
+  auto upF = [&](std::size_t p) {
+    e[p] = (q[p] + ce[p] * e[p + 1] + cn[p] * e[p + S] + cs[p] * e[p - S]) + cw[p] * e[p - 1];
+  };
+  auto upB = [&](std::size_t p) {
+    e[p] = (q[p] + cw[p] * e[p - 1] + cn[p] * e[p + S] + cs[p] * e[p - S]) + ce[p] * e[p + 1];
+  };
   const std::size_t nr = rows_.size();
   if (fwd) {
     for (std::size_t r = 0; r < nr; ++r)
@@ -54,7 +58,8 @@ void HarmonicSolver::mgPrecondition(const double* q, double* e) {
   if (!mg_.empty()) {
     const long S = static_cast<long>(stride_);
     for (std::size_t k : unknowns_)
-      tmp_[k] = q[k] + cE_[k] * e[k + 1] + cW_[k] * e[k - 1] + cN_[k] * e[k + S] + cS_[k] * e[k - S] - e[k];
+      tmp_[k] = q[k] + cE_[k] * e[k + 1] + cW_[k] * e[k - 1] + cN_[k] * e[k + S] +
+                cS_[k] * e[k - S] - e[k];
     detail::MgLevel& c = mg_[0];
     std::fill(c.b.begin(), c.b.end(), 0.0);
     std::fill(c.x.begin(), c.x.end(), 0.0);
@@ -142,7 +147,8 @@ double HarmonicSolver::krylovIterate(bool stats) {
   }
   for (std::size_t i = 0; i < nu; ++i) {
     const std::size_t p = unknowns_[i];
-    K.w[i] = pe[p] - (cE_[p] * pe[p + 1] + cW_[p] * pe[p - 1] + cN_[p] * pe[p + S] + cS_[p] * pe[p - S]);
+    K.w[i] =
+        pe[p] - (cE_[p] * pe[p + 1] + cW_[p] * pe[p - 1] + cN_[p] * pe[p + S] + cS_[p] * pe[p - S]);
   }
   // modified Gram-Schmidt; column j of H
   double* h = K.H.data() + ju * m1;

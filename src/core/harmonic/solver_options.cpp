@@ -97,7 +97,8 @@ void SolverOptions::validate() const {
   if (threads < 1 || threads > 2) bad("threads", threads, "must be 1 or 2");
   if (mg_smoothing < 1) bad("mg_smoothing", mg_smoothing, "must be >= 1");
   if (mg_cycle != 1 && mg_cycle != 2) bad("mg_cycle", mg_cycle, "must be 1 (V-cycle) or 2 (W-cycle)");
-  if (mg_krylov < 0 || mg_krylov > 50) bad("mg_krylov", mg_krylov, "must be in 0 .. 50 (0: plain cycles)");
+  if (mg_krylov < 0 || mg_krylov > 50)
+    bad("mg_krylov", mg_krylov, "must be in 0 .. 50 (0: plain cycles)");
   if (!(mg_correction > 0.0 && mg_correction <= 2.0))
     bad("mg_correction", mg_correction, "must be in (0, 2]");
   if (method == Method::kMultigrid && representation != Representation::kScaled)

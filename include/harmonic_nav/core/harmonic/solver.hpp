@@ -47,7 +47,8 @@
 // starts), solver_guess.cpp (the initial guesses and their searches, chamferClearance),
 // solver_relax.cpp (solve() and the relaxations of the log and linear storages),
 // solver_scaled.cpp (the scaled storage), solver_multigrid.cpp (the multigrid hierarchy and
-// cycle), solver_certificate.cpp (residual, stopping rules, descent certificate) and
+// cycle), solver_krylov.cpp (FGMRES around the cycle, mg_krylov), solver_certificate.cpp
+// (residual, stopping rules, descent certificate) and
 // solver_options.cpp (names, validate()). Internal headers in harmonic/detail/: storage.hpp
 // (the storage policies), multigrid.hpp (the levels), solver_inline.hpp (inline helpers).
 #pragma once

@@ -58,7 +58,8 @@ struct KrylovState {
   int m = 0, j = -1;
   bool active = false;  // taken over from the plain cycles
   bool fresh = true;    // the last residual check predates the field: one plain cycle first
-  std::vector<std::vector<float>> V, Z;  // float: half the traffic (the true residual is recomputed)
+  // float: half the traffic (the true residual is recomputed after every step)
+  std::vector<std::vector<float>> V, Z;
   std::vector<double> H, cs, sn, g, y, x0, w;
   std::vector<double> pq, pe;  // padded scratch: preconditioner input and output
   void reset() { j = -1; }
