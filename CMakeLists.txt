@@ -213,6 +213,12 @@ if(HARMONIC_NAV_BUILD_BENCHMARKS AND NOT HARMONIC_NAV_WITH_ROS)
   if(TARGET bench_collision)
     target_link_libraries(bench_collision PRIVATE ccd)
   endif()
+  # bench_global compiles the peer (ros-planning/navigation, --peer-src) at run time with this
+  # compiler and loads it with dlopen.
+  if(TARGET bench_global)
+    target_compile_definitions(bench_global PRIVATE HARMONIC_NAV_CXX="${CMAKE_CXX_COMPILER}")
+    target_link_libraries(bench_global PRIVATE ${CMAKE_DL_LIBS})
+  endif()
 endif()
 
 # Fuzz targets: test/fuzz/fuzz_<name>.cpp with LLVMFuzzerTestOneInput. Configure a build of

@@ -1,35 +1,54 @@
-// bench_global: the whole-map Dijkstra potential plus path extraction (what navfn does per
-// plan) on two maps:
-//   - Willow Garage (maps/willow_full, 1165 x 945 at 5 cm), C-space grown by a robot radius of
-//     0.2 m (CSpaceOptions defaults), uniform octile costs on the free cells;
-//   - a 1024 x 1024 maze with 8-cell corridors and 8-cell walls (64 x 64 maze cells), made
-//     here by a recursive backtracker with a seeded std::mt19937 (seed 42).
-// For each: the median of N runs (default 15, argv[1]) of
-//   reference: a plain binary-heap Dijkstra (std::priority_queue, bounds-checked neighbours)
-//              written below, and steepest descent on its field;
-//   project:   planning::GridSearch (padded grid, Dinitz bucket queue): mask refresh +
-//              potential + descend (buffers allocated once per map, as navfn does), and the
-//              same with a float field (GridSearchF);
-// and the ratio, the cell expansions per second, and A* on the same start-goal pair. The ROS
-// navfn figures quoted by issue 4 (about 26 ms Willow, 39 ms maze on these machines) are
-// printed for comparison; they are not measured here.
+// bench_global: the project's grid planners against the peer, ros-planning/navigation's navfn
+// and global_planner (noetic-devel 9ad644198e13), measured in the same run.
+//
+//   bench_global [--runs N] [--peer-src DIR] [--peer-build DIR]
+//
+// --peer-src DIR: a checkout (or `git archive`) of ros-planning/navigation holding navfn/ and
+// global_planner/. Their sources navfn/src/navfn.cpp and global_planner/src/{dijkstra, astar,
+// quadratic_calculator, gradient_path}.cpp are compiled here at run time (-O2, with the compiler
+// that built this program) into a shared library together with bench/peer_shim/ (no-op ROS
+// logging, the costmap_2d constants, a stand-in planner_core.h, and peer_api.cpp, a C interface
+// doing what one makePlan() of the ROS wrappers does), in --peer-build (default DIR/
+// harmonic_nav_peer_build), and loaded with dlopen. Without --peer-src the program says so and
+// prints the project's figures alone. The peer's code is never copied into this repository.
+//
+// Inputs (the same binary grid for every planner; peer costmap: 0 free, 254 lethal):
+//   - willow: maps/willow_full (1165 x 945, 5 cm), C-space grown by 0.2 m (CSpaceOptions);
+//   - willow 2x: that C-space mask upsampled 2 x 2 (2330 x 1890);
+//   - maze 1024: a 1024 x 1024 maze with 8-cell corridors and walls (recursive backtracker,
+//     std::mt19937 seed 42; the maze of issue 16's table);
+//   - maze512-4-0 2x: the MovingAI maze (test/data/movingai) upsampled 2 x 2 (1024 x 1024).
+// Query: an approximate diameter (from a seed cell the farthest reachable cell a, from a the
+// farthest b; octile distance); start a, goal b. On Willow also the query of the docs' tables,
+// (39, 225) -> (1116, 215). The map's outermost cells are blocked for all planners (the peer
+// treats them as obstacles).
+// Per round (N rounds, default 15, the planners alternating within each round): navfn
+// (Dijkstra from the goal until the start, gradient path), global_planner Dijkstra and A*
+// (planner_core defaults), project Dijkstra (GridSearch::dijkstra, early exit at the goal, path
+// by descent), project A* (optimal), project weighted A* (weight 1.5). Medians of wall time and
+// thread CPU time; ratios against the peer from the same rounds.
+// Last, per map, the allocation effect (issue 16 item 4): the project's Dijkstra and A* with a
+// new GridSearch per solve against one kept across solves: minor page faults per solve
+// (getrusage) and the spread of the times (min, median, max).
+#include <dlfcn.h>
+#include <sys/resource.h>
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <limits>
-#include <queue>
+#include <memory>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <time.h>
-
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/map_io.hpp"
+#include "harmonic_nav/core/movingai.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 
 namespace hn = harmonic_nav;
@@ -39,86 +58,64 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// CPU time of this thread [ms]: unlike wall time it does not count the time the thread waits
-// for a core, so it stays meaningful on a loaded machine.
 double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
+long minorFaults() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_minflt;
+}
+
 double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// ---- The reference: a plain binary-heap Dijkstra, whole map, then descent. ----------------
-struct Reference {
-  std::vector<double> dist;
-  std::size_t settled = 0;
+// ---- The peer, compiled and loaded at run time. -------------------------------------------
+struct Peer {
+  using NavfnFn = int (*)(const unsigned char*, int, int, int, int, int, int, double*);
+  using GpFn = int (*)(const unsigned char*, int, int, int, int, int, int, int, double*);
+  NavfnFn navfn = nullptr;
+  GpFn global_planner = nullptr;
+  bool ok() const { return navfn && global_planner; }
 };
 
-Reference referenceDijkstra(const hn::Grid<std::uint8_t>& m, const hn::Cell& src) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const int w = m.width(), h = m.height();
-  Reference r;
-  r.dist.assign(m.size(), inf);
-  std::vector<std::uint8_t> done(m.size(), 0);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  const int s = static_cast<int>(m.index(src));
-  r.dist[s] = 0.0;
-  open.push({0.0, s});
-  auto freeAt = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && m(x, y); };
-  while (!open.empty()) {
-    const auto [d, c] = open.top();
-    open.pop();
-    if (done[c]) continue;
-    done[c] = 1;
-    ++r.settled;
-    const int x = c % w, y = c / w;
-    for (int k = 0; k < 8; ++k) {
-      const int dx = hn::kNeighbourDx[k], dy = hn::kNeighbourDy[k];
-      if (!freeAt(x + dx, y + dy)) continue;
-      if (dx != 0 && dy != 0 && !(freeAt(x + dx, y) && freeAt(x, y + dy))) continue;
-      const int n = c + dy * w + dx;
-      const double nd = d + (k < 4 ? 1.0 : pl::kSqrt2);
-      if (nd < r.dist[n]) {
-        r.dist[n] = nd;
-        open.push({nd, n});
-      }
-    }
+Peer loadPeer(const std::string& src, std::string build) {
+  Peer p;
+  if (build.empty()) build = src + "/harmonic_nav_peer_build";
+  const std::string shim = std::string(HARMONIC_NAV_SOURCE_DIR) + "/bench/peer_shim";
+  const std::string lib = build + "/libharmonic_nav_peer.so";
+  const std::string gp = src + "/global_planner/src/";
+  const std::string cmd = "mkdir -p '" + build + "' && " + HARMONIC_NAV_CXX +
+                          " -O2 -std=c++14 -shared -fPIC -w" + " -I'" + shim + "/include' -I'" +
+                          src + "/navfn/include' -I'" + src + "/global_planner/include' '" + src +
+                          "/navfn/src/navfn.cpp' '" + gp + "dijkstra.cpp' '" + gp + "astar.cpp' '" +
+                          gp + "quadratic_calculator.cpp' '" + gp + "gradient_path.cpp' '" + shim +
+                          "/peer_api.cpp' -o '" + lib + "'";
+  std::printf("peer: compiling navfn and global_planner from %s\n  %s\n", src.c_str(), cmd.c_str());
+  std::fflush(stdout);
+  if (std::system(cmd.c_str()) != 0) {
+    std::printf("peer: the compilation failed; project figures only\n");
+    return p;
   }
-  return r;
+  void* h = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    std::printf("peer: dlopen failed (%s); project figures only\n", dlerror());
+    return p;
+  }
+  p.navfn = reinterpret_cast<Peer::NavfnFn>(dlsym(h, "peer_navfn_plan"));
+  p.global_planner = reinterpret_cast<Peer::GpFn>(dlsym(h, "peer_global_planner_plan"));
+  if (!p.ok()) std::printf("peer: symbols missing in %s; project figures only\n", lib.c_str());
+  return p;
 }
 
-std::vector<hn::Cell> referenceDescend(const hn::Grid<std::uint8_t>& m, const std::vector<double>& dist,
-                                       hn::Cell c) {
-  std::vector<hn::Cell> path{c};
-  const int w = m.width(), h = m.height();
-  auto freeAt = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h && m(x, y); };
-  while (dist[m.index(c)] > 0.0 && path.size() <= m.size()) {
-    double best = std::numeric_limits<double>::infinity();
-    hn::Cell bn = c;
-    for (int k = 0; k < 8; ++k) {
-      const int dx = hn::kNeighbourDx[k], dy = hn::kNeighbourDy[k];
-      if (!freeAt(c.x + dx, c.y + dy)) continue;
-      if (dx != 0 && dy != 0 && !(freeAt(c.x + dx, c.y) && freeAt(c.x, c.y + dy))) continue;
-      const double v = dist[m.index(c.x + dx, c.y + dy)] + (k < 4 ? 1.0 : pl::kSqrt2);
-      if (v < best) {
-        best = v;
-        bn = hn::Cell{c.x + dx, c.y + dy};
-      }
-    }
-    if (bn == c) break;
-    c = bn;
-    path.push_back(c);
-  }
-  return path;
-}
-
-// ---- The maze. ---------------------------------------------------------------------------
+// ---- Inputs. ------------------------------------------------------------------------------
 hn::Grid<std::uint8_t> makeMaze(int cells, int corridor, int wall, unsigned seed) {
   const int pitch = corridor + wall, side = cells * pitch;
   hn::Grid<std::uint8_t> m(side, side, 0.05, 0);
@@ -137,7 +134,8 @@ hn::Grid<std::uint8_t> makeMaze(int cells, int corridor, int wall, unsigned seed
     int options[4], n = 0;
     for (int k = 0; k < 4; ++k) {
       const int nx = cx + dx[k], ny = cy + dy[k];
-      if (nx >= 0 && ny >= 0 && nx < cells && ny < cells && !seen[static_cast<std::size_t>(ny) * cells + nx])
+      if (nx >= 0 && ny >= 0 && nx < cells && ny < cells &&
+          !seen[static_cast<std::size_t>(ny) * cells + nx])
         options[n++] = k;
     }
     if (n == 0) {
@@ -148,128 +146,232 @@ hn::Grid<std::uint8_t> makeMaze(int cells, int corridor, int wall, unsigned seed
     const int nx = cx + dx[k], ny = cy + dy[k];
     seen[static_cast<std::size_t>(ny) * cells + nx] = 1;
     carve(nx * pitch, ny * pitch, corridor, corridor);
-    // The passage through the wall between the two maze cells.
-    carve(std::min(cx, nx) * pitch + (dx[k] != 0 ? corridor : 0), std::min(cy, ny) * pitch + (dy[k] != 0 ? corridor : 0),
-          dx[k] != 0 ? wall : corridor, dy[k] != 0 ? wall : corridor);
+    carve(std::min(cx, nx) * pitch + (dx[k] != 0 ? corridor : 0),
+          std::min(cy, ny) * pitch + (dy[k] != 0 ? corridor : 0), dx[k] != 0 ? wall : corridor,
+          dy[k] != 0 ? wall : corridor);
     stack.push_back({nx, ny});
   }
   return m;
 }
 
-void runCase(const char* name, const hn::Grid<std::uint8_t>& mask, const hn::Cell& goal, int runs,
-             double navfn_ms) {
-  // Start: the reachable cell farthest from the goal (found once, outside the timing).
-  hn::Cell start = goal;
-  {
-    pl::GridSearch gs(mask);
-    gs.potential(goal);
-    for (int y = 0; y < mask.height(); ++y)
-      for (int x = 0; x < mask.width(); ++x) {
-        const double d = gs.distance(hn::Cell{x, y});
-        if (d < pl::GridSearch::kInf && d > gs.distance(start)) start = hn::Cell{x, y};
-      }
+hn::Grid<std::uint8_t> upsample2(const hn::Grid<std::uint8_t>& m) {
+  hn::Grid<std::uint8_t> u(2 * m.width(), 2 * m.height(), m.info().resolution / 2, 0);
+  for (int y = 0; y < u.height(); ++y)
+    for (int x = 0; x < u.width(); ++x) u(x, y) = m(x / 2, y / 2);
+  return u;
+}
+
+hn::Cell farthest(const hn::Grid<std::uint8_t>& mask, hn::Cell from) {
+  for (std::size_t i = 0; !mask(from.x, from.y) && i < mask.size();
+       ++i)  // a blocked seed: the first free cell
+    from = hn::Cell{static_cast<int>(i % mask.width()), static_cast<int>(i / mask.width())};
+  pl::GridSearch gs(mask);
+  gs.potential(from);
+  hn::Cell best = from;
+  for (int y = 0; y < mask.height(); ++y)
+    for (int x = 0; x < mask.width(); ++x) {
+      const double d = gs.distance(hn::Cell{x, y});
+      if (d < pl::GridSearch::kInf && d > gs.distance(best)) best = hn::Cell{x, y};
+    }
+  return best;
+}
+
+// ---- Timing. ------------------------------------------------------------------------------
+struct Series {
+  explicit Series(std::string n) : name(std::move(n)) {}
+  std::string name;
+  std::vector<double> wall, cpu;
+  double length = 0.0;
+  std::size_t expansions = 0;
+  bool found = false;
+};
+
+template <class F>
+void timeOnce(Series& s, F&& f) {
+  const auto t0 = Clock::now();
+  const double c0 = threadCpuMs();
+  f(s);
+  s.cpu.push_back(threadCpuMs() - c0);
+  s.wall.push_back(pl::msSince(t0));
+}
+
+// start, goal: given, or (x < 0) the approximate diameter from `seed`.
+void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed, int runs,
+             const Peer& peer, hn::Cell start = {-1, -1}, hn::Cell goal = {-1, -1}) {
+  // The peer treats the map's outermost cells as obstacles (navfn's setCostmap,
+  // global_planner's outlineMap): they are blocked for every planner.
+  for (int x = 0; x < mask.width(); ++x) mask(x, 0) = mask(x, mask.height() - 1) = 0;
+  for (int y = 0; y < mask.height(); ++y) mask(0, y) = mask(mask.width() - 1, y) = 0;
+  if (start.x < 0) {
+    start = farthest(mask, seed);
+    goal = farthest(mask, start);
   }
   std::size_t free_cells = 0;
   for (auto v : mask) free_cells += v != 0;
-  std::vector<double> t_ref, t_our, t_search, t_astar, c_ref, c_our, c_search, c_astar, t_f, c_f, t_new, c_new;
-  double f_len = 0.0;
-  for (int r = 0; r < 3; ++r) {  // construction (padded grid, buffers): once per map
-    const auto t0 = Clock::now();
-    const double c0 = threadCpuMs();
-    pl::GridSearch g(mask);
-    t_new.push_back(pl::msSince(t0));
-    c_new.push_back(threadCpuMs() - c0);
-  }
+  std::vector<unsigned char> costs(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) costs[i] = mask.data()[i] ? 0 : 254;
+  const int nx = mask.width(), ny = mask.height();
+
   pl::GridSearch gs(mask);
-  pl::GridSearchF gsf(mask);
-  std::size_t ref_settled = 0, our_settled = 0, astar_exp = 0;
-  double ref_len = 0.0, our_len = 0.0, astar_len = 0.0;
+  pl::GridSearchOptions wopt;
+  wopt.weight = 1.5;
+  Series navfn("navfn Dijkstra (peer)"), gpd("global_planner Dijkstra (peer)"),
+      gpa("global_planner A* (peer)");
+  Series dij("project Dijkstra"), ast("project A*"), wa("project weighted A* W=1.5");
+  auto project = [&](Series& s, int which) {
+    const pl::GridPlan p = which == 0   ? gs.dijkstra(start, goal)
+                           : which == 1 ? gs.astar(start, goal)
+                                        : gs.astar(start, goal, wopt);
+    s.found = p.found();
+    s.length = p.length;
+    s.expansions = p.expansions;
+  };
   for (int r = 0; r < runs; ++r) {
-    auto t0 = Clock::now();
-    double c0 = threadCpuMs();
-    const Reference ref = referenceDijkstra(mask, goal);
-    const std::vector<hn::Cell> rp = referenceDescend(mask, ref.dist, start);
-    t_ref.push_back(pl::msSince(t0));
-    c_ref.push_back(threadCpuMs() - c0);
-    ref_settled = ref.settled;
-    ref_len = pl::pathLength(rp);
-
-    // Per plan: refresh the mask (a costmap update), whole-map potential, descent. The
-    // buffers are allocated once per map size (as navfn does), in the constructor.
-    t0 = Clock::now();
-    c0 = threadCpuMs();
-    gs.updateMask(mask);
-    const auto t1 = Clock::now();
-    const double c1 = threadCpuMs();
-    our_settled = gs.potential(goal);
-    const std::vector<hn::Cell> op = gs.descend(start);
-    t_our.push_back(pl::msSince(t0));
-    c_our.push_back(threadCpuMs() - c0);
-    t_search.push_back(pl::msSince(t1));
-    c_search.push_back(threadCpuMs() - c1);
-    our_len = pl::pathLength(op);
-
-    t0 = Clock::now();
-    c0 = threadCpuMs();
-    gsf.updateMask(mask);
-    gsf.potential(goal);
-    const std::vector<hn::Cell> fp = gsf.descend(start);
-    t_f.push_back(pl::msSince(t0));
-    c_f.push_back(threadCpuMs() - c0);
-    f_len = pl::pathLength(fp);
-
-    t0 = Clock::now();
-    c0 = threadCpuMs();
-    const pl::GridPlan ap = gs.astar(start, goal);
-    t_astar.push_back(pl::msSince(t0));
-    c_astar.push_back(threadCpuMs() - c0);
-    astar_exp = ap.expansions;
-    astar_len = ap.length;
+    if (peer.ok()) {
+      timeOnce(navfn, [&](Series& s) {
+        s.found = peer.navfn(costs.data(), nx, ny, start.x, start.y, goal.x, goal.y, &s.length);
+      });
+      timeOnce(gpd, [&](Series& s) {
+        s.found = peer.global_planner(costs.data(), nx, ny, start.x, start.y, goal.x, goal.y, 0,
+                                      &s.length);
+      });
+      timeOnce(gpa, [&](Series& s) {
+        s.found = peer.global_planner(costs.data(), nx, ny, start.x, start.y, goal.x, goal.y, 1,
+                                      &s.length);
+      });
+    }
+    timeOnce(dij, [&](Series& s) { project(s, 0); });
+    timeOnce(ast, [&](Series& s) { project(s, 1); });
+    timeOnce(wa, [&](Series& s) { project(s, 2); });
   }
-  const double mr = median(t_ref), mo = median(t_our), ms = median(t_search), ma = median(t_astar);
-  const double cr = median(c_ref), co = median(c_our), cs = median(c_search), ca = median(c_astar);
-  std::printf("\n%s: %d x %d, %zu free cells, start (%d, %d) goal (%d, %d), %d runs (medians; wall ms / thread CPU ms)\n",
-              name, mask.width(), mask.height(), free_cells, start.x, start.y, goal.x, goal.y, runs);
-  std::printf("  reference binary-heap Dijkstra + descent: %8.2f / %8.2f ms  %9zu cells settled  %6.1f M cells/s (CPU)  path %.3f cells\n",
-              mr, cr, ref_settled, ref_settled / cr / 1e3, ref_len);
-  std::printf("  GridSearch (bucket queue)       + descent: %8.2f / %8.2f ms  %9zu cells settled  %6.1f M cells/s (CPU)  path %.3f cells\n",
-              mo, co, our_settled, our_settled / co / 1e3, our_len);
-  std::vector<double> t_refresh(t_our.size()), c_refresh(c_our.size());
-  for (std::size_t i = 0; i < t_our.size(); ++i) {
-    t_refresh[i] = t_our[i] - t_search[i];
-    c_refresh[i] = c_our[i] - c_search[i];
+  std::printf(
+      "\n%s: %d x %d, %zu free cells, start (%d, %d) goal (%d, %d), %d rounds (medians; wall ms / "
+      "thread CPU ms)\n",
+      name, nx, ny, free_cells, start.x, start.y, goal.x, goal.y, runs);
+  const double nav_ms = peer.ok() ? median(navfn.wall) : 0.0,
+               gpa_ms = peer.ok() ? median(gpa.wall) : 0.0;
+  const double dij_ms = median(dij.wall);
+  for (const Series* s : {&navfn, &gpd, &gpa, &dij, &ast, &wa}) {
+    if (s->wall.empty()) continue;
+    const double w = median(s->wall), c = median(s->cpu);
+    std::printf("  %-32s %8.2f / %8.2f ms  %-5s path %9.2f cells", s->name.c_str(), w, c,
+                s->found ? "found" : "FAIL", s->length);
+    if (s->expansions)
+      std::printf("  %8zu expansions %5.1f ns each (CPU)", s->expansions, c * 1e6 / s->expansions);
+    if (peer.ok()) std::printf("  %.2fx navfn, %.2fx gp A*", w / nav_ms, w / gpa_ms);
+    std::printf("  %.2fx project Dijkstra\n", w / dij_ms);
   }
-  std::printf("    of which mask refresh %.2f / %.2f ms, potential + descent %.2f / %.2f ms; construction once per map %.2f / %.2f ms\n",
-              median(t_refresh), median(c_refresh), ms, cs, median(t_new), median(c_new));
-  std::printf("  GridSearchF (float field)       + descent: %8.2f / %8.2f ms  %6.1f M cells/s (CPU)  path %.3f cells\n",
-              median(t_f), median(c_f), our_settled / median(c_f) / 1e3, f_len);
-  std::printf("  speed-up over the reference: %.2fx wall, %.2fx CPU;  navfn's quoted %.0f ms / our CPU time: %.2fx (target >= 2x)\n",
-              mr / mo, cr / co, navfn_ms, navfn_ms / co);
-  std::printf("  float field: %.2fx CPU over the reference; navfn's %.0f ms / its CPU time: %.2fx\n", cr / median(c_f), navfn_ms,
-              navfn_ms / median(c_f));
-  std::printf("  A* start->goal on the same grid: %.2f / %.2f ms, %zu expansions, path %.3f cells\n", ma, ca, astar_exp, astar_len);
-  if (std::fabs(ref_len - our_len) > 1e-6 || std::fabs(astar_len - our_len) > 1e-6)
-    std::printf("  WARNING: path lengths differ\n");
+  if (!peer.ok()) std::printf("  (no --peer-src: peer planners not measured)\n");
+  if (wa.length > 1.5 * dij.length + 1e-9 || std::fabs(ast.length - dij.length) > 1e-6 * dij.length)
+    std::printf("  WARNING: A* length %.6f / weighted %.6f against Dijkstra %.6f\n", ast.length,
+                wa.length, dij.length);
+
+  // Allocation: a new GridSearch per solve against the one kept (gs) above.
+  for (int which = 0; which < 2; ++which) {
+    std::vector<double> fresh, kept;
+    long f_fresh = 0, f_kept = 0;
+    for (int r = 0; r < runs; ++r) {
+      long f0 = minorFaults();
+      auto t0 = Clock::now();
+      {
+        pl::GridSearch g(mask);
+        if (which == 0)
+          g.dijkstra(start, goal);
+        else
+          g.astar(start, goal);
+      }
+      fresh.push_back(pl::msSince(t0));
+      f_fresh += minorFaults() - f0;
+      f0 = minorFaults();
+      t0 = Clock::now();
+      if (which == 0)
+        gs.dijkstra(start, goal);
+      else
+        gs.astar(start, goal);
+      kept.push_back(pl::msSince(t0));
+      f_kept += minorFaults() - f0;
+    }
+    auto spread = [](const std::vector<double>& v) {
+      return std::make_pair(*std::min_element(v.begin(), v.end()),
+                            *std::max_element(v.begin(), v.end()));
+    };
+    const auto sf = spread(fresh), sk = spread(kept);
+    std::printf(
+        "  %s, new GridSearch per solve: %7.1f minor faults/solve, wall min %.2f median %.2f max "
+        "%.2f ms;"
+        " kept: %5.1f faults/solve, min %.2f median %.2f max %.2f ms\n",
+        which == 0 ? "Dijkstra" : "A*", double(f_fresh) / runs, sf.first, median(fresh), sf.second,
+        double(f_kept) / runs, sk.first, median(kept), sk.second);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
-  const std::string yaml = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/willow_full/willow-full-0.05.yaml";
+  int runs = 15;
+  std::string peer_src, peer_build;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_global: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--runs") {
+      runs = std::atoi(value().c_str());
+      if (runs < 1) {
+        std::fprintf(stderr, "bench_global: --runs must be >= 1 (got %d)\n", runs);
+        return 2;
+      }
+    } else if (a == "--peer-src") {
+      peer_src = value();
+    } else if (a == "--peer-build") {
+      peer_build = value();
+    } else {
+      std::fprintf(stderr,
+                   "usage: bench_global [--runs N] [--peer-src DIR] [--peer-build DIR] (unknown "
+                   "option '%s')\n",
+                   a.c_str());
+      return 2;
+    }
+  }
+  Peer peer;
+  if (peer_src.empty())
+    std::printf(
+        "bench_global: no --peer-src given: the peer (ros-planning/navigation navfn, "
+        "global_planner) is not "
+        "measured; project figures only\n");
+  else
+    peer = loadPeer(peer_src, peer_build);
+
+  const std::string yaml =
+      std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/willow_full/willow-full-0.05.yaml";
   const hn::LoadedMap lm = hn::loadMap(yaml);
   hn::CSpaceOptions co;  // robot_radius 0.2 m
   const hn::CSpace cs = hn::buildCSpace(lm.grid, co);
   const hn::Grid<std::uint8_t> wmask = pl::maskFromCSpace(cs);
-  // Goal: the free cell of largest clearance (a point in the main free space).
-  hn::Cell wgoal{0, 0};
+  hn::Cell wseed{0, 0};  // the free cell of largest clearance: in the main free space
   for (int y = 0; y < wmask.height(); ++y)
     for (int x = 0; x < wmask.width(); ++x)
-      if (wmask(x, y) && cs.clearance(x, y) > cs.clearance[wgoal]) wgoal = hn::Cell{x, y};
-  std::printf("bench_global: whole-map Dijkstra potential + path extraction (robot radius %.2f m on Willow)\n",
-              co.robot_radius);
-  runCase("willow_full (C-space, r = 0.2 m)", wmask, wgoal, runs, 26.0);
-  const hn::Grid<std::uint8_t> maze = makeMaze(64, 8, 8, 42);
-  runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", maze, hn::Cell{0, 0}, runs, 39.0);
+      if (wmask(x, y) && cs.clearance(x, y) > cs.clearance[wseed]) wseed = hn::Cell{x, y};
+  runCase("willow_full (C-space, r = 0.2 m)", wmask, wseed, runs, peer);
+  runCase("willow_full, docs/global_planning.md's query", wmask, wseed, runs, peer,
+          hn::Cell{39, 225}, hn::Cell{1116, 215});
+  runCase("willow_full 2x (mask upsampled 2 x 2)", upsample2(wmask),
+          hn::Cell{2 * wseed.x, 2 * wseed.y}, runs, peer);
+  runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", makeMaze(64, 8, 8, 42), hn::Cell{1, 1},
+          runs, peer);
+  const hn::MovingAiMap mz = hn::loadMovingAiMap(std::string(HARMONIC_NAV_SOURCE_DIR) +
+                                                 "/test/data/movingai/maze512-4-0.map");
+  const hn::Grid<std::uint8_t> mzmask = upsample2(pl::maskFromOccupancy(mz.grid));
+  hn::Cell mseed{0, 0};
+  for (std::size_t i = 0; i < mzmask.size(); ++i)
+    if (mzmask.data()[i]) {
+      mseed = hn::Cell{static_cast<int>(i % mzmask.width()), static_cast<int>(i / mzmask.width())};
+      break;
+    }
+  runCase("MovingAI maze512-4-0 2x (1024 x 1024)", mzmask, mseed, runs, peer);
   return 0;
 }

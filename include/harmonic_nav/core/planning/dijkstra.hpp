@@ -5,15 +5,21 @@
 // queries:
 //   GridSearch gs(mask);                          // or GridSearch(mask, &penalty)
 //   GridPlan p = gs.dijkstra(start, goal, opt);   // optimal, early exit at the goal
-//   GridPlan q = gs.astar(start, goal, opt);      // optimal, admissible octile heuristic
+//   GridPlan q = gs.astar(start, goal, opt);      // optimal (opt.weight 1) or weighted A*
 //   gs.potential(goal);  gs.descend(start);        // navfn style: whole-map field, then path
 //
 // Move costs: length (1 or sqrt 2, no corner cutting) * (1 + (pen[a] + pen[b]) / 2), pen >= 0.
 // Every move costs at least 1, so Dijkstra uses Dinitz's bucket queue with bucket width 1:
 // every cell in the lowest non-empty bucket [k, k+1) is final (a cell reached from it gets at
 // least k + 1), so cells are settled in O(1) each and the result is exact, not approximate.
-// A* uses a radix heap on f (the heuristic makes reduced costs as small as 0, so the bucket
-// argument does not apply, but f never decreases). The two agree on every MovingAI scenario (test_dijkstra).
+// A* (opt.weight = 1) uses a bucket queue on f = g + h, buckets 1/kAStarScale cells wide, with
+// re-opening: f never decreases along a move (consistent heuristic), a cell closed a fraction
+// of a bucket too early is opened again when a cheaper way to it appears, and the search stops
+// only when the bucket holding the goal is empty, so the result is exact (see runAStar).
+// Weighted A* (opt.weight W > 1, f = g + W h) uses buckets on f (a move may lower f) without
+// re-opening; the path costs at most W times the optimum (the proof at runAStar).
+// All buffers (field, state bytes, queues) live in the object and are reused: one
+// allocation per grid, none per query once the queues have grown.
 #pragma once
 
 #include <algorithm>
@@ -42,6 +48,9 @@ struct GridSearchOptions {
   /// When the start cell is blocked (robot inside inflated space), treat it as traversable for
   /// this query, so the robot may leave it (navfn clears the start cell the same way).
   bool clear_start = false;
+  /// A* only: f = g + weight * h. 1 = optimal A*; W > 1 = weighted A*, the path costs at most
+  /// W times the optimum and the search usually expands far fewer cells.
+  double weight = 1.0;
 
   void validate() const {
     if (connectivity != Connectivity::kFour && connectivity != Connectivity::kEight)
@@ -49,66 +58,53 @@ struct GridSearchOptions {
     if (!(goal_tolerance >= 0.0) || !std::isfinite(goal_tolerance))
       throw std::invalid_argument("GridSearchOptions.goal_tolerance must be finite and >= 0 [m] (got " +
                                   std::to_string(goal_tolerance) + ")");
+    if (!(weight >= 1.0) || !std::isfinite(weight))
+      throw std::invalid_argument("GridSearchOptions.weight must be finite and >= 1 (got " +
+                                  std::to_string(weight) + ")");
   }
 };
 
 namespace detail {
 
-/// A monotone radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) on 64-bit keys: the keys
-/// pushed are never below the last key popped. Non-negative doubles keep their order as bit
-/// patterns, so A*'s f values (non-decreasing under a consistent heuristic) fit; a push a few
-/// ulps below the last pop (rounding) is clamped to it.
-class RadixHeap {
+/// Weighted A*'s open list: buckets of width 1 / kScale on f by absolute index (with W > 1 a
+/// move may lower f, so a push may land below the current bucket: the lowest non-empty bucket
+/// moves back), cells taken last in, first out from the lowest non-empty bucket, so every pop
+/// is within one bucket width of the smallest f in the queue. (An exact heap order costs twice
+/// the time on Willow; runAStar pays for the bucket width with a slightly smaller weight.)
+class BucketQueue {
  public:
-  void clear() {
-    for (auto& b : buckets_) b.clear();
+  static constexpr double kScale = 64.0;
+  /// Empties the queue; keys pushed from now on are >= fmin (bucket 0 starts there).
+  void clear(double fmin = 0.0) {
+    for (std::size_t b = lowest_; b <= highest_ && b < buckets_.size(); ++b) buckets_[b].clear();
+    base_ = fmin;
     size_ = 0;
-    last_ = 0;
+    lowest_ = std::numeric_limits<std::size_t>::max();
+    highest_ = 0;
   }
   bool empty() const { return size_ == 0; }
-  static std::uint64_t keyOf(double v) {
-    std::uint64_t k;
-    std::memcpy(&k, &v, sizeof k);
-    return k;
-  }
-  void push(double value, std::int32_t item) {
-    std::uint64_t k = keyOf(value);
-    if (k < last_) k = last_;
-    buckets_[bucketOf(k)].push_back({k, item});
+  void push(double f, std::int32_t cell) {
+    const std::size_t b = static_cast<std::size_t>(std::max(0.0, f - base_) * kScale);
+    if (b >= buckets_.size()) buckets_.resize(b + b / 2 + 64);
+    buckets_[b].push_back(cell);
     ++size_;
+    lowest_ = std::min(lowest_, b);
+    highest_ = std::max(highest_, b);
   }
-  /// Removes and returns an item of the smallest key.
+  /// Removes and returns the cell pushed last into the lowest non-empty bucket.
   std::int32_t pop() {
-    if (buckets_[0].empty()) {
-      std::size_t i = 1;
-      while (buckets_[i].empty()) ++i;
-      std::uint64_t m = buckets_[i][0].key;
-      for (const Entry& e : buckets_[i]) m = std::min(m, e.key);
-      last_ = m;
-      for (const Entry& e : buckets_[i]) buckets_[bucketOf(e.key)].push_back(e);
-      buckets_[i].clear();
-    }
-    const std::int32_t v = buckets_[0].back().item;
-    buckets_[0].pop_back();
+    while (buckets_[lowest_].empty()) ++lowest_;
+    std::vector<std::int32_t>& v = buckets_[lowest_];
+    const std::int32_t cell = v.back();
+    v.pop_back();
     --size_;
-    return v;
+    return cell;
   }
 
  private:
-  struct Entry {
-    std::uint64_t key;
-    std::int32_t item;
-  };
-  std::size_t bucketOf(std::uint64_t k) const {
-    const std::uint64_t x = k ^ last_;
-    if (x == 0) return 0;
-    std::size_t b = 0;
-    for (std::uint64_t y = x; y != 0; y >>= 1) ++b;  // 1 + index of the highest differing bit
-    return b;
-  }
-  std::vector<Entry> buckets_[65];
-  std::size_t size_ = 0;
-  std::uint64_t last_ = 0;
+  std::vector<std::vector<std::int32_t>> buckets_;
+  double base_ = 0.0;
+  std::size_t size_ = 0, lowest_ = std::numeric_limits<std::size_t>::max(), highest_ = 0;
 };
 
 }  // namespace detail
@@ -150,6 +146,7 @@ class BasicGridSearch {
     }
     dist_.assign(n, static_cast<Real>(kInf));
     state_.assign(n, 0);
+    inv_pw_ = 1.0 / static_cast<double>(pw_);
     const int o[8] = {1, pw_, -1, -pw_, pw_ + 1, pw_ - 1, -pw_ - 1, -pw_ + 1};
     for (int k = 0; k < 8; ++k) off_[k] = o[k];
   }
@@ -233,6 +230,11 @@ class BasicGridSearch {
   }
 
  private:
+  // A*'s buckets per cell of f, and the relative gain that opens a closed cell again (above
+  // the rounding of sums of 1 and sqrt 2 in the field's type).
+  static constexpr double kAStarScale = 64.0;
+  static constexpr double kReopenRel = sizeof(Real) >= 8 ? 1e-12 : 1e-6;
+
   // Orthogonal pair of each diagonal (offset order E, N, W, S, NE, NW, SW, SE).
   static constexpr int kDiagA[4] = {0, 2, 2, 0};  // NE: E, NW: W, SW: W, SE: E
   static constexpr int kDiagB[4] = {1, 1, 3, 3};  // NE: N, NW: N, SW: S, SE: S
@@ -330,51 +332,144 @@ class BasicGridSearch {
     return count;
   }
 
-  // A* from src to target (radix heap on f = g + h; a closed cell's g is final); parent_
-  // records the tree.
-  std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn) {
+  // A* from src to target (the path: descent on dist_). weight 1: exact bucket queue on f with
+  // re-opening; weight > 1: detail::BucketQueue, no re-opening (see the header comment).
+  //
+  // Exactness of the bucket queue (bucket k holds keys floor(f * kAStarScale) = k): a move
+  // never lowers f (consistent heuristic; a push a rounding below the current bucket goes into
+  // it), so buckets below the current one stay empty. Cells of one bucket are taken in any
+  // order, so one may be closed before a cheaper way to it is found inside the same bucket; it
+  // is then opened again (a gain larger than a rounding, kReopenRel). The search stops when the
+  // bucket in which the goal was closed is empty: every cell still open has f at least the
+  // next bucket's floor, above the goal's cost, so no open cell leads to a cheaper goal.
+  //
+  // Bound of the weighted search (no re-opening; pops within d = 1 / BucketQueue::kScale of the
+  // smallest key g + w h in the queue, w >= 1, h consistent, every move costs >= 1): when a cell s
+  // is closed, g(s) <= w g*(s) + d (g*(s) + 1). Proof as for weighted A* (Likhachev et al. 2003):
+  // take the first open cell s' on an optimal path to s; its predecessor p on that path was closed
+  // earlier, so g(s') <= g(p) + c(p, s'); s was popped before s', so g(s) + w h(s) < g(s') + w
+  // h(s')
+  // + d, and consistency gives h(s') <= g*(s) - g*(s') + h(s); hence the bound of p plus d, along
+  // a chain of at most g*(s) + 1 such cells down to the start. For the goal, with opt >= 1, the
+  // cost is <= (w + 2 d) opt: the search runs with w = W - 2 d, so the path costs <= W opt; where
+  // W - 2 d < 1 it runs the exact search instead.
+  std::size_t runAStar(std::int64_t src, std::int64_t target, Connectivity conn, double wgt) {
+    if (wgt > 1.0) {
+      const double d = 1.0 / detail::BucketQueue::kScale;
+      wgt = wgt - 2.0 * d > 1.0 ? wgt - 2.0 * d : 1.0;
+    }
     state_ = mask_;
     std::uint8_t* st = state_.data();
-    parent_.assign(dist_.size(), -1);
-    const Cell t = unpad(target);
+    Real* dist = dist_.data();
+    const std::int64_t pw = pw_;
+    const double inv = inv_pw_;
+    const int ty = static_cast<int>(target / pw), tx = static_cast<int>(target - ty * pw);
     const bool four = conn == Connectivity::kFour;
-    auto hxy = [&](int x, int y) {
-      const double dx = std::abs(x - t.x), dy = std::abs(y - t.y);
-      if (four) return dx + dy;
-      return std::max(dx, dy) + (kSqrt2 - 1.0) * std::min(dx, dy);
+    const double ha = wgt, hb = wgt * (kSqrt2 - 1.0);
+    auto h = [&](int x, int y) {  // weighted octile (8) / Manhattan (4) distance to the target
+      const int dx = std::abs(x - tx), dy = std::abs(y - ty);
+      if (four) return ha * static_cast<double>(dx + dy);
+      return dx > dy ? ha * dx + hb * dy : ha * dy + hb * dx;
     };
-    auto h = [&](std::int64_t p) {
-      const Cell c = unpad(p);
-      return hxy(c.x, c.y);
-    };
-    detail::RadixHeap& open = open_;
-    open.clear();
-    dist_[src] = 0;
-    st[src] = 3;
-    open.push(h(src), static_cast<std::int32_t>(src));
-    std::size_t count = 0;
-    const int nk = four ? 4 : 8;
-    while (!open.empty()) {
-      const std::int64_t c = open.pop();
-      if (st[c] != 3) continue;  // closed already: a stale entry
-      st[c] = 2;
-      ++count;
-      if (c == target) break;
-      const Cell cc = unpad(c);
+    const bool uniform = half_pen_.empty();
+    const Real reopen_rel = static_cast<Real>(kReopenRel);
+    // Relaxes the moves out of c and hands each improved neighbour to push(n, f, g).
+    auto expand = [&](std::int64_t c, bool reopen, auto&& push) {
+      const int cy = static_cast<int>((static_cast<double>(c) + 0.5) * inv);
+      const int cx = static_cast<int>(c - cy * pw);
+      const Real dc = dist[c];
+      auto relax = [&](std::int64_t n, int dx, int dy, Real w) {
+        const std::uint8_t sn = st[n];
+        const Real nd = dc + w;
+        if (sn == 1 || (sn == 3 && nd < dist[n]) ||
+            (reopen && sn == 2 && nd < dist[n] - dist[n] * reopen_rel)) {
+          dist[n] = nd;
+          st[n] = 3;
+          push(n, static_cast<double>(nd) + h(cx + dx, cy + dy), nd);
+        }
+      };
+      const std::uint8_t e = st[c + 1], no = st[c + pw], we = st[c - 1], so = st[c - pw];
+      if (uniform) {
+        if (e) relax(c + 1, 1, 0, Real(1));
+        if (no) relax(c + pw, 0, 1, Real(1));
+        if (we) relax(c - 1, -1, 0, Real(1));
+        if (so) relax(c - pw, 0, -1, Real(1));
+        if (four) return;
+        const Real d = static_cast<Real>(kSqrt2);
+        if (e && no && st[c + pw + 1]) relax(c + pw + 1, 1, 1, d);
+        if (we && no && st[c + pw - 1]) relax(c + pw - 1, -1, 1, d);
+        if (we && so && st[c - pw - 1]) relax(c - pw - 1, -1, -1, d);
+        if (e && so && st[c - pw + 1]) relax(c - pw + 1, 1, -1, d);
+        return;
+      }
+      const int nk = four ? 4 : 8;
       for (int j = 0; j < nk; ++j) {
         const std::int64_t n = c + off_[j];
-        if (!(st[n] & 1)) continue;
-        if (j >= 4 && !(mask_[c + off_[kDiagA[j - 4]]] && mask_[c + off_[kDiagB[j - 4]]])) continue;
-        const Real nd = dist_[c] + static_cast<Real>(weight(c, n, j));
-        if (st[n] == 1 || nd < dist_[n]) {
-          dist_[n] = nd;
-          st[n] = 3;
-          parent_[n] = static_cast<std::int32_t>(c);
-          open.push(static_cast<double>(nd) + hxy(cc.x + kNeighbourDx[j], cc.y + kNeighbourDy[j]),
-                    static_cast<std::int32_t>(n));
-        }
+        if (!st[n]) continue;
+        if (j >= 4 && !(st[c + off_[kDiagA[j - 4]]] && st[c + off_[kDiagB[j - 4]]])) continue;
+        relax(n, kNeighbourDx[j], kNeighbourDy[j], static_cast<Real>(weight(c, n, j)));
       }
+    };
+    dist[src] = 0;
+    st[src] = 3;
+    const int sy = static_cast<int>(src / pw), sx = static_cast<int>(src - sy * pw);
+    std::size_t count = 0;
+    if (wgt > 1.0) {
+      detail::BucketQueue& queue = wqueue_;
+      // Every key g + w h >= g + h >= h(start) (consistency): the first bucket starts there.
+      queue.clear(h(sx, sy) / wgt);
+      auto push = [&](std::int64_t n, double f, Real) {
+        queue.push(f, static_cast<std::int32_t>(n));
+      };
+      push(src, h(sx, sy), Real(0));
+      while (!queue.empty()) {
+        const std::int64_t c = queue.pop();
+        if (st[c] != 3) continue;  // closed already: a stale entry
+        st[c] = 2;
+        ++count;
+        if (c == target) break;
+        expand(c, false, push);
+      }
+      return count;
     }
+    const double scale = kAStarScale;
+    const int nb = static_cast<int>(std::ceil((max_weight_ + kSqrt2) * scale)) + 2;
+    if (static_cast<int>(abuckets_.size()) < nb) abuckets_.resize(static_cast<std::size_t>(nb));
+    std::int64_t k = static_cast<std::int64_t>(h(sx, sy) * scale);  // key of the current bucket
+    int slot = 0;                                                   // its slot, k modulo nb
+    std::size_t pending = 0;
+    auto push = [&](std::int64_t n, double f, Real) {
+      std::int64_t key = static_cast<std::int64_t>(f * scale);
+      if (key < k) key = k;
+      int s2 = slot + static_cast<int>(key - k);
+      if (s2 >= nb) s2 -= nb;
+      abuckets_[static_cast<std::size_t>(s2)].push_back(static_cast<std::int32_t>(n));
+      ++pending;
+    };
+    abuckets_[0].push_back(static_cast<std::int32_t>(src));
+    pending = 1;
+    bool goal_closed = false;
+    while (pending > 0) {
+      std::vector<std::int32_t>& bucket = abuckets_[static_cast<std::size_t>(slot)];
+      while (!bucket.empty()) {  // LIFO: among equal f the cell reached last (deepest) first
+        const std::int64_t c = bucket.back();
+        bucket.pop_back();
+        --pending;
+        if (st[c] != 3) continue;  // closed already: a stale entry
+        st[c] = 2;
+        ++count;
+        if (c == target) {
+          goal_closed = true;  // finish this bucket: a cell in it may still reach the goal cheaper
+          continue;
+        }
+        expand(c, true, push);
+      }
+      if (goal_closed) break;
+      ++k;
+      if (++slot == nb) slot = 0;
+    }
+    if (pending > 0)
+      for (auto& b : abuckets_) b.clear();  // leave the queue empty for the next query
     return count;
   }
 
@@ -415,7 +510,7 @@ class BasicGridSearch {
     // cell to aim at; with a blocked goal Dijkstra runs instead.
     bool reached = false;
     if (use_astar && goal_free) {
-      r.expansions = runAStar(ps, pg, opt.connectivity);
+      r.expansions = runAStar(ps, pg, opt.connectivity, opt.weight);
     } else {
       use_astar = false;
       r.expansions = runDijkstra(ps, goal_free ? pg : -1, opt.connectivity);
@@ -449,23 +544,26 @@ class BasicGridSearch {
                                                   std::to_string(r.expansions) + " cells searched)");
     }
     r.goal_used = unpad(end);
-    if (use_astar) {
-      for (std::int64_t p = end; p >= 0; p = parent_[p]) r.cells.push_back(unpad(p));
-      std::reverse(r.cells.begin(), r.cells.end());
-    } else {
-      r.cells = descend(r.goal_used, opt.connectivity);
-      std::reverse(r.cells.begin(), r.cells.end());
-    }
+    // Dijkstra and A* alike: descent on the field from the end. A*'s values are costs of real
+    // paths (exact on the closed cells, upper bounds on the open ones) and a cell's value never
+    // rises, so the cell it was reached from still qualifies and the descent ends at the start,
+    // on a path no dearer than val(end).
+    r.cells = descend(r.goal_used, opt.connectivity);
+    std::reverse(r.cells.begin(), r.cells.end());
     if (cleared) mask_[ps] = 0;
     r.cost = val(end);
     r.length = pathLength(r.cells);
     r.length_m = r.length * info_.resolution;
     r.status = PlanStatus::kFound;
     r.time_ms = msSince(t0);
-    r.summary = std::string(use_astar ? "A*" : "Dijkstra") + ": found, " +
-                std::to_string(r.cells.size()) + " cells, length " + std::to_string(r.length_m) +
-                " m, " + std::to_string(r.expansions) + " expansions, " + std::to_string(r.time_ms) +
-                " ms" + (r.goal_used != goal ? " (goal moved within tolerance)" : "") +
+    const std::string algo = !use_astar ? "Dijkstra"
+                             : opt.weight > 1.0
+                                 ? "weighted A* (W = " + std::to_string(opt.weight) + ")"
+                                 : "A*";
+    r.summary = algo + ": found, " + std::to_string(r.cells.size()) + " cells, length " +
+                std::to_string(r.length_m) + " m, " + std::to_string(r.expansions) +
+                " expansions, " + std::to_string(r.time_ms) + " ms" +
+                (r.goal_used != goal ? " (goal moved within tolerance)" : "") +
                 (cleared ? " (start cell cleared)" : "");
     return r;
   }
@@ -477,8 +575,9 @@ class BasicGridSearch {
   double max_weight_ = kSqrt2;
   std::vector<Real> dist_;
   std::vector<std::uint8_t> state_;
-  std::vector<std::int32_t> parent_;
-  detail::RadixHeap open_;
+  detail::BucketQueue wqueue_;                       // weighted A*'s open list
+  std::vector<std::vector<std::int32_t>> abuckets_;  // A*'s bucket queue on f
+  double inv_pw_ = 0.0;                              // 1 / padded width (index -> row)
   std::vector<std::vector<std::int32_t>> buckets_;
   std::int64_t off_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
