@@ -84,9 +84,20 @@ const std::vector<cli::OptionSpec> kSearchOptions = {
          cli::showDefault(kDefaultCostWeight) + ")"},
 };
 
+const std::vector<cli::OptionSpec> kAStarOptions = [] {
+  std::vector<cli::OptionSpec> v = kSearchOptions;
+  v.push_back({"weight", true,
+               "weighted A*: f = g + W h, path within W of optimal, W >= 1 (default " +
+                   cli::showDefault(pl::GridSearchOptions{}.weight) + " = optimal A*)"});
+  return v;
+}();
+
 cli::PlanResult runSearch(cli::PlanContext& ctx, bool astar) {
   pl::GridSearchOptions o;
   o.connectivity = connectivityArg(ctx.args, o.connectivity);
+  if (astar) o.weight = ctx.args.getDouble("weight", o.weight);
+  if (!(o.weight >= 1.0) || !std::isfinite(o.weight))
+    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(o.weight) + ")");
   o.goal_tolerance = ctx.args.getDouble("goal-tolerance", o.goal_tolerance);
   const double cw = ctx.args.getDouble("cost-weight", kDefaultCostWeight);
   try {
@@ -110,7 +121,8 @@ cli::PlannerRegistrar reg_dijkstra({"dijkstra",
                                     "grid Dijkstra (exact bucket queue), octile moves without corner cutting",
                                     kSearchOptions, [](cli::PlanContext& ctx) { return runSearch(ctx, false); }});
 
-cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic", kSearchOptions,
+cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic (--weight W: weighted A*)",
+                                 kAStarOptions,
                                  [](cli::PlanContext& ctx) { return runSearch(ctx, true); }});
 
 const std::vector<cli::OptionSpec> kTransformOptions = {

@@ -134,6 +134,54 @@ TEST(GridDijkstra, GradedCostsMatchBellmanFord) {
   }
 }
 
+// Weighted A* (GridSearchOptions::weight W): on random grids, uniform and graded, 8- and
+// 4-connected, the path is valid, its cost (recomputed from the cells) equals the reported one
+// and lies within W times the Bellman-Ford optimum; W = 1 is the optimum itself.
+TEST(GridAStar, WeightedWithinWOfBellmanFord) {
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<float> up(0.0f, 2.0f);
+  int compared = 0, longer = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Grid<std::uint8_t> m = randomMask(31, 23, 0.3, rng);
+    Grid<float> pen(m.info(), 0.0f);
+    for (auto& v : pen) v = up(rng);
+    const bool graded = trial % 2 == 1;
+    GridSearch gs(m, graded ? &pen : nullptr);
+    const Connectivity conn = trial % 4 < 2 ? Connectivity::kEight : Connectivity::kFour;
+    const Cell s = randomFree(m, rng), g = randomFree(m, rng);
+    const double want = bellmanFord(m, s, conn, graded ? &pen : nullptr)[m.index(g)];
+    for (double w : {1.0, 1.02, 1.1, 1.5, 3.0}) {
+      GridSearchOptions o;
+      o.connectivity = conn;
+      o.weight = w;
+      const GridPlan p = gs.astar(s, g, o);
+      if (!(want < kInf)) {
+        EXPECT_EQ(p.status, PlanStatus::kUnreachable);
+        continue;
+      }
+      ASSERT_TRUE(p.found()) << p.summary;
+      EXPECT_EQ(checkPath(m, p.cells, conn), "");
+      EXPECT_EQ(p.cells.front(), s);
+      EXPECT_EQ(p.cells.back(), g);
+      const double c = costOf(p.cells, graded ? &pen : nullptr);
+      EXPECT_LE(c, p.cost + 1e-9);
+      EXPECT_LE(c, w * want + 1e-9) << "trial " << trial << " W " << w;
+      if (w == 1.0) {
+        EXPECT_NEAR(c, want, 1e-9 * want + 1e-9);
+      }
+      longer += c > want + 1e-9;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(longer, 0);  // the weight must matter somewhere, or the bound is not exercised
+  GridSearchOptions bad;
+  for (double w : {0.99, 0.0, -1.0, std::nan(""), kInf}) {
+    bad.weight = w;
+    EXPECT_THROW(bad.validate(), std::invalid_argument) << w;
+  }
+}
+
 TEST(GridDijkstra, WholeMapPotentialEqualsOracleEverywhereAndDescends) {
   std::mt19937 rng(99);
   const Grid<std::uint8_t> m = randomMask(30, 24, 0.25, rng);

@@ -40,5 +40,13 @@ inline ScenarioCheck checkScenario(const Scenario& s, const std::vector<Cell>& c
   return c;
 }
 
+/// Bounded suboptimality (weighted A*): the path's exact length is at most `weight` times the
+/// file's optimal length, the latter taken with the older files' tolerance (0.005 + 1e-6
+/// relative, Scenario::lengthMatches), so a length printed a little low cannot fail a path.
+inline bool withinBound(const Scenario& s, double length, double weight) {
+  const double opt_high = s.optimal_length + 0.005 + 1e-6 * s.optimal_length;
+  return length <= weight * opt_high;
+}
+
 }  // namespace planning
 }  // namespace harmonic_nav
