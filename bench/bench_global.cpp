@@ -25,11 +25,12 @@
 // Per round (N rounds, default 15, the planners alternating within each round): navfn
 // (Dijkstra from the goal until the start, gradient path), global_planner Dijkstra and A*
 // (planner_core defaults), project Dijkstra (GridSearch::dijkstra, early exit at the goal, path
-// by descent), project A* (optimal), project weighted A* (weight 1.5). Medians of wall time and
-// thread CPU time; ratios against the peer from the same rounds.
-// Last, per map, the allocation effect (issue 16 item 4): the project's Dijkstra and A* with a
-// new GridSearch per solve against one kept across solves: minor page faults per solve
-// (getrusage) and the spread of the times (min, median, max).
+// by descent; and GridSearchF, its float field, as navfn's), project A* (optimal), project weighted
+// A* (weight 1.5). Medians of wall time and thread CPU time; ratios (of the CPU times: the
+// machine is shared) against the peer from the same rounds. Last, per map, the allocation effect
+// (issue 16 item 4): the project's Dijkstra and A* with a new GridSearch per solve against one kept
+// across solves: minor page faults per solve (getrusage) and the spread of the times (min, median,
+// max).
 #include <dlfcn.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -213,11 +214,13 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
   const int nx = mask.width(), ny = mask.height();
 
   pl::GridSearch gs(mask);
+  pl::GridSearchF gsf(mask);
   pl::GridSearchOptions wopt;
   wopt.weight = 1.5;
   Series navfn("navfn Dijkstra (peer)"), gpd("global_planner Dijkstra (peer)"),
       gpa("global_planner A* (peer)");
-  Series dij("project Dijkstra"), ast("project A*"), wa("project weighted A* W=1.5");
+  Series dijf("project Dijkstra, float field"), dij("project Dijkstra"), ast("project A*"),
+      wa("project weighted A* W=1.5");
   auto project = [&](Series& s, int which) {
     const pl::GridPlan p = which == 0   ? gs.dijkstra(start, goal)
                            : which == 1 ? gs.astar(start, goal)
@@ -241,6 +244,12 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
       });
     }
     timeOnce(dij, [&](Series& s) { project(s, 0); });
+    timeOnce(dijf, [&](Series& s) {
+      const pl::GridPlan p = gsf.dijkstra(start, goal);
+      s.found = p.found();
+      s.length = p.length;
+      s.expansions = p.expansions;
+    });
     timeOnce(ast, [&](Series& s) { project(s, 1); });
     timeOnce(wa, [&](Series& s) { project(s, 2); });
   }
@@ -248,18 +257,19 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
       "\n%s: %d x %d, %zu free cells, start (%d, %d) goal (%d, %d), %d rounds (medians; wall ms / "
       "thread CPU ms)\n",
       name, nx, ny, free_cells, start.x, start.y, goal.x, goal.y, runs);
-  const double nav_ms = peer.ok() ? median(navfn.wall) : 0.0,
-               gpa_ms = peer.ok() ? median(gpa.wall) : 0.0;
-  const double dij_ms = median(dij.wall);
-  for (const Series* s : {&navfn, &gpd, &gpa, &dij, &ast, &wa}) {
+  // Ratios on the thread CPU time (the machine is shared: wall time counts the waits for a core).
+  const double nav_c = peer.ok() ? median(navfn.cpu) : 0.0,
+               gpa_c = peer.ok() ? median(gpa.cpu) : 0.0;
+  const double dij_c = median(dij.cpu);
+  for (const Series* s : {&navfn, &gpd, &gpa, &dij, &dijf, &ast, &wa}) {
     if (s->wall.empty()) continue;
     const double w = median(s->wall), c = median(s->cpu);
-    std::printf("  %-32s %8.2f / %8.2f ms  %-5s path %9.2f cells", s->name.c_str(), w, c,
+    std::printf("  %-30s %8.2f / %8.2f ms  %-5s path %9.2f cells", s->name.c_str(), w, c,
                 s->found ? "found" : "FAIL", s->length);
     if (s->expansions)
-      std::printf("  %8zu expansions %5.1f ns each (CPU)", s->expansions, c * 1e6 / s->expansions);
-    if (peer.ok()) std::printf("  %.2fx navfn, %.2fx gp A*", w / nav_ms, w / gpa_ms);
-    std::printf("  %.2fx project Dijkstra\n", w / dij_ms);
+      std::printf("  %8zu exp. %5.1f ns each", s->expansions, c * 1e6 / s->expansions);
+    if (peer.ok()) std::printf("  CPU ratio: %.2fx navfn, %.2fx gp A*,", c / nav_c, c / gpa_c);
+    std::printf(" %.2fx project Dijkstra\n", c / dij_c);
   }
   if (!peer.ok()) std::printf("  (no --peer-src: peer planners not measured)\n");
   if (wa.length > 1.5 * dij.length + 1e-9 || std::fabs(ast.length - dij.length) > 1e-6 * dij.length)

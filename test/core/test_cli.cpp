@@ -220,3 +220,28 @@ TEST_F(Cli, TimeBudgetZeroGivesTheFastFieldAlone) {
   EXPECT_EQ(jr["refined"], true);
   EXPECT_EQ(jr["solver_status"], "converged");
 }
+
+// --planner astar --weight W: weighted A* on Willow (within W of the Dijkstra optimum, fewer
+// expansions), the MovingAI mode's bound check, and bad values.
+TEST(CliWeightedAStar, BoundOnWillowAndMovingAiAndBadValues) {
+  const std::string q = "--map " + kWillow + " --cells --start 39,225 --goal 1116,215 --json - --planner ";
+  const CliRun d = runCli(q + "dijkstra");
+  const CliRun w = runCli(q + "astar --weight 1.5");
+  ASSERT_EQ(d.code, 0) << d.err;
+  ASSERT_EQ(w.code, 0) << w.err;
+  const double opt = d.json()["length_m"], len = w.json()["length_m"];
+  EXPECT_GE(len, opt - 1e-9);
+  EXPECT_LE(len, 1.5 * opt + 1e-9);
+  EXPECT_LT(w.json()["expansions"].get<double>(), d.json()["expansions"].get<double>());
+  EXPECT_NE(w.json()["summary"].get<std::string>().find("weighted A*"), std::string::npos);
+  const CliRun m = runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner astar --weight 1.5");
+  EXPECT_EQ(m.code, 0) << m.out << m.err;
+  EXPECT_NE(m.out.find("888 passed, 0 failed"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("longer than optimal"), std::string::npos) << m.out;
+  const CliRun bad = runCli(q + "astar --weight 0.5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--weight must be finite and >= 1 (got 0.5)"), std::string::npos) << bad.err;
+  const CliRun wrong = runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner dijkstra --weight 2");
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("--weight 2 needs --planner astar"), std::string::npos) << wrong.err;
+}

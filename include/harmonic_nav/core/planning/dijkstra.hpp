@@ -158,6 +158,7 @@ class BasicGridSearch {
   void updateMask(const Grid<std::uint8_t>& mask) {
     if (mask.width() != w_ || mask.height() != h_)
       throw std::invalid_argument("GridSearch::updateMask: the mask size differs");
+    info_ = mask.info();  // same size; the frame (origin, resolution) may have moved
     for (int y = 0; y < h_; ++y) {
       const std::uint8_t* row = &mask(0, y);
       std::uint8_t* out = mask_.data() + pad(0, y);
