@@ -1,7 +1,7 @@
 // bench_global: the project's grid planners against the peer, ros-planning/navigation's navfn
 // and global_planner (noetic-devel 9ad644198e13), measured in the same run.
 //
-//   bench_global [--runs N] [--peer-src DIR] [--peer-build DIR]
+//   bench_global [--runs N | N] [--peer-src DIR] [--peer-build DIR]
 //
 // --peer-src DIR: a checkout (or `git archive`) of ros-planning/navigation holding navfn/ and
 // global_planner/. Their sources navfn/src/navfn.cpp and global_planner/src/{dijkstra, astar,
@@ -339,6 +339,8 @@ int main(int argc, char** argv) {
       peer_src = value();
     } else if (a == "--peer-build") {
       peer_build = value();
+    } else if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos) {
+      runs = std::max(1, std::atoi(a.c_str()));  // the older form: bench_global N
     } else {
       std::fprintf(stderr,
                    "usage: bench_global [--runs N] [--peer-src DIR] [--peer-build DIR] (unknown "
