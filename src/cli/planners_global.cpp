@@ -5,10 +5,12 @@
 // length_cells, expansions, plan_ms, clearance_min_m / clearance_mean_m (along the path) and
 // planner-specific ones; the picture shows the planner's field.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
 #include "cli.hpp"
+#include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/planning/distance_transform.hpp"
 
@@ -128,10 +130,21 @@ const std::vector<cli::OptionSpec> kSearchOptions = {
          cli::showDefault(nav::GlobalPlannerOptions::kDefaultCostWeight) + ")"},
 };
 
+const std::vector<cli::OptionSpec> kAStarOptions = [] {
+  std::vector<cli::OptionSpec> v = kSearchOptions;
+  v.push_back({"weight", true,
+               "weighted A*: f = g + W h, path within W of optimal, W >= 1 (default " +
+                   cli::showDefault(nav::GlobalPlannerOptions{}.weight) + " = optimal A*)"});
+  return v;
+}();
+
 cli::PlanResult runSearch(cli::PlanContext& ctx, nav::GlobalMethod m) {
   nav::GlobalPlannerOptions o = withMethod(m);
   o.connectivity = connectivityArg(ctx.args, o.connectivity);
   o.cost_weight = ctx.args.getDouble("cost-weight", o.cost_weight);
+  if (m == nav::GlobalMethod::kAStar) o.weight = ctx.args.getDouble("weight", o.weight);
+  if (!(o.weight >= 1.0) || !std::isfinite(o.weight))
+    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(o.weight) + ")");
   return runGlobal(ctx, o);
 }
 
@@ -140,7 +153,8 @@ cli::PlannerRegistrar reg_dijkstra({"dijkstra",
                                     kSearchOptions,
                                     [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kDijkstra); }});
 
-cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic", kSearchOptions,
+cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic (--weight W: weighted A*)",
+                                 kAStarOptions,
                                  [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kAStar); }});
 
 /// --metric and --connectivity of the transforms (path_transform.transform).

@@ -45,6 +45,9 @@ void GlobalPlannerOptions::validate() const {
   if (!(cost_weight >= 0.0) || !std::isfinite(cost_weight))
     throw std::invalid_argument("GlobalPlannerOptions.cost_weight must be finite and >= 0 (got " +
                                 showNumber(cost_weight) + ")");
+  if (!(weight >= 1.0) || !std::isfinite(weight))
+    throw std::invalid_argument("GlobalPlannerOptions.weight must be finite and >= 1 (got " + showNumber(weight) +
+                                ")");
   path_transform.validate();
   voronoi.validate();
 }
@@ -98,8 +101,14 @@ GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double t
   o.clear_start = options_.clear_start;
   o.connectivity = options_.connectivity;
   const GlobalMethod m = options_.method;
-  if (m == GlobalMethod::kDijkstra || m == GlobalMethod::kAStar) {
-    r.plan = m == GlobalMethod::kDijkstra ? search_->dijkstra(s, g, o) : search_->astar(s, g, o);
+  if (m == GlobalMethod::kDijkstra) {
+    r.plan = search_->dijkstra(s, g, o);
+    if (with_field) r.field = search_->field();
+    return r;
+  }
+  if (m == GlobalMethod::kAStar) {
+    o.weight = options_.weight;
+    r.plan = search_->astar(s, g, o);
     if (with_field) r.field = search_->field();
     return r;
   }

@@ -47,6 +47,8 @@ struct GlobalPlannerOptions {
   planning::Connectivity connectivity = planning::Connectivity::kEight;
   /// Dijkstra and A*: a move costs length * (1 + w * mean costmap cost / 252); 0 = length only.
   double cost_weight = kDefaultCostWeight;
+  /// A*: weighted A* (f = g + W h), the path within W of optimal; 1 = optimal A*.
+  double weight = planning::GridSearchOptions{}.weight;
   /// The path transform's options; its `transform` (metric, connectivity) is the distance
   /// transform's too.
   planning::PathTransformOptions path_transform;
