@@ -41,6 +41,7 @@
   <depend>move_base_msgs</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>map_msgs</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -2,8 +2,10 @@
 # (a few lines of main each). It only converts: the algorithms live in the core.
 set(HARMONIC_NAV_ROS_SOURCES
   src/ros/conversions.cpp
+  src/ros/costmap.cpp
   src/ros/global_planner_node.cpp
   src/ros/local_planner_node.cpp
+  src/ros/local_planner_move_base.cpp
   src/ros/map_server_node.cpp
   src/ros/markers.cpp
   src/ros/move_base_server.cpp

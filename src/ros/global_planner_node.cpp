@@ -4,7 +4,10 @@
 
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include <cmath>
+
 #include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/markers.hpp"
 #include "harmonic_nav/ros/params.hpp"
 
 namespace harmonic_nav_ros {
@@ -21,6 +24,7 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   readParam(pnh_, "global_frame", global_frame_);
   readParam(pnh_, "robot_base_frame", robot_base_frame_);
   plan_pub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
+  potential_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("potential", 1, true);
   map_sub_ = nh_.subscribe("map", 1, &GlobalPlannerNode::onMap, this);
   std::string goal_topic = "move_base/current_goal";
   readParam(pnh_, "goal_topic", goal_topic);
@@ -179,9 +183,23 @@ void GlobalPlannerNode::planAndPublish() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     r = planner_->plan(start, goal);
+    publishPotentialLocked(r, goal);
   }
   if (!r.found()) ROS_WARN_STREAM("global_planner: no plan: " << r.summary());
   plan_pub_.publish(toRos(r.poses, global_frame_, ros::Time::now()));  // empty when none
+}
+
+void GlobalPlannerNode::publishPotentialLocked(const nav::GlobalPlanResult& r, const Pose2D& goal) {
+  if (potential_pub_.getNumSubscribers() == 0) return;
+  // navfn's potential: the cost to the goal used (the goal itself when no plan was found) from
+  // every cell, on the rank scale of potentialGrid (0 at the goal .. 100 the farthest reached).
+  harmonic_nav::Cell g = r.plan.goal_used;
+  if (!r.found() && !planner_->cspace().cls.info().worldToCell(goal.x, goal.y, g)) return;
+  const harmonic_nav::Grid<double> cost = planner_->potential(g);
+  harmonic_nav::Grid<double> log_u(cost.info(), -HUGE_VAL);
+  for (std::size_t i = 0; i < cost.size(); ++i)
+    if (std::isfinite(cost[i])) log_u[i] = -cost[i];
+  potential_pub_.publish(potentialGrid(log_u, global_frame_, ros::Time::now()));
 }
 
 bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
@@ -199,6 +217,7 @@ bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::Ge
     return true;
   }
   const nav::GlobalPlanResult r = planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
+  publishPotentialLocked(r, goal);
   if (!r.found()) {
     ROS_WARN_STREAM("global_planner: make_plan: " << r.summary());
     return true;

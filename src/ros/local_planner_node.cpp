@@ -8,7 +8,9 @@
 #include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <map_msgs/OccupancyGridUpdate.h>
 #include <move_base_msgs/MoveBaseActionGoal.h>
+#include <move_base_msgs/RecoveryStatus.h>
 
 #include "harmonic_nav/core/error.hpp"
 
@@ -43,6 +45,12 @@ void HarmonicControllerOptions::validate() const {
     throw std::invalid_argument("HarmonicControllerOptions.visualization_rate must be >= 0 (got " +
                                 std::to_string(visualization_rate) + ")");
   if (global_frame.empty()) throw std::invalid_argument("HarmonicControllerOptions.global_frame must not be empty");
+  if (!(costmap_publish_frequency > 0.0) || !std::isfinite(costmap_publish_frequency))
+    throw std::invalid_argument("HarmonicControllerOptions.costmap_publish_frequency must be > 0 [Hz] (got " +
+                                std::to_string(costmap_publish_frequency) + ")");
+  if (!(recovery_rotation_speed > 0.0) || !std::isfinite(recovery_rotation_speed))
+    throw std::invalid_argument("HarmonicControllerOptions.recovery_rotation_speed must be > 0 [rad/s] (got " +
+                                std::to_string(recovery_rotation_speed) + ")");
   if (gradient_spacing < 1)
     throw std::invalid_argument("HarmonicControllerOptions.gradient_spacing must be >= 1 (got " +
                                 std::to_string(gradient_spacing) + ")");
@@ -69,7 +77,19 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   readParams(pnh_, base_options_);
   readParams(pnh_, cspace_options_);
   readParams(pnh_, options_);
+  readParams(pnh_, recovery_options_, cspace_options_.robot_radius);
+  recovery_.setOptions(recovery_options_);
+  warnIgnoredMoveBaseParams(pnh_);
   start_ = last_update_ = last_viz_ = ros::WallTime::now();
+  make_plan_srv_ = pnh_.advertiseService("make_plan", &HarmonicController::onMakePlan, this);
+  clear_costmaps_srv_ = pnh_.advertiseService("clear_costmaps", &HarmonicController::onClearCostmaps, this);
+  global_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("global_costmap/costmap", 1, true);
+  global_costmap_updates_pub_ = pnh_.advertise<map_msgs::OccupancyGridUpdate>("global_costmap/costmap_updates", 5);
+  local_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("local_costmap/costmap", 1, true);
+  local_costmap_updates_pub_ = pnh_.advertise<map_msgs::OccupancyGridUpdate>("local_costmap/costmap_updates", 5);
+  recovery_status_pub_ = pnh_.advertise<move_base_msgs::RecoveryStatus>("recovery_status", 5);
+  costmap_timer_ = pnh_.createWallTimer(ros::WallDuration(1.0 / options_.costmap_publish_frequency),
+                                        &HarmonicController::onCostmapTimer, this);
   potential_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("potential", 1);
   local_plan_pub_ = pnh_.advertise<nav_msgs::Path>("local_plan", 1);
   global_plan_pub_ = pnh_.advertise<nav_msgs::Path>("global_plan", 1, true);
@@ -198,6 +218,9 @@ void HarmonicController::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
       window_->setMap(cs);
     else
       window_ = std::make_unique<nav::LocalWindow>(cs, goalOptions());
+    planner_ = std::make_unique<nav::GlobalPlanner>(cs);
+    static_cost_ = cs.cost;
+    publishCostmapsLocked(true);
     ROS_INFO_STREAM("local_planner: map " << msg->info.width << " x " << msg->info.height << ": " << cs.summary());
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("local_planner: map refused: " << e.what());
@@ -299,19 +322,13 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       return out;
     }
     if (goal_pending_) {
+      // The goal is set (planned) by recoveryStepLocked below, which retries it as move_base does.
       goal_pending_ = false;
       window_->setOptions(goalOptions());
-      s = window_->setGoal(goal_, pose, t);
-      if (s.status == nav::NavStatus::kUnreachable) {
-        out.status = ControlStep::Status::kFailed;
-        out.message = s.summary;
-        return out;
-      }
-      global_plan_pub_.publish([&] {
-        std::vector<Pose2D> pts;
-        for (const auto& c : window_->globalPath()) pts.push_back(window_->globalInfo().cellCentre(c));
-        return toRos(pts, options_.global_frame, ros::Time::now());
-      }());
+      recovery_.start(t, pose.x, pose.y);
+      rotating_ = false;
+      replanning_ = true;
+      next_retry_ = t;
     }
     if (plan_new_ && window_->hasGoal()) {
       plan_new_ = false;
@@ -321,7 +338,7 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       else
         ROS_WARN_STREAM("local_planner: global_planner/plan not used (" << why << "); the window's own Dijkstra path stays");
     }
-    s = window_->step(pose, t, dt);
+    if (!recoveryStepLocked(pose, t, dt, s, out)) return out;  // planning, a recovery, or the abort
     phase_ = s.approach_phase;
     // The command returned now goes out on cmd_vel right after (MoveBaseServer::execute).
     // A wait for expiring hits reacts without the field: the step that starts it (the command

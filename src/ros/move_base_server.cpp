@@ -97,6 +97,7 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
       server_(
           nh_, "move_base", [this](const move_base_msgs::MoveBaseGoalConstPtr& g) { execute(g); }, false) {
   readParams(pnh_, options_);
+  controller_->setRobotFrame(options_.robot_base_frame);
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   goal_pub_ = nh_.advertise<move_base_msgs::MoveBaseActionGoal>("move_base/goal", 1);
   current_goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
@@ -291,7 +292,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoalConstPtr& first_g
     if (step.status == ControlStep::Status::kReached) {
       stopBase();
       ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
-      server_.setSucceeded(result, "goal reached");
+      server_.setSucceeded(result, "goal reached" + controller_->resultNote());
       finish("succeeded");
       return;
     }

@@ -302,6 +302,7 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
   o.unknown = harmonic_nav::unknownPolicyFromString(unknown);
   o.inflation_radius = o.defaultInflationRadius();  // unless given
   readParam(nh, "inflation_radius", o.inflation_radius);
+  readParam(nh, "cost_scaling_factor", o.cost_scaling_factor);
   o.validate();
 }
 
@@ -357,7 +358,93 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
   readParam(nh, "use_scan", o.use_scan);
   readParam(nh, "use_global_plan", o.use_global_plan);
   readParam(nh, "global_frame", o.global_frame);
+  readParam(nh, "costmap_publish_frequency", o.costmap_publish_frequency);
+  readParam(nh, "global_costmap/always_send_full_costmap", o.global_always_send_full_costmap);
+  readParam(nh, "local_costmap/always_send_full_costmap", o.local_always_send_full_costmap);
+  readParam(nh, "recovery_rotation_speed", o.recovery_rotation_speed);
   o.validate();
+}
+
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o, double robot_radius) {
+  namespace hn = harmonic_nav::navigation;
+  readParam(nh, "recovery_behavior_enabled", o.enabled);
+  bool rotation = true;
+  readParam(nh, "clearing_rotation_allowed", rotation);
+  double conservative = 3.0;  // move_base's conservative_reset_dist
+  readParam(nh, "conservative_reset_dist", conservative);
+  readParam(nh, "planner_patience", o.planner_patience);
+  readParam(nh, "controller_patience", o.controller_patience);
+  readParam(nh, "max_planning_retries", o.max_planning_retries);
+  readParam(nh, "oscillation_timeout", o.oscillation_timeout);
+  readParam(nh, "oscillation_distance", o.oscillation_distance);
+  // move_base's aggressive reset: 4 x the circumscribed radius (the robot's, a disc here).
+  o.behaviors = hn::defaultRecoveryBehaviors(conservative, 4.0 * robot_radius, rotation);
+  XmlRpc::XmlRpcValue list;
+  if (nh.getParam("recovery_behaviors", list)) {
+    const std::string where = nh.resolveName("recovery_behaviors");
+    if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      throw std::invalid_argument("parameter " + where + " must be a list of {name: ..., type: ...} (got " +
+                                  typeName(list) + ")");
+    std::vector<hn::RecoveryBehavior> behaviors;
+    std::string shown;
+    for (int i = 0; i < list.size(); ++i) {
+      XmlRpc::XmlRpcValue& e = list[i];
+      if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
+          e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
+        throw std::invalid_argument("parameter " + where + "[" + std::to_string(i) +
+                                    "] must be {name: NAME, type: TYPE} with two strings (got " + e.toXml() + ")");
+      hn::RecoveryBehavior b;
+      b.name = static_cast<std::string>(e["name"]);
+      const std::string type = static_cast<std::string>(e["type"]);
+      if (type == "clear_costmap_recovery/ClearCostmapRecovery") {
+        b.kind = hn::RecoveryKind::kClearCostmap;
+        b.reset_distance = 3.0;  // ClearCostmapRecovery's default
+        readParam(ros::NodeHandle(nh, b.name), "reset_distance", b.reset_distance);
+      } else if (type == "rotate_recovery/RotateRecovery") {
+        b.kind = hn::RecoveryKind::kRotate;
+      } else {
+        ROS_WARN_STREAM("parameter " << where << "[" << i << "]: recovery behaviour type '" << type
+                                     << "' is not one harmonic_nav runs (clear_costmap_recovery/ClearCostmapRecovery, "
+                                        "rotate_recovery/RotateRecovery): '"
+                                     << b.name << "' skipped");
+        continue;
+      }
+      shown += (shown.empty() ? "" : ",") + b.name;
+      behaviors.push_back(b);
+    }
+    o.behaviors = behaviors;
+    recordParam(nh, "recovery_behaviors", "[" + shown + "]", true);
+  } else {
+    std::string shown;
+    for (const auto& b : o.behaviors) shown += (shown.empty() ? "" : ",") + b.name;
+    recordParam(nh, "recovery_behaviors", "[" + shown + "]", false);
+  }
+  o.validate();
+}
+
+std::vector<std::string> warnIgnoredMoveBaseParams(const ros::NodeHandle& nh) {
+  // move_base's parameters without a counterpart here, and why (docs/ros.md, "move_base's interface").
+  static const std::pair<const char*, const char*> kIgnored[] = {
+      {"shutdown_costmaps", "the costmaps are views of the local window's C-space and hits, nothing to shut down"},
+      {"allow_unknown", "unknown cells follow the C-space's `unknown` parameter (free | obstacle | unknown)"},
+      {"planner_frequency",
+       "the window replans its path when laser hits block it or free a shorter one; periodic replanning is "
+       "global_planner's ~planner_frequency"},
+      {"base_global_planner", "the global path is the window's Dijkstra on the C-space with the laser hits"},
+      {"base_local_planner", "the local planner is the harmonic window"},
+      {"make_plan_clear_costmap", "make_plan plans on the C-space with the hits as they are"},
+      {"make_plan_add_unreachable_goal", "make_plan returns the plan to the goal used (within the tolerance)"},
+      {"restore_defaults", "dynamic_reconfigure of cfg/LocalPlanner.cfg has its own defaults (the parameters read)"},
+  };
+  std::vector<std::string> names;
+  for (const auto& p : kIgnored) {
+    if (!nh.hasParam(p.first)) continue;
+    names.push_back(p.first);
+    recordParam(nh, p.first, "(ignored)", true);
+    ROS_WARN_STREAM("parameter " << nh.resolveName(p.first) << " is move_base's and is accepted but ignored: "
+                                 << p.second);
+  }
+  return names;
 }
 
 void readParams(const ros::NodeHandle& nh, harmonic_nav::control::StraightLineOptions& o) {

@@ -2,7 +2,8 @@
 // transform) on the whole C-space of the `map` topic. Plans to each goal the move_base server
 // announces (`move_base/current_goal`) from the robot's pose (tf), publishes `~plan`
 // (nav_msgs/Path), answers `~make_plan` (nav_msgs/GetPlan, tolerance 0 = default_tolerance) and
-// replans the last goal when the map changes, every 1/~planner_frequency s (0: never), and on a
+// publishes ~potential (nav_msgs/OccupancyGrid, navfn's: the cost to the goal from every cell,
+// on the rank scale 0 .. 100, while someone listens), replans the last goal when the map changes, every 1/~planner_frequency s (0: never), and on a
 // dynamic_reconfigure change (cfg/GlobalPlanner.cfg: planner, default_tolerance, alpha,
 // influence_distance, planner_frequency, and the C-space's robot_radius, cspace_tolerance,
 // inflation_radius, which rebuild the C-space from the last map).
@@ -45,6 +46,8 @@ class GlobalPlannerNode {
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
   bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
   void planAndPublish();
+  /// ~potential (navfn's): the Dijkstra cost to the plan's goal from every cell (mutex_ held).
+  void publishPotentialLocked(const harmonic_nav::navigation::GlobalPlanResult& r, const harmonic_nav::Pose2D& goal);
   void onReconfigure(harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level);
   void onReplanTimer(const ros::TimerEvent&);
   void setPlannerFrequency(double hz);
@@ -67,7 +70,7 @@ class GlobalPlannerNode {
   boost::recursive_mutex reconfigure_mutex_;  ///< the server's, so that updateConfig() is safe
   std::unique_ptr<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>> reconfigure_;
   ros::Subscriber map_sub_, goal_sub_;
-  ros::Publisher plan_pub_;
+  ros::Publisher plan_pub_, potential_pub_;
   ros::ServiceServer make_plan_srv_;
 };
 

@@ -18,6 +18,14 @@
 // window`: solver status, iterations, residual, descent certificate, laser-hit cells, steering,
 // and the latency from a laser hit to the first cmd_vel computed on a field that contains it).
 // Run-time tunables: dynamic_reconfigure cfg/LocalPlanner.cfg on the private namespace.
+//
+// move_base's own interface on the private namespace (src/ros/local_planner_move_base.cpp):
+// `~make_plan` (nav_msgs/GetPlan: Dijkstra on the C-space with the laser hits, the request's
+// tolerance, an empty start frame = the robot's pose), `~clear_costmaps` (std_srvs/Empty: the
+// laser hits), `~global_costmap/costmap` and `~local_costmap/costmap` (nav_msgs/OccupancyGrid on
+// costmap_2d's value scale, harmonic_nav/ros/costmap.hpp) with their `costmap_updates`
+// (map_msgs/OccupancyGridUpdate), and `~recovery_status` (move_base_msgs/RecoveryStatus) for
+// the recovery behaviours (core/navigation/recovery.hpp) run before a goal is aborted.
 #pragma once
 
 #include <atomic>
@@ -29,6 +37,8 @@
 #include <thread>
 
 #include <boost/thread/recursive_mutex.hpp>
+#include <nav_msgs/GetPlan.h>
+#include <std_srvs/Empty.h>
 #include <dynamic_reconfigure/server.h>
 #include <harmonic_nav/LocalPlannerConfig.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -40,7 +50,9 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/navigation/local_window.hpp"
+#include "harmonic_nav/core/navigation/recovery.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
 #include "harmonic_nav/ros/move_base_server.hpp"
 
@@ -63,10 +75,32 @@ struct HarmonicControllerOptions {
   /// the window's own Dijkstra path; the window replans itself when laser hits block it.
   bool use_global_plan = false;
   std::string global_frame = "map";
+  /// [Hz] ~global_costmap/costmap and ~local_costmap/costmap (and their updates) while someone
+  /// listens, > 0 (costmap_2d's publish_frequency).
+  double costmap_publish_frequency = 2.0;
+  /// costmap_2d's always_send_full_costmap, per costmap (~global_costmap/..., ~local_costmap/...):
+  /// a change goes out as the whole grid instead of a costmap_updates rectangle.
+  bool global_always_send_full_costmap = false;
+  bool local_always_send_full_costmap = false;
+  /// [rad/s] the turn of a rotate_recovery (rotate_recovery's max_rotational_vel), > 0; the
+  /// kinematic max_vel_theta caps it.
+  double recovery_rotation_speed = 1.0;
   void validate() const;
 };
-/// solve_budget_ms, visualization_rate, gradient_spacing, use_scan, use_global_plan, global_frame.
+/// solve_budget_ms, visualization_rate, gradient_spacing, use_scan, use_global_plan, global_frame,
+/// costmap_publish_frequency, global_costmap/always_send_full_costmap,
+/// local_costmap/always_send_full_costmap, recovery_rotation_speed.
 void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o);
+/// move_base's recovery parameters: recovery_behavior_enabled, clearing_rotation_allowed,
+/// conservative_reset_dist (3.0 m), planner_patience, controller_patience, max_planning_retries,
+/// oscillation_timeout, oscillation_distance and the list `recovery_behaviors` ([{name, type}],
+/// type clear_costmap_recovery/ClearCostmapRecovery or rotate_recovery/RotateRecovery, each
+/// ClearCostmapRecovery's `~<name>/reset_distance`); `aggressive_reset_dist` is 4 x robot_radius
+/// as move_base's (4 x circumscribed radius). Then validate().
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o, double robot_radius);
+/// move_base's parameters that harmonic_nav has no concept for (shutdown_costmaps,
+/// allow_unknown, ...): each one set is accepted and named in one warning; returns their names.
+std::vector<std::string> warnIgnoredMoveBaseParams(const ros::NodeHandle& nh);
 
 /// Median and maximum of a sample window (for the latency figures).
 struct LatencyStats {
@@ -90,8 +124,22 @@ class HarmonicController : public GoalController {
   void setGoal(const harmonic_nav::Pose2D& goal) override;
   void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& request) override;
   ControlStep update(const harmonic_nav::Pose2D& pose) override;
+  void setRobotFrame(const std::string& frame) override { robot_base_frame_ = frame; }
+  std::string resultNote() const override;
 
  private:
+  // move_base's interface (src/ros/local_planner_move_base.cpp).
+  bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
+  bool onClearCostmaps(std_srvs::Empty::Request& req, std_srvs::Empty::Response& res);
+  /// Both costmaps (mutex_ held); `force`: the whole grids, whoever listens.
+  void publishCostmapsLocked(bool force);
+  void onCostmapTimer(const ros::WallTimerEvent&);
+  bool poseInGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  /// The recovery behaviours around window_->step (mutex_ held): feeds the machine with the
+  /// step, runs the behaviour it asks for, turns a failure into a retry until it says abort.
+  /// Returns false when `out` is the whole answer of this cycle (no window step to steer by).
+  bool recoveryStepLocked(const harmonic_nav::Pose2D& pose, double t, double dt,
+                          harmonic_nav::navigation::NavStep& s, ControlStep& out);
   /// A new goal (mutex_ held): pending for the next control step, waits reset, window cancelled.
   void startGoalLocked(const harmonic_nav::Pose2D& goal);
   // What a task command changes for its own goal.
@@ -138,6 +186,23 @@ class HarmonicController : public GoalController {
   std::vector<harmonic_nav::Pose2D> plan_;
   bool plan_new_ = false;
   ros::Time goal_started_;
+  // move_base's interface: make_plan's planner on the C-space (with the hits at each request),
+  // the costmaps as last published, the recovery machine and a rotation in progress.
+  std::unique_ptr<harmonic_nav::navigation::GlobalPlanner> planner_;
+  harmonic_nav::Grid<std::uint8_t> static_cost_;
+  std::string robot_base_frame_ = "base_link";
+  nav_msgs::OccupancyGrid last_global_costmap_, last_local_costmap_;
+  bool global_costmap_sent_ = false, local_costmap_sent_ = false;
+  harmonic_nav::navigation::RecoveryOptions recovery_options_;
+  harmonic_nav::navigation::RecoveryMachine recovery_;
+  bool replanning_ = false;     // the window dropped the goal: set it again (a planning retry)
+  double next_retry_ = 0.0;     // [s] when to retry planning
+  bool rotating_ = false;       // a rotate_recovery runs
+  double rotated_ = 0.0, last_yaw_ = 0.0;
+  ros::ServiceServer make_plan_srv_, clear_costmaps_srv_;
+  ros::Publisher global_costmap_pub_, global_costmap_updates_pub_, local_costmap_pub_, local_costmap_updates_pub_,
+      recovery_status_pub_;
+  ros::WallTimer costmap_timer_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
       task_status_pub_, action_goal_pub_;

@@ -52,6 +52,10 @@ class GoalController {
     setGoal(goal);
   }
   virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
+  /// The server's robot_base_frame (for a controller that needs the robot's pose outside a goal).
+  virtual void setRobotFrame(const std::string& /*frame*/) {}
+  /// Appended to "goal reached" in the result's text (e.g. the recoveries run on the way).
+  virtual std::string resultNote() const { return ""; }
 };
 
 /// The trivial straight-line follower as a GoalController (parameters: see readParams below;

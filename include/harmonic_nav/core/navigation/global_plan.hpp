@@ -74,7 +74,21 @@ class GlobalPlanner {
     mask_ = planning::maskFromCSpace(cs_);
     search_ = std::make_unique<planning::GridSearch>(mask_);
   }
+  /// Plans on `mask` (1 = free, the C-space's geometry) instead of the C-space's own, e.g. the
+  /// C-space with laser hits; the transforms still take their clearance from the C-space.
+  void setMask(const Grid<std::uint8_t>& mask) {
+    if (mask.width() != mask_.width() || mask.height() != mask_.height())
+      throw std::invalid_argument("GlobalPlanner::setMask: the mask's size differs from the C-space's");
+    mask_ = mask;
+    search_->updateMask(mask_);
+  }
   const CSpace& cspace() const { return cs_; }
+  /// navfn's potential: the Dijkstra cost [cells] from every cell to `goal` over the planning
+  /// mask, +infinity where not connected (all infinite when the goal cell is not free).
+  Grid<double> potential(const Cell& goal) {
+    search_->potential(goal);
+    return search_->field();
+  }
   const GlobalPlannerOptions& options() const { return options_; }
 
   /// Plans from `start` to `goal` (map frame). tolerance < 0: options.default_tolerance.

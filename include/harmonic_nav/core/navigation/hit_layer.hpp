@@ -104,6 +104,21 @@ class HitLayer {
   }
   /// Forgets all hits.
   void clear() { hit_blocked_.fill(0); }
+  /// Frees the hit cells whose centre lies outside the square of side `side` [m] centred on
+  /// (x, y) (costmap_2d's ClearCostmapRecovery keeps that square, reset_distance wide) and
+  /// returns them.
+  std::vector<Cell> clearOutside(double x, double y, double side) {
+    std::vector<Cell> freed;
+    const GridInfo& gi = cls_.info();
+    for (std::size_t i = 0; i < hit_blocked_.size(); ++i) {
+      if (!hit_blocked_[i]) continue;
+      const Pose2D c = gi.cellCentre(gi.cellOf(i));
+      if (std::fabs(c.x - x) <= 0.5 * side && std::fabs(c.y - y) <= 0.5 * side) continue;
+      hit_blocked_[i] = 0;
+      freed.push_back(gi.cellOf(i));
+    }
+    return freed;
+  }
 
   /// What add did.
   struct Added {

@@ -347,7 +347,18 @@ class LocalWindow {
     field_.invalidate();
     path_dirty_ = true;
   }
+  /// Frees the laser hits outside the square of side `side` [m] centred on `centre` (a
+  /// recovery's reset_distance); returns how many cells it freed.
+  std::size_t clearHitsOutside(const Pose2D& centre, double side) {
+    const std::vector<Cell> freed = hits_.clearOutside(centre.x, centre.y, side);
+    if (!freed.empty()) freeHitCells(freed), path_dirty_ = true;
+    return freed.size();
+  }
+  /// Whether the current goal is connected to the robot on the map without the laser hits (a
+  /// failure that clearing them could mend).
+  bool reachableWithoutHits(const Pose2D& robot) { return staticallyReachable(robot); }
   std::size_t hitCells() const { return hits_.count(); }
+  const HitLayer& hitLayer() const { return hits_; }  ///< the C-space with the laser hits
 
   /// Runs the solver within the budget (anytime; nothing to do when there is no window yet or
   /// the field has converged since the last change).
