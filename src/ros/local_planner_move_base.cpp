@@ -1,5 +1,6 @@
-// The local planner's move_base interface beyond the action (harmonic_nav/ros/local_planner_node.hpp):
-// make_plan, clear_costmaps, the two costmaps and the recovery behaviours around the window.
+// The local planner's move_base interface beyond the action
+// (harmonic_nav/ros/local_planner_node.hpp): make_plan, clear_costmaps, the two costmaps and the
+// recovery behaviours around the window.
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -27,15 +28,18 @@ constexpr double kClearSettle = 0.5;  // [s]
 constexpr double kRetryPeriod = 0.2;  // [s]
 }  // namespace
 
-bool HarmonicController::poseInGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
+bool HarmonicController::poseInGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out,
+                                      std::string& error) {
   try {
     if (in.header.frame_id.empty()) {  // move_base's make_plan: the robot's pose
-      out = fromRos(tf_.lookupTransform(options_.global_frame, robot_base_frame_, ros::Time(0), ros::Duration(0.5))
+      out = fromRos(tf_.lookupTransform(options_.global_frame, robot_base_frame_, ros::Time(0),
+                                        ros::Duration(0.5))
                         .transform);
       return true;
     }
     geometry_msgs::PoseStamped g = in;
-    if (in.header.frame_id != options_.global_frame) g = tf_.transform(in, options_.global_frame, ros::Duration(0.5));
+    if (in.header.frame_id != options_.global_frame)
+      g = tf_.transform(in, options_.global_frame, ros::Duration(0.5));
     out = fromRos(g.pose);
     return true;
   } catch (const std::exception& e) {
@@ -44,7 +48,8 @@ bool HarmonicController::poseInGlobal(const geometry_msgs::PoseStamped& in, Pose
   }
 }
 
-bool HarmonicController::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
+bool HarmonicController::onMakePlan(nav_msgs::GetPlan::Request& req,
+                                    nav_msgs::GetPlan::Response& res) {
   res.plan.header.frame_id = options_.global_frame;
   res.plan.header.stamp = ros::Time::now();
   Pose2D start, goal;
@@ -59,7 +64,8 @@ bool HarmonicController::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::G
     return true;
   }
   planner_->setMask(window_->hitLayer().mask());  // the C-space with the laser hits as they are now
-  const nav::GlobalPlanResult r = planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
+  const nav::GlobalPlanResult r =
+      planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
   if (!r.found()) {
     ROS_WARN_STREAM("local_planner: make_plan: " << r.summary());
     return true;
@@ -90,25 +96,29 @@ void HarmonicController::publishCostmapsLocked(bool force) {
   const auto hit = [&hits](const harmonic_nav::Cell& c) { return hits.isHit(c); };
   // One costmap and its updates: the whole grid the first time, when its geometry changed, or
   // when forced; otherwise the rectangle that changed (none when nothing did).
-  const auto publish = [&](const harmonic_nav::GridInfo& area, ros::Publisher& full, ros::Publisher& updates,
-                           nav_msgs::OccupancyGrid& last, bool& sent, bool always_full) {
+  const auto publish = [&](const harmonic_nav::GridInfo& area, ros::Publisher& full,
+                           ros::Publisher& updates, nav_msgs::OccupancyGrid& last, bool& sent,
+                           bool always_full) {
     if (!force && full.getNumSubscribers() == 0 && updates.getNumSubscribers() == 0) return;
-    nav_msgs::OccupancyGrid g = costmapGrid(layeredCosts(static_cost_, area, hit), options_.global_frame, stamp);
+    nav_msgs::OccupancyGrid g =
+        costmapGrid(layeredCosts(static_cost_, area, hit), options_.global_frame, stamp);
     map_msgs::OccupancyGridUpdate u;
     if (force || !sent || !costmapUpdate(last, g, u)) {
       full.publish(g);
       sent = true;
     } else if (u.width * u.height > 0) {
-      if (always_full) full.publish(g);
-      else updates.publish(u);
+      if (always_full)
+        full.publish(g);
+      else
+        updates.publish(u);
     }
     last = std::move(g);
   };
-  publish(static_cost_.info(), global_costmap_pub_, global_costmap_updates_pub_, last_global_costmap_,
-          global_costmap_sent_, options_.global_always_send_full_costmap);
+  publish(static_cost_.info(), global_costmap_pub_, global_costmap_updates_pub_,
+          last_global_costmap_, global_costmap_sent_, options_.global_always_send_full_costmap);
   if (window_->windowValid())
-    publish(window_->windowInfo(), local_costmap_pub_, local_costmap_updates_pub_, last_local_costmap_,
-            local_costmap_sent_, options_.local_always_send_full_costmap);
+    publish(window_->windowInfo(), local_costmap_pub_, local_costmap_updates_pub_,
+            last_local_costmap_, local_costmap_sent_, options_.local_always_send_full_costmap);
 }
 
 std::string HarmonicController::resultNote() const {
@@ -119,13 +129,15 @@ std::string HarmonicController::resultNote() const {
   return s;
 }
 
-bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double dt, nav::NavStep& s,
-                                            ControlStep& out) {
+bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double dt,
+                                            nav::NavStep& s, ControlStep& out) {
   out.status = ControlStep::Status::kRunning;
   out.cmd = harmonic_nav::sim::Twist2D{};
   // A failure no clearing can mend (the goal off the map, in a wall, walled off by the map
   // itself) ends the goal at once: every recovery clears laser hits only.
-  const auto hopeless = [&]() { return window_->hitCells() == 0 || !window_->reachableWithoutHits(pose); };
+  const auto hopeless = [&]() {
+    return window_->hitCells() == 0 || !window_->reachableWithoutHits(pose);
+  };
   const auto fail = [&](const std::string& why) {
     out.status = ControlStep::Status::kFailed;
     out.message = why;
@@ -137,7 +149,8 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
     rotated_ += std::fabs(harmonic_nav::wrapAngle(pose.yaw - last_yaw_));
     last_yaw_ = pose.yaw;
     if (rotated_ < 2.0 * harmonic_nav::kPi - 0.05) {
-      const double w = std::min(options_.recovery_rotation_speed, base_options_.limits.max_vel_theta);
+      const double w =
+          std::min(options_.recovery_rotation_speed, base_options_.limits.max_vel_theta);
       out.cmd.wz = w;
       out.message = "recovery: rotate_recovery, " + std::to_string(rotated_) + " rad turned";
       return false;
@@ -162,11 +175,14 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
         out.message = "planning failed, retrying: " + s.summary;
       } else {
         replanning_ = false;
-        if (s.blocked_by_hits) recovery_.planFailed(t, s.summary);  // the window waits for them
-        else recovery_.planFound(t);
+        if (s.blocked_by_hits)
+          recovery_.planFailed(t, s.summary);  // the window waits for them
+        else
+          recovery_.planFound(t);
         global_plan_pub_.publish([&] {
           std::vector<Pose2D> pts;
-          for (const auto& c : window_->globalPath()) pts.push_back(window_->globalInfo().cellCentre(c));
+          for (const auto& c : window_->globalPath())
+            pts.push_back(window_->globalInfo().cellCentre(c));
           return toRos(pts, options_.global_frame, ros::Time::now());
         }());
       }
@@ -175,10 +191,14 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
   if (!handled) {
     s = window_->step(pose, t, dt);
     switch (s.status) {
-      case nav::NavStatus::kRunning: recovery_.controlFound(t); break;
+      case nav::NavStatus::kRunning:
+        recovery_.controlFound(t);
+        break;
       case nav::NavStatus::kWaiting:
-        if (s.blocked_by_hits) recovery_.planFailed(t, s.summary);  // no path while the hits stay
-        else recovery_.controlFailed(t, s.summary);
+        if (s.blocked_by_hits)
+          recovery_.planFailed(t, s.summary);  // no path while the hits stay
+        else
+          recovery_.controlFailed(t, s.summary);
         break;
       case nav::NavStatus::kNoProgress:
         recovery_.controlAbandoned(t, s.summary);
@@ -191,9 +211,11 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
         replanning_ = true, next_retry_ = t + kRetryPeriod, handled = true;
         out.message = "planning failed, retrying: " + s.summary;
         break;
-      default: break;
+      default:
+        break;
     }
-    if (s.replanned && s.status != nav::NavStatus::kUnreachable && !s.blocked_by_hits) recovery_.planFound(t);
+    if (s.replanned && s.status != nav::NavStatus::kUnreachable && !s.blocked_by_hits)
+      recovery_.planFound(t);
   }
   recovery_.pose(t, pose.x, pose.y);
   const nav::RecoveryDecision d = recovery_.next(t);
@@ -205,7 +227,8 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
   // A recovery behaviour: logged, on ~recovery_status and in the next messages.
   std::ostringstream m;
   m << "recovery " << d.number << " of " << d.total << ": " << d.behavior.name << " ("
-    << nav::toString(d.behavior.kind) << ", trigger " << nav::toString(d.trigger) << ": " << d.reason << ")";
+    << nav::toString(d.behavior.kind) << ", trigger " << nav::toString(d.trigger) << ": "
+    << d.reason << ")";
   ROS_WARN_STREAM("local_planner: " << m.str());
   move_base_msgs::RecoveryStatus rs;
   rs.pose_stamped = toRosStamped(pose, options_.global_frame, ros::Time::now());
@@ -223,10 +246,12 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
     replanning_ = false;
     return false;
   }
-  const std::size_t cleared = d.behavior.reset_distance > 0.0 ? window_->clearHitsOutside(pose, d.behavior.reset_distance)
-                                                              : window_->hitCells();
+  const std::size_t cleared = d.behavior.reset_distance > 0.0
+                                  ? window_->clearHitsOutside(pose, d.behavior.reset_distance)
+                                  : window_->hitCells();
   if (!(d.behavior.reset_distance > 0.0)) window_->clearHits();
-  ROS_INFO_STREAM("local_planner: " << d.behavior.name << ": " << cleared << " laser-hit cells cleared outside "
+  ROS_INFO_STREAM("local_planner: " << d.behavior.name << ": " << cleared
+                                    << " laser-hit cells cleared outside "
                                     << d.behavior.reset_distance << " m around the robot");
   publishCostmapsLocked(true);
   recovery_.recovered(t);

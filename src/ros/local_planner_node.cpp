@@ -46,11 +46,13 @@ void HarmonicControllerOptions::validate() const {
                                 std::to_string(visualization_rate) + ")");
   if (global_frame.empty()) throw std::invalid_argument("HarmonicControllerOptions.global_frame must not be empty");
   if (!(costmap_publish_frequency > 0.0) || !std::isfinite(costmap_publish_frequency))
-    throw std::invalid_argument("HarmonicControllerOptions.costmap_publish_frequency must be > 0 [Hz] (got " +
-                                std::to_string(costmap_publish_frequency) + ")");
+    throw std::invalid_argument(
+        "HarmonicControllerOptions.costmap_publish_frequency must be > 0 [Hz] (got " +
+        std::to_string(costmap_publish_frequency) + ")");
   if (!(recovery_rotation_speed > 0.0) || !std::isfinite(recovery_rotation_speed))
-    throw std::invalid_argument("HarmonicControllerOptions.recovery_rotation_speed must be > 0 [rad/s] (got " +
-                                std::to_string(recovery_rotation_speed) + ")");
+    throw std::invalid_argument(
+        "HarmonicControllerOptions.recovery_rotation_speed must be > 0 [rad/s] (got " +
+        std::to_string(recovery_rotation_speed) + ")");
   if (gradient_spacing < 1)
     throw std::invalid_argument("HarmonicControllerOptions.gradient_spacing must be >= 1 (got " +
                                 std::to_string(gradient_spacing) + ")");
@@ -82,11 +84,14 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   warnIgnoredMoveBaseParams(pnh_);
   start_ = last_update_ = last_viz_ = ros::WallTime::now();
   make_plan_srv_ = pnh_.advertiseService("make_plan", &HarmonicController::onMakePlan, this);
-  clear_costmaps_srv_ = pnh_.advertiseService("clear_costmaps", &HarmonicController::onClearCostmaps, this);
+  clear_costmaps_srv_ =
+      pnh_.advertiseService("clear_costmaps", &HarmonicController::onClearCostmaps, this);
   global_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("global_costmap/costmap", 1, true);
-  global_costmap_updates_pub_ = pnh_.advertise<map_msgs::OccupancyGridUpdate>("global_costmap/costmap_updates", 5);
+  global_costmap_updates_pub_ =
+      pnh_.advertise<map_msgs::OccupancyGridUpdate>("global_costmap/costmap_updates", 5);
   local_costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("local_costmap/costmap", 1, true);
-  local_costmap_updates_pub_ = pnh_.advertise<map_msgs::OccupancyGridUpdate>("local_costmap/costmap_updates", 5);
+  local_costmap_updates_pub_ =
+      pnh_.advertise<map_msgs::OccupancyGridUpdate>("local_costmap/costmap_updates", 5);
   recovery_status_pub_ = pnh_.advertise<move_base_msgs::RecoveryStatus>("recovery_status", 5);
   costmap_timer_ = pnh_.createWallTimer(ros::WallDuration(1.0 / options_.costmap_publish_frequency),
                                         &HarmonicController::onCostmapTimer, this);

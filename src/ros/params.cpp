@@ -365,7 +365,8 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o) {
   o.validate();
 }
 
-void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o, double robot_radius) {
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o,
+                double robot_radius) {
   namespace hn = harmonic_nav::navigation;
   readParam(nh, "recovery_behavior_enabled", o.enabled);
   bool rotation = true;
@@ -383,16 +384,19 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOpt
   if (nh.getParam("recovery_behaviors", list)) {
     const std::string where = nh.resolveName("recovery_behaviors");
     if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
-      throw std::invalid_argument("parameter " + where + " must be a list of {name: ..., type: ...} (got " +
+      throw std::invalid_argument("parameter " + where +
+                                  " must be a list of {name: ..., type: ...} (got " +
                                   typeName(list) + ")");
     std::vector<hn::RecoveryBehavior> behaviors;
     std::string shown;
     for (int i = 0; i < list.size(); ++i) {
       XmlRpc::XmlRpcValue& e = list[i];
-      if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") || !e.hasMember("type") ||
-          e["name"].getType() != XmlRpc::XmlRpcValue::TypeString || e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
+      if (e.getType() != XmlRpc::XmlRpcValue::TypeStruct || !e.hasMember("name") ||
+          !e.hasMember("type") || e["name"].getType() != XmlRpc::XmlRpcValue::TypeString ||
+          e["type"].getType() != XmlRpc::XmlRpcValue::TypeString)
         throw std::invalid_argument("parameter " + where + "[" + std::to_string(i) +
-                                    "] must be {name: NAME, type: TYPE} with two strings (got " + e.toXml() + ")");
+                                    "] must be {name: NAME, type: TYPE} with two strings (got " +
+                                    e.toXml() + ")");
       hn::RecoveryBehavior b;
       b.name = static_cast<std::string>(e["name"]);
       const std::string type = static_cast<std::string>(e["type"]);
@@ -403,10 +407,12 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOpt
       } else if (type == "rotate_recovery/RotateRecovery") {
         b.kind = hn::RecoveryKind::kRotate;
       } else {
-        ROS_WARN_STREAM("parameter " << where << "[" << i << "]: recovery behaviour type '" << type
-                                     << "' is not one harmonic_nav runs (clear_costmap_recovery/ClearCostmapRecovery, "
-                                        "rotate_recovery/RotateRecovery): '"
-                                     << b.name << "' skipped");
+        ROS_WARN_STREAM(
+            "parameter "
+            << where << "[" << i << "]: recovery behaviour type '" << type
+            << "' is not one harmonic_nav runs (clear_costmap_recovery/ClearCostmapRecovery, "
+               "rotate_recovery/RotateRecovery): '"
+            << b.name << "' skipped");
         continue;
       }
       shown += (shown.empty() ? "" : ",") + b.name;
@@ -423,26 +429,33 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOpt
 }
 
 std::vector<std::string> warnIgnoredMoveBaseParams(const ros::NodeHandle& nh) {
-  // move_base's parameters without a counterpart here, and why (docs/ros.md, "move_base's interface").
+  // move_base's parameters without a counterpart here, and why (docs/ros.md, "move_base's
+  // interface").
   static const std::pair<const char*, const char*> kIgnored[] = {
-      {"shutdown_costmaps", "the costmaps are views of the local window's C-space and hits, nothing to shut down"},
-      {"allow_unknown", "unknown cells follow the C-space's `unknown` parameter (free | obstacle | unknown)"},
+      {"shutdown_costmaps",
+       "the costmaps are views of the local window's C-space and hits, nothing to shut down"},
+      {"allow_unknown",
+       "unknown cells follow the C-space's `unknown` parameter (free | obstacle | unknown)"},
       {"planner_frequency",
-       "the window replans its path when laser hits block it or free a shorter one; periodic replanning is "
+       "the window replans its path when laser hits block it or free a shorter one; periodic "
+       "replanning is "
        "global_planner's ~planner_frequency"},
-      {"base_global_planner", "the global path is the window's Dijkstra on the C-space with the laser hits"},
+      {"base_global_planner",
+       "the global path is the window's Dijkstra on the C-space with the laser hits"},
       {"base_local_planner", "the local planner is the harmonic window"},
       {"make_plan_clear_costmap", "make_plan plans on the C-space with the hits as they are"},
-      {"make_plan_add_unreachable_goal", "make_plan returns the plan to the goal used (within the tolerance)"},
-      {"restore_defaults", "dynamic_reconfigure of cfg/LocalPlanner.cfg has its own defaults (the parameters read)"},
+      {"make_plan_add_unreachable_goal",
+       "make_plan returns the plan to the goal used (within the tolerance)"},
+      {"restore_defaults",
+       "dynamic_reconfigure of cfg/LocalPlanner.cfg has its own defaults (the parameters read)"},
   };
   std::vector<std::string> names;
   for (const auto& p : kIgnored) {
     if (!nh.hasParam(p.first)) continue;
     names.push_back(p.first);
     recordParam(nh, p.first, "(ignored)", true);
-    ROS_WARN_STREAM("parameter " << nh.resolveName(p.first) << " is move_base's and is accepted but ignored: "
-                                 << p.second);
+    ROS_WARN_STREAM("parameter " << nh.resolveName(p.first)
+                                 << " is move_base's and is accepted but ignored: " << p.second);
   }
   return names;
 }

@@ -34,8 +34,8 @@ RecoveryDecision failPlanningUntilDecision(RecoveryMachine& m, double& t) {
 TEST(Recovery, DefaultListIsMoveBasesOrder) {
   // move_base: conservative_reset, rotate_recovery, aggressive_reset, rotate_recovery.
   const auto b = defaultRecoveryBehaviors(3.0, 0.8, true);
-  EXPECT_EQ(names(b), (std::vector<std::string>{"conservative_reset", "rotate_recovery", "aggressive_reset",
-                                                "rotate_recovery"}));
+  EXPECT_EQ(names(b), (std::vector<std::string>{"conservative_reset", "rotate_recovery",
+                                                "aggressive_reset", "rotate_recovery"}));
   EXPECT_EQ(b[0].kind, RecoveryKind::kClearCostmap);
   EXPECT_DOUBLE_EQ(b[0].reset_distance, 3.0);
   EXPECT_EQ(b[1].kind, RecoveryKind::kRotate);
@@ -76,9 +76,11 @@ TEST(Recovery, PlannerFailuresRunTheListInOrderThenAbort) {
   for (int k = 1; k < 4; ++k) EXPECT_NEAR(when[k] - (when[k - 1] + 2.0), 5.1, 0.15) << k;
   const RecoveryDecision d = failPlanningUntilDecision(m, t);
   ASSERT_EQ(d.action, Action::kAbort);
-  EXPECT_NE(d.reason.find("Failed to find a valid plan. Even after executing recovery behaviors."), std::string::npos)
+  EXPECT_NE(d.reason.find("Failed to find a valid plan. Even after executing recovery behaviors."),
+            std::string::npos)
       << d.reason;
-  EXPECT_NE(d.reason.find("conservative_reset, rotate_recovery, aggressive_reset, rotate_recovery"), std::string::npos)
+  EXPECT_NE(d.reason.find("conservative_reset, rotate_recovery, aggressive_reset, rotate_recovery"),
+            std::string::npos)
       << d.reason;
   EXPECT_NE(d.reason.find("no path"), std::string::npos);
   EXPECT_EQ(m.ran().size(), 4u);
@@ -100,7 +102,7 @@ TEST(Recovery, AValidPlanStartsThePlanningListAgain) {
   t += 1.0;
   d = failPlanningUntilDecision(m, t);
   EXPECT_EQ(d.behavior.name, "conservative_reset");  // from the first again
-  EXPECT_NEAR(t, 0.5 + 5.1 + 5.0, 0.15);            // patience from the valid plan at 5.6
+  EXPECT_NEAR(t, 0.5 + 5.1 + 5.0, 0.15);             // patience from the valid plan at 5.6
 }
 
 TEST(Recovery, MaxPlanningRetriesEndsThePatienceEarly) {
@@ -142,7 +144,7 @@ TEST(Recovery, ControllerPatienceAndGivingUp) {
   EXPECT_EQ(d.behavior.name, "rotate_recovery");
   m.recovered(24.0);
   m.planFound(24.1);
-  m.controlFound(24.2);  // a valid command: the list starts again
+  m.controlFound(24.2);                           // a valid command: the list starts again
   m.controlAbandoned(30.0, "no progress: 15 s");  // the window's own timeout: at once
   d = m.next(30.0);
   ASSERT_EQ(d.action, Action::kRecover);
@@ -186,7 +188,8 @@ TEST(Recovery, OscillationWhenTheRobotDoesNotMove) {
   m.pose(42.0, 0.6, 0.0);
   d = m.next(42.0);
   ASSERT_EQ(d.action, Action::kAbort);
-  EXPECT_NE(d.reason.find("Robot is oscillating. Even after executing recovery behaviors."), std::string::npos)
+  EXPECT_NE(d.reason.find("Robot is oscillating. Even after executing recovery behaviors."),
+            std::string::npos)
       << d.reason;
   // oscillation_timeout 0 (the default): never.
   RecoveryMachine off;
@@ -207,7 +210,9 @@ TEST(Recovery, DisabledAbortsAfterThePatience) {
   const RecoveryDecision d = failPlanningUntilDecision(m, t);
   ASSERT_EQ(d.action, Action::kAbort);
   EXPECT_NEAR(t, 2.05, 0.06);
-  EXPECT_NE(d.reason.find("Failed to find a valid plan. Recovery behaviors are off."), std::string::npos) << d.reason;
+  EXPECT_NE(d.reason.find("Failed to find a valid plan. Recovery behaviors are off."),
+            std::string::npos)
+      << d.reason;
 }
 
 TEST(Recovery, BadOptionsAreNamed) {

@@ -44,7 +44,9 @@ TEST(Costmap, ValueScaleIsCostmap2dsTable) {
   EXPECT_EQ(costmapValue(128), 50);  // 1 + 97 * 127 / 251 = 1 + 49 (integer division)
   std::set<int> seen;
   for (int c = 1; c <= 252; ++c) {
-    EXPECT_GE(costmapValue(static_cast<std::uint8_t>(c)), costmapValue(static_cast<std::uint8_t>(c - 1))) << c;
+    EXPECT_GE(costmapValue(static_cast<std::uint8_t>(c)),
+              costmapValue(static_cast<std::uint8_t>(c - 1)))
+        << c;
     seen.insert(costmapValue(static_cast<std::uint8_t>(c)));
   }
   EXPECT_EQ(seen.size(), 98u);
@@ -58,7 +60,8 @@ TEST(Costmap, GlobalCostmapLethalIsTheOccupiedCells) {
   o.robot_radius = 0.15;
   o.inflation_radius = 0.4;
   const harmonic_nav::CSpace cs = harmonic_nav::buildCSpace(map, o);
-  const nav_msgs::OccupancyGrid g = costmapGrid(layeredCosts(cs.cost, map.info(), nullptr), "map", ros::Time(3));
+  const nav_msgs::OccupancyGrid g =
+      costmapGrid(layeredCosts(cs.cost, map.info(), nullptr), "map", ros::Time(3));
   EXPECT_EQ(g.header.frame_id, "map");
   ASSERT_EQ(g.data.size(), map.size());
   EXPECT_EQ(g.info.width, 20u);

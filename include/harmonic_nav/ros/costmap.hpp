@@ -27,14 +27,14 @@ std::int8_t costmapValue(std::uint8_t cost);
 /// CSpace::cost); a cell where `hit(cell of static_cost)` is true (a laser hit, grown by the hit
 /// radius: the robot centre may not go there) costs at least 253 (inscribed; the hit layer
 /// keeps no other grade, so hits are not inflated further); a cell outside the map costs 255.
-harmonic_nav::Grid<std::uint8_t> layeredCosts(const harmonic_nav::Grid<std::uint8_t>& static_cost,
-                                              const harmonic_nav::GridInfo& area,
-                                              const std::function<bool(const harmonic_nav::Cell&)>& hit);
+harmonic_nav::Grid<std::uint8_t> layeredCosts(
+    const harmonic_nav::Grid<std::uint8_t>& static_cost, const harmonic_nav::GridInfo& area,
+    const std::function<bool(const harmonic_nav::Cell&)>& hit);
 
 /// The costs as costmap_2d's nav_msgs/OccupancyGrid (costmapValue of each cell, row 0 at the
 /// bottom, as the grid's own layout).
-nav_msgs::OccupancyGrid costmapGrid(const harmonic_nav::Grid<std::uint8_t>& costs, const std::string& frame_id,
-                                    const ros::Time& stamp);
+nav_msgs::OccupancyGrid costmapGrid(const harmonic_nav::Grid<std::uint8_t>& costs,
+                                    const std::string& frame_id, const ros::Time& stamp);
 
 /// What changed from `before` to `after` as costmap_2d's map_msgs/OccupancyGridUpdate: the
 /// smallest rectangle holding every cell that differs, with `after`'s values in it (0 x 0 when

@@ -3,10 +3,11 @@
 // announces (`move_base/current_goal`) from the robot's pose (tf), publishes `~plan`
 // (nav_msgs/Path), answers `~make_plan` (nav_msgs/GetPlan, tolerance 0 = default_tolerance) and
 // publishes ~potential (nav_msgs/OccupancyGrid, navfn's: the cost to the goal from every cell,
-// on the rank scale 0 .. 100, while someone listens), replans the last goal when the map changes, every 1/~planner_frequency s (0: never), and on a
-// dynamic_reconfigure change (cfg/GlobalPlanner.cfg: planner, default_tolerance, alpha,
-// influence_distance, planner_frequency, and the C-space's robot_radius, cspace_tolerance,
-// inflation_radius, which rebuild the C-space from the last map).
+// on the rank scale 0 .. 100, while someone listens), replans the last goal when the map changes,
+// every 1/~planner_frequency s (0: never), and on a dynamic_reconfigure change
+// (cfg/GlobalPlanner.cfg: planner, default_tolerance, alpha, influence_distance, planner_frequency,
+// and the C-space's robot_radius, cspace_tolerance, inflation_radius, which rebuild the C-space
+// from the last map).
 #pragma once
 
 #include <memory>
@@ -47,7 +48,8 @@ class GlobalPlannerNode {
   bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
   void planAndPublish();
   /// ~potential (navfn's): the Dijkstra cost to the plan's goal from every cell (mutex_ held).
-  void publishPotentialLocked(const harmonic_nav::navigation::GlobalPlanResult& r, const harmonic_nav::Pose2D& goal);
+  void publishPotentialLocked(const harmonic_nav::navigation::GlobalPlanResult& r,
+                              const harmonic_nav::Pose2D& goal);
   void onReconfigure(harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level);
   void onReplanTimer(const ros::TimerEvent&);
   void setPlannerFrequency(double hz);

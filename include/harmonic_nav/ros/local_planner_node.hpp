@@ -36,18 +36,18 @@
 #include <string>
 #include <thread>
 
-#include <boost/thread/recursive_mutex.hpp>
-#include <nav_msgs/GetPlan.h>
-#include <std_srvs/Empty.h>
 #include <dynamic_reconfigure/server.h>
 #include <harmonic_nav/LocalPlannerConfig.h>
+#include <nav_msgs/GetPlan.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/String.h>
+#include <std_srvs/Empty.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <boost/thread/recursive_mutex.hpp>
 
 #include "harmonic_nav/core/cspace.hpp"
 #include "harmonic_nav/core/navigation/global_plan.hpp"
@@ -97,7 +97,8 @@ void readParams(const ros::NodeHandle& nh, HarmonicControllerOptions& o);
 /// type clear_costmap_recovery/ClearCostmapRecovery or rotate_recovery/RotateRecovery, each
 /// ClearCostmapRecovery's `~<name>/reset_distance`); `aggressive_reset_dist` is 4 x robot_radius
 /// as move_base's (4 x circumscribed radius). Then validate().
-void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o, double robot_radius);
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::RecoveryOptions& o,
+                double robot_radius);
 /// move_base's parameters that harmonic_nav has no concept for (shutdown_costmaps,
 /// allow_unknown, ...): each one set is accepted and named in one warning; returns their names.
 std::vector<std::string> warnIgnoredMoveBaseParams(const ros::NodeHandle& nh);
@@ -134,7 +135,8 @@ class HarmonicController : public GoalController {
   /// Both costmaps (mutex_ held); `force`: the whole grids, whoever listens.
   void publishCostmapsLocked(bool force);
   void onCostmapTimer(const ros::WallTimerEvent&);
-  bool poseInGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  bool poseInGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out,
+                    std::string& error);
   /// The recovery behaviours around window_->step (mutex_ held): feeds the machine with the
   /// step, runs the behaviour it asks for, turns a failure into a retry until it says abort.
   /// Returns false when `out` is the whole answer of this cycle (no window step to steer by).
@@ -195,13 +197,13 @@ class HarmonicController : public GoalController {
   bool global_costmap_sent_ = false, local_costmap_sent_ = false;
   harmonic_nav::navigation::RecoveryOptions recovery_options_;
   harmonic_nav::navigation::RecoveryMachine recovery_;
-  bool replanning_ = false;     // the window dropped the goal: set it again (a planning retry)
-  double next_retry_ = 0.0;     // [s] when to retry planning
-  bool rotating_ = false;       // a rotate_recovery runs
+  bool replanning_ = false;  // the window dropped the goal: set it again (a planning retry)
+  double next_retry_ = 0.0;  // [s] when to retry planning
+  bool rotating_ = false;    // a rotate_recovery runs
   double rotated_ = 0.0, last_yaw_ = 0.0;
   ros::ServiceServer make_plan_srv_, clear_costmaps_srv_;
-  ros::Publisher global_costmap_pub_, global_costmap_updates_pub_, local_costmap_pub_, local_costmap_updates_pub_,
-      recovery_status_pub_;
+  ros::Publisher global_costmap_pub_, global_costmap_updates_pub_, local_costmap_pub_,
+      local_costmap_updates_pub_, recovery_status_pub_;
   ros::WallTimer costmap_timer_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,

@@ -78,7 +78,8 @@ class GlobalPlanner {
   /// C-space with laser hits; the transforms still take their clearance from the C-space.
   void setMask(const Grid<std::uint8_t>& mask) {
     if (mask.width() != mask_.width() || mask.height() != mask_.height())
-      throw std::invalid_argument("GlobalPlanner::setMask: the mask's size differs from the C-space's");
+      throw std::invalid_argument(
+          "GlobalPlanner::setMask: the mask's size differs from the C-space's");
     mask_ = mask;
     search_->updateMask(mask_);
   }

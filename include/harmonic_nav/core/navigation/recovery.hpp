@@ -17,8 +17,8 @@
 //
 //   RecoveryMachine m(options);
 //   m.start(t, x, y);                       // a new goal
-//   m.planFailed(t, why); m.planFound(t); m.controlFound(t); m.controlFailed(t, why); m.pose(t, x, y);
-//   RecoveryDecision d = m.next(t);         // kRecover: run d.behavior, then m.recovered(t)
+//   m.planFailed(t, why); m.planFound(t); m.controlFound(t); m.controlFailed(t, why); m.pose(t, x,
+//   y); RecoveryDecision d = m.next(t);         // kRecover: run d.behavior, then m.recovered(t)
 #pragma once
 
 #include <cmath>
@@ -34,7 +34,9 @@ enum class RecoveryKind {
   kClearCostmap,  ///< clear_costmap_recovery/ClearCostmapRecovery: hits outside a square are freed
   kRotate,        ///< rotate_recovery/RotateRecovery: one turn in place (the laser clears)
 };
-inline const char* toString(RecoveryKind k) { return k == RecoveryKind::kRotate ? "rotate" : "clear_costmap"; }
+inline const char* toString(RecoveryKind k) {
+  return k == RecoveryKind::kRotate ? "rotate" : "clear_costmap";
+}
 
 struct RecoveryBehavior {
   std::string name;  ///< as move_base's recovery_behaviors list names it
@@ -48,9 +50,9 @@ struct RecoveryBehavior {
 /// conservative_reset_dist), rotate_recovery, aggressive_reset (aggressive_reset_dist, move_base's
 /// 4 x the circumscribed radius), rotate_recovery; without the rotations when
 /// clearing_rotation_allowed is false.
-inline std::vector<RecoveryBehavior> defaultRecoveryBehaviors(double conservative_reset_dist = 3.0,
-                                                              double aggressive_reset_dist = 0.8,
-                                                              bool clearing_rotation_allowed = true) {
+inline std::vector<RecoveryBehavior> defaultRecoveryBehaviors(
+    double conservative_reset_dist = 3.0, double aggressive_reset_dist = 0.8,
+    bool clearing_rotation_allowed = true) {
   std::vector<RecoveryBehavior> b;
   b.push_back({"conservative_reset", RecoveryKind::kClearCostmap, conservative_reset_dist});
   if (clearing_rotation_allowed) b.push_back({"rotate_recovery", RecoveryKind::kRotate, 0.0});
@@ -62,10 +64,14 @@ inline std::vector<RecoveryBehavior> defaultRecoveryBehaviors(double conservativ
 enum class RecoveryTrigger { kNone, kPlanning, kControlling, kOscillation };
 inline const char* toString(RecoveryTrigger t) {
   switch (t) {
-    case RecoveryTrigger::kNone: return "none";
-    case RecoveryTrigger::kPlanning: return "planning";
-    case RecoveryTrigger::kControlling: return "controlling";
-    case RecoveryTrigger::kOscillation: return "oscillation";
+    case RecoveryTrigger::kNone:
+      return "none";
+    case RecoveryTrigger::kPlanning:
+      return "planning";
+    case RecoveryTrigger::kControlling:
+      return "controlling";
+    case RecoveryTrigger::kOscillation:
+      return "oscillation";
   }
   return "?";
 }
@@ -94,12 +100,14 @@ struct RecoveryOptions {
     nonneg("oscillation_timeout", oscillation_timeout);
     if (!(oscillation_distance > 0.0) || !std::isfinite(oscillation_distance))
       bad("oscillation_distance", oscillation_distance, "must be finite and > 0 [m]");
-    if (max_planning_retries < -1) bad("max_planning_retries", max_planning_retries, "must be >= -1");
+    if (max_planning_retries < -1)
+      bad("max_planning_retries", max_planning_retries, "must be >= -1");
     for (std::size_t i = 0; i < behaviors.size(); ++i) {
       const RecoveryBehavior& b = behaviors[i];
       if (b.name.empty()) bad("behaviors[" + std::to_string(i) + "].name", 0, "must not be empty");
       if (!(b.reset_distance >= 0.0) || !std::isfinite(b.reset_distance))
-        bad("behaviors[" + std::to_string(i) + "].reset_distance", b.reset_distance, "must be finite and >= 0 [m]");
+        bad("behaviors[" + std::to_string(i) + "].reset_distance", b.reset_distance,
+            "must be finite and >= 0 [m]");
     }
   }
 };
@@ -111,12 +119,15 @@ struct RecoveryDecision {
   int number = 0;             ///< kRecover: 1-based place of the behaviour in the list
   int total = 0;              ///< the list's length
   RecoveryTrigger trigger = RecoveryTrigger::kNone;
-  std::string reason;  ///< kRecover / kAbort: what led to it (the abort reason is move_base's text + why)
+  std::string
+      reason;  ///< kRecover / kAbort: what led to it (the abort reason is move_base's text + why)
 };
 
 class RecoveryMachine {
  public:
-  explicit RecoveryMachine(const RecoveryOptions& options = {}) : options_(options) { options_.validate(); }
+  explicit RecoveryMachine(const RecoveryOptions& options = {}) : options_(options) {
+    options_.validate();
+  }
   const RecoveryOptions& options() const { return options_; }
   void setOptions(const RecoveryOptions& o) {
     o.validate();
@@ -142,11 +153,14 @@ class RecoveryMachine {
     if (trigger_ == RecoveryTrigger::kPlanning) index_ = 0;
   }
   void planFailed(double t, const std::string& why) {
-    if (state_ == State::kRecovering || state_ == State::kIdle || state_ == State::kClearing) return;
+    if (state_ == State::kRecovering || state_ == State::kIdle || state_ == State::kClearing)
+      return;
     ++retries_;
     state_ = State::kPlanning;
-    const bool out_of_retries = options_.max_planning_retries >= 0 && retries_ > options_.max_planning_retries;
-    if (t > last_plan_ + options_.planner_patience || out_of_retries) due(RecoveryTrigger::kPlanning, why);
+    const bool out_of_retries =
+        options_.max_planning_retries >= 0 && retries_ > options_.max_planning_retries;
+    if (t > last_plan_ + options_.planner_patience || out_of_retries)
+      due(RecoveryTrigger::kPlanning, why);
   }
   void controlFound(double t) {
     if (state_ != State::kControlling) return;
@@ -160,7 +174,8 @@ class RecoveryMachine {
   }
   /// The controller gave up on the goal (no progress for its own timeout): a recovery now.
   void controlAbandoned(double /*t*/, const std::string& why) {
-    if (state_ == State::kControlling || state_ == State::kPlanning) due(RecoveryTrigger::kControlling, why);
+    if (state_ == State::kControlling || state_ == State::kPlanning)
+      due(RecoveryTrigger::kControlling, why);
   }
   /// The robot's position at t: movement of oscillation_distance resets the oscillation timer.
   void pose(double t, double x, double y) {
@@ -173,7 +188,8 @@ class RecoveryMachine {
     if (state_ == State::kControlling && options_.oscillation_timeout > 0.0 &&
         t > last_osc_ + options_.oscillation_timeout) {
       std::ostringstream s;
-      s << "moved less than " << options_.oscillation_distance << " m in " << options_.oscillation_timeout << " s";
+      s << "moved less than " << options_.oscillation_distance << " m in "
+        << options_.oscillation_timeout << " s";
       due(RecoveryTrigger::kOscillation, s.str());
     }
   }
@@ -196,12 +212,19 @@ class RecoveryMachine {
     }
     d.action = RecoveryDecision::Action::kAbort;
     switch (trigger_) {
-      case RecoveryTrigger::kControlling: d.reason = "Failed to find a valid control."; break;
-      case RecoveryTrigger::kOscillation: d.reason = "Robot is oscillating."; break;
-      default: d.reason = "Failed to find a valid plan."; break;
+      case RecoveryTrigger::kControlling:
+        d.reason = "Failed to find a valid control.";
+        break;
+      case RecoveryTrigger::kOscillation:
+        d.reason = "Robot is oscillating.";
+        break;
+      default:
+        d.reason = "Failed to find a valid plan.";
+        break;
     }
-    d.reason += options_.enabled && !options_.behaviors.empty() ? " Even after executing recovery behaviors."
-                                                                : " Recovery behaviors are off.";
+    d.reason += options_.enabled && !options_.behaviors.empty()
+                    ? " Even after executing recovery behaviors."
+                    : " Recovery behaviors are off.";
     if (!ran_.empty()) {
       d.reason += " Ran:";
       for (std::size_t i = 0; i < ran_.size(); ++i) d.reason += (i ? ", " : " ") + ran_[i];
