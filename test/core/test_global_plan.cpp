@@ -70,3 +70,35 @@ TEST(GlobalPlanner, GoalToleranceReplacesABlockedGoal) {
   bad.default_tolerance = -1.0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
+
+TEST(GlobalPlanner, PotentialIsTheCostToTheGoalAndAMaskBlocks) {
+  const CSpace cs = arenaCSpace();
+  GlobalPlanner gp(cs);
+  const Pose2D start{0.5, 0.5, 0.0}, goal{0.31, 2.41, 1.0};
+  const navigation::GlobalPlanResult r = gp.plan(start, goal);
+  ASSERT_TRUE(r.found()) << r.summary();
+  const Grid<double> pot = gp.potential(r.plan.goal_used);
+  // navfn's potential: 0 at the goal, the optimal path's cost at the start (Dijkstra from the
+  // start gives the same cost, the moves being symmetric), infinite in obstacles.
+  EXPECT_DOUBLE_EQ(pot[r.plan.goal_used], 0.0);
+  EXPECT_NEAR(pot[r.plan.cells.front()], r.plan.cost, 1e-9);
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < pot.size(); ++i) {
+    if (!cs.isFree(cs.cls.info().cellOf(i))) {
+      EXPECT_FALSE(std::isfinite(pot[i]));
+    }
+    finite += std::isfinite(pot[i]);
+  }
+  EXPECT_GT(finite, 1000u);
+  // A mask that closes the passage east of the west wall's end (x 0.85 .. 1.35 at y 1.45):
+  // no path, and the potential no longer reaches the start.
+  Grid<std::uint8_t> mask = planning::maskFromCSpace(cs);
+  for (int y = 26; y <= 32; ++y)
+    for (int x = 0; x < mask.width(); ++x) mask(x, y) = 0;
+  gp.setMask(mask);
+  EXPECT_FALSE(gp.plan(start, goal).found());
+  EXPECT_FALSE(std::isfinite(gp.potential(r.plan.goal_used)[r.plan.cells.front()]));
+  gp.setMask(planning::maskFromCSpace(cs));
+  EXPECT_TRUE(gp.plan(start, goal).found());
+  EXPECT_THROW(gp.setMask(Grid<std::uint8_t>(GridInfo{3, 3, 0.05, {}}, 1)), std::invalid_argument);
+}

@@ -204,3 +204,37 @@ TEST(HitLayer, ABeamStopsAtAWallAndStopsWhenToldTo) {
   navigation::forEachCellOnRay(0.5, 0.5, 10.5, 0.5, 20, 20, [&](const Cell&) { return ++visits < 1; });
   EXPECT_EQ(visits, 1);
 }
+
+TEST(HitLayer, ClearOutsideKeepsTheSquareAroundTheRobot) {
+  // ClearCostmapRecovery's rule: hits whose cell centre is outside the square of side
+  // reset_distance centred on the robot are freed, the others kept (oracle: every cell by hand).
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  const GridInfo& gi = cs.cls.info();
+  HitLayerOptions o;
+  o.hit_radius = 0.1;
+  HitLayer h(cs, o);
+  h.add({Pose2D{1.0, 0.8, 0.0}, Pose2D{1.5, 0.8, 0.0}, Pose2D{2.6, 0.8, 0.0}}, 0.0);
+  const Grid<std::uint8_t> before = [&] {
+    Grid<std::uint8_t> g(gi, 0);
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] = h.isHit(gi.cellOf(i));
+    return g;
+  }();
+  const std::size_t n = h.count();
+  ASSERT_GT(n, 10u);
+  const double rx = 1.2, ry = 0.8, side = 1.0;  // keeps x in [0.7, 1.7]
+  const std::vector<Cell> freed = h.clearOutside(rx, ry, side);
+  std::size_t kept = 0, expect_freed = 0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (!before[i]) continue;
+    const Pose2D c = gi.cellCentre(gi.cellOf(i));
+    const bool inside = std::fabs(c.x - rx) <= 0.5 * side && std::fabs(c.y - ry) <= 0.5 * side;
+    EXPECT_EQ(h.isHit(gi.cellOf(i)), inside) << c.x << "," << c.y;
+    kept += inside;
+    expect_freed += !inside;
+  }
+  EXPECT_EQ(freed.size(), expect_freed);
+  EXPECT_GT(expect_freed, 0u);  // the hit at x 2.6
+  EXPECT_GT(kept, 0u);          // those at 1.0 and 1.5
+  EXPECT_EQ(h.count(), kept);
+  EXPECT_EQ(h.clearOutside(rx, ry, side).size(), 0u);
+}
