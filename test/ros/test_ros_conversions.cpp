@@ -14,6 +14,7 @@
 
 #include "harmonic_nav/core/sim/kinematics.hpp"
 #include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/local_planner_node.hpp"
 #include "harmonic_nav/ros/params.hpp"
 
 using namespace harmonic_nav_ros;
@@ -283,6 +284,63 @@ TEST(Params, WrongTypesAreNamedLosslessConversionsAccepted) {
   o.laser.num_beams = 10;
   readParams(sim, o);
   EXPECT_EQ(o.laser.num_beams, 271);
+}
+
+TEST(Params, MoveBaseRecoveryParametersAreRead) {
+  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  namespace hn = harmonic_nav::navigation;
+  ros::NodeHandle pnh("~move_base");
+  // Unset: move_base's defaults and its default list with 4 x the robot radius.
+  hn::RecoveryOptions d;
+  readParams(pnh, d, 0.2);
+  EXPECT_EQ(d.planner_patience, 5.0);
+  EXPECT_EQ(d.controller_patience, 15.0);
+  EXPECT_EQ(d.max_planning_retries, -1);
+  ASSERT_EQ(d.behaviors.size(), 4u);
+  EXPECT_EQ(d.behaviors[0].reset_distance, 3.0);
+  EXPECT_DOUBLE_EQ(d.behaviors[2].reset_distance, 0.8);
+  // move_base's names as a user sets them, the list in its YAML form.
+  pnh.setParam("planner_patience", 2.5);
+  pnh.setParam("max_planning_retries", 3);
+  pnh.setParam("oscillation_timeout", 10.0);
+  pnh.setParam("clearing_rotation_allowed", false);
+  pnh.setParam("conservative_reset_dist", 2.0);
+  hn::RecoveryOptions o;
+  readParams(pnh, o, 0.2);
+  EXPECT_EQ(o.planner_patience, 2.5);
+  EXPECT_EQ(o.max_planning_retries, 3);
+  EXPECT_EQ(o.oscillation_timeout, 10.0);
+  ASSERT_EQ(o.behaviors.size(), 2u);  // no rotations
+  EXPECT_EQ(o.behaviors[0].reset_distance, 2.0);
+  XmlRpc::XmlRpcValue list;
+  const char* entries[3][2] = {{"wide", "clear_costmap_recovery/ClearCostmapRecovery"},
+                               {"spin", "rotate_recovery/RotateRecovery"},
+                               {"slow", "move_slow_and_clear/MoveSlowAndClear"}};
+  for (int i = 0; i < 3; ++i) {
+    list[i]["name"] = std::string(entries[i][0]);
+    list[i]["type"] = std::string(entries[i][1]);
+  }
+  pnh.setParam("recovery_behaviors", list);
+  pnh.setParam("wide/reset_distance", 1.5);
+  readParams(pnh, o, 0.2);
+  ASSERT_EQ(o.behaviors.size(), 2u);  // the unknown type skipped with a warning
+  EXPECT_EQ(o.behaviors[0].name, "wide");
+  EXPECT_EQ(o.behaviors[0].kind, hn::RecoveryKind::kClearCostmap);
+  EXPECT_EQ(o.behaviors[0].reset_distance, 1.5);
+  EXPECT_EQ(o.behaviors[1].kind, hn::RecoveryKind::kRotate);
+  // A malformed list is refused naming it.
+  pnh.setParam("recovery_behaviors", std::string("conservative_reset"));
+  try {
+    readParams(pnh, o, 0.2);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("recovery_behaviors"), std::string::npos) << e.what();
+  }
+  // move_base's parameters without a counterpart: accepted, named.
+  pnh.setParam("shutdown_costmaps", true);
+  pnh.setParam("planner_frequency", 1.0);
+  const std::vector<std::string> ignored = warnIgnoredMoveBaseParams(pnh);
+  EXPECT_EQ(ignored, (std::vector<std::string>{"shutdown_costmaps", "planner_frequency"}));
 }
 
 int main(int argc, char** argv) {
