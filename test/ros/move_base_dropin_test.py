@@ -257,6 +257,33 @@ class MoveBaseDropInTest(unittest.TestCase):
             remove('gate')
         self.assertFalse(self.collision_seen, 'sim_base reported a collision')
 
+    def test_7_goal_reached_after_a_recovery_once_the_obstacle_left(self):
+        add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        req = AddObstacleRequest()
+        req.id = 'gate'
+        req.radius = GATE[2]
+        req.pose.x, req.pose.y = GATE[0], GATE[1]
+        self.assertTrue(add(req).success)
+        try:
+            rospy.sleep(1.0)  # scans of it
+            del self.recoveries[:]
+            self.client.send_goal(goal_at(ROOM_GOAL[0], ROOM_GOAL[1], 0.0))
+            deadline = time.time() + 10
+            while time.time() < deadline and not self.recoveries:
+                rospy.sleep(0.05)
+            self.assertTrue(self.recoveries, 'no recovery for the blocked goal')
+            self.assertEqual(self.recoveries[0].recovery_behavior_name, 'conservative_reset')
+        finally:
+            remove('gate')  # the obstacle leaves: the laser clears its hits
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(30)), 'no result in 30 s')
+        text = self.client.get_goal_status_text()
+        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, text)
+        self.assertIn('goal reached after recovery behaviours: conservative_reset', text)
+        x, y, _ = self.pose()
+        self.assertLess(math.hypot(x - ROOM_GOAL[0], y - ROOM_GOAL[1]), XY_TOL + 0.05)
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
+
 
 if __name__ == '__main__':
     rostest.rosrun('harmonic_nav', 'move_base_dropin_test', MoveBaseDropInTest)
