@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""rostest: global_planner's run-time tunables (dynamic_reconfigure) take effect."""
+"""rostest: global_planner's ~potential (navfn's) and its run-time tunables (dynamic_reconfigure)."""
 import math
 import os
 import sys
@@ -55,6 +55,36 @@ class GlobalPlannerReconfigureTest(unittest.TestCase):
     def clearance(self, pts):
         occ = self.occupied()
         return min(min(math.hypot(x - ox, y - oy) for ox, oy in occ) for x, y in pts)
+
+    def test_0_potential(self):
+        # navfn's ~potential: the cost to the goal from every cell on a rank scale, 0 at the goal,
+        # never increasing along the plan toward it, -1 on the map's obstacles.
+        pots = []
+        sub = rospy.Subscriber('/global_planner/potential', OccupancyGrid, pots.append)
+        try:
+            deadline = time.time() + 5
+            while time.time() < deadline and sub.get_num_connections() == 0:
+                rospy.sleep(0.05)
+            plan = self.make_plan(stamped(0.5, 0.5), stamped(0.4, 2.4), 0.0).plan
+            self.assertGreater(len(plan.poses), 10)
+            deadline = time.time() + 5
+            while time.time() < deadline and not pots:
+                rospy.sleep(0.05)
+        finally:
+            sub.unregister()
+        self.assertTrue(pots, 'no /global_planner/potential after make_plan')
+        g = pots[-1]
+        self.assertEqual((g.info.width, g.info.height), (self.map.info.width, self.map.info.height))
+
+        def at(x, y):
+            i = int((x - g.info.origin.position.x) / g.info.resolution)
+            j = int((y - g.info.origin.position.y) / g.info.resolution)
+            return g.data[j * g.info.width + i]
+        values = [at(*p) for p in points(plan)]
+        self.assertEqual(values[-1], 0)
+        self.assertGreater(values[0], 10)  # a rank: the share of reached cells nearer the goal
+        self.assertTrue(all(a >= b for a, b in zip(values, values[1:])), values)
+        self.assertTrue(all(g.data[i] == -1 for i, v in enumerate(self.map.data) if v >= 65))
 
     def test_1_starts_from_the_node_parameters(self):
         c = self.client.get_configuration(timeout=10)
