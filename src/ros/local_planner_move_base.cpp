@@ -95,11 +95,12 @@ void HarmonicController::publishCostmapsLocked(bool force) {
   const nav::HitLayer& hits = window_->hitLayer();
   const auto hit = [&hits](const harmonic_nav::Cell& c) { return hits.isHit(c); };
   // One costmap and its updates: the whole grid the first time, when its geometry changed, or
-  // when forced; otherwise the rectangle that changed (none when nothing did).
+  // when forced; otherwise the rectangle that changed (none when nothing did). False when
+  // nobody listens (nothing computed: `last` stays what was last sent).
   const auto publish = [&](const harmonic_nav::GridInfo& area, ros::Publisher& full,
                            ros::Publisher& updates, nav_msgs::OccupancyGrid& last, bool& sent,
                            bool always_full) {
-    if (!force && full.getNumSubscribers() == 0 && updates.getNumSubscribers() == 0) return;
+    if (!force && full.getNumSubscribers() == 0 && updates.getNumSubscribers() == 0) return false;
     nav_msgs::OccupancyGrid g =
         costmapGrid(layeredCosts(static_cost_, area, hit), options_.global_frame, stamp);
     map_msgs::OccupancyGridUpdate u;
@@ -113,9 +114,15 @@ void HarmonicController::publishCostmapsLocked(bool force) {
         updates.publish(u);
     }
     last = std::move(g);
+    return true;
   };
-  publish(static_cost_.info(), global_costmap_pub_, global_costmap_updates_pub_,
-          last_global_costmap_, global_costmap_sent_, options_.global_always_send_full_costmap);
+  // The global costmap changes only with the hits (the whole map: skip the work otherwise).
+  if (force || !global_costmap_sent_ || hits.version() != global_costmap_version_) {
+    if (publish(static_cost_.info(), global_costmap_pub_, global_costmap_updates_pub_,
+                last_global_costmap_, global_costmap_sent_,
+                options_.global_always_send_full_costmap))
+      global_costmap_version_ = hits.version();
+  }
   if (window_->windowValid())
     publish(window_->windowInfo(), local_costmap_pub_, local_costmap_updates_pub_,
             last_local_costmap_, local_costmap_sent_, options_.local_always_send_full_costmap);

@@ -222,7 +222,9 @@ TEST(HitLayer, ClearOutsideKeepsTheSquareAroundTheRobot) {
   const std::size_t n = h.count();
   ASSERT_GT(n, 10u);
   const double rx = 1.2, ry = 0.8, side = 1.0;  // keeps x in [0.7, 1.7]
+  const std::uint64_t v0 = h.version();
   const std::vector<Cell> freed = h.clearOutside(rx, ry, side);
+  EXPECT_GT(h.version(), v0);  // something changed
   std::size_t kept = 0, expect_freed = 0;
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (!before[i]) continue;
@@ -236,5 +238,11 @@ TEST(HitLayer, ClearOutsideKeepsTheSquareAroundTheRobot) {
   EXPECT_GT(expect_freed, 0u);  // the hit at x 2.6
   EXPECT_GT(kept, 0u);          // those at 1.0 and 1.5
   EXPECT_EQ(h.count(), kept);
+  const std::uint64_t v1 = h.version();
   EXPECT_EQ(h.clearOutside(rx, ry, side).size(), 0u);
+  EXPECT_EQ(h.version(), v1);  // nothing changed
+  h.add({Pose2D{1.0, 0.8, 0.0}}, 1.0);  // cells seen again only: no new block, no change
+  EXPECT_EQ(h.version(), v1);
+  h.clear();
+  EXPECT_GT(h.version(), v1);
 }

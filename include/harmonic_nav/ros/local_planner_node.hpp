@@ -195,6 +195,7 @@ class HarmonicController : public GoalController {
   std::string robot_base_frame_ = "base_link";
   nav_msgs::OccupancyGrid last_global_costmap_, last_local_costmap_;
   bool global_costmap_sent_ = false, local_costmap_sent_ = false;
+  std::uint64_t global_costmap_version_ = 0;  // the hit layer's version last published
   harmonic_nav::navigation::RecoveryOptions recovery_options_;
   harmonic_nav::navigation::RecoveryMachine recovery_;
   bool replanning_ = false;  // the window dropped the goal: set it again (a planning retry)

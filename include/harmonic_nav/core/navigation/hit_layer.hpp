@@ -68,7 +68,10 @@ class HitLayer {
     grow_ = cspace.grow_radius;
     hit_blocked_ = Grid<std::uint8_t>(cls_.info(), 0);
     hit_time_ = Grid<double>(cls_.info(), 0.0);
+    ++version_;
   }
+  /// Incremented whenever hit cells are blocked or freed (to republish only what changed).
+  std::uint64_t version() const { return version_; }
 
   const GridInfo& info() const { return cls_.info(); }
   const Grid<std::uint8_t>& staticClasses() const { return cls_; }  ///< the C-space classes
@@ -103,7 +106,10 @@ class HitLayer {
     return static_cast<std::size_t>(std::count(hit_blocked_.begin(), hit_blocked_.end(), 1));
   }
   /// Forgets all hits.
-  void clear() { hit_blocked_.fill(0); }
+  void clear() {
+    hit_blocked_.fill(0);
+    ++version_;
+  }
   /// Frees the hit cells whose centre lies outside the square of side `side` [m] centred on
   /// (x, y) (costmap_2d's ClearCostmapRecovery keeps that square, reset_distance wide) and
   /// returns them.
@@ -117,6 +123,7 @@ class HitLayer {
       hit_blocked_[i] = 0;
       freed.push_back(gi.cellOf(i));
     }
+    if (!freed.empty()) ++version_;
     return freed;
   }
 
@@ -150,6 +157,7 @@ class HitLayer {
           if (cls_[c] == cspace::kFree) a.cells.push_back(c);
         }
     }
+    if (a.count) ++version_;
     return a;
   }
 
@@ -167,6 +175,7 @@ class HitLayer {
         hit_blocked_[i] = 0;
         freed.push_back(cls_.info().cellOf(i));
       }
+    if (!freed.empty()) ++version_;
     return freed;
   }
 
@@ -210,6 +219,7 @@ class HitLayer {
     };
     for (const Pose2D& p : returns) trace(p);
     for (const Pose2D& p : ends) trace(p);
+    if (!freed.empty()) ++version_;
     return freed;
   }
 
@@ -222,6 +232,7 @@ class HitLayer {
   Grid<double> hit_time_;
   Grid<std::uint32_t> scan_stamp_;  // cells within the hit radius of scan scan_id_'s returns
   std::uint32_t scan_id_ = 0;
+  std::uint64_t version_ = 0;
   double last_expiry_ = -std::numeric_limits<double>::infinity();
 };
 
