@@ -97,6 +97,7 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
       server_(nh_, "move_base",
               [this](const move_base_msgs::MoveBaseGoal& g, const std::string& id) { execute(g, id); }) {
   readParams(pnh_, options_);
+  controller_->setRobotFrame(options_.robot_base_frame);
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
   current_goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
@@ -296,7 +297,7 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, con
     if (step.status == ControlStep::Status::kReached) {
       stopBase();
       ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
-      server_.setSucceeded(result, "goal reached");
+      server_.setSucceeded(result, "goal reached" + controller_->resultNote());
       finish("succeeded");
       return;
     }

@@ -61,6 +61,10 @@ class GoalController {
   /// which then run like any client's goal (status, feedback, cancel by id).
   void setGoalSubmitter(GoalSubmitter submit) { submit_goal_ = std::move(submit); }
   virtual ControlStep update(const harmonic_nav::Pose2D& pose) = 0;
+  /// The server's robot_base_frame (for a controller that needs the robot's pose outside a goal).
+  virtual void setRobotFrame(const std::string& /*frame*/) {}
+  /// Appended to "goal reached" in the result's text (e.g. the recoveries run on the way).
+  virtual std::string resultNote() const { return ""; }
 
  protected:
   GoalSubmitter submit_goal_;

@@ -68,6 +68,19 @@ void GlobalPlanner::setMap(const CSpace& cs) {
   roadmap_.reset();
 }
 
+void GlobalPlanner::setMask(const Grid<std::uint8_t>& mask) {
+  if (mask.width() != mask_.width() || mask.height() != mask_.height())
+    throw std::invalid_argument("GlobalPlanner::setMask: the mask's size differs from the C-space's");
+  mask_ = mask;
+  search_->updateMask(mask_);
+  roadmap_.reset();
+}
+
+Grid<double> GlobalPlanner::potential(const Cell& goal) {
+  search_->potential(goal);
+  return search_->field();
+}
+
 GlobalPlanResult GlobalPlanner::plan(const Pose2D& start, const Pose2D& goal, double tolerance,
                                      bool with_field) {
   if (tolerance < 0.0) tolerance = options_.default_tolerance;

@@ -85,9 +85,15 @@ class GlobalPlanner {
 
   /// A new map (the buffers are rebuilt; the Voronoi roadmap, if used, too).
   void setMap(const CSpace& cs);
+  /// Plans on `mask` (1 = free, the C-space's geometry) instead of the C-space's own, e.g. the
+  /// C-space with laser hits; the transforms still take their clearance from the C-space.
+  void setMask(const Grid<std::uint8_t>& mask);
   const CSpace& cspace() const { return cs_; }
+  /// navfn's potential: the Dijkstra cost [cells] from every cell to `goal` over the planning
+  /// mask, +infinity where not connected (all infinite when the goal cell is not free).
+  Grid<double> potential(const Cell& goal);
   const GlobalPlannerOptions& options() const { return options_; }
-  /// The traversable cells the planner searches (the C-space's free cells).
+  /// The traversable cells the planner searches (the C-space's free cells, or setMask's).
   const Grid<std::uint8_t>& mask() const { return mask_; }
 
   /// Plans from `start` to `goal` (map frame). tolerance < 0: options.default_tolerance.
