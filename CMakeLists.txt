@@ -75,6 +75,10 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/swarm/controller.cpp
   src/core/swarm/scenarios.cpp
   src/core/swarm/simulator.cpp
+  src/core/team/helpnego.cpp
+  src/core/team/simulator.cpp
+  src/core/team/team_robot.cpp
+  src/core/team/world.cpp
   src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
