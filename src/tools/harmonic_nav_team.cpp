@@ -186,6 +186,7 @@ int run(int argc, char** argv) {
   j["messages_dropped"] = res.messages_dropped;
   j["negotiations"] = res.negotiations;
   j["safety_interventions"] = res.safety_stops;
+  j["escapes"] = res.escapes;
   json modes;
   for (int m = 0; m < tt::kGenericModes; ++m)
     modes[tt::toString(static_cast<tt::GenericMode>(m))] = res.mode_time[static_cast<std::size_t>(m)];

@@ -198,8 +198,14 @@ void Impl::sense(Robot& r) {
     if (r.kb.merge(d)) r.fresh.merge(d);
   };
   fresh([&](KBase& d) {
-    for (std::size_t s = 0; s < sc.sectors.size(); ++s)
-      if ((sc.sectors[s].point - r.pos).norm() <= sr) d.searched.insert(static_cast<int>(s));
+    // A sector is searched when the robot's sweep covers its whole square: within the sensing
+    // radius less the distance from the sector's point to its farthest corner.
+    for (std::size_t s = 0; s < sc.sectors.size(); ++s) {
+      const Sector& q = sc.sectors[s];
+      const double far = std::hypot(std::max(q.point.x() - q.x0, q.x1 - q.point.x()),
+                                    std::max(q.point.y() - q.y0, q.y1 - q.point.y()));
+      if ((q.point - r.pos).norm() <= std::max(0.1, sr - far)) d.searched.insert(static_cast<int>(s));
+    }
     for (std::size_t k = 0; k < sc.obstacles.size(); ++k)
       if ((sc.obstacles[k].centre - r.pos).norm() - sc.obstacles[k].radius <= sr)
         d.obstacles.emplace(static_cast<int>(k), sc.obstacles[k]);
@@ -371,6 +377,7 @@ TeamResult Impl::result(double wall) const {
   res.mode_time = mode_time;
   res.safety_stops = safety_stops;
   res.negotiations = negotiations;
+  res.escapes = escapes;
   res.wall_seconds = wall;
   for (const Robot& r : robots) res.trajectories.push_back(r.trajectory);
   res.switches = switches;

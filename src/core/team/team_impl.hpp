@@ -86,7 +86,7 @@ struct Impl {
   int steps = 0;
   double completed_at = -1.0;
   int collisions_rr = 0, collisions_obstacle = 0, messages_sent = 0, messages_dropped = 0;
-  int safety_stops = 0, negotiations = 0;
+  int safety_stops = 0, negotiations = 0, escapes = 0;
   double min_sep = 0.0, heading_sum = 0.0;
   std::array<double, kGenericModes> mode_time{};
   std::vector<std::uint8_t> pair_contact;

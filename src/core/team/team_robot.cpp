@@ -232,12 +232,7 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
   Vec2 aim = aim_in;
   const bool escaping = now() < r.escape_until;
   Vec2 c = q;
-  if (escaping) {
-    c = q + 0.6 * r.escape_dir;
-    has_aim = true;
-  } else if (has_aim) {
-    c = carrot(r, aim, pair);
-  }
+  if (has_aim) c = carrot(r, aim, pair);
   NavigationInput in;
   in.position = q;
   in.body_radius = body;
@@ -269,7 +264,17 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
     crowded = crowded || (m.pos - q).norm() < 2 * (body + o.robot_radius) + o.nav.robot_margin;
   }
   Vec2 v = Vec2::Zero();
-  if (has_aim && !escaping && (aim - q).norm() < o.max_speed * o.dt) {
+  if (has_aim && escaping) {
+    // Out of a local minimum of phi: straight along the grid path (planned on the known map
+    // with the obstacles grown by the body), or a random direction when there is none.
+    Vec2 next = r.escape_dir;
+    for (const Vec2& p : r.path)
+      if ((p - q).norm() >= 0.3 && (p - q).norm() <= 0.6) {
+        next = (p - q).normalized();
+        break;
+      }
+    v = o.max_speed * next;
+  } else if (has_aim && (aim - q).norm() < o.max_speed * o.dt) {
     v = (aim - q) / o.dt;
   } else if (has_aim || crowded) {
     const fields::SumField phi = navigationFunction(in, o.nav);
@@ -283,7 +288,8 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
   } else if (now() - r.stuck_since > 4.0 && !escaping) {
     std::uniform_real_distribution<double> ang(-kPi, kPi);
     r.escape_dir = rotate(Vec2(1, 0), ang(r.rng));
-    r.escape_until = now() + 1.5;
+    r.escape_until = now() + 3.0;
+    ++escapes;
     r.stuck_since = now();
   }
   return v;

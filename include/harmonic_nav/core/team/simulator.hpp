@@ -127,6 +127,7 @@ struct TeamResult {
   std::array<double, kGenericModes> mode_time{};  ///< [s] robot-seconds in each generic mode
   int safety_stops = 0;   ///< steps where the safety filter changed the law's command
   int negotiations = 0;   ///< awards made
+  int escapes = 0;        ///< stalls left along the grid path (local minima of phi)
   double wall_seconds = 0.0;
   std::vector<std::vector<Vec2>> trajectories;
   std::vector<ModeSwitch> switches;
