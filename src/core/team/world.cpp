@@ -58,7 +58,7 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
       info, [&](std::size_t i) { return isWall(sc.map.data()[i]); });
   const double wm = to.wallMargin(info.resolution);
   const double robot_clear = to.robot_radius + wm + 0.02;
-  const double pair_clear = pairRadius(to) + wm + 0.05;
+  const double pair_clear = pairRadius(to) + wm;
   // The goal: given, else the free cell of most clearance.
   Cell gc{0, 0};
   if (goal) {
@@ -114,7 +114,9 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
     }
   }
   if (static_cast<int>(sc.targets.size()) < so.small + so.big)
-    throw InputError(sc.name, "targets", "could not place every target");
+    throw InputError(sc.name, "targets",
+                     "could not place every target (" + std::to_string(pair_cells.size()) +
+                         " cells where a bonded pair fits)");
   // Sectors: squares over the map, each swept from its reachable cell nearest the square's
   // centre.
   const double s = so.sector_size;

@@ -74,7 +74,7 @@ struct TeamOptions {
   double dt = 0.1;                ///< [s] control interval
   double sensing_radius = 0.8;    ///< [m]
   double goal_radius = 0.4;       ///< [m] a target within this of the goal is returned
-  double pickup_distance = 0.2;   ///< [m] centre to target for a pick-up or a bond
+  double pickup_distance = 0.17;  ///< [m] centre to target for a pick-up or a bond
   double share_period = 0.5;      ///< [s] ShareInfo broadcast period
   int full_every = 4;             ///< every n-th broadcast carries the whole KBase, >= 1
   double drop = 0.0;              ///< probability a message is lost, [0, 1)
