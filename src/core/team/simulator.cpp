@@ -62,6 +62,11 @@ GenericMode TeamSimulator::mode(int i) const {
   return impl_->robots.at(static_cast<std::size_t>(i)).ms.mode;
 }
 
+const HelpNego& TeamSimulator::nego(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).nego;
+}
+bool TeamSimulator::alive(int i) const { return impl_->robots.at(static_cast<std::size_t>(i)).alive; }
+
 TeamResult TeamSimulator::run() {
   const auto t0 = std::chrono::steady_clock::now();
   while (!impl_->done()) impl_->step();
@@ -88,7 +93,7 @@ Impl::Impl(const TeamScenario& scenario, TeamOptions options)
   };
   const double wm = o.wallMargin(info.resolution);
   base_mask_robot = maskOf(o.robot_radius + wm);
-  base_mask_pair = maskOf(o.pickup_distance + o.robot_radius + wm);
+  base_mask_pair = maskOf(o.pairRadius() + wm);
   targets.resize(sc.targets.size());
   for (std::size_t k = 0; k < sc.targets.size(); ++k) targets[k].position = sc.targets[k].position;
   robots.reserve(static_cast<std::size_t>(o.robots));
@@ -175,11 +180,7 @@ void Impl::faults() {
     if (!r.alive || now() < r.fail_at - 1e-9) continue;
     r.alive = false;
     r.vel = Vec2::Zero();
-    if (r.carrying >= 0) {  // drops what it carries
-      targets[static_cast<std::size_t>(r.carrying)].carrier = -1;
-      r.carrying = -1;
-    }
-    for (WorldTargetState& t : targets) {
+    for (WorldTargetState& t : targets) {  // drops what it holds or carries; a bond breaks
       if (t.holder == r.id) t.holder = -1;
       if (t.carrier == r.id || t.helper == r.id) {
         const int other = t.carrier == r.id ? t.helper : t.carrier;
@@ -187,6 +188,8 @@ void Impl::faults() {
         if (other >= 0) robots[static_cast<std::size_t>(other)].bond_broken = true;
       }
     }
+    r.carrying = r.bond = -1;
+    r.bonded_helper = false;
   }
 }
 

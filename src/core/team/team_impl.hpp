@@ -56,6 +56,7 @@ struct Robot {
   Grid<std::uint8_t> mask_robot, mask_pair;
   std::unique_ptr<planning::GridSearchF> search_robot, search_pair;
   int mask_obstacles = 0;
+  std::vector<int> mask_lost;  ///< teammates taken as failed when the masks were made
   std::vector<Vec2> path;
   Vec2 path_aim = Vec2(1e18, 1e18);
   double planned_at = -1e9;

@@ -104,13 +104,21 @@ bool Impl::chooseTask(Robot& r, Vec2& aim, bool claim_targets) {
 
 Vec2 Impl::carrot(Robot& r, const Vec2& aim, bool pair) {
   const GridInfo& info = sc.map.info();
-  if (static_cast<int>(r.kb.obstacles.size()) != r.mask_obstacles) {
+  // The masks: the known map with the known obstacles and the teammates taken as failed (they
+  // stand where they stopped) grown by the body.
+  std::vector<int> lost;
+  for (const auto& t : r.kb.teammates)
+    if (teammateLost(r, t.first)) lost.push_back(t.first);
+  if (static_cast<int>(r.kb.obstacles.size()) != r.mask_obstacles || lost != r.mask_lost) {
     r.mask_robot = base_mask_robot;
     r.mask_pair = base_mask_pair;
     const double wm = o.wallMargin(info.resolution);
-    for (const auto& ob : r.kb.obstacles) {
+    std::vector<std::pair<int, ObstacleInfo>> discs(r.kb.obstacles.begin(), r.kb.obstacles.end());
+    for (int j : lost) discs.emplace_back(-1, ObstacleInfo{r.kb.teammates[j].position, o.robot_radius});
+    r.mask_lost = lost;
+    for (const auto& ob : discs) {
       Grid<std::uint8_t>* masks[2] = {&r.mask_robot, &r.mask_pair};
-      const double grow[2] = {o.robot_radius + wm, o.pickup_distance + o.robot_radius + wm};
+      const double grow[2] = {o.robot_radius + wm, o.pairRadius() + wm};
       for (int m = 0; m < 2; ++m) {
         const double R = ob.second.radius + grow[m];
         Cell lo, hi;
@@ -228,7 +236,7 @@ Vec2 Impl::safe(Robot& r, const Vec2& v, bool pair) {
 
 Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
   const Vec2 q = pair ? targets[static_cast<std::size_t>(r.carrying)].position : r.pos;
-  const double body = pair ? o.pickup_distance + o.robot_radius : o.robot_radius;
+  const double body = pair ? o.pairRadius() : o.robot_radius;
   Vec2 aim = aim_in;
   const bool escaping = now() < r.escape_until;
   Vec2 c = q;
@@ -374,11 +382,30 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
         const auto tm = r.kb.teammates.find(ini);
         const Vec2 lp = (lead.pos - r.pos).norm() <= o.sensing_radius || tm == r.kb.teammates.end()
                             ? lead.pos : tm->second.position;
-        Vec2 away = tp - lp;
-        away = away.norm() > 1e-9 ? Vec2(away / away.norm()) : Vec2(1, 0);
-        aim = tp + 0.9 * o.pickup_distance * away;
+        // The spot beside the target: opposite the initiator unless another robot (a failed
+        // one, say) stands there; the free side of most room.
+        const double bd = o.bondDistance();
+        const double a0 = std::atan2(tp.y() - lp.y(), tp.x() - lp.x());
+        const double room_needed = 2 * o.robot_radius + o.robotMargin() + 0.02;
+        double best = -1.0;
+        for (int k = 0; k < 32; ++k) {
+          if (k == 16 && best >= room_needed - 0.02) break;  // room at the pick-up distance
+          const double rad = 0.9 * (k < 16 ? o.pickup_distance : bd);
+          const double a = a0 + (k % 2 ? 1 : -1) * (((k % 16) + 1) / 2) * kPi / 8;
+          const Vec2 p = tp + rad * Vec2(std::cos(a), std::sin(a));
+          Cell c;
+          if (!sc.map.info().worldToCell(p.x(), p.y(), c) ||
+              known_edt(c.x, c.y) < o.robot_radius + o.wallMargin(sc.map.info().resolution))
+            continue;
+          double room = std::numeric_limits<double>::infinity();
+          for (const Robot& m : robots)
+            if (m.id != r.id) room = std::min(room, (m.pos - p).norm());
+          const double score = std::min(room, room_needed) - 0.001 * k;
+          if (score > best) best = score, aim = p;
+        }
+        if (best < 0) aim = tp;
         has_aim = true;
-        const bool here = (t.position - r.pos).norm() <= o.pickup_distance;
+        const bool here = (t.position - r.pos).norm() <= bd;
         if (here && t.holder == ini && lead.alive && lead.ms.mode == GenericMode::kAssignmentInitiate) {
           t.holder = -1;
           t.carrier = ini;

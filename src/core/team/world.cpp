@@ -49,8 +49,6 @@ Grid<std::uint8_t> reachable(const Grid<float>& edt, const Cell& from, double cl
   return r;
 }
 
-double pairRadius(const TeamOptions& to) { return to.pickup_distance + to.robot_radius; }
-
 TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOptions& to,
                       const Vec2* goal) {
   const GridInfo& info = sc.map.info();
@@ -58,7 +56,7 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
       info, [&](std::size_t i) { return isWall(sc.map.data()[i]); });
   const double wm = to.wallMargin(info.resolution);
   const double robot_clear = to.robot_radius + wm + 0.02;
-  const double pair_clear = pairRadius(to) + wm;
+  const double pair_clear = to.pairRadius() + wm;
   // The goal: given, else the free cell of most clearance.
   Cell gc{0, 0};
   if (goal) {

@@ -89,6 +89,11 @@ struct TeamOptions {
   bool record = true;             ///< keep the trajectories
   double wallMargin(double resolution) const { return 0.03 + resolution; }
   double robotMargin() const { return max_speed * dt + 0.03; }
+  /// [m] target centre to a bonded robot's centre, at most: room for a helper beside a failed
+  /// partner that still stands at the target.
+  double bondDistance() const { return pickup_distance + 0.06; }
+  /// [m] the radius of a bonded pair about its target (nominal: both at pickup_distance).
+  double pairRadius() const { return pickup_distance + robot_radius; }
   /// Throws harmonic_nav::InputError naming the key and value.
   void validate() const;
 };
@@ -149,6 +154,8 @@ class TeamSimulator {
   /// The KBase of robot i (tests).
   const KBase& kbase(int i) const;
   GenericMode mode(int i) const;
+  const HelpNego& nego(int i) const;
+  bool alive(int i) const;
 
  private:
   struct Impl;
