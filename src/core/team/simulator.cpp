@@ -180,6 +180,23 @@ void Impl::faults() {
     if (!r.alive || now() < r.fail_at - 1e-9) continue;
     r.alive = false;
     r.vel = Vec2::Zero();
+    if (r.carrying >= 0 && r.bond < 0) {
+      // A small target falls beside the robot, on its side of most room, where a teammate can
+      // reach it.
+      WorldTargetState& t = targets[static_cast<std::size_t>(r.carrying)];
+      const GridInfo& info = sc.map.info();
+      double best = -1.0;
+      for (int k = 0; k < 8; ++k) {
+        const double a = k * kPi / 4;
+        const Vec2 p = r.pos + (2 * o.robot_radius + 0.05) * Vec2(std::cos(a), std::sin(a));
+        Cell c;
+        if (!info.worldToCell(p.x(), p.y(), c)) continue;
+        double room = known_edt(c.x, c.y);
+        for (const ObstacleInfo& ob : sc.obstacles)
+          room = std::min(room, (p - ob.centre).norm() - ob.radius);
+        if (room > best) best = room, t.position = p;
+      }
+    }
     for (WorldTargetState& t : targets) {  // drops what it holds or carries; a bond breaks
       if (t.holder == r.id) t.holder = -1;
       if (t.carrier == r.id || t.helper == r.id) {

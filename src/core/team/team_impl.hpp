@@ -116,6 +116,7 @@ struct Impl {
   void switchTo(Robot& r, ModeEvent e);
   void decide(Robot& r, Vec2& cmd, bool& moves);
   bool chooseTask(Robot& r, Vec2& aim, bool claim_targets);
+  Vec2 where(const Robot& r, const TargetState& s) const;
   Vec2 navigate(Robot& r, const Vec2& aim, bool has_aim, bool pair);
   Vec2 carrot(Robot& r, const Vec2& aim, bool pair);
   Vec2 safe(Robot& r, const Vec2& v, bool pair);

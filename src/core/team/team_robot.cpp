@@ -60,6 +60,15 @@ void Impl::writeState(Robot& r, int target, TargetPhase phase, int robot, int he
   if (r.kb.merge(d)) r.fresh.merge(d);
 }
 
+Vec2 Impl::where(const Robot& r, const TargetState& s) const {
+  // A target carried by a teammate that failed lies where that teammate was last heard of.
+  if (s.phase == TargetPhase::kCarried && s.robot >= 0 && s.robot != r.id) {
+    const auto it = r.kb.teammates.find(s.robot);
+    if (it != r.kb.teammates.end()) return it->second.position;
+  }
+  return s.position;
+}
+
 bool Impl::chooseTask(Robot& r, Vec2& aim, bool claim_targets) {
   if (claim_targets) {
     int best = -1;
@@ -70,14 +79,14 @@ bool Impl::chooseTask(Robot& r, Vec2& aim, bool claim_targets) {
                         (s.phase != TargetPhase::kReturned && s.robot != r.id &&
                          teammateLost(r, s.robot) && (s.helper < 0 || teammateLost(r, s.helper)));
       if (!free) continue;
-      const double d = (s.position - r.pos).norm();
+      const double d = (where(r, s) - r.pos).norm();
       if (d < bd) bd = d, best = kt.first;
     }
     if (best >= 0) {
-      const TargetState s = r.kb.state(best);
-      writeState(r, best, TargetPhase::kClaimed, r.id, -1, s.position);
+      const Vec2 p = where(r, r.kb.state(best));
+      writeState(r, best, TargetPhase::kClaimed, r.id, -1, p);
       r.task = best;
-      aim = s.position;
+      aim = p;
       return true;
     }
   }
