@@ -97,16 +97,18 @@ int main(int argc, char** argv) {
   std::printf("# bench_team: %d seeds, Q = %d, %d small + %d big targets, %d obstacles asked\n\n",
               seeds, base.robots, so.small, so.big, so.obstacles);
   std::printf("## Newton against steepest descent (completed runs: median (min-max))\n\n");
-  std::printf("| world | law | completed | collisions | time [s] | control steps | heading changes [rad] |\n");
+  std::printf("| world | law, field model | completed | collisions | time [s] | control steps | heading changes [rad] |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (int w = 0; w < 2; ++w)
-    for (tt::Law law : {tt::Law::kNewton, tt::Law::kSteepest}) {
+    for (int k = 0; k < 4; ++k) {
       tt::TeamOptions to = base;
-      to.nav.law = law;
+      to.nav.law = k % 2 == 0 ? tt::Law::kNewton : tt::Law::kSteepest;
+      to.nav.field_model = k < 2 ? tt::FieldModel::kGaussian : tt::FieldModel::kHarmonic;
       const Row r = sweep(w == 0 ? field : real, to, seeds);
-      std::printf("| %s | %s | %d/%d | %d | %s | %s | %s |\n", w == 0 ? "field 10x10" : "turtlebot3_world",
-                  tt::toString(law), r.completed, r.runs, r.collisions, r.time.show().c_str(),
-                  r.steps.show(0).c_str(), r.heading.show(0).c_str());
+      std::printf("| %s | %s, %s | %d/%d | %d | %s | %s | %s |\n",
+                  w == 0 ? "field 10x10" : "turtlebot3_world", tt::toString(to.nav.law),
+                  tt::toString(to.nav.field_model), r.completed, r.runs, r.collisions,
+                  r.time.show().c_str(), r.steps.show(0).c_str(), r.heading.show(0).c_str());
       std::fflush(stdout);
     }
   std::printf("\n## Lossy channel and a failing robot (Newton)\n\n");

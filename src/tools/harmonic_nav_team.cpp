@@ -3,8 +3,11 @@
 //
 //   harmonic_nav_team (--field MxN | --map FILE.yaml [--goal X,Y]) [--robots Q] [--small S]
 //                     [--big B] [--obstacles K] [--sector S] [--seed N] [--law newton|steepest]
-//                     [--drop P] [--delay-ms D] [--fail ROBOT@SECONDS[,...]] [--time-limit S]
-//                     [--out PNG] [--json FILE|-]
+//                     [--field-model gaussian|harmonic] [--drop P] [--delay-ms D]
+//                     [--fail ROBOT@SECONDS[,...]] [--time-limit S] [--out PNG] [--json FILE|-]
+//
+// --field MxN is the open field's size; the potential is chosen with --field-model (the issue's
+// "--field gaussian|harmonic" would clash with --field MxN).
 //
 // Exit codes: 0 every target returned without a collision, 1 error (bad map, failed write),
 // 2 bad command line, 3 not every target returned, or a collision happened.
@@ -50,6 +53,9 @@ std::string usage() {
          "  --seed N            the world's and the channel's seed (default " + std::to_string(so.seed) + ")\n"
          "  --law L             newton (modified Newton, seed 002 Eq. 7-8) or steepest (default " +
          tt::toString(to.nav.law) + ")\n"
+         "  --field-model M     gaussian or harmonic: the transport modes' goal attractor and walls\n"
+         "                      from Gaussians or from the harmonic potential of the map (default " +
+         tt::toString(to.nav.field_model) + ")\n"
          "  --drop P            share of messages lost, [0, 1) (default " + num(to.drop) + ")\n"
          "  --delay-ms D        channel delay [ms] (default " + num(to.delay * 1000) + ")\n"
          "  --fail R@T[,...]    robot R stops for good at T simulated seconds (default none)\n"
@@ -57,8 +63,8 @@ std::string usage() {
          "  --out PNG           trajectories, sectors, obstacles, targets and the goal\n"
          "  --json FILE|-       the result as JSON (- for stdout)\n"
          "  --help              this text\n"
-         "The obstacle part of every navigation function is the seed's Gaussian repulsors\n"
-         "(see docs/team.md); robots: radius " + num(to.robot_radius) + " m, speed " +
+         "(--field MxN is the world's size; --field-model the potential, see docs/team.md.)\n"
+         "Robots: radius " + num(to.robot_radius) + " m, speed " +
          num(to.max_speed) + " m/s, control interval " + num(to.dt) + " s, sensing radius " +
          num(to.sensing_radius) + " m.\n";
 }
@@ -93,7 +99,7 @@ std::vector<std::pair<int, double>> parseFaults(const std::string& v, int robots
 int run(int argc, char** argv) {
   std::map<std::string, std::string> opt;
   const std::vector<std::string> known = {"field", "map",  "goal", "robots", "small", "big",
-                                          "obstacles", "sector", "seed", "law", "drop",
+                                          "obstacles", "sector", "seed", "law", "field-model", "drop",
                                           "delay-ms", "fail", "time-limit", "out", "json"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -132,6 +138,12 @@ int run(int argc, char** argv) {
     if (l != "newton" && l != "steepest")
       throw UsageError("--law: expected newton or steepest (got '" + l + "')");
     to.nav.law = l == "newton" ? tt::Law::kNewton : tt::Law::kSteepest;
+  }
+  if (opt.count("field-model")) {
+    const std::string& m = opt["field-model"];
+    if (m != "gaussian" && m != "harmonic")
+      throw UsageError("--field-model: expected gaussian or harmonic (got '" + m + "')");
+    to.nav.field_model = m == "gaussian" ? tt::FieldModel::kGaussian : tt::FieldModel::kHarmonic;
   }
   if (opt.count("drop")) {
     to.drop = parseDouble("drop", opt["drop"]);
@@ -193,6 +205,7 @@ int run(int argc, char** argv) {
   j["modes"] = modes;
   j["mode_switches"] = res.switches.size();
   j["law"] = tt::toString(to.nav.law);
+  j["field_model"] = tt::toString(to.nav.field_model);
   j["seed"] = so.seed;
   j["drop"] = to.drop;
   j["delay_ms"] = to.delay * 1000.0;

@@ -355,6 +355,8 @@ TEST(TeamSimulator, CompletesOverALossyDelayedChannelAndOnARealMap) {
       harmonic_nav::loadMap(HARMONIC_NAV_SOURCE_DIR "/maps/turtlebot3_world/map.yaml").grid,
       "turtlebot3_world", so, mo);
   expectComplete(tm_::runTeam(map, mo));
+  mo.nav.field_model = tm_::FieldModel::kHarmonic;  // the transport modes on the harmonic field
+  expectComplete(tm_::runTeam(map, mo));
 }
 
 TEST(TeamSimulator, OptionsNameTheBadKey) {

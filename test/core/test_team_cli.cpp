@@ -65,6 +65,7 @@ TEST(TeamTool, UsageErrorsExitTwoNamingTheOption) {
       {"--field 10", "--field: expected MxN in metres (got '10')"},
       {"--field 10x1", "--field: expected sides in 2..200 m (got '10x1')"},
       {"--field 10x10 --law newtonian", "--law: expected newton or steepest (got 'newtonian')"},
+      {"--field 10x10 --field-model apf", "--field-model: expected gaussian or harmonic (got 'apf')"},
       {"--field 10x10 --drop 1", "--drop: expected a share in [0, 1) (got '1')"},
       {"--field 10x10 --robots 0", "--robots: expected an integer in 1..64 (got '0')"},
       {"--field 10x10 --robots 2 --fail 2@10", "--fail: expected an integer in 0..1 (got '2')"},

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "harmonic_nav/core/error.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
 #include "team_impl.hpp"
 
 namespace harmonic_nav {
@@ -94,6 +95,21 @@ Impl::Impl(const TeamScenario& scenario, TeamOptions options)
   const double wm = o.wallMargin(info.resolution);
   base_mask_robot = maskOf(o.robot_radius + wm);
   base_mask_pair = maskOf(o.pairRadius() + wm);
+  if (o.nav.field_model == FieldModel::kHarmonic) {
+    auto solve = [&](const Grid<std::uint8_t>& mask) {
+      Grid<std::uint8_t> cls(info, 1);
+      for (std::size_t i = 0; i < info.size(); ++i) cls.data()[i] = mask.data()[i] ? 0 : 1;
+      Cell g;
+      info.worldToCell(sc.goal.x(), sc.goal.y(), g);
+      harmonic::HarmonicSolver solver(cls, g);
+      solver.solve();
+      Grid<double> phi = solver.logField();
+      for (double& v : phi) v = std::isfinite(v) ? -v : std::numeric_limits<double>::infinity();
+      return std::make_shared<const fields::GridField>(std::move(phi));
+    };
+    harmonic_robot = solve(base_mask_robot);
+    harmonic_pair = solve(base_mask_pair);
+  }
   targets.resize(sc.targets.size());
   for (std::size_t k = 0; k < sc.targets.size(); ++k) targets[k].position = sc.targets[k].position;
   robots.reserve(static_cast<std::size_t>(o.robots));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/edt.hpp"
+#include "harmonic_nav/core/fields/grid_field.hpp"
 #include "harmonic_nav/core/kinematics.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 #include "harmonic_nav/core/sim/footprint.hpp"
@@ -79,6 +80,7 @@ struct Impl {
   OccupancyGrid truth;  ///< the known map and the hidden obstacles
   Grid<float> known_edt;
   Grid<std::uint8_t> base_mask_robot, base_mask_pair;
+  std::shared_ptr<const fields::GridField> harmonic_robot, harmonic_pair;  ///< toward the goal
   std::vector<WorldTargetState> targets;
   std::vector<Robot> robots;
   std::vector<Message> queue;
@@ -117,7 +119,7 @@ struct Impl {
   void decide(Robot& r, Vec2& cmd, bool& moves);
   bool chooseTask(Robot& r, Vec2& aim, bool claim_targets);
   Vec2 where(const Robot& r, const TargetState& s) const;
-  Vec2 navigate(Robot& r, const Vec2& aim, bool has_aim, bool pair);
+  Vec2 navigate(Robot& r, const Vec2& aim, bool has_aim, bool pair, bool to_goal = false);
   Vec2 carrot(Robot& r, const Vec2& aim, bool pair);
   Vec2 safe(Robot& r, const Vec2& v, bool pair);
   void writeState(Robot& r, int target, TargetPhase phase, int robot, int helper, const Vec2& p);

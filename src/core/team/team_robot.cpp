@@ -243,17 +243,18 @@ Vec2 Impl::safe(Robot& r, const Vec2& v, bool pair) {
   return Vec2::Zero();
 }
 
-Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
+Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair, bool to_goal) {
   const Vec2 q = pair ? targets[static_cast<std::size_t>(r.carrying)].position : r.pos;
   const double body = pair ? o.pairRadius() : o.robot_radius;
   Vec2 aim = aim_in;
   const bool escaping = now() < r.escape_until;
   Vec2 c = q;
   if (has_aim) c = carrot(r, aim, pair);
+  const bool harmonic = to_goal && o.nav.field_model == FieldModel::kHarmonic;
   NavigationInput in;
   in.position = q;
   in.body_radius = body;
-  in.has_attractor = has_aim;
+  in.has_attractor = has_aim && !harmonic;
   in.attractor = c;
   for (const auto& ob : r.kb.obstacles) in.obstacles.push_back(Repulsor{ob.second.centre, ob.second.radius});
   sim::LaserOptions laser;
@@ -263,7 +264,7 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
   laser.range_min = 0.0;
   laser.range_max = body + 0.5;
   const sim::ScanResult scan = sim::simulateScan(sc.map, Pose2D{q.x(), q.y(), 0.0}, laser);
-  for (int k = 0; k < laser.num_beams; ++k) {
+  for (int k = 0; k < laser.num_beams && !harmonic; ++k) {
     const double rg = scan.ranges[static_cast<std::size_t>(k)];
     if (!std::isfinite(rg)) continue;
     const double a = laser.angle_min + k * laser.angleIncrement();
@@ -294,7 +295,8 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair) {
   } else if (has_aim && (aim - q).norm() < o.max_speed * o.dt) {
     v = (aim - q) / o.dt;
   } else if (has_aim || crowded) {
-    const fields::SumField phi = navigationFunction(in, o.nav);
+    fields::SumField phi = navigationFunction(in, o.nav);
+    if (harmonic) phi.add(pair ? harmonic_pair : harmonic_robot);
     v = o.max_speed * lawDirection(phi, q, o.nav);
   }
   v = safe(r, v, pair);
@@ -476,7 +478,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
       break;
     }
   }
-  cmd = navigate(r, aim, has_aim, pair);
+  const bool to_goal = r.ms.mode == GenericMode::kTransportSObject || r.ms.mode == GenericMode::kTransportBObject;
+  cmd = navigate(r, aim, has_aim, pair, to_goal);
   moves = true;
 }
 

@@ -33,8 +33,17 @@ namespace team {
 enum class Law { kNewton, kSteepest };
 inline const char* toString(Law l) { return l == Law::kNewton ? "newton" : "steepest"; }
 
+/// Where the transport modes' attractor and wall part come from: the seed's Gaussians (the
+/// goal attractor on the grid path, wall points as repulsors), or the project's harmonic
+/// potential of the known map toward the goal (phi = -log u, harmonic/, fields/grid_field.hpp),
+/// which has no local minimum among the walls. The search modes use the Gaussians either way;
+/// found obstacles and teammates are Gaussian repulsors either way.
+enum class FieldModel { kGaussian, kHarmonic };
+inline const char* toString(FieldModel m) { return m == FieldModel::kGaussian ? "gaussian" : "harmonic"; }
+
 struct NavigationOptions {
   Law law = Law::kNewton;
+  FieldModel field_model = FieldModel::kGaussian;
   steering::ModifiedNewtonOptions newton;  ///< delta of the modified Newton law
   double attractor_sigma = 1.0;  ///< [m] sigma of the Gaussian attractors, > 0
   double lookahead = 1.0;        ///< [m] carrot distance along the grid path, > 0
