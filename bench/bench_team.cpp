@@ -75,9 +75,12 @@ int main(int argc, char** argv) {
   int seeds = 20, scale_seeds = 3;
   bool scale = true;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc) seeds = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--scale-seeds") && i + 1 < argc) scale_seeds = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--skip-scale")) scale = false;
+    if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
+      seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--scale-seeds") && i + 1 < argc)
+      scale_seeds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--skip-scale"))
+      scale = false;
   }
   seeds = std::max(1, seeds);
   const tt::ScenarioOptions so;  // 10 x 10 m, 3 small, 1 big, 4 obstacles, 1 m sectors
@@ -86,7 +89,8 @@ int main(int argc, char** argv) {
     o.seed = seed;
     return tt::openField(o, to);
   };
-  const std::string map_path = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
+  const std::string map_path =
+      std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   const harmonic_nav::OccupancyGrid map = harmonic_nav::loadMap(map_path).grid;
   const MakeScenario real = [&](std::uint32_t seed, const tt::TeamOptions& to) {
     tt::ScenarioOptions o = so;
@@ -97,7 +101,9 @@ int main(int argc, char** argv) {
   std::printf("# bench_team: %d seeds, Q = %d, %d small + %d big targets, %d obstacles asked\n\n",
               seeds, base.robots, so.small, so.big, so.obstacles);
   std::printf("## Newton against steepest descent (completed runs: median (min-max))\n\n");
-  std::printf("| world | law, field model | completed | collisions | time [s] | control steps | heading changes [rad] |\n");
+  std::printf(
+      "| world | law, field model | completed | collisions | time [s] | control steps | heading "
+      "changes [rad] |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (int w = 0; w < 2; ++w)
     for (int k = 0; k < 4; ++k) {
@@ -112,7 +118,8 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   std::printf("\n## Lossy channel and a failing robot (Newton)\n\n");
-  std::printf("| world | channel / fault | completed | collisions | time [s] |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| world | channel / fault | completed | collisions | time [s] |\n|---|---|---|---|---|\n");
   struct Case {
     const char* name;
     double drop, delay;
@@ -131,14 +138,16 @@ int main(int argc, char** argv) {
       to.delay = c.delay;
       if (c.fail) to.faults = {{0, 30.0}};
       const Row r = sweep(w == 0 ? field : real, to, seeds);
-      std::printf("| %s | %s | %d/%d | %d | %s |\n", w == 0 ? "field 10x10" : "turtlebot3_world", c.name,
-                  r.completed, r.runs, r.collisions, r.time.show().c_str());
+      std::printf("| %s | %s | %d/%d | %d | %s |\n", w == 0 ? "field 10x10" : "turtlebot3_world",
+                  c.name, r.completed, r.runs, r.collisions, r.time.show().c_str());
       std::fflush(stdout);
     }
   if (!scale) return 0;
   std::printf("\n## Scale (open field 16x16, 6 small + 2 big targets, 6 obstacles; %d seeds)\n\n",
               scale_seeds);
-  std::printf("| Q | completed | collisions | time [s] | wall per simulated s [ms] |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| Q | completed | collisions | time [s] | wall per simulated s [ms] "
+      "|\n|---|---|---|---|---|\n");
   for (int q : {2, 4, 8, 16, 32}) {
     tt::TeamOptions to = base;
     to.robots = q;

@@ -43,30 +43,53 @@ std::string usage() {
   auto num = [](double v) { return hn::showNumber(v, 6); };
   return "usage: harmonic_nav_team (--field MxN | --map FILE.yaml [--goal X,Y]) [options]\n"
          "  --field MxN         an open M x N field [m] with border walls (e.g. 10x10)\n"
-         "  --map FILE.yaml     a map_server map: sectors over its free space reachable from the goal\n"
+         "  --map FILE.yaml     a map_server map: sectors over its free space reachable from the "
+         "goal\n"
          "  --goal X,Y          the goal on --map [m] (default: the free cell of most clearance)\n"
-         "  --robots Q          team size, 1..64 (default " + std::to_string(to.robots) + ")\n"
-         "  --small S           small targets, one robot carries one (default " + std::to_string(so.small) + ")\n"
-         "  --big B             big targets, two bonded robots carry one (default " + std::to_string(so.big) + ")\n"
-         "  --obstacles K       hidden convex obstacles, found when sensed (default " + std::to_string(so.obstacles) + ")\n"
-         "  --sector S          sector side [m], one sensor sweep (default " + num(so.sector_size) + ")\n"
-         "  --seed N            the world's and the channel's seed (default " + std::to_string(so.seed) + ")\n"
+         "  --robots Q          team size, 1..64 (default " +
+         std::to_string(to.robots) +
+         ")\n"
+         "  --small S           small targets, one robot carries one (default " +
+         std::to_string(so.small) +
+         ")\n"
+         "  --big B             big targets, two bonded robots carry one (default " +
+         std::to_string(so.big) +
+         ")\n"
+         "  --obstacles K       hidden convex obstacles, found when sensed (default " +
+         std::to_string(so.obstacles) +
+         ")\n"
+         "  --sector S          sector side [m], one sensor sweep (default " +
+         num(so.sector_size) +
+         ")\n"
+         "  --seed N            the world's and the channel's seed (default " +
+         std::to_string(so.seed) +
+         ")\n"
          "  --law L             newton (modified Newton, seed 002 Eq. 7-8) or steepest (default " +
-         tt::toString(to.nav.law) + ")\n"
-         "  --field-model M     gaussian or harmonic: the transport modes' goal attractor and walls\n"
-         "                      from Gaussians or from the harmonic potential of the map (default " +
-         tt::toString(to.nav.field_model) + ")\n"
-         "  --drop P            share of messages lost, [0, 1) (default " + num(to.drop) + ")\n"
-         "  --delay-ms D        channel delay [ms] (default " + num(to.delay * 1000) + ")\n"
+         tt::toString(to.nav.law) +
+         ")\n"
+         "  --field-model M     gaussian or harmonic: the transport modes' goal attractor and "
+         "walls\n"
+         "                      from Gaussians or from the harmonic potential of the map "
+         "(default " +
+         tt::toString(to.nav.field_model) +
+         ")\n"
+         "  --drop P            share of messages lost, [0, 1) (default " +
+         num(to.drop) +
+         ")\n"
+         "  --delay-ms D        channel delay [ms] (default " +
+         num(to.delay * 1000) +
+         ")\n"
          "  --fail R@T[,...]    robot R stops for good at T simulated seconds (default none)\n"
-         "  --time-limit S      simulated seconds (default " + num(to.time_limit) + ")\n"
+         "  --time-limit S      simulated seconds (default " +
+         num(to.time_limit) +
+         ")\n"
          "  --out PNG           trajectories, sectors, obstacles, targets and the goal\n"
          "  --json FILE|-       the result as JSON (- for stdout)\n"
          "  --help              this text\n"
          "(--field MxN is the world's size; --field-model the potential, see docs/team.md.)\n"
-         "Robots: radius " + num(to.robot_radius) + " m, speed " +
-         num(to.max_speed) + " m/s, control interval " + num(to.dt) + " s, sensing radius " +
-         num(to.sensing_radius) + " m.\n";
+         "Robots: radius " +
+         num(to.robot_radius) + " m, speed " + num(to.max_speed) + " m/s, control interval " +
+         num(to.dt) + " s, sensing radius " + num(to.sensing_radius) + " m.\n";
 }
 
 std::pair<double, double> parseSize(const std::string& v) {
@@ -98,9 +121,10 @@ std::vector<std::pair<int, double>> parseFaults(const std::string& v, int robots
 
 int run(int argc, char** argv) {
   std::map<std::string, std::string> opt;
-  const std::vector<std::string> known = {"field", "map",  "goal", "robots", "small", "big",
-                                          "obstacles", "sector", "seed", "law", "field-model", "drop",
-                                          "delay-ms", "fail", "time-limit", "out", "json"};
+  const std::vector<std::string> known = {
+      "field",     "map",    "goal",       "robots", "small",       "big",
+      "obstacles", "sector", "seed",       "law",    "field-model", "drop",
+      "delay-ms",  "fail",   "time-limit", "out",    "json"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -114,7 +138,8 @@ int run(int argc, char** argv) {
     if (i + 1 >= argc) throw UsageError(a + " needs a value");
     opt[key] = argv[++i];
   }
-  if (opt.count("field") == opt.count("map")) throw UsageError("give exactly one of --field and --map");
+  if (opt.count("field") == opt.count("map"))
+    throw UsageError("give exactly one of --field and --map");
   if (opt.count("goal") && !opt.count("map")) throw UsageError("--goal goes with --map");
   tt::ScenarioOptions so;
   tt::TeamOptions to;
@@ -153,14 +178,16 @@ int run(int argc, char** argv) {
   if (opt.count("delay-ms")) {
     const double d = parseDouble("delay-ms", opt["delay-ms"]);
     if (!(d >= 0.0) || d > 60000.0)
-      throw UsageError("--delay-ms: expected milliseconds in 0..60000 (got '" + opt["delay-ms"] + "')");
+      throw UsageError("--delay-ms: expected milliseconds in 0..60000 (got '" + opt["delay-ms"] +
+                       "')");
     to.delay = d / 1000.0;
   }
   if (opt.count("fail")) to.faults = parseFaults(opt["fail"], to.robots);
   if (opt.count("time-limit")) {
     to.time_limit = parseDouble("time-limit", opt["time-limit"]);
     if (!(to.time_limit > 0.0) || to.time_limit > 1e5)
-      throw UsageError("--time-limit: expected seconds in (0, 1e5] (got '" + opt["time-limit"] + "')");
+      throw UsageError("--time-limit: expected seconds in (0, 1e5] (got '" + opt["time-limit"] +
+                       "')");
   }
   tt::Vec2 goal;
   if (opt.count("goal")) {
@@ -170,10 +197,10 @@ int run(int argc, char** argv) {
   to.record = opt.count("out") > 0;
 
   // Errors from here on are the data's (exit 1).
-  const tt::TeamScenario sc =
-      opt.count("field") ? tt::openField(so, to)
-                         : tt::onMap(hn::loadMap(opt["map"]).grid, opt["map"], so, to,
-                                     opt.count("goal") ? &goal : nullptr);
+  const tt::TeamScenario sc = opt.count("field")
+                                  ? tt::openField(so, to)
+                                  : tt::onMap(hn::loadMap(opt["map"]).grid, opt["map"], so, to,
+                                              opt.count("goal") ? &goal : nullptr);
   tt::TeamSimulator sim(sc, to);
   const tt::TeamResult res = sim.run();
 
@@ -201,7 +228,8 @@ int run(int argc, char** argv) {
   j["escapes"] = res.escapes;
   json modes;
   for (int m = 0; m < tt::kGenericModes; ++m)
-    modes[tt::toString(static_cast<tt::GenericMode>(m))] = res.mode_time[static_cast<std::size_t>(m)];
+    modes[tt::toString(static_cast<tt::GenericMode>(m))] =
+        res.mode_time[static_cast<std::size_t>(m)];
   j["modes"] = modes;
   j["mode_switches"] = res.switches.size();
   j["law"] = tt::toString(to.nav.law);
@@ -218,8 +246,8 @@ int run(int argc, char** argv) {
     std::set<int> searched;
     for (int i = 0; i < to.robots; ++i)
       searched.insert(sim.kbase(i).searched.begin(), sim.kbase(i).searched.end());
-    hn::writePng(hn::team_tool::drawTeam(sc, res, std::vector<int>(searched.begin(), searched.end()),
-                                         to.goal_radius),
+    hn::writePng(hn::team_tool::drawTeam(
+                     sc, res, std::vector<int>(searched.begin(), searched.end()), to.goal_radius),
                  opt["out"]);
   }
   if (opt.count("json")) {

@@ -145,7 +145,8 @@ TEST(TeamModes, TheSeedsSwitchesExistAndTheGraphIsAcyclic) {
   EXPECT_FALSE(tm_::switchMode(search, E::kDelivered));
   // Without the two switch counters the seed's three knowledge counts repeat: Search ->
   // TransportSObject -> Search with nothing new found would be a cycle.
-  const tm_::ModeState back = *tm_::switchMode(*tm_::switchMode(search, E::kPickedSmall), E::kDelivered);
+  const tm_::ModeState back =
+      *tm_::switchMode(*tm_::switchMode(search, E::kPickedSmall), E::kDelivered);
   EXPECT_EQ(back.mode, G::kSearch);
   EXPECT_FALSE(back == search);
   // Random event sequences with growing knowledge: every switch raises the key, and the graph
@@ -260,7 +261,7 @@ TEST(TeamHelpNego, ALostAwardeeIsReplaced) {
   for (int k = 0; k < 30 && !w.robots[0].accepted(); ++k) w.step({0});
   ASSERT_TRUE(w.robots[0].accepted());
   const int first = w.robots[0].partner();
-  w.robots[0].lost(first, w.t);  // it failed
+  w.robots[0].lost(first, w.t);                                      // it failed
   w.robots[static_cast<std::size_t>(first)] = tm_::HelpNego(first);  // a dead robot says nothing
   w.pos[static_cast<std::size_t>(first)] = Vec2(1e6, 0);
   for (int k = 0; k < 60 && !w.robots[0].accepted(); ++k) w.step({0});

@@ -46,7 +46,9 @@ int runTool(const std::string& args, std::string& out, std::string& err) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-bool built() { return !toolPath().empty() && ::access(toolPath().c_str(), X_OK) == 0; }
+bool built() {
+  return !toolPath().empty() && ::access(toolPath().c_str(), X_OK) == 0;
+}
 
 #define REQUIRE_TOOL() \
   if (!built()) GTEST_SKIP() << "harmonic_nav_team not built (looked for '" << toolPath() << "')"
@@ -65,7 +67,8 @@ TEST(TeamTool, UsageErrorsExitTwoNamingTheOption) {
       {"--field 10", "--field: expected MxN in metres (got '10')"},
       {"--field 10x1", "--field: expected sides in 2..200 m (got '10x1')"},
       {"--field 10x10 --law newtonian", "--law: expected newton or steepest (got 'newtonian')"},
-      {"--field 10x10 --field-model apf", "--field-model: expected gaussian or harmonic (got 'apf')"},
+      {"--field 10x10 --field-model apf",
+       "--field-model: expected gaussian or harmonic (got 'apf')"},
       {"--field 10x10 --drop 1", "--drop: expected a share in [0, 1) (got '1')"},
       {"--field 10x10 --robots 0", "--robots: expected an integer in 1..64 (got '0')"},
       {"--field 10x10 --robots 2 --fail 2@10", "--fail: expected an integer in 0..1 (got '2')"},
@@ -87,7 +90,9 @@ TEST(TeamTool, HelpShowsTheStructsDefaults) {
   ASSERT_EQ(runTool("--help", out, err), 0);
   const harmonic_nav::team::TeamOptions to;
   const harmonic_nav::team::ScenarioOptions so;
-  EXPECT_NE(out.find("team size, 1..64 (default " + std::to_string(to.robots) + ")"), std::string::npos) << out;
+  EXPECT_NE(out.find("team size, 1..64 (default " + std::to_string(to.robots) + ")"),
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find("(default " + std::to_string(so.small) + ")"), std::string::npos) << out;
   EXPECT_NE(out.find("steepest (default newton)"), std::string::npos) << out;
 }
@@ -96,9 +101,11 @@ TEST(TeamTool, RunPrintsTheJsonKeysAndWritesThePicture) {
   REQUIRE_TOOL();
   const std::string png = ::testing::TempDir() + "hn_team_" + std::to_string(::getpid()) + ".png";
   std::string out, err;
-  const int code = runTool("--field 8x8 --robots 4 --small 2 --big 1 --obstacles 3 --seed 4 "
-                           "--drop 0.2 --delay-ms 100 --fail 3@40 --out " + png + " --json -",
-                           out, err);
+  const int code = runTool(
+      "--field 8x8 --robots 4 --small 2 --big 1 --obstacles 3 --seed 4 "
+      "--drop 0.2 --delay-ms 100 --fail 3@40 --out " +
+          png + " --json -",
+      out, err);
   ASSERT_EQ(code, 0) << err << out;
   const nlohmann::json j = nlohmann::json::parse(out);
   for (const char* key : {"completed", "targets_total", "targets_returned", "time_s", "steps",

@@ -103,7 +103,8 @@ void HelpNego::initiate(int target, double x, double y, double now, std::int64_t
 
 std::vector<NegoMessage> HelpNego::release(double) {
   std::vector<NegoMessage> out;
-  if (role_ == NegoRole::kInitiator && partner_ >= 0) out.push_back(make(NegoKind::kRelease, partner_));
+  if (role_ == NegoRole::kInitiator && partner_ >= 0)
+    out.push_back(make(NegoKind::kRelease, partner_));
   becomeFree(false);
   return out;
 }
@@ -190,7 +191,8 @@ std::vector<NegoMessage> HelpNego::receive(const NegoMessage& m, double now, boo
       }
       return out;
     case NegoKind::kAccept:
-      if (role_ == NegoRole::kInitiator && m.target == target_ && m.from == partner_) accepted_ = true;
+      if (role_ == NegoRole::kInitiator && m.target == target_ && m.from == partner_)
+        accepted_ = true;
       return out;
     case NegoKind::kDecline:
       if (role_ == NegoRole::kInitiator && m.target == target_ && m.from == partner_) {

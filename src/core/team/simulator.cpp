@@ -52,13 +52,25 @@ TeamSimulator::TeamSimulator(TeamScenario scenario, TeamOptions options)
   impl_ = new Impl(scenario_, std::move(options));
 }
 
-TeamSimulator::~TeamSimulator() { delete impl_; }
+TeamSimulator::~TeamSimulator() {
+  delete impl_;
+}
 
-double TeamSimulator::time() const { return impl_->steps * impl_->o.dt; }
-void TeamSimulator::step() { impl_->step(); }
-bool TeamSimulator::done() const { return impl_->done(); }
-TeamResult TeamSimulator::result() const { return impl_->result(0.0); }
-const KBase& TeamSimulator::kbase(int i) const { return impl_->robots.at(static_cast<std::size_t>(i)).kb; }
+double TeamSimulator::time() const {
+  return impl_->steps * impl_->o.dt;
+}
+void TeamSimulator::step() {
+  impl_->step();
+}
+bool TeamSimulator::done() const {
+  return impl_->done();
+}
+TeamResult TeamSimulator::result() const {
+  return impl_->result(0.0);
+}
+const KBase& TeamSimulator::kbase(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).kb;
+}
 GenericMode TeamSimulator::mode(int i) const {
   return impl_->robots.at(static_cast<std::size_t>(i)).ms.mode;
 }
@@ -66,12 +78,15 @@ GenericMode TeamSimulator::mode(int i) const {
 const HelpNego& TeamSimulator::nego(int i) const {
   return impl_->robots.at(static_cast<std::size_t>(i)).nego;
 }
-bool TeamSimulator::alive(int i) const { return impl_->robots.at(static_cast<std::size_t>(i)).alive; }
+bool TeamSimulator::alive(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).alive;
+}
 
 TeamResult TeamSimulator::run() {
   const auto t0 = std::chrono::steady_clock::now();
   while (!impl_->done()) impl_->step();
-  return impl_->result(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return impl_->result(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
 TeamResult runTeam(const TeamScenario& scenario, const TeamOptions& options) {
@@ -130,8 +145,9 @@ Impl::Impl(const TeamScenario& scenario, TeamOptions options)
     r.search_robot = std::make_unique<planning::GridSearchF>(r.mask_robot);
     r.search_pair = std::make_unique<planning::GridSearchF>(r.mask_pair);
   }
-  for (const auto& f : o.faults) robots[static_cast<std::size_t>(f.first)].fail_at =
-      std::min(robots[static_cast<std::size_t>(f.first)].fail_at, f.second);
+  for (const auto& f : o.faults)
+    robots[static_cast<std::size_t>(f.first)].fail_at =
+        std::min(robots[static_cast<std::size_t>(f.first)].fail_at, f.second);
   min_sep = std::numeric_limits<double>::infinity();
   pair_contact.assign(robots.size() * robots.size(), 0);
 }
@@ -240,7 +256,8 @@ void Impl::sense(Robot& r) {
       const Sector& q = sc.sectors[s];
       const double far = std::hypot(std::max(q.point.x() - q.x0, q.x1 - q.point.x()),
                                     std::max(q.point.y() - q.y0, q.y1 - q.point.y()));
-      if ((q.point - r.pos).norm() <= std::max(0.1, sr - far)) d.searched.insert(static_cast<int>(s));
+      if ((q.point - r.pos).norm() <= std::max(0.1, sr - far))
+        d.searched.insert(static_cast<int>(s));
     }
     for (std::size_t k = 0; k < sc.obstacles.size(); ++k)
       if ((sc.obstacles[k].centre - r.pos).norm() - sc.obstacles[k].radius <= sr)
@@ -283,14 +300,11 @@ void Impl::share(Robot& r) {
   send(std::move(m));
 }
 
-bool Impl::bodiesFree(const std::vector<Vec2>& c, const std::vector<double>& rad,
-                      const std::vector<int>& group) const {
-  const GridInfo& info = truth.info();
+bool Impl::bodiesFree(const std::vector<Vec2>& c, const std::vector<double>& rad) const {
   for (std::size_t b = 0; b < c.size(); ++b) {
     sim::Footprint fp;
     fp.radius = rad[b];
     if (sim::checkCollision(truth, fp, Pose2D{c[b].x(), c[b].y(), 0.0}).collides()) return false;
-    (void)info;
   }
   return true;
 }
@@ -302,8 +316,13 @@ void Impl::move(Robot& r, const Vec2& v) {
   if (r.bond >= 0) group.push_back(r.bond);
   std::vector<Vec2> c;
   std::vector<double> rad;
-  for (int g : group) c.push_back(robots[static_cast<std::size_t>(g)].pos + v * o.dt), rad.push_back(o.robot_radius);
-  if (!bodiesFree(c, rad, group)) {
+  for (int g : group)
+    c.push_back(robots[static_cast<std::size_t>(g)].pos + v * o.dt), rad.push_back(o.robot_radius);
+  if (tgt >= 0) {  // the carried target moves with them
+    c.push_back(targets[static_cast<std::size_t>(tgt)].position + v * o.dt);
+    rad.push_back(o.target_radius);
+  }
+  if (!bodiesFree(c, rad)) {
     if (!r.in_contact) ++collisions_obstacle;
     r.in_contact = true;
     for (int g : group) robots[static_cast<std::size_t>(g)].vel = Vec2::Zero();
@@ -338,7 +357,8 @@ void Impl::step() {
   // Holonomic, point-mass-like bases: the project's kinematics clamp and integrate each command.
   for (Robot& r : robots) {
     if (!r.alive || !mover[static_cast<std::size_t>(r.id)]) continue;
-    const Twist2D want{cmd[static_cast<std::size_t>(r.id)].x(), cmd[static_cast<std::size_t>(r.id)].y(), 0.0};
+    const Twist2D want{cmd[static_cast<std::size_t>(r.id)].x(),
+                       cmd[static_cast<std::size_t>(r.id)].y(), 0.0};
     const Twist2D tw = limitTwist(want, Twist2D{r.vel.x(), r.vel.y(), 0.0}, kinematics(), o.dt);
     const Pose2D next = integrate(Pose2D{0.0, 0.0, 0.0}, tw, o.dt);
     move(r, Vec2(next.x, next.y) / o.dt);
@@ -427,9 +447,10 @@ TeamResult Impl::result(double wall) const {
     int alive = 0;
     for (const Robot& r : robots) alive += r.alive;
     std::ostringstream s;
-    s << (alive == 0 ? "every robot failed" : "time limit") << ": " << res.targets_returned << " of "
-      << res.targets_total << " targets returned, " << (res.sectors_total - res.sectors_searched)
-      << " sectors unsearched, " << alive << " robots alive";
+    s << (alive == 0 ? "every robot failed" : "time limit") << ": " << res.targets_returned
+      << " of " << res.targets_total << " targets returned, "
+      << (res.sectors_total - res.sectors_searched) << " sectors unsearched, " << alive
+      << " robots alive";
     res.reason = s.str();
   } else if (res.status == TeamStatus::kCollision) {
     res.reason = "collisions";

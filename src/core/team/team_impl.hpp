@@ -46,10 +46,10 @@ struct Robot {
   double last_share = -1e9;
   ModeState ms;
   HelpNego nego;
-  int task = -1;      ///< the target it goes for, holds or carries
-  int sector = -1;    ///< the sector it goes to search
-  int carrying = -1;  ///< world: small target it carries, or the big one it leads
-  int bond = -1;      ///< world: the bonded partner (set on the leader only)
+  int task = -1;               ///< the target it goes for, holds or carries
+  int sector = -1;             ///< the sector it goes to search
+  int carrying = -1;           ///< world: small target it carries, or the big one it leads
+  int bond = -1;               ///< world: the bonded partner (set on the leader only)
   bool bonded_helper = false;  ///< world: moved by its leader
   bool bond_broken = false;    ///< world: its partner failed while bonded
   bool in_contact = false;
@@ -108,8 +108,7 @@ struct Impl {
   void share(Robot& r);
   void send(Message m);
   void sendNego(const Robot& r, const NegoMessage& n);
-  bool bodiesFree(const std::vector<Vec2>& c, const std::vector<double>& rad,
-                  const std::vector<int>& group) const;
+  bool bodiesFree(const std::vector<Vec2>& c, const std::vector<double>& rad) const;
   void move(Robot& r, const Vec2& v);
   // Decisions (team_robot.cpp).
   SpecificMode specific(const Robot& r) const;

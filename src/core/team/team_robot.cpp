@@ -90,7 +90,8 @@ bool Impl::chooseTask(Robot& r, Vec2& aim, bool claim_targets) {
       return true;
     }
   }
-  if (r.sector >= 0 && (r.kb.searched.count(r.sector) || r.unreachable.count(r.sector))) r.sector = -1;
+  if (r.sector >= 0 && (r.kb.searched.count(r.sector) || r.unreachable.count(r.sector)))
+    r.sector = -1;
   if (r.sector < 0) {
     double bc = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < sc.sectors.size(); ++k) {
@@ -123,7 +124,8 @@ Vec2 Impl::carrot(Robot& r, const Vec2& aim, bool pair) {
     r.mask_pair = base_mask_pair;
     const double wm = o.wallMargin(info.resolution);
     std::vector<std::pair<int, ObstacleInfo>> discs(r.kb.obstacles.begin(), r.kb.obstacles.end());
-    for (int j : lost) discs.emplace_back(-1, ObstacleInfo{r.kb.teammates[j].position, o.robot_radius});
+    for (int j : lost)
+      discs.emplace_back(-1, ObstacleInfo{r.kb.teammates[j].position, o.robot_radius});
     r.mask_lost = lost;
     for (const auto& ob : discs) {
       Grid<std::uint8_t>* masks[2] = {&r.mask_robot, &r.mask_pair};
@@ -156,7 +158,8 @@ Vec2 Impl::carrot(Robot& r, const Vec2& aim, bool pair) {
       for (int rad = 0; rad <= 6; ++rad)
         for (int dy = -rad; dy <= rad; ++dy)
           for (int dx = -rad; dx <= rad; ++dx)
-            if (std::max(std::abs(dx), std::abs(dy)) == rad && search.traversable(Cell{c.x + dx, c.y + dy}))
+            if (std::max(std::abs(dx), std::abs(dy)) == rad &&
+                search.traversable(Cell{c.x + dx, c.y + dy}))
               return Cell{c.x + dx, c.y + dy};
       return c;
     };
@@ -212,10 +215,12 @@ Vec2 Impl::safe(Robot& r, const Vec2& v, bool pair) {
       const Vec2 p = bodies[b], n = p + u * o.dt;
       const double rb = radius[b];
       const double cn = clearance(n);
-      if (cn < rb + wm && !(cn >= clearance(p) && cn > rb + 0.75 * info.resolution + 0.01)) return false;
+      if (cn < rb + wm && !(cn >= clearance(p) && cn > rb + 0.75 * info.resolution + 0.01))
+        return false;
       for (const auto& ob : r.kb.obstacles) {
         const double dn = (n - ob.second.centre).norm(), need = ob.second.radius + rb;
-        if (dn < need + wm && !(dn >= (p - ob.second.centre).norm() && dn > need + 0.75 * info.resolution + 0.01))
+        if (dn < need + wm &&
+            !(dn >= (p - ob.second.centre).norm() && dn > need + 0.75 * info.resolution + 0.01))
           return false;
       }
       for (const Robot& m : robots) {
@@ -256,7 +261,8 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair, bool 
   in.body_radius = body;
   in.has_attractor = has_aim && !harmonic;
   in.attractor = c;
-  for (const auto& ob : r.kb.obstacles) in.obstacles.push_back(Repulsor{ob.second.centre, ob.second.radius});
+  for (const auto& ob : r.kb.obstacles)
+    in.obstacles.push_back(Repulsor{ob.second.centre, ob.second.radius});
   sim::LaserOptions laser;
   laser.num_beams = 16;
   laser.angle_min = -kPi;
@@ -268,7 +274,8 @@ Vec2 Impl::navigate(Robot& r, const Vec2& aim_in, bool has_aim, bool pair, bool 
     const double rg = scan.ranges[static_cast<std::size_t>(k)];
     if (!std::isfinite(rg)) continue;
     const double a = laser.angle_min + k * laser.angleIncrement();
-    in.obstacles.push_back(Repulsor{q + rg * Vec2(std::cos(a), std::sin(a)), 0.5 * sc.map.info().resolution});
+    in.obstacles.push_back(
+        Repulsor{q + rg * Vec2(std::cos(a), std::sin(a)), 0.5 * sc.map.info().resolution});
   }
   const int partner = r.ms.mode == GenericMode::kAssignmentReply ? r.nego.partner() : -1;
   const Vec2 tpos = partner >= 0 && r.nego.target() >= 0
@@ -318,7 +325,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
   cmd = Vec2::Zero();
   moves = false;
   for (const NegoMessage& m : r.nego.tick(now())) sendNego(r, m);
-  if (r.nego.partner() >= 0 && teammateLost(r, r.nego.partner())) r.nego.lost(r.nego.partner(), now());
+  if (r.nego.partner() >= 0 && teammateLost(r, r.nego.partner()))
+    r.nego.lost(r.nego.partner(), now());
   if (r.nego.takeYielded() && r.ms.mode == GenericMode::kAssignmentInitiate) {
     WorldTargetState& t = targets[static_cast<std::size_t>(r.task)];
     if (t.holder == r.id) t.holder = -1;
@@ -344,8 +352,10 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
       targets[static_cast<std::size_t>(t)].holder = r.id;
       r.nego.partnerLost();
       switchTo(r, ModeEvent::kPartnerLost);
-      r.nego.initiate(t, targets[static_cast<std::size_t>(t)].position.x(), targets[static_cast<std::size_t>(t)].position.y(), now(), steps);
-      writeState(r, t, TargetPhase::kClaimed, r.id, -1, targets[static_cast<std::size_t>(t)].position);
+      r.nego.initiate(t, targets[static_cast<std::size_t>(t)].position.x(),
+                      targets[static_cast<std::size_t>(t)].position.y(), now(), steps);
+      writeState(r, t, TargetPhase::kClaimed, r.id, -1,
+                 targets[static_cast<std::size_t>(t)].position);
     }
   }
   if (r.bonded_helper) return;  // moved by its leader
@@ -392,7 +402,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
                             : Vec2(r.nego.targetX(), r.nego.targetY());
         const auto tm = r.kb.teammates.find(ini);
         const Vec2 lp = (lead.pos - r.pos).norm() <= o.sensing_radius || tm == r.kb.teammates.end()
-                            ? lead.pos : tm->second.position;
+                            ? lead.pos
+                            : tm->second.position;
         // The spot beside the target: opposite the initiator unless another robot (a failed
         // one, say) stands there; the free side of most room.
         const double bd = o.bondDistance();
@@ -417,7 +428,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
         if (best < 0) aim = tp;
         has_aim = true;
         const bool here = (t.position - r.pos).norm() <= bd;
-        if (here && t.holder == ini && lead.alive && lead.ms.mode == GenericMode::kAssignmentInitiate) {
+        if (here && t.holder == ini && lead.alive &&
+            lead.ms.mode == GenericMode::kAssignmentInitiate) {
           t.holder = -1;
           t.carrier = ini;
           t.helper = r.id;
@@ -433,7 +445,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
           writeState(lead, tid, TargetPhase::kCarried, ini, r.id, t.position);
           return;
         }
-        if (here && t.holder < 0 && t.carrier < 0 && !t.returned && (!lead.alive || teammateLost(r, ini))) {
+        if (here && t.holder < 0 && t.carrier < 0 && !t.returned &&
+            (!lead.alive || teammateLost(r, ini))) {
           t.holder = r.id;  // the initiator failed: this robot takes the target over
           r.task = tid;
           r.nego.partnerLost();
@@ -478,7 +491,8 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
       break;
     }
   }
-  const bool to_goal = r.ms.mode == GenericMode::kTransportSObject || r.ms.mode == GenericMode::kTransportBObject;
+  const bool to_goal =
+      r.ms.mode == GenericMode::kTransportSObject || r.ms.mode == GenericMode::kTransportBObject;
   cmd = navigate(r, aim, has_aim, pair, to_goal);
   moves = true;
 }

@@ -21,7 +21,9 @@ namespace {
                    rule + " (got " + std::to_string(v) + ")");
 }
 
-bool isWall(std::int8_t v) { return v < 0 || v >= occupancy::kOccupiedThreshold; }
+bool isWall(std::int8_t v) {
+  return v < 0 || v >= occupancy::kOccupiedThreshold;
+}
 
 Vec2 centre(const GridInfo& info, const Cell& c) {
   double x, y;
@@ -52,8 +54,8 @@ Grid<std::uint8_t> reachable(const Grid<float>& edt, const Cell& from, double cl
 TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOptions& to,
                       const Vec2* goal) {
   const GridInfo& info = sc.map.info();
-  const Grid<float> edt = euclideanDistanceTransform(
-      info, [&](std::size_t i) { return isWall(sc.map.data()[i]); });
+  const Grid<float> edt =
+      euclideanDistanceTransform(info, [&](std::size_t i) { return isWall(sc.map.data()[i]); });
   const double wm = to.wallMargin(info.resolution);
   const double robot_clear = to.robot_radius + wm + 0.02;
   const double pair_clear = to.pairRadius() + wm;
@@ -96,7 +98,8 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
     throw InputError(sc.name, "starts", "no room for " + std::to_string(to.robots) + " robots");
   const double start_reach = 0.35 + (sc.starts.size() / 6.0 + 1.0) * spacing;
   // Targets: where a pair fits, away from the goal and from each other.
-  std::uniform_int_distribution<std::size_t> pick(0, pair_cells.empty() ? 0 : pair_cells.size() - 1);
+  std::uniform_int_distribution<std::size_t> pick(0,
+                                                  pair_cells.empty() ? 0 : pair_cells.size() - 1);
   auto draw = [&]() { return centre(info, pair_cells[pick(rng)]); };
   if (pair_cells.empty() && so.small + so.big > 0)
     throw InputError(sc.name, "map", "no reachable space for targets");
@@ -127,7 +130,7 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
     for (double x = x0; x < x1 - 1e-9; x += s) {
       const Vec2 mid(x + s / 2, y + s / 2);
       double best = 1e18;
-      Vec2 point;
+      Vec2 point = Vec2::Zero();
       Cell c0, c1;
       info.worldToCell(x + 1e-6, y + 1e-6, c0);
       info.worldToCell(x + s - 1e-6, y + s - 1e-6, c1);
@@ -151,7 +154,8 @@ TeamScenario populate(TeamScenario sc, const ScenarioOptions& so, const TeamOpti
       info.worldToCell(p.x(), p.y(), c);
       if (edt(c.x, c.y) < R + 2 * pair_clear) continue;
       bool ok = (p - sc.goal).norm() > R + start_reach + 0.5;
-      for (const WorldTarget& t : sc.targets) ok = ok && (t.position - p).norm() > R + pair_clear + 0.2;
+      for (const WorldTarget& t : sc.targets)
+        ok = ok && (t.position - p).norm() > R + pair_clear + 0.2;
       for (const Sector& q : sc.sectors) ok = ok && (q.point - p).norm() > R + robot_clear + 0.05;
       for (const ObstacleInfo& o : sc.obstacles)
         ok = ok && (o.centre - p).norm() > R + o.radius + 2 * pair_clear;
@@ -169,13 +173,15 @@ void ScenarioOptions::validate() const {
   const char* o = "ScenarioOptions";
   if (!(width >= 2.0) || width > 200.0) bad(o, "width", width, "must be in [2, 200] m");
   if (!(height >= 2.0) || height > 200.0) bad(o, "height", height, "must be in [2, 200] m");
-  if (!(resolution >= 0.01) || resolution > 0.5) bad(o, "resolution", resolution, "must be in [0.01, 0.5] m");
+  if (!(resolution >= 0.01) || resolution > 0.5)
+    bad(o, "resolution", resolution, "must be in [0.01, 0.5] m");
   if (small < 0 || small > 100) bad(o, "small", small, "must be in 0..100");
   if (big < 0 || big > 100) bad(o, "big", big, "must be in 0..100");
   if (obstacles < 0 || obstacles > 200) bad(o, "obstacles", obstacles, "must be in 0..200");
   if (!(obstacle_radius_min > 0.0) || !(obstacle_radius_max >= obstacle_radius_min))
     bad(o, "obstacle_radius_min", obstacle_radius_min, "must be > 0 and <= obstacle_radius_max");
-  if (!(sector_size >= 0.2) || sector_size > 20.0) bad(o, "sector_size", sector_size, "must be in [0.2, 20] m");
+  if (!(sector_size >= 0.2) || sector_size > 20.0)
+    bad(o, "sector_size", sector_size, "must be in [0.2, 20] m");
 }
 
 void TeamOptions::validate() const {
@@ -183,27 +189,35 @@ void TeamOptions::validate() const {
   nav.validate();
   nego.validate();
   if (robots < 1 || robots > 64) bad(o, "robots", robots, "must be in 1..64");
-  if (!(robot_radius > 0.0) || robot_radius > 2.0) bad(o, "robot_radius", robot_radius, "must be in (0, 2] m");
+  if (!(robot_radius > 0.0) || robot_radius > 2.0)
+    bad(o, "robot_radius", robot_radius, "must be in (0, 2] m");
   if (!(target_radius > 0.0) || target_radius > robot_radius)
     bad(o, "target_radius", target_radius, "must be in (0, robot_radius]");
-  if (!(max_speed > 0.0) || max_speed > 10.0) bad(o, "max_speed", max_speed, "must be in (0, 10] m/s");
+  if (!(max_speed > 0.0) || max_speed > 10.0)
+    bad(o, "max_speed", max_speed, "must be in (0, 10] m/s");
   if (!(dt > 0.0) || dt > 1.0) bad(o, "dt", dt, "must be in (0, 1] s");
   if (!(sensing_radius > max_speed * dt + robot_radius) || !std::isfinite(sensing_radius))
     bad(o, "sensing_radius", sensing_radius, "must exceed robot_radius + max_speed * dt");
-  if (!(goal_radius > 0.0) || !std::isfinite(goal_radius)) bad(o, "goal_radius", goal_radius, "must be > 0");
+  if (!(goal_radius > 0.0) || !std::isfinite(goal_radius))
+    bad(o, "goal_radius", goal_radius, "must be > 0");
   if (!(pickup_distance >= robot_radius + target_radius) || pickup_distance > 2.0)
     bad(o, "pickup_distance", pickup_distance, "must be in [robot_radius + target_radius, 2] m");
-  if (!(share_period >= dt) || share_period > 60.0) bad(o, "share_period", share_period, "must be in [dt, 60] s");
+  if (!(share_period >= dt) || share_period > 60.0)
+    bad(o, "share_period", share_period, "must be in [dt, 60] s");
   if (full_every < 1) bad(o, "full_every", full_every, "must be >= 1");
   if (!(drop >= 0.0) || !(drop < 1.0)) bad(o, "drop", drop, "must be in [0, 1)");
   if (!(delay >= 0.0) || delay > 60.0) bad(o, "delay", delay, "must be in [0, 60] s");
   if (!(lost_after > share_period) || !std::isfinite(lost_after))
     bad(o, "lost_after", lost_after, "must exceed share_period");
-  if (!(replan_period >= dt) || !std::isfinite(replan_period)) bad(o, "replan_period", replan_period, "must be >= dt");
-  if (!(time_limit > 0.0) || time_limit > 1e6) bad(o, "time_limit", time_limit, "must be in (0, 1e6] s");
+  if (!(replan_period >= dt) || !std::isfinite(replan_period))
+    bad(o, "replan_period", replan_period, "must be >= dt");
+  if (!(time_limit > 0.0) || time_limit > 1e6)
+    bad(o, "time_limit", time_limit, "must be in (0, 1e6] s");
   for (const auto& f : faults) {
-    if (f.first < 0 || f.first >= robots) bad(o, "faults", f.first, "robot index must be in 0..robots-1");
-    if (!(f.second >= 0.0) || !std::isfinite(f.second)) bad(o, "faults", f.second, "time must be >= 0");
+    if (f.first < 0 || f.first >= robots)
+      bad(o, "faults", f.first, "robot index must be in 0..robots-1");
+    if (!(f.second >= 0.0) || !std::isfinite(f.second))
+      bad(o, "faults", f.second, "time must be >= 0");
   }
 }
 

@@ -3,6 +3,7 @@
 // the goal with its region, drawn with core/render.hpp.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -23,8 +24,31 @@ inline void drawCircle(RgbImage& img, const GridInfo& info, int scale, const tea
   render::drawPath(img, info, scale, ring, col, 1);
 }
 
-inline RgbImage drawTeam(const team::TeamScenario& sc, const team::TeamResult& res,
+/// The map cut to its known cells (a map_server map is mostly unknown around the building).
+inline OccupancyGrid cropToKnown(const OccupancyGrid& m, int margin = 4) {
+  const GridInfo& in = m.info();
+  int x0 = in.width, y0 = in.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x)
+      if (m(x, y) >= 0) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+  if (x1 < 0 || std::cos(in.origin.yaw) < 1.0 - 1e-12) return m;
+  x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
+  x1 = std::min(in.width - 1, x1 + margin), y1 = std::min(in.height - 1, y1 + margin);
+  GridInfo out = in;
+  out.width = x1 - x0 + 1;
+  out.height = y1 - y0 + 1;
+  out.origin.x = in.origin.x + x0 * in.resolution;
+  out.origin.y = in.origin.y + y0 * in.resolution;
+  OccupancyGrid c(out, occupancy::kUnknown);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) c(x, y) = m(x0 + x, y0 + y);
+  return c;
+}
+
+inline RgbImage drawTeam(const team::TeamScenario& sc_in, const team::TeamResult& res,
                          const std::vector<int>& searched, double goal_radius) {
+  team::TeamScenario sc = sc_in;
+  sc.map = cropToKnown(sc_in.map);
   const GridInfo& info = sc.map.info();
   const int scale = render::autoScale(info, 900);
   RgbImage img = render::drawOccupancy(sc.map, scale);
@@ -36,10 +60,12 @@ inline RgbImage drawTeam(const team::TeamScenario& sc, const team::TeamResult& r
     info.worldToCell(q.x1 - 1e-6, q.y1 - 1e-6, c1);
     for (int y = std::max(0, c0.y); y <= std::min(info.height - 1, c1.y); ++y)
       for (int x = std::max(0, c0.x); x <= std::min(info.width - 1, c1.x); ++x)
-        if (sc.map(x, y) == 0) render::fillCell(img, info, scale, x, y, render::Colour{225, 238, 250});
+        if (sc.map(x, y) == 0)
+          render::fillCell(img, info, scale, x, y, render::Colour{225, 238, 250});
   }
   for (const team::Sector& q : sc.sectors) {
-    const std::vector<Pose2D> box{{q.x0, q.y0, 0}, {q.x1, q.y0, 0}, {q.x1, q.y1, 0}, {q.x0, q.y1, 0}, {q.x0, q.y0, 0}};
+    const std::vector<Pose2D> box{
+        {q.x0, q.y0, 0}, {q.x1, q.y0, 0}, {q.x1, q.y1, 0}, {q.x0, q.y1, 0}, {q.x0, q.y0, 0}};
     render::drawPath(img, info, scale, box, render::Colour{200, 200, 200}, 1);
   }
   for (const team::ObstacleInfo& o : sc.obstacles)
@@ -61,7 +87,8 @@ inline RgbImage drawTeam(const team::TeamScenario& sc, const team::TeamResult& r
     const auto& e = res.trajectories[i].back();
     render::drawMarker(img, info, scale, Pose2D{e.x(), e.y(), 0}, render::Colour{20, 60, 230}, 3);
   }
-  render::drawMarker(img, info, scale, Pose2D{sc.goal.x(), sc.goal.y(), 0}, render::Colour{220, 30, 30}, 6);
+  render::drawMarker(img, info, scale, Pose2D{sc.goal.x(), sc.goal.y(), 0},
+                     render::Colour{220, 30, 30}, 6);
   return img;
 }
 

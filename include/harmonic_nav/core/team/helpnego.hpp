@@ -38,9 +38,9 @@ const char* toString(NegoKind k);
 struct NegoMessage {
   NegoKind kind = NegoKind::kInitiate;
   int from = -1;
-  int to = -1;         ///< -1: everyone (Initiate); else the one it is for
-  int target = -1;     ///< the big target
-  int initiator = -1;  ///< the robot that holds it
+  int to = -1;                ///< -1: everyone (Initiate); else the one it is for
+  int target = -1;            ///< the big target
+  int initiator = -1;         ///< the robot that holds it
   std::int64_t priority = 0;  ///< Initiate / Award: the session's priority (smaller first)
   double cost = 0.0;          ///< Reply: the helper's distance to the target [m]
   double x = 0.0, y = 0.0;    ///< where the target is [m] (from the initiator's session)
@@ -68,9 +68,9 @@ class HelpNego {
   HelpNego(int self, HelpNegoOptions options = {});
   int self() const { return self_; }
   NegoRole role() const { return role_; }
-  int target() const { return target_; }        ///< the big target of the session (-1: none)
-  int partner() const { return partner_; }      ///< initiator's awardee / helper's initiator
-  bool accepted() const { return accepted_; }   ///< initiator: its awardee has accepted
+  int target() const { return target_; }       ///< the big target of the session (-1: none)
+  int partner() const { return partner_; }     ///< initiator's awardee / helper's initiator
+  bool accepted() const { return accepted_; }  ///< initiator: its awardee has accepted
   std::int64_t priority() const { return priority_; }
   double targetX() const { return x_; }  ///< the session's target position [m]
   double targetY() const { return y_; }

@@ -53,8 +53,8 @@ struct TargetState {
   std::int64_t stamp = 0;        ///< the writer's logical time (its control step)
   int writer = -1;               ///< robot that wrote this value
   auto key() const {
-    return std::make_tuple(phase == TargetPhase::kReturned, stamp, writer,
-                           static_cast<int>(phase), robot, helper, position.x(), position.y());
+    return std::make_tuple(phase == TargetPhase::kReturned, stamp, writer, static_cast<int>(phase),
+                           robot, helper, position.x(), position.y());
   }
   bool operator==(const TargetState& o) const { return key() == o.key(); }
 };

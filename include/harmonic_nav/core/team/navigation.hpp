@@ -31,7 +31,9 @@ namespace harmonic_nav {
 namespace team {
 
 enum class Law { kNewton, kSteepest };
-inline const char* toString(Law l) { return l == Law::kNewton ? "newton" : "steepest"; }
+inline const char* toString(Law l) {
+  return l == Law::kNewton ? "newton" : "steepest";
+}
 
 /// Where the transport modes' attractor and wall part come from: the seed's Gaussians (the
 /// goal attractor on the grid path, wall points as repulsors), or the project's harmonic
@@ -39,20 +41,22 @@ inline const char* toString(Law l) { return l == Law::kNewton ? "newton" : "stee
 /// which has no local minimum among the walls. The search modes use the Gaussians either way;
 /// found obstacles and teammates are Gaussian repulsors either way.
 enum class FieldModel { kGaussian, kHarmonic };
-inline const char* toString(FieldModel m) { return m == FieldModel::kGaussian ? "gaussian" : "harmonic"; }
+inline const char* toString(FieldModel m) {
+  return m == FieldModel::kGaussian ? "gaussian" : "harmonic";
+}
 
 struct NavigationOptions {
   Law law = Law::kNewton;
   FieldModel field_model = FieldModel::kGaussian;
   steering::ModifiedNewtonOptions newton;  ///< delta of the modified Newton law
-  double attractor_sigma = 1.0;  ///< [m] sigma of the Gaussian attractors, > 0
-  double lookahead = 1.0;        ///< [m] carrot distance along the grid path, > 0
-  double obstacle_margin = 0.12;  ///< [m] added to the repulsors' sigma, >= 0
-  int obstacle_steepness = 2;     ///< C of the obstacle repulsors, 1..16
-  double obstacle_weight = 1.0;   ///< weight of an obstacle repulsor, > 0
-  double robot_margin = 0.15;     ///< [m] added to the robot repulsors' sigma, >= 0
-  double robot_weight = 1.0;      ///< weight of a robot repulsor, > 0
-  double range_factor = 2.5;      ///< repulsors farther than this * sigma are left out, > 1
+  double attractor_sigma = 1.0;            ///< [m] sigma of the Gaussian attractors, > 0
+  double lookahead = 1.0;                  ///< [m] carrot distance along the grid path, > 0
+  double obstacle_margin = 0.12;           ///< [m] added to the repulsors' sigma, >= 0
+  int obstacle_steepness = 2;              ///< C of the obstacle repulsors, 1..16
+  double obstacle_weight = 1.0;            ///< weight of an obstacle repulsor, > 0
+  double robot_margin = 0.15;              ///< [m] added to the robot repulsors' sigma, >= 0
+  double robot_weight = 1.0;               ///< weight of a robot repulsor, > 0
+  double range_factor = 2.5;  ///< repulsors farther than this * sigma are left out, > 1
   void validate() const {
     newton.validate();
     auto bad = [](const char* key, double v, const char* rule) {
@@ -85,10 +89,10 @@ struct Repulsor {
 
 /// What the navigation function of one robot (or bonded pair) in one mode is made of.
 struct NavigationInput {
-  Vec2 position = Vec2::Zero();   ///< q_i: the robot, or the centre of a bonded pair
-  double body_radius = 0.1;       ///< [m] of the robot or the pair
-  bool has_attractor = false;     ///< false: only the repulsors (e.g. an idle robot)
-  Vec2 attractor = Vec2::Zero();  ///< the mode's attractor (the carrot)
+  Vec2 position = Vec2::Zero();     ///< q_i: the robot, or the centre of a bonded pair
+  double body_radius = 0.1;         ///< [m] of the robot or the pair
+  bool has_attractor = false;       ///< false: only the repulsors (e.g. an idle robot)
+  Vec2 attractor = Vec2::Zero();    ///< the mode's attractor (the carrot)
   std::vector<Repulsor> obstacles;  ///< known fixed obstacles and wall points
   std::vector<Repulsor> robots;     ///< sensed teammates (their body radius)
 };

@@ -33,7 +33,7 @@ namespace harmonic_nav {
 namespace team {
 
 struct Sector {
-  Vec2 point = Vec2::Zero();  ///< the free point the sweep is made from [m]
+  Vec2 point = Vec2::Zero();              ///< the free point the sweep is made from [m]
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< its square
 };
 
@@ -45,7 +45,7 @@ struct WorldTarget {
 /// The world a team works in.
 struct TeamScenario {
   std::string name;
-  OccupancyGrid map;  ///< the known map (walls); hidden obstacles are not in it
+  OccupancyGrid map;                    ///< the known map (walls); hidden obstacles are not in it
   std::vector<ObstacleInfo> obstacles;  ///< hidden convex obstacles (discs)
   std::vector<WorldTarget> targets;
   std::vector<Sector> sectors;
@@ -54,13 +54,13 @@ struct TeamScenario {
 };
 
 struct ScenarioOptions {
-  double width = 10.0, height = 10.0;  ///< [m] the open field (M x N)
-  double resolution = 0.05;            ///< [m] of the open field's grid
-  int small = 3;                       ///< small targets, >= 0
-  int big = 1;                         ///< big targets, >= 0
-  int obstacles = 4;                   ///< hidden obstacles, >= 0
+  double width = 10.0, height = 10.0;                           ///< [m] the open field (M x N)
+  double resolution = 0.05;                                     ///< [m] of the open field's grid
+  int small = 3;                                                ///< small targets, >= 0
+  int big = 1;                                                  ///< big targets, >= 0
+  int obstacles = 4;                                            ///< hidden obstacles, >= 0
   double obstacle_radius_min = 0.2, obstacle_radius_max = 0.4;  ///< [m]
-  double sector_size = 1.0;            ///< [m] one sensor sweep, > 0
+  double sector_size = 1.0;                                     ///< [m] one sensor sweep, > 0
   std::uint32_t seed = 1;
   /// Throws harmonic_nav::InputError naming the key and value.
   void validate() const;
@@ -86,7 +86,7 @@ struct TeamOptions {
   std::vector<std::pair<int, double>> faults;  ///< robot k stops at time T [s]
   NavigationOptions nav;
   HelpNegoOptions nego;
-  bool record = true;             ///< keep the trajectories
+  bool record = true;  ///< keep the trajectories
   double wallMargin(double resolution) const { return 0.03 + resolution; }
   double robotMargin() const { return max_speed * dt + 0.03; }
   /// [m] target centre to a bonded robot's centre, at most: room for a helper beside a failed
@@ -130,9 +130,9 @@ struct TeamResult {
   double heading_change_sum = 0.0;  ///< [rad] sum over robots and steps of |turn of the motion|
   int messages_sent = 0, messages_dropped = 0;
   std::array<double, kGenericModes> mode_time{};  ///< [s] robot-seconds in each generic mode
-  int safety_stops = 0;   ///< steps where the safety filter changed the law's command
-  int negotiations = 0;   ///< awards made
-  int escapes = 0;        ///< stalls left along the grid path (local minima of phi)
+  int safety_stops = 0;  ///< steps where the safety filter changed the law's command
+  int negotiations = 0;  ///< awards made
+  int escapes = 0;       ///< stalls left along the grid path (local minima of phi)
   double wall_seconds = 0.0;
   std::vector<std::vector<Vec2>> trajectories;
   std::vector<ModeSwitch> switches;
