@@ -1,5 +1,6 @@
-// Option values of the offline tools (harmonic_nav_dynamic, harmonic_nav_swarm): each parse
-// names the option and the value it refuses, as a UsageError (the tools exit 2 on it).
+// Option values of the offline tools (harmonic_nav_dynamic, harmonic_nav_swarm,
+// harmonic_nav_team): each parse names the option and the value it refuses, as a UsageError (the
+// tools exit 2 on it).
 #pragma once
 
 #include <cmath>
