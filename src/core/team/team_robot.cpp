@@ -375,6 +375,7 @@ void Impl::decide(Robot& r, Vec2& cmd, bool& moves) {
         } else if (here) {
           if (!sc.targets[static_cast<std::size_t>(r.task)].big) {
             t.carrier = r.id;
+            t.position = r.pos;  // carried on top of the robot
             r.carrying = r.task;
             writeState(r, r.task, TargetPhase::kCarried, r.id, -1, t.position);
             switchTo(r, ModeEvent::kPickedSmall);
