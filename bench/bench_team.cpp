@@ -4,7 +4,7 @@
 // with channel drop rates 0 / 0.2 / 0.5 and with one robot failing, and the simulator's cost for
 // Q = 2 ... 32.
 //
-//   bench_team [--seeds K] [--scale-seeds K] [--skip-scale]
+//   bench_team [--seeds K] [--scale-seeds K] [--skip-scale | --scale-only]
 //
 // Prints markdown tables; never fails.
 #include <algorithm>
@@ -73,7 +73,7 @@ Row sweep(const MakeScenario& make, tt::TeamOptions to, int seeds) {
 
 int main(int argc, char** argv) {
   int seeds = 20, scale_seeds = 3;
-  bool scale = true;
+  bool scale = true, tables = true;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
       seeds = std::atoi(argv[++i]);
@@ -81,6 +81,8 @@ int main(int argc, char** argv) {
       scale_seeds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--skip-scale"))
       scale = false;
+    else if (!std::strcmp(argv[i], "--scale-only"))
+      tables = false;
   }
   seeds = std::max(1, seeds);
   const tt::ScenarioOptions so;  // 10 x 10 m, 3 small, 1 big, 4 obstacles, 1 m sectors
@@ -100,57 +102,62 @@ int main(int argc, char** argv) {
   const tt::TeamOptions base;
   std::printf("# bench_team: %d seeds, Q = %d, %d small + %d big targets, %d obstacles asked\n\n",
               seeds, base.robots, so.small, so.big, so.obstacles);
-  std::printf("## Newton against steepest descent (completed runs: median (min-max))\n\n");
-  std::printf(
-      "| world | law, field model | completed | collisions | time [s] | control steps | heading "
-      "changes [rad] |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  for (int w = 0; w < 2; ++w)
-    for (int k = 0; k < 4; ++k) {
-      tt::TeamOptions to = base;
-      to.nav.law = k % 2 == 0 ? tt::Law::kNewton : tt::Law::kSteepest;
-      to.nav.field_model = k < 2 ? tt::FieldModel::kGaussian : tt::FieldModel::kHarmonic;
-      const Row r = sweep(w == 0 ? field : real, to, seeds);
-      std::printf("| %s | %s, %s | %d/%d | %d | %s | %s | %s |\n",
-                  w == 0 ? "field 10x10" : "turtlebot3_world", tt::toString(to.nav.law),
-                  tt::toString(to.nav.field_model), r.completed, r.runs, r.collisions,
-                  r.time.show().c_str(), r.steps.show(0).c_str(), r.heading.show(0).c_str());
-      std::fflush(stdout);
-    }
-  std::printf("\n## Lossy channel and a failing robot (Newton)\n\n");
-  std::printf(
-      "| world | channel / fault | completed | collisions | time [s] |\n|---|---|---|---|---|\n");
-  struct Case {
-    const char* name;
-    double drop, delay;
-    bool fail;
-  };
-  const Case cases[] = {{"drop 0", 0.0, 0.0, false},
-                        {"drop 0.2", 0.2, 0.0, false},
-                        {"drop 0.5", 0.5, 0.0, false},
-                        {"drop 0.2, delay 200 ms", 0.2, 0.2, false},
-                        {"robot 0 stops at 30 s", 0.0, 0.0, true},
-                        {"robot 0 stops at 30 s, drop 0.2", 0.2, 0.0, true}};
-  for (int w = 0; w < 2; ++w)
-    for (const Case& c : cases) {
-      tt::TeamOptions to = base;
-      to.drop = c.drop;
-      to.delay = c.delay;
-      if (c.fail) to.faults = {{0, 30.0}};
-      const Row r = sweep(w == 0 ? field : real, to, seeds);
-      std::printf("| %s | %s | %d/%d | %d | %s |\n", w == 0 ? "field 10x10" : "turtlebot3_world",
-                  c.name, r.completed, r.runs, r.collisions, r.time.show().c_str());
-      std::fflush(stdout);
-    }
+  if (tables) {
+    std::printf("## Newton against steepest descent (completed runs: median (min-max))\n\n");
+    std::printf(
+        "| world | law, field model | completed | collisions | time [s] | control steps | heading "
+        "changes [rad] |\n");
+    std::printf("|---|---|---|---|---|---|---|\n");
+    for (int w = 0; w < 2; ++w)
+      for (int k = 0; k < 4; ++k) {
+        tt::TeamOptions to = base;
+        to.nav.law = k % 2 == 0 ? tt::Law::kNewton : tt::Law::kSteepest;
+        to.nav.field_model = k < 2 ? tt::FieldModel::kGaussian : tt::FieldModel::kHarmonic;
+        const Row r = sweep(w == 0 ? field : real, to, seeds);
+        std::printf("| %s | %s, %s | %d/%d | %d | %s | %s | %s |\n",
+                    w == 0 ? "field 10x10" : "turtlebot3_world", tt::toString(to.nav.law),
+                    tt::toString(to.nav.field_model), r.completed, r.runs, r.collisions,
+                    r.time.show().c_str(), r.steps.show(0).c_str(), r.heading.show(0).c_str());
+        std::fflush(stdout);
+      }
+    std::printf("\n## Lossy channel and a failing robot (Newton)\n\n");
+    std::printf(
+        "| world | channel / fault | completed | collisions | time [s] |\n|---|---|---|---|---|\n");
+    struct Case {
+      const char* name;
+      double drop, delay;
+      bool fail;
+    };
+    const Case cases[] = {{"drop 0", 0.0, 0.0, false},
+                          {"drop 0.2", 0.2, 0.0, false},
+                          {"drop 0.5", 0.5, 0.0, false},
+                          {"drop 0.2, delay 200 ms", 0.2, 0.2, false},
+                          {"robot 0 stops at 30 s", 0.0, 0.0, true},
+                          {"robot 0 stops at 30 s, drop 0.2", 0.2, 0.0, true}};
+    for (int w = 0; w < 2; ++w)
+      for (const Case& c : cases) {
+        tt::TeamOptions to = base;
+        to.drop = c.drop;
+        to.delay = c.delay;
+        if (c.fail) to.faults = {{0, 30.0}};
+        const Row r = sweep(w == 0 ? field : real, to, seeds);
+        std::printf("| %s | %s | %d/%d | %d | %s |\n", w == 0 ? "field 10x10" : "turtlebot3_world",
+                    c.name, r.completed, r.runs, r.collisions, r.time.show().c_str());
+        std::fflush(stdout);
+      }
+  }
   if (!scale) return 0;
-  std::printf("\n## Scale (open field 16x16, 6 small + 2 big targets, 6 obstacles; %d seeds)\n\n",
-              scale_seeds);
+  std::printf(
+      "\n## Scale (open field 16x16, 6 small + 2 big targets, 6 obstacles; %d seeds; "
+      "time limit 3000 s)\n\n",
+      scale_seeds);
   std::printf(
       "| Q | completed | collisions | time [s] | wall per simulated s [ms] "
       "|\n|---|---|---|---|---|\n");
   for (int q : {2, 4, 8, 16, 32}) {
     tt::TeamOptions to = base;
     to.robots = q;
+    to.time_limit = 3000.0;  // two robots need more than the default on 16 x 16 m
     const MakeScenario big_field = [&](std::uint32_t seed, const tt::TeamOptions& o) {
       tt::ScenarioOptions s = so;
       s.width = s.height = 16.0;
