@@ -76,6 +76,10 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/swarm/controller.cpp
   src/core/swarm/scenarios.cpp
   src/core/swarm/simulator.cpp
+  src/core/team/helpnego.cpp
+  src/core/team/simulator.cpp
+  src/core/team/team_robot.cpp
+  src/core/team/world.cpp
   src/core/version.cpp)
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
@@ -193,6 +197,8 @@ if(HARMONIC_NAV_BUILD_TESTS AND NOT HARMONIC_NAV_WITH_ROS)
       add_dependencies(${name} harmonic_nav_dynamic)  # runs the tool
     elseif(name STREQUAL "test_swarm_cli")
       add_dependencies(${name} harmonic_nav_swarm)  # runs the tool
+    elseif(name STREQUAL "test_team_cli")
+      add_dependencies(${name} harmonic_nav_team)  # runs the tool
     endif()
     gtest_discover_tests(${name} TEST_PREFIX "${name}:" DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "HARMONIC_NAV_CLI=$<TARGET_FILE:harmonic_nav_plan>")
