@@ -2,7 +2,11 @@
 // neither function / partition only / partition + escape) on fig11 and fig13 over many seeds at
 // the same N, d_u and initial distribution, then the simulator's cost for N = 10 ... 100.
 //
-//   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--threads T]
+//   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--both-only]
+//               [--threads T]
+//
+// --both-only: only the partition + escape rows, with the seeds that miss a robot and the
+// robots reached summed over the seeds (the attempts table of docs/swarm.md).
 //
 // Prints markdown tables; never fails.
 #include <algorithm>
@@ -59,7 +63,7 @@ std::vector<sw::SimResult> runSeeds(const sw::Scenario& sc, sw::SimOptions so, i
 
 int main(int argc, char** argv) {
   int seeds = 20, robots = 20, threads = 2;
-  bool table = true, scale = true;
+  bool table = true, scale = true, both_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc)
@@ -72,10 +76,12 @@ int main(int argc, char** argv) {
       table = false;
     else if (a == "--table-only")
       scale = false;
+    else if (a == "--both-only")
+      scale = false, both_only = true;
     else {
       std::fprintf(stderr,
                    "usage: bench_swarm [--seeds K] [--robots N] [--threads T] "
-                   "[--scale-only|--table-only]\n");
+                   "[--scale-only|--table-only|--both-only]\n");
       return 2;
     }
   }
@@ -97,6 +103,7 @@ int main(int argc, char** argv) {
     for (const char* name : {"fig11", "fig13"}) {
       const sw::Scenario sc = sw::scenarioByName(name);
       for (const Cfg& c : cfgs) {
+        if (both_only && !c.escape) continue;
         sw::SimOptions so;
         so.robots = robots;
         so.robot.partition = c.partition;
@@ -121,6 +128,14 @@ int main(int argc, char** argv) {
             name, c.name, reached.median(), reached.lo(), reached.hi(), trapped.median(),
             trapped.lo(), trapped.hi(), all, seeds, coll.sum(), sep.lo(), err.median(),
             groups.median(), traps.median(), time.median());
+        if (both_only) {
+          std::printf("%s: robots reached summed %.0f / %d; seeds that miss:", name, reached.sum(),
+                      robots * seeds);
+          for (std::size_t k = 0; k < res.size(); ++k)
+            if (res[k].reached != res[k].robots)
+              std::printf(" %zu (%d)", k + 1, res[k].reached);
+          std::printf("\n");
+        }
         std::fflush(stdout);
       }
     }

@@ -161,6 +161,10 @@ void SwarmOptions::validate() const {
           "must be > 0");
   require(fin(lost_time) && lost_time > 0.0, "lost_time", lost_time, "must be > 0");
   require(max_dead_ends >= 1, "max_dead_ends", max_dead_ends, "must be >= 1");
+  require(fin(search_distance) && search_distance > 0.0, "search_distance", search_distance,
+          "must be > 0");
+  require(fin(search_offset) && search_offset > 0.0, "search_offset", search_offset,
+          "must be > 0");
 }
 
 double Perception::beamAngle(std::size_t k, std::size_t n) {
@@ -208,6 +212,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // --- memory: dead-reckon the dead ends, smooth the odometry --------------------------------
   for (Vec2& d : mem.dead_ends) d -= odo * dt;
   mem.course -= odo * dt;
+  mem.home -= odo * dt;
   mem.dead_ends.erase(
       std::remove_if(mem.dead_ends.begin(), mem.dead_ends.end(),
                      [&](const Vec2& d) { return d.norm() > o.dead_end_range_factor * sb; }),
@@ -318,12 +323,51 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
       speed = o.travel_speed;
       on_course = true;
     }
+    mem.progress = lost ? mem.progress + dt * odo.dot(unit(mem.heading)) : 0.0;
+    // The search: lost, search_distance * SB on along its course since, and the course runs
+    // into a wall across it that is no known dead end: the robot has gone past what it was
+    // looking for. It turns back along a
+    // line search_offset * SB to one side (the first time toward the line of its course through
+    // where it started, else the freer side), and keeps that side at the next wall
+    // (boustrophedon) unless a wall is there.
+    if (on_course && mem.progress >= o.search_distance * sb && mem.heading.norm() > 0.2) {
+      const Vec2 h = unit(mem.heading);
+      const Vec2 left(-h.y(), h.x());
+      // A wall across the course (or one the robot makes no headway along), with a side open:
+      // walls on both sides make it a passageway's closed end, which is escape's business.
+      // Across: no way around it within 60 degrees of the course (partition gets the robot
+      // round an obstacle; a wall whose ends are out of sight is the end of the course).
+      const Vec2 round = favouriteDirection(o, beams, h, bars);
+      const bool across = corridorBlocked(o, beams, h) &&
+                          (round.norm() == 0.0 || angleBetween(round, h) > kPi / 3.0);
+      const bool passage = corridorBlocked(o, beams, left) && corridorBlocked(o, beams, -left);
+      if (across && !passage && !towardDeadEnd(o, bars, h)) {
+        Vec2 side = mem.sweep_side - mem.sweep_side.dot(h) * h;
+        if (side.norm() < 0.5) {
+          const Vec2 off = mem.home - mem.home.dot(h) * h;
+          double free_left = 0.0;  // range-weighted openness of the left minus the right
+          for (const Beam& b : beams) free_left += b.range * b.dir.dot(left);
+          side = off.norm() > 0.5 * du          ? Vec2(unit(off))
+                 : free_left >= -1e-6 * sb      ? left
+                                                : Vec2(-left);
+        }
+        side = unit(side);
+        if (corridorBlocked(o, beams, side)) side = -side;
+        mem.sweep_side = side;
+        mem.heading = -mem.heading;
+        mem.course = o.search_offset * sb * side;
+        mem.course_fixed = true;
+        mem.progress = 0.0;
+        ++mem.sweeps;
+        T = courseDirection(mem, du);
+      }
+    }
     out.mode = T.norm() > 0.0 ? Mode::kMaintain : Mode::kHold;
     // Idle: no group to follow, or one that goes nowhere (the robot itself makes no headway).
     const bool headway = mem.smoothed_velocity.norm() >= o.stall_speed;
     mem.idle = mean.norm() > follow_min && headway ? 0.0 : mem.idle + dt;
   }
-  if (s.goal_sensed) mem.idle = 0.0;
+  if (s.goal_sensed) mem.idle = 0.0, mem.progress = 0.0;
 
   // --- the way blocked? partition -------------------------------------------------------------
   const Vec2 wish = T.norm() > 0.0 ? T : mem.travel;
@@ -512,8 +556,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // Only in the open (no obstacle within SB): the swarm's course, not its moves around walls.
   // It is frozen at the first obstacle met (once it is long enough), and the course line is the
   // line through that point along it.
-  if (T.norm() > 0.0 && !escaping && !backing && mem.traps == 0 && out.mode != Mode::kPartition &&
-      out.mode != Mode::kAtGoal && !obstacle_near) {
+  // A searching robot keeps the line of its sweep.
+  if (T.norm() > 0.0 && !escaping && !backing && mem.traps == 0 && mem.sweeps == 0 &&
+      out.mode != Mode::kPartition && out.mode != Mode::kAtGoal && !obstacle_near) {
     mem.heading = 0.98 * mem.heading + 0.02 * T;
     mem.course = Vec2::Zero();
     mem.course_fixed = mem.heading.norm() > 0.5;

@@ -46,6 +46,8 @@ struct SwarmOptions {
   double dead_end_range_factor = 4;  ///< dead ends are remembered within this * SB, >= 1
   double lost_time = 20.0;           ///< [s] idle this long without the goal: set off, > 0
   int max_dead_ends = 16;            ///< dead ends remembered, >= 1
+  double search_distance = 4.0;  ///< lost and this * SB along its course: a wall turns it back, > 0
+  double search_offset = 2.0;  ///< the line back is this * SB to the side of the last one, > 0
 
   double sensingBoundary() const { return sensing_factor * spacing; }
   double virtualDistance() const { return virtual_factor * spacing; }
@@ -91,6 +93,10 @@ struct RobotMemory {
   Vec2 escape_dir = Vec2::Zero();         ///< unit direction out of the dead end
   std::vector<Vec2> dead_ends;            ///< positions of dead ends found (own frame)
   int traps = 0;                          ///< how often this robot found itself trapped
+  double progress = 0.0;                  ///< [m] made along the course while lost
+  Vec2 home = Vec2::Zero();               ///< where the robot started (dead-reckoned)
+  Vec2 sweep_side = Vec2::Zero();         ///< the search's side (unit, across the heading) or 0
+  int sweeps = 0;                         ///< how often the search has turned the robot back
 };
 
 struct ControlOutput {
