@@ -333,13 +333,12 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     if (on_course && mem.progress >= o.search_distance * sb && mem.heading.norm() > 0.2) {
       const Vec2 h = unit(mem.heading);
       const Vec2 left(-h.y(), h.x());
-      // A wall across the course (or one the robot makes no headway along), with a side open:
-      // walls on both sides make it a passageway's closed end, which is escape's business.
       // Across: no way around it within 60 degrees of the course (partition gets the robot
       // round an obstacle; a wall whose ends are out of sight is the end of the course).
       const Vec2 round = favouriteDirection(o, beams, h, bars);
       const bool across = corridorBlocked(o, beams, h) &&
                           (round.norm() == 0.0 || angleBetween(round, h) > kPi / 3.0);
+      // Walls on both sides make it a passageway's closed end: escape's business.
       const bool passage = corridorBlocked(o, beams, left) && corridorBlocked(o, beams, -left);
       if (across && !passage && !towardDeadEnd(o, bars, h)) {
         Vec2 side = mem.sweep_side - mem.sweep_side.dot(h) * h;
