@@ -127,7 +127,9 @@ Vec2 courseDirection(const RobotMemory& m, double du) {
   if (!m.course_fixed) return h;
   const Vec2 c = m.course;
   const Vec2 perp = c - c.dot(h) * h;  // from the robot to the line, across the heading
-  return unit(h + std::min(1.0, perp.norm() / (2.0 * du)) * unit(perp));
+  // Up to 45 degrees back to the line; a search's new line, up to 60.
+  const double steep = m.sweeps > 0 ? std::sqrt(3.0) : 1.0;
+  return unit(h + steep * std::min(1.0, perp.norm() / (2.0 * du)) * unit(perp));
 }
 
 }  // namespace
