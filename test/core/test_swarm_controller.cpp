@@ -3,6 +3,7 @@
 // rotates its twist), purity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -205,5 +206,66 @@ TEST(SwarmController, ALostFollowerKeepsItsCourseBackTowardItsLine) {
     const sw::ControlOutput b = sw::control(o, r, rm);
     const sw::Vec2 va(go.twist.vx, go.twist.vy), vb(b.twist.vx, b.twist.vy);
     EXPECT_LT((rot(va, ang) - vb).norm(), 1e-6) << ang;
+  }
+}
+
+// The search: a lost follower that has gone search_distance * SB along its course and meets a
+// wall across it with no way round within 60 degrees turns back along a line search_offset * SB
+// aside, toward the course line through where it started; short of that distance it does not;
+// the turn rotates with the robot's frame.
+TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
+  const sw::SwarmOptions o;
+  const double sb = o.sensingBoundary();
+  const int beams = 90;
+  sw::Perception s;  // alone (so lost), a wall across its way 1 m ahead
+  s.ranges = wallScan(beams, sw::Vec2(1.0, 0.0), sw::Vec2(-1.0, 0.0), sb);
+  sw::RobotMemory mem;
+  mem.heading = sw::Vec2(0.9, 0.0);
+  mem.course_fixed = true;
+  mem.travel = sw::Vec2(1.0, 0.0);
+  mem.home = sw::Vec2(-30.0, -8.0);  // its start: 8 m to the right of its course line
+  // Not far enough along its course: partition, no search.
+  mem.progress = o.search_distance * sb - 1.0;
+  const sw::ControlOutput near = sw::control(o, s, mem);
+  EXPECT_EQ(near.memory.sweeps, 0);
+  EXPECT_GT(near.memory.heading.x(), 0.5);
+  // Far enough: turned back along the line search_offset * SB to the right (toward the start's
+  // line), heading for it at 60 degrees.
+  mem.progress = o.search_distance * sb;
+  const sw::ControlOutput turn = sw::control(o, s, mem);
+  EXPECT_EQ(turn.memory.sweeps, 1);
+  EXPECT_NEAR(turn.memory.heading.x(), -0.9, 1e-9);
+  EXPECT_NEAR(turn.memory.sweep_side.y(), -1.0, 1e-9);
+  EXPECT_NEAR(turn.memory.course.y(), -o.search_offset * sb, 1e-9);
+  EXPECT_NEAR(turn.memory.progress, 0.0, 1e-12);
+  EXPECT_NEAR(std::atan2(turn.travel.y(), turn.travel.x()), -2.0 * hn::kPi / 3.0, 1e-9);
+  EXPECT_LT(turn.twist.vx, -0.1);
+  EXPECT_LT(turn.twist.vy, -0.1);
+  // Start on the course line: the freer side, here a tie, goes to the left.
+  mem.home = sw::Vec2(-30.0, 0.0);
+  EXPECT_NEAR(sw::control(o, s, mem).memory.sweep_side.y(), 1.0, 1e-9);
+  // A wall on that side too (a passageway's closed end): no search, escape's business.
+  sw::Perception p = s;
+  const auto side = wallScan(beams, sw::Vec2(0.0, 1.0), sw::Vec2(0.0, -1.0), sb);
+  const auto other = wallScan(beams, sw::Vec2(0.0, -1.0), sw::Vec2(0.0, 1.0), sb);
+  for (int k = 0; k < beams; ++k)
+    p.ranges[k] = std::min({p.ranges[k], side[k], other[k]});
+  EXPECT_EQ(sw::control(o, p, mem).memory.sweeps, 0);
+  // Rotated by whole beams, everything rotates with it.
+  mem.home = sw::Vec2(-30.0, -8.0);
+  const double inc = 2.0 * hn::kPi / beams;
+  for (int shift : {7, 30, 61}) {
+    const double ang = shift * inc;
+    sw::Perception r = s;
+    for (int k = 0; k < beams; ++k) r.ranges[(k + shift) % beams] = s.ranges[k];
+    sw::RobotMemory rm = mem;
+    rm.heading = rot(mem.heading, ang);
+    rm.travel = rot(mem.travel, ang);
+    rm.home = rot(mem.home, ang);
+    const sw::ControlOutput b = sw::control(o, r, rm);
+    EXPECT_EQ(b.memory.sweeps, 1) << shift;
+    EXPECT_LT((rot(turn.memory.course, ang) - b.memory.course).norm(), 1e-6) << shift;
+    const sw::Vec2 va(turn.twist.vx, turn.twist.vy), vb(b.twist.vx, b.twist.vy);
+    EXPECT_LT((rot(va, ang) - vb).norm(), 1e-6) << shift;
   }
 }
