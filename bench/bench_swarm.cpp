@@ -132,8 +132,7 @@ int main(int argc, char** argv) {
           std::printf("%s: robots reached summed %.0f / %d; seeds that miss:", name, reached.sum(),
                       robots * seeds);
           for (std::size_t k = 0; k < res.size(); ++k)
-            if (res[k].reached != res[k].robots)
-              std::printf(" %zu (%d)", k + 1, res[k].reached);
+            if (res[k].reached != res[k].robots) std::printf(" %zu (%d)", k + 1, res[k].reached);
           std::printf("\n");
         }
         std::fflush(stdout);

@@ -248,8 +248,7 @@ TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
   sw::Perception p = s;
   const auto side = wallScan(beams, sw::Vec2(0.0, 1.0), sw::Vec2(0.0, -1.0), sb);
   const auto other = wallScan(beams, sw::Vec2(0.0, -1.0), sw::Vec2(0.0, 1.0), sb);
-  for (int k = 0; k < beams; ++k)
-    p.ranges[k] = std::min({p.ranges[k], side[k], other[k]});
+  for (int k = 0; k < beams; ++k) p.ranges[k] = std::min({p.ranges[k], side[k], other[k]});
   EXPECT_EQ(sw::control(o, p, mem).memory.sweeps, 0);
   // Rotated by whole beams, everything rotates with it.
   mem.home = sw::Vec2(-30.0, -8.0);

@@ -165,8 +165,7 @@ void SwarmOptions::validate() const {
   require(max_dead_ends >= 1, "max_dead_ends", max_dead_ends, "must be >= 1");
   require(fin(search_distance) && search_distance > 0.0, "search_distance", search_distance,
           "must be > 0");
-  require(fin(search_offset) && search_offset > 0.0, "search_offset", search_offset,
-          "must be > 0");
+  require(fin(search_offset) && search_offset > 0.0, "search_offset", search_offset, "must be > 0");
 }
 
 double Perception::beamAngle(std::size_t k, std::size_t n) {
@@ -348,9 +347,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
           const Vec2 off = mem.home - mem.home.dot(h) * h;
           double free_left = 0.0;  // range-weighted openness of the left minus the right
           for (const Beam& b : beams) free_left += b.range * b.dir.dot(left);
-          side = off.norm() > 0.5 * du          ? Vec2(unit(off))
-                 : free_left >= -1e-6 * sb      ? left
-                                                : Vec2(-left);
+          side = off.norm() > 0.5 * du     ? Vec2(unit(off))
+                 : free_left >= -1e-6 * sb ? left
+                                           : Vec2(-left);
         }
         side = unit(side);
         if (corridorBlocked(o, beams, side)) side = -side;

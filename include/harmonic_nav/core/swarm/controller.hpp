@@ -47,7 +47,7 @@ struct SwarmOptions {
   double lost_time = 20.0;           ///< [s] idle this long without the goal: set off, > 0
   int max_dead_ends = 16;            ///< dead ends remembered, >= 1
   double search_distance = 4.0;  ///< lost and this * SB along its course: a wall turns it back, > 0
-  double search_offset = 2.0;  ///< the line back is this * SB to the side of the last one, > 0
+  double search_offset = 2.0;    ///< the line back is this * SB to the side of the last one, > 0
 
   double sensingBoundary() const { return sensing_factor * spacing; }
   double virtualDistance() const { return virtual_factor * spacing; }
