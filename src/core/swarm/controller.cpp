@@ -313,7 +313,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // (faster than its own course speed), so that lost ones do not hold each other up.
     const bool lost = cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time;
     const double follow_min = (lost ? 0.75 : 0.2) * o.travel_speed;
-    if (mean.norm() > follow_min) {
+    // A searching robot follows nobody: two lost ones each following the other's motion
+    // chased each other in front of a wall.
+    const bool follows = mean.norm() > follow_min && !(lost && mem.sweeps > 0);
+    if (follows) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
     } else if (lost && (mem.heading.norm() > 0.2 || mem.travel.norm() > 0.0)) {
