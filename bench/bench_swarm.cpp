@@ -19,27 +19,13 @@
 
 #include "harmonic_nav/core/swarm/simulator.hpp"
 
+#include "stats.hpp"
+
 namespace sw = harmonic_nav::swarm;
 
 namespace {
 
-struct Stat {
-  std::vector<double> v;
-  double median() const {
-    if (v.empty()) return 0.0;
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    const std::size_t n = s.size();
-    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-  }
-  double lo() const { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
-  double hi() const { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
-  double sum() const {
-    double s = 0.0;
-    for (double x : v) s += x;
-    return s;
-  }
-};
+using harmonic_nav_bench::Stat;
 
 /// Runs `count` seeds (1..count) of one configuration on `threads` threads.
 std::vector<sw::SimResult> runSeeds(const sw::Scenario& sc, sw::SimOptions so, int count,

@@ -19,27 +19,13 @@
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/team/simulator.hpp"
 
+#include "stats.hpp"
+
 namespace tt = harmonic_nav::team;
 
 namespace {
 
-struct Stat {
-  std::vector<double> v;
-  double median() const {
-    if (v.empty()) return 0.0;
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    const std::size_t n = s.size();
-    return n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-  }
-  double lo() const { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
-  double hi() const { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
-  std::string show(int prec = 1) const {
-    char b[96];
-    std::snprintf(b, sizeof b, "%.*f (%.*f-%.*f)", prec, median(), prec, lo(), prec, hi());
-    return b;
-  }
-};
+using harmonic_nav_bench::Stat;
 
 struct Row {
   int runs = 0, completed = 0, collisions = 0;

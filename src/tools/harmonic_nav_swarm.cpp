@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "common/args.hpp"
+#include "common/output.hpp"
 #include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
@@ -170,30 +171,12 @@ int run(int argc, char** argv) {
   j["summary"] = res.summary();
   if (opt.count("out"))
     hn::writePng(hn::swarm_tool::drawTrajectories(sc, res, so.goalRadius()), opt["out"]);
-  if (opt.count("json")) {
-    if (opt["json"] == "-") {
-      std::cout << j.dump(2) << "\n";
-    } else {
-      std::ofstream f(opt["json"]);
-      if (!f) throw hn::InputError(opt["json"], "", "cannot write the JSON file");
-      f << j.dump(2) << "\n";
-    }
-  } else {
-    std::cerr << res.summary() << "\n";
-  }
+  hn::tools::emitJson(j, opt.count("json") ? opt["json"] : std::string(), res.summary());
   return res.status == sw::SimStatus::kReached ? 0 : 3;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "harmonic_nav_swarm: " << e.what() << "\n" << usage();
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "harmonic_nav_swarm: " << e.what() << "\n";
-    return 1;
-  }
+  return harmonic_nav::tools::toolMain("harmonic_nav_swarm", [&] { return run(argc, argv); }, usage);
 }

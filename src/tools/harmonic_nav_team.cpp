@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "common/args.hpp"
+#include "common/output.hpp"
 #include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/team/simulator.hpp"
@@ -250,30 +251,12 @@ int run(int argc, char** argv) {
                      sc, res, std::vector<int>(searched.begin(), searched.end()), to.goal_radius),
                  opt["out"]);
   }
-  if (opt.count("json")) {
-    if (opt["json"] == "-") {
-      std::cout << j.dump(2) << "\n";
-    } else {
-      std::ofstream f(opt["json"]);
-      if (!f) throw hn::InputError(opt["json"], "", "cannot write the JSON file");
-      f << j.dump(2) << "\n";
-    }
-  } else {
-    std::cerr << res.summary() << "\n";
-  }
+  hn::tools::emitJson(j, opt.count("json") ? opt["json"] : std::string(), res.summary());
   return res.status == tt::TeamStatus::kCompleted ? 0 : 3;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "harmonic_nav_team: " << e.what() << "\n" << usage();
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "harmonic_nav_team: " << e.what() << "\n";
-    return 1;
-  }
+  return harmonic_nav::tools::toolMain("harmonic_nav_team", [&] { return run(argc, argv); }, usage);
 }
