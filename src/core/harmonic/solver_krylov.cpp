@@ -60,16 +60,9 @@ void HarmonicSolver::mgPrecondition(const double* q, double* e) {
     for (std::size_t k : unknowns_)
       tmp_[k] = q[k] + cE_[k] * e[k + 1] + cW_[k] * e[k - 1] + cN_[k] * e[k + S] +
                 cS_[k] * e[k - S] - e[k];
-    detail::MgLevel& c = mg_[0];
-    std::fill(c.b.begin(), c.b.end(), 0.0);
-    std::fill(c.x.begin(), c.x.end(), 0.0);
+    mgCoarseSolve();
+    const detail::MgLevel& c = mg_[0];
     const int W = info_.width, H = info_.height;
-    for (int Y = 0; Y < H; ++Y)
-      for (int X = 0; X < W; ++X) {
-        const std::size_t p = pad(X, Y);
-        if (mg_inc0_[p]) c.b[c.pad(X / 2, Y / 2)] += mg_rho0_[p] * tmp_[p];
-      }
-    for (int k = 0; k < options_.mg_cycle; ++k) mgCycle(0);
     const double alpha = options_.mg_correction;
     for (int Y = 0; Y < H; ++Y)
       for (int X = 0; X < W; ++X) {

@@ -198,22 +198,28 @@ void HarmonicSolver::mgCycle(std::size_t l) {
 // cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a rebase
 // when w has left [e^-2, e^2] (measured: [1/e, e] rebased 15 times in 63 cycles on Willow,
 // [e^-2, e^2] 8 times in 65, 9% less CPU; on maze512 27 instead of 52 rebases, 17% less).
+void HarmonicSolver::mgCoarseSolve() {
+  detail::MgLevel& c = mg_[0];
+  std::fill(c.b.begin(), c.b.end(), 0.0);
+  std::fill(c.x.begin(), c.x.end(), 0.0);
+  const int W = info_.width, H = info_.height;
+  for (int Y = 0; Y < H; ++Y)
+    for (int X = 0; X < W; ++X) {
+      const std::size_t p = pad(X, Y);
+      if (mg_inc0_[p]) c.b[c.pad(X / 2, Y / 2)] += mg_rho0_[p] * tmp_[p];
+    }
+  for (int k = 0; k < options_.mg_cycle; ++k) mgCycle(0);
+}
+
 double HarmonicSolver::mgIterate(bool stats) {
   if (stats) std::copy(v_.begin(), v_.end(), tmp2_.begin());
   const int sm = options_.mg_smoothing;
   for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 0);
   if (!mg_.empty()) {
     for (std::size_t k : unknowns_) tmp_[k] = scaledMean(k) - v_[k];
-    detail::MgLevel& c = mg_[0];
-    std::fill(c.b.begin(), c.b.end(), 0.0);
-    std::fill(c.x.begin(), c.x.end(), 0.0);
+    mgCoarseSolve();
+    const detail::MgLevel& c = mg_[0];
     const int W = info_.width, H = info_.height;
-    for (int Y = 0; Y < H; ++Y)
-      for (int X = 0; X < W; ++X) {
-        const std::size_t p = pad(X, Y);
-        if (mg_inc0_[p]) c.b[c.pad(X / 2, Y / 2)] += mg_rho0_[p] * tmp_[p];
-      }
-    for (int k = 0; k < options_.mg_cycle; ++k) mgCycle(0);
     const double alpha = options_.mg_correction;
     for (int Y = 0; Y < H; ++Y)
       for (int X = 0; X < W; ++X) {

@@ -329,6 +329,9 @@ class HarmonicSolver {
   void mgBuild();
   double mgUpdatesPerCycle() const;
   void mgCycle(std::size_t l);
+  /// Restricts the fine residual in tmp_ to the first coarse level and runs mg_cycle cycles
+  /// there (the coarse correction is then in mg_[0].x).
+  void mgCoarseSolve();
   double mgIterate(bool stats);
   // solver_krylov.cpp: FGMRES(mg_krylov) preconditioned by one cycle
   void gsCorrection(double* e, const double* q, bool fwd) const;
