@@ -112,7 +112,16 @@ std::vector<Pair> makePairs(int n, bool want_intersecting, std::mt19937& rng) {
       for (int i = 0; i < k; ++i) p.emplace_back(u(rng), u(rng));
       return Shape::polygon(ConvexPolygon::hullOf(p));
     };
-    Pair p{poly(), poly(), Pose2D{pos(rng), pos(rng), ang(rng)}, Pose2D{pos(rng), pos(rng), ang(rng)}, {}, {}, {}, {}, false, 0.0};
+    Pair p{poly(),
+           poly(),
+           Pose2D{pos(rng), pos(rng), ang(rng)},
+           Pose2D{pos(rng), pos(rng), ang(rng)},
+           {},
+           {},
+           {},
+           {},
+           false,
+           0.0};
     p.intersecting = sat(p.a.worldCore(p.pa), p.b.worldCore(p.pb), &p.mtd);
     if (p.intersecting != want_intersecting) continue;
     out.push_back(std::move(p));
@@ -135,7 +144,8 @@ double timeOnce(const std::vector<Pair>& pairs, const std::function<double(const
   for (const Pair& p : pairs) acc += f(p);
   const auto t1 = std::chrono::steady_clock::now();
   g_sink = g_sink + acc;
-  return std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(pairs.size());
+  return std::chrono::duration<double, std::nano>(t1 - t0).count() /
+         static_cast<double>(pairs.size());
 }
 
 double median(std::vector<double> t) {
@@ -148,7 +158,8 @@ double g_last_ratio = 0.0;  // median over repeats of f_i / g_i, set by medianNs
 /// Median ns per query of f and of g, timed alternately (f, g, f, g, ...) so that frequency
 /// changes and other load on the machine hit both alike; g_last_ratio gets the median of the
 /// per-repeat ratios f_i / g_i (robust to load that comes and goes between repeats).
-std::pair<double, double> medianNs(const std::vector<Pair>& pairs, int repeats, const std::function<double(const Pair&)>& f,
+std::pair<double, double> medianNs(const std::vector<Pair>& pairs, int repeats,
+                                   const std::function<double(const Pair&)>& f,
                                    const std::function<double(const Pair&)>& g = nullptr) {
   std::vector<double> tf, tg, ratio;
   timeOnce(pairs, f);  // warm-up
@@ -186,8 +197,11 @@ int main(int argc, char** argv) {
   CcdOptions mpr;
   mpr.algorithm = Algorithm::kMPR;
 
-  std::printf("bench_collision: %d intersecting + %d separated random convex polygon pairs (3..12 vertices), "
-              "median of %d repeats, ns per query\n", n, n, repeats);
+  std::printf(
+      "bench_collision: %d intersecting + %d separated random convex polygon pairs (3..12 "
+      "vertices), "
+      "median of %d repeats, ns per query\n",
+      n, n, repeats);
   std::printf("%-34s %-12s %10s %10s %8s\n", "query", "pairs", "wrapper", "raw ccd", "ratio");
   std::printf("(ratio: median over repeats of wrapper/raw timed back to back)\n");
   auto row = [&](const char* name, const char* set, double w, double r) {
@@ -201,12 +215,18 @@ int main(int argc, char** argv) {
     const char* set = s == 0 ? "intersecting" : "separated";
     const auto [wg, rg] = medianNs(
         P, repeats,
-        [](const Pair& p) { return static_cast<double>(intersect(p.wa, p.wb, Algorithm::kGJK) == CollisionStatus::kIntersecting); },
+        [](const Pair& p) {
+          return static_cast<double>(intersect(p.wa, p.wb, Algorithm::kGJK) ==
+                                     CollisionStatus::kIntersecting);
+        },
         [&](const Pair& p) { return static_cast<double>(ccdGJKIntersect(&p.ra, &p.rb, &raw)); });
     row("intersect GJK (libccd)", set, wg, rg);
     const auto [wm, rm] = medianNs(
         P, repeats,
-        [](const Pair& p) { return static_cast<double>(intersect(p.wa, p.wb, Algorithm::kMPR) == CollisionStatus::kIntersecting); },
+        [](const Pair& p) {
+          return static_cast<double>(intersect(p.wa, p.wb, Algorithm::kMPR) ==
+                                     CollisionStatus::kIntersecting);
+        },
         [&](const Pair& p) { return static_cast<double>(ccdMPRIntersect(&p.ra, &p.rb, &raw)); });
     row("intersect MPR (libccd)", set, wm, rm);
     const auto [wpm, rpm] = medianNs(
@@ -228,7 +248,8 @@ int main(int argc, char** argv) {
         });
     std::printf("%-34s %-12s %10.1f %10.1f %8.3f   (own 2D EPA vs libccd's EPA: different code)\n",
                 "penetration GJK+EPA", set, wpe, rpe, g_last_ratio);
-    const double wd = medianNs(P, repeats, [](const Pair& p) { return distance(p.wa, p.wb).distance; }).first;
+    const double wd =
+        medianNs(P, repeats, [](const Pair& p) { return distance(p.wa, p.wb).distance; }).first;
     row("distance (own 2D GJK)", set, wd, 0.0);
   }
   // Accuracy of the two EPAs on the intersecting pairs against the exact SAT depth.
@@ -244,7 +265,10 @@ int main(int argc, char** argv) {
     bad_ccd += std::fabs(d - p.mtd) > 1e-3;
     bad_own += std::fabs(own - p.mtd) > 1e-3;
   }
-  std::printf("EPA depth vs exact SAT depth on %d intersecting pairs: libccd wrong by > 1 mm on %d (worst %.3g m), "
-              "own 2D EPA on %d (worst %.3g m)\n", n, bad_ccd, worst_ccd, bad_own, worst_own);
+  std::printf(
+      "EPA depth vs exact SAT depth on %d intersecting pairs: libccd wrong by > 1 mm on %d (worst "
+      "%.3g m), "
+      "own 2D EPA on %d (worst %.3g m)\n",
+      n, bad_ccd, worst_ccd, bad_own, worst_own);
   return 0;
 }

@@ -63,7 +63,8 @@ Timing timeIt(int runs, const std::function<void()>& f) {
     const double c0 = threadCpuMs();
     f();
     cpu.push_back(threadCpuMs() - c0);
-    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   return {median(wall), median(cpu)};
 }
@@ -74,20 +75,23 @@ struct Case {
 };
 
 // Binary PGM for OpenCV: 0 on obstacles, 255 elsewhere; rows top first (image order).
-void writeMaskPgm(const std::string& path, const GridInfo& info, const std::vector<std::uint8_t>& mask) {
+void writeMaskPgm(const std::string& path, const GridInfo& info,
+                  const std::vector<std::uint8_t>& mask) {
   std::ofstream f(path, std::ios::binary);
   f << "P5\n" << info.width << " " << info.height << "\n255\n";
   std::vector<char> row(static_cast<std::size_t>(info.width));
   for (int r = 0; r < info.height; ++r) {
     const int y = info.height - 1 - r;
-    for (int x = 0; x < info.width; ++x) row[static_cast<std::size_t>(x)] = mask[info.index(x, y)] ? 0 : char(255);
+    for (int x = 0; x < info.width; ++x)
+      row[static_cast<std::size_t>(x)] = mask[info.index(x, y)] ? 0 : char(255);
     f.write(row.data(), static_cast<std::streamsize>(row.size()));
   }
 }
 
 bool runOpenCv(const std::string& python, const std::string& script, const std::string& pgm,
                const std::string& out_f32, int runs, Timing& t) {
-  const std::string cmd = python + " " + script + " " + pgm + " " + std::to_string(runs) + " " + out_f32;
+  const std::string cmd =
+      python + " " + script + " " + pgm + " " + std::to_string(runs) + " " + out_f32;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return false;
   std::string text;
@@ -127,7 +131,8 @@ int main(int argc, char** argv) {
     else if (a == "--movingai") mai_dir = next();
     else if (a == "--only") only = next();
     else {
-      std::cerr << "usage: bench_edt [--runs N] [--python PATH] [--no-opencv] [--maps DIR] [--movingai DIR] [--only NAME]\n";
+      std::cerr << "usage: bench_edt [--runs N] [--python PATH] [--no-opencv] [--maps DIR] "
+                   "[--movingai DIR] [--only NAME]\n";
       return 2;
     }
   }
@@ -159,14 +164,17 @@ int main(int argc, char** argv) {
     }
   }
 
-  std::printf("bench_edt: median of %d runs (after one warm-up); OpenCV %s\n", runs,
-              opencv ? "cv2.distanceTransform(DIST_L2, DIST_MASK_PRECISE), cv2.setNumThreads(1)" : "off");
-  std::printf("wall: median wall-clock ms; cpu: median thread CPU ms; Mc/s: Mcells per CPU second;\n"
-              "ratio: ours/OpenCV for the EDT alone, by wall and by CPU time\n");
-  std::printf("%-17s %9s | %7s %7s %6s | %8s %7s | %8s %7s %6s | %8s %7s | %5s %5s | %8s\n", "map", "cells",
-              "edt ms", "cpu", "Mc/s", "+nearest", "cpu", "cspace", "cpu", "Mc/s", "opencv", "cpu", "ratio",
-              "cpu", "max|diff|");
-  const std::string tmp = (fs::temp_directory_path() / ("bench_edt_" + std::to_string(::getpid()))).string();
+  std::printf(
+      "bench_edt: median of %d runs (after one warm-up); OpenCV %s\n", runs,
+      opencv ? "cv2.distanceTransform(DIST_L2, DIST_MASK_PRECISE), cv2.setNumThreads(1)" : "off");
+  std::printf(
+      "wall: median wall-clock ms; cpu: median thread CPU ms; Mc/s: Mcells per CPU second;\n"
+      "ratio: ours/OpenCV for the EDT alone, by wall and by CPU time\n");
+  std::printf("%-17s %9s | %7s %7s %6s | %8s %7s | %8s %7s %6s | %8s %7s | %5s %5s | %8s\n", "map",
+              "cells", "edt ms", "cpu", "Mc/s", "+nearest", "cpu", "cspace", "cpu", "Mc/s",
+              "opencv", "cpu", "ratio", "cpu", "max|diff|");
+  const std::string tmp =
+      (fs::temp_directory_path() / ("bench_edt_" + std::to_string(::getpid()))).string();
   volatile double sink = 0.0;
   for (const Case& c : cases) {
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
@@ -181,7 +189,8 @@ int main(int argc, char** argv) {
     });
     Grid<std::int32_t> nearest;
     const Timing near = timeIt(runs, [&] {
-      auto d2 = euclideanDistanceTransform(info, [mk](std::size_t i) { return mk[i] != 0; }, &nearest);
+      auto d2 =
+          euclideanDistanceTransform(info, [mk](std::size_t i) { return mk[i] != 0; }, &nearest);
       sink = sink + d2[0] + nearest[0];
     });
     CSpaceOptions opt;
@@ -199,7 +208,8 @@ int main(int argc, char** argv) {
       if (runOpenCv(python, script, pgm, f32, runs, cv)) {
         std::ifstream f(f32, std::ios::binary);
         std::vector<float> theirs(info.size());
-        f.read(reinterpret_cast<char*>(theirs.data()), static_cast<std::streamsize>(theirs.size() * sizeof(float)));
+        f.read(reinterpret_cast<char*>(theirs.data()),
+               static_cast<std::streamsize>(theirs.size() * sizeof(float)));
         if (static_cast<std::size_t>(f.gcount()) == theirs.size() * sizeof(float)) {
           max_diff = 0.0;
           for (int r = 0; r < info.height; ++r)
@@ -216,10 +226,12 @@ int main(int argc, char** argv) {
       std::remove(f32.c_str());
     }
     const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
-    std::printf("%-17s %9s | %7.3f %7.3f %6.1f | %8.3f %7.3f | %8.3f %7.3f %6.1f | %8.3f %7.3f | %5.2f %5.2f | %8.2g\n",
-                c.name.c_str(), size.c_str(), edt.wall_ms, edt.cpu_ms, mcells / edt.cpu_ms, near.wall_ms,
-                near.cpu_ms, cs.wall_ms, cs.cpu_ms, mcells / cs.cpu_ms, cv.wall_ms, cv.cpu_ms,
-                edt.wall_ms / cv.wall_ms, edt.cpu_ms / cv.cpu_ms, max_diff);
+    std::printf(
+        "%-17s %9s | %7.3f %7.3f %6.1f | %8.3f %7.3f | %8.3f %7.3f %6.1f | %8.3f %7.3f | %5.2f "
+        "%5.2f | %8.2g\n",
+        c.name.c_str(), size.c_str(), edt.wall_ms, edt.cpu_ms, mcells / edt.cpu_ms, near.wall_ms,
+        near.cpu_ms, cs.wall_ms, cs.cpu_ms, mcells / cs.cpu_ms, cv.wall_ms, cv.cpu_ms,
+        edt.wall_ms / cv.wall_ms, edt.cpu_ms / cv.cpu_ms, max_diff);
   }
   return sink == 12345.678 ? 1 : 0;
 }

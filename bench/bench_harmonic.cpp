@@ -56,7 +56,8 @@ namespace fs = std::filesystem;
 namespace {
 
 double now_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 // Process CPU time [ms]: on this shared machine wall time is inflated by other jobs (load 2-5),
@@ -169,9 +170,11 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
   const std::string s = parts.empty() ? full : parts[0];
   const std::size_t colon = s.find(':');
   m.method = methodFromString(s.substr(0, colon));
-  m.rep = colon == std::string::npos ? (m.method == Method::kMultigrid ? Representation::kScaled : dflt)
-                                     : representationFromString(s.substr(colon + 1));
-  m.label = std::string(toString(m.method)) + (m.rep == Representation::kLog ? "" : std::string(":") + toString(m.rep));
+  m.rep = colon == std::string::npos
+              ? (m.method == Method::kMultigrid ? Representation::kScaled : dflt)
+              : representationFromString(s.substr(colon + 1));
+  m.label = std::string(toString(m.method)) +
+            (m.rep == Representation::kLog ? "" : std::string(":") + toString(m.rep));
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const std::string& t = parts[i];
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
@@ -267,7 +270,8 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
           cert_cpu.push_back(cpu_ms() - c0 - excluded_cpu);
         }
       }
-      if (r.status != SolveStatus::kIterationBudget || s.totalIterations() >= o.max_iterations) break;
+      if (r.status != SolveStatus::kIterationBudget || s.totalIterations() >= o.max_iterations)
+        break;
     }
     if (history) std::printf("\n");
     row.status = toString(r.status);
@@ -361,37 +365,49 @@ void fastFigures(const BenchMap& m, int reps, long samples, int threads) {
       certified = certified && e.descent_certified;
     }
   }
-  std::printf("%-18s fast field: %zu unknowns, usable (construct + logField) %.2f ms wall, %.2f ms cpu; project Dijkstra "
-              "(mask + potential + field) %.2f ms wall, %.2f ms cpu (same run, alternated, median of %d): ratio %.2f wall, "
-              "%.2f cpu; certificate check %.2f ms (not needed; %s); previous path (default construct + evaluate) %.1f ms "
-              "wall, %.1f cpu (median of %zu); Dijkstra without field() %.2f ms cpu\n",
-              m.name.c_str(), unknowns, median(fw), median(fc), median(dj_w), median(dj_c), std::max(1, reps),
-              median(fw) / median(dj_w), median(fc) / median(dj_c), median(cert_w), certified ? "certified" : "NOT CERTIFIED",
-              median(old_w), median(old_c), old_w.size(), median(dj0_c));
+  std::printf(
+      "%-18s fast field: %zu unknowns, usable (construct + logField) %.2f ms wall, %.2f ms cpu; "
+      "project Dijkstra "
+      "(mask + potential + field) %.2f ms wall, %.2f ms cpu (same run, alternated, median of %d): "
+      "ratio %.2f wall, "
+      "%.2f cpu; certificate check %.2f ms (not needed; %s); previous path (default construct + "
+      "evaluate) %.1f ms "
+      "wall, %.1f cpu (median of %zu); Dijkstra without field() %.2f ms cpu\n",
+      m.name.c_str(), unknowns, median(fw), median(fc), median(dj_w), median(dj_c),
+      std::max(1, reps), median(fw) / median(dj_w), median(fc) / median(dj_c), median(cert_w),
+      certified ? "certified" : "NOT CERTIFIED", median(old_w), median(old_c), old_w.size(),
+      median(dj0_c));
   ValidDescentOptions vo;
   vo.threads = threads;
   vo.samples = samples;
   const ValidDescentResult vd = validDescent(lu, m.cls, m.goal, vo);
-  std::printf("%-18s fast field: vd_follow %.6f vd_pure %.6f vd_discr %.6f over %zu cells\n", m.name.c_str(), vd.fraction(),
-              vd.pureFraction(), vd.discreteFraction(), vd.cells_tested);
+  std::printf("%-18s fast field: vd_follow %.6f vd_pure %.6f vd_discr %.6f over %zu cells\n",
+              m.name.c_str(), vd.fraction(), vd.pureFraction(), vd.discreteFraction(),
+              vd.cells_tested);
   {
     SolverOptions o;
     o.initial_guess = InitialGuess::kFastDistance;
     HarmonicSolver s(m.cls, m.goal, o);
     const double t0 = now_ms(), c0 = cpu_ms();
     const SolveResult r = s.solve();
-    std::printf("%-18s refine, fast solver's solve() (deferred setup, restart from the distance-transform guess): %s, "
-                "%d cycles, %.1f ms wall, %.1f cpu, residual %.2e\n",
-                m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0, r.residual);
+    std::printf(
+        "%-18s refine, fast solver's solve() (deferred setup, restart from the distance-transform "
+        "guess): %s, "
+        "%d cycles, %.1f ms wall, %.1f cpu, residual %.2e\n",
+        m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0,
+        r.residual);
   }
   {
     HarmonicSolver s(m.cls, m.goal, SolverOptions{});
     const double t0 = now_ms(), c0 = cpu_ms();
     s.setLogField(lu);
     const SolveResult r = s.solve();
-    std::printf("%-18s refine from the fast field itself (setLogField into a default solver): %s, %d cycles, %.1f ms wall, "
-                "%.1f cpu (after construction), residual %.2e, %d rebases\n",
-                m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0, r.residual, r.rebases);
+    std::printf(
+        "%-18s refine from the fast field itself (setLogField into a default solver): %s, %d "
+        "cycles, %.1f ms wall, "
+        "%.1f cpu (after construction), residual %.2e, %d rebases\n",
+        m.name.c_str(), toString(r.status), r.total_iterations, now_ms() - t0, cpu_ms() - c0,
+        r.residual, r.rebases);
   }
   std::fflush(stdout);
 }
@@ -420,10 +436,12 @@ void sweepFigures(const BenchMap& m, double gbs) {
     }
     const double bytes = method == Method::kGaussSeidel ? 40.0 : 48.0;
     const double bound = bytes / gbs;
-    std::printf("%-18s sweep %-13s scaled: %.2f ns per update wall, %.2f cpu; bandwidth bound (%.0f B at %.1f GB/s) %.2f ns; "
-                "ratio %.2f (cpu %.2f)\n",
-                m.name.c_str(), toString(method), median(ns), median(nsc), bytes, gbs, bound, median(ns) / bound,
-                median(nsc) / bound);
+    std::printf(
+        "%-18s sweep %-13s scaled: %.2f ns per update wall, %.2f cpu; bandwidth bound (%.0f B at "
+        "%.1f GB/s) %.2f ns; "
+        "ratio %.2f (cpu %.2f)\n",
+        m.name.c_str(), toString(method), median(ns), median(nsc), bytes, gbs, bound,
+        median(ns) / bound, median(nsc) / bound);
   }
 }
 
@@ -453,18 +471,21 @@ void seedFigures() {
       // relaxation rho = cos(pi/N) / (2 - cos(pi/N)).
       const double N = n - 2.0;
       const double c = std::cos(kPi / N), rl = c / (2.0 - c);
-      const double w_point = 2.0 / (1.0 + std::sin(kPi / N)), w_line = 2.0 / (1.0 + std::sqrt(1.0 - rl * rl));
+      const double w_point = 2.0 / (1.0 + std::sin(kPi / N)),
+                   w_line = 2.0 / (1.0 + std::sqrt(1.0 - rl * rl));
       struct Run {
         Method m;
         double omega;
       };
-      for (const Run& run : {Run{Method::kGaussSeidel, 0.0}, Run{Method::kSor, 0.0}, Run{Method::kAdi, 0.0},
-                             Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}, Run{Method::kMultigrid, 0.0}}) {
+      for (const Run& run :
+           {Run{Method::kGaussSeidel, 0.0}, Run{Method::kSor, 0.0}, Run{Method::kAdi, 0.0},
+            Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}, Run{Method::kMultigrid, 0.0}}) {
         const Method m = run.m;
         SolverOptions o;
         o.method = m;
         o.omega = run.omega;
-        o.representation = m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
+        o.representation =
+            m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
         o.stop_rule = StopRule::kMaxChange;
         o.max_change_tolerance = tol;
         o.initial_guess = InitialGuess::kCold;
@@ -479,8 +500,8 @@ void seedFigures() {
         const double mflop = r.updates * per / 1e6;
         const std::string label = std::string(toString(m)) +
                                   (m == Method::kMultigrid ? " scaled"
-                                   : run.omega > 0          ? " w=" + std::to_string(run.omega).substr(0, 5)
-                                                            : " auto");
+                                   : run.omega > 0 ? " w=" + std::to_string(run.omega).substr(0, 5)
+                                                   : " auto");
         std::printf("%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx\n",
                     (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, mflop,
                     seed_mflop[si], seed_mflop[si] / mflop);
@@ -493,14 +514,15 @@ void seedFigures() {
       // (4 x 22) + exp(-D) 20 = 108 per unknown. The multigrid hierarchy build is not counted
       // (nor is it in the cold rows above).
       // (omega -1: the multigrid V-cycle, mg_cycle = 1)
-      for (const Run& run : {Run{Method::kAdi, w_line}, Run{Method::kSor, w_point}, Run{Method::kMultigrid, 0.0},
-                             Run{Method::kMultigrid, -1.0}}) {
+      for (const Run& run : {Run{Method::kAdi, w_line}, Run{Method::kSor, w_point},
+                             Run{Method::kMultigrid, 0.0}, Run{Method::kMultigrid, -1.0}}) {
         const Method m = run.m;
         SolverOptions o;
         o.method = m;
         if (run.omega < 0) o.mg_cycle = 1;
         o.omega = std::max(0.0, run.omega);
-        o.representation = m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
+        o.representation =
+            m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
         o.stop_rule = StopRule::kMaxChange;
         o.max_change_tolerance = tol;
         o.initial_guess = InitialGuess::kDistanceTransform;
@@ -513,13 +535,17 @@ void seedFigures() {
         const double unk = static_cast<double>(s.unknowns());
         const double guess_mflop =
             (20.0 * n * n + (48.0 + 34.0 + (m == Method::kMultigrid ? 108.0 : 21.0)) * unk) / 1e6;
-        const std::string label = std::string(toString(m)) +
-                                  (m == Method::kMultigrid ? (run.omega < 0 ? " V scaled" : " W scaled")
-                                                            : " w=" + std::to_string(run.omega).substr(0, 5)) +
-                                  " +dt";
-        std::printf("%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx   (guess+setup %.4f + iterations %.4f Mflop)\n",
-                    (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations, guess_mflop + it_mflop,
-                    seed_mflop[si], seed_mflop[si] / (guess_mflop + it_mflop), guess_mflop, it_mflop);
+        const std::string label =
+            std::string(toString(m)) +
+            (m == Method::kMultigrid ? (run.omega < 0 ? " V scaled" : " W scaled")
+                                     : " w=" + std::to_string(run.omega).substr(0, 5)) +
+            " +dt";
+        std::printf(
+            "%-6s %-6.0e %-20s %10d %12.4f %12.3f %8.1fx   (guess+setup %.4f + iterations %.4f "
+            "Mflop)\n",
+            (std::to_string(n) + "^2").c_str(), tol, label.c_str(), r.iterations,
+            guess_mflop + it_mflop, seed_mflop[si], seed_mflop[si] / (guess_mflop + it_mflop),
+            guess_mflop, it_mflop);
       }
     }
   }
@@ -528,7 +554,8 @@ void seedFigures() {
 // The local window of the planner node: crops of a map (128^2, 256^2) around its widest cell,
 // converged from the guess, then re-solved warm after one cell is blocked; against the 50 ms
 // period of a 20 Hz controller. Median of `reps`.
-void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector<MethodSpec>& specs) {
+void localWindows(const std::vector<BenchMap>& maps, int reps,
+                  const std::vector<MethodSpec>& specs) {
   for (const BenchMap& m : maps) {
     for (int side : {128, 256})
     for (const MethodSpec& spec : specs) {
@@ -581,12 +608,15 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
         warm_cpu.push_back(cpu_ms() - c1);
         warm_it = rw.iterations;
       }
-      std::printf("%-18s window %dx%d %-16s: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
-                  "converged (residual 1e-6) %d it %.1f ms = %.2f (cpu %.1f ms = %.2f); warm after a one-cell change %d it "
-                  "%.1f ms = %.2f (cpu %.1f ms = %.2f)\n",
-                  m.name.c_str(), side, side, spec.label.c_str(), cert_it, median(cert_ms), median(cert_ms) / 50.0, cold_it,
-                  median(cold_ms), median(cold_ms) / 50.0, median(cold_cpu), median(cold_cpu) / 50.0, warm_it,
-                  median(warm_ms), median(warm_ms) / 50.0, median(warm_cpu), median(warm_cpu) / 50.0);
+      std::printf(
+          "%-18s window %dx%d %-16s: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
+          "converged (residual 1e-6) %d it %.1f ms = %.2f (cpu %.1f ms = %.2f); warm after a "
+          "one-cell change %d it "
+          "%.1f ms = %.2f (cpu %.1f ms = %.2f)\n",
+          m.name.c_str(), side, side, spec.label.c_str(), cert_it, median(cert_ms),
+          median(cert_ms) / 50.0, cold_it, median(cold_ms), median(cold_ms) / 50.0,
+          median(cold_cpu), median(cold_cpu) / 50.0, warm_it, median(warm_ms),
+          median(warm_ms) / 50.0, median(warm_cpu), median(warm_cpu) / 50.0);
       std::fflush(stdout);
     }
   }
@@ -596,7 +626,8 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
 
 int main(int argc, char** argv) {
   Argsish a;
-  std::vector<std::string> only, methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
+  std::vector<std::string> only,
+      methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
@@ -629,45 +660,57 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("bench_harmonic: storage per method (default %s; multigrid scaled), distance-transform guess, "
-              "stop = descent certificate + relative residual <= %g (max %d iterations), goal = widest free cell\n",
-              toString(rep), a.residual_tolerance, a.max_iterations);
+  std::printf(
+      "bench_harmonic: storage per method (default %s; multigrid scaled), distance-transform "
+      "guess, "
+      "stop = descent certificate + relative residual <= %g (max %d iterations), goal = widest "
+      "free cell\n",
+      toString(rep), a.residual_tolerance, a.max_iterations);
   std::vector<MethodSpec> specs;
   for (const std::string& mn : methods)
     if (mn != "none") specs.push_back(parseMethod(mn, rep));
   const std::vector<BenchMap> maps = loadMaps(only);
   std::printf("%-18s %-13s %9s %8s %10s %8s %10s %8s %9s %-16s %9s %9s %9s %9s\n", "map", "method",
-              "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual", "status",
-              "vd_follow", "vd_pure", "vd_discr", "tested");
+              "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual",
+              "status", "vd_follow", "vd_pure", "vd_discr", "tested");
   for (const BenchMap& m : maps) {
     if (fast) fastFigures(m, std::max(11, a.reps), a.samples, a.threads);
     double ref_ms = 0.0;
     if (dijkstra && !specs.empty())
     {
       const auto dj = dijkstraMs(m, std::max(3, a.reps));
-      std::printf("%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms wall, %.1f ms cpu, median of %d\n",
-                  m.name.c_str(), dj.first, dj.second, std::max(3, a.reps));
+      std::printf(
+          "%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms wall, %.1f ms cpu, "
+          "median of %d\n",
+          m.name.c_str(), dj.first, dj.second, std::max(3, a.reps));
     }
     for (const MethodSpec& spec : specs) {
       const Row r = runOne(m, spec, a);
-      std::printf("%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu  cpu_cert %.1f cpu_conv %.1f",
-                  r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv,
-                  r.ms_conv, r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc,
-                  r.tested, r.cpu_cert, r.cpu_conv);
+      std::printf(
+          "%-18s %-13s %9zu %8d %10.1f %8d %10.1f %8.1f %9.2e %-16s %9.6f %9.6f %9.6f %9zu  "
+          "cpu_cert %.1f cpu_conv %.1f",
+          r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv, r.ms_conv,
+          r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc, r.tested,
+          r.cpu_cert, r.cpu_conv);
       if (&spec == &specs.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
-      else if (ref_ms > 0 && r.it_conv > 0) std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
+      else if (ref_ms > 0 && r.it_conv > 0)
+        std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
       std::printf("\n");
       std::fflush(stdout);
     }
     if (specs.empty()) continue;
     const std::size_t n = m.cls.size();
     const double gbs = triadGBs(n);
-    // a log-space point update reads v (neighbours from cache), weight and omega, writes v: ~32 bytes
-    std::printf("%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update (32 B)\n",
-                m.name.c_str(), gbs, n, 32.0 / gbs);
+    // a log-space point update reads v (neighbours from cache), weight and omega, writes v: ~32
+    // bytes
+    std::printf(
+        "%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update (32 B)\n",
+        m.name.c_str(), gbs, n, 32.0 / gbs);
     if (sweeps) sweepFigures(m, gbs);
   }
-  if (windows) localWindows(maps, a.reps, {parseMethod("sor", Representation::kLog), parseMethod("multigrid", rep)});
+  if (windows)
+    localWindows(maps, a.reps,
+                 {parseMethod("sor", Representation::kLog), parseMethod("multigrid", rep)});
   if (seed) seedFigures();
   return 0;
 }

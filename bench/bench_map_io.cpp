@@ -44,10 +44,12 @@ std::size_t readBytes(const std::string& path) {
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
   const std::string root = HARMONIC_NAV_SOURCE_DIR;
-  std::printf("map_io load times, median of %d runs (reference: reading the files' bytes)\n", repeats);
-  std::printf("%-34s %11s %9s %9s %8s  %s\n", "file", "cells", "load ms", "read ms", "ratio", "free/occupied/unknown");
-  const char* ros[] = {"lse_arena/lse_arena.yaml", "turtlebot3_world/map.yaml", "intel_lab/intel.yaml",
-                       "willow_full/willow-full-0.05.yaml"};
+  std::printf("map_io load times, median of %d runs (reference: reading the files' bytes)\n",
+              repeats);
+  std::printf("%-34s %11s %9s %9s %8s  %s\n", "file", "cells", "load ms", "read ms", "ratio",
+              "free/occupied/unknown");
+  const char* ros[] = {"lse_arena/lse_arena.yaml", "turtlebot3_world/map.yaml",
+                       "intel_lab/intel.yaml", "willow_full/willow-full-0.05.yaml"};
   for (const char* m : ros) {
     const std::string yaml = root + "/maps/" + m;
     hn::LoadedMap lm;
@@ -59,10 +61,11 @@ int main(int argc, char** argv) {
     }
     volatile std::size_t sink = 0;
     const double load = medianMs(repeats, [&] { sink = sink + hn::loadMap(yaml).grid.size(); });
-    const double read = medianMs(repeats, [&] { sink = sink + readBytes(yaml) + readBytes(lm.image_path); });
+    const double read =
+        medianMs(repeats, [&] { sink = sink + readBytes(yaml) + readBytes(lm.image_path); });
     const hn::OccupancyCounts c = hn::countOccupancy(lm.grid, 0, 100);
-    std::printf("%-34s %11zu %9.3f %9.3f %8.1f  %zu/%zu/%zu\n", m, lm.grid.size(), load, read, load / read,
-                c.free, c.occupied, c.unknown);
+    std::printf("%-34s %11zu %9.3f %9.3f %8.1f  %zu/%zu/%zu\n", m, lm.grid.size(), load, read,
+                load / read, c.free, c.occupied, c.unknown);
   }
   const char* mai[] = {"maze512-4-0", "32room_000", "den520d", "Boston_0_512"};
   for (const char* m : mai) {
@@ -71,14 +74,16 @@ int main(int argc, char** argv) {
     try {
       const hn::MovingAiMap mm = hn::loadMovingAiMap(map);
       volatile std::size_t sink = 0;
-      const double lm = medianMs(repeats, [&] { sink = sink + hn::loadMovingAiMap(map).grid.size(); });
+      const double lm =
+          medianMs(repeats, [&] { sink = sink + hn::loadMovingAiMap(map).grid.size(); });
       const double rm = medianMs(repeats, [&] { sink = sink + readBytes(map); });
       const double ls =
           medianMs(repeats, [&] { sink = sink + hn::loadScenarios(scen, &mm).scenarios.size(); });
       const double rs = medianMs(repeats, [&] { sink = sink + readBytes(scen); });
-      std::printf("%-34s %11zu %9.3f %9.3f %8.1f\n", (std::string(m) + ".map").c_str(), mm.grid.size(), lm, rm,
-                  lm / rm);
-      std::printf("%-34s %11zu %9.3f %9.3f %8.1f  (problems)\n", (std::string(m) + ".map.scen").c_str(),
+      std::printf("%-34s %11zu %9.3f %9.3f %8.1f\n", (std::string(m) + ".map").c_str(),
+                  mm.grid.size(), lm, rm, lm / rm);
+      std::printf("%-34s %11zu %9.3f %9.3f %8.1f  (problems)\n",
+                  (std::string(m) + ".map.scen").c_str(),
                   hn::loadScenarios(scen, &mm).scenarios.size(), ls, rs, ls / rs);
     } catch (const std::exception& e) {
       std::printf("%-34s  cannot load: %s\n", m, e.what());

@@ -74,8 +74,8 @@ int main(int argc, char** argv) {
   const char* maps[] = {"maps/lse_arena/lse_arena.yaml", "maps/intel_lab/intel.yaml",
                         "maps/willow_full/willow-full-0.05.yaml"};
   std::printf("bench_sim: medians of %d runs; laser 271 beams over 270 deg, range 8 m\n", repeats);
-  std::printf("%-40s %9s %10s %11s %7s %10s %8s\n", "map", "cells", "scan [us]", "march [us]", "ratio",
-              "step [us]", "agree %");
+  std::printf("%-40s %9s %10s %11s %7s %10s %8s\n", "map", "cells", "scan [us]", "march [us]",
+              "ratio", "step [us]", "agree %");
   for (const char* m : maps) {
     LoadedMap lm;
     try {
@@ -110,7 +110,8 @@ int main(int argc, char** argv) {
     const double t_march = median(repeats, [&] {
       for (const Pose2D& p : poses)
         for (int i = 0; i < lo.num_beams; ++i)
-          sink = sink + marchRay(g, p.x, p.y, p.yaw + lo.angle_min + i * lo.angleIncrement(), lo.range_max);
+          sink = sink + marchRay(g, p.x, p.y, p.yaw + lo.angle_min + i * lo.angleIncrement(),
+                                 lo.range_max);
     }) / poses.size();
     // One SimBase step at 50 Hz (kinematics + disc collision check).
     SimBaseOptions so;
@@ -127,10 +128,12 @@ int main(int argc, char** argv) {
         base.step(t);
       }
     }) / steps;
-    std::printf("%-40s %9zu %10.1f %11.1f %7.1f %10.2f %8.2f\n", m, g.size(), t_scan * 1e6, t_march * 1e6,
-                t_march / t_scan, t_step * 1e6, 100.0 * agree / beams);
+    std::printf("%-40s %9zu %10.1f %11.1f %7.1f %10.2f %8.2f\n", m, g.size(), t_scan * 1e6,
+                t_march * 1e6, t_march / t_scan, t_step * 1e6, 100.0 * agree / beams);
   }
-  std::printf("ratio = march / scan (the reference marcher takes that many times longer); agree %% = beams\n"
-              "where both give the same range within 0.11 cell (or both no return)\n");
+  std::printf(
+      "ratio = march / scan (the reference marcher takes that many times longer); agree %% = "
+      "beams\n"
+      "where both give the same range within 0.11 cell (or both no return)\n");
   return 0;
 }

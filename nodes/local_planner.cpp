@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh, pnh("~");
     ros::AsyncSpinner spinner(2);  // map and scan callbacks while the action thread runs
     spinner.start();
-    harmonic_nav_ros::MoveBaseServer server(nh, pnh, std::make_unique<harmonic_nav_ros::HarmonicController>(nh, pnh));
+    harmonic_nav_ros::MoveBaseServer server(
+        nh, pnh, std::make_unique<harmonic_nav_ros::HarmonicController>(nh, pnh));
     harmonic_nav_ros::logEffectiveParams("local_planner");
     ros::waitForShutdown();
   });

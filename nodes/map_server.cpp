@@ -9,7 +9,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> args;
   ros::removeROSArgs(argc, argv, args);
   return harmonic_nav_ros::runNode("map_server", [&args] {
-    harmonic_nav_ros::MapServerNode node(ros::NodeHandle(), ros::NodeHandle("~"), args.size() > 1 ? args[1] : "");
+    harmonic_nav_ros::MapServerNode node(ros::NodeHandle(), ros::NodeHandle("~"),
+                                         args.size() > 1 ? args[1] : "");
     harmonic_nav_ros::logEffectiveParams("map_server");
     ros::spin();
   });

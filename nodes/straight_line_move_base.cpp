@@ -1,5 +1,6 @@
 // move_base action server driving a TRIVIAL straight-line follower (no obstacle avoidance): a
-// stand-in that exercises the move_base interface without a planner (tests, and clients of the action).
+// stand-in that exercises the move_base interface without a planner (tests, and clients of the
+// action).
 #include <memory>
 
 #include <ros/ros.h>
@@ -13,7 +14,8 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh, pnh("~");
     harmonic_nav::control::StraightLineOptions o;
     harmonic_nav_ros::readParams(pnh, o);
-    harmonic_nav_ros::MoveBaseServer server(nh, pnh, std::make_unique<harmonic_nav_ros::StraightLineController>(pnh, o));
+    harmonic_nav_ros::MoveBaseServer server(
+        nh, pnh, std::make_unique<harmonic_nav_ros::StraightLineController>(pnh, o));
     harmonic_nav_ros::logEffectiveParams("straight_line_move_base");
     ros::spin();
   });

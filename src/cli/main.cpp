@@ -34,16 +34,29 @@ const std::vector<cli::OptionSpec>& commonOptions() {
       {"start", true, "start X,Y[,YAW] in metres and radians in the map frame"},
       {"goal", true, "goal X,Y[,YAW] in metres and radians in the map frame"},
       {"task", true,
-       "seed 000's task command instead of --goal: \"goto X,Y[,YAW_DEG] [N|NE|..|NW|LEFT|RIGHT|heading=DEG] "
-       "[SPEED]\"; a direction or yaw plans with --approach, LEFT/RIGHT with --bias (planner harmonic)"},
+       "seed 000's task command instead of --goal: \"goto X,Y[,YAW_DEG] "
+       "[N|NE|..|NW|LEFT|RIGHT|heading=DEG] "
+       "[SPEED]\"; a direction or yaw plans with --approach, LEFT/RIGHT with --bias (planner "
+       "harmonic)"},
       {"cells", false,
        "--start/--goal are cell indices: grid cells (row 0 at the bottom) for YAML maps, the "
        "file's own x,y (row 0 at the top) for MovingAI maps"},
-      {"robot-radius", true, "robot radius [m] for C-space growth (default " + cli::showDefault(hn::CSpaceOptions{}.robot_radius) + "; 0 for .map)"},
-      {"tolerance", true, "extra growth for position uncertainty [m] (default " + cli::showDefault(hn::CSpaceOptions{}.tolerance) + ")"},
-      {"unknown", true, std::string("unknown cells: free | obstacle | unknown (default ") + hn::toString(hn::CSpaceOptions{}.unknown) + ")"},
-      {"inflation-radius", true, "graded-cost radius [m] (costmap_2d; default " + cli::showDefault(hn::CSpaceOptions::kDefaultInflationRadius) + ", or the robot radius when larger)"},
-      {"cost-scaling-factor", true, "graded-cost decay [1/m] (costmap_2d, default " + cli::showDefault(hn::CSpaceOptions{}.cost_scaling_factor) + ")"},
+      {"robot-radius", true,
+       "robot radius [m] for C-space growth (default " +
+           cli::showDefault(hn::CSpaceOptions{}.robot_radius) + "; 0 for .map)"},
+      {"tolerance", true,
+       "extra growth for position uncertainty [m] (default " +
+           cli::showDefault(hn::CSpaceOptions{}.tolerance) + ")"},
+      {"unknown", true,
+       std::string("unknown cells: free | obstacle | unknown (default ") +
+           hn::toString(hn::CSpaceOptions{}.unknown) + ")"},
+      {"inflation-radius", true,
+       "graded-cost radius [m] (costmap_2d; default " +
+           cli::showDefault(hn::CSpaceOptions::kDefaultInflationRadius) +
+           ", or the robot radius when larger)"},
+      {"cost-scaling-factor", true,
+       "graded-cost decay [1/m] (costmap_2d, default " +
+           cli::showDefault(hn::CSpaceOptions{}.cost_scaling_factor) + ")"},
       {"planner", true, "planner name (see below)"},
       {"out", true, "write a PNG picture: map, C-space, potential and path"},
       {"json", true, "write the JSON summary to FILE, or - for standard output"},
@@ -57,7 +70,8 @@ void printUsage(std::ostream& os) {
   os << "usage: harmonic_nav_plan --map FILE [--info]\n"
         "       harmonic_nav_plan --map FILE --start X,Y[,YAW] --goal X,Y[,YAW] [--planner NAME]\n"
         "                         [--cells] [--robot-radius M] [--out PNG] [--json FILE|-]\n";
-  for (const auto& m : cli::modes()) os << "       harmonic_nav_plan --" << m.trigger << " ...  (" << m.summary << ")\n";
+  for (const auto& m : cli::modes())
+    os << "       harmonic_nav_plan --" << m.trigger << " ...  (" << m.summary << ")\n";
   os << "\noptions:\n";
   auto show = [&](const cli::OptionSpec& o) {
     std::string lhs = "  --" + o.name + (o.takes_value ? " VALUE" : "");
@@ -127,7 +141,8 @@ cli::Args parseArgs(int argc, char** argv) {
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 json poseJson(const hn::Pose2D& p) { return json::array({p.x, p.y, p.yaw}); }
@@ -167,8 +182,9 @@ bool readEndpoint(const cli::Args& args, const std::string& key, const hn::GridI
     double x1, y1;
     info.gridToWorld(info.width, info.height, x1, y1);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s (%g, %g) m is outside the map, which spans x %g..%g, y %g..%g m",
-                  key.c_str(), v[0], v[1], std::min(info.origin.x, x1), std::max(info.origin.x, x1),
+    std::snprintf(buf, sizeof buf,
+                  "%s (%g, %g) m is outside the map, which spans x %g..%g, y %g..%g m", key.c_str(),
+                  v[0], v[1], std::min(info.origin.x, x1), std::max(info.origin.x, x1),
                   std::min(info.origin.y, y1), std::max(info.origin.y, y1));
     reason = buf;
     return false;
@@ -213,7 +229,8 @@ void writeJson(const cli::Args& args, const json& j) {
 json applyTask(cli::Args& args) {
   namespace hs = harmonic_nav::steering;
   if (!args.has("task")) return nullptr;
-  if (args.has("goal")) throw cli::UsageError("--task and --goal exclude each other (the task names the goal)");
+  if (args.has("goal"))
+    throw cli::UsageError("--task and --goal exclude each other (the task names the goal)");
   hs::TaskCommand t;
   try {
     t = hs::parseTaskCommand(args.get("task"));
@@ -224,7 +241,8 @@ json applyTask(cli::Args& args) {
   const bool bias = g.bias != hs::Preposition::kNone;
   if (!args.has("planner")) args.set("planner", "harmonic");
   if ((g.approach || bias) && args.get("planner") != "harmonic")
-    throw cli::UsageError("--task with a direction needs --planner harmonic (got " + args.get("planner") + ")");
+    throw cli::UsageError("--task with a direction needs --planner harmonic (got " +
+                          args.get("planner") + ")");
   if (g.approach && (args.has("approach") || args.has("bias")))
     throw cli::UsageError("--task gives the approach direction; drop --approach/--bias");
   if (bias && args.has("bias")) throw cli::UsageError("--task gives the bias; drop --bias");
@@ -232,7 +250,8 @@ json applyTask(cli::Args& args) {
   if (g.position_only)
     std::snprintf(goal, sizeof goal, "%.17g,%.17g", t.destination.x, t.destination.y);
   else
-    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", t.destination.x, t.destination.y, t.destination.yaw);
+    std::snprintf(goal, sizeof goal, "%.17g,%.17g,%.17g", t.destination.x, t.destination.y,
+                  t.destination.yaw);
   args.set("goal", goal);
   if (g.approach) args.setFlag("approach");
   if (bias) args.set("bias", hs::toString(g.bias));
@@ -318,7 +337,8 @@ int run(cli::Args& args) {
   const auto t0 = std::chrono::steady_clock::now();
   hn::CSpace cs = hn::buildCSpace(map, copt);
   j["robot_radius"] = copt.robot_radius;
-  j["cspace_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  j["cspace_ms"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   const bool plan = args.has("start") || args.has("goal") || args.has("planner");
   cli::PlanResult result;
@@ -354,7 +374,8 @@ int run(cli::Args& args) {
     j["planner"] = planner->name;
     if (!task.is_null()) j["task"] = task;
     std::string reason;
-    const bool start_in = readEndpoint(args, "start", gi, movingai, start, start_pose, start_yaw, reason);
+    const bool start_in =
+        readEndpoint(args, "start", gi, movingai, start, start_pose, start_yaw, reason);
     if (!start_in) {
       result.status = "invalid_start";
       result.reason = reason;
@@ -387,7 +408,9 @@ int run(cli::Args& args) {
                              start_pose, goal_pose, start_yaw, goal_yaw, j};
         const auto t1 = std::chrono::steady_clock::now();
         result = planner->run(ctx);
-        j["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
+        j["time_ms"] =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1)
+                .count();
       }
     }
     j["status"] = result.status;

@@ -31,14 +31,17 @@ int runMovingAi(const cli::Args& args) {
   if (!args.has("scen")) throw cli::UsageError("--movingai needs --scen FILE (the .map.scen)");
   const std::string planner = args.get("planner", "dijkstra");
   if (planner != "dijkstra" && planner != "astar" && planner != "dt")
-    throw cli::UsageError("--movingai runs --planner dijkstra, astar or dt (got '" + planner + "')");
+    throw cli::UsageError("--movingai runs --planner dijkstra, astar or dt (got '" + planner +
+                          "')");
   pl::GridSearchOptions opt;
   opt.weight = args.getDouble("weight", opt.weight);
   if (!(opt.weight >= 1.0) || !std::isfinite(opt.weight))
-    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(opt.weight) + ")");
+    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(opt.weight) +
+                          ")");
   const bool bounded = opt.weight > 1.0;
   if (bounded && planner != "astar")
-    throw cli::UsageError("--weight " + hn::showNumber(opt.weight) + " needs --planner astar (got '" + planner + "')");
+    throw cli::UsageError("--weight " + hn::showNumber(opt.weight) +
+                          " needs --planner astar (got '" + planner + "')");
   const hn::MovingAiMap map = hn::loadMovingAiMap(map_path);
   const hn::ScenarioFile scen = hn::loadScenarios(args.get("scen"), &map);
   const hn::Grid<std::uint8_t> mask = pl::maskFromOccupancy(map.grid);
@@ -60,7 +63,8 @@ int runMovingAi(const cli::Args& args) {
     if (bounded && p.found() && !c.pass) {
       c.pass = pl::withinBound(s, c.exact, opt.weight);
       suboptimal += c.pass;
-      if (c.pass && s.optimal_length > 0.0) worst_ratio = std::max(worst_ratio, c.exact / s.optimal_length);
+      if (c.pass && s.optimal_length > 0.0)
+        worst_ratio = std::max(worst_ratio, c.exact / s.optimal_length);
     }
     if (c.pass) {
       ++passed;
@@ -69,34 +73,36 @@ int runMovingAi(const cli::Args& args) {
     }
     ++failed;
     char buf[512];
-    std::snprintf(buf, sizeof buf, "FAIL %s line %d: start (%d, %d) goal (%d, %d): expected %s%.8g, got %s",
-                  scen.name.c_str(), s.line, s.start_x, s.start_y, s.goal_x, s.goal_y,
-                  bounded ? ("<= " + std::to_string(opt.weight) + " x ").c_str() : "", s.optimal_length,
-                  p.found() ? std::to_string(c.exact).c_str() : pl::toString(p.status));
+    std::snprintf(
+        buf, sizeof buf, "FAIL %s line %d: start (%d, %d) goal (%d, %d): expected %s%.8g, got %s",
+        scen.name.c_str(), s.line, s.start_x, s.start_y, s.goal_x, s.goal_y,
+        bounded ? ("<= " + std::to_string(opt.weight) + " x ").c_str() : "", s.optimal_length,
+        p.found() ? std::to_string(c.exact).c_str() : pl::toString(p.status));
     std::cout << buf;
     if (!p.found()) std::cout << " (" << p.summary << ")";
     std::cout << "\n";
   }
   const double ms = pl::msSince(t0);
-  std::cout << scen.name << ": planner " << planner << ", " << scen.scenarios.size() << " scenarios in "
-            << ms / 1000.0 << " s (" << expansions << " expansions); " << legacy
+  std::cout << scen.name << ": planner " << planner << ", " << scen.scenarios.size()
+            << " scenarios in " << ms / 1000.0 << " s (" << expansions << " expansions); " << legacy
             << " matched only with the older files' sqrt 2 = 1.41421";
   if (bounded)
-    std::cout << "; weight " << opt.weight << ": " << suboptimal << " longer than optimal, largest length / optimal "
-              << worst_ratio;
+    std::cout << "; weight " << opt.weight << ": " << suboptimal
+              << " longer than optimal, largest length / optimal " << worst_ratio;
   std::cout << "\n";
   std::cout << passed << " passed, " << failed << " failed" << std::endl;
   return failed == 0 ? 0 : 1;
 }
 
-cli::ModeRegistrar reg_movingai({"movingai",
-                                 "run every scenario of a MovingAI benchmark: optimal lengths",
-                                 {{"movingai", true, "MovingAI .map file"},
-                                  {"scen", true, "its .map.scen scenario file"},
-                                  {"planner", true, "dijkstra | astar | dt (default dijkstra)"},
-                                  {"weight", true,
-                                   "astar only: weighted A*, pass = length <= W x optimal (default " +
-                                       cli::showDefault(pl::GridSearchOptions{}.weight) + " = optimal)"}},
-                                 runMovingAi});
+cli::ModeRegistrar reg_movingai(
+    {"movingai",
+     "run every scenario of a MovingAI benchmark: optimal lengths",
+     {{"movingai", true, "MovingAI .map file"},
+      {"scen", true, "its .map.scen scenario file"},
+      {"planner", true, "dijkstra | astar | dt (default dijkstra)"},
+      {"weight", true,
+       "astar only: weighted A*, pass = length <= W x optimal (default " +
+           cli::showDefault(pl::GridSearchOptions{}.weight) + " = optimal)"}},
+     runMovingAi});
 
 }  // namespace

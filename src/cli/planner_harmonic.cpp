@@ -24,7 +24,8 @@ namespace hs = harmonic_nav::steering;
 namespace {
 
 // The CLI's own defaults (the help shows these same constants):
-constexpr int kMaxCycles = 300;   // multigrid cycles (the field is anytime; Willow converges in 23-30)
+constexpr int kMaxCycles =
+    300;  // multigrid cycles (the field is anytime; Willow converges in 23-30)
 constexpr int kMaxSweeps = 2000;  // sweeps of the other methods
 constexpr int kSeed = 1;          // --samples' random seed
 // --approach on an arbitrary map: ApproachOptions' turning radius and lookahead, open space
@@ -56,7 +57,8 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   double sensor_range = kSensorRange;
   hs::Preposition bias = hs::Preposition::kNone;
   try {
-    o.law = hs::parseLaw(a.get("law", hs::toString(hs::Law::kSteepestDescent)));  // the follower's law
+    o.law =
+        hs::parseLaw(a.get("law", hs::toString(hs::Law::kSteepestDescent)));  // the follower's law
     o.newton.delta = a.getDouble("delta", o.newton.delta);
     o.step = a.getDouble("step-m", 0.5 * cell);
     o.goal_tolerance = a.getDouble("goal-tolerance", 2.0 * cell);
@@ -89,8 +91,8 @@ cli::PlanResult steer(cli::PlanContext& ctx, const hn::Grid<double>& logu) {
   hs::RolloutResult r;
   if (a.has("approach")) {
     // Open space (seed 000): the goal visible within sensor range, with room to turn.
-    const hs::OpenSpaceFn open =
-        hs::roomToTurnOpenSpace(goal, sensor_range, gi, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * cell);
+    const hs::OpenSpaceFn open = hs::roomToTurnOpenSpace(
+        goal, sensor_range, gi, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * cell);
     hs::ApproachFilter filter(goal, ctx.goal_pose.yaw, ao, open);
     r = hs::rollout(field, start, goal, o,
                     [&](const hs::Vec2& q, const hn::fields::FieldSample& smp) {
@@ -138,9 +140,9 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
 // and the follower's descent paths from N starts spread over them (farthest-point sampling:
 // each next start the connected free cell farthest from the goal and the starts so far), plus
 // the planned path when there is one.
-void drawContoursAndStarts(hn::RgbImage& img, int scale, const hn::CSpace& cspace, const hn::Grid<double>& logu,
-                           const hn::Cell& goal, int ncont, int nstarts, const hh::DescentOptions& dopt,
-                           nlohmann::json& json) {
+void drawContoursAndStarts(hn::RgbImage& img, int scale, const hn::CSpace& cspace,
+                           const hn::Grid<double>& logu, const hn::Cell& goal, int ncont,
+                           int nstarts, const hh::DescentOptions& dopt, nlohmann::json& json) {
   const hn::GridInfo& gi = logu.info();
   const hn::Grid<double> phi = hh::potentialForDisplay(logu);
   auto connected = [&](int x, int y) { return cspace.isFree(x, y) && std::isfinite(phi(x, y)); };
@@ -154,15 +156,19 @@ void drawContoursAndStarts(hn::RgbImage& img, int scale, const hn::CSpace& cspac
     for (int x = 0; x < gi.width; x += stride)
       if (connected(x, y)) cand.push_back(hn::Cell{x, y});
   std::vector<double> dmin(cand.size());
-  for (std::size_t i = 0; i < cand.size(); ++i) dmin[i] = std::hypot(cand[i].x - goal.x, cand[i].y - goal.y);
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    dmin[i] = std::hypot(cand[i].x - goal.x, cand[i].y - goal.y);
   int reached = 0, drawn = 0;
   nlohmann::json starts = nlohmann::json::array();
   for (int n = 0; n < nstarts && !cand.empty(); ++n) {
-    const std::size_t best = static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
+    const std::size_t best =
+        static_cast<std::size_t>(std::max_element(dmin.begin(), dmin.end()) - dmin.begin());
     if (!(dmin[best] > 0.0)) break;
     const hn::Cell c = cand[best];
-    for (std::size_t i = 0; i < cand.size(); ++i) dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
-    const hh::DescentResult d = hh::followGradient(logu, goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
+    for (std::size_t i = 0; i < cand.size(); ++i)
+      dmin[i] = std::min(dmin[i], std::hypot(cand[i].x - c.x, cand[i].y - c.y));
+    const hh::DescentResult d =
+        hh::followGradient(logu, goal, hh::Point2{c.x + 0.5, c.y + 0.5}, dopt);
     reached += d.reached();
     ++drawn;
     std::vector<hn::Pose2D> poses;
@@ -171,8 +177,10 @@ void drawContoursAndStarts(hn::RgbImage& img, int scale, const hn::CSpace& cspac
       gi.gridToWorld(p.x, p.y, q.x, q.y);
       poses.push_back(q);
     }
-    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0}, std::max(1, scale / 2));
-    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0}, std::max(2, scale));
+    hn::render::drawPath(img, gi, scale, poses, hn::render::Colour{0, 0, 0},
+                         std::max(1, scale / 2));
+    hn::render::drawMarker(img, gi, scale, gi.cellCentre(c), hn::render::Colour{0, 0, 0},
+                           std::max(2, scale));
     starts.push_back({c.x, c.y});
   }
   json["figure_contour_levels"] = levels;
@@ -191,10 +199,12 @@ void drawFigure(cli::PlanContext& ctx, const hn::Grid<double>& logu, const hh::D
   const int scale = hn::render::autoScale(gi);
   hn::RgbImage img = hn::render::drawOccupancy(ctx.map, scale);
   hn::render::drawGrownObstacles(img, ctx.map, ctx.cspace, scale);
-  hn::render::drawField(img, phi, scale, [&](int x, int y) { return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y)); },
-                        false, /*rank=*/true);
-  drawContoursAndStarts(img, scale, ctx.cspace, logu, ctx.goal, a.getInt("contours", 0), a.getInt("starts", 0), dopt,
-                        ctx.json);
+  hn::render::drawField(
+      img, phi, scale,
+      [&](int x, int y) { return ctx.cspace.isFree(x, y) && std::isfinite(phi(x, y)); }, false,
+      /*rank=*/true);
+  drawContoursAndStarts(img, scale, ctx.cspace, logu, ctx.goal, a.getInt("contours", 0),
+                        a.getInt("starts", 0), dopt, ctx.json);
   if (!path.empty()) hn::render::drawPath(img, gi, scale, path);
   hn::render::drawMarker(img, gi, scale, ctx.goal_pose, {220, 30, 30}, std::max(6, scale * 2));
   hn::writePng(img, a.get("figure"));
@@ -205,7 +215,8 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   const cli::Args& a = ctx.args;
   if (a.has("contours") || a.has("starts") || a.has("figure")) {
     if (!a.has("figure") && !a.has("out"))
-      throw cli::UsageError("--contours/--starts draw on the picture: give --out PNG (or --figure PNG)");
+      throw cli::UsageError(
+          "--contours/--starts draw on the picture: give --out PNG (or --figure PNG)");
     if (a.getInt("contours", 0) < 0 || a.getInt("contours", 0) > 1000)
       throw cli::UsageError("--contours must be in 0..1000 (got '" + a.get("contours") + "')");
     if (a.getInt("starts", 0) < 0 || a.getInt("starts", 0) > 1000)
@@ -218,8 +229,9 @@ cli::PlanResult runHarmonic(cli::PlanContext& ctx) {
   if (a.has("out") && logu && (a.has("contours") || a.has("starts"))) {
     // --out: main.cpp draws the map and the field, then this, then the path and the markers.
     nlohmann::json& json = ctx.json;  // main's, alive while it draws (ctx and its copies are not)
-    res.decorate = [cspace = ctx.cspace, &json, field = *logu, goal = ctx.goal, ncont = a.getInt("contours", 0),
-                    nstarts = a.getInt("starts", 0), dopt](hn::RgbImage& img, int scale) {
+    res.decorate = [cspace = ctx.cspace, &json, field = *logu, goal = ctx.goal,
+                    ncont = a.getInt("contours", 0), nstarts = a.getInt("starts", 0),
+                    dopt](hn::RgbImage& img, int scale) {
       drawContoursAndStarts(img, scale, cspace, field, goal, ncont, nstarts, dopt, json);
     };
   }
@@ -236,7 +248,8 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     // space took ~100 s for 2000 sweeps without converging). A named method without
     // --representation runs on the scaled storage too; --representation log|linear|... and no
     // --method gives SOR (SolverOptions::resolvedMethod).
-    if (a.has("representation")) opt.representation = hh::representationFromString(a.get("representation"));
+    if (a.has("representation"))
+      opt.representation = hh::representationFromString(a.get("representation"));
     if (a.has("method")) opt.method = hh::methodFromString(a.get("method"));
     opt.method = opt.resolvedMethod();
     if (a.has("boundary")) {
@@ -251,8 +264,10 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
     opt.mg_krylov = a.getInt("mg-krylov", opt.mg_krylov);
-    // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000 sweeps
-    opt.max_iterations = a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? kMaxCycles : kMaxSweeps);
+    // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000
+    // sweeps
+    opt.max_iterations =
+        a.getInt("max-iterations", opt.method == hh::Method::kMultigrid ? kMaxCycles : kMaxSweeps);
     opt.threads = a.getInt("threads", opt.threads);
     dopt.step = a.getDouble("descent-step", dopt.step);
     if (a.has("no-fallback")) dopt.discrete_fallback = false;
@@ -281,9 +296,11 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     sr.status = hh::SolveStatus::kIterationBudget;
     sr.time_ms = 0.0;  // no relaxation
   }
-  const double field_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double field_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const hn::Grid<double> logu = solver.logField();
-  if (a.has("figure") || a.has("contours") || a.has("starts")) logu_out = logu;  // the pictures need it after the plan
+  if (a.has("figure") || a.has("contours") || a.has("starts"))
+    logu_out = logu;  // the pictures need it after the plan
   // certificate and residual of the field as it is (the guess alone: the certificate, no residual)
   const hh::SolveResult ev = guess_only ? sr : solver.evaluate();
 
@@ -296,8 +313,10 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   j["initial_guess"] = hh::toString(opt.initial_guess);
   j["solver_status"] = hh::toString(sr.status);
   j["iterations"] = sr.total_iterations;
-  j["residual"] = std::isfinite(ev.residual) ? nlohmann::json(ev.residual) : nlohmann::json(nullptr);
-  j["max_change"] = std::isfinite(sr.max_change) ? nlohmann::json(sr.max_change) : nlohmann::json(nullptr);
+  j["residual"] =
+      std::isfinite(ev.residual) ? nlohmann::json(ev.residual) : nlohmann::json(nullptr);
+  j["max_change"] =
+      std::isfinite(sr.max_change) ? nlohmann::json(sr.max_change) : nlohmann::json(nullptr);
   j["omega"] = sr.omega;
   j["unknowns"] = sr.unknowns;
   j["unreached"] = ev.unreached;
@@ -400,69 +419,84 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   return res;
 }
 
-const cli::PlannerRegistrar kRegistrar({
-    "harmonic",
-    "harmonic potential (Laplace; scaled storage, multigrid), interpolated-gradient descent",
-    {
-        {"method", true,
-         std::string("jacobi|gauss_seidel|sor|red_black_sor|adi|multigrid (default ") +
-             hh::toString(hh::SolverOptions{}.resolvedMethod()) + "; sor with a non-scaled --representation)"},
-        {"representation", true,
-         std::string("scaled|log|linear|linear_goal_low storage of u (default ") +
-             hh::toString(hh::SolverOptions{}.representation) + ")"},
-        {"boundary", true,
-         std::string("dirichlet|neumann at obstacles (default ") + hh::toString(hh::SolverOptions{}.boundary) +
-             "; neumann: start is the sink)"},
-        {"stop-rule", true,
-         std::string("descent|certificate|residual|max_change (default ") +
-             hh::toString(hh::SolverOptions{}.stop_rule) + ")"},
-        {"guess", true,
-         std::string("distance_transform|summed_potential|cold initial guess (default ") +
-             hh::toString(hh::SolverOptions{}.initial_guess) + ")"},
-        {"residual-tolerance", true,
-         "relative (log-space) residual bound (default " +
-             cli::showDefault(hh::SolverOptions{}.residual_tolerance) + ")"},
-        {"max-change-tolerance", true,
-         "the seed's largest-change tolerance on u (default " +
-             cli::showDefault(hh::SolverOptions{}.max_change_tolerance) + ")"},
-        {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
-        {"mg-krylov", true,
-         "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles "
-         "(default " +
-             cli::showDefault(hh::SolverOptions{}.mg_krylov) + ")"},
-        {"max-iterations", true,
-         "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
-             cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},
-        {"time-budget-ms", true,
-         "anytime: stop solving after this many ms and descend the field as it is; 0 = the initial field alone "
-         "(with --guess fast_distance: in Dijkstra time); not given = no limit"},
-        {"threads", true, "1|2 threads for red_black_sor (default " + cli::showDefault(hh::SolverOptions{}.threads) + ")"},
-        {"descent-step", true, "follower step [cells] (default " + cli::showDefault(hh::DescentOptions{}.step) + ")"},
-        {"no-fallback", false, "follower without the discrete fallback (pure interpolated gradient)"},
-        {"central-gradient", false, "follower steps along interpolated central-difference gradients (smoother)"},
-        {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
-        {"samples", true, "with --valid-descent: test N sampled start cells"},
-        {"seed", true, "with --samples: random seed (default " + cli::showDefault(kSeed) + ")"},
-        {"law", true, "steer the field with a control law instead of the follower: steepest|newton"},
-        {"delta", true,
-         "modified Newton: smallest eigenvalue of eps I + H (default " +
-             cli::showDefault(hs::RolloutOptions{}.newton.delta) + ")"},
-        {"step-m", true, "with --law/--approach/--bias: distance per control interval [m] (default half a cell)"},
-        {"goal-tolerance", true, "with --law/--approach/--bias: reached within this [m] (default 2 cells)"},
-        {"max-steps", true,
-         "with --law/--approach/--bias: control intervals before giving up (default " +
-             cli::showDefault(hs::RolloutOptions{}.max_steps) + ")"},
-        {"approach", false, "arrive along the goal's yaw (seed 000's cocktail-party strategy; needs --goal X,Y,YAW)"},
-        {"turning-radius", true,
-         "with --approach: turning radius of the bias [m] (default " + cli::showDefault(hs::ApproachOptions::kDefaultTurningRadius) + ")"},
-        {"sensor-range", true,
-         "with --approach: open space = goal visible within this range [m] (default " +
-             cli::showDefault(kSensorRange) + ")"},
-        {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
-        {"figure", true, "write seed 000's Figure 1 picture here: field, --contours, --starts paths (PNG)"},
-        {"contours", true, "on --out (and --figure): N iso-lines of phi = -log u at its quantiles (default 0)"},
-        {"starts", true, "on --out (and --figure): descent paths from N spread starts (default 0)"},
-    },
-    runHarmonic});
+const cli::PlannerRegistrar kRegistrar(
+    {"harmonic",
+     "harmonic potential (Laplace; scaled storage, multigrid), interpolated-gradient descent",
+     {
+         {"method", true,
+          std::string("jacobi|gauss_seidel|sor|red_black_sor|adi|multigrid (default ") +
+              hh::toString(hh::SolverOptions{}.resolvedMethod()) +
+              "; sor with a non-scaled --representation)"},
+         {"representation", true,
+          std::string("scaled|log|linear|linear_goal_low storage of u (default ") +
+              hh::toString(hh::SolverOptions{}.representation) + ")"},
+         {"boundary", true,
+          std::string("dirichlet|neumann at obstacles (default ") +
+              hh::toString(hh::SolverOptions{}.boundary) + "; neumann: start is the sink)"},
+         {"stop-rule", true,
+          std::string("descent|certificate|residual|max_change (default ") +
+              hh::toString(hh::SolverOptions{}.stop_rule) + ")"},
+         {"guess", true,
+          std::string("distance_transform|summed_potential|cold initial guess (default ") +
+              hh::toString(hh::SolverOptions{}.initial_guess) + ")"},
+         {"residual-tolerance", true,
+          "relative (log-space) residual bound (default " +
+              cli::showDefault(hh::SolverOptions{}.residual_tolerance) + ")"},
+         {"max-change-tolerance", true,
+          "the seed's largest-change tolerance on u (default " +
+              cli::showDefault(hh::SolverOptions{}.max_change_tolerance) + ")"},
+         {"omega", true, "over-relaxation factor in (0,2); 0 = automatic (default)"},
+         {"mg-krylov", true,
+          "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles "
+          "(default " +
+              cli::showDefault(hh::SolverOptions{}.mg_krylov) + ")"},
+         {"max-iterations", true,
+          "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
+              cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},
+         {"time-budget-ms", true,
+          "anytime: stop solving after this many ms and descend the field as it is; 0 = the "
+          "initial field alone "
+          "(with --guess fast_distance: in Dijkstra time); not given = no limit"},
+         {"threads", true,
+          "1|2 threads for red_black_sor (default " +
+              cli::showDefault(hh::SolverOptions{}.threads) + ")"},
+         {"descent-step", true,
+          "follower step [cells] (default " + cli::showDefault(hh::DescentOptions{}.step) + ")"},
+         {"no-fallback", false,
+          "follower without the discrete fallback (pure interpolated gradient)"},
+         {"central-gradient", false,
+          "follower steps along interpolated central-difference gradients (smoother)"},
+         {"valid-descent", false, "compute the valid-descent fraction (all goal-connected cells)"},
+         {"samples", true, "with --valid-descent: test N sampled start cells"},
+         {"seed", true, "with --samples: random seed (default " + cli::showDefault(kSeed) + ")"},
+         {"law", true,
+          "steer the field with a control law instead of the follower: steepest|newton"},
+         {"delta", true,
+          "modified Newton: smallest eigenvalue of eps I + H (default " +
+              cli::showDefault(hs::RolloutOptions{}.newton.delta) + ")"},
+         {"step-m", true,
+          "with --law/--approach/--bias: distance per control interval [m] (default half a cell)"},
+         {"goal-tolerance", true,
+          "with --law/--approach/--bias: reached within this [m] (default 2 cells)"},
+         {"max-steps", true,
+          "with --law/--approach/--bias: control intervals before giving up (default " +
+              cli::showDefault(hs::RolloutOptions{}.max_steps) + ")"},
+         {"approach", false,
+          "arrive along the goal's yaw (seed 000's cocktail-party strategy; needs --goal X,Y,YAW)"},
+         {"turning-radius", true,
+          "with --approach: turning radius of the bias [m] (default " +
+              cli::showDefault(hs::ApproachOptions::kDefaultTurningRadius) + ")"},
+         {"sensor-range", true,
+          "with --approach: open space = goal visible within this range [m] (default " +
+              cli::showDefault(kSensorRange) + ")"},
+         {"bias", true, "constant bias inside the descending cone: N|NE|E|SE|S|SW|W|NW|LEFT|RIGHT"},
+         {"figure", true,
+          "write seed 000's Figure 1 picture here: field, --contours, --starts paths (PNG)"},
+         {"contours", true,
+          "on --out (and --figure): N iso-lines of phi = -log u at its quantiles (default 0)"},
+         {"starts", true,
+          "on --out (and --figure): descent paths from N spread starts (default 0)"},
+     },
+     runHarmonic});
 
 }  // namespace

@@ -1,7 +1,7 @@
 // harmonic_nav_plan adapters of the global grid planners: dijkstra, astar, dt, pt, wavefront,
 // voronoi, each run through navigation::GlobalPlanner (the global_planner node's dispatcher,
-// include/harmonic_nav/core/navigation/global_plan.hpp). Each plans on the C-space's free cells, fills
-// the path (cell centres in the map frame), the status, and adds JSON keys: length_m,
+// include/harmonic_nav/core/navigation/global_plan.hpp). Each plans on the C-space's free cells,
+// fills the path (cell centres in the map frame), the status, and adds JSON keys: length_m,
 // length_cells, expansions, plan_ms, clearance_min_m / clearance_mean_m (along the path) and
 // planner-specific ones; the picture shows the planner's field.
 #include <algorithm>
@@ -66,10 +66,12 @@ cli::PlanResult finish(cli::PlanContext& ctx, const pl::GridPlan& p) {
 // Every planner's --connectivity (the options structs all default to 8).
 cli::OptionSpec connectivityOption(pl::Connectivity fallback) {
   return {"connectivity", true,
-          std::string("4 or 8 (default ") + pl::toString(fallback) + "; 8 = octile moves, no corner cutting)"};
+          std::string("4 or 8 (default ") + pl::toString(fallback) +
+              "; 8 = octile moves, no corner cutting)"};
 }
 cli::OptionSpec metricOption(pl::DistanceMetric fallback) {
-  return {"metric", true, std::string("octile | chamfer34 | chamfer5711 (default ") + pl::toString(fallback) + ")"};
+  return {"metric", true,
+          std::string("octile | chamfer34 | chamfer5711 (default ") + pl::toString(fallback) + ")"};
 }
 
 namespace nav = harmonic_nav::navigation;
@@ -144,18 +146,20 @@ cli::PlanResult runSearch(cli::PlanContext& ctx, nav::GlobalMethod m) {
   o.cost_weight = ctx.args.getDouble("cost-weight", o.cost_weight);
   if (m == nav::GlobalMethod::kAStar) o.weight = ctx.args.getDouble("weight", o.weight);
   if (!(o.weight >= 1.0) || !std::isfinite(o.weight))
-    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(o.weight) + ")");
+    throw cli::UsageError("--weight must be finite and >= 1 (got " + hn::showNumber(o.weight) +
+                          ")");
   return runGlobal(ctx, o);
 }
 
-cli::PlannerRegistrar reg_dijkstra({"dijkstra",
-                                    "grid Dijkstra (exact bucket queue), octile moves without corner cutting",
-                                    kSearchOptions,
-                                    [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kDijkstra); }});
+cli::PlannerRegistrar reg_dijkstra(
+    {"dijkstra", "grid Dijkstra (exact bucket queue), octile moves without corner cutting",
+     kSearchOptions,
+     [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kDijkstra); }});
 
-cli::PlannerRegistrar reg_astar({"astar", "grid A* with the admissible octile heuristic (--weight W: weighted A*)",
-                                 kAStarOptions,
-                                 [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kAStar); }});
+cli::PlannerRegistrar reg_astar(
+    {"astar", "grid A* with the admissible octile heuristic (--weight W: weighted A*)",
+     kAStarOptions,
+     [](cli::PlanContext& ctx) { return runSearch(ctx, nav::GlobalMethod::kAStar); }});
 
 /// --metric and --connectivity of the transforms (path_transform.transform).
 void readTransform(const cli::Args& args, pl::DistanceTransformOptions& t) {
@@ -163,29 +167,34 @@ void readTransform(const cli::Args& args, pl::DistanceTransformOptions& t) {
   t.connectivity = connectivityArg(args, t.connectivity);
 }
 
-const pl::DistanceTransformOptions kTransformDefaults = nav::GlobalPlannerOptions{}.path_transform.transform;
+const pl::DistanceTransformOptions kTransformDefaults =
+    nav::GlobalPlannerOptions{}.path_transform.transform;
 
-cli::PlannerRegistrar reg_dt({"dt", "Jarvis distance transform (raster scans until no change), steepest descent",
-                              {metricOption(kTransformDefaults.metric), connectivityOption(kTransformDefaults.connectivity),
-                               toleranceOption()},
-                              [](cli::PlanContext& ctx) {
-                                nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kDistanceTransform);
-                                readTransform(ctx.args, o.path_transform.transform);
-                                return runGlobal(ctx, o);
-                              }});
+cli::PlannerRegistrar reg_dt(
+    {"dt",
+     "Jarvis distance transform (raster scans until no change), steepest descent",
+     {metricOption(kTransformDefaults.metric), connectivityOption(kTransformDefaults.connectivity),
+      toleranceOption()},
+     [](cli::PlanContext& ctx) {
+       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kDistanceTransform);
+       readTransform(ctx.args, o.path_transform.transform);
+       return runGlobal(ctx, o);
+     }});
 
 cli::PlannerRegistrar reg_pt(
     {"pt",
      "Zelinsky path transform: min length + alpha * sum obstacle(cell), steepest descent",
      {{"alpha", true,
-       "weight of the obstacle term [cells] (default " + cli::showDefault(pl::PathTransformOptions{}.alpha) +
-           "; 0 = distance transform)"},
+       "weight of the obstacle term [cells] (default " +
+           cli::showDefault(pl::PathTransformOptions{}.alpha) + "; 0 = distance transform)"},
       {"obstacle-term", true,
-       std::string("linear | quadratic | costmap (default ") + pl::toString(pl::PathTransformOptions{}.term) + ")"},
+       std::string("linear | quadratic | costmap (default ") +
+           pl::toString(pl::PathTransformOptions{}.term) + ")"},
       {"influence", true,
        "[m] influence distance of the obstacle term (default " +
            cli::showDefault(pl::PathTransformOptions{}.influence_distance) + ")"},
-      metricOption(kTransformDefaults.metric), connectivityOption(kTransformDefaults.connectivity),
+      metricOption(kTransformDefaults.metric),
+      connectivityOption(kTransformDefaults.connectivity),
       toleranceOption()},
      [](cli::PlanContext& ctx) {
        nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kPathTransform);
@@ -193,7 +202,8 @@ cli::PlannerRegistrar reg_pt(
        pt.alpha = ctx.args.getDouble("alpha", pt.alpha);
        pt.influence_distance = ctx.args.getDouble("influence", pt.influence_distance);
        try {
-         if (ctx.args.has("obstacle-term")) pt.term = pl::obstacleTermFromString(ctx.args.get("obstacle-term"));
+         if (ctx.args.has("obstacle-term"))
+           pt.term = pl::obstacleTermFromString(ctx.args.get("obstacle-term"));
        } catch (const std::invalid_argument& e) {
          throw cli::UsageError(std::string("--obstacle-term: ") + e.what());
        }
@@ -201,13 +211,15 @@ cli::PlannerRegistrar reg_pt(
        return runGlobal(ctx, o);
      }});
 
-cli::PlannerRegistrar reg_wavefront({"wavefront", "wavefront numbering from the goal (breadth-first), descend the numbers",
-                                     {connectivityOption(nav::GlobalPlannerOptions{}.connectivity), toleranceOption()},
-                                     [](cli::PlanContext& ctx) {
-                                       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kWavefront);
-                                       o.connectivity = connectivityArg(ctx.args, o.connectivity);
-                                       return runGlobal(ctx, o);
-                                     }});
+cli::PlannerRegistrar reg_wavefront(
+    {"wavefront",
+     "wavefront numbering from the goal (breadth-first), descend the numbers",
+     {connectivityOption(nav::GlobalPlannerOptions{}.connectivity), toleranceOption()},
+     [](cli::PlanContext& ctx) {
+       nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kWavefront);
+       o.connectivity = connectivityArg(ctx.args, o.connectivity);
+       return runGlobal(ctx, o);
+     }});
 
 cli::PlannerRegistrar reg_voronoi(
     {"voronoi", "Voronoi roadmap (EDT ridge of maximal clearance) searched with graph Dijkstra",
@@ -217,7 +229,8 @@ cli::PlannerRegistrar reg_voronoi(
       toleranceOption()},
      [](cli::PlanContext& ctx) {
        nav::GlobalPlannerOptions o = withMethod(nav::GlobalMethod::kVoronoi);
-       o.voronoi.min_site_separation = ctx.args.getDouble("min-separation", o.voronoi.min_site_separation);
+       o.voronoi.min_site_separation =
+           ctx.args.getDouble("min-separation", o.voronoi.min_site_separation);
        return runGlobal(ctx, o);
      }});
 

@@ -1,7 +1,7 @@
 // libccd's C API for the queries of collision.hpp (collision_warm.cpp has the warm-started GJK of
 // gjk_warm.hpp, the only other user). 2D shapes become thin prisms: libccd works in
-// 3D, so each shape is extruded along z (A to [-h, h], B to [-h/2, h/2]). h is larger than any planar
-// penetration of the pair, so that EPA and MPR never prefer the z direction.
+// 3D, so each shape is extruded along z (A to [-h, h], B to [-h/2, h/2]). h is larger than any
+// planar penetration of the pair, so that EPA and MPR never prefer the z direction.
 #include <ccd/ccd.h>
 
 #include <algorithm>
@@ -27,19 +27,22 @@ Algorithm algorithmFromString(const std::string& s) {
 void CcdOptions::validate() const {
   if (max_iterations < 1) throw std::invalid_argument("CcdOptions.max_iterations must be >= 1");
   if (!(epa_tolerance > 0.0) || !std::isfinite(epa_tolerance))
-    throw std::invalid_argument("CcdOptions.epa_tolerance must be a finite number > 0 (got " + detail::fmt(epa_tolerance) + ")");
+    throw std::invalid_argument("CcdOptions.epa_tolerance must be a finite number > 0 (got " +
+                                detail::fmt(epa_tolerance) + ")");
   if (!(mpr_tolerance > 0.0) || !std::isfinite(mpr_tolerance))
-    throw std::invalid_argument("CcdOptions.mpr_tolerance must be a finite number > 0 (got " + detail::fmt(mpr_tolerance) + ")");
+    throw std::invalid_argument("CcdOptions.mpr_tolerance must be a finite number > 0 (got " +
+                                detail::fmt(mpr_tolerance) + ")");
   if (!(dist_tolerance > 0.0) || !std::isfinite(dist_tolerance))
-    throw std::invalid_argument("CcdOptions.dist_tolerance must be a finite number > 0 (got " + detail::fmt(dist_tolerance) + ")");
+    throw std::invalid_argument("CcdOptions.dist_tolerance must be a finite number > 0 (got " +
+                                detail::fmt(dist_tolerance) + ")");
 }
 
 std::string Penetration::summary() const {
   std::ostringstream s;
   s << toString(status) << " (" << toString(algorithm) << ")";
   if (status == CollisionStatus::kIntersecting)
-    s << ": depth " << depth << " m along (" << direction.x() << ", " << direction.y() << "), contact ("
-      << contact.x() << ", " << contact.y() << ")";
+    s << ": depth " << depth << " m along (" << direction.x() << ", " << direction.y()
+      << "), contact (" << contact.x() << ", " << contact.y() << ")";
   return s.str();
 }
 
@@ -82,7 +85,8 @@ void prismCentre(const void* obj, ccd_vec3_t* out) {
 }
 
 void checkPlaced(const PlacedShape& s, const char* which) {
-  if (s.shape() == nullptr) throw std::invalid_argument(std::string("collision query: shape ") + which + " is null");
+  if (s.shape() == nullptr)
+    throw std::invalid_argument(std::string("collision query: shape ") + which + " is null");
   if (!s.finite()) validatePose(s.pose(), std::string("collision query: pose of shape ") + which);
 }
 
@@ -123,10 +127,12 @@ void initCcd(ccd_t& ccd, const CcdOptions& o) {
   ccd.dist_tolerance = o.dist_tolerance;
 }
 
-CollisionStatus intersectWith(const PlacedShape& a, const PlacedShape& b, const ccd_t& ccd, Algorithm algorithm) {
+CollisionStatus intersectWith(const PlacedShape& a, const PlacedShape& b, const ccd_t& ccd,
+                              Algorithm algorithm) {
   Prism pa, pb;
   makePrisms(a, b, pa, pb);
-  const int hit = algorithm == Algorithm::kGJK ? ccdGJKIntersect(&pa, &pb, &ccd) : ccdMPRIntersect(&pa, &pb, &ccd);
+  const int hit = algorithm == Algorithm::kGJK ? ccdGJKIntersect(&pa, &pb, &ccd)
+                                               : ccdMPRIntersect(&pa, &pb, &ccd);
   return hit ? CollisionStatus::kIntersecting : CollisionStatus::kSeparated;
 }
 
@@ -157,8 +163,9 @@ Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOpt
   makePrisms(a, b, pa, pb);
   const CcdOptions def;
   ccd_t local;
-  const bool is_default = options.max_iterations == def.max_iterations && options.epa_tolerance == def.epa_tolerance &&
-                          options.mpr_tolerance == def.mpr_tolerance && options.dist_tolerance == def.dist_tolerance;
+  const bool is_default =
+      options.max_iterations == def.max_iterations && options.epa_tolerance == def.epa_tolerance &&
+      options.mpr_tolerance == def.mpr_tolerance && options.dist_tolerance == def.dist_tolerance;
   if (!is_default) initCcd(local, options);
   const ccd_t& ccd = is_default ? kDefaultCcd : local;
   ccd_real_t depth = 0.0;
@@ -168,7 +175,8 @@ Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOpt
   const int rc = ccdMPRPenetration(&pa, &pb, &ccd, &depth, &dir, &pos);
   Penetration r;
   r.algorithm = options.algorithm;
-  if (rc == -2) throw std::runtime_error("collision: libccd ran out of memory in the penetration query");
+  if (rc == -2)
+    throw std::runtime_error("collision: libccd ran out of memory in the penetration query");
   if (rc != 0) return r;
   r.status = CollisionStatus::kIntersecting;
   r.depth = depth;

@@ -19,7 +19,8 @@ namespace collision {
 
 void DistanceOptions::validate() const {
   if (max_iterations < 1)
-    throw std::invalid_argument("DistanceOptions.max_iterations must be >= 1 (got " + std::to_string(max_iterations) + ")");
+    throw std::invalid_argument("DistanceOptions.max_iterations must be >= 1 (got " +
+                                std::to_string(max_iterations) + ")");
   if (!(relative_tolerance > 0.0 && relative_tolerance < 1.0))
     throw std::invalid_argument("DistanceOptions.relative_tolerance must be in (0, 1) (got " +
                                 detail::fmt(relative_tolerance) + ")");
@@ -29,7 +30,8 @@ std::string Separation::summary() const {
   std::ostringstream s;
   s << toString(status) << ": distance " << distance << " m";
   if (status == CollisionStatus::kSeparated)
-    s << " between (" << point_a.x() << ", " << point_a.y() << ") and (" << point_b.x() << ", " << point_b.y() << ")";
+    s << " between (" << point_a.x() << ", " << point_a.y() << ") and (" << point_b.x() << ", "
+      << point_b.y() << ")";
   s << ", " << iterations << " GJK iterations" << (converged ? "" : " (not converged)");
   return s.str();
 }
@@ -86,7 +88,8 @@ bool closest(Simplex& s, Vec2& v) {
     return true;
   }
   const Vec2 &p = s.v[0].w, &q = s.v[1].w, &r = s.v[2].w;
-  const double c1 = detail::cross(q - p, -p), c2 = detail::cross(r - q, -q), c3 = detail::cross(p - r, -r);
+  const double c1 = detail::cross(q - p, -p), c2 = detail::cross(r - q, -q),
+               c3 = detail::cross(p - r, -r);
   // A flat triangle (cores of one or two points give segment-like differences) holds no area:
   // fall through to its edges; an origin on them shows as |v| = 0 in the caller.
   const double area2 = detail::cross(q - p, r - p);
@@ -182,7 +185,8 @@ Gjk runGjk(const Pair& P, const DistanceOptions& options) {
 }
 
 void checkQuery(const PlacedShape& A, const PlacedShape& B, const char* what) {
-  if (A.shape() == nullptr || B.shape() == nullptr) throw std::invalid_argument(std::string(what) + ": shape is null");
+  if (A.shape() == nullptr || B.shape() == nullptr)
+    throw std::invalid_argument(std::string(what) + ": shape is null");
   if (!A.finite()) validatePose(A.pose(), std::string(what) + ": pose of shape A");
   if (!B.finite()) validatePose(B.pose(), std::string(what) + ": pose of shape B");
 }
@@ -219,7 +223,8 @@ Separation distance(const PlacedShape& A, const PlacedShape& B, const DistanceOp
   return out;
 }
 
-Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B, const DistanceOptions& options) {
+Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B,
+                             const DistanceOptions& options) {
   options.validate();
   checkQuery(A, B, "penetration query");
   const Shape& sa = *A.shape();
@@ -257,7 +262,8 @@ Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B, const D
   } else if (g.s.n == 2) {
     const Vec2 e = g.s.v[1].w - g.s.v[0].w;
     const Vec2 n(-e.y(), e.x());
-    const double tol = 1e-12 * std::max(1.0, std::max(g.s.v[0].w.norm(), g.s.v[1].w.norm())) * n.norm();
+    const double tol =
+        1e-12 * std::max(1.0, std::max(g.s.v[0].w.norm(), g.s.v[1].w.norm())) * n.norm();
     for (const Vec2& d : {n, Vec2(-n)}) {
       const SVert w = P.support(d);
       if (d.dot(w.w - g.s.v[0].w) > tol) {
@@ -266,7 +272,8 @@ Penetration penetrationEpa2D(const PlacedShape& A, const PlacedShape& B, const D
       }
     }
   }
-  if (poly.size() == 3 && detail::cross(poly[1].w - poly[0].w, poly[2].w - poly[0].w) < 0) std::swap(poly[1], poly[2]);
+  if (poly.size() == 3 && detail::cross(poly[1].w - poly[0].w, poly[2].w - poly[0].w) < 0)
+    std::swap(poly[1], poly[2]);
   double depth = 0.0;
   Vec2 normal(1.0, 0.0);
   Vec2 pa = g.s.v[0].a, pb = g.s.v[0].b;

@@ -44,8 +44,8 @@ UnknownPolicy unknownPolicyFromString(const std::string& s) {
   if (s == "free") return UnknownPolicy::kFree;
   if (s == "obstacle") return UnknownPolicy::kObstacle;
   if (s == "unknown") return UnknownPolicy::kUnknown;
-  throw std::invalid_argument("unknown-cell policy must be 'free', 'obstacle' or 'unknown' (got '" + s +
-                              "')");
+  throw std::invalid_argument("unknown-cell policy must be 'free', 'obstacle' or 'unknown' (got '" +
+                              s + "')");
 }
 
 const char* toString(CSpaceStatus s) {
@@ -109,7 +109,8 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   cs.counts.cells = info.size();
   if (info.size() == 0) {
     cs.status = CSpaceStatus::kEmptyMap;
-    cs.counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    cs.counts.build_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return cs;
   }
 
@@ -184,8 +185,9 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
         c = e.cost;
         blocked = e.blocked != 0;
       } else {
-        const double d_cells = sq == edt::kNoObstacleSquared ? std::numeric_limits<double>::infinity()
-                                                             : std::sqrt(static_cast<double>(sq));
+        const double d_cells = sq == edt::kNoObstacleSquared
+                                   ? std::numeric_limits<double>::infinity()
+                                   : std::sqrt(static_cast<double>(sq));
         const double d = d_cells * res;
         clear[i] = static_cast<float>(d);
         if (reach_in_table) {  // beyond the reach of both radii
@@ -215,7 +217,8 @@ CSpace buildCSpace(const OccupancyGrid& map, const CSpaceOptions& options) {
   cs.counts.free = info.size() - n_blocked - n_unknown;
   cs.counts.obstacle_cells = n_lethal;
   cs.status = cs.counts.free > 0 ? CSpaceStatus::kOk : CSpaceStatus::kNoFreeSpace;
-  cs.counts.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  cs.counts.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return cs;
 }
 

@@ -298,8 +298,8 @@ class PnmReader {
     unsigned long v = 0;
     std::string bad;
     if (!number(v, bad))
-      fail("pixel data", "file truncated: " + std::to_string(samples) + " samples expected, found " +
-                             std::to_string(i));
+      fail("pixel data", "file truncated: " + std::to_string(samples) +
+                             " samples expected, found " + std::to_string(i));
     if (!bad.empty()) fail("sample " + std::to_string(i), bad);
     return v;
   }
@@ -345,7 +345,8 @@ Image8 decodeImage(const std::uint8_t* data, std::size_t size, const std::string
                    std::size_t max_pixels) {
   static const std::uint8_t kPngSig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (data == nullptr || size == 0) throw InputError(name, "", "image file is empty");
-  if (size >= 8 && std::memcmp(data, kPngSig, 8) == 0) return decodePng(data, size, name, max_pixels);
+  if (size >= 8 && std::memcmp(data, kPngSig, 8) == 0)
+    return decodePng(data, size, name, max_pixels);
   if (size >= 2 && data[0] == 'P' &&
       (data[1] == '2' || data[1] == '5' || data[1] == '3' || data[1] == '6')) {
     return PnmReader(data, size, name).read(max_pixels);
@@ -358,8 +359,9 @@ Image8 decodeImage(const std::uint8_t* data, std::size_t size, const std::string
   }
   if (size >= 2 && data[0] == 'P' && (data[1] == '1' || data[1] == '4'))
     throw InputError(name, "header", "PBM bitmaps (P1/P4) are not supported; use PGM or PNG");
-  throw InputError(name, "header",
-                   "not a PNG or PGM image (first bytes 0x" + magic + "; expected PNG signature or P2/P5)");
+  throw InputError(
+      name, "header",
+      "not a PNG or PGM image (first bytes 0x" + magic + "; expected PNG signature or P2/P5)");
 }
 
 Image8 readImage(const std::string& path) {
@@ -383,7 +385,8 @@ void writePng(const Image8& image, const std::string& path) {
                                    " channels, or its buffer size does not match");
   if (!image.palette.empty()) {
     if (image.channels != 1 || image.palette.size() % 3 != 0 || image.palette.size() > 256 * 3)
-      throw InputError(path, "", "cannot write PNG: palette images need 1 channel and <= 256 RGB entries");
+      throw InputError(path, "",
+                       "cannot write PNG: palette images need 1 channel and <= 256 RGB entries");
     const int entries = static_cast<int>(image.palette.size() / 3);
     for (std::uint8_t v : image.pixels)
       if (v >= entries)

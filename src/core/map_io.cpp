@@ -147,7 +147,8 @@ OccupancyGrid imageToOccupancy(const Image8& image, const MapMetadata& meta,
     lut_transparent[static_cast<std::size_t>(sum)] = cell(sum, true);
   }
   for (int j = 0; j < image.height; ++j) {
-    std::int8_t* out = grid.data().data() + static_cast<std::size_t>(image.height - j - 1) * image.width;
+    std::int8_t* out =
+        grid.data().data() + static_cast<std::size_t>(image.height - j - 1) * image.width;
     const std::uint8_t* p = image.pixel(0, j);
     if (n == 1) {
       // alpha = 1 for one-channel images
@@ -196,7 +197,8 @@ double numberAt(const YAML::Node& node, const std::string& key, const std::strin
   return v;
 }
 
-const YAML::Node requireKey(const YAML::Node& doc, const std::string& key, const std::string& name) {
+const YAML::Node requireKey(const YAML::Node& doc, const std::string& key,
+                            const std::string& name) {
   const YAML::Node node = doc[key];
   if (!node.IsDefined() || node.IsNull())
     throw InputError(name, "key '" + key + "'",
@@ -236,8 +238,9 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       const YAML::Node node = requireKey(doc, "resolution", name);
       const double r = numberAt(node, "resolution", name);
       if (!(r > 0.0) || !std::isfinite(r))
-        throw InputError(name, keyWhere("resolution", node),
-                         "must be a finite number > 0 [m/cell], got '" + detail::printable(node.Scalar()) + "'");
+        throw InputError(
+            name, keyWhere("resolution", node),
+            "must be a finite number > 0 [m/cell], got '" + detail::printable(node.Scalar()) + "'");
       meta.resolution = r;
     }
     // origin [x, y, yaw]
@@ -263,19 +266,22 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
     {
       const YAML::Node node = requireKey(doc, "negate", name);
       if (!node.IsScalar())
-        throw InputError(name, keyWhere("negate", node), "expected 0, 1, true or false, got " + scalarText(node));
+        throw InputError(name, keyWhere("negate", node),
+                         "expected 0, 1, true or false, got " + scalarText(node));
       int iv = 0;
       bool bv = false;
       if (YAML::convert<int>::decode(node, iv)) {
         if (iv != 0 && iv != 1)
-          throw InputError(name, keyWhere("negate", node),
-                           "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
+          throw InputError(
+              name, keyWhere("negate", node),
+              "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
         meta.negate = iv != 0;
       } else if (YAML::convert<bool>::decode(node, bv)) {
         meta.negate = bv;
       } else {
-        throw InputError(name, keyWhere("negate", node),
-                         "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
+        throw InputError(
+            name, keyWhere("negate", node),
+            "expected 0, 1, true or false, got '" + detail::printable(node.Scalar()) + "'");
       }
     }
     // thresholds
@@ -283,8 +289,9 @@ MapMetadata parseMapYaml(const std::string& text, const std::string& name) {
       const YAML::Node node = requireKey(doc, key, name);
       const double v = numberAt(node, key, name);
       if (!(v >= 0.0 && v <= 1.0))
-        throw InputError(name, keyWhere(key, node),
-                         "must be a probability in [0, 1], got '" + detail::printable(node.Scalar()) + "'");
+        throw InputError(
+            name, keyWhere(key, node),
+            "must be a probability in [0, 1], got '" + detail::printable(node.Scalar()) + "'");
       (std::strcmp(key, "free_thresh") == 0 ? meta.free_thresh : meta.occupied_thresh) = v;
     }
     if (!(meta.free_thresh < meta.occupied_thresh))
@@ -349,7 +356,8 @@ LoadedMap loadMap(const std::string& yaml_path) {
   out.yaml_path = yaml_path;
   out.meta = parseMapYaml(detail::readWholeFile(yaml_path, "map YAML file"), yaml_path);
   // map_server: a path not starting with '/' is relative to the YAML file's folder.
-  out.image_path = out.meta.image[0] == '/' ? out.meta.image : dirName(yaml_path) + "/" + out.meta.image;
+  out.image_path =
+      out.meta.image[0] == '/' ? out.meta.image : dirName(yaml_path) + "/" + out.meta.image;
   {
     struct stat st;
     if (::stat(out.image_path.c_str(), &st) != 0) {
@@ -358,14 +366,16 @@ LoadedMap loadMap(const std::string& yaml_path) {
                        "cannot open image file '" + out.image_path + "': " + std::strerror(err));
     }
     if (S_ISDIR(st.st_mode))
-      throw InputError(yaml_path, "key 'image'", "image path '" + out.image_path + "' is a directory");
+      throw InputError(yaml_path, "key 'image'",
+                       "image path '" + out.image_path + "' is a directory");
   }
   const Image8 image = readImage(out.image_path);
   out.grid = imageToOccupancy(image, out.meta, out.image_path);
   return out;
 }
 
-OccupancyCounts countOccupancy(const OccupancyGrid& grid, int threshold_free, int threshold_occupied) {
+OccupancyCounts countOccupancy(const OccupancyGrid& grid, int threshold_free,
+                               int threshold_occupied) {
   OccupancyCounts c;
   for (const std::int8_t v : grid) {
     if (v >= 0 && v <= threshold_free)
@@ -397,7 +407,8 @@ std::string yamlNumber(double v) {
 
 }  // namespace
 
-void saveMap(const OccupancyGrid& grid, const std::string& yaml_path, const MapSaveOptions& options) {
+void saveMap(const OccupancyGrid& grid, const std::string& yaml_path,
+             const MapSaveOptions& options) {
   try {
     options.validate();
   } catch (const std::invalid_argument& e) {
@@ -435,10 +446,12 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path, const MapS
                                            (err ? std::strerror(err) : "unknown error"));
     }
     char header[128];
-    std::snprintf(header, sizeof(header), "P5\n# CREATOR: harmonic_nav saveMap %.3f m/pix\n%d %d\n255\n",
-                  info.resolution, info.width, info.height);
+    std::snprintf(header, sizeof(header),
+                  "P5\n# CREATOR: harmonic_nav saveMap %.3f m/pix\n%d %d\n255\n", info.resolution,
+                  info.width, info.height);
     out << header;
-    out.write(reinterpret_cast<const char*>(img.pixels.data()), static_cast<std::streamsize>(img.pixels.size()));
+    out.write(reinterpret_cast<const char*>(img.pixels.data()),
+              static_cast<std::streamsize>(img.pixels.size()));
     if (!out) throw InputError(image_path, "", "write error");
   }
 

@@ -99,13 +99,15 @@ MovingAiMap parseMovingAiMap(const std::string& text, const std::string& name) {
     const std::vector<std::string> tok = splitWhitespace(lines[li]);
     if (tok[0] == "map") {
       if (tok.size() != 1)
-        throw InputError(name, lineWhere(li), "the 'map' line must stand alone, got " + shown(lines[li]));
+        throw InputError(name, lineWhere(li),
+                         "the 'map' line must stand alone, got " + shown(lines[li]));
       break;
     }
     if (tok.size() != 2)
-      throw InputError(name, lineWhere(li),
-                       "expected a header line 'type octile', 'height H', 'width W' or 'map', got " +
-                           shown(lines[li]));
+      throw InputError(
+          name, lineWhere(li),
+          "expected a header line 'type octile', 'height H', 'width W' or 'map', got " +
+              shown(lines[li]));
     if (tok[0] == "type") {
       if (tok[1] != "octile")
         throw InputError(name, lineWhere(li), "map type must be 'octile', got " + shown(tok[1]));
@@ -148,11 +150,13 @@ MovingAiMap parseMovingAiMap(const std::string& text, const std::string& name) {
     const std::string& row = lines[idx];
     if (row.size() != static_cast<std::size_t>(m.width))
       throw InputError(name, lineWhere(idx),
-                       "map row " + std::to_string(r) + " has length " + std::to_string(row.size()) +
-                           ", expected " + std::to_string(m.width) + " (header width)");
+                       "map row " + std::to_string(r) + " has length " +
+                           std::to_string(row.size()) + ", expected " + std::to_string(m.width) +
+                           " (header width)");
     m.rows.push_back(row);
   }
-  for (std::size_t idx = first_row_line + static_cast<std::size_t>(m.height); idx < lines.size(); ++idx) {
+  for (std::size_t idx = first_row_line + static_cast<std::size_t>(m.height); idx < lines.size();
+       ++idx) {
     if (!isBlank(lines[idx]))
       throw InputError(name, lineWhere(idx),
                        "more map rows than the header's height " + std::to_string(m.height) +
@@ -207,13 +211,15 @@ bool Scenario::lengthMatches(double length) const {
   return std::fabs(length - optimal_length) <= tol * (1.0 + 1e-9) + 1e-12;
 }
 
-ScenarioFile parseScenarios(const std::string& text, const std::string& name, const MovingAiMap* map) {
+ScenarioFile parseScenarios(const std::string& text, const std::string& name,
+                            const MovingAiMap* map) {
   ScenarioFile f;
   f.name = baseName(name);
   const std::vector<std::string> lines = splitLines(text);
   std::size_t li = 0;
   while (li < lines.size() && isBlank(lines[li])) ++li;
-  if (li >= lines.size()) throw InputError(name, "line 1", "empty scenario file (expected 'version 1')");
+  if (li >= lines.size())
+    throw InputError(name, "line 1", "empty scenario file (expected 'version 1')");
   {
     const std::vector<std::string> tok = splitWhitespace(lines[li]);
     double v = 0.0;
@@ -231,7 +237,8 @@ ScenarioFile parseScenarios(const std::string& text, const std::string& name, co
       std::size_t start = 0;
       while (true) {
         const std::size_t tab = line.find('\t', start);
-        col.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+        col.push_back(
+            line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
         if (tab == std::string::npos) break;
         start = tab + 1;
       }
@@ -260,8 +267,9 @@ ScenarioFile parseScenarios(const std::string& text, const std::string& name, co
     if (s.map.empty()) throw InputError(name, lineWhere(li), "map column is empty");
     if (!parseDouble(col[8], s.optimal_length) || !std::isfinite(s.optimal_length) ||
         s.optimal_length < 0.0)
-      throw InputError(name, lineWhere(li),
-                       "optimal length (column 9) must be a finite number >= 0, got " + shown(col[8]));
+      throw InputError(
+          name, lineWhere(li),
+          "optimal length (column 9) must be a finite number >= 0, got " + shown(col[8]));
     {
       const std::string& l = col[8];
       const std::size_t dot = l.find('.');
@@ -279,7 +287,9 @@ ScenarioFile parseScenarios(const std::string& text, const std::string& name, co
       throw InputError(name, lineWhere(li),
                        "map size must be positive, got " + std::to_string(s.map_width) + " x " +
                            std::to_string(s.map_height));
-    auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < s.map_width && y < s.map_height; };
+    auto inside = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < s.map_width && y < s.map_height;
+    };
     if (!inside(s.start_x, s.start_y))
       throw InputError(name, lineWhere(li),
                        "start (" + std::to_string(s.start_x) + ", " + std::to_string(s.start_y) +

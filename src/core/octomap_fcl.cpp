@@ -1,4 +1,5 @@
-// The only place where OctoMap and FCL are used (see include/harmonic_nav/core/collision/octomap.hpp).
+// The only place where OctoMap and FCL are used (see
+// include/harmonic_nav/core/collision/octomap.hpp).
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -32,7 +33,8 @@ std::string extensionOf(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   std::string e = path.substr(dot + 1);
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return e;
 }
 
@@ -50,18 +52,22 @@ const char* toString(Occupancy o) {
   }
   return "?";
 }
-const char* toString(CollisionStatus3D s) { return s == CollisionStatus3D::kCollision ? "collision" : "free"; }
+const char* toString(CollisionStatus3D s) {
+  return s == CollisionStatus3D::kCollision ? "collision" : "free";
+}
 
 std::string OctreeInfo::summary() const {
   std::ostringstream s;
-  s << "octree: resolution " << resolution << " m, " << leaves << " leaves (" << occupied_leaves << " occupied, "
-    << free_leaves << " free), bounds [" << min.transpose() << "] .. [" << max.transpose() << "] m";
+  s << "octree: resolution " << resolution << " m, " << leaves << " leaves (" << occupied_leaves
+    << " occupied, " << free_leaves << " free), bounds [" << min.transpose() << "] .. ["
+    << max.transpose() << "] m";
   return s.str();
 }
 
 Octree::Octree(double resolution) : impl_(std::make_unique<Impl>()) {
   if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw std::invalid_argument("Octree.resolution must be a finite number > 0 (got " + fmt(resolution) + ")");
+    throw std::invalid_argument("Octree.resolution must be a finite number > 0 (got " +
+                                fmt(resolution) + ")");
   impl_->tree = std::make_shared<octomap::OcTree>(resolution);
 }
 Octree::Octree(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -71,30 +77,36 @@ Octree& Octree::operator=(Octree&&) noexcept = default;
 
 Octree Octree::load(const std::string& path) {
   const std::string ext = extensionOf(path);
-  if (ext != "bt" && ext != "ot") throw InputError(path, "", "expected an OctoMap file ending in .bt or .ot");
+  if (ext != "bt" && ext != "ot")
+    throw InputError(path, "", "expected an OctoMap file ending in .bt or .ot");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError(path, "", "cannot open the file");
   auto impl = std::make_unique<Impl>();
   if (ext == "bt") {
     auto t = std::make_shared<octomap::OcTree>(0.1);
     // readBinary checks the header and reports errors on std::cerr; it returns false on failure.
-    if (!t->readBinary(f)) throw InputError(path, "header", "not a valid OctoMap binary (.bt) file");
+    if (!t->readBinary(f))
+      throw InputError(path, "header", "not a valid OctoMap binary (.bt) file");
     impl->tree = t;
   } else {
     std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(f));
     if (!t) throw InputError(path, "header", "not a valid OctoMap full (.ot) file");
     auto* oc = dynamic_cast<octomap::OcTree*>(t.get());
-    if (!oc) throw InputError(path, "header", "the .ot file holds a '" + t->getTreeType() + "', not an OcTree");
+    if (!oc)
+      throw InputError(path, "header",
+                       "the .ot file holds a '" + t->getTreeType() + "', not an OcTree");
     t.release();
     impl->tree.reset(oc);
   }
-  if (!(impl->tree->getResolution() > 0.0)) throw InputError(path, "header", "resolution is not positive");
+  if (!(impl->tree->getResolution() > 0.0))
+    throw InputError(path, "header", "resolution is not positive");
   return Octree(std::move(impl));
 }
 
 void Octree::save(const std::string& path) const {
   const std::string ext = extensionOf(path);
-  if (ext != "bt" && ext != "ot") throw InputError(path, "", "OctoMap files must end in .bt or .ot");
+  if (ext != "bt" && ext != "ot")
+    throw InputError(path, "", "OctoMap files must end in .bt or .ot");
   bool ok = false;
   if (ext == "bt") {
     ok = impl_->tree->writeBinaryConst(path);
@@ -107,25 +119,28 @@ void Octree::save(const std::string& path) const {
 void Octree::insertOccupied(const std::vector<Eigen::Vector3d>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     requireFinite(points[i], "Octree::insertOccupied: point " + std::to_string(i));
-    impl_->tree->updateNode(octomap::point3d(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
-                                             static_cast<float>(points[i].z())),
-                            true);
+    impl_->tree->updateNode(
+        octomap::point3d(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                         static_cast<float>(points[i].z())),
+        true);
   }
   impl_->tree->updateInnerOccupancy();
 }
 
-void Octree::insertScan(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
-                        double max_range) {
+void Octree::insertScan(const std::vector<Eigen::Vector3d>& points,
+                        const Eigen::Vector3d& sensor_origin, double max_range) {
   requireFinite(sensor_origin, "Octree::insertScan: sensor_origin");
   octomap::Pointcloud cloud;
   for (std::size_t i = 0; i < points.size(); ++i) {
     requireFinite(points[i], "Octree::insertScan: point " + std::to_string(i));
-    cloud.push_back(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()), static_cast<float>(points[i].z()));
+    cloud.push_back(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                    static_cast<float>(points[i].z()));
   }
-  impl_->tree->insertPointCloud(cloud,
-                                octomap::point3d(static_cast<float>(sensor_origin.x()), static_cast<float>(sensor_origin.y()),
-                                                 static_cast<float>(sensor_origin.z())),
-                                max_range);
+  impl_->tree->insertPointCloud(
+      cloud,
+      octomap::point3d(static_cast<float>(sensor_origin.x()), static_cast<float>(sensor_origin.y()),
+                       static_cast<float>(sensor_origin.z())),
+      max_range);
   impl_->tree->updateInnerOccupancy();
 }
 
@@ -150,8 +165,8 @@ OctreeInfo Octree::info() const {
 
 Occupancy Octree::at(const Eigen::Vector3d& p) const {
   if (!p.allFinite()) throw std::invalid_argument("Octree::at: point must be finite");
-  const octomap::OcTreeNode* n =
-      impl_->tree->search(static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z()));
+  const octomap::OcTreeNode* n = impl_->tree->search(
+      static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z()));
   if (!n) return Occupancy::kUnknown;
   return impl_->tree->isNodeOccupied(n) ? Occupancy::kOccupied : Occupancy::kFree;
 }
@@ -160,17 +175,19 @@ std::vector<Voxel> Octree::leaves() const {
   std::vector<Voxel> out;
   const octomap::OcTree& t = *impl_->tree;
   for (auto it = t.begin_leafs(); it != t.end_leafs(); ++it)
-    out.push_back(Voxel{Eigen::Vector3d(it.getX(), it.getY(), it.getZ()), it.getSize(), t.isNodeOccupied(*it)});
+    out.push_back(Voxel{Eigen::Vector3d(it.getX(), it.getY(), it.getZ()), it.getSize(),
+                        t.isNodeOccupied(*it)});
   return out;
 }
 
 void ProjectionOptions::validate() const {
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || !(z_max > z_min))
-    throw std::invalid_argument("ProjectionOptions.z_max must be finite and > z_min (got z_min " + fmt(z_min) +
-                                ", z_max " + fmt(z_max) + ")");
+    throw std::invalid_argument("ProjectionOptions.z_max must be finite and > z_min (got z_min " +
+                                fmt(z_min) + ", z_max " + fmt(z_max) + ")");
   if (!(resolution >= 0.0) || !std::isfinite(resolution))
-    throw std::invalid_argument("ProjectionOptions.resolution must be 0 (the octree's) or a finite number > 0 (got " +
-                                fmt(resolution) + ")");
+    throw std::invalid_argument(
+        "ProjectionOptions.resolution must be 0 (the octree's) or a finite number > 0 (got " +
+        fmt(resolution) + ")");
 }
 
 Projection projectToGrid(const Octree& tree, const ProjectionOptions& o) {
@@ -209,17 +226,26 @@ Projection projectToGrid(const Octree& tree, const ProjectionOptions& o) {
       if (v.occupied != (pass == 1)) continue;
       if (!v.occupied && !o.mark_free) continue;
       const double h = 0.5 * v.size;
-      const int cx0 = std::max(0, static_cast<int>(std::floor((v.centre.x() - h - ox + eps) / res)));
-      const int cy0 = std::max(0, static_cast<int>(std::floor((v.centre.y() - h - oy + eps) / res)));
-      const int cx1 = std::min(info.width - 1, static_cast<int>(std::ceil((v.centre.x() + h - ox - eps) / res)) - 1);
-      const int cy1 = std::min(info.height - 1, static_cast<int>(std::ceil((v.centre.y() + h - oy - eps) / res)) - 1);
+      const int cx0 =
+          std::max(0, static_cast<int>(std::floor((v.centre.x() - h - ox + eps) / res)));
+      const int cy0 =
+          std::max(0, static_cast<int>(std::floor((v.centre.y() - h - oy + eps) / res)));
+      const int cx1 = std::min(
+          info.width - 1, static_cast<int>(std::ceil((v.centre.x() + h - ox - eps) / res)) - 1);
+      const int cy1 = std::min(
+          info.height - 1, static_cast<int>(std::ceil((v.centre.y() + h - oy - eps) / res)) - 1);
       for (int y = cy0; y <= cy1; ++y)
-        for (int x = cx0; x <= cx1; ++x) p.grid(x, y) = v.occupied ? occupancy::kOccupied : occupancy::kFree;
+        for (int x = cx0; x <= cx1; ++x)
+          p.grid(x, y) = v.occupied ? occupancy::kOccupied : occupancy::kFree;
     }
-  for (std::int8_t v : p.grid) (v == occupancy::kOccupied ? p.occupied_cells : v == occupancy::kFree ? p.free_cells : p.unknown_cells)++;
-  p.summary = "projection of " + std::to_string(band.size()) + " voxels in [" + fmt(o.z_min) + ", " + fmt(o.z_max) +
-              "] m: " + std::to_string(info.width) + " x " + std::to_string(info.height) + " cells, " +
-              std::to_string(p.occupied_cells) + " occupied, " + std::to_string(p.free_cells) + " free, " +
+  for (std::int8_t v : p.grid)
+    (v == occupancy::kOccupied ? p.occupied_cells
+     : v == occupancy::kFree   ? p.free_cells
+                               : p.unknown_cells)++;
+  p.summary = "projection of " + std::to_string(band.size()) + " voxels in [" + fmt(o.z_min) +
+              ", " + fmt(o.z_max) + "] m: " + std::to_string(info.width) + " x " +
+              std::to_string(info.height) + " cells, " + std::to_string(p.occupied_cells) +
+              " occupied, " + std::to_string(p.free_cells) + " free, " +
               std::to_string(p.unknown_cells) + " unknown";
   return p;
 }
@@ -244,19 +270,25 @@ void Body::validate() const {
     if (!(size.minCoeff() > 0.0) || !size.allFinite())
       throw std::invalid_argument("Body.size (box edges) must be finite numbers > 0");
   } else {
-    if (!(radius > 0.0) || !std::isfinite(radius)) throw std::invalid_argument("Body.radius must be a finite number > 0 (got " + fmt(radius) + ")");
-    if (!(height > 0.0) || !std::isfinite(height)) throw std::invalid_argument("Body.height must be a finite number > 0 (got " + fmt(height) + ")");
+    if (!(radius > 0.0) || !std::isfinite(radius))
+      throw std::invalid_argument("Body.radius must be a finite number > 0 (got " + fmt(radius) +
+                                  ")");
+    if (!(height > 0.0) || !std::isfinite(height))
+      throw std::invalid_argument("Body.height must be a finite number > 0 (got " + fmt(height) +
+                                  ")");
   }
 }
 void Collision3DOptions::validate() const {
   if (max_contacts < 1) throw std::invalid_argument("Collision3DOptions.max_contacts must be >= 1");
 }
 
-Collision3D collide(const Octree& tree, const Body& body, const Eigen::Isometry3d& pose, const Collision3DOptions& o) {
+Collision3D collide(const Octree& tree, const Body& body, const Eigen::Isometry3d& pose,
+                    const Collision3DOptions& o) {
   body.validate();
   o.validate();
   if (!pose.matrix().allFinite()) throw std::invalid_argument("collide: body pose must be finite");
-  auto fcl_tree = std::make_shared<fcl::OcTree<double>>(std::shared_ptr<const octomap::OcTree>(tree.impl().tree));
+  auto fcl_tree = std::make_shared<fcl::OcTree<double>>(
+      std::shared_ptr<const octomap::OcTree>(tree.impl().tree));
   fcl::CollisionObject<double> tree_obj(fcl_tree, fcl::Transform3d::Identity());
   std::shared_ptr<fcl::CollisionGeometry<double>> geom;
   if (body.kind == Body::Kind::kBox)
@@ -281,11 +313,13 @@ Collision3D collide(const Octree& tree, const Body& body, const Eigen::Isometry3
     }
   }
   r.summary = std::string(toString(r.status)) + " (" + std::to_string(r.contacts) + " contacts" +
-              (o.contacts ? ", max depth " + fmt(r.max_penetration_depth) + " m" : std::string()) + ")";
+              (o.contacts ? ", max depth " + fmt(r.max_penetration_depth) + " m" : std::string()) +
+              ")";
   return r;
 }
 
-Collision3D collide(const Octree& tree, const Body& body, const Pose2D& pose, const Collision3DOptions& o) {
+Collision3D collide(const Octree& tree, const Body& body, const Pose2D& pose,
+                    const Collision3DOptions& o) {
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw))
     throw std::invalid_argument("collide: planar pose must be finite");
   body.validate();

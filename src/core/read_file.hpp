@@ -1,6 +1,6 @@
-// Private to src/core. readWholeFile reads a whole file into memory with C stdio, refusing directories and
-// reporting errno, so that a bad path gives an InputError instead of std::bad_alloc or a
-// libstdc++ ios failure.
+// Private to src/core. readWholeFile reads a whole file into memory with C stdio, refusing
+// directories and reporting errno, so that a bad path gives an InputError instead of std::bad_alloc
+// or a libstdc++ ios failure.
 #pragma once
 
 #include <sys/stat.h>
@@ -22,7 +22,8 @@ inline std::string readWholeFile(const std::string& path, const std::string& wha
     const int err = errno;
     throw InputError(path, "", "cannot open " + what + ": " + std::strerror(err));
   }
-  if (S_ISDIR(st.st_mode)) throw InputError(path, "", "cannot open " + what + ": it is a directory");
+  if (S_ISDIR(st.st_mode))
+    throw InputError(path, "", "cannot open " + what + ": it is a directory");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {
     const int err = errno;

@@ -37,7 +37,8 @@ Pose2D fromRos(const geometry_msgs::Pose& p) {
   return Pose2D{p.position.x, p.position.y, quaternionToYaw(p.orientation)};
 }
 
-geometry_msgs::PoseStamped toRosStamped(const Pose2D& p, const std::string& frame_id, const ros::Time& stamp) {
+geometry_msgs::PoseStamped toRosStamped(const Pose2D& p, const std::string& frame_id,
+                                        const ros::Time& stamp) {
   geometry_msgs::PoseStamped m;
   m.header.frame_id = frame_id;
   m.header.stamp = stamp;
@@ -59,7 +60,8 @@ Pose2D fromRos(const geometry_msgs::Transform& t) {
 }
 
 geometry_msgs::TransformStamped toRosTransformStamped(const Pose2D& p, const std::string& parent,
-                                                      const std::string& child, const ros::Time& stamp) {
+                                                      const std::string& child,
+                                                      const ros::Time& stamp) {
   geometry_msgs::TransformStamped t;
   t.header.frame_id = parent;
   t.header.stamp = stamp;
@@ -96,7 +98,8 @@ GridInfo fromRos(const nav_msgs::MapMetaData& meta) {
   return info;
 }
 
-nav_msgs::OccupancyGrid toRos(const OccupancyGrid& grid, const std::string& frame_id, const ros::Time& stamp) {
+nav_msgs::OccupancyGrid toRos(const OccupancyGrid& grid, const std::string& frame_id,
+                              const ros::Time& stamp) {
   nav_msgs::OccupancyGrid m;
   m.header.frame_id = frame_id;
   m.header.stamp = stamp;
@@ -113,7 +116,8 @@ OccupancyGrid fromRos(const nav_msgs::OccupancyGrid& msg) {
   return OccupancyGrid(info, std::vector<std::int8_t>(msg.data.begin(), msg.data.end()));
 }
 
-nav_msgs::Path toRos(const std::vector<Pose2D>& path, const std::string& frame_id, const ros::Time& stamp) {
+nav_msgs::Path toRos(const std::vector<Pose2D>& path, const std::string& frame_id,
+                     const ros::Time& stamp) {
   nav_msgs::Path m;
   m.header.frame_id = frame_id;
   m.header.stamp = stamp;
@@ -141,8 +145,8 @@ geometry_msgs::Twist toRos(const harmonic_nav::sim::Twist2D& t) {
   return m;
 }
 
-geometry_msgs::PolygonStamped toRos(const harmonic_nav::sim::Footprint& f, const std::string& frame_id,
-                                    const ros::Time& stamp) {
+geometry_msgs::PolygonStamped toRos(const harmonic_nav::sim::Footprint& f,
+                                    const std::string& frame_id, const ros::Time& stamp) {
   geometry_msgs::PolygonStamped m;
   m.header.frame_id = frame_id;
   m.header.stamp = stamp;
@@ -166,8 +170,9 @@ geometry_msgs::PolygonStamped toRos(const harmonic_nav::sim::Footprint& f, const
 }
 
 sensor_msgs::LaserScan toRos(const harmonic_nav::sim::ScanResult& scan,
-                             const harmonic_nav::sim::LaserOptions& options, const std::string& frame_id,
-                             const ros::Time& stamp, double scan_time) {
+                             const harmonic_nav::sim::LaserOptions& options,
+                             const std::string& frame_id, const ros::Time& stamp,
+                             double scan_time) {
   sensor_msgs::LaserScan m;
   m.header.frame_id = frame_id;
   m.header.stamp = stamp;

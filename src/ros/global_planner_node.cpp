@@ -39,12 +39,15 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   harmonic_nav::GlobalPlannerConfig c;
   currentConfig(c);
   checkConfigRange(pnh_, c, "cfg/GlobalPlanner.cfg");
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::GlobalPlannerConfig>>(
+      reconfigure_mutex_, pnh_);
   reconfigure_->updateConfig(c);
-  reconfigure_->setCallback(
-      [this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });
+  reconfigure_->setCallback([this](harmonic_nav::GlobalPlannerConfig& config, std::uint32_t level) {
+    onReconfigure(config, level);
+  });
   ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
-                                     << options_.default_tolerance << " m, robot_radius " << cspace_options_.robot_radius);
+                                     << options_.default_tolerance << " m, robot_radius "
+                                     << cspace_options_.robot_radius);
 }
 
 void GlobalPlannerNode::currentConfig(harmonic_nav::GlobalPlannerConfig& c) const {
@@ -60,10 +63,13 @@ void GlobalPlannerNode::currentConfig(harmonic_nav::GlobalPlannerConfig& c) cons
 
 void GlobalPlannerNode::setPlannerFrequency(double hz) {
   if (!(hz >= 0.0) || !std::isfinite(hz))
-    throw std::invalid_argument("planner_frequency must be >= 0 [Hz] (got " + std::to_string(hz) + ")");
+    throw std::invalid_argument("planner_frequency must be >= 0 [Hz] (got " + std::to_string(hz) +
+                                ")");
   planner_frequency_ = hz;
   replan_timer_.stop();
-  if (hz > 0.0) replan_timer_ = nh_.createTimer(ros::Duration(1.0 / hz), &GlobalPlannerNode::onReplanTimer, this);
+  if (hz > 0.0)
+    replan_timer_ =
+        nh_.createTimer(ros::Duration(1.0 / hz), &GlobalPlannerNode::onReplanTimer, this);
 }
 
 void GlobalPlannerNode::onReplanTimer(const ros::TimerEvent&) { planAndPublish(); }
@@ -81,23 +87,26 @@ void GlobalPlannerNode::onReconfigure(harmonic_nav::GlobalPlannerConfig& config,
     cs.tolerance = config.cspace_tolerance;
     cs.inflation_radius = config.inflation_radius;
     cs.validate();
-    const bool rebuild = cs.robot_radius != cspace_options_.robot_radius || cs.tolerance != cspace_options_.tolerance ||
+    const bool rebuild = cs.robot_radius != cspace_options_.robot_radius ||
+                         cs.tolerance != cspace_options_.tolerance ||
                          cs.inflation_radius != cspace_options_.inflation_radius;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (planner_) {
-        const harmonic_nav::CSpace space =
-            rebuild && last_map_ ? harmonic_nav::buildCSpace(fromRos(*last_map_), cs) : planner_->cspace();
+        const harmonic_nav::CSpace space = rebuild && last_map_
+                                               ? harmonic_nav::buildCSpace(fromRos(*last_map_), cs)
+                                               : planner_->cspace();
         planner_ = std::make_unique<nav::GlobalPlanner>(space, o);
       }
       options_ = o;
       cspace_options_ = cs;
     }
-    if (config.planner_frequency != planner_frequency_) setPlannerFrequency(config.planner_frequency);
-    ROS_INFO_STREAM("global_planner: reconfigured: " << nav::toString(o.method) << ", default_tolerance "
-                                                     << o.default_tolerance << " m, planner_frequency "
-                                                     << planner_frequency_ << " Hz, robot_radius " << cs.robot_radius
-                                                     << " m" << (rebuild ? " (C-space rebuilt)" : ""));
+    if (config.planner_frequency != planner_frequency_)
+      setPlannerFrequency(config.planner_frequency);
+    ROS_INFO_STREAM("global_planner: reconfigured: "
+                    << nav::toString(o.method) << ", default_tolerance " << o.default_tolerance
+                    << " m, planner_frequency " << planner_frequency_ << " Hz, robot_radius "
+                    << cs.robot_radius << " m" << (rebuild ? " (C-space rebuilt)" : ""));
   } catch (const std::exception& e) {
     ROS_WARN_STREAM("global_planner: reconfigure refused: " << e.what());
     currentConfig(config);  // show the values in force again
@@ -122,14 +131,16 @@ void GlobalPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
       else
         planner_ = std::make_unique<nav::GlobalPlanner>(cs, options_);
     }
-    ROS_INFO_STREAM("global_planner: map " << msg->info.width << " x " << msg->info.height << ": " << cs.summary());
+    ROS_INFO_STREAM("global_planner: map " << msg->info.width << " x " << msg->info.height << ": "
+                                           << cs.summary());
     planAndPublish();  // replan the last goal on the new map
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("global_planner: map refused: " << e.what());
   }
 }
 
-bool GlobalPlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
+bool GlobalPlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out,
+                                 std::string& error) {
   try {
     geometry_msgs::PoseStamped g = in;
     if (!in.header.frame_id.empty() && in.header.frame_id != global_frame_)
@@ -144,7 +155,9 @@ bool GlobalPlannerNode::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& o
 
 bool GlobalPlannerNode::robotPose(Pose2D& pose, std::string& error) {
   try {
-    pose = fromRos(tf_.lookupTransform(global_frame_, robot_base_frame_, ros::Time(0), ros::Duration(0.5)).transform);
+    pose = fromRos(
+        tf_.lookupTransform(global_frame_, robot_base_frame_, ros::Time(0), ros::Duration(0.5))
+            .transform);
     return true;
   } catch (const std::exception& e) {
     error = std::string("robot pose unavailable: ") + e.what();
@@ -202,7 +215,8 @@ void GlobalPlannerNode::publishPotentialLocked(const nav::GlobalPlanResult& r, c
   potential_pub_.publish(potentialGrid(log_u, global_frame_, ros::Time::now()));
 }
 
-bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
+bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req,
+                                   nav_msgs::GetPlan::Response& res) {
   res.plan.header.frame_id = global_frame_;
   res.plan.header.stamp = ros::Time::now();
   std::string error;
@@ -216,7 +230,8 @@ bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::Ge
     ROS_WARN("global_planner: make_plan before any map");
     return true;
   }
-  const nav::GlobalPlanResult r = planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
+  const nav::GlobalPlanResult r =
+      planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
   publishPotentialLocked(r, goal);
   if (!r.found()) {
     ROS_WARN_STREAM("global_planner: make_plan: " << r.summary());

@@ -8,7 +8,8 @@ MoveBaseGoalQueue::MoveBaseGoalQueue(ros::NodeHandle nh, const std::string& name
     : nh_(nh),
       execute_(std::move(execute)),
       server_(
-          nh_, name, [this](GoalHandle g) { onGoal(g); }, [this](GoalHandle g) { onCancel(g); }, false),
+          nh_, name, [this](GoalHandle g) { onGoal(g); }, [this](GoalHandle g) { onCancel(g); },
+          false),
       thread_([this] { executeLoop(); }) {}
 
 MoveBaseGoalQueue::~MoveBaseGoalQueue() { shutdown(); }
@@ -86,7 +87,8 @@ MoveBaseGoalQueue::Goal MoveBaseGoalQueue::acceptNewGoal(std::string& id) {
     id.clear();
     return Goal();
   }
-  if (activeLocked() && current_ != next_) current_.setCanceled(Result(), "canceled: preempted by a new goal");
+  if (activeLocked() && current_ != next_)
+    current_.setCanceled(Result(), "canceled: preempted by a new goal");
   current_ = next_;
   new_goal_ = false;
   preempt_request_ = new_goal_preempt_request_;

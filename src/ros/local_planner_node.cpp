@@ -44,7 +44,8 @@ void HarmonicControllerOptions::validate() const {
   if (!(visualization_rate >= 0.0) || !std::isfinite(visualization_rate))
     throw std::invalid_argument("HarmonicControllerOptions.visualization_rate must be >= 0 (got " +
                                 std::to_string(visualization_rate) + ")");
-  if (global_frame.empty()) throw std::invalid_argument("HarmonicControllerOptions.global_frame must not be empty");
+  if (global_frame.empty())
+    throw std::invalid_argument("HarmonicControllerOptions.global_frame must not be empty");
   if (!(costmap_publish_frequency > 0.0) || !std::isfinite(costmap_publish_frequency))
     throw std::invalid_argument(
         "HarmonicControllerOptions.costmap_publish_frequency must be > 0 [Hz] (got " +
@@ -105,13 +106,15 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
   task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
-  if (options_.use_global_plan) plan_sub_ = nh_.subscribe("global_planner/plan", 1, &HarmonicController::onGlobalPlan, this);
+  if (options_.use_global_plan)
+    plan_sub_ = nh_.subscribe("global_planner/plan", 1, &HarmonicController::onGlobalPlan, this);
   // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
   // defaults never apply; a value outside the .cfg's range is refused, not clamped.
   harmonic_nav::LocalPlannerConfig c;
   toConfig(base_options_, c);
   checkConfigRange(pnh_, c, "cfg/LocalPlanner.cfg");
-  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<harmonic_nav::LocalPlannerConfig>>(
+      reconfigure_mutex_, pnh_);
   reconfigure_->updateConfig(c);
   reconfigure_->setCallback([this](harmonic_nav::LocalPlannerConfig& config, std::uint32_t level) {
     onReconfigure(config, level);
@@ -150,13 +153,12 @@ void HarmonicController::onReconfigure(harmonic_nav::LocalPlannerConfig& config,
     o.validate();
     base_options_ = o;
     if (window_) window_->setOptions(goalOptions());
-    ROS_INFO_STREAM("local_planner: reconfigured: window_size " << o.size << ", xy_goal_tolerance "
-                                                                << o.xy_goal_tolerance << ", yaw_goal_tolerance "
-                                                                << o.yaw_goal_tolerance << ", max_vel_x "
-                                                                << o.limits.max_vel_x << ", max_vel_theta "
-                                                                << o.limits.max_vel_theta << ", lookahead " << o.lookahead
-                                                                << ", steering_law " << config.steering_law
-                                                                << ", approach " << (o.approach ? "true" : "false"));
+    ROS_INFO_STREAM("local_planner: reconfigured: window_size "
+                    << o.size << ", xy_goal_tolerance " << o.xy_goal_tolerance
+                    << ", yaw_goal_tolerance " << o.yaw_goal_tolerance << ", max_vel_x "
+                    << o.limits.max_vel_x << ", max_vel_theta " << o.limits.max_vel_theta
+                    << ", lookahead " << o.lookahead << ", steering_law " << config.steering_law
+                    << ", approach " << (o.approach ? "true" : "false"));
   } catch (const std::invalid_argument& e) {
     ROS_WARN_STREAM("local_planner: reconfigure refused: " << e.what());
     toConfig(base_options_, config);
@@ -202,7 +204,8 @@ void HarmonicController::onTaskCommand(const std_msgs::String::ConstPtr& msg) {
   // In-process: the goal runs like a client's (action status, feedback, cancel by its id).
   submit_goal_(toRosStamped(cmd.destination, options_.global_frame, ros::Time::now()), id);
   std::ostringstream s;
-  s << "accepted: " << id << ": " << cmd.verb << " (" << cmd.destination.x << ", " << cmd.destination.y << ")";
+  s << "accepted: " << id << ": " << cmd.verb << " (" << cmd.destination.x << ", "
+    << cmd.destination.y << ")";
   if (cmd.has_approach) s << ", approach heading " << hs::deg(cmd.destination.yaw) << " deg";
   else if (cmd.direction != hs::Preposition::kNone) s << ", bias " << hs::toString(cmd.direction);
   if (cmd.speed > 0.0) s << ", speed " << cmd.speed << " m/s";
@@ -227,7 +230,8 @@ void HarmonicController::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     planner_ = std::make_unique<nav::GlobalPlanner>(cs);
     static_cost_ = cs.cost;
     publishCostmapsLocked(true);
-    ROS_INFO_STREAM("local_planner: map " << msg->info.width << " x " << msg->info.height << ": " << cs.summary());
+    ROS_INFO_STREAM("local_planner: map " << msg->info.width << " x " << msg->info.height << ": "
+                                          << cs.summary());
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("local_planner: map refused: " << e.what());
   }
@@ -236,8 +240,9 @@ void HarmonicController::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
 void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
   Pose2D laser;
   try {
-    laser = fromRos(tf_.lookupTransform(options_.global_frame, msg->header.frame_id, msg->header.stamp,
-                                        ros::Duration(0.1)).transform);
+    laser = fromRos(tf_.lookupTransform(options_.global_frame, msg->header.frame_id,
+                                        msg->header.stamp, ros::Duration(0.1))
+                        .transform);
   } catch (const std::exception& e) {
     ROS_WARN_STREAM_THROTTLE(5.0, "local_planner: scan dropped: " << e.what());
     return;
@@ -252,15 +257,19 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     if (miss) r = msg->range_max;
     if (!std::isfinite(r) || !(r > 0.0)) continue;
     const double a = msg->angle_min + static_cast<double>(i) * msg->angle_increment;
-    (miss ? misses : hits).push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
+    (miss ? misses : hits)
+        .push_back(
+            harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (!window_) return;
   const std::uint64_t before = window_->windowMapVersion();
-  const nav::LocalWindow::ScanUpdate u = window_->addScan(laser, hits, misses, (ros::WallTime::now() - start_).toSec());
+  const nav::LocalWindow::ScanUpdate u =
+      window_->addScan(laser, hits, misses, (ros::WallTime::now() - start_).toSec());
   scan_cleared_ += u.cleared;
   // Latency: the first scan that changed the window since the last command on a field with it.
-  if (window_->hasGoal() && !goal_pending_ && window_->windowMapVersion() != before && !hit_pending_) {
+  if (window_->hasGoal() && !goal_pending_ && window_->windowMapVersion() != before &&
+      !hit_pending_) {
     hit_pending_ = true;
     hit_stamp_ = msg->header.stamp;
     hit_version_ = window_->windowMapVersion();
@@ -304,7 +313,8 @@ void HarmonicController::setGoal(const Pose2D& goal) {
   startGoalLocked(goal);
 }
 
-void HarmonicController::beginGoal(const Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/,
+void HarmonicController::beginGoal(const Pose2D& goal,
+                                   const geometry_msgs::PoseStamped& /*request*/,
                                    const std::string& goal_id) {
   std::lock_guard<std::mutex> lock(mutex_);
   // A task command's own goal (submitted by onTaskCommand under its id)?
@@ -340,9 +350,11 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       plan_new_ = false;
       std::string why;
       if (window_->setGlobalPath(plan_, pose, why))
-        ROS_INFO_STREAM("local_planner: following global_planner/plan (" << plan_.size() << " poses)");
+        ROS_INFO_STREAM("local_planner: following global_planner/plan (" << plan_.size()
+                                                                         << " poses)");
       else
-        ROS_WARN_STREAM("local_planner: global_planner/plan not used (" << why << "); the window's own Dijkstra path stays");
+        ROS_WARN_STREAM("local_planner: global_planner/plan not used ("
+                        << why << "); the window's own Dijkstra path stays");
     }
     if (!recoveryStepLocked(pose, t, dt, s, out)) return out;  // planning, a recovery, or the abort
     phase_ = s.approach_phase;
@@ -350,15 +362,17 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     // A wait for expiring hits reacts without the field: the step that starts it (the command
     // turns to a stop) is the sample; hits seen while already waiting change no command.
     if (hit_pending_ && s.blocked_by_hits && blocked_) hit_pending_ = false;
-    const bool reacted = s.blocked_by_hits || (window_->fieldMapVersion() >= hit_version_ &&
-                                               (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting));
+    const bool reacted =
+        s.blocked_by_hits ||
+        (window_->fieldMapVersion() >= hit_version_ &&
+         (s.status == nav::NavStatus::kRunning || s.status == nav::NavStatus::kWaiting));
     if (s.blocked_by_hits && !blocked_) {
       blocked_since_ = now;
       ROS_INFO_STREAM("local_planner: base stopped, " << s.summary);
     } else if (!s.blocked_by_hits && blocked_) {
-      ROS_INFO_STREAM("local_planner: laser hits cleared after " << (now - blocked_since_).toSec() << " s of waiting ("
-                                                                 << window_->hitCells() << " hit cells, "
-                                                                 << scan_cleared_ << " cleared by beams so far)");
+      ROS_INFO_STREAM("local_planner: laser hits cleared after "
+                      << (now - blocked_since_).toSec() << " s of waiting (" << window_->hitCells()
+                      << " hit cells, " << scan_cleared_ << " cleared by beams so far)");
     }
     blocked_ = s.blocked_by_hits;
     if (hit_pending_ && reacted) {
@@ -366,11 +380,12 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       const double ms = (ros::Time::now() - hit_stamp_).toSec() * 1e3;
       latency_.add(ms);
       if (ms > 200.0)
-        ROS_INFO_STREAM("local_planner: laser-to-cmd latency " << ms << " ms: scan in the window after "
-                                                             << (hit_seen_ - hit_stamp_).toSec() * 1e3
-                                                             << " ms, field solved on it after "
-                                                             << (hit_solved_.isZero() ? -1.0 : (hit_solved_ - hit_stamp_).toSec() * 1e3)
-                                                             << " ms (" << s.summary << ")");
+        ROS_INFO_STREAM("local_planner: laser-to-cmd latency "
+                        << ms << " ms: scan in the window after "
+                        << (hit_seen_ - hit_stamp_).toSec() * 1e3
+                        << " ms, field solved on it after "
+                        << (hit_solved_.isZero() ? -1.0 : (hit_solved_ - hit_stamp_).toSec() * 1e3)
+                        << " ms (" << s.summary << ")");
     }
   }
   out.cmd = s.cmd;
@@ -382,7 +397,8 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
     case nav::NavStatus::kIdle: out.status = ControlStep::Status::kFailed; break;
     default: out.status = ControlStep::Status::kRunning;
   }
-  if (options_.visualization_rate > 0.0 && (now - last_viz_).toSec() >= 1.0 / options_.visualization_rate) {
+  if (options_.visualization_rate > 0.0 &&
+      (now - last_viz_).toSec() >= 1.0 / options_.visualization_rate) {
     last_viz_ = now;
     publishVisualization(pose);
   }
@@ -401,15 +417,17 @@ void HarmonicController::publishVisualization(const Pose2D& pose) {
   if (!lu.empty()) potential_pub_.publish(potentialGrid(lu, options_.global_frame, stamp));
   local_plan_pub_.publish(toRos(window_->localPlan(pose), options_.global_frame, stamp));
   window_pub_.publish(windowOutline(wi, header));
-  // Gradient arrows: the law's descent direction at every gradient_spacing-th cell the field reaches.
+  // Gradient arrows: the law's descent direction at every gradient_spacing-th cell the field
+  // reaches.
   if (!lu.empty())
-    gradient_pub_.publish(gradientArrows(lu, options_.gradient_spacing, header, [&](double x, double y) {
-      const harmonic_nav::steering::Vec2 d = window_->descentDirection({x, y});
-      geometry_msgs::Point p;
-      p.x = d.x();
-      p.y = d.y();
-      return p;
-    }));
+    gradient_pub_.publish(
+        gradientArrows(lu, options_.gradient_spacing, header, [&](double x, double y) {
+          const harmonic_nav::steering::Vec2 d = window_->descentDirection({x, y});
+          geometry_msgs::Point p;
+          p.x = d.x();
+          p.y = d.y();
+          return p;
+        }));
 
   // The solver's state on /diagnostics (at the visualisation rate).
   const harmonic_nav::harmonic::SolveResult& r = window_->lastSolve();

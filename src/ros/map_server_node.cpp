@@ -21,7 +21,8 @@ MapServerNode::MapServerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const std:
   map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
   meta_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
   std::string error;
-  if (load(path, error) != nav_msgs::LoadMap::Response::RESULT_SUCCESS) throw std::runtime_error(error);
+  if (load(path, error) != nav_msgs::LoadMap::Response::RESULT_SUCCESS)
+    throw std::runtime_error(error);
   get_srv_ = nh_.advertiseService("static_map", &MapServerNode::onGetMap, this);
   change_srv_ = nh_.advertiseService("change_map", &MapServerNode::onChangeMap, this);
 }
@@ -51,8 +52,9 @@ std::uint8_t MapServerNode::load(const std::string& yaml_path, std::string& erro
   map_ = toRos(loaded.grid, frame_id_, now);
   map_pub_.publish(map_);
   meta_pub_.publish(map_.info);
-  ROS_INFO_STREAM("map " << path << ": " << map_.info.width << " x " << map_.info.height << " cells at "
-                         << map_.info.resolution << " m/cell, frame '" << frame_id_ << "'");
+  ROS_INFO_STREAM("map " << path << ": " << map_.info.width << " x " << map_.info.height
+                         << " cells at " << map_.info.resolution << " m/cell, frame '" << frame_id_
+                         << "'");
   error.clear();
   return Res::RESULT_SUCCESS;
 }

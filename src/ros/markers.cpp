@@ -54,7 +54,8 @@ visualization_msgs::Marker lineStrip(const std_msgs::Header& header, const std::
   return m;
 }
 
-visualization_msgs::Marker windowOutline(const harmonic_nav::GridInfo& window, const std_msgs::Header& header) {
+visualization_msgs::Marker windowOutline(const harmonic_nav::GridInfo& window,
+                                         const std_msgs::Header& header) {
   std::vector<geometry_msgs::Point> corners;
   const double c[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   for (const auto& k : c) {
@@ -65,20 +66,23 @@ visualization_msgs::Marker windowOutline(const harmonic_nav::GridInfo& window, c
   return lineStrip(header, "local_window", 0, corners, 0.02, rgba(0.1f, 0.6f, 1.0f), true);
 }
 
-visualization_msgs::Marker footprintMarker(const geometry_msgs::PolygonStamped& footprint, double front) {
+visualization_msgs::Marker footprintMarker(const geometry_msgs::PolygonStamped& footprint,
+                                           double front) {
   std_msgs::Header header = footprint.header;
   header.stamp = ros::Time();  // stamp 0: the latest transform
   std::vector<geometry_msgs::Point> outline;
   for (const auto& q : footprint.polygon.points) outline.push_back(point(q.x, q.y));
-  visualization_msgs::Marker m = lineStrip(header, "footprint", 0, outline, 0.02, rgba(0.0f, 0.67f, 1.0f), true);
+  visualization_msgs::Marker m =
+      lineStrip(header, "footprint", 0, outline, 0.02, rgba(0.0f, 0.67f, 1.0f), true);
   m.frame_locked = true;
   m.points.push_back(point(front, 0.0));  // and the heading: from the front to the centre
   m.points.push_back(point(0.0, 0.0));
   return m;
 }
 
-visualization_msgs::MarkerArray obstacleMarkers(const std::vector<harmonic_nav::sim::MovingObstacle>& obstacles,
-                                                const std_msgs::Header& header, bool clear_first) {
+visualization_msgs::MarkerArray obstacleMarkers(
+    const std::vector<harmonic_nav::sim::MovingObstacle>& obstacles, const std_msgs::Header& header,
+    bool clear_first) {
   visualization_msgs::MarkerArray arr;
   if (clear_first) arr.markers.push_back(deleteAll(header, "obstacles"));
   const std_msgs::ColorRGBA colour = rgba(0.9f, 0.4f, 0.1f, 0.9f);
@@ -107,8 +111,8 @@ visualization_msgs::MarkerArray obstacleMarkers(const std::vector<harmonic_nav::
   return arr;
 }
 
-nav_msgs::OccupancyGrid potentialGrid(const harmonic_nav::Grid<double>& log_u, const std::string& frame_id,
-                                      const ros::Time& stamp) {
+nav_msgs::OccupancyGrid potentialGrid(const harmonic_nav::Grid<double>& log_u,
+                                      const std::string& frame_id, const ros::Time& stamp) {
   harmonic_nav::Grid<double> key(log_u.info(), std::nan(""));
   for (std::size_t i = 0; i < log_u.size(); ++i)
     if (log_u[i] > -HUGE_VAL) key[i] = -log_u[i];

@@ -35,7 +35,8 @@ StraightLineController::StraightLineController(ros::NodeHandle pnh,
   });
 }
 
-void StraightLineController::onReconfigure(harmonic_nav::StraightLineConfig& config, std::uint32_t) {
+void StraightLineController::onReconfigure(harmonic_nav::StraightLineConfig& config,
+                                           std::uint32_t) {
   std::lock_guard<std::mutex> lock(mutex_);
   harmonic_nav::control::StraightLineOptions o = follower_.options();
   o.xy_goal_tolerance = config.xy_goal_tolerance;
@@ -45,9 +46,9 @@ void StraightLineController::onReconfigure(harmonic_nav::StraightLineConfig& con
   o.min_vel_theta = std::min(o.min_vel_theta, o.max_vel_theta);
   try {
     follower_.setOptions(o);
-    ROS_INFO_STREAM("move_base: reconfigured: xy_goal_tolerance " << o.xy_goal_tolerance << ", yaw_goal_tolerance "
-                                                                  << o.yaw_goal_tolerance << ", max_vel_x " << o.max_vel_x
-                                                                  << ", max_vel_theta " << o.max_vel_theta);
+    ROS_INFO_STREAM("move_base: reconfigured: xy_goal_tolerance "
+                    << o.xy_goal_tolerance << ", yaw_goal_tolerance " << o.yaw_goal_tolerance
+                    << ", max_vel_x " << o.max_vel_x << ", max_vel_theta " << o.max_vel_theta);
   } catch (const std::invalid_argument& e) {
     ROS_WARN_STREAM("move_base: reconfigure refused: " << e.what());
   }
@@ -63,14 +64,16 @@ ControlStep StraightLineController::update(const Pose2D& pose) {
   const harmonic_nav::control::FollowCommand c = follower_.update(pose);
   ControlStep s;
   s.cmd = c.cmd;
-  s.status = c.status == FollowStatus::kReached ? ControlStep::Status::kReached : ControlStep::Status::kRunning;
+  s.status = c.status == FollowStatus::kReached ? ControlStep::Status::kReached
+                                                : ControlStep::Status::kRunning;
   s.message = std::string(toString(c.status)) + ", " + std::to_string(c.distance) + " m to go";
   return s;
 }
 
 
 void MoveBaseServerOptions::validate() const {
-  if (global_frame.empty()) throw std::invalid_argument("MoveBaseServerOptions.global_frame must not be empty");
+  if (global_frame.empty())
+    throw std::invalid_argument("MoveBaseServerOptions.global_frame must not be empty");
   if (robot_base_frame.empty())
     throw std::invalid_argument("MoveBaseServerOptions.robot_base_frame must not be empty");
   if (!(controller_frequency > 0.0) || !std::isfinite(controller_frequency))
@@ -80,22 +83,25 @@ void MoveBaseServerOptions::validate() const {
     throw std::invalid_argument("MoveBaseServerOptions.transform_tolerance must be > 0 (got " +
                                 std::to_string(transform_tolerance) + ")");
   if (!(pose_timeout >= transform_tolerance) || !std::isfinite(pose_timeout))
-    throw std::invalid_argument("MoveBaseServerOptions.pose_timeout must be >= transform_tolerance (" +
-                                std::to_string(transform_tolerance) + " s) (got " + std::to_string(pose_timeout) + ")");
+    throw std::invalid_argument(
+        "MoveBaseServerOptions.pose_timeout must be >= transform_tolerance (" +
+        std::to_string(transform_tolerance) + " s) (got " + std::to_string(pose_timeout) + ")");
   if (!(goal_timeout >= 0.0) || !std::isfinite(goal_timeout))
     throw std::invalid_argument("MoveBaseServerOptions.goal_timeout must be >= 0");
   if (!(diagnostics_period > 0.0) || !std::isfinite(diagnostics_period))
     throw std::invalid_argument("MoveBaseServerOptions.diagnostics_period must be > 0");
 }
 
-
-MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::unique_ptr<GoalController> controller)
+MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh,
+                               std::unique_ptr<GoalController> controller)
     : nh_(nh),
       pnh_(pnh),
       controller_(std::move(controller)),
       listener_(tf_),
       server_(nh_, "move_base",
-              [this](const move_base_msgs::MoveBaseGoal& g, const std::string& id) { execute(g, id); }) {
+              [this](const move_base_msgs::MoveBaseGoal& g, const std::string& id) {
+                execute(g, id);
+              }) {
   readParams(pnh_, options_);
   controller_->setRobotFrame(options_.robot_base_frame);
   cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
@@ -103,14 +109,15 @@ MoveBaseServer::MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::uni
   diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   simple_goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &MoveBaseServer::onSimpleGoal, this);
   collision_sub_ = nh_.subscribe("collision", 1, &MoveBaseServer::onCollision, this);
-  controller_->setGoalSubmitter([this](const geometry_msgs::PoseStamped& target, const std::string& id) {
-    move_base_msgs::MoveBaseGoal g;
-    g.target_pose = target;
-    server_.submit(g, id);
-  });
+  controller_->setGoalSubmitter(
+      [this](const geometry_msgs::PoseStamped& target, const std::string& id) {
+        move_base_msgs::MoveBaseGoal g;
+        g.target_pose = target;
+        server_.submit(g, id);
+      });
   server_.start();
-  ROS_INFO_STREAM("move_base: action server up, controller " << controller_->name() << ", "
-                                                             << options_.controller_frequency << " Hz");
+  ROS_INFO_STREAM("move_base: action server up, controller "
+                  << controller_->name() << ", " << options_.controller_frequency << " Hz");
 }
 
 MoveBaseServer::~MoveBaseServer() { server_.shutdown(); }
@@ -123,7 +130,8 @@ void MoveBaseServer::onSimpleGoal(const geometry_msgs::PoseStamped::ConstPtr& ms
   server_.submit(g, "simple_goal_" + std::to_string(++simple_goals_));
 }
 
-bool MoveBaseServer::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& error) {
+bool MoveBaseServer::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out,
+                              std::string& error) {
   const auto& q = in.pose.orientation;
   const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   if (!std::isfinite(norm) || norm < 1e-6) {
@@ -144,8 +152,8 @@ bool MoveBaseServer::toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out,
     }
     out = fromRos(g.pose);
   } catch (const tf2::TransformException& e) {
-    error = "cannot transform the goal from '" + p.header.frame_id + "' to '" + options_.global_frame +
-            "': " + e.what();
+    error = "cannot transform the goal from '" + p.header.frame_id + "' to '" +
+            options_.global_frame + "': " + e.what();
     return false;
   }
   return true;
@@ -160,15 +168,17 @@ bool MoveBaseServer::robotPose(Pose2D& pose, std::string& error) {
     const double age = t.header.stamp.isZero() ? 0.0 : (ros::Time::now() - t.header.stamp).toSec();
     if (age > options_.transform_tolerance) {
       std::ostringstream m;
-      m << "the transform " << options_.global_frame << " -> " << options_.robot_base_frame << " is " << std::fixed
-        << std::setprecision(2) << age << " s old (transform_tolerance " << options_.transform_tolerance << " s)";
+      m << "the transform " << options_.global_frame << " -> " << options_.robot_base_frame
+        << " is " << std::fixed << std::setprecision(2) << age << " s old (transform_tolerance "
+        << options_.transform_tolerance << " s)";
       error = m.str();
       return false;
     }
     pose = fromRos(t.transform);
     return true;
   } catch (const tf2::TransformException& e) {
-    error = "no transform " + options_.global_frame + " -> " + options_.robot_base_frame + ": " + e.what();
+    error = "no transform " + options_.global_frame + " -> " + options_.robot_base_frame + ": " +
+            e.what();
     return false;
   }
 }
@@ -182,8 +192,9 @@ void MoveBaseServer::publishDiagnostics(const std::string& state) {
   st.name = ros::this_node::getName() + ": control loop";
   st.hardware_id = "harmonic_nav";
   const double rate = stats_.rate();
-  st.level = stats_.periods() > 0 && rate < 0.9 * options_.controller_frequency ? diagnostic_msgs::DiagnosticStatus::WARN
-                                                                                 : diagnostic_msgs::DiagnosticStatus::OK;
+  st.level = stats_.periods() > 0 && rate < 0.9 * options_.controller_frequency
+                 ? diagnostic_msgs::DiagnosticStatus::WARN
+                 : diagnostic_msgs::DiagnosticStatus::OK;
   st.message = state + "; " + stats_.summary();
   auto kv = [&st](const std::string& k, const std::string& v) {
     diagnostic_msgs::KeyValue x;
@@ -205,7 +216,8 @@ void MoveBaseServer::publishDiagnostics(const std::string& state) {
   diag_pub_.publish(arr);
 }
 
-void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, const std::string& first_id) {
+void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal,
+                             const std::string& first_id) {
   move_base_msgs::MoveBaseResult result;
   std::string error;
   Pose2D goal;
@@ -213,8 +225,8 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, con
     if (!toGlobal(target, goal, error)) return false;
     controller_->beginGoal(goal, target, id);
     current_goal_pub_.publish(toRosStamped(goal, options_.global_frame, ros::Time::now()));
-    ROS_INFO_STREAM("move_base: new goal " << id << " (" << goal.x << ", " << goal.y << ", " << goal.yaw
-                                            << ") in " << options_.global_frame);
+    ROS_INFO_STREAM("move_base: new goal " << id << " (" << goal.x << ", " << goal.y << ", "
+                                           << goal.yaw << ") in " << options_.global_frame);
     return true;
   };
   if (!start_goal(first_goal.target_pose, first_id)) {
@@ -269,7 +281,8 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, con
     const ros::Time now = ros::Time::now();
     if (options_.goal_timeout > 0.0 && (now - started).toSec() > options_.goal_timeout) {
       stopBase();
-      server_.setAborted(result, "goal not reached within goal_timeout = " + std::to_string(options_.goal_timeout) + " s");
+      server_.setAborted(result, "goal not reached within goal_timeout = " +
+                                     std::to_string(options_.goal_timeout) + " s");
       return;
     }
     Pose2D pose;
@@ -279,8 +292,8 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, con
       ROS_WARN_STREAM_THROTTLE(1.0, "move_base: robot pose unavailable, base stopped: " << error);
       if (lost > options_.pose_timeout) {
         std::ostringstream m;
-        m << "robot pose unavailable for " << std::fixed << std::setprecision(2) << lost << " s (pose_timeout "
-          << options_.pose_timeout << " s): " << error;
+        m << "robot pose unavailable for " << std::fixed << std::setprecision(2) << lost
+          << " s (pose_timeout " << options_.pose_timeout << " s): " << error;
         ROS_WARN_STREAM("move_base: aborted: " << m.str());
         server_.setAborted(result, m.str());
         finish("aborted: robot pose unavailable");
@@ -296,7 +309,8 @@ void MoveBaseServer::execute(const move_base_msgs::MoveBaseGoal& first_goal, con
     server_.publishFeedback(fb);
     if (step.status == ControlStep::Status::kReached) {
       stopBase();
-      ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw << ")");
+      ROS_INFO_STREAM("move_base: goal reached at (" << pose.x << ", " << pose.y << ", " << pose.yaw
+                                                     << ")");
       server_.setSucceeded(result, "goal reached" + controller_->resultNote());
       finish("succeeded");
       return;

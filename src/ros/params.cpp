@@ -38,8 +38,8 @@ const char* typeName(const XmlRpc::XmlRpcValue& v) {
 
 [[noreturn]] void wrongType(const ros::NodeHandle& nh, const std::string& name, const char* wanted,
                             XmlRpc::XmlRpcValue& v) {
-  throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be " + wanted + " (got " +
-                              typeName(v) + ": " + v.toXml() + ")");
+  throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be " + wanted +
+                              " (got " + typeName(v) + ": " + v.toXml() + ")");
 }
 
 /// The parameter's value, or false when it is not set.
@@ -51,7 +51,8 @@ long long integerParam(const ros::NodeHandle& nh, const std::string& name, XmlRp
   if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
   if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
     const double d = static_cast<double>(v);
-    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) <= 2147483647.0) return static_cast<long long>(d);
+    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) <= 2147483647.0)
+      return static_cast<long long>(d);
   }
   wrongType(nh, name, "an integer", v);
 }
@@ -75,7 +76,8 @@ void record(const ros::NodeHandle& nh, const std::string& name, const T& value, 
 
 }  // namespace
 
-void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value, bool set) {
+void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value,
+                 bool set) {
   std::string key = nh.resolveName(name);
   const std::string own = ros::this_node::getName() + "/";
   if (key.compare(0, own.size(), own) == 0) key = key.substr(own.size());
@@ -98,7 +100,8 @@ std::string takeEffectiveParams() {
 }
 
 void logEffectiveParams(const std::string& node) {
-  ROS_INFO_STREAM(node << ": effective parameters (* = set, others the default): " << takeEffectiveParams());
+  ROS_INFO_STREAM(node << ": effective parameters (* = set, others the default): "
+                       << takeEffectiveParams());
 }
 
 void readParam(const ros::NodeHandle& nh, const std::string& name, double& value) {
@@ -125,7 +128,8 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, std::uint32_t
   if (set) {
     const long long i = integerParam(nh, name, v);
     if (i < 0)
-      throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0 (got " + std::to_string(i) + ")");
+      throw std::invalid_argument("parameter " + nh.resolveName(name) + " must be >= 0 (got " +
+                                  std::to_string(i) + ")");
     value = static_cast<std::uint32_t>(i);
   }
   record(nh, name, value, set);
@@ -135,7 +139,8 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value) 
   XmlRpc::XmlRpcValue v;
   const bool set = lookup(nh, name, v);
   if (set) {
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) wrongType(nh, name, "a bool (true or false)", v);
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+      wrongType(nh, name, "a bool (true or false)", v);
     value = static_cast<bool>(v);
   }
   record(nh, name, value, set);
@@ -211,7 +216,8 @@ std::string showPolygon(const std::vector<Point2D>& p) {
   if (p.empty()) return "[]";
   std::ostringstream s;
   s << "[";
-  for (std::size_t i = 0; i < p.size(); ++i) s << (i ? ", " : "") << "[" << p[i].x << ", " << p[i].y << "]";
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s << (i ? ", " : "") << "[" << p[i].x << ", " << p[i].y << "]";
   s << "]";
   return s.str();
 }
@@ -537,11 +543,11 @@ void readParams(const ros::NodeHandle& nh, SwarmSimParams& p, harmonic_nav::swar
   readParam(nh, "goal_sensing", so.goal_sensing);
   readParam(nh, "real_time_factor", p.real_time_factor);
   if (p.robots < 1 || p.robots > 16)
-    throw std::invalid_argument("parameter " + nh.resolveName("robots") + " must be in 1 .. 16 (got " +
-                                std::to_string(p.robots) + ")");
+    throw std::invalid_argument("parameter " + nh.resolveName("robots") +
+                                " must be in 1 .. 16 (got " + std::to_string(p.robots) + ")");
   if (!(p.real_time_factor >= 0.0) || !std::isfinite(p.real_time_factor))
-    throw std::invalid_argument("parameter " + nh.resolveName("real_time_factor") + " must be >= 0 (got " +
-                                std::to_string(p.real_time_factor) + ")");
+    throw std::invalid_argument("parameter " + nh.resolveName("real_time_factor") +
+                                " must be >= 0 (got " + std::to_string(p.real_time_factor) + ")");
   readParams(nh, so.robot);
   so.robots = p.robots;
 }

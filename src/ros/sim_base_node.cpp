@@ -19,14 +19,17 @@ using namespace harmonic_nav::sim;
 
 void SimBaseNodeOptions::validate() const {
   if (!(rate > 0.0) || !std::isfinite(rate))
-    throw std::invalid_argument("SimBaseNodeOptions.rate must be > 0 (got " + std::to_string(rate) + ")");
+    throw std::invalid_argument("SimBaseNodeOptions.rate must be > 0 (got " + std::to_string(rate) +
+                                ")");
   if (!(scan_rate >= 0.0) || !std::isfinite(scan_rate))
-    throw std::invalid_argument("SimBaseNodeOptions.scan_rate must be >= 0 (got " + std::to_string(scan_rate) + ")");
+    throw std::invalid_argument("SimBaseNodeOptions.scan_rate must be >= 0 (got " +
+                                std::to_string(scan_rate) + ")");
   if (map_frame.empty() || odom_frame.empty() || base_frame.empty() || laser_frame.empty())
     throw std::invalid_argument("SimBaseNodeOptions: frame names must not be empty");
   if (!(obstacle_marker_rate > 0.0) || !std::isfinite(obstacle_marker_rate))
     throw std::invalid_argument("SimBaseNodeOptions.obstacle_marker_rate must be > 0");
-  if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) || !std::isfinite(initial_pose.yaw))
+  if (!std::isfinite(initial_pose.x) || !std::isfinite(initial_pose.y) ||
+      !std::isfinite(initial_pose.yaw))
     throw std::invalid_argument("SimBaseNodeOptions.initial_pose must be finite");
 }
 
@@ -47,7 +50,8 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   footprint_marker_pub_ = pnh_.advertise<visualization_msgs::Marker>("footprint_marker", 1, true);
   obstacles_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacles", 1, true);
   map_sub_ = nh_.subscribe("map", 1, &SimBaseNode::onMap, this);
-  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this, ros::TransportHints().tcpNoDelay());
+  cmd_sub_ = nh_.subscribe("cmd_vel", 10, &SimBaseNode::onCmdVel, this,
+                           ros::TransportHints().tcpNoDelay());
   pose_sub_ = nh_.subscribe("initialpose", 1, &SimBaseNode::onInitialPose, this);
   std::vector<std::string> peer_names;
   pnh_.getParam("peers", peer_names);
@@ -62,27 +66,34 @@ SimBaseNode::SimBaseNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     peer->footprint_sub = nh_.subscribe<geometry_msgs::PolygonStamped>(
         name + "/footprint", 1,
         boost::function<void(const geometry_msgs::PolygonStamped::ConstPtr&)>(
-            [this, p](const geometry_msgs::PolygonStamped::ConstPtr& m) { onPeerFootprint(*p, m); }));
+            [this, p](const geometry_msgs::PolygonStamped::ConstPtr& m) {
+              onPeerFootprint(*p, m);
+            }));
     peers_.push_back(std::move(peer));
   }
   clear_srv_ = pnh_.advertiseService("clear_collision", &SimBaseNode::onClearCollision, this);
   reloc_srv_ = pnh_.advertiseService("relocalize", &SimBaseNode::onRelocalize, this);
   add_srv_ = pnh_.advertiseService("add_obstacle", &SimBaseNode::onAddObstacle, this);
   remove_srv_ = pnh_.advertiseService("remove_obstacle", &SimBaseNode::onRemoveObstacle, this);
-  reset_random_srv_ = pnh_.advertiseService("reset_random_obstacles", &SimBaseNode::onResetRandomObstacles, this);
+  reset_random_srv_ =
+      pnh_.advertiseService("reset_random_obstacles", &SimBaseNode::onResetRandomObstacles, this);
 
-  static_tf_.sendTransform(
-      toRosTransformStamped(o.laser_pose, frame(n.base_frame), frame(n.laser_frame), ros::Time::now()));
-  const geometry_msgs::PolygonStamped fp = toRos(o.footprint, frame(n.base_frame), ros::Time::now());
+  static_tf_.sendTransform(toRosTransformStamped(o.laser_pose, frame(n.base_frame),
+                                                 frame(n.laser_frame), ros::Time::now()));
+  const geometry_msgs::PolygonStamped fp =
+      toRos(o.footprint, frame(n.base_frame), ros::Time::now());
   footprint_pub_.publish(fp);
   footprint_marker_pub_.publish(footprintMarker(fp, o.footprint.circumscribedRadius()));
   publishCollision(false);
   step_timer_ = nh_.createTimer(ros::Duration(1.0 / n.rate), &SimBaseNode::onStep, this);
-  if (n.scan_rate > 0.0) scan_timer_ = nh_.createTimer(ros::Duration(1.0 / n.scan_rate), &SimBaseNode::onScan, this);
-  ROS_INFO_STREAM("sim_base: " << toString(o.kinematics.model) << " drive at (" << n.initial_pose.x << ", "
-                               << n.initial_pose.y << ", " << n.initial_pose.yaw << "), footprint "
-                               << (o.footprint.isPolygon() ? "polygon" : "disc r=" + std::to_string(o.footprint.radius))
-                               << ", waiting for a map on " << map_sub_.getTopic());
+  if (n.scan_rate > 0.0)
+    scan_timer_ = nh_.createTimer(ros::Duration(1.0 / n.scan_rate), &SimBaseNode::onScan, this);
+  ROS_INFO_STREAM(
+      "sim_base: " << toString(o.kinematics.model) << " drive at (" << n.initial_pose.x << ", "
+                   << n.initial_pose.y << ", " << n.initial_pose.yaw << "), footprint "
+                   << (o.footprint.isPolygon() ? "polygon"
+                                               : "disc r=" + std::to_string(o.footprint.radius))
+                   << ", waiting for a map on " << map_sub_.getTopic());
 }
 
 void SimBaseNode::readObstacleParams() {
@@ -93,7 +104,8 @@ void SimBaseNode::readObstacleParams() {
   obstacle_motion_ = m;
 }
 
-bool SimBaseNode::onResetRandomObstacles(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+bool SimBaseNode::onResetRandomObstacles(std_srvs::Trigger::Request&,
+                                         std_srvs::Trigger::Response& res) {
   try {
     readObstacleParams();
   } catch (const std::exception& e) {
@@ -110,8 +122,8 @@ bool SimBaseNode::onResetRandomObstacles(std_srvs::Trigger::Request&, std_srvs::
   const int placed = sim_->replaceRandomObstacles(random_obstacles_, obstacle_motion_);
   res.success = placed == random_obstacles_.count;
   res.message = std::to_string(placed) + " of " + std::to_string(random_obstacles_.count) +
-                " random obstacles placed (seed " + std::to_string(random_obstacles_.seed) + ", patience " +
-                std::to_string(obstacle_motion_.patience) + " s)";
+                " random obstacles placed (seed " + std::to_string(random_obstacles_.seed) +
+                ", patience " + std::to_string(obstacle_motion_.patience) + " s)";
   ROS_INFO_STREAM("sim_base: " << res.message);
   publishObstacles(ros::Time::now());
   return true;
@@ -132,8 +144,9 @@ void SimBaseNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   if (!random_placed_ && random_obstacles_.count > 0) {
     random_placed_ = true;
     const int placed = sim_->addRandomObstacles(random_obstacles_);
-    ROS_INFO_STREAM("sim_base: " << placed << " of " << random_obstacles_.count << " random obstacles placed (seed "
-                                 << random_obstacles_.seed << ")");
+    ROS_INFO_STREAM("sim_base: " << placed << " of " << random_obstacles_.count
+                                 << " random obstacles placed (seed " << random_obstacles_.seed
+                                 << ")");
   }
   const CollisionResult c = sim_->checkAt(sim_->truePose());
   ROS_INFO_STREAM("sim_base: map " << msg->info.width << " x " << msg->info.height << "; robot "
@@ -151,8 +164,9 @@ void SimBaseNode::onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::
   const Pose2D p = fromRos(msg->pose.pose);
   const CollisionResult c = sim_->reset(p);
   publishCollision(false);
-  ROS_INFO_STREAM("sim_base: moved to (" << p.x << ", " << p.y << ", " << p.yaw << ")"
-                                         << (c.collides() ? ", which is in collision: " + c.summary() : ""));
+  ROS_INFO_STREAM("sim_base: moved to ("
+                  << p.x << ", " << p.y << ", " << p.yaw << ")"
+                  << (c.collides() ? ", which is in collision: " + c.summary() : ""));
   publishState(ros::Time::now());
 }
 
@@ -160,7 +174,8 @@ bool SimBaseNode::onClearCollision(std_srvs::Trigger::Request&, std_srvs::Trigge
   sim_->clearCollision();
   publishCollision(false);
   res.success = true;
-  res.message = "collision cleared after " + std::to_string(sim_->collisionCount()) + " collision(s)";
+  res.message =
+      "collision cleared after " + std::to_string(sim_->collisionCount()) + " collision(s)";
   return true;
 }
 
@@ -171,7 +186,8 @@ bool SimBaseNode::onRelocalize(std_srvs::Trigger::Request&, std_srvs::Trigger::R
   return true;
 }
 
-bool SimBaseNode::onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res) {
+bool SimBaseNode::onAddObstacle(harmonic_nav::AddObstacle::Request& req,
+                                harmonic_nav::AddObstacle::Response& res) {
   MovingObstacle o;
   o.id = req.id;
   o.shape.radius = req.radius;
@@ -187,7 +203,8 @@ bool SimBaseNode::onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmoni
   const ObstacleStatus s = sim_->addObstacle(o);
   res.success = s == ObstacleStatus::kAdded || s == ObstacleStatus::kReplaced;
   res.message = std::string(toString(s)) + detail;
-  ROS_INFO_STREAM("sim_base: obstacle '" << o.id << "' at (" << o.pose.x << ", " << o.pose.y << "): " << res.message);
+  ROS_INFO_STREAM("sim_base: obstacle '" << o.id << "' at (" << o.pose.x << ", " << o.pose.y
+                                         << "): " << res.message);
   publishObstacles(ros::Time::now());
   return true;
 }
@@ -247,8 +264,8 @@ void SimBaseNode::onStep(const ros::TimerEvent&) {
   const StepResult r = sim_->step(now.toSec());
   if (r.status == StepStatus::kCollision) {
     const Pose2D& p = sim_->truePose();
-    ROS_WARN_STREAM("sim_base: COLLISION at (" << p.x << ", " << p.y << ", " << p.yaw << "): " << r.summary()
-                                               << "; the base stopped");
+    ROS_WARN_STREAM("sim_base: COLLISION at (" << p.x << ", " << p.y << ", " << p.yaw
+                                               << "): " << r.summary() << "; the base stopped");
     publishCollision(true);
   }
   publishState(now);
@@ -276,7 +293,8 @@ void SimBaseNode::publishState(const ros::Time& stamp) {
   gt.pose.pose = toRos(sim_->truePose());
   truth_pub_.publish(gt);
   tf_.sendTransform(toRosTransformStamped(sim_->odomPose(), odom, base, stamp));
-  if (n.publish_map_to_odom) tf_.sendTransform(toRosTransformStamped(sim_->mapToOdom(), n.map_frame, odom, stamp));
+  if (n.publish_map_to_odom)
+    tf_.sendTransform(toRosTransformStamped(sim_->mapToOdom(), n.map_frame, odom, stamp));
 }
 
 void SimBaseNode::onScan(const ros::TimerEvent&) {

@@ -86,7 +86,8 @@ hn::collision::Shape robotShape(const std::string& kind, double size) {
   if (kind == "disc") return Shape::disc(0.5 * size);
   if (kind == "square") return Shape::box(size, size);
   if (kind == "triangle")  // isosceles, pointing along +x, centred on its bounding circle
-    return Shape::polygon({{0.5 * size, 0.0}, {-0.5 * size, 0.35 * size}, {-0.5 * size, -0.35 * size}});
+    return Shape::polygon(
+        {{0.5 * size, 0.0}, {-0.5 * size, 0.35 * size}, {-0.5 * size, -0.35 * size}});
   throw UsageError("--robot: expected triangle, square, disc or firebird (got '" + kind + "')");
 }
 
@@ -108,7 +109,9 @@ int largestComponent(const hn::Grid<std::uint8_t>& mask, std::vector<int>& label
       for (int k = 0; k < 8; ++k) {
         const hn::Cell m{c.x + hn::kNeighbourDx[k], c.y + hn::kNeighbourDy[k]};
         if (!mask.inBounds(m) || !mask[m] || label[mask.index(m)] >= 0) continue;
-        if (k >= 4 && (!mask(c.x + hn::kNeighbourDx[k], c.y) || !mask(c.x, c.y + hn::kNeighbourDy[k]))) continue;
+        if (k >= 4 &&
+            (!mask(c.x + hn::kNeighbourDx[k], c.y) || !mask(c.x, c.y + hn::kNeighbourDy[k])))
+          continue;
         label[mask.index(m)] = next;
         q.push(mask.index(m));
       }
@@ -120,13 +123,13 @@ int largestComponent(const hn::Grid<std::uint8_t>& mask, std::vector<int>& label
 }
 
 hn::render::Colour shade(int i) {
-  static const hn::render::Colour c[] = {{230, 80, 40}, {200, 40, 160}, {240, 150, 20}, {150, 60, 200},
-                                         {200, 30, 60}, {120, 120, 30}};
+  static const hn::render::Colour c[] = {{230, 80, 40},  {200, 40, 160}, {240, 150, 20},
+                                         {150, 60, 200}, {200, 30, 60},  {120, 120, 30}};
   return c[i % 6];
 }
 
-void drawOutline(hn::RgbImage& img, const hn::GridInfo& info, int scale, const std::vector<hn::collision::Vec2>& pts,
-                 hn::render::Colour col) {
+void drawOutline(hn::RgbImage& img, const hn::GridInfo& info, int scale,
+                 const std::vector<hn::collision::Vec2>& pts, hn::render::Colour col) {
   for (std::size_t i = 0; i < pts.size(); ++i) {
     double ax, ay, bx, by;
     const auto& p = pts[i];
@@ -169,7 +172,8 @@ int run(int argc, char** argv) {
       a[k] = "1";
       continue;
     }
-    if (std::find(valued.begin(), valued.end(), k) == valued.end()) throw UsageError("unknown option --" + k);
+    if (std::find(valued.begin(), valued.end(), k) == valued.end())
+      throw UsageError("unknown option --" + k);
     if (i + 1 >= argc) throw UsageError("--" + k + " needs a value");
     a[k] = argv[++i];
   }
@@ -207,9 +211,12 @@ int run(int argc, char** argv) {
                        : scene           ? 101
                                          : 1);
   if (!(obst_size > 0.0)) throw UsageError("--obstacle-size must be > 0");
-  const unsigned seed = static_cast<unsigned>(a.count("seed") ? parseInt("seed", a["seed"], 0, 4294967295L) : 1);
-  const int max_steps = static_cast<int>(a.count("steps") ? parseInt("steps", a["steps"], 1, 100000000) : 20000);
-  const int frames = static_cast<int>(a.count("frames") ? parseInt("frames", a["frames"], 1, 100000000) : 0);
+  const unsigned seed =
+      static_cast<unsigned>(a.count("seed") ? parseInt("seed", a["seed"], 0, 4294967295L) : 1);
+  const int max_steps =
+      static_cast<int>(a.count("steps") ? parseInt("steps", a["steps"], 1, 100000000) : 20000);
+  const int frames =
+      static_cast<int>(a.count("frames") ? parseInt("frames", a["frames"], 1, 100000000) : 0);
   if (frames > 0 && !a.count("out")) throw UsageError("--frames needs --out");
   dyn::DynamicPlannerOptions popt;
   popt.safety_margin = a.count("margin") ? parseDouble("margin", a["margin"]) : 0.0;
@@ -239,7 +246,8 @@ int run(int argc, char** argv) {
   std::vector<int> label;
   const int comp = largestComponent(mask, label);
   if (comp < 0) {
-    std::cerr << "harmonic_nav_dynamic: the robot (" << kind << ", " << size << " m) fits nowhere on the map\n";
+    std::cerr << "harmonic_nav_dynamic: the robot (" << kind << ", " << size
+              << " m) fits nowhere on the map\n";
     return 3;
   }
   std::mt19937 rng(seed);
@@ -252,7 +260,10 @@ int run(int argc, char** argv) {
   std::vector<std::size_t> comp_cells;
   for (std::size_t i = 0; i < label.size(); ++i)
     if (label[i] == comp) comp_cells.push_back(i);
-  auto randomCell = [&]() { return info.cellOf(comp_cells[std::uniform_int_distribution<std::size_t>(0, comp_cells.size() - 1)(rng)]); };
+  auto randomCell = [&]() {
+    return info.cellOf(
+        comp_cells[std::uniform_int_distribution<std::size_t>(0, comp_cells.size() - 1)(rng)]);
+  };
   const hn::Cell goal = a.count("goal") ? cellAt("goal")
                         : scene         ? tool::kSeedSceneGoal
                                         : randomCell();
@@ -286,7 +297,8 @@ int run(int argc, char** argv) {
     start = info.cellOf(cand[std::uniform_int_distribution<std::size_t>(0, cand.size() - 1)(rng)]);
   }
   if (!mask.inBounds(start) || !mask[start] || !std::isfinite(dist[start])) {
-    std::cerr << "harmonic_nav_dynamic: the start is blocked for the robot or not connected to the goal\n";
+    std::cerr << "harmonic_nav_dynamic: the start is blocked for the robot or not connected to the "
+                 "goal\n";
     return 3;
   }
   // The static path by steepest descent, to put the obstacles in the robot's way.
@@ -332,23 +344,29 @@ int run(int argc, char** argv) {
   auto overlapsAny = [&](const hn::collision::Shape& s, const hn::Cell& c) {
     using hn::collision::PlacedShape;
     const PlacedShape p(s, dyn::cellPose(info, c));
-    if (hn::collision::distance(p, PlacedShape(robot, dyn::cellPose(info, start))).distance <= 2.0 * info.resolution) return true;
+    if (hn::collision::distance(p, PlacedShape(robot, dyn::cellPose(info, start))).distance <=
+        2.0 * info.resolution)
+      return true;
     for (const auto& o : obstacles)
-      if (hn::collision::distance(p, PlacedShape(o.shape, dyn::cellPose(info, o.cell))).distance <= info.resolution) return true;
+      if (hn::collision::distance(p, PlacedShape(o.shape, dyn::cellPose(info, o.cell))).distance <=
+          info.resolution)
+        return true;
     return false;
   };
   for (int i = 0, tries = 0; !scene && i < n_obst && tries < 100000; ++tries) {
     const hn::collision::Shape s = dyn::randomConvexShape(rng, obst_size);
     hn::Cell c;
     if (tries < 2000 && path.size() > 20) {  // near the path, 15% .. 85% of the way
-      const std::size_t k = path.size() * 15 / 100 + (path.size() * 70 / 100) * (i + 1) / (n_obst + 1);
+      const std::size_t k =
+          path.size() * 15 / 100 + (path.size() * 70 / 100) * (i + 1) / (n_obst + 1);
       const int spread = 2 + tries / 50;
       std::uniform_int_distribution<int> off(-spread, spread);
       c = hn::Cell{path[k].x + off(rng), path[k].y + off(rng)};
     } else {
       c = randomCell();
     }
-    if (!info.inBounds(c) || !walls.fits(s, c) || !walls.fits(probe, c) || overlapsAny(s, c)) continue;
+    if (!info.inBounds(c) || !walls.fits(s, c) || !walls.fits(probe, c) || overlapsAny(s, c))
+      continue;
     obstacles.push_back({s, c});
     ++i;
   }
@@ -358,7 +376,8 @@ int run(int argc, char** argv) {
   so.max_steps = max_steps;
   so.obstacles_avoid_robot = a.count("blind-obstacles") == 0;
   const dyn::ScenarioResult r = dyn::runScenario(planner, start, obstacles, so);
-  const double total_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const tool::DecisionTiming timing = tool::timeDecisions(planner, r, initial, repeats);
   const tool::WarmStartFigure warm = tool::measureWarmStart(planner, r, initial);
 
@@ -430,11 +449,13 @@ int run(int argc, char** argv) {
       std::vector<hn::Pose2D> trail;
       for (std::size_t k = 0; k <= last; ++k) trail.push_back(info.cellCentre(op[k]));
       const auto col = shade(static_cast<int>(i));
-      hn::render::drawPath(img, info, scale, trail,
-                           {static_cast<std::uint8_t>(127 + col.r / 2), static_cast<std::uint8_t>(127 + col.g / 2),
-                            static_cast<std::uint8_t>(127 + col.b / 2)},
-                           1);
-      drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, op.front())), {160, 160, 160});
+      hn::render::drawPath(
+          img, info, scale, trail,
+          {static_cast<std::uint8_t>(127 + col.r / 2), static_cast<std::uint8_t>(127 + col.g / 2),
+           static_cast<std::uint8_t>(127 + col.b / 2)},
+          1);
+      drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, op.front())),
+                  {160, 160, 160});
       drawOutline(img, info, scale, initial[i].shape.outline(dyn::cellPose(info, op[last])), col);
     }
     const std::size_t last = std::min(upto, r.robot_path.size() - 1);
@@ -442,7 +463,8 @@ int run(int argc, char** argv) {
     for (std::size_t k = 0; k <= last; ++k) trail.push_back(info.cellCentre(r.robot_path[k]));
     hn::render::drawPath(img, info, scale, trail, {20, 60, 230}, std::clamp(scale / 2 + 1, 3, 5));
     drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, start)), {20, 170, 40});
-    drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path[last])), {20, 60, 230});
+    drawOutline(img, info, scale, robot.outline(dyn::cellPose(info, r.robot_path[last])),
+                {20, 60, 230});
     hn::render::drawMarker(img, info, scale, gp, {220, 30, 30}, scene ? 8 : std::max(2, scale));
     return img;
   };

@@ -41,6 +41,7 @@
 #include "harmonic_nav/core/steering/escapes.hpp"
 #include "harmonic_nav/core/steering/rollout.hpp"
 #include "steering/scene.hpp"
+#include "steering/section_approach.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::fields;
@@ -55,12 +56,15 @@ namespace {
 void sectionNewton() {
   std::printf("\n## Modified Newton vs steepest descent (seed 002, Fig. 2 setting)\n\n");
   PaperScene sc;
-  std::printf("target (%.2f, %.2f) sigma 5; obstacles sigma 1, C 1, weight 0.4 at", sc.goal.x(), sc.goal.y());
+  std::printf("target (%.2f, %.2f) sigma 5; obstacles sigma 1, C 1, weight 0.4 at", sc.goal.x(),
+              sc.goal.y());
   for (const Vec2& o : sc.obstacles) std::printf(" (%.2f, %.2f)", o.x(), o.y());
-  std::printf("; start (%.2f, %.2f); goal tolerance 1.5 steps; delta %g\n\n", sc.start.x(), sc.start.y(),
-              ModifiedNewtonOptions{}.delta);
-  std::printf("| law, step [m]              | status    | steps  | length  | turning° | zig-zag |\n");
-  std::printf("|----------------------------|-----------|--------|---------|----------|---------|\n");
+  std::printf("; start (%.2f, %.2f); goal tolerance 1.5 steps; delta %g\n\n", sc.start.x(),
+              sc.start.y(), ModifiedNewtonOptions{}.delta);
+  std::printf(
+      "| law, step [m]              | status    | steps  | length  | turning° | zig-zag |\n");
+  std::printf(
+      "|----------------------------|-----------|--------|---------|----------|---------|\n");
   RolloutResult main_n, main_s;
   for (double step : {0.05, 0.1, 0.2}) {
     for (Law law : {Law::kModifiedNewton, Law::kSteepestDescent}) {
@@ -77,10 +81,13 @@ void sectionNewton() {
     }
   }
   std::printf("\npaper: 115 control intervals (Newton) vs 335 (steepest descent)\n");
-  std::printf("ours at step 0.1: %d vs %d (ratio %.2f; paper 2.91)\n", main_n.metrics.steps, main_s.metrics.steps,
+  std::printf("ours at step 0.1: %d vs %d (ratio %.2f; paper 2.91)\n", main_n.metrics.steps,
+              main_s.metrics.steps,
               static_cast<double>(main_s.metrics.steps) / std::max(1, main_n.metrics.steps));
 
-  std::printf("\n### delta trade-off (step 0.1)\n\n| delta   | status    | steps  | length  | turning° | zig-zag |\n");
+  std::printf(
+      "\n### delta trade-off (step 0.1)\n\n| delta   | status    | steps  | length  | turning° | "
+      "zig-zag |\n");
   std::printf("|---------|-----------|--------|---------|----------|---------|\n");
   for (double delta : {1e-6, 1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0, 1e3}) {
     RolloutOptions o;
@@ -90,8 +97,8 @@ void sectionNewton() {
     o.max_steps = 5000;
     o.newton.delta = delta;
     const RolloutResult r = rollout(sc.field, sc.start, sc.goal, o);
-    std::printf("| %-7g | %-9s | %6d | %7.2f | %8.0f | %7d |\n", delta, toString(r.status), r.metrics.steps,
-                r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
+    std::printf("| %-7g | %-9s | %6d | %7.2f | %8.0f | %7d |\n", delta, toString(r.status),
+                r.metrics.steps, r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
   }
 
   const View v{0, 0, 9, 6, 0.015};
@@ -133,10 +140,16 @@ struct Method {
 };
 
 void sectionApf(int trials) {
-  std::printf("\n## Artificial potential fields (seed 001): success rate over %d start/goal pairs\n\n", trials);
-  std::printf("combined well K 1, d* 1 m; Khatib zeta 0.1, rho0 0.8 m; GNRON n 2; steepest descent, step 0.05 m,\n"
-              "goal tolerance 0.1 m, 20000 steps at most; local minimum = < 0.2 m net motion over 40 steps;\n"
-              "at most 20 escapes; the k-th random walk has k x 60 steps; vortex and backtrack as escapes.hpp defaults\n\n");
+  std::printf(
+      "\n## Artificial potential fields (seed 001): success rate over %d start/goal pairs\n\n",
+      trials);
+  std::printf(
+      "combined well K 1, d* 1 m; Khatib zeta 0.1, rho0 0.8 m; GNRON n 2; steepest descent, step "
+      "0.05 m,\n"
+      "goal tolerance 0.1 m, 20000 steps at most; local minimum = < 0.2 m net motion over 40 "
+      "steps;\n"
+      "at most 20 escapes; the k-th random walk has k x 60 steps; vortex and backtrack as "
+      "escapes.hpp defaults\n\n");
   const Method methods[] = {{"APF", false, Escape::kNone},
                             {"APF+GNRON", true, Escape::kNone},
                             {"APF+GNRON+vortex", true, Escape::kVortex},
@@ -163,7 +176,8 @@ void sectionApf(int trials) {
     s.obstacles = {ConvexObstacle::box(3, -2, 3.3, 2)};
     s.view = View{-2.5, -3, 4.5, 3, 0.01};
     s.draw = [](std::mt19937& rng, Vec2& st, Vec2& g) {
-      std::uniform_real_distribution<double> ux(-2.2, 1.5), uy(-2.5, 2.5), ug(-1.5, 1.5), ud(0.1, 0.5);
+      std::uniform_real_distribution<double> ux(-2.2, 1.5), uy(-2.5, 2.5), ug(-1.5, 1.5),
+          ud(0.1, 0.5);
       st = Vec2(ux(rng), uy(rng));
       g = Vec2(3.0 - ud(rng), ug(rng));  // 0.1 .. 0.5 m in front of the wall
       return (st - g).norm() > 1.0;
@@ -173,12 +187,17 @@ void sectionApf(int trials) {
   {
     ApfScenario s;
     s.name = "cluttered_room";
-    s.obstacles = {ConvexObstacle::box(-0.2, -0.2, 10.2, 0), ConvexObstacle::box(-0.2, 8, 10.2, 8.2),
-                   ConvexObstacle::box(-0.2, 0, 0, 8), ConvexObstacle::box(10, 0, 10.2, 8),
-                   ConvexObstacle::box(2, 2, 3, 3), ConvexObstacle::box(5, 1, 5.4, 4),
-                   ConvexObstacle::disc(Vec2(7.5, 6), 0.7), ConvexObstacle::disc(Vec2(3, 6), 0.5),
+    s.obstacles = {ConvexObstacle::box(-0.2, -0.2, 10.2, 0),
+                   ConvexObstacle::box(-0.2, 8, 10.2, 8.2),
+                   ConvexObstacle::box(-0.2, 0, 0, 8),
+                   ConvexObstacle::box(10, 0, 10.2, 8),
+                   ConvexObstacle::box(2, 2, 3, 3),
+                   ConvexObstacle::box(5, 1, 5.4, 4),
+                   ConvexObstacle::disc(Vec2(7.5, 6), 0.7),
+                   ConvexObstacle::disc(Vec2(3, 6), 0.5),
                    ConvexObstacle::polygon({Vec2(6.5, 2), Vec2(8.5, 2.5), Vec2(7.2, 3.6)}),
-                   ConvexObstacle::box(1, 4.5, 2.5, 4.8), ConvexObstacle::box(4.2, 5.5, 5.8, 5.8),
+                   ConvexObstacle::box(1, 4.5, 2.5, 4.8),
+                   ConvexObstacle::box(4.2, 5.5, 5.8, 5.8),
                    ConvexObstacle::box(8.5, 4.2, 10, 4.5)};
     s.view = View{-0.3, -0.3, 10.3, 8.3, 0.015};
     const auto obs = s.obstacles;
@@ -224,8 +243,9 @@ void sectionApf(int trials) {
         eo.rollout.goal_tolerance = 0.1;
         eo.rollout.max_steps = 20000;
         eo.seed = static_cast<unsigned>(k + 1);
-        const NavigationResult r = navigate(f.attractive(), f.repulsive(), pairs[k].first, pairs[k].second, eo,
-                                            [&](const Vec2& q) { return f.clearance(q) > 0.0; });
+        const NavigationResult r =
+            navigate(f.attractive(), f.repulsive(), pairs[k].first, pairs[k].second, eo,
+                     [&](const Vec2& q) { return f.clearance(q) > 0.0; });
         if (r.status == NavigationStatus::kReached) {
           ++ok;
           len += r.metrics.length;
@@ -244,96 +264,16 @@ void sectionApf(int trials) {
     const ApfField f(pairs[0].second, sc.obstacles, apfOptions(true));
     RgbImage img = drawScene(f, sc.view, [&](const Vec2& q) { return f.clearance(q) <= 0.0; });
     const Colour cols[] = {kRed, kOrange, kWhite, kCyan, kMagenta};
-    for (std::size_t mi = 0; mi < std::size(methods); ++mi) drawTrack(img, sc.view, example[mi], cols[mi]);
+    for (std::size_t mi = 0; mi < std::size(methods); ++mi)
+      drawTrack(img, sc.view, example[mi], cols[mi]);
     mark(img, sc.view, pairs[0].first, kBlue, 1, 6);
     mark(img, sc.view, pairs[0].second, kBlack, 1, 6);
     save(img, "apf_" + sc.name + ".png");
   }
-  std::printf("\n(in parentheses: mean path length of the successes; pictures: red APF, orange +GNRON,\n"
-              " white +vortex, cyan +random walk, magenta +backtrack, for the first pair)\n");
+  std::printf(
+      "\n(in parentheses: mean path length of the successes; pictures: red APF, orange +GNRON,\n"
+      " white +vortex, cyan +random walk, magenta +backtrack, for the first pair)\n");
 }
-
-// ------------------------------------------------------------------------------------------
-// Seed 000: the approach direction.
-void sectionApproach() {
-  std::printf("\n## Goal approach direction (seed 000), point goal in open space, field log|q - g|\n\n");
-  const Vec2 goal(0, 0);
-  LambdaField f([goal](const Vec2& q) { return 0.5 * std::log((q - goal).squaredNorm()); },
-                [goal](const Vec2& q) { return Vec2((q - goal) / (q - goal).squaredNorm()); });
-  RolloutOptions o;
-  o.step = 0.02;
-  o.goal_tolerance = 0.08;
-  o.max_steps = 5000;
-  // The open-field figure of docs/steering.md was made with a 0.5 m radius and lookahead.
-  ApproachOptions ao;
-  ao.turning_radius = 0.5;
-  ao.lookahead = 0.5;
-  std::printf("step 0.02 m, goal tolerance 0.08 m, cone margin %.0f°, turning radius %.2f m, switch angle %.0f°;\n"
-              "heading error = heading of the last step minus the required approach heading\n\n",
-              deg(ao.cone_margin), ao.turning_radius, deg(ao.switch_angle));
-  auto finalHeading = [](const std::vector<Vec2>& p) { return headingOf(p.back() - p[p.size() - 2]); };
-  const View v{-3.5, -3.0, 3.0, 3.0, 0.01};
-  const Colour cols[8] = {kRed, kOrange, kWhite, kCyan, kMagenta, kBlue, Colour{0, 160, 0}, kBlack};
-  for (const Vec2& start : {Vec2(-3, 0.7), Vec2(0.5, -2.5)}) {
-    std::printf("start (%.1f, %.1f)\n\n| approach | steepest err° | strategy err° | whole-path bias err° | strategy length | extra length | phases opp/turn/aligned |\n",
-                start.x(), start.y());
-    std::printf("|----------|---------------|---------------|----------------------|-----------------|--------------|-------------------------|\n");
-    const RolloutResult plain = rollout(f, start, goal, o);
-    RgbImage img = drawScene(f, v, {});
-    RgbImage bad = drawScene(f, v, {});
-    double worst = 0;
-    int idx = 0;
-    for (Preposition p : compassPrepositions()) {
-      const double th = compassHeading(p);
-      ApproachFilter af(goal, th, ao);
-      const RolloutResult r = rollout(f, start, goal, o, [&](const Vec2& q, const FieldSample& s) {
-        return af.direction(q, s.gradient, o.step);
-      });
-      const RolloutResult whole = rollout(f, start, goal, o, [&](const Vec2&, const FieldSample& s) {
-        BiasOptions bo;
-        bo.cone_margin = ao.cone_margin;
-        return biasedDirection(s.gradient, p, bo);
-      });
-      const double e_plain = deg(wrapAngle(finalHeading(plain.path) - th));
-      const double e = r.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(r.path) - th)) : NAN;
-      const double e_whole = whole.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(whole.path) - th)) : NAN;
-      worst = std::max(worst, std::isnan(e) ? 180.0 : std::abs(e));
-      std::printf("| %-8s | %13.1f | %13.1f | %13.1f %-6s | %13.2f m | %10.2f m | %7d/%d/%d |\n", toString(p), e_plain, e,
-                  e_whole, whole.status == RolloutStatus::kReached ? "" : toString(whole.status), r.metrics.length,
-                  r.metrics.length - plain.metrics.length, af.phaseSteps()[1], af.phaseSteps()[2], af.phaseSteps()[3]);
-      drawTrack(img, v, r.path, cols[idx]);
-      if (p == Preposition::kS || p == Preposition::kSW || p == Preposition::kW || p == Preposition::kNW)
-        drawTrack(bad, v, whole.path, cols[idx]);
-      ++idx;
-    }
-    std::printf("\nworst strategy error: %.1f° (target <= 10°); straight-line length %.2f m\n\n", worst, plain.metrics.length);
-    // Failure mode 2: bias opposite to the approach without ever turning it (oscillation).
-    for (Preposition p : {Preposition::kE, Preposition::kN}) {
-      const double th = compassHeading(p);
-      RolloutOptions oo = o;
-      oo.max_steps = 1500;
-      const RolloutResult osc = rollout(f, start, goal, oo, [&](const Vec2&, const FieldSample& s) {
-        const DescendingCone c = descendingCone(s.gradient, ao.cone_margin);
-        return c.valid ? unitAt(c.project(th + kPi)) : Vec2::Zero();
-      });
-      std::printf("opposite bias never turned, approach %s: %s, heading error %.1f°\n", toString(p),
-                  osc.summary().c_str(), deg(wrapAngle(finalHeading(osc.path) - th)));
-      drawTrack(bad, v, osc.path, Colour{90, 90, 90});
-    }
-    drawTrack(img, v, plain.path, Colour{128, 128, 128});
-    mark(img, v, start, kBlue, 1, 6);
-    mark(img, v, goal, kBlack, 1, 6);
-    mark(bad, v, start, kBlue, 1, 6);
-    mark(bad, v, goal, kBlack, 1, 6);
-    char name[64];
-    std::snprintf(name, sizeof name, "approach_%s.png", start.x() < 0 ? "west_start" : "south_start");
-    save(img, name);
-    std::snprintf(name, sizeof name, "approach_failure_modes_%s.png", start.x() < 0 ? "west_start" : "south_start");
-    save(bad, name);
-    std::printf("\n");
-  }
-}
-
 
 // ------------------------------------------------------------------------------------------
 // Real maps: the harmonic potential.
@@ -394,8 +334,11 @@ void sectionMaps(const std::string& yaml, int trials) {
     Cell c;
     return info.worldToCell(q.x(), q.y(), c) && cs.isFree(c);
   };
-  std::printf("%d x %d cells at %.3f m; robot radius 0.2 m; goal cell (%d, %d) at (%.2f, %.2f), clearance %.2f m;\n"
-              "solver: %s\n\n", info.width, info.height, res, goal.x, goal.y, g.x(), g.y(), best, sr.summary().c_str());
+  std::printf(
+      "%d x %d cells at %.3f m; robot radius 0.2 m; goal cell (%d, %d) at (%.2f, %.2f), clearance "
+      "%.2f m;\n"
+      "solver: %s\n\n",
+      info.width, info.height, res, goal.x, goal.y, g.x(), g.y(), best, sr.summary().c_str());
 
   // Newton vs steepest descent from random connected starts.
   std::mt19937 rng(7);
@@ -409,8 +352,12 @@ void sectionMaps(const std::string& yaml, int trials) {
     if ((Vec2(wx, wy) - g).norm() < 1.0) continue;
     starts.emplace_back(wx, wy);
   }
-  std::printf("| law      | step [cells] | reached | median steps | median length [m] | median turning° | median zig-zag |\n");
-  std::printf("|----------|--------------|---------|--------------|-------------------|-----------------|----------------|\n");
+  std::printf(
+      "| law      | step [cells] | reached | median steps | median length [m] | median turning° | "
+      "median zig-zag |\n");
+  std::printf(
+      "|----------|--------------|---------|--------------|-------------------|-----------------|--"
+      "--------------|\n");
   std::vector<std::vector<Vec2>> example(2);
   for (double step_cells : {0.5, 1.0}) {
     for (Law law : {Law::kModifiedNewton, Law::kSteepestDescent}) {
@@ -436,8 +383,9 @@ void sectionMaps(const std::string& yaml, int trials) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
       };
-      std::printf("| %-8s | %12.1f | %3d/%-3d | %12.0f | %17.2f | %15.0f | %14.0f |\n", toString(law), step_cells, ok,
-                  static_cast<int>(starts.size()), median(steps), median(len), median(turn), median(zz));
+      std::printf("| %-8s | %12.1f | %3d/%-3d | %12.0f | %17.2f | %15.0f | %14.0f |\n",
+                  toString(law), step_cells, ok, static_cast<int>(starts.size()), median(steps),
+                  median(len), median(turn), median(zz));
     }
   }
   const int scale = render::autoScale(info, 600);
@@ -452,22 +400,32 @@ void sectionMaps(const std::string& yaml, int trials) {
   // Open space: the goal visible within 2 m, and room to turn (clearance >= robot radius +
   // turning radius) -- the seed's quadtree test asks for a large free cell next to the goal's.
   const ApproachOptions ao;
-  const OpenSpaceFn open = roomToTurnOpenSpace(g, 2.0, info, cs.clearance, cs.grow_radius + ao.turning_radius, free, 0.5 * res);
+  const OpenSpaceFn open = roomToTurnOpenSpace(g, 2.0, info, cs.clearance,
+                                               cs.grow_radius + ao.turning_radius, free, 0.5 * res);
   RolloutOptions o;
   o.law = Law::kSteepestDescent;
   o.step = 0.5 * res;
   o.goal_tolerance = 2.0 * res;
   o.max_steps = 20000;
-  auto finalHeading = [](const std::vector<Vec2>& p) { return headingOf(p.back() - p[p.size() - 2]); };
-  std::printf("\napproach: steepest-descent law, step %.3f m, tolerance %.2f m, turning radius %.2f m, sensor range 2 m,\n"
-              "open space also needs clearance >= 0.5 m\n\n",
-              o.step, o.goal_tolerance, ao.turning_radius);
-  std::printf("| start          | approach | plain err° | strategy err° | status    | extra length [m] |\n");
-  std::printf("|----------------|----------|------------|---------------|-----------|------------------|\n");
+  auto finalHeading = [](const std::vector<Vec2>& p) {
+    return headingOf(p.back() - p[p.size() - 2]);
+  };
+  std::printf(
+      "\napproach: steepest-descent law, step %.3f m, tolerance %.2f m, turning radius %.2f m, "
+      "sensor range 2 m,\n"
+      "open space also needs clearance >= 0.5 m\n\n",
+      o.step, o.goal_tolerance, ao.turning_radius);
+  std::printf(
+      "| start          | approach | plain err° | strategy err° | status    | extra length [m] "
+      "|\n");
+  std::printf(
+      "|----------------|----------|------------|---------------|-----------|------------------|"
+      "\n");
   double worst = 0;
   RgbImage aimg = render::drawOccupancy(lm.grid, scale);
   render::drawGrownObstacles(aimg, lm.grid, cs, scale);
-  const Colour cols[8] = {kRed, kOrange, Colour{0, 160, 0}, kCyan, kMagenta, kBlue, Colour{120, 60, 0}, kBlack};
+  const Colour cols[8] = {kRed,     kOrange, Colour{0, 160, 0},  kCyan,
+                          kMagenta, kBlue,   Colour{120, 60, 0}, kBlack};
   for (std::size_t k = 0; k < std::min<std::size_t>(3, starts.size()); ++k) {
     const RolloutResult plain = rollout(f, starts[k], g, o, free);
     int idx = 0;
@@ -477,12 +435,14 @@ void sectionMaps(const std::string& yaml, int trials) {
       const RolloutResult r = rollout(f, starts[k], g, o, [&](const Vec2& q, const FieldSample& s) {
         return af.direction(q, s.gradient, o.step);
       }, free);
-      const double e = r.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(r.path) - th)) : NAN;
+      const double e =
+          r.status == RolloutStatus::kReached ? deg(wrapAngle(finalHeading(r.path) - th)) : NAN;
       worst = std::max(worst, std::isnan(e) ? 180.0 : std::abs(e));
-      std::printf("| (%5.2f, %5.2f) | %-8s | %10.1f | %13.1f | %-9s | %16.2f |\n", starts[k].x(), starts[k].y(), toString(p),
-                  deg(wrapAngle(finalHeading(plain.path) - th)), e, toString(r.status),
-                  r.metrics.length - plain.metrics.length);
-      if (k == 0) render::drawPath(aimg, info, scale, poses(r.path), cols[idx], std::max(1, scale / 2));
+      std::printf("| (%5.2f, %5.2f) | %-8s | %10.1f | %13.1f | %-9s | %16.2f |\n", starts[k].x(),
+                  starts[k].y(), toString(p), deg(wrapAngle(finalHeading(plain.path) - th)), e,
+                  toString(r.status), r.metrics.length - plain.metrics.length);
+      if (k == 0)
+        render::drawPath(aimg, info, scale, poses(r.path), cols[idx], std::max(1, scale / 2));
       ++idx;
     }
   }
@@ -493,7 +453,8 @@ void sectionMaps(const std::string& yaml, int trials) {
     // A close-up: 5 m x 5 m around the goal at 8 px per cell, paths from the first start.
     const int half = static_cast<int>(std::lround(2.5 / res));
     const int x0 = std::max(0, goal.x - half), y0 = std::max(0, goal.y - half);
-    const int x1 = std::min(info.width - 1, goal.x + half), y1 = std::min(info.height - 1, goal.y + half);
+    const int x1 = std::min(info.width - 1, goal.x + half),
+              y1 = std::min(info.height - 1, goal.y + half);
     GridInfo sub = info;
     sub.width = x1 - x0 + 1;
     sub.height = y1 - y0 + 1;
@@ -528,7 +489,8 @@ void sectionMaps(const std::string& yaml, int trials) {
 // ------------------------------------------------------------------------------------------
 // APF vs harmonic on a real map: random start/goal pairs.
 void sectionApfMap(const std::string& yaml, int trials) {
-  std::printf("\n## APF vs harmonic on a real map (%s), %d random start/goal pairs\n\n", yaml.c_str(), trials);
+  std::printf("\n## APF vs harmonic on a real map (%s), %d random start/goal pairs\n\n",
+              yaml.c_str(), trials);
   LoadedMap lm = loadMap(yaml);
   {
     // Crop to the known cells plus a margin of 2 (unknown cells are blocked in the C-space anyway).
@@ -560,10 +522,15 @@ void sectionApfMap(const std::string& yaml, int trials) {
   const CSpace cs = buildCSpace(lm.grid);
   const GridInfo info = lm.grid.info();
   const double rho0 = 0.5, zeta = 0.02, rmin = 0.02;
-  std::printf("robot radius 0.2 m; repulsion from the distance to the grown obstacles (EDT clearance - 0.2 m),\n"
-              "Khatib zeta %.2f, rho0 %.2f m, sampled on the grid (GridField); combined well K 1, d* 1 m; GNRON n 2;\n"
-              "steepest descent, step 0.5 cell, tolerance 2 cells, 20000 steps; harmonic = steepest descent on\n"
-              "phi = -log u (HarmonicSolver defaults) with the same step and tolerance\n\n", zeta, rho0);
+  std::printf(
+      "robot radius 0.2 m; repulsion from the distance to the grown obstacles (EDT clearance - 0.2 "
+      "m),\n"
+      "Khatib zeta %.2f, rho0 %.2f m, sampled on the grid (GridField); combined well K 1, d* 1 m; "
+      "GNRON n 2;\n"
+      "steepest descent, step 0.5 cell, tolerance 2 cells, 20000 steps; harmonic = steepest "
+      "descent on\n"
+      "phi = -log u (HarmonicSolver defaults) with the same step and tolerance\n\n",
+      zeta, rho0);
   auto free = [&](const Vec2& q) {
     Cell c;
     return info.worldToCell(q.x(), q.y(), c) && cs.isFree(c);
@@ -576,8 +543,9 @@ void sectionApfMap(const std::string& yaml, int trials) {
   // Start/goal pairs: free cells >= 2 m apart, connected (checked by the harmonic solve).
   std::mt19937 rng(99);
   std::uniform_int_distribution<int> ux(0, info.width - 1), uy(0, info.height - 1);
-  const char* names[] = {"APF", "APF+GNRON", "APF+GNRON+vortex", "APF+GNRON+random walk", "APF+GNRON+backtrack",
-                         "harmonic"};
+  const char* names[] = {
+      "APF",     "APF+GNRON", "APF+GNRON+vortex", "APF+GNRON+random walk", "APF+GNRON+backtrack",
+      "harmonic"};
   int ok[6] = {0, 0, 0, 0, 0, 0};
   double len[6] = {0, 0, 0, 0, 0, 0};
   int pairs = 0;
@@ -607,7 +575,9 @@ void sectionApfMap(const std::string& yaml, int trials) {
     const AttractiveWell att(WellKind::kCombined, g, 1.0, 1.0);
     for (int m = 0; m < 6; ++m) {
       EscapeOptions eo;
-      eo.escape = m <= 1 ? Escape::kNone : (m == 2 ? Escape::kVortex : (m == 3 ? Escape::kRandomWalk : Escape::kBacktrack));
+      eo.escape =
+          m <= 1 ? Escape::kNone
+                 : (m == 2 ? Escape::kVortex : (m == 3 ? Escape::kRandomWalk : Escape::kBacktrack));
       eo.rollout.law = Law::kSteepestDescent;
       eo.rollout.step = 0.5 * info.resolution;
       eo.rollout.goal_tolerance = 2.0 * info.resolution;
@@ -617,7 +587,8 @@ void sectionApfMap(const std::string& yaml, int trials) {
       std::vector<Vec2> path;
       double l = 0;
       if (m < 5) {
-        const NavigationResult r = navigate(att, m == 0 ? static_cast<const Field&>(rf) : rgf, s, g, eo, free);
+        const NavigationResult r =
+            navigate(att, m == 0 ? static_cast<const Field&>(rf) : rgf, s, g, eo, free);
         reached = r.status == NavigationStatus::kReached;
         path = r.path;
         l = r.metrics.length;
@@ -639,13 +610,14 @@ void sectionApfMap(const std::string& yaml, int trials) {
   std::printf("| method                | success        | mean length of successes [m] |\n");
   std::printf("|-----------------------|----------------|------------------------------|\n");
   for (int m = 0; m < 6; ++m)
-    std::printf("| %-21s | %3d/%-3d (%3d%%) | %28.2f |\n", names[m], ok[m], pairs, pairs ? 100 * ok[m] / pairs : 0,
-                ok[m] ? len[m] / ok[m] : 0.0);
+    std::printf("| %-21s | %3d/%-3d (%3d%%) | %28.2f |\n", names[m], ok[m], pairs,
+                pairs ? 100 * ok[m] / pairs : 0, ok[m] ? len[m] / ok[m] : 0.0);
   const int scale = render::autoScale(info, 600);
   RgbImage img = render::drawOccupancy(lm.grid, scale);
   render::drawGrownObstacles(img, lm.grid, cs, scale);
   const Colour cols[6] = {kRed, kOrange, Colour{0, 160, 0}, kCyan, kMagenta, kBlue};
-  for (int m = 0; m < 6; ++m) render::drawPath(img, info, scale, poses(example[m]), cols[m], std::max(1, scale / 2));
+  for (int m = 0; m < 6; ++m)
+    render::drawPath(img, info, scale, poses(example[m]), cols[m], std::max(1, scale / 2));
   render::drawMarker(img, info, scale, Pose2D{ex_s.x(), ex_s.y(), 0}, kBlack, 2 * scale);
   render::drawMarker(img, info, scale, Pose2D{ex_g.x(), ex_g.y(), 0}, kMagenta, 2 * scale);
   save(img, "map_apf_vs_harmonic.png");
@@ -674,13 +646,14 @@ int main(int argc, char** argv) {
       map = argv[++i];
     } else if (a == "--section" && i + 1 < argc) {
       section = argv[++i];
-      if (section != "newton" && section != "apf" && section != "approach" && section != "maps" && section != "apfmap" &&
-          section != "all") {
+      if (section != "newton" && section != "apf" && section != "approach" && section != "maps" &&
+          section != "apfmap" && section != "all") {
         std::cerr << "--section must be newton, apf, approach, maps, apfmap or all\n";
         return 2;
       }
     } else {
-      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section newton|apf|approach|maps|apfmap|all]"
+      std::cerr << "usage: harmonic_nav_steering [--out DIR] [--trials N] [--section "
+                   "newton|apf|approach|maps|apfmap|all]"
                    " [--map YAML] [--apf-map YAML]\n";
       return a == "--help" || a == "-h" ? 0 : 2;
     }

@@ -40,20 +40,36 @@ std::string usage() {
   auto onOff = [](bool b) { return b ? "on" : "off"; };
   return "usage: harmonic_nav_swarm (--scenario fig11|fig13 | --map FILE --start X,Y --goal X,Y) "
          "[options]\n"
-         "  --scenario NAME     seed 003's Fig. 11 (triangle + dead end) or Fig. 13 (two obstacles)\n"
-         "  --map FILE          a map_server YAML map or a MovingAI .map (with --start and --goal)\n"
+         "  --scenario NAME     seed 003's Fig. 11 (triangle + dead end) or Fig. 13 (two "
+         "obstacles)\n"
+         "  --map FILE          a map_server YAML map or a MovingAI .map (with --start and "
+         "--goal)\n"
          "  --start X,Y         centre of the initial distribution [m] (default: the scenario's)\n"
          "  --goal X,Y          the goal [m] (default: the scenario's)\n"
-         "  --robots N          swarm size (default " + std::to_string(so.robots) + ")\n"
-         "  --spacing D_U       desired spacing d_u [m] (default " + num(o.spacing) + "; SB = " +
-         num(o.sensing_factor) + " d_u)\n"
-         "  --partition on|off  partition function (default " + onOff(o.partition) + ")\n"
-         "  --escape on|off     escape function (default " + onOff(o.escape) + ")\n"
-         "  --unification on|off  unification function (default " + onOff(o.unification) + ")\n"
+         "  --robots N          swarm size (default " +
+         std::to_string(so.robots) +
+         ")\n"
+         "  --spacing D_U       desired spacing d_u [m] (default " +
+         num(o.spacing) + "; SB = " + num(o.sensing_factor) +
+         " d_u)\n"
+         "  --partition on|off  partition function (default " +
+         onOff(o.partition) +
+         ")\n"
+         "  --escape on|off     escape function (default " +
+         onOff(o.escape) +
+         ")\n"
+         "  --unification on|off  unification function (default " +
+         onOff(o.unification) +
+         ")\n"
          "  --goal-sensing F    share of the robots that sense the goal, (0, 1] (default " +
-         num(so.goal_sensing) + ")\n"
-         "  --seed S            initial jitter, headings and goal sensors (default " + std::to_string(so.seed) + ")\n"
-         "  --time-limit S      simulated seconds (default " + num(so.time_limit) + ")\n"
+         num(so.goal_sensing) +
+         ")\n"
+         "  --seed S            initial jitter, headings and goal sensors (default " +
+         std::to_string(so.seed) +
+         ")\n"
+         "  --time-limit S      simulated seconds (default " +
+         num(so.time_limit) +
+         ")\n"
          "  --out PNG           trajectories, obstacles and goal (the seed's Fig. 12)\n"
          "  --json FILE|-       the summary as JSON (- for stdout)\n"
          "  --help              this text\n";
@@ -178,5 +194,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return harmonic_nav::tools::toolMain("harmonic_nav_swarm", [&] { return run(argc, argv); }, usage);
+  return harmonic_nav::tools::toolMain(
+      "harmonic_nav_swarm", [&] { return run(argc, argv); }, usage);
 }

@@ -47,13 +47,15 @@ inline std::string toolPath(const std::string& name) {
 inline CliRun runProgram(const std::string& program, const std::string& args) {
   CliRun r;
   if (::access(program.c_str(), X_OK) != 0) {
-    ADD_FAILURE() << program << " is not there or not executable: build it (cmake --build build/core)";
+    ADD_FAILURE() << program
+                  << " is not there or not executable: build it (cmake --build build/core)";
     return r;
   }
   const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string base = ::testing::TempDir() + "hn_cli_" + std::to_string(::getpid()) + "_" +
                            t->test_suite_name() + "_" + t->name();
-  const int status = std::system((program + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
+  const int status =
+      std::system((program + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(base + ".out");
   r.err = slurp(base + ".err");
@@ -61,6 +63,8 @@ inline CliRun runProgram(const std::string& program, const std::string& args) {
 }
 
 inline CliRun runCli(const std::string& args) { return runProgram(cliPath(), args); }
-inline CliRun runTool(const std::string& name, const std::string& args) { return runProgram(toolPath(name), args); }
+inline CliRun runTool(const std::string& name, const std::string& args) {
+  return runProgram(toolPath(name), args);
+}
 
 }  // namespace harmonic_nav_test

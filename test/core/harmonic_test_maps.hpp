@@ -16,7 +16,8 @@ namespace harmonic_nav_test {
 
 /// maps/<yaml> (relative to the source tree) grown by a 0.2 m robot: CSpace::cls (0 free).
 inline harmonic_nav::Grid<std::uint8_t> rosCSpace(const std::string& yaml) {
-  const harmonic_nav::LoadedMap lm = harmonic_nav::loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
+  const harmonic_nav::LoadedMap lm =
+      harmonic_nav::loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/" + yaml);
   harmonic_nav::CSpaceOptions o;
   o.robot_radius = 0.2;
   return harmonic_nav::buildCSpace(lm.grid, o).cls;
@@ -42,7 +43,8 @@ inline harmonic_nav::Grid<std::uint8_t> corridor(int n) {
 inline double logSinh(double z) { return z + std::log1p(-std::exp(-2.0 * z)) - std::log(2.0); }
 
 /// w x h cells, each blocked with probability `density`, seeded.
-inline harmonic_nav::Grid<std::uint8_t> randomMap(int w, int h, double density, std::uint32_t seed) {
+inline harmonic_nav::Grid<std::uint8_t> randomMap(int w, int h, double density,
+                                                  std::uint32_t seed) {
   std::mt19937 rng(seed);
   std::bernoulli_distribution blocked(density);
   harmonic_nav::Grid<std::uint8_t> g(w, h, 1.0, 0);

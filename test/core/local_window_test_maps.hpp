@@ -16,7 +16,8 @@ namespace harmonic_nav_test {
 /// maps/lse_arena (0.05 m cells, origin (0, 0)).
 inline const harmonic_nav::OccupancyGrid& arena() {
   static const harmonic_nav::OccupancyGrid g =
-      harmonic_nav::loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml").grid;
+      harmonic_nav::loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml")
+          .grid;
   return g;
 }
 
@@ -30,12 +31,13 @@ inline harmonic_nav::CSpace cspaceOf(double radius, double tolerance) {
 
 /// A fan of beams from `origin` over [a0, a1] (rad), `n` beams ending `range` [m] away: the
 /// points where they end.
-inline std::vector<harmonic_nav::Pose2D> fan(const harmonic_nav::Pose2D& origin, double a0, double a1, int n,
-                                             double range) {
+inline std::vector<harmonic_nav::Pose2D> fan(const harmonic_nav::Pose2D& origin, double a0,
+                                             double a1, int n, double range) {
   std::vector<harmonic_nav::Pose2D> out;
   for (int i = 0; i < n; ++i) {
     const double a = a0 + (a1 - a0) * i / (n - 1);
-    out.push_back(harmonic_nav::Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
+    out.push_back(
+        harmonic_nav::Pose2D{origin.x + range * std::cos(a), origin.y + range * std::sin(a), 0.0});
   }
   return out;
 }

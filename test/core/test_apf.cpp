@@ -133,10 +133,15 @@ TEST(Apf, GoalBesideAWallIsNotTheMinimumWithoutTheGnronFix) {
 
 TEST(Apf, ClutteredRoomEscapesNeverLoseAPlainSuccess) {
   std::vector<ConvexObstacle> obs = {
-      ConvexObstacle::box(-0.2, -0.2, 10.2, 0), ConvexObstacle::box(-0.2, 8, 10.2, 8.2),
-      ConvexObstacle::box(-0.2, 0, 0, 8), ConvexObstacle::box(10, 0, 10.2, 8),
-      ConvexObstacle::box(2, 2, 3, 3), ConvexObstacle::box(5, 1, 5.4, 4), ConvexObstacle::disc(Vec2(7.5, 6), 0.7),
-      ConvexObstacle::disc(Vec2(3, 6), 0.5), ConvexObstacle::polygon({Vec2(6.5, 2), Vec2(8.5, 2.5), Vec2(7.2, 3.6)}),
+      ConvexObstacle::box(-0.2, -0.2, 10.2, 0),
+      ConvexObstacle::box(-0.2, 8, 10.2, 8.2),
+      ConvexObstacle::box(-0.2, 0, 0, 8),
+      ConvexObstacle::box(10, 0, 10.2, 8),
+      ConvexObstacle::box(2, 2, 3, 3),
+      ConvexObstacle::box(5, 1, 5.4, 4),
+      ConvexObstacle::disc(Vec2(7.5, 6), 0.7),
+      ConvexObstacle::disc(Vec2(3, 6), 0.5),
+      ConvexObstacle::polygon({Vec2(6.5, 2), Vec2(8.5, 2.5), Vec2(7.2, 3.6)}),
       ConvexObstacle::box(1, 4.5, 2.5, 4.8)};
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(0.3, 9.7), uy(0.3, 7.7);

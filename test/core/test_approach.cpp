@@ -45,7 +45,8 @@ TEST(DescendingCone, EveryReturnedDirectionDescends) {
     EXPECT_TRUE(c.contains(h));
     // Directional derivative: at most -|g| sin(margin).
     EXPECT_LE(unitAt(h).dot(g), -g.norm() * std::sin(margin) + 1e-12);
-    for (Preposition p : {Preposition::kN, Preposition::kSW, Preposition::kLeft, Preposition::kRight, Preposition::kNone}) {
+    for (Preposition p : {Preposition::kN, Preposition::kSW, Preposition::kLeft,
+                          Preposition::kRight, Preposition::kNone}) {
       BiasOptions bo;
       bo.cone_margin = margin;
       EXPECT_LT(biasedDirection(g, p, bo).dot(g), 0.0);
@@ -86,7 +87,8 @@ TEST(Prepositions, HeadingsNamesAndNearest) {
   // Whole-path bias: the cone direction closest to the compass heading; LEFT is counter-clockwise.
   const Vec2 g(-1, 0);  // steepest East
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kNE)), kPi / 4, 1e-12);
-  EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kW)), rad(80), 1e-12);  // edge, default margin 10 deg
+  EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kW)), rad(80),
+              1e-12);  // edge, default margin 10 deg
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kLeft)), rad(45), 1e-12);
   EXPECT_NEAR(headingOf(biasedDirection(g, Preposition::kRight)), rad(-45), 1e-12);
 }
@@ -109,13 +111,15 @@ TEST(ApproachFilter, ReachesEveryCompassApproachWithinTenDegreesAndStaysInTheCon
         if (!(d.dot(s.gradient) < 0.0)) ++outside;
         return d;
       });
-      ASSERT_EQ(r.status, RolloutStatus::kReached) << toString(p) << " from " << start.transpose() << ": " << r.summary();
+      ASSERT_EQ(r.status, RolloutStatus::kReached)
+          << toString(p) << " from " << start.transpose() << ": " << r.summary();
       EXPECT_EQ(outside, 0);
       const double err = deg(wrapAngle(finalHeading(r.path) - theta));
       EXPECT_LE(std::abs(err), 10.0) << toString(p) << " from " << start.transpose();
       // Plain steepest descent arrives along the straight line from the start.
       const RolloutResult plain = rollout(f, start, goal, o);
-      worst_plain = std::max(worst_plain, std::abs(deg(wrapAngle(finalHeading(plain.path) - theta))));
+      worst_plain =
+          std::max(worst_plain, std::abs(deg(wrapAngle(finalHeading(plain.path) - theta))));
     }
     EXPECT_GT(worst_plain, 135.0);  // so the filter, not the field, sets the approach
   }
@@ -125,26 +129,29 @@ TEST(ApproachFilter, NoBiasOutsideOpenSpace) {
   const Vec2 goal(0, 0);
   const LambdaField f = pointGoalField(goal);
   // Open space only within 1.5 m of the goal (a sensor range, no occluders).
-  ApproachFilter af(goal, compassHeading(Preposition::kN), ApproachOptions{}, lineOfSightOpenSpace(goal, 1.5, {}));
+  ApproachFilter af(goal, compassHeading(Preposition::kN), ApproachOptions{},
+                    lineOfSightOpenSpace(goal, 1.5, {}));
   RolloutOptions o;
   o.step = 0.02;
   o.goal_tolerance = 0.08;
   bool saw_bias = false;
-  const RolloutResult r = rollout(f, Vec2(-4, 0), goal, o, [&](const Vec2& q, const FieldSample& s) {
-    const Vec2 d = af.direction(q, s.gradient, o.step);
-    if ((q - goal).norm() > 1.5 + 1e-9) {
-      EXPECT_EQ(af.phase(), ApproachPhase::kNoBias);
-      EXPECT_LE((d - steepestDescentDirection(s.gradient)).norm(), 1e-12);
-    } else if (af.phase() != ApproachPhase::kNoBias) {
-      saw_bias = true;
-    }
-    return d;
-  });
+  const RolloutResult r =
+      rollout(f, Vec2(-4, 0), goal, o, [&](const Vec2& q, const FieldSample& s) {
+        const Vec2 d = af.direction(q, s.gradient, o.step);
+        if ((q - goal).norm() > 1.5 + 1e-9) {
+          EXPECT_EQ(af.phase(), ApproachPhase::kNoBias);
+          EXPECT_LE((d - steepestDescentDirection(s.gradient)).norm(), 1e-12);
+        } else if (af.phase() != ApproachPhase::kNoBias) {
+          saw_bias = true;
+        }
+        return d;
+      });
   EXPECT_EQ(r.status, RolloutStatus::kReached);
   EXPECT_TRUE(saw_bias);
   EXPECT_LE(std::abs(deg(wrapAngle(finalHeading(r.path) - kPi / 2))), 10.0);
   // An occluder between robot and goal also means "not open space".
-  const auto open = lineOfSightOpenSpace(goal, 10.0, [](const Vec2& q) { return !(q.x() > -1.1 && q.x() < -0.9); });
+  const auto open = lineOfSightOpenSpace(
+      goal, 10.0, [](const Vec2& q) { return !(q.x() > -1.1 && q.x() < -0.9); });
   EXPECT_FALSE(open(Vec2(-2, 0)));
   EXPECT_TRUE(open(Vec2(-0.5, 0.2)));
 }
@@ -162,7 +169,8 @@ TEST(ApproachFilter, TurningRateIsLimitedByTheTurningRadius) {
   for (int i = 0; i < 2000 && q.norm() > 0.08; ++i) {
     const ApproachPhase before = af.phase();
     const Vec2 d = af.direction(q, f.gradient(q), step);
-    if (have && before != ApproachPhase::kOpposite && af.phase() != ApproachPhase::kOpposite && before != ApproachPhase::kNoBias) {
+    if (have && before != ApproachPhase::kOpposite && af.phase() != ApproachPhase::kOpposite &&
+        before != ApproachPhase::kNoBias) {
       EXPECT_LE(std::abs(wrapAngle(af.bias() - prev_bias)), step / ao.turning_radius + 1e-12);
     }
     prev_bias = af.bias();
@@ -193,9 +201,10 @@ TEST(ApproachFilter, WorksOnAnApfFieldToo) {
   o.step = 0.02;
   o.goal_tolerance = 0.08;
   ApproachFilter af(goal, compassHeading(Preposition::kS));
-  const RolloutResult r = rollout(f, Vec2(-2.5, -0.5), goal, o,
-                                  [&](const Vec2& q, const FieldSample& s) { return af.direction(q, s.gradient, o.step); },
-                                  [&](const Vec2& q) { return f.clearance(q) > 0; });
+  const RolloutResult r = rollout(
+      f, Vec2(-2.5, -0.5), goal, o,
+      [&](const Vec2& q, const FieldSample& s) { return af.direction(q, s.gradient, o.step); },
+      [&](const Vec2& q) { return f.clearance(q) > 0; });
   ASSERT_EQ(r.status, RolloutStatus::kReached) << r.summary();
   EXPECT_LE(std::abs(deg(wrapAngle(finalHeading(r.path) + kPi / 2))), 10.0);
 }
@@ -288,15 +297,17 @@ TEST(TaskCommand, ErrorsNameTheBadToken) {
 TEST(TaskCommand, RandomInputOnlyEverThrowsInputError) {
   // Token soup from the grammar's own pieces and junk: the parser either accepts or throws
   // InputError (never another exception), and what it accepts re-parses to the same command.
-  const std::vector<std::string> pieces = {"goto", "GoTo", "go", "1,2", "1,2,45", "-3.5,1e2", "1,", ",2", "NE",
-                                           "north-west", "left", "heading=30", "heading=", "0.5", "0.5m/s",
-                                           "m/s", "fast", "nan", "inf", "1e999", "x", "", "NNE", "steepest"};
+  const std::vector<std::string> pieces = {
+      "goto", "GoTo",       "go",   "1,2",        "1,2,45",   "-3.5,1e2", "1,",     ",2",
+      "NE",   "north-west", "left", "heading=30", "heading=", "0.5",      "0.5m/s", "m/s",
+      "fast", "nan",        "inf",  "1e999",      "x",        "",         "NNE",    "steepest"};
   std::mt19937 rng(123);
   std::uniform_int_distribution<std::size_t> pick(0, pieces.size() - 1), count(0, 5);
   int accepted = 0;
   for (int i = 0; i < 20000; ++i) {
     std::string text = i % 2 == 0 ? "goto" : "";  // half of them with a good verb
-    for (std::size_t k = 0, n = count(rng); k < n; ++k) text += (text.empty() ? "" : " ") + pieces[pick(rng)];
+    for (std::size_t k = 0, n = count(rng); k < n; ++k)
+      text += (text.empty() ? "" : " ") + pieces[pick(rng)];
     try {
       const TaskCommand c = parseTaskCommand(text);
       ++accepted;
@@ -320,7 +331,8 @@ TEST(ApproachFilter, WorksOnAHarmonicGridField) {
   info.width = info.height = 120;
   info.resolution = 0.05;
   Grid<std::uint8_t> cls(info, cspace::kFree);
-  for (int i = 0; i < 120; ++i) cls(i, 0) = cls(i, 119) = cls(0, i) = cls(119, i) = cspace::kObstacle;
+  for (int i = 0; i < 120; ++i)
+    cls(i, 0) = cls(i, 119) = cls(0, i) = cls(119, i) = cspace::kObstacle;
   const Cell gc{60, 60};
   harmonic::HarmonicSolver solver(cls, gc);
   const harmonic::SolveResult sr = solver.solve();
@@ -349,6 +361,7 @@ TEST(ApproachFilter, WorksOnAHarmonicGridField) {
       return af.direction(q, s.gradient, o.step);
     }, free);
     ASSERT_EQ(r.status, RolloutStatus::kReached) << toString(p) << ": " << r.summary();
-    EXPECT_LE(std::abs(deg(wrapAngle(finalHeading(r.path) - compassHeading(p)))), 10.0) << toString(p);
+    EXPECT_LE(std::abs(deg(wrapAngle(finalHeading(r.path) - compassHeading(p)))), 10.0)
+        << toString(p);
   }
 }

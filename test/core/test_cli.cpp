@@ -129,7 +129,8 @@ TEST_F(Cli, GoalInInflatedSpaceIsInvalidGoalWithClearance) {
 // (yaw 0) from a start east of the goal means looping round it. Plain descent arrives
 // heading west (error near 180 degrees); with --approach the error is within 10 degrees.
 TEST_F(Cli, ApproachStrategyReachesTheGoalHeading) {
-  const std::string base = "--map " + kArena + " --cells --start 70,10 --goal 29,18,0 --planner harmonic";
+  const std::string base =
+      "--map " + kArena + " --cells --start 70,10 --goal 29,18,0 --planner harmonic";
   CliRun r = runCli(base + " --law steepest --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
@@ -142,7 +143,8 @@ TEST_F(Cli, ApproachStrategyReachesTheGoalHeading) {
   EXPECT_LT(std::abs(j["final_heading_error_deg"].get<double>()), 10.0) << j.dump();
   EXPECT_GT(j["path_length_m"].get<double>(), 0.0);
   // --approach without a goal yaw is a usage error.
-  r = runCli("--map " + kArena + " --cells --start 70,10 --goal 29,18 --planner harmonic --approach");
+  r = runCli("--map " + kArena +
+             " --cells --start 70,10 --goal 29,18 --planner harmonic --approach");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("goal's yaw"), std::string::npos) << r.err;
 }
@@ -151,7 +153,8 @@ TEST_F(Cli, ApproachStrategyReachesTheGoalHeading) {
 // approach as above when it names a direction, a bias for LEFT/RIGHT, bad tokens named.
 TEST_F(Cli, TaskCommandSetsGoalApproachAndBias) {
   // Cell (29, 18) of lse_arena is (1.475, 0.925) m; the start is cell (70, 10).
-  const std::string base = "--map " + kArena + " --start 3.525,0.525 --turning-radius 0.2 --json - --task ";
+  const std::string base =
+      "--map " + kArena + " --start 3.525,0.525 --turning-radius 0.2 --json - --task ";
   CliRun r = runCli(base + "'goto 1.475,0.925 E slow'");
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
@@ -204,7 +207,8 @@ TEST_F(Cli, PictureIsAPng) {
 // certificate by construction, so the follower reaches the goal on it. Without the option the
 // same query is refined (iterations > 0) to the sound stop rule.
 TEST_F(Cli, TimeBudgetZeroGivesTheFastFieldAlone) {
-  const std::string q = "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
+  const std::string q =
+      "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
   const CliRun fast = runCli(q + " --guess fast_distance --time-budget-ms 0");
   ASSERT_EQ(fast.code, 0) << fast.err;
   const auto jf = nlohmann::json::parse(fast.out);
@@ -224,7 +228,8 @@ TEST_F(Cli, TimeBudgetZeroGivesTheFastFieldAlone) {
 // --planner astar --weight W: weighted A* on Willow (within W of the Dijkstra optimum, fewer
 // expansions), the MovingAI mode's bound check, and bad values.
 TEST(CliWeightedAStar, BoundOnWillowAndMovingAiAndBadValues) {
-  const std::string q = "--map " + kWillow + " --cells --start 39,225 --goal 1116,215 --json - --planner ";
+  const std::string q =
+      "--map " + kWillow + " --cells --start 39,225 --goal 1116,215 --json - --planner ";
   const CliRun d = runCli(q + "dijkstra");
   const CliRun w = runCli(q + "astar --weight 1.5");
   ASSERT_EQ(d.code, 0) << d.err;
@@ -234,14 +239,17 @@ TEST(CliWeightedAStar, BoundOnWillowAndMovingAiAndBadValues) {
   EXPECT_LE(len, 1.5 * opt + 1e-9);
   EXPECT_LT(w.json()["expansions"].get<double>(), d.json()["expansions"].get<double>());
   EXPECT_NE(w.json()["summary"].get<std::string>().find("weighted A*"), std::string::npos);
-  const CliRun m = runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner astar --weight 1.5");
+  const CliRun m =
+      runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner astar --weight 1.5");
   EXPECT_EQ(m.code, 0) << m.out << m.err;
   EXPECT_NE(m.out.find("888 passed, 0 failed"), std::string::npos) << m.out;
   EXPECT_NE(m.out.find("longer than optimal"), std::string::npos) << m.out;
   const CliRun bad = runCli(q + "astar --weight 0.5");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--weight must be finite and >= 1 (got 0.5)"), std::string::npos) << bad.err;
-  const CliRun wrong = runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner dijkstra --weight 2");
+  EXPECT_NE(bad.err.find("--weight must be finite and >= 1 (got 0.5)"), std::string::npos)
+      << bad.err;
+  const CliRun wrong =
+      runCli("--movingai " + kDen + " --scen " + kDen + ".scen --planner dijkstra --weight 2");
   EXPECT_EQ(wrong.code, 2);
   EXPECT_NE(wrong.err.find("--weight 2 needs --planner astar"), std::string::npos) << wrong.err;
 }

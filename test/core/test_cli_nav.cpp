@@ -125,10 +125,11 @@ TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--out"), std::string::npos);
   // On --out: the same contours and starts drawn on the CLI's picture.
-  const CliRun out = runCli("--map " + kFig1 +
-                            " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
-                            " --out " +
-                            tmp("3.png") + " --contours 12 --starts 16 --json -");
+  const CliRun out =
+      runCli("--map " + kFig1 +
+             " --robot-radius 0 --planner harmonic --start 0.55,0.55 --goal 6.15,6.15"
+             " --out " +
+             tmp("3.png") + " --contours 12 --starts 16 --json -");
   ASSERT_EQ(out.code, 0) << out.err;
   const nlohmann::json jo = out.json();
   EXPECT_EQ(jo["figure_contour_levels"], j["figure_contour_levels"]);
@@ -147,7 +148,8 @@ TEST(CliHarmonicFigure, ContoursAndStartsOnSeed000sWorld) {
 // --mg-krylov: the Krylov-accelerated multigrid from the CLI converges by the sound rule on
 // lse_arena in fewer cycles than the default plain cycle; a bad value is exit 2 naming it.
 TEST(CliHarmonicKrylov, ConvergesInFewerCyclesAndBadValuesAreNamed) {
-  const std::string q = "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
+  const std::string q =
+      "--map " + kArena + " --start 0.5,0.5 --goal 3.5,2.5 --planner harmonic --json -";
   CliRun plain = runCli(q);
   CliRun k = runCli(q + " --mg-krylov 8");
   ASSERT_EQ(plain.code, 0) << plain.err;

@@ -53,7 +53,8 @@ double polygonDistance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
     const auto& p = pass == 0 ? a : b;
     const auto& q = pass == 0 ? b : a;
     for (const Vec2& v : p)
-      for (std::size_t i = 0; i < q.size(); ++i) d = std::min(d, pointSegment(v, q[i], q[(i + 1) % q.size()]));
+      for (std::size_t i = 0; i < q.size(); ++i)
+        d = std::min(d, pointSegment(v, q[i], q[(i + 1) % q.size()]));
   }
   return d;
 }
@@ -123,8 +124,10 @@ TEST(Collision, SeedWorkedExampleMoveCollides) {
   const Shape obstacle0 = Shape::polygon(ConvexPolygon::hullOf({{3, 2}, {4, 1}, {3, 4}, {5, 3}}));
   const Pose2D origin;
   for (Algorithm alg : {Algorithm::kGJK, Algorithm::kMPR}) {
-    EXPECT_EQ(intersect({robot1, origin}, {obstacle1, origin}, alg), CollisionStatus::kIntersecting) << toString(alg);
-    EXPECT_EQ(intersect({robot0, origin}, {obstacle0, origin}, alg), CollisionStatus::kSeparated) << toString(alg);
+    EXPECT_EQ(intersect({robot1, origin}, {obstacle1, origin}, alg), CollisionStatus::kIntersecting)
+        << toString(alg);
+    EXPECT_EQ(intersect({robot0, origin}, {obstacle0, origin}, alg), CollisionStatus::kSeparated)
+        << toString(alg);
   }
   EXPECT_EQ(distance({robot1, origin}, {obstacle1, origin}).status, CollisionStatus::kIntersecting);
   const Separation s0 = distance({robot0, origin}, {obstacle0, origin});
@@ -135,7 +138,8 @@ TEST(Collision, SeedWorkedExampleMoveCollides) {
   EXPECT_NEAR((s0.point_a - Vec2(2, 3)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((s0.point_b - Vec2(3, 3)).norm(), 0.0, 1e-12);
   // Moving the robot by translation instead of re-listing vertices gives the same verdict.
-  EXPECT_EQ(intersect({robot0, Pose2D{1, 0, 0}}, {obstacle0, Pose2D{-1, 0, 0}}), CollisionStatus::kIntersecting);
+  EXPECT_EQ(intersect({robot0, Pose2D{1, 0, 0}}, {obstacle0, Pose2D{-1, 0, 0}}),
+            CollisionStatus::kIntersecting);
 }
 
 TEST(Collision, RandomConvexPairsAgreeWithSeparatingAxisAndExactDistance) {
@@ -169,7 +173,8 @@ TEST(Collision, RandomConvexPairsAgreeWithSeparatingAxisAndExactDistance) {
   EXPECT_EQ(mpr_ok, kPairs);
   EXPECT_EQ(own_ok, kPairs);
   EXPECT_LE(worst, 1e-9);
-  std::printf("random pairs: %d intersecting, %d separated; max |distance - exact| = %.3g m\n", n_int, n_sep, worst);
+  std::printf("random pairs: %d intersecting, %d separated; max |distance - exact| = %.3g m\n",
+              n_int, n_sep, worst);
 }
 
 TEST(Collision, PenetrationDepthMatchesSeparatingAxisMinimum) {
@@ -192,7 +197,9 @@ TEST(Collision, PenetrationDepthMatchesSeparatingAxisMinimum) {
     EXPECT_NEAR(e.direction.norm(), 1.0, 1e-12);
     // Translating B by depth along the direction leaves them touching: a little more separates,
     // a little less still overlaps.
-    auto moved = [&](double by) { return Pose2D{pb.x + by * e.direction.x(), pb.y + by * e.direction.y(), pb.yaw}; };
+    auto moved = [&](double by) {
+      return Pose2D{pb.x + by * e.direction.x(), pb.y + by * e.direction.y(), pb.yaw};
+    };
     EXPECT_FALSE(satIntersect(world(a, pa), world(b, moved(e.depth + 1e-6))));
     if (e.depth > 1e-5) {
       EXPECT_TRUE(satIntersect(world(a, pa), world(b, moved(e.depth - 1e-5))));
@@ -201,14 +208,16 @@ TEST(Collision, PenetrationDepthMatchesSeparatingAxisMinimum) {
     const Penetration m = penetration({a, pa}, {b, pb}, mpr);
     ASSERT_EQ(m.status, CollisionStatus::kIntersecting);
     EXPECT_GE(m.depth, mtd - 1e-7);
-    EXPECT_FALSE(satIntersect(world(a, pa), world(b, Pose2D{pb.x + (m.depth + 1e-6) * m.direction.x(),
-                                                             pb.y + (m.depth + 1e-6) * m.direction.y(), pb.yaw})));
+    EXPECT_FALSE(satIntersect(world(a, pa),
+                              world(b, Pose2D{pb.x + (m.depth + 1e-6) * m.direction.x(),
+                                              pb.y + (m.depth + 1e-6) * m.direction.y(), pb.yaw})));
   }
   const Shape a = Shape::box(1, 1);
   EXPECT_EQ(penetration({a, Pose2D{}}, {a, Pose2D{3, 0, 0}}).status, CollisionStatus::kSeparated);
   // Grid-aligned boxes and triangles at grid offsets (the planner's situation): touching,
   // coincident and overlapping placements, where GJK's simplex is often degenerate.
-  const std::vector<Shape> grid_shapes = {Shape::box(1, 1), Shape::box(2, 1), Shape::polygon({{0, 0}, {1, 0}, {0, 1}}),
+  const std::vector<Shape> grid_shapes = {Shape::box(1, 1), Shape::box(2, 1),
+                                          Shape::polygon({{0, 0}, {1, 0}, {0, 1}}),
                                           Shape::polygon({{-1, -1}, {0, 0}, {-2, 0}})};
   int checked = 0;
   for (const Shape& s1 : grid_shapes)
@@ -220,13 +229,15 @@ TEST(Collision, PenetrationDepthMatchesSeparatingAxisMinimum) {
           const bool hit = satIntersect(world(s1, p1), world(s2, p2), &want);
           const Penetration e = penetration({s1, p1}, {s2, p2});
           ASSERT_EQ(e.status == CollisionStatus::kIntersecting, hit) << dx << "," << dy;
-          EXPECT_EQ(distance({s1, p1}, {s2, p2}).status == CollisionStatus::kIntersecting, hit) << dx << "," << dy;
+          EXPECT_EQ(distance({s1, p1}, {s2, p2}).status == CollisionStatus::kIntersecting, hit)
+              << dx << "," << dy;
           if (!hit) continue;
           ++checked;
           EXPECT_NEAR(e.depth, want, 1e-9) << dx << "," << dy;
           if (want > 1e-9) {
-            EXPECT_FALSE(satIntersect(world(s1, p1), world(s2, Pose2D{p2.x + (e.depth + 1e-7) * e.direction.x(),
-                                                                       p2.y + (e.depth + 1e-7) * e.direction.y(), 0.0})))
+            EXPECT_FALSE(satIntersect(
+                world(s1, p1), world(s2, Pose2D{p2.x + (e.depth + 1e-7) * e.direction.x(),
+                                                p2.y + (e.depth + 1e-7) * e.direction.y(), 0.0})))
                 << dx << "," << dy;
           }
         }
@@ -244,7 +255,8 @@ TEST(Collision, DiscsAndCapsulesAgainstAnalyticDistances) {
   const Shape c1 = Shape::capsule(2.0, 0.2), c2 = Shape::capsule(1.0, 0.1);
   EXPECT_NEAR(distance({c1, Pose2D{0, 0, 0}}, {c2, Pose2D{0.3, 1.0, 0}}).distance, 0.7, 1e-12);
   // End to end: caps 0.5 apart along the axis.
-  EXPECT_NEAR(distance({c1, Pose2D{0, 0, 0}}, {c2, Pose2D{1.5 + 0.2 + 0.1 + 0.5, 0, 0}}).distance, 0.5, 1e-12);
+  EXPECT_NEAR(distance({c1, Pose2D{0, 0, 0}}, {c2, Pose2D{1.5 + 0.2 + 0.1 + 0.5, 0, 0}}).distance,
+              0.5, 1e-12);
 
   // Overlapping discs: depth r1 + r2 - d along the centre line (B pushed away from A).
   const Penetration pd = penetration({d1, Pose2D{0, 0, 0}}, {d2, Pose2D{0.3, 0.4, 0}});
@@ -261,18 +273,23 @@ TEST(Collision, DiscsAndCapsulesAgainstAnalyticDistances) {
   std::uniform_real_distribution<double> r(0.05, 0.5), l(0.1, 1.5);
   int agree = 0, n = 0;
   for (int t = 0; t < 4000; ++t) {
-    const Shape a = t % 3 == 0 ? Shape::disc(r(rng)) : t % 3 == 1 ? Shape::capsule(l(rng), r(rng)) : randomPolygon(rng, 0.7);
+    const Shape a = t % 3 == 0   ? Shape::disc(r(rng))
+                    : t % 3 == 1 ? Shape::capsule(l(rng), r(rng))
+                                 : randomPolygon(rng, 0.7);
     const Shape b = t % 2 == 0 ? Shape::capsule(l(rng), r(rng)) : Shape::disc(r(rng));
     const Pose2D pa = randomPose(rng, 1.2), pb = randomPose(rng, 1.2);
-    const double exact = std::max(0.0, coreDistance(a.worldCore(pa), b.worldCore(pb)) - a.radius() - b.radius());
+    const double exact =
+        std::max(0.0, coreDistance(a.worldCore(pa), b.worldCore(pb)) - a.radius() - b.radius());
     const Separation sep = distance({a, pa}, {b, pb});
     EXPECT_NEAR(sep.distance, exact, 1e-9);
     const auto want = exact > 0.0 ? CollisionStatus::kSeparated : CollisionStatus::kIntersecting;
     // libccd's GJK works on the rounded support directly and stops within its tolerance, so
     // near-touching pairs are left out of the verdict comparison.
-    if (std::fabs(coreDistance(a.worldCore(pa), b.worldCore(pb)) - a.radius() - b.radius()) > 1e-4) {
+    if (std::fabs(coreDistance(a.worldCore(pa), b.worldCore(pb)) - a.radius() - b.radius()) >
+        1e-4) {
       ++n;
-      agree += intersect({a, pa}, {b, pb}, Algorithm::kGJK) == want && intersect({a, pa}, {b, pb}, Algorithm::kMPR) == want;
+      agree += intersect({a, pa}, {b, pb}, Algorithm::kGJK) == want &&
+               intersect({a, pa}, {b, pb}, Algorithm::kMPR) == want;
     }
   }
   EXPECT_EQ(agree, n);
@@ -285,9 +302,12 @@ TEST(Collision, BadInputThrowsNamingThePose) {
     intersect({a, Pose2D{}}, {a, nan});
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("pose of shape B must be finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pose of shape B must be finite"), std::string::npos)
+        << e.what();
   }
-  EXPECT_THROW(penetration({a, Pose2D{0, 0, std::numeric_limits<double>::infinity()}}, {a, Pose2D{}}), std::invalid_argument);
+  EXPECT_THROW(
+      penetration({a, Pose2D{0, 0, std::numeric_limits<double>::infinity()}}, {a, Pose2D{}}),
+      std::invalid_argument);
   EXPECT_THROW(distance({a, nan}, {a, Pose2D{}}), std::invalid_argument);
   EXPECT_THROW(intersect(PlacedShape(), {a, Pose2D{}}), std::invalid_argument);
   CcdOptions o;

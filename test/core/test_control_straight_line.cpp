@@ -23,7 +23,8 @@ struct DriveOutcome {
 };
 
 // Closed loop: follower at 20 Hz, base integrated at 100 Hz with acceleration limits.
-DriveOutcome drive(const Pose2D& start, const Pose2D& goal, const StraightLineOptions& o, double max_time = 60.0) {
+DriveOutcome drive(const Pose2D& start, const Pose2D& goal, const StraightLineOptions& o,
+                   double max_time = 60.0) {
   sim::SimBaseOptions so;
   so.kinematics.max_vel_x = 0.5;
   so.kinematics.max_vel_theta = 1.5;
@@ -63,8 +64,11 @@ TEST(StraightLineFollower, ReachesRandomGoalsWithinTolerancesAlongNearlyStraight
     const DriveOutcome r = drive(start, goal, o);
     ASSERT_TRUE(r.reached) << "goal " << k;
     // Stopped inside the tolerances (the last command before kReached may coast a few mm).
-    EXPECT_LE(std::hypot(r.final_pose.x - goal.x, r.final_pose.y - goal.y), o.xy_goal_tolerance + 0.02) << k;
-    EXPECT_LE(std::abs(sim::wrapAngle(r.final_pose.yaw - goal.yaw)), o.yaw_goal_tolerance + 0.05) << k;
+    EXPECT_LE(std::hypot(r.final_pose.x - goal.x, r.final_pose.y - goal.y),
+              o.xy_goal_tolerance + 0.02)
+        << k;
+    EXPECT_LE(std::abs(sim::wrapAngle(r.final_pose.yaw - goal.yaw)), o.yaw_goal_tolerance + 0.05)
+        << k;
     // Straight: the path is not much longer than the straight line.
     const double straight = std::hypot(goal.x - start.x, goal.y - start.y);
     EXPECT_LE(r.path_length, 1.1 * straight + 0.05) << k;

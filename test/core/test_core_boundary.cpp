@@ -40,7 +40,8 @@ std::vector<Hit> includesMatching(const fs::path& dir, const std::regex& re) {
 
 std::string list(const std::vector<Hit>& hits) {
   std::string s;
-  for (const Hit& h : hits) s += "  " + h.file + ":" + std::to_string(h.line) + ": " + h.text + "\n";
+  for (const Hit& h : hits)
+    s += "  " + h.file + ":" + std::to_string(h.line) + ": " + h.text + "\n";
   return s;
 }
 
@@ -60,7 +61,8 @@ TEST(CoreBoundary, NoRosHeaderInTheCore) {
 TEST(CoreBoundary, PublicHeadersHideTheCompiledDependencies) {
   const std::regex hidden(R"(^\s*#\s*include\s*[<"](yaml-cpp/|png\.h|ccd/|fcl/|octomap/))");
   const std::vector<Hit> hits = includesMatching(kRoot / "include/harmonic_nav/core", hidden);
-  EXPECT_TRUE(hits.empty()) << "a public header includes a library the .cpp files hide:\n" << list(hits);
+  EXPECT_TRUE(hits.empty()) << "a public header includes a library the .cpp files hide:\n"
+                            << list(hits);
 }
 
 TEST(CoreBoundary, TheCheckFindsWhatItLooksFor) {

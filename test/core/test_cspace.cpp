@@ -27,7 +27,8 @@ namespace cspace = harmonic_nav::cspace;
 namespace {
 
 // costmap_2d InflationLayer::computeCost, written out: `distance` in cells.
-unsigned char costmapComputeCost(double distance, double resolution, double inscribed_radius, double weight) {
+unsigned char costmapComputeCost(double distance, double resolution, double inscribed_radius,
+                                 double weight) {
   unsigned char c = 0;
   if (distance == 0)
     c = 254;
@@ -61,14 +62,17 @@ std::vector<Expected> bruteForce(const OccupancyGrid& map, const CSpaceOptions& 
   for (std::size_t i = 0; i < map.size(); ++i) {
     const Cell c = info.cellOf(i);
     double best = std::numeric_limits<double>::infinity();
-    for (const Cell& ob : obstacles) best = std::min(best, std::hypot(double(c.x - ob.x), double(c.y - ob.y)));
+    for (const Cell& ob : obstacles)
+      best = std::min(best, std::hypot(double(c.x - ob.x), double(c.y - ob.y)));
     const double d = best * info.resolution;
     Expected e;
     e.d = d;
     const bool blocked = best * info.resolution <= r;  // includes d == 0
-    unsigned char k = std::isinf(best) ? 0 : costmapComputeCost(best, info.resolution, r, o.cost_scaling_factor);
+    unsigned char k =
+        std::isinf(best) ? 0 : costmapComputeCost(best, info.resolution, r, o.cost_scaling_factor);
     if (o.costmap_cell_cutoff) {
-      // costmap_2d: cells farther than cell_inflation_radius_ = ceil(inflation / res) are not queued.
+      // costmap_2d: cells farther than cell_inflation_radius_ = ceil(inflation / res) are not
+      // queued.
       if (best > std::max(0.0, std::ceil(o.inflation_radius / info.resolution))) k = 0;
     } else if (d > o.inflation_radius) {
       k = 0;
@@ -95,8 +99,10 @@ void expectMatches(const OccupancyGrid& map, const CSpaceOptions& o, const std::
   const auto exp = bruteForce(map, o);
   auto check = [&](std::size_t i) {
     const Cell c = map.info().cellOf(i);
-    ASSERT_EQ(int(cs.cls[i]), int(exp[i].cls)) << what << " cls at " << c.x << "," << c.y << " d " << exp[i].d;
-    ASSERT_EQ(int(cs.cost[i]), int(exp[i].cost)) << what << " cost at " << c.x << "," << c.y << " d " << exp[i].d;
+    ASSERT_EQ(int(cs.cls[i]), int(exp[i].cls))
+        << what << " cls at " << c.x << "," << c.y << " d " << exp[i].d;
+    ASSERT_EQ(int(cs.cost[i]), int(exp[i].cost))
+        << what << " cost at " << c.x << "," << c.y << " d " << exp[i].d;
     if (std::isinf(exp[i].d))
       ASSERT_TRUE(std::isinf(cs.clearance[i])) << what;
     else
@@ -129,7 +135,8 @@ void expectMatches(const OccupancyGrid& map, const CSpaceOptions& o, const std::
   EXPECT_EQ(cs.status, freec > 0 ? CSpaceStatus::kOk : CSpaceStatus::kNoFreeSpace);
 }
 
-OccupancyGrid randomMap(int w, int h, double res, double p_occ, double p_unknown, std::uint32_t seed) {
+OccupancyGrid randomMap(int w, int h, double res, double p_occ, double p_unknown,
+                        std::uint32_t seed) {
   OccupancyGrid m(w, h, res, 0);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -222,7 +229,8 @@ TEST(InflationCost, BoundariesAndShape) {
   EXPECT_EQ(harmonic_nav::inflationCost(0.55 + 1e-12, 0.2, 0.55, 10.0), 0);      // beyond: 0
   // At d = inscribed + 0.35 the factor is exp(-3.5) = 0.030197..., 252 * that = 7.6.
   EXPECT_EQ(harmonic_nav::inflationCost(0.55, 0.2, 0.55, 10.0), 7);
-  EXPECT_EQ(harmonic_nav::inflationCost(std::numeric_limits<double>::infinity(), 0.2, 0.55, 10.0), 0);
+  EXPECT_EQ(harmonic_nav::inflationCost(std::numeric_limits<double>::infinity(), 0.2, 0.55, 10.0),
+            0);
   EXPECT_EQ(harmonic_nav::inflationCost(std::nan(""), 0.2, 0.55, 10.0), 0);
   // Scaling factor 0: flat 252 out to the inflation radius.
   EXPECT_EQ(harmonic_nav::inflationCost(0.5, 0.2, 0.55, 0.0), 252);
@@ -443,13 +451,16 @@ TEST(CSpaceRealMaps, WillowSampleMatchesBruteForce) {
   for (std::size_t i : sample) {
     const Cell c = info.cellOf(i);
     double best = std::numeric_limits<double>::infinity();
-    for (const Cell& ob : obstacles) best = std::min(best, std::hypot(double(c.x - ob.x), double(c.y - ob.y)));
+    for (const Cell& ob : obstacles)
+      best = std::min(best, std::hypot(double(c.x - ob.x), double(c.y - ob.y)));
     const double d = best * info.resolution;
     const bool blocked = d <= o.robot_radius;
-    std::uint8_t k = costmapComputeCost(best, info.resolution, o.robot_radius, o.cost_scaling_factor);
+    std::uint8_t k =
+        costmapComputeCost(best, info.resolution, o.robot_radius, o.cost_scaling_factor);
     if (d > o.inflation_radius) k = 0;
     if (m[i] < 0) k = blocked ? 253 : 255;
-    const std::uint8_t cl = blocked ? cspace::kObstacle : (m[i] < 0 ? cspace::kUnknown : cspace::kFree);
+    const std::uint8_t cl =
+        blocked ? cspace::kObstacle : (m[i] < 0 ? cspace::kUnknown : cspace::kFree);
     ASSERT_EQ(int(cs.cost[i]), int(k)) << "willow cell " << c.x << "," << c.y << " d " << d;
     ASSERT_EQ(int(cs.cls[i]), int(cl)) << "willow cell " << c.x << "," << c.y;
     ASSERT_NEAR(cs.clearance[i], d, 1e-6 * (1 + d));

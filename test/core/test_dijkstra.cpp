@@ -253,9 +253,11 @@ TEST(GridDijkstra, GoalToleranceChoosesNearestReachableCell) {
   for (bool astar : {false, true}) {
     GridSearchOptions o;
     o.goal_tolerance = 0.0;
-    EXPECT_EQ((astar ? gs.astar({0, 0}, goal, o) : gs.dijkstra({0, 0}, goal, o)).status, PlanStatus::kInvalidGoal);
+    EXPECT_EQ((astar ? gs.astar({0, 0}, goal, o) : gs.dijkstra({0, 0}, goal, o)).status,
+              PlanStatus::kInvalidGoal);
     o.goal_tolerance = 0.2;  // 2 cells: nothing free within
-    EXPECT_EQ((astar ? gs.astar({0, 0}, goal, o) : gs.dijkstra({0, 0}, goal, o)).status, PlanStatus::kInvalidGoal);
+    EXPECT_EQ((astar ? gs.astar({0, 0}, goal, o) : gs.dijkstra({0, 0}, goal, o)).status,
+              PlanStatus::kInvalidGoal);
     o.goal_tolerance = 0.35;  // 3.5 cells: the nearest free cells are at distance 3 (e.g. (7, 10))
     const GridPlan p = astar ? gs.astar({0, 0}, goal, o) : gs.dijkstra({0, 0}, goal, o);
     ASSERT_TRUE(p.found()) << p.summary;

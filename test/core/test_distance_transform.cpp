@@ -70,7 +70,8 @@ TEST(DistanceTransform, ClosedFormsOnEmptyGrid) {
   const DistanceTransform man = distanceTransform(m, {goal}, o);
   for (const DistanceTransform* t : {&oct, &c34, &man}) {
     EXPECT_TRUE(t->converged);
-    EXPECT_LE(t->passes, 3);  // an empty grid needs a pass pair or two, plus one that sees no change
+    EXPECT_LE(t->passes,
+              3);  // an empty grid needs a pass pair or two, plus one that sees no change
   }
   for (int y = 0; y < m.height(); ++y)
     for (int x = 0; x < m.width(); ++x) {
@@ -90,7 +91,8 @@ TEST(DistanceTransform, AllMetricsMatchGraphDijkstraWithObstacles) {
     std::uniform_int_distribution<int> ux(0, 22), uy(0, 18);
     Cell goal{ux(rng), uy(rng)};
     while (!m[goal]) goal = Cell{ux(rng), uy(rng)};
-    for (DistanceMetric metric : {DistanceMetric::kOctile, DistanceMetric::kChamfer34, DistanceMetric::kChamfer5711})
+    for (DistanceMetric metric :
+         {DistanceMetric::kOctile, DistanceMetric::kChamfer34, DistanceMetric::kChamfer5711})
       for (Connectivity conn : {Connectivity::kEight, Connectivity::kFour}) {
         if (metric == DistanceMetric::kChamfer5711 && conn == Connectivity::kFour) continue;
         DistanceTransformOptions o;
@@ -99,7 +101,8 @@ TEST(DistanceTransform, AllMetricsMatchGraphDijkstraWithObstacles) {
         const DistanceTransform dt = distanceTransform(m, {goal}, o);
         ASSERT_TRUE(dt.converged);
         // The moves are symmetric, so the distance from the goal is the distance to it.
-        const GraphPath oracle = graphDijkstra(oracleGraph(m, metric, conn), static_cast<int>(m.index(goal)));
+        const GraphPath oracle =
+            graphDijkstra(oracleGraph(m, metric, conn), static_cast<int>(m.index(goal)));
         int reached = 0;
         for (std::size_t i = 0; i < m.size(); ++i) {
           if (oracle.dist[i] < kInf) {

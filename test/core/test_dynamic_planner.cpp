@@ -41,7 +41,8 @@ Grid<double> octileDijkstra(const Grid<std::uint8_t>& mask, const Cell& goal) {
     for (int k = 0; k < 8; ++k) {
       const Cell n{c.x + kNeighbourDx[k], c.y + kNeighbourDy[k]};
       if (!mask.inBounds(n) || !mask[n]) continue;
-      if (k >= 4 && (!mask(c.x + kNeighbourDx[k], c.y) || !mask(c.x, c.y + kNeighbourDy[k]))) continue;
+      if (k >= 4 && (!mask(c.x + kNeighbourDx[k], c.y) || !mask(c.x, c.y + kNeighbourDy[k])))
+        continue;
       const double nv = v + (k < 4 ? 1.0 : std::sqrt(2.0));
       if (nv < d[n]) {
         d[n] = nv;
@@ -64,7 +65,8 @@ OccupancyGrid openGrid(int w, int h, double res, double ox, double oy) {
 
 /// The seed's collision test: the hull of the points robot_i - obstacle_j holds the origin.
 bool seedCollides(const std::vector<Vec2>& robot, const std::vector<Vec2>& obstacle) {
-  return ConvexPolygon::hullOf(collision::minkowskiDifferencePoints(robot, obstacle)).contains(Vec2::Zero(), 1e-12);
+  return ConvexPolygon::hullOf(collision::minkowskiDifferencePoints(robot, obstacle))
+      .contains(Vec2::Zero(), 1e-12);
 }
 
 std::vector<Vec2> shifted(const std::vector<Vec2>& p, double dx, double dy) {
@@ -109,14 +111,16 @@ TEST(DynamicPlanner, SeedWorkedExampleAvoidsThePredictedCollision) {
     if (planner.traversable()[n]) order.push_back({dist[n], n});
   }
   order.push_back({dist[start], start});
-  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   ASSERT_GE(order.size(), 9u);  // all 8 neighbours fit
   Cell expect{-1, -1};
   for (const auto& [v, c] : order) {
     bool hit = false;
     for (int m = -1; m < 8 && !hit; ++m) {
       const double ox = m < 0 ? 0 : kNeighbourDx[m], oy = m < 0 ? 0 : kNeighbourDy[m];
-      hit = seedCollides(shifted(robot_pts, c.x - start.x, c.y - start.y), shifted(obst_pts, ox, oy));
+      hit =
+          seedCollides(shifted(robot_pts, c.x - start.x, c.y - start.y), shifted(obst_pts, ox, oy));
     }
     if (!hit) {
       expect = c;
@@ -128,8 +132,8 @@ TEST(DynamicPlanner, SeedWorkedExampleAvoidsThePredictedCollision) {
   EXPECT_NE(d.next, (Cell{3 + X0, 3}));
   EXPECT_TRUE(d.safe);
   EXPECT_GT(d.collision_checks, 9);  // east was rejected after checking obstacle moves
-  std::printf("seed example: DT step east rejected, robot goes to (%d, %d) after %d candidates\n", d.next.x - X0,
-              d.next.y, d.candidates_tried);
+  std::printf("seed example: DT step east rejected, robot goes to (%d, %d) after %d candidates\n",
+              d.next.x - X0, d.next.y, d.candidates_tried);
 
   // Run it to the goal with the obstacle random-walking. On this small grid an obstacle that
   // ignores the robot can corner it (every cell, staying included, within its reach), so here
@@ -176,13 +180,15 @@ TEST(DynamicPlanner, RandomWalkScenariosOnAnOfficeLikeMapNeverCollide) {
   OccupancyGrid map = openGrid(120, 80, 0.05, 0.0, 0.0);
   for (int y = 0; y < 80; ++y)
     for (int x = 0; x < 120; ++x)
-      if (x == 0 || y == 0 || x == 119 || y == 79 || (x >= 58 && x <= 61 && !(y >= 12 && y < 26) && !(y >= 54 && y < 68)))
+      if (x == 0 || y == 0 || x == 119 || y == 79 ||
+          (x >= 58 && x <= 61 && !(y >= 12 && y < 26) && !(y >= 54 && y < 68)))
         map(x, y) = occupancy::kOccupied;
   int reached = 0, total_waits = 0;
   for (const char* kind : {"triangle", "square", "disc"}) {
     const Shape robot = std::string(kind) == "disc" ? Shape::disc(0.15)
-                        : std::string(kind) == "square" ? Shape::box(0.26, 0.26)
-                                                         : Shape::polygon({{0.18, 0.0}, {-0.12, 0.13}, {-0.12, -0.13}});
+                        : std::string(kind) == "square"
+                            ? Shape::box(0.26, 0.26)
+                            : Shape::polygon({{0.18, 0.0}, {-0.12, 0.13}, {-0.12, -0.13}});
     const DynamicPlanner planner(map, robot, Cell{110, 40}, octileDijkstra);
     for (unsigned seed = 1; seed <= 4; ++seed) {
       std::mt19937 rng(seed);
@@ -238,7 +244,8 @@ TEST(DynamicPlanner, RealMapScenario) {
   while (obs.size() < 6) {
     const Shape s = randomConvexShape(rng, 0.12);
     const Cell c{ux(rng), uy(rng)};
-    if (walls.fits(s, c) && std::isfinite(planner.goalDistance()[c]) && std::hypot(c.x - start.x, c.y - start.y) > 10)
+    if (walls.fits(s, c) && std::isfinite(planner.goalDistance()[c]) &&
+        std::hypot(c.x - start.x, c.y - start.y) > 10)
       obs.push_back({s, c});
   }
   ScenarioOptions so;
@@ -250,26 +257,33 @@ TEST(DynamicPlanner, RealMapScenario) {
 
 TEST(DynamicPlanner, BadInput) {
   const OccupancyGrid map = openGrid(10, 10, 1.0, 0.0, 0.0);
-  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.3), Cell{20, 3}, octileDijkstra), std::invalid_argument);
-  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.6), Cell{0, 0}, octileDijkstra), std::invalid_argument);  // border
+  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.3), Cell{20, 3}, octileDijkstra),
+               std::invalid_argument);
+  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.6), Cell{0, 0}, octileDijkstra),
+               std::invalid_argument);  // border
   DynamicPlannerOptions o;
   o.safety_margin = -1.0;
-  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.3), Cell{5, 5}, octileDijkstra, o), std::invalid_argument);
-  const GoalDistanceFn wrong = [](const Grid<std::uint8_t>&, const Cell&) { return Grid<double>(3, 3, 1.0, 0.0); };
+  EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.3), Cell{5, 5}, octileDijkstra, o),
+               std::invalid_argument);
+  const GoalDistanceFn wrong = [](const Grid<std::uint8_t>&, const Cell&) {
+    return Grid<double>(3, 3, 1.0, 0.0);
+  };
   EXPECT_THROW(DynamicPlanner(map, Shape::disc(0.3), Cell{5, 5}, wrong), std::invalid_argument);
   ScenarioOptions so;
   so.max_steps = 0;
   EXPECT_THROW(so.validate(), std::invalid_argument);
   // An unreachable start: walled-in cell.
   OccupancyGrid boxed = map;
-  for (int k = 2; k <= 6; ++k) boxed(k, 2) = boxed(k, 6) = boxed(2, k) = boxed(6, k) = occupancy::kOccupied;
+  for (int k = 2; k <= 6; ++k)
+    boxed(k, 2) = boxed(k, 6) = boxed(2, k) = boxed(6, k) = occupancy::kOccupied;
   const DynamicPlanner p(boxed, Shape::disc(0.3), Cell{8, 8}, octileDijkstra);
   EXPECT_EQ(p.step(Cell{4, 4}, {}).action, StepAction::kUnreachable);
   EXPECT_EQ(p.step(Cell{8, 8}, {}).action, StepAction::kAtGoal);
 }
 
 // ---- The tool harmonic_nav_dynamic, as a user runs it ------------------------------------------
-// Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives; test/core/cli_run.hpp).
+// Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives;
+// test/core/cli_run.hpp).
 namespace {
 
 // The tool's exit code; its standard output and error in `out` and `err`.
@@ -303,7 +317,9 @@ TEST(DynamicTool, TurtlebotWorldRunReachesWithoutCollisions) {
   const std::string png = ::testing::TempDir() + "hn_dyn_" + std::to_string(::getpid());
   for (const char* robot : {"triangle", "square", "disc"}) {
     std::string out, err;
-    const int code = runTool("--map " + map + " --robot " + robot + " --obstacles 4 --seed 2 --out " + png + " --json -", out, err);
+    const int code = runTool(
+        "--map " + map + " --robot " + robot + " --obstacles 4 --seed 2 --out " + png + " --json -",
+        out, err);
     ASSERT_EQ(code, 0) << robot << ": " << err << out;
     const nlohmann::json j = nlohmann::json::parse(out);
     EXPECT_TRUE(j["reached"].get<bool>()) << j.dump();

@@ -71,8 +71,8 @@ void expectCell(const GridInfo& info, const std::vector<Cell>& obstacles, const 
   ASSERT_LT(static_cast<std::size_t>(n), info.size()) << what;
   const Cell c = info.cellOf(static_cast<std::size_t>(n));
   const std::int64_t dx = x - c.x, dy = y - c.y;
-  ASSERT_EQ(dx * dx + dy * dy, sq) << what << " nearest of " << x << "," << y << " is " << c.x << ","
-                                   << c.y << ", not a nearest obstacle";
+  ASSERT_EQ(dx * dx + dy * dy, sq) << what << " nearest of " << x << "," << y << " is " << c.x
+                                   << "," << c.y << ", not a nearest obstacle";
 }
 
 void checkAgainstBruteForce(int w, int h, double density, std::uint32_t seed, double res) {
@@ -93,7 +93,8 @@ void checkAgainstBruteForce(int w, int h, double density, std::uint32_t seed, do
 }
 
 TEST(Edt, RandomGridsMatchBruteForce) {
-  const int sizes[][2] = {{1, 1}, {1, 57}, {63, 1}, {2, 3}, {7, 5}, {33, 17}, {17, 33}, {64, 64}, {97, 41}};
+  const int sizes[][2] = {{1, 1},   {1, 57},  {63, 1},  {2, 3},  {7, 5},
+                          {33, 17}, {17, 33}, {64, 64}, {97, 41}};
   const double densities[] = {0.0, 0.002, 0.02, 0.1, 0.3, 0.7, 0.95, 1.0};
   std::uint32_t seed = 1;
   for (const auto& s : sizes)
@@ -124,7 +125,8 @@ TEST(Edt, TallGridsUpToTheLargestSide) {
     const auto dist = harmonic_nav::euclideanDistanceTransform(
         info, [&](std::size_t i) { return mask[i] != 0; }, &nearest);
     for (int y = 0; y < h; y += 7)
-      for (int x = 0; x < 2; ++x) expectCell(info, obstacles, dist, nearest, x, y, "tall " + std::to_string(h));
+      for (int x = 0; x < 2; ++x)
+        expectCell(info, obstacles, dist, nearest, x, y, "tall " + std::to_string(h));
     expectCell(info, obstacles, dist, nearest, 0, h - 1, "tall top");
   }
 }
@@ -147,14 +149,16 @@ TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
           const auto d = harmonic_nav::euclideanDistanceTransform(
               inner, [&](std::size_t i) { return inner_mask[i] != 0; });
           const Cell c{30, 20};
-          EXPECT_EQ(d[c], static_cast<float>(std::sqrt(double(bruteSquared(inner, inner_obstacles, c.x, c.y)))));
+          EXPECT_EQ(d[c], static_cast<float>(
+                              std::sqrt(double(bruteSquared(inner, inner_obstacles, c.x, c.y)))));
           ++nested;
         }
         return mask[outer.index(x, y)] != 0;
       },
       [&](int y, const std::int64_t* row) {
         if (y == 7) {
-          harmonic_nav::euclideanDistanceTransform(inner, [&](std::size_t i) { return inner_mask[i] != 0; });
+          harmonic_nav::euclideanDistanceTransform(
+              inner, [&](std::size_t i) { return inner_mask[i] != 0; });
           ++nested;
         }
         for (int x = 0; x < outer.width; ++x) sq[outer.index(x, y)] = row[x];
@@ -169,7 +173,8 @@ TEST(Edt, NestedCallsInsideTheCallablesAreSafe) {
 TEST(Edt, NoObstacleGivesInfinityEverywhere) {
   const GridInfo info = makeInfo(13, 9, 0.05);
   Grid<std::int32_t> nearest;
-  const auto dist = harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return false; }, &nearest);
+  const auto dist =
+      harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return false; }, &nearest);
   for (std::size_t i = 0; i < info.size(); ++i) {
     EXPECT_TRUE(std::isinf(dist[i]) && dist[i] > 0);
     EXPECT_EQ(nearest[i], harmonic_nav::edt::kNoObstacle);
@@ -179,7 +184,8 @@ TEST(Edt, NoObstacleGivesInfinityEverywhere) {
 TEST(Edt, AllObstaclesGiveZeroAndSelf) {
   const GridInfo info = makeInfo(11, 6, 0.05);
   Grid<std::int32_t> nearest;
-  const auto dist = harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return true; }, &nearest);
+  const auto dist =
+      harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return true; }, &nearest);
   for (std::size_t i = 0; i < info.size(); ++i) {
     EXPECT_EQ(dist[i], 0.0f);
     EXPECT_EQ(nearest[i], static_cast<std::int32_t>(i));
@@ -189,7 +195,8 @@ TEST(Edt, AllObstaclesGiveZeroAndSelf) {
 TEST(Edt, EmptyGrid) {
   const GridInfo info = makeInfo(0, 0, 0.05);
   Grid<std::int32_t> nearest;
-  const auto dist = harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return true; }, &nearest);
+  const auto dist =
+      harmonic_nav::euclideanDistanceTransform(info, [](std::size_t) { return true; }, &nearest);
   EXPECT_EQ(dist.size(), 0u);
   EXPECT_EQ(nearest.size(), 0u);
 }
@@ -239,7 +246,8 @@ TEST(Edt, SquaredTransformIsExactInteger) {
       info, [](std::size_t) { return false; },
       [&](int, const std::int64_t* row) {
         ++rows;
-        for (int x = 0; x < info.width; ++x) ASSERT_EQ(row[x], harmonic_nav::edt::kNoObstacleSquared);
+        for (int x = 0; x < info.width; ++x)
+          ASSERT_EQ(row[x], harmonic_nav::edt::kNoObstacleSquared);
       });
   EXPECT_EQ(rows, static_cast<std::size_t>(info.height));
 }
@@ -294,7 +302,8 @@ bool readPgm(const std::string& path, Pgm& out) {
   out.width = vals[0];
   out.height = vals[1];
   out.pixels.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
-  f.read(reinterpret_cast<char*>(out.pixels.data()), static_cast<std::streamsize>(out.pixels.size()));
+  f.read(reinterpret_cast<char*>(out.pixels.data()),
+         static_cast<std::streamsize>(out.pixels.size()));
   return static_cast<std::size_t>(f.gcount()) == out.pixels.size();
 }
 
@@ -342,10 +351,14 @@ void checkRealMap(const std::string& rel, int expect_w, int expect_h, std::size_
 }
 
 TEST(EdtRealMaps, LseArenaExactEverywhere) { checkRealMap("lse_arena/lse_arena.pgm", 80, 60, 0); }
-TEST(EdtRealMaps, TurtleBot3ExactEverywhere) { checkRealMap("turtlebot3_world/map.pgm", 384, 384, 0); }
+TEST(EdtRealMaps, TurtleBot3ExactEverywhere) {
+  checkRealMap("turtlebot3_world/map.pgm", 384, 384, 0);
+}
 TEST(EdtRealMaps, WillowSampleMatchesBruteForce) {
   checkRealMap("willow_full/willow-full-0.05.pgm", 1165, 945, 3000);
 }
-TEST(EdtRealMaps, IntelSampleMatchesBruteForce) { checkRealMap("intel_lab/intel.pgm", 888, 848, 3000); }
+TEST(EdtRealMaps, IntelSampleMatchesBruteForce) {
+  checkRealMap("intel_lab/intel.pgm", 888, 848, 3000);
+}
 
 }  // namespace

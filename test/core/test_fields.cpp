@@ -26,7 +26,8 @@ void expectDerivativesMatch(const Field& f, const Vec2& q, const char* what) {
   const Vec2 gn = numericGradient(f, q);
   const double gscale = 1.0 + s.gradient.norm();
   EXPECT_LE((gn - s.gradient).norm(), 1e-6 * gscale + 1e-7)
-      << what << " at (" << q.transpose() << "): analytic " << s.gradient.transpose() << " numeric " << gn.transpose();
+      << what << " at (" << q.transpose() << "): analytic " << s.gradient.transpose() << " numeric "
+      << gn.transpose();
   const Mat2 Hn = numericHessian(f, q);
   const double hscale = 1.0 + s.hessian.norm();
   EXPECT_LE((Hn - s.hessian).norm(), 1e-6 * hscale + 1e-7)
@@ -97,12 +98,14 @@ TEST(ApfFields, WellsMatchDefinitionsAndDerivatives) {
 }
 
 TEST(ApfFields, PolygonDistanceMatchesBruteForceBoundarySampling) {
-  const ConvexObstacle poly = ConvexObstacle::polygon({Vec2(0, 0), Vec2(2, 0.3), Vec2(2.5, 1.8), Vec2(0.4, 2.2)});
+  const ConvexObstacle poly =
+      ConvexObstacle::polygon({Vec2(0, 0), Vec2(2, 0.3), Vec2(2.5, 1.8), Vec2(0.4, 2.2)});
   // Oracle: the boundary sampled every 1e-4 of each edge; inside by the winding of the edges.
   std::vector<Vec2> boundary;
   const auto& v = poly.vertices();
   for (std::size_t i = 0; i < v.size(); ++i)
-    for (int k = 0; k < 10000; ++k) boundary.push_back(v[i] + (v[(i + 1) % v.size()] - v[i]) * (k / 10000.0));
+    for (int k = 0; k < 10000; ++k)
+      boundary.push_back(v[i] + (v[(i + 1) % v.size()] - v[i]) * (k / 10000.0));
   for (const Vec2& q : randomPoints(40, -1.5, 4, 11)) {
     double best = 1e9;
     for (const Vec2& b : boundary) best = std::min(best, (q - b).norm());
@@ -115,7 +118,8 @@ TEST(ApfFields, PolygonDistanceMatchesBruteForceBoundarySampling) {
     EXPECT_NEAR(ds.distance, inside ? -best : best, 5e-4) << q.transpose();
     EXPECT_NEAR(ds.gradient.norm(), 1.0, 1e-12);
   }
-  EXPECT_THROW(ConvexObstacle::polygon({Vec2(0, 0), Vec2(1, 0), Vec2(1, 0), Vec2(0, 1)}), std::invalid_argument);
+  EXPECT_THROW(ConvexObstacle::polygon({Vec2(0, 0), Vec2(1, 0), Vec2(1, 0), Vec2(0, 1)}),
+               std::invalid_argument);
   // Clockwise input is accepted; a non-convex one names the vertex.
   EXPECT_NO_THROW(ConvexObstacle::polygon({Vec2(0, 0), Vec2(0, 1), Vec2(1, 1), Vec2(1, 0)}));
   try {
@@ -166,7 +170,9 @@ TEST(ApfFields, GnronRepulsionMatchesDefinitionAndDerivativesAndVanishesAtGoal) 
     EXPECT_DOUBLE_EQ(f.value(o.goal), 0.0);
     const Vec2 q(0.5, 0.6);
     const double rho = 1.2 - 0.5;
-    EXPECT_NEAR(f.value(q), 0.5 * 0.3 * std::pow(1 / rho - 1 / 1.2, 2) * std::pow((q - o.goal).norm(), n), 1e-13);
+    EXPECT_NEAR(f.value(q),
+                0.5 * 0.3 * std::pow(1 / rho - 1 / 1.2, 2) * std::pow((q - o.goal).norm(), n),
+                1e-13);
     for (const Vec2& p : randomPoints(80, -0.5, 1.15, 9)) {
       if ((p - o.goal).norm() < 1e-2) continue;
       expectDerivativesMatch(f, p, "gnron");
@@ -177,7 +183,9 @@ TEST(ApfFields, GnronRepulsionMatchesDefinitionAndDerivativesAndVanishesAtGoal) 
 TEST(ApfFields, SumAndApfFieldAddTheirParts) {
   ApfOptions ao;
   ao.repulsion.rho0 = 0.8;
-  const ApfField f(Vec2(3, 0), {ConvexObstacle::disc(Vec2(1.5, 0.2), 0.4), ConvexObstacle::box(0, 1, 3, 1.3)}, ao);
+  const ApfField f(Vec2(3, 0),
+                   {ConvexObstacle::disc(Vec2(1.5, 0.2), 0.4), ConvexObstacle::box(0, 1, 3, 1.3)},
+                   ao);
   for (const Vec2& p : randomPoints(40, -0.5, 3.5, 13)) {
     if (f.clearance(p) < 0.05) continue;
     EXPECT_NEAR(f.value(p), f.attractive().value(p) + f.repulsive().value(p), 1e-12);
@@ -200,7 +208,9 @@ TEST(GridField, QuadraticIsExactInsideAndRotatedFramesAreHandled) {
   info.resolution = 0.1;
   info.origin = Pose2D{-1.0, 0.5, 0.4};
   Grid<double> g(info, 0.0);
-  auto phi = [](const Vec2& q) { return 0.7 * q.x() * q.x() - 0.4 * q.x() * q.y() + 1.3 * q.y() * q.y() + q.x() - 2 * q.y(); };
+  auto phi = [](const Vec2& q) {
+    return 0.7 * q.x() * q.x() - 0.4 * q.x() * q.y() + 1.3 * q.y() * q.y() + q.x() - 2 * q.y();
+  };
   for (int y = 0; y < info.height; ++y)
     for (int x = 0; x < info.width; ++x) {
       double wx, wy;
@@ -230,7 +240,8 @@ TEST(GridField, QuadraticIsExactInsideAndRotatedFramesAreHandled) {
 TEST(GridField, SmoothFieldConvergesAtSecondOrder) {
   auto phi = [](const Vec2& q) { return std::sin(q.x()) * std::cos(0.7 * q.y()); };
   auto grad = [](const Vec2& q) {
-    return Vec2(std::cos(q.x()) * std::cos(0.7 * q.y()), -0.7 * std::sin(q.x()) * std::sin(0.7 * q.y()));
+    return Vec2(std::cos(q.x()) * std::cos(0.7 * q.y()),
+                -0.7 * std::sin(q.x()) * std::sin(0.7 * q.y()));
   };
   double err_prev = 0.0;
   for (double h : {0.1, 0.05, 0.025}) {
@@ -243,7 +254,8 @@ TEST(GridField, SmoothFieldConvergesAtSecondOrder) {
       for (int x = 0; x < info.width; ++x) g(x, y) = phi(Vec2((x + 0.5) * h, (y + 0.5) * h));
     const GridField f(g);
     double err = 0.0;
-    for (const Vec2& q : randomPoints(100, 0.5, 3.5, 17)) err = std::max(err, (f.gradient(q) - grad(q)).norm());
+    for (const Vec2& q : randomPoints(100, 0.5, 3.5, 17))
+      err = std::max(err, (f.gradient(q) - grad(q)).norm());
     if (err_prev > 0) {
       EXPECT_LT(err, err_prev / 3.0) << "h " << h;  // ~4x per halving
     }

@@ -1,8 +1,8 @@
 // Replays every kept fuzz input -- the seed corpora test/fuzz/corpus/<target>/ and the crash
 // inputs test/fuzz/regressions/<target>/ of fuzz_map_yaml, fuzz_image, fuzz_movingai_map,
 // fuzz_scenarios, fuzz_footprint and fuzz_task_command -- through the same entry points the
-// libFuzzer targets drive (test/fuzz/fuzz_targets.hpp). Each input must either parse or be refused with
-// InputError: no other exception, no broken invariant (and, under the sanitizer build, no
+// libFuzzer targets drive (test/fuzz/fuzz_targets.hpp). Each input must either parse or be refused
+// with InputError: no other exception, no broken invariant (and, under the sanitizer build, no
 // memory error).
 #include <gtest/gtest.h>
 
@@ -35,7 +35,8 @@ const std::map<std::string, std::function<bool(const std::uint8_t*, std::size_t)
 
 std::vector<std::uint8_t> readBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
 }
 
 struct Replay {
@@ -51,7 +52,8 @@ Replay replayFolder(const std::string& kind) {
     if (!target.is_directory()) continue;
     const std::string name = target.path().filename().string();
     const auto it = entryPoints().find(name);
-    EXPECT_NE(it, entryPoints().end()) << "no replay entry point for the fuzz folder " << target.path();
+    EXPECT_NE(it, entryPoints().end())
+        << "no replay entry point for the fuzz folder " << target.path();
     if (it == entryPoints().end()) continue;
     for (const fs::directory_entry& f : fs::directory_iterator(target.path())) {
       if (!f.is_regular_file()) continue;
@@ -92,7 +94,8 @@ TEST(FuzzRegressions, EveryTargetHasASeedCorpus) {
   for (const auto& [name, entry] : entryPoints()) {
     const fs::path dir = fs::path(HARMONIC_NAV_SOURCE_DIR) / "test" / "fuzz" / "corpus" / name;
     EXPECT_TRUE(fs::is_directory(dir)) << dir;
-    EXPECT_TRUE(fs::is_regular_file(fs::path(HARMONIC_NAV_SOURCE_DIR) / "test" / "fuzz" / (name + ".cpp")))
+    EXPECT_TRUE(
+        fs::is_regular_file(fs::path(HARMONIC_NAV_SOURCE_DIR) / "test" / "fuzz" / (name + ".cpp")))
         << name << ".cpp";
   }
 }

@@ -21,7 +21,8 @@ using navigation::GlobalPlannerOptions;
 
 namespace {
 CSpace arenaCSpace() {
-  const OccupancyGrid g = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml").grid;
+  const OccupancyGrid g =
+      loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/lse_arena/lse_arena.yaml").grid;
   CSpaceOptions o;
   o.robot_radius = 0.15;
   return buildCSpace(g, o);
@@ -34,16 +35,17 @@ TEST(GlobalPlanner, MethodsAgreeOnOptimalLengthAndGiveValidPaths) {
   const Pose2D start{0.5, 0.5, 0.0}, goal{0.31, 2.41, 1.0};
   constexpr int kMethods = 6;
   double lengths[kMethods] = {};
-  const GlobalMethod methods[kMethods] = {GlobalMethod::kDijkstra,          GlobalMethod::kAStar,
-                                          GlobalMethod::kDistanceTransform, GlobalMethod::kPathTransform,
-                                          GlobalMethod::kWavefront,         GlobalMethod::kVoronoi};
+  const GlobalMethod methods[kMethods] = {
+      GlobalMethod::kDijkstra,      GlobalMethod::kAStar,     GlobalMethod::kDistanceTransform,
+      GlobalMethod::kPathTransform, GlobalMethod::kWavefront, GlobalMethod::kVoronoi};
   for (int i = 0; i < kMethods; ++i) {
     GlobalPlannerOptions o;
     o.method = methods[i];
     GlobalPlanner gp(cs, o);
     const navigation::GlobalPlanResult r = gp.plan(start, goal);
     ASSERT_TRUE(r.found()) << toString(methods[i]) << ": " << r.summary();
-    EXPECT_EQ(planning::checkPath(mask, r.plan.cells, planning::Connectivity::kEight), "") << toString(methods[i]);
+    EXPECT_EQ(planning::checkPath(mask, r.plan.cells, planning::Connectivity::kEight), "")
+        << toString(methods[i]);
     ASSERT_EQ(r.poses.size(), r.plan.cells.size());
     EXPECT_NEAR(r.poses.front().x, 0.525, 1e-9);
     EXPECT_NEAR(r.poses.back().x, 0.325, 1e-9);
@@ -56,7 +58,8 @@ TEST(GlobalPlanner, MethodsAgreeOnOptimalLengthAndGiveValidPaths) {
   }
   EXPECT_NEAR(lengths[0], lengths[1], 1e-9);
   EXPECT_GE(lengths[2], lengths[0] - 1e-9);
-  for (int i = 2; i < kMethods; ++i) EXPECT_GE(lengths[i], lengths[0] - 1e-9) << toString(methods[i]);
+  for (int i = 2; i < kMethods; ++i)
+    EXPECT_GE(lengths[i], lengths[0] - 1e-9) << toString(methods[i]);
   // The path has to go around the west wall (y = 1.5, x < 0.8): longer than the straight line.
   EXPECT_GT(lengths[0], std::hypot(0.2, 1.91) + 0.2);
 }
@@ -99,10 +102,12 @@ TEST(GlobalPlanner, EachMethodIsTheSameAsItsPlannerCalledDirectly) {
   planning::GridSearch gs(mask);
   EXPECT_EQ(cells(GlobalMethod::kDijkstra), gs.dijkstra(s, g).cells);
   EXPECT_EQ(cells(GlobalMethod::kAStar), gs.astar(s, g).cells);
-  EXPECT_EQ(cells(GlobalMethod::kDistanceTransform), planning::planDistanceTransform(mask, s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kDistanceTransform),
+            planning::planDistanceTransform(mask, s, g).cells);
   EXPECT_EQ(cells(GlobalMethod::kPathTransform), planning::planPathTransform(cs, mask, s, g).cells);
   EXPECT_EQ(cells(GlobalMethod::kWavefront), planning::planWavefront(mask, s, g).cells);
-  EXPECT_EQ(cells(GlobalMethod::kVoronoi), planning::planVoronoi(planning::buildVoronoiRoadmap(mask), mask, s, g).cells);
+  EXPECT_EQ(cells(GlobalMethod::kVoronoi),
+            planning::planVoronoi(planning::buildVoronoiRoadmap(mask), mask, s, g).cells);
 }
 
 TEST(GlobalPlanner, StartInTheMarginIsClearedOrRefusedAsAsked) {
@@ -118,14 +123,18 @@ TEST(GlobalPlanner, StartInTheMarginIsClearedOrRefusedAsAsked) {
       }
   ASSERT_GE(margin.x, 0) << "lse_arena's C-space has no margin cell";
   const Pose2D start = cs.cls.info().cellCentre(margin), goal{2.3, 2.4, 0.0};
-  for (GlobalMethod m : {GlobalMethod::kDijkstra, GlobalMethod::kDistanceTransform, GlobalMethod::kWavefront}) {
+  for (GlobalMethod m :
+       {GlobalMethod::kDijkstra, GlobalMethod::kDistanceTransform, GlobalMethod::kWavefront}) {
     GlobalPlannerOptions o;
     o.method = m;
     const navigation::GlobalPlanResult cleared = GlobalPlanner(cs, o).plan(start, goal);
     ASSERT_TRUE(cleared.found()) << toString(m) << ": " << cleared.summary();
-    EXPECT_EQ(cleared.plan.cells.front(), margin) << toString(m) << ": the path starts where the robot is";
+    EXPECT_EQ(cleared.plan.cells.front(), margin)
+        << toString(m) << ": the path starts where the robot is";
     o.clear_start = false;
-    EXPECT_EQ(GlobalPlanner(cs, o).plan(start, goal).plan.status, planning::PlanStatus::kInvalidStart) << toString(m);
+    EXPECT_EQ(GlobalPlanner(cs, o).plan(start, goal).plan.status,
+              planning::PlanStatus::kInvalidStart)
+        << toString(m);
   }
 }
 

@@ -39,10 +39,11 @@ TEST(GridRay, WalkedCellsAreTheSampledCellsInOrderWithTheirEntryParameter) {
     }
     ++walked_rays;
     std::vector<Visit> v;
-    gr::walk(px, py, dx, dy, gr::entryCell(px, py, dx, dy, t0, W, H), t0, t1, W, H, [&](const Cell& c, double t) {
-      v.push_back({c, t});
-      return true;
-    });
+    gr::walk(px, py, dx, dy, gr::entryCell(px, py, dx, dy, t0, W, H), t0, t1, W, H,
+             [&](const Cell& c, double t) {
+               v.push_back({c, t});
+               return true;
+             });
     ASSERT_FALSE(v.empty()) << k;
     for (std::size_t i = 1; i < v.size(); ++i) {
       EXPECT_EQ(std::abs(v[i].c.x - v[i - 1].c.x) + std::abs(v[i].c.y - v[i - 1].c.y), 1) << k;

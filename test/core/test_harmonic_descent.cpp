@@ -93,7 +93,8 @@ TEST(HarmonicDescent, DiscreteFractionMatchesBruteForce) {
         for (int k = 0; k < 8; ++k) {
           const int nx = c.x + kNeighbourDx[k], ny = c.y + kNeighbourDy[k];
           if (!cls.inBounds(nx, ny) || cls(nx, ny)) continue;
-          if (kNeighbourDx[k] && kNeighbourDy[k] && (cls(c.x + kNeighbourDx[k], c.y) || cls(c.x, c.y + kNeighbourDy[k])))
+          if (kNeighbourDx[k] && kNeighbourDy[k] &&
+              (cls(c.x + kNeighbourDx[k], c.y) || cls(c.x, c.y + kNeighbourDy[k])))
             continue;
           if (lu(nx, ny) > best) {
             best = lu(nx, ny);
@@ -136,7 +137,8 @@ TEST(HarmonicDescent, LogStorageKeepsTheFarFieldLinearStoragesLoseIt) {
   const Cell goal{1, 1};
   double fraction[3];
   int i = 0;
-  for (Representation rep : {Representation::kLog, Representation::kLinear, Representation::kLinearGoalLow}) {
+  for (Representation rep :
+       {Representation::kLog, Representation::kLinear, Representation::kLinearGoalLow}) {
     SolverOptions o;
     o.method = Method::kAdi;
     o.representation = rep;

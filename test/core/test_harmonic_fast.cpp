@@ -175,11 +175,13 @@ TEST(HarmonicFast, RandomMapsSinksGoalRegionMatchEagerSetup) {
         of.initial_guess = InitialGuess::kFastDistance;
         HarmonicSolver eager(g, goal, o, sinks, region);
         HarmonicSolver fast(g, goal, of, sinks, region);
-        const std::string what = "seed " + std::to_string(seed) + " " + toString(b) + " " + toString(rep);
+        const std::string what =
+            "seed " + std::to_string(seed) + " " + toString(b) + " " + toString(rep);
         ASSERT_EQ(fast.unknowns(), eager.unknowns()) << what;
         for (int y = 0; y < g.height(); ++y)
           for (int x = 0; x < g.width(); ++x)
-            ASSERT_EQ(fast.connected(Cell{x, y}), eager.connected(Cell{x, y})) << what << " " << x << "," << y;
+            ASSERT_EQ(fast.connected(Cell{x, y}), eager.connected(Cell{x, y}))
+                << what << " " << x << "," << y;
         const SolveResult c = fast.certificate();
         EXPECT_TRUE(c.descent_certified) << what;
         EXPECT_EQ(c.unreached, 0u) << what;
@@ -187,7 +189,8 @@ TEST(HarmonicFast, RandomMapsSinksGoalRegionMatchEagerSetup) {
         ASSERT_EQ(rf.status, re.status) << what << ": " << rf.summary() << " / " << re.summary();
         EXPECT_EQ(rf.total_iterations, re.total_iterations) << what;
         const Grid<double> lf = fast.logField(), le = eager.logField();
-        for (std::size_t i = 0; i < lf.size(); ++i) ASSERT_EQ(lf[i], le[i]) << what << " cell " << i;
+        for (std::size_t i = 0; i < lf.size(); ++i)
+          ASSERT_EQ(lf[i], le[i]) << what << " cell " << i;
       }
     }
   }

@@ -42,7 +42,8 @@ void expectFullDescent(const Grid<std::uint8_t>& cls, Cell goal, long samples, i
   EXPECT_EQ(vd.fraction(), 1.0) << vd.summary();
   EXPECT_EQ(vd.discreteFraction(), 1.0) << vd.summary();
   ::testing::Test::RecordProperty("valid_descent", vd.summary());
-  std::printf("  %s\n  residual now %g\n  %s\n", r.summary().c_str(), e.residual, vd.summary().c_str());
+  std::printf("  %s\n  residual now %g\n  %s\n", r.summary().c_str(), e.residual,
+              vd.summary().c_str());
 }
 
 }  // namespace

@@ -132,7 +132,8 @@ TEST(HarmonicQuadtree, AsInitialGuessSavesGridIterations) {
   const SolveResult rw = warm.solve();
   ASSERT_TRUE(rc.converged());
   ASSERT_TRUE(rw.converged());
-  EXPECT_LT(rw.iterations, rc.iterations) << "quadtree guess " << rw.iterations << " cold " << rc.iterations;
+  EXPECT_LT(rw.iterations, rc.iterations)
+      << "quadtree guess " << rw.iterations << " cold " << rc.iterations;
   QuadtreeOptions bad;
   bad.max_level = 13;
   EXPECT_THROW(bad.validate(), std::invalid_argument);

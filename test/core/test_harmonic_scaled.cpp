@@ -137,8 +137,9 @@ TEST(HarmonicScaled, MethodsEqualLogStorageOnRandomMaps) {
       Method m;
       int threads;
     };
-    for (const Case& cs : {Case{Method::kJacobi, 1}, Case{Method::kGaussSeidel, 1}, Case{Method::kSor, 1},
-                           Case{Method::kRedBlackSor, 2}, Case{Method::kAdi, 1}, Case{Method::kMultigrid, 1}}) {
+    for (const Case& cs :
+         {Case{Method::kJacobi, 1}, Case{Method::kGaussSeidel, 1}, Case{Method::kSor, 1},
+          Case{Method::kRedBlackSor, 2}, Case{Method::kAdi, 1}, Case{Method::kMultigrid, 1}}) {
       SolverOptions o = scaledOptions(cs.m, 1e-11);
       o.boundary = bc;
       o.threads = cs.threads;
@@ -223,7 +224,8 @@ TEST(HarmonicScaled, AnytimeBudgetsAreResumable) {
     b.solve(half);
     b.solve(half);
     const Grid<double> fa = a.logField(), fb = b.logField();
-    for (std::size_t i = 0; i < fa.size(); ++i) ASSERT_EQ(fa[i], fb[i]) << toString(m) << " cell " << i;
+    for (std::size_t i = 0; i < fa.size(); ++i)
+      ASSERT_EQ(fa[i], fb[i]) << toString(m) << " cell " << i;
   }
 }
 

@@ -205,7 +205,8 @@ TEST(HarmonicSolver, NeumannPathsGrazeObstaclesDirichletPathsKeepAway) {
   od.residual_tolerance = 1e-7;
   HarmonicSolver sd(g, goal, od);
   ASSERT_TRUE(sd.solve().converged());
-  const DescentResult pd = followGradient(sd.logField(), goal, Point2{start.x + 0.5, start.y + 0.5});
+  const DescentResult pd =
+      followGradient(sd.logField(), goal, Point2{start.x + 0.5, start.y + 0.5});
   ASSERT_TRUE(pd.reached()) << pd.summary();
 
   SolverOptions on = od;
@@ -213,7 +214,8 @@ TEST(HarmonicSolver, NeumannPathsGrazeObstaclesDirichletPathsKeepAway) {
   HarmonicSolver sn(g, goal, on, {start});
   const SolveResult rn = sn.solve();
   ASSERT_TRUE(rn.converged()) << rn.summary();
-  const DescentResult pn = followGradient(sn.logField(), goal, Point2{start.x + 1.5, start.y + 0.5});
+  const DescentResult pn =
+      followGradient(sn.logField(), goal, Point2{start.x + 1.5, start.y + 0.5});
   ASSERT_TRUE(pn.reached()) << pn.summary();
   const double cd = minClearance(pd), cn = minClearance(pn);
   EXPECT_LT(cn, cd) << "Neumann " << cn << " Dirichlet " << cd;
@@ -270,7 +272,8 @@ TEST(HarmonicSolver, WarmStartAndGuessesSaveIterations) {
   HarmonicSolver fresh(g2, goal, fresh_o);
   const SolveResult fr = fresh.solve();
   ASSERT_TRUE(fr.converged());
- EXPECT_LT(warm.iterations, fr.iterations) << "warm " << warm.iterations << " fresh " << fr.iterations;
+  EXPECT_LT(warm.iterations, fr.iterations)
+      << "warm " << warm.iterations << " fresh " << fr.iterations;
   // and the warm result is the same field
   const Grid<double> a = s.logField(), b = fresh.logField();
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -360,7 +363,8 @@ TEST(HarmonicSolver, InvalidInputsAreReported) {
   o.boundary = Boundary::kNeumann;
   o.representation = Representation::kLinearGoalLow;
   EXPECT_THROW(o.validate(), std::invalid_argument);
-  EXPECT_THROW(methodFromString("amg"), std::invalid_argument);  // multigrid exists (scaled storage)
+  EXPECT_THROW(methodFromString("amg"),
+               std::invalid_argument);  // multigrid exists (scaled storage)
 }
 
 // The certificate rule stops at the first usable field: certified, nothing unreached, and no

@@ -25,8 +25,8 @@ namespace {
 struct Scan {
   std::size_t added = 0, cleared = 0;
 };
-Scan scan(HitLayer& h, const Pose2D& origin, const std::vector<Pose2D>& returns, const std::vector<Pose2D>& ends,
-          double t) {
+Scan scan(HitLayer& h, const Pose2D& origin, const std::vector<Pose2D>& returns,
+          const std::vector<Pose2D>& ends, double t) {
   Scan s;
   s.added = h.add(returns, t).count;
   s.cleared = h.clearAlongBeams(origin, returns, ends).size();
@@ -181,7 +181,8 @@ TEST(HitLayer, RayTraversalVisitsTheSegmentsCellsInOrderWithoutTheEndCell) {
     std::size_t j = 0;
     for (const Cell& c : want) {
       while (j < got.size() && !(got[j] == c)) ++j;
-      ASSERT_LT(j, got.size()) << "trial " << trial << ": cell (" << c.x << ", " << c.y << ") not visited in order";
+      ASSERT_LT(j, got.size()) << "trial " << trial << ": cell (" << c.x << ", " << c.y
+                               << ") not visited in order";
     }
     EXPECT_LE(got.size(), want.size() + 2) << "trial " << trial;
     for (const Cell& c : got) {
@@ -197,11 +198,14 @@ TEST(HitLayer, ABeamStopsAtAWallAndStopsWhenToldTo) {
   // A disc behind the wall at y 1.45..1.5 (x < 0.8), beams from south of it: kept.
   const std::size_t a = h.add({Pose2D{0.5, 1.75, 0.0}}, 0.0).count;
   ASSERT_GT(a, 0u);
-  EXPECT_TRUE(h.clearAlongBeams(Pose2D{0.5, 1.2, 0.0}, {}, fan(Pose2D{0.5, 1.2, 0.0}, 1.2, 1.9, 200, 1.0)).empty());
+  EXPECT_TRUE(
+      h.clearAlongBeams(Pose2D{0.5, 1.2, 0.0}, {}, fan(Pose2D{0.5, 1.2, 0.0}, 1.2, 1.9, 200, 1.0))
+          .empty());
   EXPECT_EQ(h.count(), a);
   // The traversal stops where f says so: the first cell only.
   int visits = 0;
-  navigation::forEachCellOnRay(0.5, 0.5, 10.5, 0.5, 20, 20, [&](const Cell&) { return ++visits < 1; });
+  navigation::forEachCellOnRay(0.5, 0.5, 10.5, 0.5, 20, 20,
+                               [&](const Cell&) { return ++visits < 1; });
   EXPECT_EQ(visits, 1);
 }
 

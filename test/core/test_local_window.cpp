@@ -161,7 +161,8 @@ TEST(LocalWindow, WarmStartedFieldAfterHitsEqualsAFreshSolve) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
-    if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
+    if (std::isfinite(a[i]))
+      worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
   }
   EXPECT_LT(worst, 1e-5);
 }
@@ -174,7 +175,8 @@ TEST(LocalWindow, UnicycleReachesTheGoalFromSeveralStartsWithoutCollision) {
   o.limits.max_vel_x = 0.4;
   o.limits.max_vel_theta = 1.5;
   const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
-  const std::vector<Pose2D> starts = {{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}, {0.4, 2.7, 0.0}};
+  const std::vector<Pose2D> starts = {
+      {0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}, {0.4, 2.7, 0.0}};
   for (const Pose2D& start : starts) {
     LocalWindow w(plan, o);
     Pose2D pose = start;
@@ -192,11 +194,14 @@ TEST(LocalWindow, UnicycleReachesTheGoalFromSeveralStartsWithoutCollision) {
       sim::KinematicsOptions k = o.limits;
       vel = sim::limitTwist(s.cmd, vel, k, dt);
       pose = sim::integrate(pose, vel, dt);
-      ASSERT_TRUE(truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)), static_cast<int>(std::floor(pose.y / 0.05))}))
-          << "collision at (" << pose.x << ", " << pose.y << ") from (" << start.x << ", " << start.y << ")";
+      ASSERT_TRUE(truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)),
+                                    static_cast<int>(std::floor(pose.y / 0.05))}))
+          << "collision at (" << pose.x << ", " << pose.y << ") from (" << start.x << ", "
+          << start.y << ")";
     }
-    EXPECT_EQ(s.status, NavStatus::kReached) << "from (" << start.x << ", " << start.y << "): " << s.summary
-                                             << " at (" << pose.x << ", " << pose.y << ")";
+    EXPECT_EQ(s.status, NavStatus::kReached)
+        << "from (" << start.x << ", " << start.y << "): " << s.summary << " at (" << pose.x << ", "
+        << pose.y << ")";
     EXPECT_LE(std::hypot(pose.x - goal.x, pose.y - goal.y), o.xy_goal_tolerance + 0.02);
     EXPECT_LE(std::abs(sim::wrapAngle(pose.yaw - goal.yaw)), o.yaw_goal_tolerance + 0.02);
     EXPECT_GT(recentres, 1) << "the window never moved";
@@ -283,7 +288,8 @@ TEST(LocalWindow, UnreachableGoalsAreReportedWithAReason) {
   ASSERT_EQ(w.setGoal(Pose2D{3.0, 0.5, 0.0}, robot, 0.0).status, NavStatus::kRunning);
   std::vector<Pose2D> ring;
   for (int k = 0; k < 90; ++k)
-    ring.push_back(Pose2D{robot.x + 0.35 * std::cos(k * harmonic::kPi / 45), robot.y + 0.35 * std::sin(k * harmonic::kPi / 45), 0.0});
+    ring.push_back(Pose2D{robot.x + 0.35 * std::cos(k * harmonic::kPi / 45),
+                          robot.y + 0.35 * std::sin(k * harmonic::kPi / 45), 0.0});
   ASSERT_GT(w.addHits(ring), 0u);
   s = w.step(robot, 0.1, 0.05);
   EXPECT_EQ(s.status, NavStatus::kUnreachable) << s.summary;
@@ -336,7 +342,8 @@ TEST(LocalWindow, OptionsNameTheBadField) {
 }
 
 TEST(LocalWindow, UnicycleReachesSeededGoalsOnIntelLab) {
-  const OccupancyGrid map = loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/intel_lab/intel.yaml").grid;
+  const OccupancyGrid map =
+      loadMap(std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/intel_lab/intel.yaml").grid;
   CSpaceOptions po, to;
   po.robot_radius = to.robot_radius = 0.15;
   po.tolerance = 0.05;
@@ -365,11 +372,13 @@ TEST(LocalWindow, UnicycleReachesSeededGoalsOnIntelLab) {
       w.solve({0, 20.0});
       st = w.step(pose, steps * dt, dt);
       if (st.status == NavStatus::kReached) break;
-      ASSERT_TRUE(st.status == NavStatus::kRunning || st.status == NavStatus::kWaiting) << st.summary;
+      ASSERT_TRUE(st.status == NavStatus::kRunning || st.status == NavStatus::kWaiting)
+          << st.summary;
       vel = sim::limitTwist(st.cmd, vel, LocalWindowOptions().limits, dt);
       pose = sim::integrate(pose, vel, dt);
       Cell c;
-      ASSERT_TRUE(gi.worldToCell(pose.x, pose.y, c) && truth.isFree(c)) << "collision at (" << pose.x << ", " << pose.y << ")";
+      ASSERT_TRUE(gi.worldToCell(pose.x, pose.y, c) && truth.isFree(c))
+          << "collision at (" << pose.x << ", " << pose.y << ")";
     }
     EXPECT_EQ(st.status, NavStatus::kReached) << st.summary << " path " << p.length_m << " m";
     std::printf("run %d: %.2f m path, %.1f s\n", runs, p.length_m, steps * dt);
@@ -513,7 +522,8 @@ TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
     for (int x = 0; x < w.windowInfo().width; ++x) {
       const Pose2D c = w.windowInfo().cellCentre(Cell{x, y});
       Cell g;
-      const bool free = gi.worldToCell(c.x, c.y, g) && cs.cls[g] == cspace::kFree;  // outside the map: blocked
+      const bool free =
+          gi.worldToCell(c.x, c.y, g) && cs.cls[g] == cspace::kFree;  // outside the map: blocked
       EXPECT_EQ(w.windowMap()(x, y) == cspace::kFree, free) << x << "," << y;
     }
   const harmonic::SolveResult r = solveFully(w);
@@ -544,7 +554,8 @@ TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
   // Miss beams all round, 3 m long (through the walls' cells were they not stopped): every
   // static obstacle and margin cell stays blocked, in the global map and the window, and the
   // hits behind the wall stay (the beams north stop at the wall).
-  const LocalWindow::ScanUpdate u = w.addScan(robot, {}, fan(robot, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.1);
+  const LocalWindow::ScanUpdate u =
+      w.addScan(robot, {}, fan(robot, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.1);
   EXPECT_EQ(u.cleared, 0u);
   EXPECT_EQ(w.hitCells(), a);
   for (int y = 0; y < gi.height; ++y)
@@ -566,7 +577,8 @@ TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {
   // The same beams from beyond the wall (north of it, at (0.5, 2.3)) do free the disc: the
   // wall is what stopped them.
   const Pose2D north{0.5, 2.3, 0.0};
-  const LocalWindow::ScanUpdate v = w.addScan(north, {}, fan(north, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.2);
+  const LocalWindow::ScanUpdate v =
+      w.addScan(north, {}, fan(north, -harmonic::kPi, harmonic::kPi, 1440, 3.0), 0.2);
   EXPECT_EQ(v.cleared, a);
   EXPECT_EQ(w.hitCells(), 0u);
 }

@@ -118,7 +118,8 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
         const double a = laser.yaw + lo.angle_min + i * lo.angleIncrement();
         const double range = r.ranges[static_cast<std::size_t>(i)];
         const double d = std::isfinite(range) ? range : lo.range_max;
-        (std::isfinite(range) ? hits : misses).push_back(Pose2D{laser.x + d * std::cos(a), laser.y + d * std::sin(a), 0.0});
+        (std::isfinite(range) ? hits : misses)
+            .push_back(Pose2D{laser.x + d * std::cos(a), laser.y + d * std::sin(a), 0.0});
       }
       {
         std::lock_guard<std::mutex> lock(mutex);
@@ -163,7 +164,8 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
         const NavStep n = window.setGoal(ends[reached % 2], pose, t);  // a new goal while solving
         EXPECT_EQ(n.status, NavStatus::kRunning) << n.summary;
       } else {
-        EXPECT_TRUE(s.status == NavStatus::kRunning || s.status == NavStatus::kWaiting) << s.summary;
+        EXPECT_TRUE(s.status == NavStatus::kRunning || s.status == NavStatus::kWaiting)
+            << s.summary;
         vel = sim::limitTwist(s.cmd, vel, o.limits, dt);
         pose = sim::integrate(pose, vel, dt);
         t += dt;
@@ -188,6 +190,6 @@ TEST(LocalWindowThreads, SolverControlAndScansInThreadsAsTheNodeRunsThem) {
   // The threads really ran together: the robot moved towards the goal (reached it, or at least
   // 0.3 m closer: under ThreadSanitizer the loop runs several times slower).
   EXPECT_TRUE(reached > 0 || closest < start_distance - 0.3)
-      << reached << " goals reached, closest " << closest << " m of " << start_distance << " m, " << steps << " steps, " << solves
-      << " solves, " << scans << " scans";
+      << reached << " goals reached, closest " << closest << " m of " << start_distance << " m, "
+      << steps << " steps, " << solves << " solves, " << scans << " scans";
 }

@@ -59,8 +59,8 @@ hn::MapMetadata meta(hn::MapMode mode, bool negate = false, double occ = 0.65, d
 }
 
 /// Checks a 4 x 2 grid against the image's top and bottom rows (image top = grid row 1).
-void expectCells(const hn::OccupancyGrid& g, const std::vector<int>& top, const std::vector<int>& bottom,
-                 const std::string& what) {
+void expectCells(const hn::OccupancyGrid& g, const std::vector<int>& top,
+                 const std::vector<int>& bottom, const std::string& what) {
   ASSERT_EQ(g.width(), 4) << what;
   ASSERT_EQ(g.height(), 2) << what;
   for (int x = 0; x < 4; ++x) {
@@ -111,7 +111,8 @@ RawPgm readRawPgm(const std::string& path) {
       break;
     }
     long v = 0;
-    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) v = v * 10 + (s[i++] - '0');
+    while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i])))
+      v = v * 10 + (s[i++] - '0');
     vals[k] = v;
   }
   ++i;  // the single whitespace after maxval
@@ -199,7 +200,8 @@ TEST(RosMaps, MetadataAndRelativeImagePath) {
 
 TEST(RosMaps, SharedCopiesEqualTheRepositoryCopies) {
   const std::string shared_ros = kShared + "/ros";
-  if (!exists(shared_ros)) GTEST_SKIP() << "../shared/maps is absent (" << shared_ros << "); skipped";
+  if (!exists(shared_ros))
+    GTEST_SKIP() << "../shared/maps is absent (" << shared_ros << "); skipped";
   for (const RosMap& m : kRosMaps) {
     SCOPED_TRACE(m.yaml);
     const std::string path = shared_ros + "/" + m.yaml;
@@ -283,15 +285,17 @@ TEST(ImageDecode, PixelValues) {
 TEST(Threshold, GreyTrinaryScaleRawNegate) {
   expectCells(thresholdFile("grey8.png", hn::MapMode::kTrinary), {100, 100, -1, -1}, {-1, 0, 0, 0},
               "trinary");
-  expectCells(thresholdFile("grey8.png", hn::MapMode::kScale), {100, 100, 98, 66}, {1, 0, 0, 0}, "scale");
-  expectCells(thresholdFile("grey8.png", hn::MapMode::kRaw), {0, 89, 90, -128}, {-51, -50, -2, -1}, "raw");
+  expectCells(thresholdFile("grey8.png", hn::MapMode::kScale), {100, 100, 98, 66}, {1, 0, 0, 0},
+              "scale");
+  expectCells(thresholdFile("grey8.png", hn::MapMode::kRaw), {0, 89, 90, -128}, {-51, -50, -2, -1},
+              "raw");
   // negate: v' = 255 - v: top 255 166 165 127 -> p = 0, 0.349, 0.353, 0.502; bottom 50 49 1 0
   // -> p = 0.804 and above.
   expectCells(thresholdFile("grey8.png", hn::MapMode::kTrinary, true), {0, -1, -1, -1},
               {100, 100, 100, 100}, "negate trinary");
   // negate raw: 255 -> -1, 166 -> -90, 165 -> -91, 127; 50, 49, 1, 0
-  expectCells(thresholdFile("grey8.png", hn::MapMode::kRaw, true), {-1, -90, -91, 127}, {50, 49, 1, 0},
-              "negate raw");
+  expectCells(thresholdFile("grey8.png", hn::MapMode::kRaw, true), {-1, -90, -91, 127},
+              {50, 49, 1, 0}, "negate raw");
 }
 
 TEST(Threshold, OtherThresholdsInScaleMode) {
@@ -311,8 +315,8 @@ TEST(Threshold, SixteenBitAndOneBitAndPgmVariants) {
   // grey1.png: 0 255 0 255 / 255 255 0 0
   expectCells(thresholdFile("grey1.png", hn::MapMode::kTrinary), {100, 0, 100, 0}, {0, 0, 100, 100},
               "grey1");
-  expectCells(thresholdFile("grey_p2.pgm", hn::MapMode::kTrinary), {100, 100, -1, -1}, {-1, 0, 0, 0},
-              "P2");
+  expectCells(thresholdFile("grey_p2.pgm", hn::MapMode::kTrinary), {100, 100, -1, -1},
+              {-1, 0, 0, 0}, "P2");
   // maxval 15: 0 85 136 255 / 204 221 238 255 -> p = 1, 0.667, 0.467, 0 / 0.2, 0.133, 0.067, 0
   expectCells(thresholdFile("grey_p5_max15.pgm", hn::MapMode::kTrinary), {100, 100, -1, 0},
               {-1, 0, 0, 0}, "P5 maxval 15");
@@ -333,11 +337,12 @@ TEST(Threshold, GreyAlphaIsAveragedAsRgba) {
   // Scale averages the 3 colour bytes (= g); alpha < 1 makes a between-value unknown.
   //   (128,255) -> p = 0.498 -> 66; (128,0) -> -1; (200,0) -> p = 0.216, alpha 0 -> -1;
   //   (100,255) -> p = 0.6078 -> 1 + 98 * 0.90714 = 89.9 -> 89
-  expectCells(thresholdFile("grey_alpha8.png", hn::MapMode::kScale), {0, 100, 100, 0}, {66, -1, -1, 89},
-              "GA scale");
-  // Raw: mean of the 3 colour bytes: 255 -> -1, 0, 0, 255 -> -1 / 128 -> -128, -128, 200 -> -56, 100
-  expectCells(thresholdFile("grey_alpha8.png", hn::MapMode::kRaw), {-1, 0, 0, -1}, {-128, -128, -56, 100},
-              "GA raw");
+  expectCells(thresholdFile("grey_alpha8.png", hn::MapMode::kScale), {0, 100, 100, 0},
+              {66, -1, -1, 89}, "GA scale");
+  // Raw: mean of the 3 colour bytes: 255 -> -1, 0, 0, 255 -> -1 / 128 -> -128, -128, 200 -> -56,
+  // 100
+  expectCells(thresholdFile("grey_alpha8.png", hn::MapMode::kRaw), {-1, 0, 0, -1},
+              {-128, -128, -56, 100}, "GA raw");
 }
 
 TEST(Threshold, RgbUsesBlueAsAlphaInScaleMode) {
@@ -345,8 +350,8 @@ TEST(Threshold, RgbUsesBlueAsAlphaInScaleMode) {
   //   -> 0, 100, p = 0.667 -> 100, p = 0.922 -> 100
   // bottom (200,210,0) (128,128,128) (90,90,90) (100,200,50): means 136.67, 128, 90, 116.67
   //   p = 0.464, 0.498, 0.647, 0.542 -> all unknown in trinary mode
-  expectCells(thresholdFile("rgb8.png", hn::MapMode::kTrinary), {0, 100, 100, 100}, {-1, -1, -1, -1},
-              "RGB trinary");
+  expectCells(thresholdFile("rgb8.png", hn::MapMode::kTrinary), {0, 100, 100, 100},
+              {-1, -1, -1, -1}, "RGB trinary");
   // scale: map_server's "alpha" is the last byte, here blue: (200,210,0) has blue 0 -> unknown
   // (map_server quirk); 128 -> 66; 90 -> 98; 116.67 -> 1 + 98 * 0.76318 = 75.8 -> 75
   expectCells(thresholdFile("rgb8.png", hn::MapMode::kScale), {0, 100, 100, 100}, {-1, 66, 98, 75},
@@ -358,12 +363,13 @@ TEST(Threshold, RgbUsesBlueAsAlphaInScaleMode) {
   const hn::Image8 png = hn::readImage(crafted("rgb8.png"));
   EXPECT_EQ(hn::readImage(crafted("rgb_p6.ppm")).pixels, png.pixels);
   EXPECT_EQ(hn::readImage(crafted("rgb_p3.ppm")).pixels, png.pixels);
-  expectCells(thresholdFile("rgb_p6.ppm", hn::MapMode::kScale), {0, 100, 100, 100}, {-1, 66, 98, 75},
-              "PPM scale");
+  expectCells(thresholdFile("rgb_p6.ppm", hn::MapMode::kScale), {0, 100, 100, 100},
+              {-1, 66, 98, 75}, "PPM scale");
 }
 
 TEST(Threshold, InterlacedPngEqualsPlain) {
-  EXPECT_EQ(hn::readImage(crafted("grey8_interlaced.png")).pixels, hn::readImage(crafted("grey8.png")).pixels);
+  EXPECT_EQ(hn::readImage(crafted("grey8_interlaced.png")).pixels,
+            hn::readImage(crafted("grey8.png")).pixels);
   expectCells(thresholdFile("grey8_interlaced.png", hn::MapMode::kTrinary), {100, 100, -1, -1},
               {-1, 0, 0, 0}, "interlaced");
 }
@@ -373,8 +379,8 @@ TEST(Threshold, RgbaAlphaInTrinaryMeanButNotInScale) {
   //   trinary means over 4: 255 -> 0; 63.75 -> 100; 0 -> 100; 191.25, p = 0.25 -> -1
   // bottom (128,128,128,255) (128,128,128,0) (60,90,120,255) (200,100,0,128)
   //   trinary means: 159.75, 96, 131.25, 107 -> p = 0.374, 0.624, 0.485, 0.580 -> all -1
-  expectCells(thresholdFile("rgba8.png", hn::MapMode::kTrinary), {0, 100, 100, -1}, {-1, -1, -1, -1},
-              "RGBA trinary");
+  expectCells(thresholdFile("rgba8.png", hn::MapMode::kTrinary), {0, 100, 100, -1},
+              {-1, -1, -1, -1}, "RGBA trinary");
   // scale means over RGB: top 255, 0, 0, 255 -> 0, 100, 100, 0 (alpha matters only between)
   //   bottom 128 (a 255) -> 66; 128 (a 0) -> -1; 90 (a 255) -> 98; 100 (a 128) -> 89
   expectCells(thresholdFile("rgba8.png", hn::MapMode::kScale), {0, 100, 100, 0}, {66, -1, 98, 89},
@@ -385,8 +391,8 @@ TEST(Threshold, PaletteIndicesAreWhatMapServerAverages) {
   // palette8.png holds the indices 0 89 90 128 / 205 206 254 255 with colour 255 - index;
   // map_server (through SDL) averages the INDEX, so the cells equal grey8.png's, not the
   // inverted colours'.
-  expectCells(thresholdFile("palette8.png", hn::MapMode::kTrinary), {100, 100, -1, -1}, {-1, 0, 0, 0},
-              "palette");
+  expectCells(thresholdFile("palette8.png", hn::MapMode::kTrinary), {100, 100, -1, -1},
+              {-1, 0, 0, 0}, "palette");
   expectCells(thresholdFile("palette8_key.png", hn::MapMode::kTrinary), {100, 100, -1, -1},
               {-1, 0, 0, 0}, "palette with colour key");
   // palette2.png: indices 0..3 -> means 0..3 -> p >= 0.988 -> all occupied, although index 0 is
@@ -399,8 +405,8 @@ TEST(Threshold, PaletteIndicesAreWhatMapServerAverages) {
   //   scale means: 255 -> 0; 0 -> 100; 128 -> 66; 90 -> 98
   expectCells(thresholdFile("palette_alpha.png", hn::MapMode::kTrinary), {0, 100, -1, -1},
               {-1, -1, 100, 0}, "palette alpha trinary");
-  expectCells(thresholdFile("palette_alpha.png", hn::MapMode::kScale), {0, 100, 66, 98}, {98, 66, 100, 0},
-              "palette alpha scale");
+  expectCells(thresholdFile("palette_alpha.png", hn::MapMode::kScale), {0, 100, 66, 98},
+              {98, 66, 100, 0}, "palette alpha scale");
 }
 
 TEST(Threshold, HandMadeTwoChannelImageCountsAsGreyAlpha) {
@@ -459,7 +465,8 @@ TEST(MapYaml, NegateForms) {
   EXPECT_TRUE(hn::parseMapYaml(base + "1\n", "t.yaml").negate);
   EXPECT_TRUE(hn::parseMapYaml(base + "true\n", "t.yaml").negate);
   EXPECT_FALSE(hn::parseMapYaml(base + "false\n", "t.yaml").negate);
-  expectInputError([&] { hn::parseMapYaml(base + "2\n", "t.yaml"); }, {"t.yaml", "key 'negate'", "'2'"});
+  expectInputError([&] { hn::parseMapYaml(base + "2\n", "t.yaml"); },
+                   {"t.yaml", "key 'negate'", "'2'"});
   expectInputError([&] { hn::parseMapYaml(base + "maybe\n", "t.yaml"); },
                    {"t.yaml", "key 'negate'", "line 6", "'maybe'"});
 }
@@ -475,9 +482,11 @@ TEST(MapYaml, ErrorsNameFileKeyAndValue) {
     return s.replace(at, end - at, with);
   };
   // missing keys
-  for (const char* key : {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
-    expectInputError([&] { hn::parseMapYaml(replace(std::string(key) + ":", "# removed"), "m.yaml"); },
-                     {"m.yaml", std::string("key '") + key + "'", "missing"});
+  for (const char* key :
+       {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
+    expectInputError(
+        [&] { hn::parseMapYaml(replace(std::string(key) + ":", "# removed"), "m.yaml"); },
+        {"m.yaml", std::string("key '") + key + "'", "missing"});
   expectInputError([&] { hn::parseMapYaml(replace("resolution:", "resolution: 0"), "m.yaml"); },
                    {"m.yaml", "key 'resolution'", "line 2", "'0'"});
   expectInputError([&] { hn::parseMapYaml(replace("resolution:", "resolution: -0.05"), "m.yaml"); },
@@ -486,10 +495,12 @@ TEST(MapYaml, ErrorsNameFileKeyAndValue) {
                    {"m.yaml", "key 'resolution'", "'fine'"});
   expectInputError([&] { hn::parseMapYaml(replace("resolution:", "resolution: .nan"), "m.yaml"); },
                    {"m.yaml", "key 'resolution'"});
-  expectInputError([&] { hn::parseMapYaml(replace("occupied_thresh:", "occupied_thresh: 1.5"), "m.yaml"); },
-                   {"m.yaml", "key 'occupied_thresh'", "'1.5'"});
-  expectInputError([&] { hn::parseMapYaml(replace("free_thresh:", "free_thresh: -0.1"), "m.yaml"); },
-                   {"m.yaml", "key 'free_thresh'", "'-0.1'"});
+  expectInputError(
+      [&] { hn::parseMapYaml(replace("occupied_thresh:", "occupied_thresh: 1.5"), "m.yaml"); },
+      {"m.yaml", "key 'occupied_thresh'", "'1.5'"});
+  expectInputError(
+      [&] { hn::parseMapYaml(replace("free_thresh:", "free_thresh: -0.1"), "m.yaml"); },
+      {"m.yaml", "key 'free_thresh'", "'-0.1'"});
   expectInputError([&] { hn::parseMapYaml(replace("free_thresh:", "free_thresh: 0.7"), "m.yaml"); },
                    {"m.yaml", "key 'free_thresh'", "0.7", "0.65"});
   expectInputError([&] { hn::parseMapYaml(good + "mode: fuzzy\n", "m.yaml"); },
@@ -554,19 +565,31 @@ TEST(MapFiles, MissingAndBrokenFilesGiveInputErrors) {
   const std::uint8_t empty[1] = {0};
   expectInputError([&] { hn::decodeImage(empty, 0, "nothing.png"); }, {"nothing.png", "empty"});
   const std::string zero = "P5\n0 3\n255\n";
-  expectInputError([&] { hn::decodeImage(reinterpret_cast<const std::uint8_t*>(zero.data()), zero.size(), "z.pgm"); },
-                   {"z.pgm", "zero size"});
+  expectInputError(
+      [&] {
+        hn::decodeImage(reinterpret_cast<const std::uint8_t*>(zero.data()), zero.size(), "z.pgm");
+      },
+      {"z.pgm", "zero size"});
   const std::string maxval0 = "P2\n1 1\n0\n0\n";
   expectInputError(
-      [&] { hn::decodeImage(reinterpret_cast<const std::uint8_t*>(maxval0.data()), maxval0.size(), "m.pgm"); },
+      [&] {
+        hn::decodeImage(reinterpret_cast<const std::uint8_t*>(maxval0.data()), maxval0.size(),
+                        "m.pgm");
+      },
       {"m.pgm", "maxval", "got 0"});
   const std::string big = "P5\n100000 100000\n255\n";
-  expectInputError([&] { hn::decodeImage(reinterpret_cast<const std::uint8_t*>(big.data()), big.size(), "b.pgm"); },
-                   {"b.pgm", "exceeds the limit"});
+  expectInputError(
+      [&] {
+        hn::decodeImage(reinterpret_cast<const std::uint8_t*>(big.data()), big.size(), "b.pgm");
+      },
+      {"b.pgm", "exceeds the limit"});
   // P2 data that ends early
   const std::string p2 = "P2\n3 1\n255\n1 2";
-  expectInputError([&] { hn::decodeImage(reinterpret_cast<const std::uint8_t*>(p2.data()), p2.size(), "p2.pgm"); },
-                   {"p2.pgm", "truncated", "3 samples expected, found 2"});
+  expectInputError(
+      [&] {
+        hn::decodeImage(reinterpret_cast<const std::uint8_t*>(p2.data()), p2.size(), "p2.pgm");
+      },
+      {"p2.pgm", "truncated", "3 samples expected, found 2"});
 }
 
 // ------------------------------------------------------------------------------------------
@@ -614,7 +637,8 @@ TEST(MapSave, MapSaverValuesThresholdsAndExactFrame) {
   hn::MapSaveOptions bad;
   bad.threshold_free = 70;
   expectInputError([&] { hn::saveMap(g, yaml, bad); }, {"small.yaml", "threshold_free"});
-  expectInputError([&] { hn::saveMap(g, "/nonexistent_dir_hn/x.yaml"); }, {"/nonexistent_dir_hn/x.pgm"});
+  expectInputError([&] { hn::saveMap(g, "/nonexistent_dir_hn/x.yaml"); },
+                   {"/nonexistent_dir_hn/x.pgm"});
 }
 
 TEST(WritePng, RgbAndImage8ReadBack) {
@@ -650,7 +674,8 @@ TEST(WritePng, RgbAndImage8ReadBack) {
   }
   hn::RgbImage empty;
   expectInputError([&] { hn::writePng(empty, dir + "/e.png"); }, {"e.png", "empty"});
-  expectInputError([&] { hn::writePng(rgb, "/nonexistent_dir_hn/r.png"); }, {"/nonexistent_dir_hn/r.png"});
+  expectInputError([&] { hn::writePng(rgb, "/nonexistent_dir_hn/r.png"); },
+                   {"/nonexistent_dir_hn/r.png"});
 }
 
 TEST(CountOccupancy, ThresholdsOfMapSaver) {

@@ -71,7 +71,8 @@ double octileDijkstra(const std::vector<std::string>& rows, int sx, int sy, int 
     const char c = rows[y][x];
     return c == '.' || c == 'G' || c == 'S';
   };
-  std::vector<double> dist(static_cast<std::size_t>(w) * h, std::numeric_limits<double>::infinity());
+  std::vector<double> dist(static_cast<std::size_t>(w) * h,
+                           std::numeric_limits<double>::infinity());
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
   dist[sy * w + sx] = 0;
@@ -185,11 +186,13 @@ TEST(MovingAi, OptimalLengthsMatchIndependentDijkstra) {
     const std::size_t step = f.scenarios.size() / 12;
     std::vector<std::size_t> pick;
     for (std::size_t i = 0; i < f.scenarios.size(); i += step) pick.push_back(i);
-    const std::vector<int> ties = std::string(c.name) == "den520d"       ? std::vector<int>{588, 641, 686}
-                                  : std::string(c.name) == "32room_000"  ? std::vector<int>{645, 743, 765}
-                                  : std::string(c.name) == "maze512-4-0" ? std::vector<int>{7905, 8055}
-                                                                          : std::vector<int>{};
-    for (int line : ties) pick.push_back(static_cast<std::size_t>(line - 2));  // line 2 is scenario 0
+    const std::vector<int> ties =
+        std::string(c.name) == "den520d"       ? std::vector<int>{588, 641, 686}
+        : std::string(c.name) == "32room_000"  ? std::vector<int>{645, 743, 765}
+        : std::string(c.name) == "maze512-4-0" ? std::vector<int>{7905, 8055}
+                                               : std::vector<int>{};
+    for (int line : ties)
+      pick.push_back(static_cast<std::size_t>(line - 2));  // line 2 is scenario 0
     for (const std::size_t i : pick) {
       const hn::Scenario& s = f.scenarios[i];
       const double d = octileDijkstra(m.rows, s.start_x, s.start_y, s.goal_x, s.goal_y);
@@ -275,33 +278,42 @@ TEST(MovingAiParse, SmallMapCrlfAndPassableCharacters) {
 }
 
 TEST(MovingAiParse, ErrorsNameFileLineAndValue) {
-  expectInputError([] { hn::parseMovingAiMap("type octile\nheight 2\nwidth 3\nmap\n...\n....\n", "r.map"); },
-                   {"r.map", "line 6", "map row 1 has length 4, expected 3"});
-  expectInputError([] { hn::parseMovingAiMap("type octile\nheight 3\nwidth 3\nmap\n...\n...\n", "short.map"); },
-                   {"short.map", "2 map rows", "height 3"});
-  expectInputError([] { hn::parseMovingAiMap("type octile\nheight 1\nwidth 3\nmap\n...\n...\n", "long.map"); },
-                   {"long.map", "line 6", "more map rows"});
+  expectInputError(
+      [] { hn::parseMovingAiMap("type octile\nheight 2\nwidth 3\nmap\n...\n....\n", "r.map"); },
+      {"r.map", "line 6", "map row 1 has length 4, expected 3"});
+  expectInputError(
+      [] { hn::parseMovingAiMap("type octile\nheight 3\nwidth 3\nmap\n...\n...\n", "short.map"); },
+      {"short.map", "2 map rows", "height 3"});
+  expectInputError(
+      [] { hn::parseMovingAiMap("type octile\nheight 1\nwidth 3\nmap\n...\n...\n", "long.map"); },
+      {"long.map", "line 6", "more map rows"});
   expectInputError([] { hn::parseMovingAiMap("type hex\nheight 1\nwidth 1\nmap\n.\n", "t.map"); },
                    {"t.map", "line 1", "'hex'"});
-  expectInputError([] { hn::parseMovingAiMap("type octile\nheight -4\nwidth 1\nmap\n.\n", "h.map"); },
-                   {"h.map", "line 2", "'-4'"});
-  expectInputError([] { hn::parseMovingAiMap("type octile\nheight 1\nwidth x1\nmap\n.\n", "w.map"); },
-                   {"w.map", "line 3", "'x1'"});
+  expectInputError(
+      [] { hn::parseMovingAiMap("type octile\nheight -4\nwidth 1\nmap\n.\n", "h.map"); },
+      {"h.map", "line 2", "'-4'"});
+  expectInputError(
+      [] { hn::parseMovingAiMap("type octile\nheight 1\nwidth x1\nmap\n.\n", "w.map"); },
+      {"w.map", "line 3", "'x1'"});
   expectInputError([] { hn::parseMovingAiMap("type octile\nheight 1\nwidth 1\n", "nomap.map"); },
                    {"nomap.map", "'map' line"});
   expectInputError([] { hn::parseMovingAiMap("type octile\nwidth 1\nmap\n.\n", "noh.map"); },
                    {"noh.map", "height"});
   expectInputError([] { hn::parseMovingAiMap("", "empty.map"); }, {"empty.map"});
-  expectInputError([] { hn::loadMovingAiMap(kData + "/no_such.map"); }, {"no_such.map", "cannot open"});
+  expectInputError([] { hn::loadMovingAiMap(kData + "/no_such.map"); },
+                   {"no_such.map", "cannot open"});
   expectInputError([] { hn::loadMovingAiMap(kData); }, {"movingai", "directory"});
 }
 
 TEST(MovingAiParse, ScenarioErrors) {
-  const hn::MovingAiMap m = hn::parseMovingAiMap("type octile\nheight 2\nwidth 3\nmap\n..@\n...\n", "tiny.map");
+  const hn::MovingAiMap m =
+      hn::parseMovingAiMap("type octile\nheight 2\nwidth 3\nmap\n..@\n...\n", "tiny.map");
   const std::string head = "version 1\n";
   // A good line (older style path, 6 significant digits) and one in the newer style.
   const hn::ScenarioFile ok = hn::parseScenarios(
-      head + "0\tmaps/x/tiny.map\t3\t2\t0\t0\t2\t1\t2.41421\n0\ttiny.map\t3\t2\t0\t1\t1\t0\t1.41421356\n",
+      head +
+          "0\tmaps/x/"
+          "tiny.map\t3\t2\t0\t0\t2\t1\t2.41421\n0\ttiny.map\t3\t2\t0\t1\t1\t0\t1.41421356\n",
       "tiny.map.scen", &m);
   ASSERT_EQ(ok.scenarios.size(), 2u);
   EXPECT_EQ(ok.scenarios[0].map, "tiny.map");
@@ -309,23 +321,32 @@ TEST(MovingAiParse, ScenarioErrors) {
   EXPECT_EQ(ok.scenarios[1].decimals, 8);
   EXPECT_EQ(ok.scenarios[0].goalCell(), (hn::Cell{2, 0}));
 
-  expectInputError([&] { hn::parseScenarios(head + "0\tother.map\t3\t2\t0\t0\t1\t1\t1.41421\n", "s.scen", &m); },
-                   {"s.scen", "line 2", "other.map", "tiny.map"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "s.scen", &m); },
-                   {"s.scen", "line 2", "goal (3, 1)", "outside"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t-1\t1\t1\t3\n", "s.scen"); },
-                   {"s.scen", "line 2", "start (0, -1)", "outside"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t2\t0\t1\t1\t1\n", "s.scen", &m); },
-                   {"s.scen", "line 2", "start (2, 0)", "blocked"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t4\t2\t0\t0\t1\t1\t1\n", "s.scen", &m); },
-                   {"s.scen", "line 2", "4 x 2", "3 x 2"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\tother.map\t3\t2\t0\t0\t1\t1\t1.41421\n", "s.scen", &m); },
+      {"s.scen", "line 2", "other.map", "tiny.map"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t0\t3\t1\t3\n", "s.scen", &m); },
+      {"s.scen", "line 2", "goal (3, 1)", "outside"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t-1\t1\t1\t3\n", "s.scen"); },
+      {"s.scen", "line 2", "start (0, -1)", "outside"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t2\t0\t1\t1\t1\n", "s.scen", &m); },
+      {"s.scen", "line 2", "start (2, 0)", "blocked"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t4\t2\t0\t0\t1\t1\t1\n", "s.scen", &m); },
+      {"s.scen", "line 2", "4 x 2", "3 x 2"});
   expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t0\t1\n", "s.scen"); },
                    {"s.scen", "line 2", "9 tab-separated columns", "got 7"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\tzero\t0\t1\t1\t1\n", "s.scen"); },
-                   {"s.scen", "line 2", "start x", "'zero'"});
-  expectInputError([&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t0\t1\t1\tlong\n", "s.scen"); },
-                   {"s.scen", "line 2", "optimal length", "'long'"});
-  expectInputError([&] { hn::parseScenarios("versio 1\n", "v.scen"); }, {"v.scen", "line 1", "version"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\tzero\t0\t1\t1\t1\n", "s.scen"); },
+      {"s.scen", "line 2", "start x", "'zero'"});
+  expectInputError(
+      [&] { hn::parseScenarios(head + "0\ttiny.map\t3\t2\t0\t0\t1\t1\tlong\n", "s.scen"); },
+      {"s.scen", "line 2", "optimal length", "'long'"});
+  expectInputError([&] { hn::parseScenarios("versio 1\n", "v.scen"); },
+                   {"v.scen", "line 1", "version"});
   expectInputError([&] { hn::parseScenarios("", "e.scen"); }, {"e.scen", "empty"});
-  expectInputError([] { hn::loadScenarios(kData + "/no_such.map.scen"); }, {"no_such.map.scen", "cannot open"});
+  expectInputError([] { hn::loadScenarios(kData + "/no_such.map.scen"); },
+                   {"no_such.map.scen", "cannot open"});
 }

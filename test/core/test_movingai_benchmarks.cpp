@@ -27,7 +27,8 @@ using namespace harmonic_nav::planning;
 
 namespace {
 
-const char* const kMaps[] = {"32room_000.map", "Boston_0_512.map", "den520d.map", "maze512-4-0.map"};
+const char* const kMaps[] = {"32room_000.map", "Boston_0_512.map", "den520d.map",
+                             "maze512-4-0.map"};
 
 std::string dataPath(const std::string& name) {
   return std::string(HARMONIC_NAV_TEST_DATA) + "/movingai/" + name;
@@ -140,7 +141,8 @@ std::string lastLine(const std::string& text) {
 
 TEST(MovingAiCli, AllScenariosOfDen520dPass) {
   std::string out;
-  const int code = runCli("--movingai " + dataPath("den520d.map") + " --scen " + dataPath("den520d.map.scen"), out);
+  const int code = runCli(
+      "--movingai " + dataPath("den520d.map") + " --scen " + dataPath("den520d.map.scen"), out);
   EXPECT_EQ(code, 0) << out;
   EXPECT_EQ(lastLine(out), "888 passed, 0 failed") << out;
   EXPECT_EQ(out.find("FAIL"), std::string::npos) << out;
@@ -157,15 +159,21 @@ TEST(MovingAiCli, AWrongLengthIsReportedAndFails) {
   std::ofstream(bad) << text;
   for (const char* planner : {"dijkstra", "astar"}) {
     std::string out;
-    const int code = runCli("--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner " + planner, out);
+    const int code = runCli(
+        "--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner " + planner, out);
     EXPECT_EQ(code, 1) << out;
     EXPECT_EQ(lastLine(out), "887 passed, 1 failed") << out;
-    EXPECT_NE(out.find("FAIL den520d_bad.map.scen line 3: start (100, 163) goal (98, 165): expected 2.9, got 2.828427"),
+    EXPECT_NE(out.find("FAIL den520d_bad.map.scen line 3: start (100, 163) goal (98, 165): "
+                       "expected 2.9, got 2.828427"),
               std::string::npos)
         << out;
   }
   std::string out;
-  EXPECT_EQ(runCli("--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner wavefront", out), 2) << out;
+  EXPECT_EQ(
+      runCli("--movingai " + dataPath("den520d.map") + " --scen " + bad + " --planner wavefront",
+             out),
+      2)
+      << out;
   EXPECT_EQ(runCli("--movingai " + dataPath("den520d.map"), out), 2) << out;
 }
 

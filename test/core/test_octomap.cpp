@@ -25,7 +25,9 @@ Key keyOf(const Eigen::Vector3d& p) {
   return Key{static_cast<int>(std::floor(p.x() / kRes)), static_cast<int>(std::floor(p.y() / kRes)),
              static_cast<int>(std::floor(p.z() / kRes))};
 }
-Eigen::Vector3d centreOf(int i, int j, int k) { return Eigen::Vector3d((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes); }
+Eigen::Vector3d centreOf(int i, int j, int k) {
+  return Eigen::Vector3d((i + 0.5) * kRes, (j + 0.5) * kRes, (k + 0.5) * kRes);
+}
 
 /// A room corner: a wall at x in [1.0, 1.1), a table top at z in [0.7, 0.8), a lamp at z 2.5.
 std::vector<Eigen::Vector3d> scene() {
@@ -48,13 +50,15 @@ std::set<Key> occupiedKeys(const Octree& t) {
     const Key k0 = keyOf(lo + Eigen::Vector3d::Constant(0.5 * kRes));
     for (int a = 0; a < n; ++a)
       for (int b = 0; b < n; ++b)
-        for (int c = 0; c < n; ++c) s.insert(Key{std::get<0>(k0) + a, std::get<1>(k0) + b, std::get<2>(k0) + c});
+        for (int c = 0; c < n; ++c)
+          s.insert(Key{std::get<0>(k0) + a, std::get<1>(k0) + b, std::get<2>(k0) + c});
   }
   return s;
 }
 
 std::string tempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "/harmonic_nav_octo_" + std::to_string(::getpid()) + "_" + name;
+  return std::string(::testing::TempDir()) + "/harmonic_nav_octo_" + std::to_string(::getpid()) +
+         "_" + name;
 }
 
 }  // namespace
@@ -115,7 +119,8 @@ TEST(Octree, ProjectionOverAHeightBandMatchesThePointList) {
   Octree t(kRes);
   const auto pts = scene();
   t.insertOccupied(pts);
-  for (const auto& band : std::vector<std::pair<double, double>>{{0.05, 2.0}, {0.65, 0.85}, {0.0, 3.0}, {1.55, 2.4}}) {
+  for (const auto& band :
+       std::vector<std::pair<double, double>>{{0.05, 2.0}, {0.65, 0.85}, {0.0, 3.0}, {1.55, 2.4}}) {
     ProjectionOptions o;
     o.z_min = band.first;
     o.z_max = band.second;
@@ -137,7 +142,8 @@ TEST(Octree, ProjectionOverAHeightBandMatchesThePointList) {
     for (int y = 0; y < gi.height; ++y)
       for (int x = 0; x < gi.width; ++x)
         if (p.grid(x, y) == occupancy::kOccupied)
-          got.insert({static_cast<int>(std::lround(gi.origin.x / kRes)) + x, static_cast<int>(std::lround(gi.origin.y / kRes)) + y});
+          got.insert({static_cast<int>(std::lround(gi.origin.x / kRes)) + x,
+                      static_cast<int>(std::lround(gi.origin.y / kRes)) + y});
     EXPECT_EQ(got, want) << "band " << o.z_min << " .. " << o.z_max;
     EXPECT_EQ(p.occupied_cells, want.size());
     EXPECT_EQ(p.free_cells, 0u);  // no scan, no free voxels
@@ -178,12 +184,15 @@ TEST(Octree, FclCollisionOfBoxAndCylinderMatchesVoxelGeometry) {
       double gap;  // > 0 apart, < 0 overlapping
       if (box) {
         gap = -1e9;
-        for (int a = 0; a < 3; ++a) gap = std::max(gap, std::max(lo[a] - (c[a] + half[a]), (c[a] - half[a]) - hi[a]));
+        for (int a = 0; a < 3; ++a)
+          gap = std::max(gap, std::max(lo[a] - (c[a] + half[a]), (c[a] - half[a]) - hi[a]));
       } else {
-        const double dx = std::max({lo.x() - c.x(), 0.0, c.x() - hi.x()}), dy = std::max({lo.y() - c.y(), 0.0, c.y() - hi.y()});
-        const double inside_xy = c.x() > lo.x() && c.x() < hi.x() && c.y() > lo.y() && c.y() < hi.y()
-                                     ? -std::min({c.x() - lo.x(), hi.x() - c.x(), c.y() - lo.y(), hi.y() - c.y()})
-                                     : std::hypot(dx, dy);
+        const double dx = std::max({lo.x() - c.x(), 0.0, c.x() - hi.x()}),
+                     dy = std::max({lo.y() - c.y(), 0.0, c.y() - hi.y()});
+        const double inside_xy =
+            c.x() > lo.x() && c.x() < hi.x() && c.y() > lo.y() && c.y() < hi.y()
+                ? -std::min({c.x() - lo.x(), hi.x() - c.x(), c.y() - lo.y(), hi.y() - c.y()})
+                : std::hypot(dx, dy);
         const double gz = std::max(lo.z() - (c.z() + h2), (c.z() - h2) - hi.z());
         gap = std::max(inside_xy - radius, gz);
       }
@@ -191,7 +200,8 @@ TEST(Octree, FclCollisionOfBoxAndCylinderMatchesVoxelGeometry) {
       if (gap < 0) want = true;
     }
     if (near) continue;
-    const Body body = box ? Body::box(2 * half.x(), 2 * half.y(), 2 * half.z()) : Body::cylinder(radius, 2 * h2);
+    const Body body =
+        box ? Body::box(2 * half.x(), 2 * half.y(), 2 * half.z()) : Body::cylinder(radius, 2 * h2);
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = c;
     const Collision3D r = collide(t, body, pose);
@@ -204,13 +214,18 @@ TEST(Octree, FclCollisionOfBoxAndCylinderMatchesVoxelGeometry) {
   EXPECT_GT(hits, 40);
   EXPECT_LT(hits, compared - 40);
   // A robot body on the floor: 0.4 x 0.4 x 0.5 box next to the wall (x face at 1.0).
-  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.7, 0.0, 0.0}).status, CollisionStatus3D::kFree);
-  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.85, 0.0, 0.0}).status, CollisionStatus3D::kCollision);
+  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.7, 0.0, 0.0}).status,
+            CollisionStatus3D::kFree);
+  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.85, 0.0, 0.0}).status,
+            CollisionStatus3D::kCollision);
   // Rotated by 45 degrees its half-diagonal is 0.283 m: at x = 0.75 it reaches the wall.
-  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.75, 0.0, 0.785398163}).status, CollisionStatus3D::kCollision);
+  EXPECT_EQ(collide(t, Body::box(0.4, 0.4, 0.5), Pose2D{0.75, 0.0, 0.785398163}).status,
+            CollisionStatus3D::kCollision);
   // Under the table top (z 0.7 .. 0.8) a 0.6 m tall cylinder fits, a 0.8 m one does not.
-  EXPECT_EQ(collide(t, Body::cylinder(0.1, 0.6), Pose2D{-0.45, 0.5, 0.0}).status, CollisionStatus3D::kFree);
-  EXPECT_EQ(collide(t, Body::cylinder(0.1, 0.8), Pose2D{-0.45, 0.5, 0.0}).status, CollisionStatus3D::kCollision);
+  EXPECT_EQ(collide(t, Body::cylinder(0.1, 0.6), Pose2D{-0.45, 0.5, 0.0}).status,
+            CollisionStatus3D::kFree);
+  EXPECT_EQ(collide(t, Body::cylinder(0.1, 0.8), Pose2D{-0.45, 0.5, 0.0}).status,
+            CollisionStatus3D::kCollision);
   Collision3DOptions co;
   co.contacts = true;
   co.max_contacts = 10;

@@ -69,7 +69,8 @@ TEST(PathTransform, MatchesGraphDijkstraWithCellCosts) {
             if (dx != 0 && dy != 0 && !(freeAt(mm, x + dx, y) && freeAt(mm, x, y + dy))) continue;
             const double w = (dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0;
             // edge from neighbour n=(nx,ny) to c=(x,y): the path c -> n leaves c
-            g.addEdge(static_cast<int>(mm.index(nx, ny)), static_cast<int>(mm.index(x, y)), w + cost(x, y), false);
+            g.addEdge(static_cast<int>(mm.index(nx, ny)), static_cast<int>(mm.index(x, y)),
+                      w + cost(x, y), false);
           }
       }
     const GraphPath oracle = graphDijkstra(g, static_cast<int>(mm.index(goal)));
@@ -103,7 +104,8 @@ TEST(PathTransform, ObstacleTermShapes) {
   EXPECT_DOUBLE_EQ(obstacleTerm(2.0, ObstacleTerm::kLinear, 2.0), 0.0);
   EXPECT_DOUBLE_EQ(obstacleTerm(5.0, ObstacleTerm::kQuadratic, 2.0), 0.0);
   for (double d = 0.0; d < 2.5; d += 0.1)
-    EXPECT_GE(obstacleTerm(d, ObstacleTerm::kQuadratic, 2.0), obstacleTerm(d + 0.1, ObstacleTerm::kQuadratic, 2.0));
+    EXPECT_GE(obstacleTerm(d, ObstacleTerm::kQuadratic, 2.0),
+              obstacleTerm(d + 0.1, ObstacleTerm::kQuadratic, 2.0));
   PathTransformOptions o;
   o.alpha = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
@@ -133,7 +135,8 @@ TEST(PathTransform, CostmapTermUsesInflationCosts) {
 }
 
 TEST(PathTransform, AlphaTradesLengthForClearanceOnWillowGarage) {
-  const std::string yaml = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/willow_full/willow-full-0.05.yaml";
+  const std::string yaml =
+      std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/willow_full/willow-full-0.05.yaml";
   const LoadedMap lm = loadMap(yaml);
   CSpaceOptions co;
   co.robot_radius = 0.2;
@@ -150,7 +153,8 @@ TEST(PathTransform, AlphaTradesLengthForClearanceOnWillowGarage) {
   Cell goal = start;
   for (int y = 0; y < mask.height(); ++y)
     for (int x = 0; x < mask.width(); ++x)
-      if (gs.distance(Cell{x, y}) < GridSearch::kInf && gs.distance(Cell{x, y}) > gs.distance(goal)) goal = Cell{x, y};
+      if (gs.distance(Cell{x, y}) < GridSearch::kInf && gs.distance(Cell{x, y}) > gs.distance(goal))
+        goal = Cell{x, y};
   ASSERT_GT(gs.distance(goal), 300.0);
   double prev_len = 0.0, prev_mean = 0.0;
   for (double alpha : {0.0, 5.0, 50.0}) {

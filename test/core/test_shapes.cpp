@@ -24,7 +24,9 @@ std::string errorOf(F&& f) {
   return "";
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -43,17 +45,27 @@ TEST(ConvexPolygon, StoresCounterClockwiseAndReportsInputOrientation) {
 }
 
 TEST(ConvexPolygon, RejectsBadInputNamingTheProblem) {
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}}, "robot"); }), "robot: a convex polygon needs at least 3"));
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {0.5, 0.2}, {1, 1}, {0, 1}}); }), "reflex"));
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {2, 0}, {1, 1}}); }), "collinear"));
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {1, 0}, {1, 1}}); }), "coincide"));
+  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}}, "robot"); }),
+                       "robot: a convex polygon needs at least 3"));
+  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {0.5, 0.2}, {1, 1}, {0, 1}}); }),
+                       "reflex"));
+  EXPECT_TRUE(
+      contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {2, 0}, {1, 1}}); }), "collinear"));
+  EXPECT_TRUE(
+      contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {1, 0}, {1, 1}}); }), "coincide"));
   EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {1, 0}, {2, 0}}); }), "no area"));
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(contains(errorOf([&] { ConvexPolygon({{0, 0}, {nan, 0}, {1, 1}}); }), "vertex 1 must be finite"));
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon({{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {1, 1}}); }), "finite"));
+  EXPECT_TRUE(contains(errorOf([&] { ConvexPolygon({{0, 0}, {nan, 0}, {1, 1}}); }),
+                       "vertex 1 must be finite"));
+  EXPECT_TRUE(contains(errorOf([] {
+                         ConvexPolygon(
+                             {{0, 0}, {std::numeric_limits<double>::infinity(), 0}, {1, 1}});
+                       }),
+                       "finite"));
   // A pentagram: every corner turns left, but the loop winds twice.
   std::vector<Vec2> star;
-  for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(4.0 * kPi * i / 5), std::sin(4.0 * kPi * i / 5));
+  for (int i = 0; i < 5; ++i)
+    star.emplace_back(std::cos(4.0 * kPi * i / 5), std::sin(4.0 * kPi * i / 5));
   EXPECT_TRUE(contains(errorOf([&] { ConvexPolygon p(star); }), "self-intersecting"));
   // The seed's obstacle vertex order (3,2),(4,1),(3,4),(5,3) is a bow tie, not a polygon loop.
   EXPECT_FALSE(errorOf([] { ConvexPolygon({{3, 2}, {4, 1}, {3, 4}, {5, 3}}); }).empty());
@@ -75,12 +87,15 @@ TEST(ConvexPolygon, HullOfRandomPointsContainsThemAndIsConvex) {
       EXPECT_TRUE(found);
     }
   }
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon::hullOf({{0, 0}, {1, 1}, {2, 2}, {1, 1}}); }), "collinear"));
-  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon::hullOf({{0, 0}, {0, 0}}); }), "3 distinct points"));
+  EXPECT_TRUE(contains(errorOf([] { ConvexPolygon::hullOf({{0, 0}, {1, 1}, {2, 2}, {1, 1}}); }),
+                       "collinear"));
+  EXPECT_TRUE(
+      contains(errorOf([] { ConvexPolygon::hullOf({{0, 0}, {0, 0}}); }), "3 distinct points"));
 }
 
 TEST(Shape, SupportFunctionsMatchBruteForceOverTheBoundary) {
-  const std::vector<Shape> shapes = {Shape::disc(0.7), Shape::box(2.0, 0.5), Shape::capsule(1.5, 0.25),
+  const std::vector<Shape> shapes = {Shape::disc(0.7), Shape::box(2.0, 0.5),
+                                     Shape::capsule(1.5, 0.25),
                                      Shape::polygon({{0, 0}, {1, -0.5}, {1.5, 0.5}, {0.2, 1.0}})};
   const Pose2D pose{0.3, -1.2, 0.9};
   const Transform2D T(pose);
@@ -103,14 +118,16 @@ TEST(Shape, PrimitivesRejectBadSizes) {
   EXPECT_TRUE(contains(errorOf([] { Shape::disc(0.0); }), "disc.radius"));
   EXPECT_TRUE(contains(errorOf([] { Shape::disc(std::nan("")); }), "disc.radius"));
   EXPECT_TRUE(contains(errorOf([] { Shape::box(1.0, -1.0); }), "box.width"));
-  EXPECT_TRUE(contains(errorOf([] { Shape::box(std::numeric_limits<double>::infinity(), 1.0); }), "box.length"));
+  EXPECT_TRUE(contains(errorOf([] { Shape::box(std::numeric_limits<double>::infinity(), 1.0); }),
+                       "box.length"));
   EXPECT_TRUE(contains(errorOf([] { Shape::capsule(0.0, 1.0); }), "capsule.length"));
   EXPECT_TRUE(contains(errorOf([] { Shape::capsule(1.0, 0.0); }), "capsule.radius"));
 }
 
 TEST(Footprint, ParsesRosFootprintStrings) {
   // The footprint of a TurtleBot-like base as written in costmap_common_params.yaml.
-  const Shape s = footprintFromString("[[-0.105, -0.105], [-0.105, 0.105], [0.041, 0.105], [0.041, -0.105]]");
+  const Shape s =
+      footprintFromString("[[-0.105, -0.105], [-0.105, 0.105], [0.041, 0.105], [0.041, -0.105]]");
   ASSERT_EQ(s.kind(), ShapeKind::kPolygon);
   ASSERT_EQ(s.core().size(), 4u);
   EXPECT_DOUBLE_EQ(ConvexPolygon(s.core()).area(), 0.146 * 0.21);
@@ -124,10 +141,12 @@ TEST(Footprint, RejectsMalformedEmptyAndNonConvexFootprints) {
   EXPECT_TRUE(contains(errorOf([] { footprintFromString("[]"); }), "empty footprint"));
   EXPECT_TRUE(contains(errorOf([] { footprintFromString(""); }), "empty footprint"));
   EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[1,0]]"); }), "at least 3 points"));
-  EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0,1],[1,0],[0,1]]"); }), "3 coordinates"));
+  EXPECT_TRUE(
+      contains(errorOf([] { footprintFromString("[[0,0,1],[1,0],[0,1]]"); }), "3 coordinates"));
   EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[1,x],[0,1]]"); }), "bad number"));
   EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[1,0],[0,1]"); }), "unbalanced"));
-  EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[1,0],[0.2,0.2],[1,1],[0,1]]"); }), "not convex"));
+  EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[1,0],[0.2,0.2],[1,1],[0,1]]"); }),
+                       "not convex"));
   EXPECT_TRUE(contains(errorOf([] { footprintFromString("[[0,0],[nan,0],[0,1]]"); }), "footprint"));
   EXPECT_TRUE(contains(errorOf([] { footprintShape("", 0.0); }), "robot_radius"));
   EXPECT_TRUE(contains(errorOf([] { footprintShape("  ", -1.0); }), "robot_radius"));
@@ -146,8 +165,11 @@ TEST(Pose, ComposeAndInverseAndValidation) {
   EXPECT_NEAR(id.yaw, 0.0, 1e-15);
   EXPECT_NEAR((Ta.inverseApply(Ta.apply(q)) - q).norm(), 0.0, 1e-15);
   EXPECT_NO_THROW(validatePose(a));
-  EXPECT_TRUE(contains(errorOf([] { validatePose(Pose2D{0, std::nan(""), 0}, "robot pose"); }), "robot pose must be finite"));
-  EXPECT_TRUE(contains(errorOf([] { validatePose(Pose2D{0, 0, std::numeric_limits<double>::infinity()}); }), "finite"));
+  EXPECT_TRUE(contains(errorOf([] { validatePose(Pose2D{0, std::nan(""), 0}, "robot pose"); }),
+                       "robot pose must be finite"));
+  EXPECT_TRUE(
+      contains(errorOf([] { validatePose(Pose2D{0, 0, std::numeric_limits<double>::infinity()}); }),
+               "finite"));
 }
 
 // Seed 003, section 5.1: triangle robot (1,2),(0,3),(2,3) moved by the DT step to
@@ -172,7 +194,8 @@ TEST(Minkowski, SeedWorkedExamplePoints) {
     if (it == misprinted.end()) {
       EXPECT_EQ(pts[k], seed[k]) << "point " << k;
     } else {
-      EXPECT_EQ(pts[k], corrected[static_cast<std::size_t>(it - misprinted.begin())]) << "point " << k;
+      EXPECT_EQ(pts[k], corrected[static_cast<std::size_t>(it - misprinted.begin())])
+          << "point " << k;
       EXPECT_NE(pts[k], seed[k]) << "point " << k;
     }
   }
@@ -182,11 +205,13 @@ TEST(Minkowski, SeedWorkedExamplePoints) {
   EXPECT_TRUE(diff.contains(Vec2::Zero(), -1e-9));
   EXPECT_TRUE(ConvexPolygon::hullOf(seed).contains(Vec2::Zero(), -1e-9));
   // The same hull from the polygon-level Minkowski difference (obstacle as a point set).
-  const ConvexPolygon d2 = minkowskiDifference(ConvexPolygon(robot), ConvexPolygon::hullOf(obstacle));
+  const ConvexPolygon d2 =
+      minkowskiDifference(ConvexPolygon(robot), ConvexPolygon::hullOf(obstacle));
   EXPECT_EQ(d2.vertices(), diff.vertices());
   EXPECT_NEAR(d2.area(), diff.area(), 1e-12);
   // Before the move (robot at its start, obstacle at its start) the hull does not hold the origin.
   const std::vector<Vec2> robot0 = {{1, 2}, {0, 3}, {2, 3}};
   const std::vector<Vec2> obstacle0 = {{3, 2}, {4, 1}, {3, 4}, {5, 3}};
-  EXPECT_FALSE(ConvexPolygon::hullOf(minkowskiDifferencePoints(robot0, obstacle0)).contains(Vec2::Zero()));
+  EXPECT_FALSE(
+      ConvexPolygon::hullOf(minkowskiDifferencePoints(robot0, obstacle0)).contains(Vec2::Zero()));
 }

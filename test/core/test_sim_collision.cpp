@@ -38,8 +38,8 @@ bool pointInFootprint(const Footprint& f, const Pose2D& pose, double wx, double 
 }
 
 // Cells (blocking) that contain a sample point inside the footprint grown by `grow`.
-std::set<std::pair<int, int>> sampled(const OccupancyGrid& g, const Footprint& f, const Pose2D& pose,
-                                      double grow, int k) {
+std::set<std::pair<int, int>> sampled(const OccupancyGrid& g, const Footprint& f,
+                                      const Pose2D& pose, double grow, int k) {
   std::set<std::pair<int, int>> out;
   const GridInfo& info = g.info();
   for (int y = 0; y < g.height(); ++y)
@@ -138,11 +138,13 @@ TEST(FootprintCollision, MatchesPointSamplingOnRandomMaps) {
     for (const Cell& c : r.cells) exact.insert({c.x, c.y});
     // Every cell with a sample strictly inside the footprint must be reported...
     for (const auto& c : sampled(g, f, pose, 0.0, k))
-      EXPECT_TRUE(exact.count(c)) << "trial " << trial << " missed cell " << c.first << "," << c.second;
+      EXPECT_TRUE(exact.count(c)) << "trial " << trial << " missed cell " << c.first << ","
+                                  << c.second;
     // ...and every reported cell must come within one sample spacing of the footprint.
     const auto grown = sampled(g, f, pose, 1.5 * info.resolution / k, k);
     for (const auto& c : exact)
-      EXPECT_TRUE(grown.count(c)) << "trial " << trial << " spurious cell " << c.first << "," << c.second;
+      EXPECT_TRUE(grown.count(c)) << "trial " << trial << " spurious cell " << c.first << ","
+                                  << c.second;
     EXPECT_EQ(r.collides(), !exact.empty() || r.status == CollisionStatus::kOutsideMap);
   }
 }
@@ -202,7 +204,8 @@ TEST(FootprintCollision, AgreesWithGjkDistanceAndEpaDepth) {
     const col::PlacedShape robot(shape, pose);
     for (int y = 0; y < info.height; ++y)
       for (int x = 0; x < info.width; ++x) {
-        const Pose2D centre{info.cellCentre(Cell{x, y}).x, info.cellCentre(Cell{x, y}).y, info.origin.yaw};
+        const Pose2D centre{info.cellCentre(Cell{x, y}).x, info.cellCentre(Cell{x, y}).y,
+                            info.origin.yaw};
         const col::PlacedShape square(cell, centre);
         const col::Separation sep = col::distance(robot, square);
         if (sep.status == col::CollisionStatus::kSeparated) {
@@ -212,7 +215,8 @@ TEST(FootprintCollision, AgreesWithGjkDistanceAndEpaDepth) {
         } else {
           const col::Penetration pen = col::penetrationEpa2D(robot, square);
           if (pen.depth < 1e-6) continue;
-          EXPECT_TRUE(mine.count({x, y})) << "trial " << trial << " cell " << x << "," << y << " depth " << pen.depth;
+          EXPECT_TRUE(mine.count({x, y}))
+              << "trial " << trial << " cell " << x << "," << y << " depth " << pen.depth;
           ++compared;
           ++overlapping;
         }

@@ -21,7 +21,8 @@ OccupancyGrid boxMap() {
   return g;
 }
 
-MovingObstacle disc(const std::string& id, double x, double y, double r, double vx = 0, double vy = 0) {
+MovingObstacle disc(const std::string& id, double x, double y, double r, double vx = 0,
+                    double vy = 0) {
   MovingObstacle o;
   o.id = id;
   o.shape.radius = r;
@@ -30,7 +31,8 @@ MovingObstacle disc(const std::string& id, double x, double y, double r, double 
   return o;
 }
 
-bool shareCell(const GridInfo& info, const Footprint& a, const Pose2D& pa, const Footprint& b, const Pose2D& pb) {
+bool shareCell(const GridInfo& info, const Footprint& a, const Pose2D& pa, const Footprint& b,
+               const Pose2D& pb) {
   for (const Cell& c : overlappingCells(info, a, pa))
     for (const Cell& d : overlappingCells(info, b, pb))
       if (c == d) return true;
@@ -102,7 +104,8 @@ TEST(ObstacleLayer, TheRobotCollidesWithAnObstacleAsWithAWall) {
   so.footprint.radius = 0.2;
   SimBase base(so, Pose2D{0.5, 1.0, 0.0});
   base.setMap(boxMap());
-  ASSERT_EQ(base.addObstacle(disc("block", 1.505, 1.0, 0.1)), ObstacleStatus::kAdded);  // face at x = 1.40
+  ASSERT_EQ(base.addObstacle(disc("block", 1.505, 1.0, 0.1)),
+            ObstacleStatus::kAdded);  // face at x = 1.40
   base.step(0.0);
   bool collided = false;
   for (int i = 1; i <= 500 && !collided; ++i) {
@@ -185,8 +188,8 @@ TEST(ObstacleLayer, AnObstacleWaitsRatherThanRunIntoTheRobot) {
   base.step(0.0);
   for (int i = 1; i <= 500; ++i) {
     base.step(i * 0.01);
-    ASSERT_FALSE(shareCell(base.map().info(), so.footprint, base.truePose(), base.obstacles()[0].shape,
-                           base.obstacles()[0].pose));
+    ASSERT_FALSE(shareCell(base.map().info(), so.footprint, base.truePose(),
+                           base.obstacles()[0].shape, base.obstacles()[0].pose));
   }
   EXPECT_FALSE(base.inCollision());
   EXPECT_EQ(base.collisionCount(), 0);
@@ -276,7 +279,8 @@ TEST(ObstacleLayer, WithPatienceNoObstacleStaysParkedAtAStandingRobot) {
         base.step(i * 0.02);
         for (int k = 0; k < 5; ++k) {
           const MovingObstacle& o = base.obstacles()[k];
-          ASSERT_FALSE(shareCell(base.map().info(), so.footprint, robot, o.shape, o.pose)) << "seed " << seed;
+          ASSERT_FALSE(shareCell(base.map().info(), so.footprint, robot, o.shape, o.pose))
+              << "seed " << seed;
           longest[k] = std::max(longest[k], o.waited);
           if (i > steps / 2) travelled[k] += std::hypot(o.pose.x - last[k].x, o.pose.y - last[k].y);
           last[k] = o.pose;
@@ -375,7 +379,8 @@ TEST(ObstacleLayer, RandomObstaclesAreFreeApartSeededAndAwayFromTheRobot) {
     EXPECT_GE(std::hypot(o.pose.x - 0.5, o.pose.y - 0.5), 0.1 + 0.2 + r.clearance);
     EXPECT_FALSE(checkCollision(boxMap(), o.shape, o.pose).collides());
     for (int j = 0; j < i; ++j)
-      EXPECT_GE(std::hypot(o.pose.x - a.obstacles()[j].pose.x, o.pose.y - a.obstacles()[j].pose.y), 0.2);
+      EXPECT_GE(std::hypot(o.pose.x - a.obstacles()[j].pose.x, o.pose.y - a.obstacles()[j].pose.y),
+                0.2);
   }
   EXPECT_TRUE(differs);
   r.radius = 0.0;

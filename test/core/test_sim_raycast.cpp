@@ -97,7 +97,8 @@ TEST(Raycast, MatchesBruteForceOnRandomMaps) {
     info.resolution = 0.1 + 0.05 * m;
     info.origin = {-1.0 + 0.3 * m, 0.5, m % 2 ? 0.4 * m : 0.0};
     OccupancyGrid g(info, occupancy::kFree);
-    for (auto& v : g) v = u(rng) < 0.08 ? occupancy::kOccupied : (u(rng) < 0.1 ? occupancy::kUnknown : 0);
+    for (auto& v : g)
+      v = u(rng) < 0.08 ? occupancy::kOccupied : (u(rng) < 0.1 ? occupancy::kUnknown : 0);
     for (int k = 0; k < 150; ++k) {
       double wx, wy;
       info.gridToWorld(u(rng) * info.width, u(rng) * info.height, wx, wy);

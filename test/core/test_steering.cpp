@@ -67,7 +67,10 @@ TEST(ModifiedNewton, LimitsAreNewtonAndSteepestDescent) {
   const Vec2 newton = -(H.inverse() * g).normalized();
   EXPECT_LE((modifiedNewtonDirection(g, H, ModifiedNewtonOptions{1e-6}) - newton).norm(), 1e-12);
   // Huge delta: B ~ I / eps, the steepest-descent direction.
-  EXPECT_LE((modifiedNewtonDirection(g, H, ModifiedNewtonOptions{1e9}) - steepestDescentDirection(g)).norm(), 1e-8);
+  EXPECT_LE(
+      (modifiedNewtonDirection(g, H, ModifiedNewtonOptions{1e9}) - steepestDescentDirection(g))
+          .norm(),
+      1e-8);
   // Zero gradient: no direction.
   EXPECT_EQ(modifiedNewtonDirection(Vec2::Zero(), H).norm(), 0.0);
   EXPECT_EQ(steepestDescentDirection(Vec2(NAN, 0)).norm(), 0.0);
@@ -134,7 +137,8 @@ TEST(Rollout, PaperSettingNewtonNeedsFarFewerControlIntervals) {
   f.add(std::make_shared<fields::GaussianAttractor>(goal, 5.0));
   const Vec2 u = (goal - start).normalized(), nrm(-u.y(), u.x());
   const Vec2 mid = start + 0.45 * (goal - start);
-  for (const Vec2& c : {Vec2(mid + 0.6 * nrm), Vec2(mid - 0.6 * nrm), Vec2(start + 0.75 * (goal - start) - 0.6 * nrm)})
+  for (const Vec2& c : {Vec2(mid + 0.6 * nrm), Vec2(mid - 0.6 * nrm),
+                        Vec2(start + 0.75 * (goal - start) - 0.6 * nrm)})
     f.add(std::make_shared<fields::GaussianRepulsor>(c, 1.0, 1, 0.4));
   RolloutOptions o;
   o.step = 0.1;
@@ -163,7 +167,8 @@ TEST(Rollout, StopsOnFlatFieldsBlockedStepsAndBadOptions) {
   RolloutOptions o;
   EXPECT_EQ(rollout(flat, Vec2(1, 1), Vec2(0, 0), o).status, RolloutStatus::kFlat);
   LambdaField bowl([](const Vec2& q) { return q.squaredNorm(); });
-  const RolloutResult b = rollout(bowl, Vec2(2, 0), Vec2(0, 0), o, [](const Vec2& q) { return q.x() > 1.0; });
+  const RolloutResult b =
+      rollout(bowl, Vec2(2, 0), Vec2(0, 0), o, [](const Vec2& q) { return q.x() > 1.0; });
   EXPECT_EQ(b.status, RolloutStatus::kBlocked);
   EXPECT_GT(b.path.back().x(), 1.0);
   o.step = -1;

@@ -65,7 +65,8 @@ TEST(SteeringController, ArrivalLatchesWithinTheToleranceUntilTwiceAsFar) {
   EXPECT_FALSE(a.reached);
   EXPECT_EQ(a.cmd.vx, 0.0);
   EXPECT_GT(a.cmd.wz, 0.0);
-  EXPECT_LE(a.cmd.wz, o.limits.acc_lim_theta * 0.05 + 1e-12) << "from rest within the acceleration limit";
+  EXPECT_LE(a.cmd.wz, o.limits.acc_lim_theta * 0.05 + 1e-12)
+      << "from rest within the acceleration limit";
   // A small error turns at min_vel_theta (heading_gain * 0.12 < 0.2), the limits allowing.
   SteeringController d(o);
   d.arrive(goal, goal, 1.0);
@@ -138,7 +139,8 @@ TEST(SteeringController, SteersDownTheFieldAndTurnsOnTheSpotWhenFacingAway) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   const HitLayer hits(cs);
   const Pose2D robot{1.0, 0.8, 0.0}, goal{1.8, 0.8, 0.0};
-  for (const steering::Law law : {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
+  for (const steering::Law law :
+       {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
     navigation::WindowFieldOptions fo;
     fo.steering_law = law;
     WindowField f(fo);
@@ -196,7 +198,8 @@ TEST(SteeringController, OpenSpaceNeedsRangeLineOfSightAndClearance) {
   o.approach_clearance = 0.0;
   c.setOptions(o);
   EXPECT_TRUE(c.openSpace(Pose2D{0.5, 1.0, 0.0}, steering::Vec2(0.5, 1.2), hits));
-  EXPECT_FALSE(c.openSpace(Pose2D{0.5, 1.75, 0.0}, steering::Vec2(0.5, 1.2), hits)) << "behind a wall";
+  EXPECT_FALSE(c.openSpace(Pose2D{0.5, 1.75, 0.0}, steering::Vec2(0.5, 1.2), hits))
+      << "behind a wall";
   c.setOptions(SteeringControllerOptions());
   hits.add({Pose2D{1.4, 0.8, 0.0}}, 0.0);
   EXPECT_FALSE(c.openSpace(goal, q, hits)) << "a laser hit in the line of sight";
@@ -237,7 +240,8 @@ Drive drive(const LocalWindowOptions& o, const Pose2D& start, const Pose2D& goal
     if (d.last.status != NavStatus::kRunning && d.last.status != NavStatus::kWaiting) break;
     vel = sim::limitTwist(d.last.cmd, vel, o.limits, dt);
     pose = sim::integrate(pose, vel, dt);
-    if (std::hypot(pose.x - d.track.back().x, pose.y - d.track.back().y) > 1e-4) d.track.push_back(pose);
+    if (std::hypot(pose.x - d.track.back().x, pose.y - d.track.back().y) > 1e-4)
+      d.track.push_back(pose);
     d.collided = d.collided || !truth.isFree(Cell{static_cast<int>(std::floor(pose.x / 0.05)),
                                                   static_cast<int>(std::floor(pose.y / 0.05))});
   }
@@ -267,15 +271,18 @@ TEST(LocalWindowSteering, ApproachArrivesAlongTheGoalYawWherePlainDescentDoesNot
       const Drive plain = drive(o, start, goal);
       o.approach = true;
       const Drive appr = drive(o, start, goal);
-      const std::string what = "from (" + std::to_string(start.x) + ", " + std::to_string(start.y) + ") to yaw " +
-                               std::to_string(yaw);
+      const std::string what = "from (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+                               ") to yaw " + std::to_string(yaw);
       ASSERT_EQ(plain.last.status, NavStatus::kReached) << what << ": " << plain.last.summary;
       ASSERT_EQ(appr.last.status, NavStatus::kReached) << what << ": " << appr.last.summary;
       EXPECT_FALSE(plain.collided || appr.collided) << what;
-      const double e_plain = std::abs(sim::wrapAngle(plain.headingError() - yaw)) * 180 / harmonic::kPi;
-      const double e_appr = std::abs(sim::wrapAngle(appr.headingError() - yaw)) * 180 / harmonic::kPi;
-      std::printf("approach %s: heading error plain %.1f deg, approach %.1f deg, path %zu vs %zu poses\n",
-                  what.c_str(), e_plain, e_appr, plain.track.size(), appr.track.size());
+      const double e_plain =
+          std::abs(sim::wrapAngle(plain.headingError() - yaw)) * 180 / harmonic::kPi;
+      const double e_appr =
+          std::abs(sim::wrapAngle(appr.headingError() - yaw)) * 180 / harmonic::kPi;
+      std::printf(
+          "approach %s: heading error plain %.1f deg, approach %.1f deg, path %zu vs %zu poses\n",
+          what.c_str(), e_plain, e_appr, plain.track.size(), appr.track.size());
       EXPECT_LE(e_appr, 10.0) << what;
       EXPECT_GE(e_plain, 30.0) << what;
     }
@@ -285,9 +292,11 @@ TEST(LocalWindowSteering, ModifiedNewtonReachesTheGoalsWithoutCollision) {
   LocalWindowOptions o = unicycleOptions();
   o.steering_law = steering::Law::kModifiedNewton;
   const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
-  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
+  for (const Pose2D& start :
+       std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
     const Drive d = drive(o, start, goal);
-    EXPECT_EQ(d.last.status, NavStatus::kReached) << "from (" << start.x << ", " << start.y << "): " << d.last.summary;
+    EXPECT_EQ(d.last.status, NavStatus::kReached)
+        << "from (" << start.x << ", " << start.y << "): " << d.last.summary;
     EXPECT_FALSE(d.collided);
   }
 }
@@ -318,7 +327,8 @@ TEST(LocalWindowSteering, PrepositionBiasBendsThePathInsideTheCone) {
 namespace {
 double trackLength(const std::vector<Pose2D>& t) {
   double l = 0.0;
-  for (std::size_t i = 1; i < t.size(); ++i) l += std::hypot(t[i].x - t[i - 1].x, t[i].y - t[i - 1].y);
+  for (std::size_t i = 1; i < t.size(); ++i)
+    l += std::hypot(t[i].x - t[i - 1].x, t[i].y - t[i - 1].y);
   return l;
 }
 }  // namespace
@@ -328,7 +338,8 @@ TEST(LocalWindowSteering, ApproachInEightDirectionsReachesEveryGoalWithoutCollis
   // (2.5, 0.75), each compass heading required. The room is 1 m of C-space across, so N and S
   // (arriving across it) are where the strategy has no room; every goal is still reached.
   const Pose2D start{0.5, 0.6, 0.0};
-  std::printf("| approach | plain err [deg] | strategy err [deg] | plain path [m] | strategy path [m] |\n");
+  std::printf(
+      "| approach | plain err [deg] | strategy err [deg] | plain path [m] | strategy path [m] |\n");
   std::printf("|---|---|---|---|---|\n");
   for (const steering::Preposition p : steering::compassPrepositions()) {
     const double yaw = steering::compassHeading(p);
@@ -337,13 +348,15 @@ TEST(LocalWindowSteering, ApproachInEightDirectionsReachesEveryGoalWithoutCollis
     const Drive plain = drive(o, start, goal);
     o.approach = true;
     const Drive appr = drive(o, start, goal);
-    EXPECT_EQ(plain.last.status, NavStatus::kReached) << steering::toString(p) << ": " << plain.last.summary;
-    EXPECT_EQ(appr.last.status, NavStatus::kReached) << steering::toString(p) << ": " << appr.last.summary;
+    EXPECT_EQ(plain.last.status, NavStatus::kReached)
+        << steering::toString(p) << ": " << plain.last.summary;
+    EXPECT_EQ(appr.last.status, NavStatus::kReached)
+        << steering::toString(p) << ": " << appr.last.summary;
     EXPECT_FALSE(plain.collided || appr.collided) << steering::toString(p);
     std::printf("| %s | %.1f | %.1f | %.2f | %.2f |\n", steering::toString(p),
                 sim::wrapAngle(plain.headingError() - yaw) * 180 / harmonic::kPi,
-                sim::wrapAngle(appr.headingError() - yaw) * 180 / harmonic::kPi, trackLength(plain.track),
-                trackLength(appr.track));
+                sim::wrapAngle(appr.headingError() - yaw) * 180 / harmonic::kPi,
+                trackLength(plain.track), trackLength(appr.track));
   }
 }
 
@@ -351,17 +364,21 @@ TEST(LocalWindowSteering, NewtonAndSteepestPathFigures) {
   // Path length, total turning and zig-zag of the unicycle's true track with each law (printed
   // for docs/steering.md); both reach the goal.
   const Pose2D goal{1.0, 2.4, harmonic::kPi / 2};
-  for (const Pose2D& start : std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
-    for (const steering::Law law : {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
+  for (const Pose2D& start :
+       std::vector<Pose2D>{{0.5, 0.5, 0.0}, {3.5, 0.4, harmonic::kPi}, {2.5, 1.1, -1.0}}) {
+    for (const steering::Law law :
+         {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
       LocalWindowOptions o = unicycleOptions();
       o.steering_law = law;
       const Drive d = drive(o, start, goal);
       EXPECT_EQ(d.last.status, NavStatus::kReached) << d.last.summary;
       std::vector<steering::Vec2> pts;
-      for (std::size_t i = 0; i < d.track.size(); i += 4) pts.emplace_back(d.track[i].x, d.track[i].y);  // 4 poses ~ 0.08 m
+      for (std::size_t i = 0; i < d.track.size(); i += 4)
+        pts.emplace_back(d.track[i].x, d.track[i].y);  // 4 poses ~ 0.08 m
       const steering::PathMetrics m = steering::measurePath(pts, 0.01);
-      std::printf("| (%.1f, %.1f) | %s | %.2f | %.0f | %d |\n", start.x, start.y, steering::toString(law),
-                  trackLength(d.track), m.total_turning * 180 / harmonic::kPi, m.zigzag);
+      std::printf("| (%.1f, %.1f) | %s | %.2f | %.0f | %d |\n", start.x, start.y,
+                  steering::toString(law), trackLength(d.track),
+                  m.total_turning * 180 / harmonic::kPi, m.zigzag);
     }
   }
 }

@@ -72,7 +72,8 @@ TEST(Voronoi, RealMapPathKeepsClearance) {
   std::vector<Cell> goals;
   for (int y = 3; y < mask.height(); y += 31)
     for (int x = 3; x < mask.width(); x += 31)
-      if (gs.distance(Cell{x, y}) < GridSearch::kInf && gs.distance(Cell{x, y}) > 60.0) goals.push_back(Cell{x, y});
+      if (gs.distance(Cell{x, y}) < GridSearch::kInf && gs.distance(Cell{x, y}) > 60.0)
+        goals.push_back(Cell{x, y});
   ASSERT_GE(goals.size(), 10u);
   double sum_vor = 0.0, sum_dij = 0.0;
   int fallbacks = 0;
@@ -85,7 +86,8 @@ TEST(Voronoi, RealMapPathKeepsClearance) {
     EXPECT_EQ(v.cells.front(), start);
     EXPECT_EQ(v.cells.back(), g);
     EXPECT_GE(v.length, d.length - 1e-9);
-    fallbacks += v.summary.find("fallback") != std::string::npos || v.summary.find("broken") != std::string::npos;
+    fallbacks += v.summary.find("fallback") != std::string::npos ||
+                 v.summary.find("broken") != std::string::npos;
     double mv = 0.0, md = 0.0;
     for (const Cell& c : v.cells) mv += cs.clearance[c];
     for (const Cell& c : d.cells) md += cs.clearance[c];
@@ -95,8 +97,10 @@ TEST(Voronoi, RealMapPathKeepsClearance) {
   // On average the roadmap keeps clearly more clearance than the shortest path.
   EXPECT_GT(sum_vor, 1.2 * sum_dij);
   EXPECT_LE(fallbacks, static_cast<int>(goals.size()) / 5);
-  std::printf("intel: %zu goals, mean clearance along the path: voronoi %.3f m, dijkstra %.3f m; %d fallbacks\n",
-              goals.size(), sum_vor / goals.size(), sum_dij / goals.size(), fallbacks);
+  std::printf(
+      "intel: %zu goals, mean clearance along the path: voronoi %.3f m, dijkstra %.3f m; %d "
+      "fallbacks\n",
+      goals.size(), sum_vor / goals.size(), sum_dij / goals.size(), fallbacks);
 }
 
 TEST(Voronoi, StatusValues) {

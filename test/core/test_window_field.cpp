@@ -47,7 +47,8 @@ double worstDifference(const Grid<double>& a, const Grid<double>& b) {
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (std::isfinite(a[i]) != std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
-    if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
+    if (std::isfinite(a[i]))
+      worst = std::max(worst, std::abs(a[i] - b[i]) / (1.0 + std::abs(b[i])));
   }
   return worst;
 }
@@ -60,7 +61,8 @@ std::vector<Pose2D> disc(const GridInfo& gi, double x, double y, double radius) 
   const int rc = static_cast<int>(std::ceil(radius / gi.resolution));
   for (int dy = -rc; dy <= rc; ++dy)
     for (int dx = -rc; dx <= rc; ++dx)
-      if (std::hypot(dx, dy) * gi.resolution <= radius) out.push_back(gi.cellCentre(Cell{h.x + dx, h.y + dy}));
+      if (std::hypot(dx, dy) * gi.resolution <= radius)
+        out.push_back(gi.cellCentre(Cell{h.x + dx, h.y + dy}));
   return out;
 }
 
@@ -138,7 +140,8 @@ TEST(WindowField, TheSubGoalIsTheGoalInsideElseWhereThePathLeavesOnTheRing) {
         const Pose2D q = gi.cellCentre(pc);
         return std::hypot(q.x - c.x, q.y - c.y) < 1e-9;
       });
-      ASSERT_TRUE(at != p.cells.end() && at + 1 != p.cells.end()) << "sub-goal not on the global path";
+      ASSERT_TRUE(at != p.cells.end() && at + 1 != p.cells.end())
+          << "sub-goal not on the global path";
       const Pose2D n = gi.cellCentre(*(at + 1));
       Cell k;
       EXPECT_FALSE(f.info().worldToCell(n.x, n.y, k)) << "the path goes on inside the window";
@@ -230,7 +233,8 @@ TEST(WindowField, BlockingTheSubGoalDropsTheSolverUntilANewOne) {
 TEST(WindowField, PhiIsMinusLogUAndDescendsTowardTheSubGoal) {
   const CSpace cs = cspaceOf(0.15, 0.05);
   const GridInfo& gi = cs.cls.info();
-  for (const steering::Law law : {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
+  for (const steering::Law law :
+       {steering::Law::kSteepestDescent, steering::Law::kModifiedNewton}) {
     WindowFieldOptions o;
     o.steering_law = law;
     WindowField f(o);
@@ -245,7 +249,8 @@ TEST(WindowField, PhiIsMinusLogUAndDescendsTowardTheSubGoal) {
     EXPECT_EQ(phi, f.potentialField()) << "built once per field";
     const Grid<double>& lf = f.logField();
     for (std::size_t i = 0; i < lf.size(); ++i) {
-      const double want = lf[i] > harmonic::kNegInf ? -lf[i] : std::numeric_limits<double>::infinity();
+      const double want =
+          lf[i] > harmonic::kNegInf ? -lf[i] : std::numeric_limits<double>::infinity();
       ASSERT_EQ(phi->grid()[i], want) << i;
     }
     EXPECT_TRUE(f.reaches(robot.x, robot.y));

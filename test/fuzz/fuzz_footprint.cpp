@@ -1,5 +1,6 @@
-// libFuzzer target: ROS footprint strings and the collision queries on what parses (hn_fuzz::footprint).
-// Seeds in test/fuzz/corpus/fuzz_footprint/; replayed by test/core/test_fuzz_regressions.cpp.
+// libFuzzer target: ROS footprint strings and the collision queries on what parses
+// (hn_fuzz::footprint). Seeds in test/fuzz/corpus/fuzz_footprint/; replayed by
+// test/core/test_fuzz_regressions.cpp.
 #include <cstddef>
 #include <cstdint>
 

@@ -1,5 +1,6 @@
 // libFuzzer target: harmonic_nav's movingai map parser (see fuzz_targets.hpp). Seeds in
-// test/fuzz/corpus/fuzz_movingai_map/, kept crash inputs in test/fuzz/regressions/fuzz_movingai_map/.
+// test/fuzz/corpus/fuzz_movingai_map/, kept crash inputs in
+// test/fuzz/regressions/fuzz_movingai_map/.
 #include <cstddef>
 #include <cstdint>
 

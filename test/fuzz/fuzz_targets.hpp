@@ -39,13 +39,15 @@ inline bool mapYaml(const std::uint8_t* data, std::size_t size) {
 
 inline bool image(const std::uint8_t* data, std::size_t size) {
   try {
-    const harmonic_nav::Image8 img = harmonic_nav::decodeImage(data, size, "fuzz.img", kMaxFuzzPixels);
+    const harmonic_nav::Image8 img =
+        harmonic_nav::decodeImage(data, size, "fuzz.img", kMaxFuzzPixels);
     check(img.width > 0 && img.height > 0, "empty image decoded");
     check(img.channels >= 1 && img.channels <= 4, "channel count");
     check(img.pixels.size() == static_cast<std::size_t>(img.width) * img.height * img.channels,
           "pixel buffer size");
     for (harmonic_nav::MapMode mode :
-         {harmonic_nav::MapMode::kTrinary, harmonic_nav::MapMode::kScale, harmonic_nav::MapMode::kRaw}) {
+         {harmonic_nav::MapMode::kTrinary, harmonic_nav::MapMode::kScale,
+          harmonic_nav::MapMode::kRaw}) {
       harmonic_nav::MapMetadata meta;
       meta.mode = mode;
       meta.negate = (size & 1) != 0;
@@ -65,7 +67,8 @@ inline bool movingAiMap(const std::uint8_t* data, std::size_t size) {
     check(m.width > 0 && m.height > 0, "size");
     check(m.rows.size() == static_cast<std::size_t>(m.height), "row count");
     check(m.grid.width() == m.width && m.grid.height() == m.height, "grid size");
-    for (const std::string& r : m.rows) check(r.size() == static_cast<std::size_t>(m.width), "row length");
+    for (const std::string& r : m.rows)
+      check(r.size() == static_cast<std::size_t>(m.width), "row length");
     return true;
   } catch (const harmonic_nav::InputError&) {
     return false;
@@ -78,17 +81,20 @@ inline bool scenarios(const std::uint8_t* data, std::size_t size) {
       "type octile\nheight 4\nwidth 5\nmap\n..@..\n.T...\n....S\nG..@.\n", "fuzz.map");
   const std::string text(reinterpret_cast<const char*>(data), size);
   bool any = false;
-  for (const harmonic_nav::MovingAiMap* map : {static_cast<const harmonic_nav::MovingAiMap*>(nullptr), &kMap}) {
+  for (const harmonic_nav::MovingAiMap* map :
+       {static_cast<const harmonic_nav::MovingAiMap*>(nullptr), &kMap}) {
     try {
       const harmonic_nav::ScenarioFile f = harmonic_nav::parseScenarios(text, "fuzz.map.scen", map);
       for (const harmonic_nav::Scenario& s : f.scenarios) {
-        check(s.start_x >= 0 && s.start_x < s.map_width && s.start_y >= 0 && s.start_y < s.map_height,
-              "start inside the map");
+        check(
+            s.start_x >= 0 && s.start_x < s.map_width && s.start_y >= 0 && s.start_y < s.map_height,
+            "start inside the map");
         check(s.goal_x >= 0 && s.goal_x < s.map_width && s.goal_y >= 0 && s.goal_y < s.map_height,
               "goal inside the map");
         check(s.optimal_length >= 0, "length >= 0");
         s.lengthMatches(s.optimal_length);
-        if (map) check(map->grid[s.startCell()] == 0 && map->grid[s.goalCell()] == 0, "end points free");
+        if (map)
+          check(map->grid[s.startCell()] == 0 && map->grid[s.goalCell()] == 0, "end points free");
       }
       any = true;
     } catch (const harmonic_nav::InputError&) {
@@ -123,9 +129,11 @@ inline bool footprint(const std::uint8_t* data, std::size_t size) {
     const Separation d = distance(a, b);
     check(d.distance >= 0.0, "negative or NaN separation distance");
     const Penetration p = penetration(a, b);
-    check((p.status == CollisionStatus::kIntersecting) == (d.status == CollisionStatus::kIntersecting),
+    check((p.status == CollisionStatus::kIntersecting) ==
+              (d.status == CollisionStatus::kIntersecting),
           "penetration and distance disagree on intersection");
-    check(p.status != CollisionStatus::kIntersecting || p.depth >= 0.0, "negative or NaN penetration depth");
+    check(p.status != CollisionStatus::kIntersecting || p.depth >= 0.0,
+          "negative or NaN penetration depth");
     (void)intersect(a, b, Algorithm::kGJK);
     (void)intersect(a, b, Algorithm::kMPR);
   }
@@ -138,7 +146,8 @@ inline bool taskCommand(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const harmonic_nav::steering::TaskCommand c = harmonic_nav::steering::parseTaskCommand(text);
-    check(std::isfinite(c.destination.x) && std::isfinite(c.destination.y), "non-finite destination");
+    check(std::isfinite(c.destination.x) && std::isfinite(c.destination.y),
+          "non-finite destination");
     check(c.speed >= 0.0, "negative or NaN speed");
     return true;
   } catch (const harmonic_nav::InputError&) {

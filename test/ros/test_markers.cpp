@@ -89,7 +89,8 @@ TEST(Markers, PotentialGridIsTheRankOfMinusLogU) {
   const GridInfo wi = windowInfo();
   Grid<double> lu(wi, -std::numeric_limits<double>::infinity());
   for (int y = 0; y < wi.height; ++y)
-    for (int x = 0; x < 15; ++x) lu(x, y) = -1e-3 * std::exp(0.5 * x) - (y % 3);  // ties, wide range
+    for (int x = 0; x < 15; ++x)
+      lu(x, y) = -1e-3 * std::exp(0.5 * x) - (y % 3);  // ties, wide range
   lu(0, 0) = 0.0;  // the goal
   std::set<double> keys;
   for (std::size_t i = 0; i < lu.size(); ++i)
@@ -103,7 +104,8 @@ TEST(Markers, PotentialGridIsTheRankOfMinusLogU) {
       EXPECT_EQ(g.data[i], -1) << i;
       continue;
     }
-    const double idx = static_cast<double>(std::lower_bound(sorted.begin(), sorted.end(), -lu[i]) - sorted.begin());
+    const double idx = static_cast<double>(std::lower_bound(sorted.begin(), sorted.end(), -lu[i]) -
+                                           sorted.begin());
     EXPECT_EQ(g.data[i], static_cast<int>(std::lround(100.0 * idx / (sorted.size() - 1)))) << i;
   }
   EXPECT_EQ(g.data[0], 0);

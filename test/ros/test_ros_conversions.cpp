@@ -26,7 +26,9 @@ using harmonic_nav::Pose2D;
 namespace {
 using harmonic_nav::kPi;
 
-tf2::Quaternion toTf(const geometry_msgs::Quaternion& q) { return tf2::Quaternion(q.x, q.y, q.z, q.w); }
+tf2::Quaternion toTf(const geometry_msgs::Quaternion& q) {
+  return tf2::Quaternion(q.x, q.y, q.z, q.w);
+}
 }  // namespace
 
 TEST(Conversions, YawAgreesWithTf2) {
@@ -70,7 +72,8 @@ TEST(Conversions, TransformsComposeAsTf2Does) {
   const Pose2D back = fromRos(ma);
   EXPECT_DOUBLE_EQ(back.x, a.x);
   EXPECT_NEAR(back.yaw, a.yaw, 1e-15);
-  const geometry_msgs::TransformStamped ts = toRosTransformStamped(a, "map", "odom", ros::Time(5, 0));
+  const geometry_msgs::TransformStamped ts =
+      toRosTransformStamped(a, "map", "odom", ros::Time(5, 0));
   EXPECT_EQ(ts.header.frame_id, "map");
   EXPECT_EQ(ts.child_frame_id, "odom");
   EXPECT_EQ(ts.header.stamp, ros::Time(5, 0));
@@ -178,7 +181,8 @@ TEST(Params, FootprintStringAsCostmap2dWritesIt) {
 }
 
 TEST(Params, UnsetParametersKeepTheStructsDefaults) {
-  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  if (!ros::master::check())
+    GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
   ros::NodeHandle pnh("~");
   pnh.setParam("max_vel_x", 0.8);
   pnh.setParam("drive", std::string("holonomic"));
@@ -224,7 +228,8 @@ TEST(Params, UnsetParametersKeepTheStructsDefaults) {
 }
 
 TEST(Params, WrongTypesAreNamedLosslessConversionsAccepted) {
-  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  if (!ros::master::check())
+    GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
   ros::NodeHandle pnh("~types");
   // Lossless: an int for a double, an integral double (as YAML writes 271.0) for an int.
   pnh.setParam("d", 3);
@@ -243,7 +248,8 @@ TEST(Params, WrongTypesAreNamedLosslessConversionsAccepted) {
   double unset = 0.25;
   readParam(pnh, "not_set", unset);
   EXPECT_EQ(unset, 0.25);
-  // Refused, naming the resolved parameter and the value: roscpp's param() keeps the default silently.
+  // Refused, naming the resolved parameter and the value: roscpp's param() keeps the default
+  // silently.
   auto message = [](const std::function<void()>& f) {
     try {
       f();
@@ -287,7 +293,8 @@ TEST(Params, WrongTypesAreNamedLosslessConversionsAccepted) {
 }
 
 TEST(Params, MoveBaseRecoveryParametersAreRead) {
-  if (!ros::master::check()) GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
+  if (!ros::master::check())
+    GTEST_SKIP() << "no ROS master (run through rostest ros_conversions.test)";
   namespace hn = harmonic_nav::navigation;
   ros::NodeHandle pnh("~move_base");
   // Unset: move_base's defaults and its default list with 4 x the robot radius.

@@ -61,7 +61,8 @@ constexpr std::uint8_t kUnknown = 2;    ///< unknown and kept unknown
 struct CSpaceOptions {
   double robot_radius = 0.2;          ///< [m] inscribed radius of the robot, >= 0
   double tolerance = 0.0;             ///< [m] extra growth for position uncertainty, >= 0
-  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is an obstacle (1..100)
+  int occupied_threshold =
+      occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is an obstacle (1..100)
   UnknownPolicy unknown = UnknownPolicy::kUnknown;
   static constexpr double kDefaultInflationRadius = 0.55;  ///< [m] costmap_2d's default
   /// [m] graded cost reaches out to here (costmap_2d); >= robot_radius. Where a user gives
@@ -74,7 +75,9 @@ struct CSpaceOptions {
   bool costmap_cell_cutoff = false;
   /// The inflation radius when none is given: 0.55 m, or robot_radius when that is larger (a
   /// larger robot with the default would be refused by validate()).
-  double defaultInflationRadius() const { return robot_radius > kDefaultInflationRadius ? robot_radius : kDefaultInflationRadius; }
+  double defaultInflationRadius() const {
+    return robot_radius > kDefaultInflationRadius ? robot_radius : kDefaultInflationRadius;
+  }
   /// Throws std::invalid_argument naming the field and its value.
   void validate() const;
 };

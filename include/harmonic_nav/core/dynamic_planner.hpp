@@ -46,7 +46,8 @@ struct DynamicObstacle {
 
 /// Which map cells block a shape.
 struct ShapeMaskOptions {
-  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is a wall (1..100)
+  int occupied_threshold =
+      occupancy::kOccupiedThreshold;  ///< OccupancyGrid value >= this is a wall (1..100)
   bool unknown_blocks = true;   ///< unknown (-1) cells count as walls
   void validate() const {
     if (occupied_threshold < 1 || occupied_threshold > 100)
@@ -82,7 +83,8 @@ class WallIndex {
   long count(int x0, int y0, int x1, int y1) const {
     long outside = 0;
     if (x0 < 0 || y0 < 0 || x1 >= info_.width || y1 >= info_.height) outside = 1;
-    x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, info_.width - 1), y1 = std::min(y1, info_.height - 1);
+    x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, info_.width - 1),
+    y1 = std::min(y1, info_.height - 1);
     if (x0 > x1 || y0 > y1) return outside;
     return outside + at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0);
   }
@@ -106,10 +108,11 @@ class WallIndex {
         const double g = squareGap(c, x, y);
         if (g <= R) near.push_back({g, Cell{x, y}});
       }
-    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(near.begin(), near.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& w : near)
-      if (collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, w.second))).status ==
-          collision::CollisionStatus::kIntersecting)
+      if (collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, w.second)))
+              .status == collision::CollisionStatus::kIntersecting)
         return false;
     return true;
   }
@@ -126,14 +129,17 @@ class WallIndex {
       for (int x = c.x - r; x <= c.x + r; ++x) {
         if (!info_.inBounds(x, y) || !blocked(x, y)) continue;
         if (squareGap(c, x, y) - shape.boundingRadius() >= best) continue;  // cannot be closer
-        best = std::min(best, collision::distance(placed, collision::PlacedShape(cell, cellPose(info_, Cell{x, y}))).distance);
+        best = std::min(best, collision::distance(
+                                  placed, collision::PlacedShape(cell, cellPose(info_, Cell{x, y})))
+                                  .distance);
       }
     return best;
   }
 
   /// Distance [m] from the centre of cell c to the square of cell (x, y).
   double squareGap(const Cell& c, int x, int y) const {
-    const double gx = std::max(std::abs(x - c.x) - 0.5, 0.0), gy = std::max(std::abs(y - c.y) - 0.5, 0.0);
+    const double gx = std::max(std::abs(x - c.x) - 0.5, 0.0),
+                 gy = std::max(std::abs(y - c.y) - 0.5, 0.0);
     return std::hypot(gx, gy) * info_.resolution;
   }
 
@@ -155,7 +161,8 @@ inline Grid<std::uint8_t> shapeFreeMask(const WallIndex& walls, const Shape& sha
 }
 
 struct DynamicPlannerOptions {
-  bool evade = true;          ///< rank "stay" at its own goal distance; uphill steps only when staying is unsafe
+  bool evade =
+      true;  ///< rank "stay" at its own goal distance; uphill steps only when staying is unsafe
   bool allow_uphill = true;   ///< consider neighbours farther from the goal at all
   double safety_margin = 0.0; ///< [m] a move is threatened when the clearance is <= this
   /// false: the project's GJK distance (touching counts as a collision, exact for polygons);
@@ -165,7 +172,8 @@ struct DynamicPlannerOptions {
   collision::Algorithm algorithm = collision::Algorithm::kGJK;
   void validate() const {
     if (!(safety_margin >= 0.0) || !std::isfinite(safety_margin))
-      throw std::invalid_argument("DynamicPlannerOptions.safety_margin must be a finite number >= 0");
+      throw std::invalid_argument(
+          "DynamicPlannerOptions.safety_margin must be a finite number >= 0");
   }
 };
 
@@ -191,29 +199,37 @@ struct StepDecision {
 
 /// Goal distances [any unit, monotone in path length] over `traversable` (nonzero cells);
 /// infinity where the goal cannot be reached.
-using GoalDistanceFn = std::function<Grid<double>(const Grid<std::uint8_t>& traversable, const Cell& goal)>;
+using GoalDistanceFn =
+    std::function<Grid<double>(const Grid<std::uint8_t>& traversable, const Cell& goal)>;
 
 class DynamicPlanner {
  public:
-  DynamicPlanner(const OccupancyGrid& map, Shape robot, const Cell& goal, const GoalDistanceFn& goal_distance,
-                 const DynamicPlannerOptions& options = {}, const ShapeMaskOptions& mask_options = {})
-      : DynamicPlanner(WallIndex(map, mask_options), std::move(robot), goal, goal_distance, options) {}
+  DynamicPlanner(const OccupancyGrid& map, Shape robot, const Cell& goal,
+                 const GoalDistanceFn& goal_distance, const DynamicPlannerOptions& options = {},
+                 const ShapeMaskOptions& mask_options = {})
+      : DynamicPlanner(WallIndex(map, mask_options), std::move(robot), goal, goal_distance,
+                       options) {}
 
   /// With a prebuilt wall index and, optionally, the robot's traversable mask
   /// (shapeFreeMask(walls, robot)) to save recomputing it for several goals.
-  DynamicPlanner(WallIndex walls, Shape robot, const Cell& goal, const GoalDistanceFn& goal_distance,
-                 const DynamicPlannerOptions& options, const Grid<std::uint8_t>* traversable = nullptr)
+  DynamicPlanner(WallIndex walls, Shape robot, const Cell& goal,
+                 const GoalDistanceFn& goal_distance, const DynamicPlannerOptions& options,
+                 const Grid<std::uint8_t>* traversable = nullptr)
       : walls_(std::move(walls)), robot_(std::move(robot)), goal_(goal), opt_(options) {
     opt_.validate();
     const GridInfo& info = walls_.info();
-    if (!info.inBounds(goal)) throw std::invalid_argument("DynamicPlanner: goal cell is outside the map");
+    if (!info.inBounds(goal))
+      throw std::invalid_argument("DynamicPlanner: goal cell is outside the map");
     if (traversable && !traversable->info().sameFrame(info))
-      throw std::invalid_argument("DynamicPlanner: the traversable mask has another frame than the map");
+      throw std::invalid_argument(
+          "DynamicPlanner: the traversable mask has another frame than the map");
     traversable_ = traversable ? *traversable : shapeFreeMask(walls_, robot_);
-    if (!traversable_[goal]) throw std::invalid_argument("DynamicPlanner: the robot shape does not fit at the goal cell");
+    if (!traversable_[goal])
+      throw std::invalid_argument("DynamicPlanner: the robot shape does not fit at the goal cell");
     dist_ = goal_distance(traversable_, goal);
     if (!dist_.info().sameFrame(info))
-      throw std::invalid_argument("DynamicPlanner: the goal distance grid has another frame than the map");
+      throw std::invalid_argument(
+          "DynamicPlanner: the goal distance grid has another frame than the map");
   }
 
   const Grid<std::uint8_t>& traversable() const { return traversable_; }
@@ -224,20 +240,24 @@ class DynamicPlanner {
   const DynamicPlannerOptions& options() const { return opt_; }
 
   /// Could any of the obstacles' 9 possible next positions collide with the robot at `c`?
-  bool threatened(const Cell& c, const std::vector<DynamicObstacle>& obstacles, long* checks = nullptr) const {
+  bool threatened(const Cell& c, const std::vector<DynamicObstacle>& obstacles,
+                  long* checks = nullptr) const {
     const GridInfo& info = walls_.info();
     const collision::PlacedShape r(robot_, cellPose(info, c));
     for (const DynamicObstacle& o : obstacles) {
       const double dx = (c.x - o.cell.x) * info.resolution, dy = (c.y - o.cell.y) * info.resolution;
-      const double reach = robot_.boundingRadius() + o.shape.boundingRadius() + std::sqrt(2.0) * info.resolution +
-                           opt_.safety_margin + 1e-9;
+      const double reach = robot_.boundingRadius() + o.shape.boundingRadius() +
+                           std::sqrt(2.0) * info.resolution + opt_.safety_margin + 1e-9;
       if (dx * dx + dy * dy > reach * reach) continue;  // broad phase: no move of o can reach
       for (int m = -1; m < 8; ++m) {
-        const Cell oc = m < 0 ? o.cell : Cell{o.cell.x + kNeighbourDx[m], o.cell.y + kNeighbourDy[m]};
+        const Cell oc =
+            m < 0 ? o.cell : Cell{o.cell.x + kNeighbourDx[m], o.cell.y + kNeighbourDy[m]};
         const collision::PlacedShape p(o.shape, cellPose(info, oc));
         if (checks) ++*checks;
         if (opt_.use_libccd) {
-          if (collision::intersect(r, p, opt_.algorithm) == collision::CollisionStatus::kIntersecting) return true;
+          if (collision::intersect(r, p, opt_.algorithm) ==
+              collision::CollisionStatus::kIntersecting)
+            return true;
         } else if (collision::distance(r, p).distance <= opt_.safety_margin) {
           return true;
         }
@@ -273,7 +293,8 @@ class DynamicPlanner {
       cands.push_back({dist_[n], k, n});
     }
     if (opt_.evade) cands.push_back({here, 8, robot});  // staying ranks at its own value
-    std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.value < b.value; });
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Cand& a, const Cand& b) { return a.value < b.value; });
     for (const Cand& c : cands) {
       ++d.candidates_tried;
       if (!threatened(c.cell, obstacles, &d.collision_checks)) {
@@ -313,12 +334,14 @@ struct ScenarioOptions {
   int max_steps = 20000;          ///< steps (moves + waits) before giving up, >= 1
   unsigned seed = 1;              ///< random walks
   double obstacle_stay_weight = 1.0;  ///< weight of "stay" against 1 per move in the walk, >= 0
-  bool obstacles_avoid_robot = false; ///< false: obstacles ignore the robot (only walls and each other)
+  bool obstacles_avoid_robot =
+      false;  ///< false: obstacles ignore the robot (only walls and each other)
   bool record_paths = true;
   void validate() const {
     if (max_steps < 1) throw std::invalid_argument("ScenarioOptions.max_steps must be >= 1");
     if (!(obstacle_stay_weight >= 0.0) || !std::isfinite(obstacle_stay_weight))
-      throw std::invalid_argument("ScenarioOptions.obstacle_stay_weight must be a finite number >= 0");
+      throw std::invalid_argument(
+          "ScenarioOptions.obstacle_stay_weight must be a finite number >= 0");
   }
 };
 
@@ -328,9 +351,10 @@ struct ScenarioResult {
   int moves = 0;
   int waits = 0;
   int unsafe_waits = 0;           ///< waits where even staying could be hit
-  int collisions = 0;             ///< steps that ended with the robot intersecting an obstacle or a wall
-  double min_clearance_m = std::numeric_limits<double>::infinity();           ///< to obstacles and walls
-  double min_obstacle_clearance_m = std::numeric_limits<double>::infinity();  ///< to moving obstacles
+  int collisions = 0;  ///< steps that ended with the robot intersecting an obstacle or a wall
+  double min_clearance_m = std::numeric_limits<double>::infinity();  ///< to obstacles and walls
+  double min_obstacle_clearance_m =
+      std::numeric_limits<double>::infinity();  ///< to moving obstacles
   double min_wall_clearance_m = std::numeric_limits<double>::infinity();      ///< to wall cells
   double path_length_m = 0.0;
   long collision_checks = 0;
@@ -346,7 +370,8 @@ struct ScenarioResult {
 /// of the other obstacles (and of the robot when obstacles_avoid_robot). Collisions and
 /// clearances are then measured with the own GJK distance, independently of the planner's test.
 inline ScenarioResult runScenario(const DynamicPlanner& planner, const Cell& start,
-                                  std::vector<DynamicObstacle>& obstacles, const ScenarioOptions& opt = {}) {
+                                  std::vector<DynamicObstacle>& obstacles,
+                                  const ScenarioOptions& opt = {}) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   const GridInfo& info = planner.walls().info();
@@ -356,21 +381,25 @@ inline ScenarioResult runScenario(const DynamicPlanner& planner, const Cell& sta
   if (opt.record_paths) {
     res.robot_path.push_back(robot);
     res.obstacle_paths.resize(obstacles.size());
-    for (std::size_t i = 0; i < obstacles.size(); ++i) res.obstacle_paths[i].push_back(obstacles[i].cell);
+    for (std::size_t i = 0; i < obstacles.size(); ++i)
+      res.obstacle_paths[i].push_back(obstacles[i].cell);
   }
   auto overlaps = [&](const Shape& a, const Cell& ca, const Shape& b, const Cell& cb) {
-    return collision::distance(collision::PlacedShape(a, cellPose(info, ca)), collision::PlacedShape(b, cellPose(info, cb))).status ==
-           collision::CollisionStatus::kIntersecting;
+    return collision::distance(collision::PlacedShape(a, cellPose(info, ca)),
+                               collision::PlacedShape(b, cellPose(info, cb)))
+               .status == collision::CollisionStatus::kIntersecting;
   };
   auto measure = [&]() {
     const collision::PlacedShape r(planner.robot(), cellPose(info, robot));
     bool hit = !planner.walls().fits(planner.robot(), robot);
     for (const DynamicObstacle& o : obstacles) {
-      const collision::Separation s = collision::distance(r, collision::PlacedShape(o.shape, cellPose(info, o.cell)));
+      const collision::Separation s =
+          collision::distance(r, collision::PlacedShape(o.shape, cellPose(info, o.cell)));
       res.min_obstacle_clearance_m = std::min(res.min_obstacle_clearance_m, s.distance);
       hit = hit || s.status == collision::CollisionStatus::kIntersecting;
     }
-    res.min_wall_clearance_m = std::min(res.min_wall_clearance_m, planner.walls().wallClearance(planner.robot(), robot));
+    res.min_wall_clearance_m =
+        std::min(res.min_wall_clearance_m, planner.walls().wallClearance(planner.robot(), robot));
     res.collisions += hit ? 1 : 0;
   };
   measure();
@@ -400,12 +429,15 @@ inline ScenarioResult runScenario(const DynamicPlanner& planner, const Cell& sta
       std::vector<Cell> opts;
       std::vector<double> w;
       for (int m = -1; m < 8; ++m) {
-        const Cell c = m < 0 ? o.cell : Cell{o.cell.x + kNeighbourDx[m], o.cell.y + kNeighbourDy[m]};
+        const Cell c =
+            m < 0 ? o.cell : Cell{o.cell.x + kNeighbourDx[m], o.cell.y + kNeighbourDy[m]};
         if (m >= 0 && !planner.walls().fits(o.shape, c)) continue;
         bool ok = true;
         for (std::size_t j = 0; j < obstacles.size() && ok && m >= 0; ++j)
           if (j != i && overlaps(o.shape, c, obstacles[j].shape, obstacles[j].cell)) ok = false;
-        if (ok && m >= 0 && opt.obstacles_avoid_robot && overlaps(o.shape, c, planner.robot(), robot)) ok = false;
+        if (ok && m >= 0 && opt.obstacles_avoid_robot &&
+            overlaps(o.shape, c, planner.robot(), robot))
+          ok = false;
         if (!ok) continue;
         opts.push_back(c);
         w.push_back(m < 0 ? opt.obstacle_stay_weight : 1.0);
@@ -418,7 +450,8 @@ inline ScenarioResult runScenario(const DynamicPlanner& planner, const Cell& sta
     }
     if (opt.record_paths) {
       res.robot_path.push_back(robot);
-      for (std::size_t i = 0; i < obstacles.size(); ++i) res.obstacle_paths[i].push_back(obstacles[i].cell);
+      for (std::size_t i = 0; i < obstacles.size(); ++i)
+        res.obstacle_paths[i].push_back(obstacles[i].cell);
     }
     measure();
     if (robot == planner.goal()) {
@@ -427,11 +460,14 @@ inline ScenarioResult runScenario(const DynamicPlanner& planner, const Cell& sta
     }
   }
   res.min_clearance_m = std::min(res.min_obstacle_clearance_m, res.min_wall_clearance_m);
-  res.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  res.summary = std::string(toString(res.status)) + " after " + std::to_string(res.steps) + " steps (" +
-                std::to_string(res.moves) + " moves, " + std::to_string(res.waits) + " waits, " +
-                std::to_string(res.unsafe_waits) + " unsafe), " + std::to_string(res.collisions) + " collisions, " +
-                std::to_string(res.collision_checks) + " GJK checks, " + std::to_string(res.time_ms) + " ms";
+  res.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  res.summary = std::string(toString(res.status)) + " after " + std::to_string(res.steps) +
+                " steps (" + std::to_string(res.moves) + " moves, " + std::to_string(res.waits) +
+                " waits, " + std::to_string(res.unsafe_waits) + " unsafe), " +
+                std::to_string(res.collisions) + " collisions, " +
+                std::to_string(res.collision_checks) + " GJK checks, " +
+                std::to_string(res.time_ms) + " ms";
   return res;
 }
 

@@ -115,7 +115,8 @@ inline void checkInfo(const GridInfo& info) {
                                 " x " + std::to_string(info.height) +
                                 " exceeds the largest side " + std::to_string(kMaxSide));
   if (info.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw std::invalid_argument("euclideanDistanceTransform: grid has more cells than int32 indexes");
+    throw std::invalid_argument(
+        "euclideanDistanceTransform: grid has more cells than int32 indexes");
 }
 
 }  // namespace detail
@@ -168,7 +169,8 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
     std::int32_t* row = g + base;
     const std::int32_t* prev = y > 0 ? row - w : nullptr;
     for (int x = 0; x < w; ++x) {
-      const bool obs = edt::detail::callObstacle(is_obstacle, base + static_cast<std::size_t>(x), x, y);
+      const bool obs =
+          edt::detail::callObstacle(is_obstacle, base + static_cast<std::size_t>(x), x, y);
       if (nearest != nullptr) mask[base + static_cast<std::size_t>(x)] = obs ? 1 : 0;
       any_obstacle = any_obstacle || obs;
       const std::int32_t up = prev != nullptr ? prev[x] + 1 : kBig;
@@ -234,7 +236,9 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
     int j = 0;
     for (int x = 0; x < w; ++x) {
       // Advance while parabola j + 1 starts at or before x (z[j+1] < x; ties give equal values).
-      while (j < k && zn[static_cast<std::size_t>(j) + 1] < static_cast<std::int64_t>(x) * zd[static_cast<std::size_t>(j) + 1]) ++j;
+      while (j < k && zn[static_cast<std::size_t>(j) + 1] <
+                          static_cast<std::int64_t>(x) * zd[static_cast<std::size_t>(j) + 1])
+        ++j;
       const int q = v[static_cast<std::size_t>(j)];
       const std::int64_t ddx = x - q;
       const std::int64_t gq = row[q];
@@ -243,11 +247,13 @@ void squaredDistanceTransform(const GridInfo& info, IsObstacle&& is_obstacle, Ro
         // The nearest obstacle of column q seen from row y lies at row y - g or y + g.
         const int gy = row[q];
         const int below = y - gy;
-        const int ny = (below >= 0 && mask[static_cast<std::size_t>(below) * W + static_cast<std::size_t>(q)] != 0)
-                           ? below
-                           : y + gy;
-        (*nearest)[base + static_cast<std::size_t>(x)] =
-            static_cast<std::int32_t>(static_cast<std::size_t>(ny) * W + static_cast<std::size_t>(q));
+        const int ny =
+            (below >= 0 &&
+             mask[static_cast<std::size_t>(below) * W + static_cast<std::size_t>(q)] != 0)
+                ? below
+                : y + gy;
+        (*nearest)[base + static_cast<std::size_t>(x)] = static_cast<std::int32_t>(
+            static_cast<std::size_t>(ny) * W + static_cast<std::size_t>(q));
       }
     }
     row_sink(y, static_cast<const std::int64_t*>(out));
@@ -292,11 +298,13 @@ Grid<float> euclideanDistanceTransform(const GridInfo& info, IsObstacle&& is_obs
 }
 
 /// Convenience: the transform of an occupancy grid, obstacles where value >= occupied_threshold.
-inline Grid<float> euclideanDistanceTransform(const OccupancyGrid& map, int occupied_threshold = occupancy::kOccupiedThreshold,
-                                              Grid<std::int32_t>* nearest = nullptr) {
+inline Grid<float> euclideanDistanceTransform(
+    const OccupancyGrid& map, int occupied_threshold = occupancy::kOccupiedThreshold,
+    Grid<std::int32_t>* nearest = nullptr) {
   const std::int8_t* m = map.data().data();
   return euclideanDistanceTransform(
-      map.info(), [m, occupied_threshold](std::size_t i) { return m[i] >= occupied_threshold; }, nearest);
+      map.info(), [m, occupied_threshold](std::size_t i) { return m[i] >= occupied_threshold; },
+      nearest);
 }
 
 }  // namespace harmonic_nav

@@ -1,6 +1,6 @@
 // The base layer's planar geometry, written once: the vector types, pi, angle wrapping, and SE(2)
-// composition of poses (Pose2D itself is in grid.hpp, beside the grid's world frame). Every layer above
-// (sim, navigation, steering, control, collision) uses these instead of copies of its own.
+// composition of poses (Pose2D itself is in grid.hpp, beside the grid's world frame). Every layer
+// above (sim, navigation, steering, control, collision) uses these instead of copies of its own.
 #pragma once
 
 #include <cmath>

@@ -48,7 +48,9 @@ struct GridInfo {
   double resolution = 1.0;  ///< [m/cell], > 0
   Pose2D origin;            ///< pose of the lower-left corner of cell (0, 0) in the map frame
 
-  std::size_t size() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+  std::size_t size() const {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  }
   bool empty() const { return width <= 0 || height <= 0; }
 
   bool inBounds(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
@@ -56,7 +58,8 @@ struct GridInfo {
 
   /// Row-major index of cell (x, y); the cell must be in bounds.
   std::size_t index(int x, int y) const {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(x);
   }
   std::size_t index(const Cell& c) const { return index(c.x, c.y); }
   Cell cellOf(std::size_t idx) const {
@@ -139,8 +142,9 @@ class Grid {
   Grid(const GridInfo& info, std::vector<T> data) : info_(info), data_(std::move(data)) {
     info_.validate();
     if (data_.size() != info_.size())
-      throw std::invalid_argument("Grid: data has " + std::to_string(data_.size()) +
-                                  " values, expected width*height = " + std::to_string(info_.size()));
+      throw std::invalid_argument(
+          "Grid: data has " + std::to_string(data_.size()) +
+          " values, expected width*height = " + std::to_string(info_.size()));
   }
 
   const GridInfo& info() const { return info_; }

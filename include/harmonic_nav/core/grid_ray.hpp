@@ -16,8 +16,8 @@ namespace grid_ray {
 /// Clips the ray p + t d, t in [t0, t1], to the rectangle [0, width] x [0, height] (slab
 /// method): narrows [t0, t1] and returns false when the ray misses it. A ray parallel to an
 /// axis is inside only for 0 <= p < the rectangle's side.
-inline bool clip(double px, double py, double dx, double dy, double width, double height, double& t0,
-                 double& t1) {
+inline bool clip(double px, double py, double dx, double dy, double width, double height,
+                 double& t0, double& t1) {
   auto slab = [&](double p, double d, double hi) {
     if (d == 0.0) return p >= 0.0 && p < hi;
     double ta = (0.0 - p) / d, tb = (hi - p) / d;
@@ -31,7 +31,8 @@ inline bool clip(double px, double py, double dx, double dy, double width, doubl
 
 /// The cell where a ray clipped to [t0, ...] starts (nudged inside when it enters through the
 /// rectangle's border at t0 > 0), clamped to the grid.
-inline Cell entryCell(double px, double py, double dx, double dy, double t0, int width, int height) {
+inline Cell entryCell(double px, double py, double dx, double dy, double t0, int width,
+                      int height) {
   const double te = t0 > 0.0 ? t0 + 1e-9 : 0.0;
   return Cell{std::clamp(static_cast<int>(std::floor(px + te * dx)), 0, width - 1),
               std::clamp(static_cast<int>(std::floor(py + te * dy)), 0, height - 1)};
@@ -41,8 +42,8 @@ inline Cell entryCell(double px, double py, double dx, double dy, double t0, int
 /// parameter stays <= t1 and the cell is inside the width x height grid: f(cell, t_entry) for
 /// each, in order, until f returns false. t is measured from p in units of |d|.
 template <class F>
-void walk(double px, double py, double dx, double dy, Cell c, double t0, double t1, int width, int height,
-          F&& f) {
+void walk(double px, double py, double dx, double dy, Cell c, double t0, double t1, int width,
+          int height, F&& f) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int sx = dx > 0.0 ? 1 : -1, sy = dy > 0.0 ? 1 : -1;
   // t of the next vertical / horizontal cell boundary crossing.

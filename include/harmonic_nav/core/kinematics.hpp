@@ -27,7 +27,8 @@ inline const char* toString(DriveModel m) {
 inline DriveModel driveModelFromString(const std::string& s) {
   if (s == "differential" || s == "diff" || s == "unicycle") return DriveModel::kDifferential;
   if (s == "holonomic" || s == "omni") return DriveModel::kHolonomic;
-  throw std::invalid_argument("drive model must be 'differential' or 'holonomic' (got '" + s + "')");
+  throw std::invalid_argument("drive model must be 'differential' or 'holonomic' (got '" + s +
+                              "')");
 }
 
 /// A velocity in the base's own frame: vx forward [m/s], vy to the left [m/s], wz
@@ -66,8 +67,9 @@ struct KinematicsOptions {
       throw std::invalid_argument("KinematicsOptions.max_vel_x must be >= 0 (got " +
                                   std::to_string(max_vel_x) + ")");
     if (min_vel_x > 0.0 || min_vel_x > max_vel_x)
-      throw std::invalid_argument("KinematicsOptions.min_vel_x must be <= 0 and <= max_vel_x (got " +
-                                  std::to_string(min_vel_x) + ")");
+      throw std::invalid_argument(
+          "KinematicsOptions.min_vel_x must be <= 0 and <= max_vel_x (got " +
+          std::to_string(min_vel_x) + ")");
     if (max_vel_y < 0.0)
       throw std::invalid_argument("KinematicsOptions.max_vel_y must be >= 0 (got " +
                                   std::to_string(max_vel_y) + ")");
@@ -92,7 +94,8 @@ inline Twist2D clampVelocity(const Twist2D& cmd, const KinematicsOptions& o) {
   auto fin = [](double v) { return std::isfinite(v) ? v : 0.0; };
   Twist2D t;
   t.vx = std::clamp(fin(cmd.vx), o.min_vel_x, o.max_vel_x);
-  t.vy = o.model == DriveModel::kHolonomic ? std::clamp(fin(cmd.vy), -o.max_vel_y, o.max_vel_y) : 0.0;
+  t.vy =
+      o.model == DriveModel::kHolonomic ? std::clamp(fin(cmd.vy), -o.max_vel_y, o.max_vel_y) : 0.0;
   t.wz = std::clamp(fin(cmd.wz), -o.max_vel_theta, o.max_vel_theta);
   return t;
 }

@@ -27,7 +27,7 @@ MapMode mapModeFromString(const std::string& s);
 
 /// The keys of a map_server YAML file.
 struct MapMetadata {
-  std::string image;               ///< image path as written in the YAML (relative to it or absolute)
+  std::string image;  ///< image path as written in the YAML (relative to it or absolute)
   double resolution = 0.05;        ///< [m/cell], > 0
   Pose2D origin;                   ///< lower-left pixel's pose in the map frame [m, m, rad]
   bool negate = false;             ///< true: white is occupied
@@ -123,13 +123,16 @@ struct OccupancyCounts {
   std::size_t occupied = 0;  ///< value >= occupied threshold (map_saver: >= 65; trinary: 100)
   std::size_t unknown = 0;   ///< -1 and the values between
 };
-OccupancyCounts countOccupancy(const OccupancyGrid& grid, int threshold_free = occupancy::kFreeThreshold,
+OccupancyCounts countOccupancy(const OccupancyGrid& grid,
+                               int threshold_free = occupancy::kFreeThreshold,
                                int threshold_occupied = occupancy::kOccupiedThreshold);
 
 /// How map_saver writes a map.
 struct MapSaveOptions {
-  int threshold_free = occupancy::kFreeThreshold;          ///< value <= this (and >= 0) is written free (254)
-  int threshold_occupied = occupancy::kOccupiedThreshold;  ///< value >= this is written occupied (0); the rest 205
+  int threshold_free =
+      occupancy::kFreeThreshold;  ///< value <= this (and >= 0) is written free (254)
+  int threshold_occupied =
+      occupancy::kOccupiedThreshold;  ///< value >= this is written occupied (0); the rest 205
   bool png = false;              ///< write PNG instead of PGM (P5)
   void validate() const;
 };

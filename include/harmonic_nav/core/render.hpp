@@ -183,8 +183,9 @@ void drawContours(RgbImage& img, const Grid<T>& value, int scale, const std::vec
 }
 
 /// Draws a path given in map-frame poses.
-inline void drawPath(RgbImage& img, const GridInfo& info, int scale, const std::vector<Pose2D>& path,
-                     Colour c = Colour{20, 60, 230}, int thickness = 0) {
+inline void drawPath(RgbImage& img, const GridInfo& info, int scale,
+                     const std::vector<Pose2D>& path, Colour c = Colour{20, 60, 230},
+                     int thickness = 0) {
   if (thickness <= 0) thickness = std::max(3, scale / 2 + 1);
   for (std::size_t i = 1; i < path.size(); ++i) {
     double ax, ay, bx, by;

@@ -39,23 +39,27 @@ double quaternionToYaw(const geometry_msgs::Quaternion& q);
 // ---- poses ------------------------------------------------------------------------------------
 geometry_msgs::Pose toRos(const Pose2D& p);
 Pose2D fromRos(const geometry_msgs::Pose& p);
-geometry_msgs::PoseStamped toRosStamped(const Pose2D& p, const std::string& frame_id, const ros::Time& stamp);
+geometry_msgs::PoseStamped toRosStamped(const Pose2D& p, const std::string& frame_id,
+                                        const ros::Time& stamp);
 geometry_msgs::Transform toRosTransform(const Pose2D& p);
 Pose2D fromRos(const geometry_msgs::Transform& t);
 geometry_msgs::TransformStamped toRosTransformStamped(const Pose2D& p, const std::string& parent,
-                                                      const std::string& child, const ros::Time& stamp);
+                                                      const std::string& child,
+                                                      const ros::Time& stamp);
 
 // ---- grids ------------------------------------------------------------------------------------
 nav_msgs::MapMetaData toRos(const GridInfo& info, const ros::Time& map_load_time = ros::Time());
 /// Throws std::invalid_argument when the metadata is not a valid GridInfo.
 GridInfo fromRos(const nav_msgs::MapMetaData& meta);
 /// Same cell order (row-major, row 0 at the bottom) and values (-1, 0..100).
-nav_msgs::OccupancyGrid toRos(const OccupancyGrid& grid, const std::string& frame_id, const ros::Time& stamp);
+nav_msgs::OccupancyGrid toRos(const OccupancyGrid& grid, const std::string& frame_id,
+                              const ros::Time& stamp);
 /// Throws std::invalid_argument when data.size() != width * height or the metadata is bad.
 OccupancyGrid fromRos(const nav_msgs::OccupancyGrid& msg);
 
 // ---- paths ------------------------------------------------------------------------------------
-nav_msgs::Path toRos(const std::vector<Pose2D>& path, const std::string& frame_id, const ros::Time& stamp);
+nav_msgs::Path toRos(const std::vector<Pose2D>& path, const std::string& frame_id,
+                     const ros::Time& stamp);
 std::vector<Pose2D> fromRos(const nav_msgs::Path& path);
 
 // ---- velocities, footprints, scans ------------------------------------------------------------
@@ -63,10 +67,11 @@ std::vector<Pose2D> fromRos(const nav_msgs::Path& path);
 harmonic_nav::sim::Twist2D fromRos(const geometry_msgs::Twist& t);
 geometry_msgs::Twist toRos(const harmonic_nav::sim::Twist2D& t);
 /// The footprint's outline in its own frame (a 32-gon for a disc), for rviz.
-geometry_msgs::PolygonStamped toRos(const harmonic_nav::sim::Footprint& f, const std::string& frame_id,
-                                    const ros::Time& stamp);
+geometry_msgs::PolygonStamped toRos(const harmonic_nav::sim::Footprint& f,
+                                    const std::string& frame_id, const ros::Time& stamp);
 sensor_msgs::LaserScan toRos(const harmonic_nav::sim::ScanResult& scan,
-                             const harmonic_nav::sim::LaserOptions& options, const std::string& frame_id,
-                             const ros::Time& stamp, double scan_time = 0.0);
+                             const harmonic_nav::sim::LaserOptions& options,
+                             const std::string& frame_id, const ros::Time& stamp,
+                             double scan_time = 0.0);
 
 }  // namespace harmonic_nav_ros

@@ -29,8 +29,8 @@
 
 namespace harmonic_nav_ros {
 
-/// ~planner (dijkstra | astar | distance_transform | path_transform | wavefront | voronoi), ~default_tolerance, ~alpha,
-/// ~influence_distance (path transform); then validate().
+/// ~planner (dijkstra | astar | distance_transform | path_transform | wavefront | voronoi),
+/// ~default_tolerance, ~alpha, ~influence_distance (path transform); then validate().
 void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::GlobalPlannerOptions& o);
 /// ~robot_radius, ~cspace_tolerance, ~occupied_threshold, ~unknown (free | obstacle | unknown),
 /// ~inflation_radius; then validate().
@@ -45,7 +45,8 @@ class GlobalPlannerNode {
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res);
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
-  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out,
+                std::string& error);
   void planAndPublish();
   /// ~potential (navfn's): the Dijkstra cost to the plan's goal from every cell (mutex_ held).
   void publishPotentialLocked(const harmonic_nav::navigation::GlobalPlanResult& r,

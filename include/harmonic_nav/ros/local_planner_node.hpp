@@ -8,8 +8,8 @@
 // required approach heading, seed 000's strategy), `bias` (none | N ... NW | left | right), and
 // `~task_command` (std_msgs/String, "goto X,Y[,YAW_DEG] [DIRECTION] [SPEED]", parsed by
 // steering::parseTaskCommand) which starts a move_base goal of its own in-process (goal id
-// "task_command_N", through the server's GoalSubmitter) with that goal's approach / bias / speed; `~task_status` (std_msgs/String)
-// says "accepted: ..." or "rejected: <reason>".
+// "task_command_N", through the server's GoalSubmitter) with that goal's approach / bias / speed;
+// `~task_status` (std_msgs/String) says "accepted: ..." or "rejected: <reason>".
 //
 // Publishes ~potential (nav_msgs/OccupancyGrid, rank scale 0..100 over the window's log u),
 // ~local_plan and ~global_plan (nav_msgs/Path), ~window (visualization_msgs/Marker, the
@@ -60,9 +60,9 @@ namespace harmonic_nav_ros {
 
 /// window_size, window_resolution, recentre_margin, xy_goal_tolerance, yaw_goal_tolerance,
 /// lookahead, progress_distance, progress_timeout, heading_gain, turn_in_place_angle,
-/// slowdown_distance, min_vel_theta, hit_lifetime, hit_radius, scan_clearing, the kinematic limits (max_vel_x,
-/// max_vel_theta, acc_lim_*), solver_method, residual_tolerance, steering_law, newton_delta,
-/// approach, turning_radius, sensor_range, approach_clearance, cone_margin [rad],
+/// slowdown_distance, min_vel_theta, hit_lifetime, hit_radius, scan_clearing, the kinematic limits
+/// (max_vel_x, max_vel_theta, acc_lim_*), solver_method, residual_tolerance, steering_law,
+/// newton_delta, approach, turning_radius, sensor_range, approach_clearance, cone_margin [rad],
 /// approach_retries, bias; then validate().
 void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::LocalWindowOptions& o);
 
@@ -180,7 +180,8 @@ class HarmonicController : public GoalController {
   std::uint64_t hit_version_ = 0;
   std::uint64_t scan_cleared_ = 0;  // hit cells freed by beams (raytrace clearing), in all
   bool blocked_ = false;
-  ros::WallTime blocked_since_;  // when the current wait for expiring hits began  // the last step waited for expiring hits
+  ros::WallTime blocked_since_;  // when the current wait for expiring hits began  // the last step
+                                 // waited for expiring hits
   LatencyStats latency_;
   ros::WallTime start_, last_update_, last_viz_;
   std::atomic<bool> running_{true};
@@ -208,8 +209,8 @@ class HarmonicController : public GoalController {
       local_costmap_updates_pub_, recovery_status_pub_;
   ros::WallTimer costmap_timer_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
-  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_, diag_pub_,
-      task_status_pub_;
+  ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_,
+      diag_pub_, task_status_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
   // Made after the parameters are read: its constructor writes the .cfg's defaults to the
   // parameter server, so made first it would overwrite every unset parameter with them.

@@ -29,22 +29,25 @@ visualization_msgs::Marker lineStrip(const std_msgs::Header& header, const std::
                                      const std_msgs::ColorRGBA& colour, bool closed);
 
 /// The outline of a grid's extent (the local window): 5 points, closed.
-visualization_msgs::Marker windowOutline(const harmonic_nav::GridInfo& window, const std_msgs::Header& header);
+visualization_msgs::Marker windowOutline(const harmonic_nav::GridInfo& window,
+                                         const std_msgs::Header& header);
 
 /// The footprint as a frame-locked closed line in its own frame (rviz's Polygon display places a
 /// message once, where its frame was when it came; a frame-locked marker follows base_link), with
 /// a line from the front point (`front` [m] ahead) back to the centre showing the heading.
-visualization_msgs::Marker footprintMarker(const geometry_msgs::PolygonStamped& footprint, double front);
+visualization_msgs::Marker footprintMarker(const geometry_msgs::PolygonStamped& footprint,
+                                           double front);
 
 /// The simulator's moving obstacles: a closed line per polygon, a cylinder per disc; a DELETEALL
 /// first when `clear_first` (fewer obstacles than were shown).
-visualization_msgs::MarkerArray obstacleMarkers(const std::vector<harmonic_nav::sim::MovingObstacle>& obstacles,
-                                                const std_msgs::Header& header, bool clear_first);
+visualization_msgs::MarkerArray obstacleMarkers(
+    const std::vector<harmonic_nav::sim::MovingObstacle>& obstacles, const std_msgs::Header& header,
+    bool clear_first);
 
 /// -log u of the window as an OccupancyGrid on the rank scale (harmonic_nav::rankScale): 0 at
 /// the goal (log u = 0) .. 100 the farthest reached cell; -1 where the field does not reach.
-nav_msgs::OccupancyGrid potentialGrid(const harmonic_nav::Grid<double>& log_u, const std::string& frame_id,
-                                      const ros::Time& stamp);
+nav_msgs::OccupancyGrid potentialGrid(const harmonic_nav::Grid<double>& log_u,
+                                      const std::string& frame_id, const ros::Time& stamp);
 
 /// Arrows of the descent direction `direction(x, y)` [unit vector, map frame] from the centre of
 /// every `spacing`-th cell where the field reaches (log u > -inf), 0.7 * spacing cells long,

@@ -42,8 +42,10 @@ struct ControlStep {
   std::string message;  ///< why it failed, or what it is doing
 };
 
-/// Starts a move_base goal in-process (target pose, goal id); given to the controller by the server.
-using GoalSubmitter = std::function<void(const geometry_msgs::PoseStamped& target, const std::string& id)>;
+/// Starts a move_base goal in-process (target pose, goal id); given to the controller by the
+/// server.
+using GoalSubmitter =
+    std::function<void(const geometry_msgs::PoseStamped& target, const std::string& id)>;
 
 /// Steers toward a goal in the global frame. Called from the action's thread only.
 class GoalController {
@@ -53,7 +55,8 @@ class GoalController {
   virtual void setGoal(const harmonic_nav::Pose2D& goal) = 0;
   /// Called by the server for each new goal with the request as it came (frame, stamp), its
   /// goal id and the goal transformed into the global frame; the default calls setGoal(goal).
-  virtual void beginGoal(const harmonic_nav::Pose2D& goal, const geometry_msgs::PoseStamped& /*request*/,
+  virtual void beginGoal(const harmonic_nav::Pose2D& goal,
+                         const geometry_msgs::PoseStamped& /*request*/,
                          const std::string& /*goal_id*/) {
     setGoal(goal);
   }
@@ -112,12 +115,14 @@ void readParams(const ros::NodeHandle& nh, MoveBaseServerOptions& o);
 
 class MoveBaseServer {
  public:
-  MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh, std::unique_ptr<GoalController> controller);
+  MoveBaseServer(ros::NodeHandle nh, ros::NodeHandle pnh,
+                 std::unique_ptr<GoalController> controller);
   ~MoveBaseServer();
 
  private:
   void execute(const move_base_msgs::MoveBaseGoal& goal, const std::string& id);
-  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out, std::string& error);
+  bool toGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out,
+                std::string& error);
   bool robotPose(harmonic_nav::Pose2D& pose, std::string& error);
   void stopBase();
   void publishDiagnostics(const std::string& state);

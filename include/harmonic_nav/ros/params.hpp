@@ -1,7 +1,7 @@
 // ROS parameters into the core's options structs; every node's readParams is defined in
-// src/ros/params.cpp (the nodes' own structs declare theirs beside them). Each member's default is the struct's own:
-// a parameter that is not set leaves the member as it is, so every default is written once
-// (in the core header). After reading, the struct's validate() names a bad field.
+// src/ros/params.cpp (the nodes' own structs declare theirs beside them). Each member's default is
+// the struct's own: a parameter that is not set leaves the member as it is, so every default is
+// written once (in the core header). After reading, the struct's validate() names a bad field.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +35,8 @@ void readParam(const ros::NodeHandle& nh, const std::string& name, bool& value);
 void readParam(const ros::NodeHandle& nh, const std::string& name, std::string& value);
 /// Every readParam() above records the parameter's effective value (the one set, or the
 /// default kept) for logEffectiveParams(); readers of other kinds call this themselves.
-void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value, bool set);
+void recordParam(const ros::NodeHandle& nh, const std::string& name, const std::string& value,
+                 bool set);
 /// Other types (lists, maps): roscpp's param(), the default kept when unset.
 template <class T>
 void readParam(const ros::NodeHandle& nh, const std::string& name, T& value) {
@@ -64,18 +65,21 @@ void checkConfigRange(const ros::NodeHandle& nh, const Config& c, const std::str
     d->getValue(hi, b);
     std::ostringstream msg;
     if (d->type == "double") {
-      const double x = boost::any_cast<double>(v), l = boost::any_cast<double>(a), h = boost::any_cast<double>(b);
+      const double x = boost::any_cast<double>(v), l = boost::any_cast<double>(a),
+                   h = boost::any_cast<double>(b);
       if (x >= l && x <= h) continue;
       msg << x << " is outside [" << l << ", " << h << "]";
     } else if (d->type == "int") {
-      const int x = boost::any_cast<int>(v), l = boost::any_cast<int>(a), h = boost::any_cast<int>(b);
+      const int x = boost::any_cast<int>(v), l = boost::any_cast<int>(a),
+                h = boost::any_cast<int>(b);
       if (x >= l && x <= h) continue;
       msg << x << " is outside [" << l << ", " << h << "]";
     } else {
       continue;  // bool, str: no range
     }
-    throw std::invalid_argument("parameter " + nh.resolveName(d->name) + ": " + msg.str() + ", the range of " +
-                                cfg_file + " (dynamic_reconfigure would clamp it)");
+    throw std::invalid_argument("parameter " + nh.resolveName(d->name) + ": " + msg.str() +
+                                ", the range of " + cfg_file +
+                                " (dynamic_reconfigure would clamp it)");
   }
 }
 
@@ -90,7 +94,8 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::BlockingOptions& o
 /// In the namespace `nh` given (sim_base uses ~scan): angle_min, angle_max, num_beams, range_min,
 /// range_max, noise_stddev.
 void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::LaserOptions& o);
-/// In ~drift: linear_scale_error, angular_scale_error, angular_bias, linear_noise, angular_noise, seed.
+/// In ~drift: linear_scale_error, angular_scale_error, angular_bias, linear_noise, angular_noise,
+/// seed.
 void readParams(const ros::NodeHandle& nh, harmonic_nav::sim::DriftOptions& o);
 /// All of SimBaseOptions (kinematics, footprint, collision, ~scan/..., ~drift/..., laser_x,
 /// laser_y, laser_yaw, cmd_timeout, relocalization_period, latch_collision, outside_is_obstacle),

@@ -47,7 +47,8 @@ struct SimBaseNodeOptions {
   std::string laser_frame = "base_laser";
   std::string tf_prefix;        ///< prepended with '/' to odom, base and laser frames ("robot1")
   bool publish_map_to_odom = true;  ///< publish map -> odom (off when a localiser does it)
-  harmonic_nav::Pose2D initial_pose;  ///< ~initial_pose_x, ~initial_pose_y, ~initial_pose_a (amcl's names)
+  harmonic_nav::Pose2D
+      initial_pose;  ///< ~initial_pose_x, ~initial_pose_y, ~initial_pose_a (amcl's names)
   double obstacle_marker_rate = 10.0; ///< [Hz] ~obstacles MarkerArray rate
   void validate() const;
 };
@@ -68,11 +69,14 @@ class SimBaseNode {
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
   bool onClearCollision(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onRelocalize(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  bool onAddObstacle(harmonic_nav::AddObstacle::Request& req, harmonic_nav::AddObstacle::Response& res);
-  bool onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req, harmonic_nav::RemoveObstacle::Response& res);
+  bool onAddObstacle(harmonic_nav::AddObstacle::Request& req,
+                     harmonic_nav::AddObstacle::Response& res);
+  bool onRemoveObstacle(harmonic_nav::RemoveObstacle::Request& req,
+                        harmonic_nav::RemoveObstacle::Response& res);
   bool onResetRandomObstacles(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  /// ~random_obstacles/{count,radius,speed,clearance,seed}, ~obstacle_motion/{patience,robot_gap,seed}
-  /// (seed defaults to the random obstacles' seed); throws std::invalid_argument naming a bad one.
+  /// ~random_obstacles/{count,radius,speed,clearance,seed},
+  /// ~obstacle_motion/{patience,robot_gap,seed} (seed defaults to the random obstacles' seed);
+  /// throws std::invalid_argument naming a bad one.
   void readObstacleParams();
   void publishObstacles(const ros::Time& stamp);
   struct Peer {
@@ -93,8 +97,8 @@ class SimBaseNode {
   SimBaseNodeOptions node_options_;
   std::unique_ptr<harmonic_nav::sim::SimBase> sim_;
   ros::Subscriber map_sub_, cmd_sub_, pose_sub_;
-  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_, footprint_marker_pub_,
-      obstacles_pub_;
+  ros::Publisher odom_pub_, truth_pub_, scan_pub_, collision_pub_, footprint_pub_,
+      footprint_marker_pub_, obstacles_pub_;
   ros::ServiceServer clear_srv_, reloc_srv_, add_srv_, remove_srv_, reset_random_srv_;
   harmonic_nav::sim::RandomObstacleOptions random_obstacles_;
   harmonic_nav::sim::ObstacleMotionOptions obstacle_motion_;

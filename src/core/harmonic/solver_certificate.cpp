@@ -96,7 +96,8 @@ bool HarmonicSolver::certify(SolveResult& r) const {
     for (std::size_t p : unknowns_) lg_[p] = logValueAt(p);
   }
   auto lv = [&](std::size_t p) {
-    return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? (sc ? lg_[p] : toLogValue(v_[p])) : kNegInf);
+    return kind_[p] == kGoal ? 0.0
+                             : (kind_[p] == kFree ? (sc ? lg_[p] : toLogValue(v_[p])) : kNegInf);
   };
   auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
   for (std::size_t p : unknowns_) {

@@ -94,7 +94,8 @@ Grid<double> HarmonicSolver::distanceTransformGuess() const {
   // buckets that wide every cell in the lowest non-empty bucket is final (exact Dijkstra, O(1)
   // per cell); the buckets are used cyclically (a move spans at most sqrt2 * 2 * acosh(2)).
   const double width = std::acosh(2.0 - std::cos(kPi / (2.0 * hmax))) * (1.0 - 1e-9);
-  const std::size_t nb = static_cast<std::size_t>(std::ceil(1.41421356237 * std::acosh(2.0) / width)) + 2;
+  const std::size_t nb =
+      static_cast<std::size_t>(std::ceil(1.41421356237 * std::acosh(2.0) / width)) + 2;
   std::vector<std::vector<std::size_t>> buckets(nb);
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<std::uint8_t> done(n, 0);
@@ -183,7 +184,8 @@ Grid<double> HarmonicSolver::summedPotentialGuess(double k_att, double eta, doub
 // cells become kFree). dist: valid on the cells made kFree (and 0 on goal cells), left
 // uninitialised elsewhere (no pass over the grid). `settled`: if given, receives the settled
 // cells. Returns the number of cells settled.
-std::size_t HarmonicSolver::fastDistance(std::vector<std::uint8_t>& kind, std::unique_ptr<std::int32_t[]>& dist,
+std::size_t HarmonicSolver::fastDistance(std::vector<std::uint8_t>& kind,
+                                         std::unique_ptr<std::int32_t[]>& dist,
                                          std::vector<std::size_t>* settled_cells) const {
   const std::size_t n = kind.size();
   dist.reset(new std::int32_t[n]);

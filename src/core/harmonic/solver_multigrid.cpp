@@ -24,18 +24,24 @@ void MgLevel::sweep(bool fwd) {
   // the cell just updated enters last (one multiply-add on the loop-carried chain)
   if (fwd) {
     for (long p = S; p < N - S; ++p)
-      if (act[p]) X[p] = ((b[p] + cE[p] * X[p + 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cW[p] * X[p - 1]) * id[p];
+      if (act[p])
+        X[p] =
+            ((b[p] + cE[p] * X[p + 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cW[p] * X[p - 1]) *
+            id[p];
   } else {
     for (long p = N - S - 1; p >= S; --p)
-      if (act[p]) X[p] = ((b[p] + cW[p] * X[p - 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cE[p] * X[p + 1]) * id[p];
+      if (act[p])
+        X[p] =
+            ((b[p] + cW[p] * X[p - 1] + cN[p] * X[p + S] + cS[p] * X[p - S]) + cE[p] * X[p + 1]) *
+            id[p];
   }
 }
 
 void MgLevel::residual() {
   const long N = S * (H + 2);
   for (long p = S; p < N - S; ++p)
-    r[p] = act[p] ? b[p] + cE[p] * x[p + 1] + cW[p] * x[p - 1] + cN[p] * x[p + S] + cS[p] * x[p - S] -
-                        d[p] * x[p]
+    r[p] = act[p] ? b[p] + cE[p] * x[p + 1] + cW[p] * x[p - 1] + cN[p] * x[p + S] +
+                        cS[p] * x[p - S] - d[p] * x[p]
                   : 0.0;
 }
 
@@ -43,7 +49,8 @@ void mgCoarsen(const MgFine& f, double thr, MgLevel& c) {
   c.active = 0;
   c.alloc((f.W + 1) / 2, (f.H + 1) / 2);
   auto fp = [&](int X, int Y) {
-    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(f.S) + static_cast<std::size_t>(X + 1);
+    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(f.S) +
+           static_cast<std::size_t>(X + 1);
   };
   for (int Y = 0; Y < f.H; ++Y)
     for (int X = 0; X < f.W; ++X) {
@@ -103,8 +110,12 @@ void HarmonicSolver::gsScaled(bool fwd) {
   double* v = v_.data();
   const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
   // the freshly updated neighbour last: one multiply-add on the loop-carried chain
-  auto upF = [&](std::size_t p) { v[p] = (ce[p] * v[p + 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + cw[p] * v[p - 1]; };
-  auto upB = [&](std::size_t p) { v[p] = (cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + ce[p] * v[p + 1]; };
+  auto upF = [&](std::size_t p) {
+    v[p] = (ce[p] * v[p + 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + cw[p] * v[p - 1];
+  };
+  auto upB = [&](std::size_t p) {
+    v[p] = (cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]) + ce[p] * v[p + 1];
+  };
   const std::size_t nr = rows_.size();
   if (fwd) {
     for (std::size_t r = 0; r < nr; ++r)
@@ -146,7 +157,8 @@ void HarmonicSolver::mgBuild() {
     detail::mgCoarsen(f, kMgExclude, c);
     mg_.push_back(std::move(c));
   }
-  while (mg_.back().active > kMgCoarsest && mg_.back().W >= 4 && mg_.back().H >= 4 && mg_.size() < 24) {
+  while (mg_.back().active > kMgCoarsest && mg_.back().W >= 4 && mg_.back().H >= 4 &&
+         mg_.size() < 24) {
     detail::MgLevel& b = mg_.back();
     detail::MgFine g{b.W, b.H, b.S, b.act.data(), b.d.data(), b.cE.data(), b.cW.data(), b.cN.data(),
                      b.cS.data(), b.D.data(), b.inc.data(), b.rho.data()};
@@ -158,11 +170,13 @@ void HarmonicSolver::mgBuild() {
 
 double HarmonicSolver::mgUpdatesPerCycle() const {
   const double per = 2.0 * options_.mg_smoothing + 2.0;  // sweeps + residual + transfers
-  double u = static_cast<double>(unknowns_.size()) * (mg_.empty() ? 2.0 * options_.mg_smoothing : per);
+  double u =
+      static_cast<double>(unknowns_.size()) * (mg_.empty() ? 2.0 * options_.mg_smoothing : per);
   double visits = 1.0;  // a W-cycle visits level l 2^l times
   for (std::size_t l = 0; l < mg_.size(); ++l) {
     visits *= options_.mg_cycle;
-    u += visits * static_cast<double>(mg_[l].active) * (l + 1 == mg_.size() ? kMgCoarseSweeps : per);
+    u +=
+        visits * static_cast<double>(mg_[l].active) * (l + 1 == mg_.size() ? kMgCoarseSweeps : per);
   }
   return u;
 }
@@ -194,9 +208,9 @@ void HarmonicSolver::mgCycle(std::size_t l) {
   for (int k = 0; k < sm; ++k) f.sweep(k % 2 == 1);
 }
 
-// One cycle (V or W, mg_cycle): Gauss-Seidel in w, the coarse correction (limited to w/2 down and 2w up per
-// cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a rebase
-// when w has left [e^-2, e^2] (measured: [1/e, e] rebased 15 times in 63 cycles on Willow,
+// One cycle (V or W, mg_cycle): Gauss-Seidel in w, the coarse correction (limited to w/2 down and
+// 2w up per cycle, so w stays positive while the scale is still far off), Gauss-Seidel; then a
+// rebase when w has left [e^-2, e^2] (measured: [1/e, e] rebased 15 times in 63 cycles on Willow,
 // [e^-2, e^2] 8 times in 65, 9% less CPU; on maze512 27 instead of 52 rebases, 17% less).
 void HarmonicSolver::mgCoarseSolve() {
   detail::MgLevel& c = mg_[0];
@@ -239,7 +253,8 @@ double HarmonicSolver::mgIterate(bool stats) {
   // Stagnation guard: the limited correction can settle into a 2-cycle (measured on a 128^2
   // intel_lab window: residual stuck at 2.4e-2, no rebase due); a rebase rebuilds the hierarchy
   // on the current field and breaks it. Residuals of the last three checks (every cycle).
-  const bool stagnant = res_hist_[0] < std::numeric_limits<double>::infinity() && res_hist_[2] >= 0.99 * res_hist_[0];
+  const bool stagnant =
+      res_hist_[0] < std::numeric_limits<double>::infinity() && res_hist_[2] >= 0.99 * res_hist_[0];
   if (stagnant || needsRebase(1.0 / 7.38905609893065, 7.38905609893065)) {
     rebaseScale();
     res_hist_[0] = res_hist_[1] = res_hist_[2] = std::numeric_limits<double>::infinity();

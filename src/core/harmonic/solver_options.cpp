@@ -31,7 +31,8 @@ Method methodFromString(const std::string& s) {
   if (s == "multigrid" || s == "mg") return Method::kMultigrid;
   if (s == "auto") return Method::kAuto;
   throw std::invalid_argument(
-      "method must be jacobi, gauss_seidel, sor, red_black_sor, adi, multigrid or auto (got '" + s + "')");
+      "method must be jacobi, gauss_seidel, sor, red_black_sor, adi, multigrid or auto (got '" + s +
+      "')");
 }
 const char* toString(Boundary b) { return b == Boundary::kDirichlet ? "dirichlet" : "neumann"; }
 const char* toString(StopRule r) {
@@ -48,8 +49,8 @@ StopRule stopRuleFromString(const std::string& s) {
   if (s == "residual") return StopRule::kResidual;
   if (s == "descent") return StopRule::kDescent;
   if (s == "certificate") return StopRule::kCertificate;
-  throw std::invalid_argument("stop rule must be max_change, residual, descent or certificate (got '" +
-                              s + "')");
+  throw std::invalid_argument(
+      "stop rule must be max_change, residual, descent or certificate (got '" + s + "')");
 }
 const char* toString(InitialGuess g) {
   switch (g) {
@@ -66,7 +67,8 @@ InitialGuess initialGuessFromString(const std::string& s) {
   if (s == "distance_transform") return InitialGuess::kDistanceTransform;
   if (s == "fast_distance") return InitialGuess::kFastDistance;
   throw std::invalid_argument(
-      "initial guess must be cold, summed_potential, distance_transform or fast_distance (got '" + s + "')");
+      "initial guess must be cold, summed_potential, distance_transform or fast_distance (got '" +
+      s + "')");
 }
 const char* toString(SolveStatus s) {
   switch (s) {
@@ -96,7 +98,8 @@ void SolverOptions::validate() const {
   if (max_iterations < 1) bad("max_iterations", max_iterations, "must be >= 1");
   if (threads < 1 || threads > 2) bad("threads", threads, "must be 1 or 2");
   if (mg_smoothing < 1) bad("mg_smoothing", mg_smoothing, "must be >= 1");
-  if (mg_cycle != 1 && mg_cycle != 2) bad("mg_cycle", mg_cycle, "must be 1 (V-cycle) or 2 (W-cycle)");
+  if (mg_cycle != 1 && mg_cycle != 2)
+    bad("mg_cycle", mg_cycle, "must be 1 (V-cycle) or 2 (W-cycle)");
   if (mg_krylov < 0 || mg_krylov > 50)
     bad("mg_krylov", mg_krylov, "must be in 0 .. 50 (0: plain cycles)");
   if (!(mg_correction > 0.0 && mg_correction <= 2.0))

@@ -57,9 +57,10 @@ SolveResult HarmonicSolver::solve(const Budget& budget) {
     const double max_change_u = iterate(stats);
     ++total_iterations_;
     ++r.iterations;
-    r.updates += options_.method == Method::kMultigrid
-                     ? mgUpdatesPerCycle()
-                     : static_cast<double>(unknowns_.size()) * (options_.method == Method::kAdi ? 2.0 : 1.0);
+    r.updates +=
+        options_.method == Method::kMultigrid
+            ? mgUpdatesPerCycle()
+            : static_cast<double>(unknowns_.size()) * (options_.method == Method::kAdi ? 2.0 : 1.0);
     if (check) {
       if (stats) last_max_change_ = max_change_u;
       r.max_change = last_max_change_;
@@ -106,7 +107,8 @@ double HarmonicSolver::iterateRep(bool stats) {
   const int it = total_iterations_;
   switch (options_.method) {
     case Method::kJacobi: {
-      for (std::size_t p : unknowns_) tmp_[p] = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
+      for (std::size_t p : unknowns_)
+        tmp_[p] = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
       for (std::size_t p : unknowns_) {
         if (stats) maxd = std::max(maxd, Rep::linearDelta(v[p], tmp_[p]));
         v[p] = tmp_[p];
@@ -165,8 +167,10 @@ double HarmonicSolver::iterateRep(bool stats) {
 // Line relaxation: each run solved exactly (Thomas) with the cells beside it fixed, then
 // over-relaxed with omega. In log space all Thomas terms are positive sums (log-sum-exp).
 template <class Rep>
-void HarmonicSolver::lineSweep(const std::vector<detail::Run>& runs, const std::vector<double>& mult,
-                               const std::vector<std::uint8_t>& singular, bool row, bool stats, double& maxd) {
+void HarmonicSolver::lineSweep(const std::vector<detail::Run>& runs,
+                               const std::vector<double>& mult,
+                               const std::vector<std::uint8_t>& singular, bool row, bool stats,
+                               double& maxd) {
   const long S = static_cast<long>(stride_);
   const long along = row ? 1 : S, across = row ? S : 1;
   double* v = v_.data();
@@ -194,7 +198,8 @@ void HarmonicSolver::lineSweep(const std::vector<detail::Run>& runs, const std::
       double b = Rep::add(side(p + static_cast<std::size_t>(across)),
                           side(static_cast<std::size_t>(static_cast<long>(p) - across)));
       if (t == 0) b = Rep::add(b, side(static_cast<std::size_t>(static_cast<long>(p) - along)));
-      if (t == len - 1) b = Rep::add(b, side(static_cast<std::size_t>(static_cast<long>(p) + along)));
+      if (t == len - 1)
+        b = Rep::add(b, side(static_cast<std::size_t>(static_cast<long>(p) + along)));
       yprev = Rep::scale(Rep::add(b, yprev), mult[p]);
       tmp_[p] = yprev;
     }

@@ -38,7 +38,8 @@ void HarmonicSolver::initScale() {
 void HarmonicSolver::buildScaled() {
   const std::size_t n = v_.size();
   for (auto* a : {&cE_, &cW_, &cN_, &cS_, &sU_, &tmp2_}) {
-    if (a->size() == n) std::fill(a->begin(), a->end(), 0.0);  // no new pages (rebases are frequent)
+    if (a->size() == n)
+      std::fill(a->begin(), a->end(), 0.0);  // no new pages (rebases are frequent)
     else a->assign(n, 0.0);
   }
   const long S = static_cast<long>(stride_);
@@ -96,7 +97,9 @@ double HarmonicSolver::iterateScaled(bool stats) {
   double* v = v_.data();
   const double *ce = cE_.data(), *cw = cW_.data(), *cn = cN_.data(), *cs = cS_.data();
   const double *om = omega_cell_.data(), *us = sU_.data();
-  auto g_at = [&](std::size_t p) { return ce[p] * v[p + 1] + cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S]; };
+  auto g_at = [&](std::size_t p) {
+    return ce[p] * v[p + 1] + cw[p] * v[p - 1] + cn[p] * v[p + S] + cs[p] * v[p - S];
+  };
   // over-relaxation of u = over-relaxation of w (the scale is fixed); a step that would make
   // w negative is taken unrelaxed (Gauss-Seidel), as in log space
   auto update = [&](std::size_t p, double& md) {
@@ -125,11 +128,13 @@ double HarmonicSolver::iterateScaled(bool stats) {
       // The cell just updated (p - 1 going +x, p + 1 going -x) enters last, so the loop-carried
       // chain is one multiply-add instead of the whole sum and relaxation (measured 10.7 ->
       // see docs/harmonic.md ns per update on Willow): u' = (1 - om) u + om (rest + c v_prev).
-      auto sweepRun = [&](std::size_t p0, int len, long dir, const double* cprev, const double* cnext) {
+      auto sweepRun = [&](std::size_t p0, int len, long dir, const double* cprev,
+                          const double* cnext) {
         double md = 0.0;
         for (int t = 0; t < len; ++t) {
           const std::size_t p = static_cast<std::size_t>(static_cast<long>(p0) + dir * t);
-          const double rest = cnext[p] * v[p + static_cast<std::size_t>(dir)] + cn[p] * v[p + S] + cs[p] * v[p - S];
+          const double rest =
+              cnext[p] * v[p + static_cast<std::size_t>(dir)] + cn[p] * v[p + S] + cs[p] * v[p - S];
           const double o = om[p], old = v[p];
           const double a = (old - o * old) + o * rest;
           const double g = rest + cprev[p] * v[p - static_cast<std::size_t>(dir)];
@@ -152,7 +157,8 @@ double HarmonicSolver::iterateScaled(bool stats) {
         auto pass = [&](std::size_t r_begin, std::size_t r_end, double& md) {
           for (std::size_t r = r_begin; r < r_end; ++r) {
             const detail::Run& run = rows_[r];
-            for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2) update(pad(x, run.line), md);
+            for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2)
+              update(pad(x, run.line), md);
           }
         };
         detail::splitRows(rows_.size(), twoThreadSweep(), pass, maxd);
@@ -174,7 +180,8 @@ double HarmonicSolver::iterateScaled(bool stats) {
 
 // Line relaxation in w: each run solved exactly (Thomas; the pivots are those of the u-space
 // M-matrix, so positive) with the cells beside it fixed, then over-relaxed.
-void HarmonicSolver::lineSweepScaled(const std::vector<detail::Run>& runs, bool row, bool stats, double& maxd) {
+void HarmonicSolver::lineSweepScaled(const std::vector<detail::Run>& runs, bool row, bool stats,
+                                     double& maxd) {
   const long S = static_cast<long>(stride_);
   const long along = row ? 1 : S, across = row ? S : 1;
   const double* cA = row ? cW_.data() : cS_.data();  // to p - along

@@ -17,9 +17,13 @@
 namespace harmonic_nav {
 namespace harmonic {
 
-HarmonicSolver::HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal, const SolverOptions& options,
-                               std::vector<Cell> sinks, std::vector<Cell> goal_region)
-    : options_(options), info_(cls.info()), goal_(goal), sinks_(std::move(sinks)),
+HarmonicSolver::HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal,
+                               const SolverOptions& options, std::vector<Cell> sinks,
+                               std::vector<Cell> goal_region)
+    : options_(options),
+      info_(cls.info()),
+      goal_(goal),
+      sinks_(std::move(sinks)),
       goal_region_(std::move(goal_region)) {
   options_.method = options_.resolvedMethod();
   options_.validate();
@@ -58,7 +62,8 @@ Grid<double> HarmonicSolver::logField() const {
 }
 
 void HarmonicSolver::setLogField(const Grid<double>& log_u) {
-  if (!log_u.info().sameFrame(info_) && (log_u.width() != info_.width || log_u.height() != info_.height))
+  if (!log_u.info().sameFrame(info_) &&
+      (log_u.width() != info_.width || log_u.height() != info_.height))
     throw std::invalid_argument("HarmonicSolver::setLogField: grid size differs from the map");
   ensureSetup();
   if (scaled() && sD_.size() != v_.size()) initScale();
@@ -92,7 +97,8 @@ void HarmonicSolver::applyInitialGuess(InitialGuess g) {
     for (std::size_t k : unknowns_) v_[k] = 1.0;  // exactly u = exp(-D)
     return;
   }
-  setLogField(g == InitialGuess::kDistanceTransform ? distanceTransformGuess() : summedPotentialGuess());
+  setLogField(g == InitialGuess::kDistanceTransform ? distanceTransformGuess()
+                                                    : summedPotentialGuess());
 }
 
 void HarmonicSolver::updateMap(const std::vector<CellChange>& changes) {
@@ -131,7 +137,8 @@ void HarmonicSolver::updateMap(const std::vector<CellChange>& changes) {
         for (long o : {1L, -1L, S, -S}) {
           const std::size_t q = static_cast<std::size_t>(static_cast<long>(k) + o);
           if (kind_[q] == kGoal) best = std::min(best, std::log(4.0));
-          else if (kind_[q] == kFree && std::isfinite(sD_[q])) best = std::min(best, sD_[q] + std::log(4.0));
+          else if (kind_[q] == kFree && std::isfinite(sD_[q]))
+            best = std::min(best, sD_[q] + std::log(4.0));
         }
         if (best < sD_[k]) {
           sD_[k] = best;
@@ -154,7 +161,8 @@ void HarmonicSolver::updateMap(const std::vector<CellChange>& changes) {
 Grid<std::uint8_t> HarmonicSolver::blockedGrid() const {
   Grid<std::uint8_t> b(info_, 0);
   for (int y = 0; y < info_.height; ++y)
-    for (int x = 0; x < info_.width; ++x) b(x, y) = kind_[pad(x, y)] == kFree || kind_[pad(x, y)] == kGoal ? 0 : 1;
+    for (int x = 0; x < info_.width; ++x)
+      b(x, y) = kind_[pad(x, y)] == kFree || kind_[pad(x, y)] == kGoal ? 0 : 1;
   return b;
 }
 
@@ -179,7 +187,8 @@ double HarmonicSolver::highValue() const {
 }
 
 // The runs of unknowns along rows and columns.
-void HarmonicSolver::buildRuns(std::vector<detail::Run>& rows, std::vector<detail::Run>& cols) const {
+void HarmonicSolver::buildRuns(std::vector<detail::Run>& rows,
+                               std::vector<detail::Run>& cols) const {
   const int W = info_.width, H = info_.height;
   rows.clear();
   cols.clear();
@@ -318,8 +327,9 @@ void HarmonicSolver::setup() {
       for (long o : off)
         if (kind_[static_cast<std::size_t>(static_cast<long>(p) + o)] != kBlocked) ++deg;
     }
-    weight_[p] = options_.representation == Representation::kLog ? std::log(static_cast<double>(deg))
-                                                                 : 1.0 / deg;
+    weight_[p] = options_.representation == Representation::kLog
+                     ? std::log(static_cast<double>(deg))
+                     : 1.0 / deg;
   }
   // runs of unknowns along rows and columns
   buildRuns(rows_, cols_);
@@ -366,8 +376,8 @@ void HarmonicSolver::setup() {
   // and the relative error there stalls at 1e-2 (docs/harmonic.md).
   omega_cell_.assign(n, 1.0);
   omega_ = options_.omega;
-  const bool relaxing = options_.method == Method::kSor || options_.method == Method::kRedBlackSor ||
-                        options_.method == Method::kAdi;
+  const bool relaxing = options_.method == Method::kSor ||
+                        options_.method == Method::kRedBlackSor || options_.method == Method::kAdi;
   if (relaxing && options_.omega == 0.0 && !unknowns_.empty()) {
     const Grid<float> clear = chamferClearance(blockedGrid());
     double wmax = 1.0;

@@ -32,27 +32,31 @@ GlobalMethod globalMethodFromString(const std::string& s) {
   if (s == "wavefront") return GlobalMethod::kWavefront;
   if (s == "voronoi") return GlobalMethod::kVoronoi;
   throw std::invalid_argument(
-      "planner must be dijkstra, astar, distance_transform, path_transform, wavefront or voronoi (got '" + s +
-      "')");
+      "planner must be dijkstra, astar, distance_transform, path_transform, wavefront or voronoi "
+      "(got '" +
+      s + "')");
 }
 
 void GlobalPlannerOptions::validate() const {
   if (!(default_tolerance >= 0.0) || !std::isfinite(default_tolerance))
-    throw std::invalid_argument("GlobalPlannerOptions.default_tolerance must be finite and >= 0 [m] (got " +
-                                showNumber(default_tolerance) + ")");
-  if (connectivity != planning::Connectivity::kFour && connectivity != planning::Connectivity::kEight)
+    throw std::invalid_argument(
+        "GlobalPlannerOptions.default_tolerance must be finite and >= 0 [m] (got " +
+        showNumber(default_tolerance) + ")");
+  if (connectivity != planning::Connectivity::kFour &&
+      connectivity != planning::Connectivity::kEight)
     throw std::invalid_argument("GlobalPlannerOptions.connectivity must be 4 or 8");
   if (!(cost_weight >= 0.0) || !std::isfinite(cost_weight))
     throw std::invalid_argument("GlobalPlannerOptions.cost_weight must be finite and >= 0 (got " +
                                 showNumber(cost_weight) + ")");
   if (!(weight >= 1.0) || !std::isfinite(weight))
-    throw std::invalid_argument("GlobalPlannerOptions.weight must be finite and >= 1 (got " + showNumber(weight) +
-                                ")");
+    throw std::invalid_argument("GlobalPlannerOptions.weight must be finite and >= 1 (got " +
+                                showNumber(weight) + ")");
   path_transform.validate();
   voronoi.validate();
 }
 
-GlobalPlanner::GlobalPlanner(const CSpace& cs, const GlobalPlannerOptions& options) : options_(options) {
+GlobalPlanner::GlobalPlanner(const CSpace& cs, const GlobalPlannerOptions& options)
+    : options_(options) {
   options_.validate();
   setMap(cs);
 }
@@ -70,7 +74,8 @@ void GlobalPlanner::setMap(const CSpace& cs) {
 
 void GlobalPlanner::setMask(const Grid<std::uint8_t>& mask) {
   if (mask.width() != mask_.width() || mask.height() != mask_.height())
-    throw std::invalid_argument("GlobalPlanner::setMask: the mask's size differs from the C-space's");
+    throw std::invalid_argument(
+        "GlobalPlanner::setMask: the mask's size differs from the C-space's");
   mask_ = mask;
   search_->updateMask(mask_);
   roadmap_.reset();
@@ -106,7 +111,8 @@ GlobalPlanResult GlobalPlanner::plan(const Pose2D& start, const Pose2D& goal, do
   return r;
 }
 
-GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double tolerance, bool with_field) {
+GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double tolerance,
+                                          bool with_field) {
   namespace pl = planning;
   GlobalPlanResult r;
   pl::GridSearchOptions o;
@@ -139,7 +145,8 @@ GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double t
   const double inf = std::numeric_limits<double>::infinity();
   switch (m) {
     case GlobalMethod::kDistanceTransform: {
-      pl::DistanceTransform dt = pl::distanceTransform(mask_, {gu}, options_.path_transform.transform);
+      pl::DistanceTransform dt =
+          pl::distanceTransform(mask_, {gu}, options_.path_transform.transform);
       r.plan = pl::descendTransform(dt, mask_, su);
       r.plan.passes = dt.passes;
       if (with_field) r.field = std::move(dt.value);
@@ -147,7 +154,8 @@ GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double t
     }
     case GlobalMethod::kPathTransform: {
       const Grid<double> cost = pl::pathTransformCellCost(cs_, options_.path_transform);
-      pl::DistanceTransform pt = pl::pathTransform(mask_, {gu}, cost, options_.path_transform.transform);
+      pl::DistanceTransform pt =
+          pl::pathTransform(mask_, {gu}, cost, options_.path_transform.transform);
       r.plan = pl::descendPathTransform(pt, mask_, cost, su);
       r.plan.passes = pt.passes;
       if (with_field) r.field = std::move(pt.value);
@@ -166,7 +174,9 @@ GlobalPlanResult GlobalPlanner::planCells(const Cell& s, const Cell& g, double t
       break;
     }
     case GlobalMethod::kVoronoi: {
-      if (!roadmap_) roadmap_ = std::make_unique<pl::VoronoiRoadmap>(pl::buildVoronoiRoadmap(mask_, options_.voronoi));
+      if (!roadmap_)
+        roadmap_ =
+            std::make_unique<pl::VoronoiRoadmap>(pl::buildVoronoiRoadmap(mask_, options_.voronoi));
       r.plan = pl::planVoronoi(*roadmap_, mask_, su, gu);
       r.stats.ridge_nodes = roadmap_->graph.size();
       r.stats.ridge_edges = roadmap_->edges;

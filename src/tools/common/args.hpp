@@ -25,7 +25,8 @@ inline double parseDouble(const std::string& key, const std::string& v) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != v.size() || !std::isfinite(d)) throw UsageError("--" + key + ": not a number: '" + v + "'");
+  if (used != v.size() || !std::isfinite(d))
+    throw UsageError("--" + key + ": not a number: '" + v + "'");
   return d;
 }
 
@@ -39,8 +40,8 @@ inline long parseInt(const std::string& key, const std::string& v, long lo, long
     used = 0;
   }
   if (used != v.size() || d < lo || d > hi)
-    throw UsageError("--" + key + ": expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
-                     " (got '" + v + "')");
+    throw UsageError("--" + key + ": expected an integer in " + std::to_string(lo) + ".." +
+                     std::to_string(hi) + " (got '" + v + "')");
   return d;
 }
 

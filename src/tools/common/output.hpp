@@ -19,7 +19,8 @@ namespace harmonic_nav {
 namespace tools {
 
 /// `json_path` "-": standard output; a path: that file; empty: `summary` to standard error.
-inline void emitJson(const nlohmann::json& j, const std::string& json_path, const std::string& summary) {
+inline void emitJson(const nlohmann::json& j, const std::string& json_path,
+                     const std::string& summary) {
   if (json_path == "-") {
     std::cout << j.dump(2) << "\n";
   } else if (!json_path.empty()) {
@@ -31,7 +32,8 @@ inline void emitJson(const nlohmann::json& j, const std::string& json_path, cons
   }
 }
 
-/// Runs a tool's body: its exit code, 2 for a UsageError (message and usage), 1 for any other error.
+/// Runs a tool's body: its exit code, 2 for a UsageError (message and usage), 1 for any other
+/// error.
 inline int toolMain(const std::string& name, const std::function<int()>& run,
                     const std::function<std::string()>& usage) {
   try {

@@ -38,7 +38,8 @@ struct View {
   }
 };
 
-inline RgbImage drawScene(const Field& f, const View& v, const std::function<bool(const Vec2&)>& blocked, int scale = 1) {
+inline RgbImage drawScene(const Field& f, const View& v,
+                          const std::function<bool(const Vec2&)>& blocked, int scale = 1) {
   const GridInfo info = v.info();
   Grid<double> val(info, 0.0);
   Grid<std::uint8_t> occ(info, 0);
@@ -64,7 +65,8 @@ inline std::vector<Pose2D> poses(const std::vector<Vec2>& p) {
   return r;
 }
 
-inline void drawTrack(RgbImage& img, const View& v, const std::vector<Vec2>& path, Colour c, int scale = 1) {
+inline void drawTrack(RgbImage& img, const View& v, const std::vector<Vec2>& path, Colour c,
+                      int scale = 1) {
   render::drawPath(img, v.info(), scale, poses(path), c, 2);
 }
 
@@ -79,8 +81,8 @@ inline void save(const RgbImage& img, const std::string& name) {
   std::printf("wrote %s\n", path.c_str());
 }
 
-inline const Colour kRed{220, 30, 30}, kBlue{20, 60, 230}, kWhite{255, 255, 255}, kMagenta{200, 0, 200},
-    kOrange{250, 140, 0}, kCyan{0, 200, 220}, kBlack{0, 0, 0};
+inline const Colour kRed{220, 30, 30}, kBlue{20, 60, 230}, kWhite{255, 255, 255},
+    kMagenta{200, 0, 200}, kOrange{250, 140, 0}, kCyan{0, 200, 220}, kBlack{0, 0, 0};
 
 // Seed 002's scene: one Gaussian target, three Gaussian obstacles beside the straight line.
 struct PaperScene {
@@ -92,13 +94,14 @@ struct PaperScene {
     const Vec2 u = (goal - start).normalized(), n(-u.y(), u.x());
     const Vec2 mid = start + 0.45 * (goal - start);
     obstacles = {mid + gap * n, mid - gap * n, start + 0.75 * (goal - start) - 0.6 * n};
-    for (const Vec2& c : obstacles) field.add(std::make_shared<GaussianRepulsor>(c, sigma_o, 1, w_o));
+    for (const Vec2& c : obstacles)
+      field.add(std::make_shared<GaussianRepulsor>(c, sigma_o, 1, w_o));
   }
 };
 
 inline void printRow(const char* label, const RolloutResult& r) {
-  std::printf("| %-26s | %-9s | %6d | %7.2f | %9.0f | %7d |\n", label, toString(r.status), r.metrics.steps,
-              r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
+  std::printf("| %-26s | %-9s | %6d | %7.2f | %9.0f | %7d |\n", label, toString(r.status),
+              r.metrics.steps, r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
 }
 
 }  // namespace steering_tool

@@ -30,7 +30,8 @@ inline OccupancyGrid cropToKnown(const OccupancyGrid& m, int margin = 4) {
   int x0 = in.width, y0 = in.height, x1 = -1, y1 = -1;
   for (int y = 0; y < in.height; ++y)
     for (int x = 0; x < in.width; ++x)
-      if (m(x, y) >= 0) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+      if (m(x, y) >= 0)
+        x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
   if (x1 < 0 || std::cos(in.origin.yaw) < 1.0 - 1e-12) return m;
   x0 = std::max(0, x0 - margin), y0 = std::max(0, y0 - margin);
   x1 = std::min(in.width - 1, x1 + margin), y1 = std::min(in.height - 1, y1 + margin);

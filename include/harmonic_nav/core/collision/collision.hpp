@@ -6,8 +6,9 @@
 //                    (libccd 2.1 has no distance query; tests check it against libccd's
 //                    intersection verdict and an exact polygon-polygon distance oracle).
 //
-// libccd's C API is used only in src/core/collision_ccd.cpp and collision_warm.cpp; this header uses the standard
-// library and Eigen only. Non-finite poses throw std::invalid_argument naming the pose.
+// libccd's C API is used only in src/core/collision_ccd.cpp and collision_warm.cpp; this header
+// uses the standard library and Eigen only. Non-finite poses throw std::invalid_argument naming the
+// pose.
 #pragma once
 
 #include <string>
@@ -34,7 +35,7 @@ Algorithm algorithmFromString(const std::string& s);
 struct CcdOptions {
   Algorithm algorithm = Algorithm::kGJK;
   unsigned long max_iterations = 1000;  ///< iterations of GJK/EPA/MPR, >= 1
-  double epa_tolerance = 1e-4;          ///< [m] EPA stops when the depth changes less (libccd's default)
+  double epa_tolerance = 1e-4;  ///< [m] EPA stops when the depth changes less (libccd's default)
   double mpr_tolerance = 1e-4;          ///< [m] MPR's portal boundary tolerance (libccd's default)
   double dist_tolerance = 1e-6;         ///< [m] GJK's distance tolerance (libccd's default)
   /// Throws std::invalid_argument naming the bad field.
@@ -71,7 +72,8 @@ struct Separation {
 };
 
 /// Do A and B intersect (touching included)? libccd GJK or MPR as `algorithm` says.
-CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, Algorithm algorithm = Algorithm::kGJK);
+CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b,
+                          Algorithm algorithm = Algorithm::kGJK);
 CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options);
 
 /// Penetration depth and direction.
@@ -82,17 +84,22 @@ CollisionStatus intersect(const PlacedShape& a, const PlacedShape& b, const CcdO
 ///    (EPA) is not used: on the thin prisms it returned depths up to 0.36 m too small for about
 ///    3% of random polygon pairs (test/core/test_collision.cpp, docs/collision.md); FCL ships
 ///    a patched copy of that EPA for the same reason.
-Penetration penetration(const PlacedShape& a, const PlacedShape& b, const CcdOptions& options = CcdOptions());
+Penetration penetration(const PlacedShape& a, const PlacedShape& b,
+                        const CcdOptions& options = CcdOptions());
 
 /// The project's 2D GJK + EPA penetration (what penetration() uses for Algorithm::kGJK).
-Penetration penetrationEpa2D(const PlacedShape& a, const PlacedShape& b, const DistanceOptions& options = DistanceOptions());
+Penetration penetrationEpa2D(const PlacedShape& a, const PlacedShape& b,
+                             const DistanceOptions& options = DistanceOptions());
 
 /// Separation distance and closest points by the project's own 2D GJK on the shapes' cores,
 /// reduced by their radii (exact for discs and capsules as well as polygons).
-Separation distance(const PlacedShape& a, const PlacedShape& b, const DistanceOptions& options = DistanceOptions());
+Separation distance(const PlacedShape& a, const PlacedShape& b,
+                    const DistanceOptions& options = DistanceOptions());
 
 /// Convenience: the world-frame support point of a placed shape along d.
-inline Vec2 support(const PlacedShape& s, const Vec2& d) { return support(*s.shape(), s.transform(), d); }
+inline Vec2 support(const PlacedShape& s, const Vec2& d) {
+  return support(*s.shape(), s.transform(), d);
+}
 
 }  // namespace collision
 }  // namespace harmonic_nav

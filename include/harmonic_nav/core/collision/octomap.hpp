@@ -82,13 +82,15 @@ struct ProjectionOptions {
   double z_min = 0.05;      ///< [m] band bottom: voxels overlapping [z_min, z_max] count
   double z_max = 2.0;       ///< [m] band top, > z_min
   double resolution = 0.0;  ///< [m/cell] grid resolution; 0: the octree's
-  bool mark_free = true;    ///< cells with free voxels in the band (and no occupied) become free (0), else unknown
+  bool mark_free =
+      true;  ///< cells with free voxels in the band (and no occupied) become free (0), else unknown
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
 
 struct Projection {
-  OccupancyGrid grid;  ///< 100 occupied, 0 free, -1 unknown; origin at the leaves' min x, y (snapped to the grid)
+  OccupancyGrid grid;  ///< 100 occupied, 0 free, -1 unknown; origin at the leaves' min x, y
+                       ///< (snapped to the grid)
   std::size_t occupied_cells = 0;
   std::size_t free_cells = 0;
   std::size_t unknown_cells = 0;
@@ -98,7 +100,8 @@ struct Projection {
 
 /// Projects the leaves whose z extent overlaps the band: a cell is occupied when an occupied
 /// leaf covers it in x, y. An empty tree gives an empty grid.
-Projection projectToGrid(const Octree& tree, const ProjectionOptions& options = ProjectionOptions());
+Projection projectToGrid(const Octree& tree,
+                         const ProjectionOptions& options = ProjectionOptions());
 
 /// A robot body for 3D collision: a box (size_x, size_y, size_z) or an upright cylinder
 /// (radius, height), centred on its pose.

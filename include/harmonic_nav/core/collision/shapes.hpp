@@ -69,9 +69,13 @@ struct Transform2D {
   Vec2 t = Vec2::Zero();
   Transform2D() = default;
   explicit Transform2D(const Pose2D& p) : c(std::cos(p.yaw)), s(std::sin(p.yaw)), t(p.x, p.y) {}
-  Vec2 apply(const Vec2& q) const { return Vec2(c * q.x() - s * q.y() + t.x(), s * q.x() + c * q.y() + t.y()); }
+  Vec2 apply(const Vec2& q) const {
+    return Vec2(c * q.x() - s * q.y() + t.x(), s * q.x() + c * q.y() + t.y());
+  }
   Vec2 rotate(const Vec2& q) const { return Vec2(c * q.x() - s * q.y(), s * q.x() + c * q.y()); }
-  Vec2 inverseRotate(const Vec2& q) const { return Vec2(c * q.x() + s * q.y(), -s * q.x() + c * q.y()); }
+  Vec2 inverseRotate(const Vec2& q) const {
+    return Vec2(c * q.x() + s * q.y(), -s * q.x() + c * q.y());
+  }
   Vec2 inverseApply(const Vec2& q) const { return inverseRotate(q - t); }
 };
 
@@ -103,8 +107,8 @@ class ConvexPolygon {
       const Vec2 e = v_[(i + 1) % n] - v_[i];
       if (e.norm() <= 1e-12 * std::max(1.0, scale))
         throw std::invalid_argument(name + ": vertices " + std::to_string(i) + " and " +
-                                    std::to_string((i + 1) % n) + " coincide at " + detail::fmt(v_[i]) +
-                                    " (degenerate polygon)");
+                                    std::to_string((i + 1) % n) + " coincide at " +
+                                    detail::fmt(v_[i]) + " (degenerate polygon)");
     }
     const double area2 = detail::signedArea2(v_);
     if (std::fabs(area2) <= 1e-12 * std::max(1.0, scale * scale))
@@ -119,21 +123,24 @@ class ConvexPolygon {
       const Vec2 e1 = b - a, e2 = c - b;
       const double cr = detail::cross(e1, e2);
       if (!(cr > 1e-12 * e1.norm() * e2.norm()))
-        throw std::invalid_argument(name + ": vertex " + std::to_string(i) + " at " + detail::fmt(b) +
+        throw std::invalid_argument(name + ": vertex " + std::to_string(i) + " at " +
+                                    detail::fmt(b) +
                                     (std::fabs(cr) <= 1e-12 * e1.norm() * e2.norm()
                                          ? " is collinear with its neighbours (degenerate polygon)"
                                          : " is a reflex corner (polygon is not convex)"));
       turn += std::atan2(cr, e1.dot(e2));
     }
     if (std::fabs(turn - 2.0 * kPi) > 1e-6)
-      throw std::invalid_argument(name + ": the vertex loop winds " + detail::fmt(turn / (2.0 * kPi)) +
+      throw std::invalid_argument(name + ": the vertex loop winds " +
+                                  detail::fmt(turn / (2.0 * kPi)) +
                                   " times (self-intersecting, not a convex polygon)");
   }
 
   /// The convex hull of a point set (Andrew's monotone chain; collinear points dropped), for
   /// shapes given as unordered point sets as in seed 003. Throws when the hull has no area.
   static ConvexPolygon hullOf(std::vector<Vec2> pts, const std::string& name = "point set") {
-    for (std::size_t i = 0; i < pts.size(); ++i) detail::requireFinite(pts[i], name + ": point " + std::to_string(i));
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      detail::requireFinite(pts[i], name + ": point " + std::to_string(i));
     std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
       return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
     });
@@ -152,7 +159,8 @@ class ConvexPolygon {
       h[k++] = pts[i - 1];
     }
     h.resize(k - 1);
-    if (h.size() < 3) throw std::invalid_argument(name + ": all points are collinear (degenerate hull)");
+    if (h.size() < 3)
+      throw std::invalid_argument(name + ": all points are collinear (degenerate hull)");
     return ConvexPolygon(std::move(h), name);
   }
 
@@ -212,31 +220,39 @@ class Shape {
  public:
   Shape() : Shape(ShapeKind::kDisc, {Vec2::Zero()}, 0.0) {}
 
-  static Shape polygon(const ConvexPolygon& p) { return Shape(ShapeKind::kPolygon, p.vertices(), 0.0); }
+  static Shape polygon(const ConvexPolygon& p) {
+    return Shape(ShapeKind::kPolygon, p.vertices(), 0.0);
+  }
   static Shape polygon(std::vector<Vec2> vertices, const std::string& name = "polygon") {
     return polygon(ConvexPolygon(std::move(vertices), name));
   }
   /// A disc of radius [m] > 0 centred on the body origin.
   static Shape disc(double radius) {
     if (!(radius > 0.0) || !std::isfinite(radius))
-      throw std::invalid_argument("disc.radius must be a finite number > 0 (got " + detail::fmt(radius) + ")");
+      throw std::invalid_argument("disc.radius must be a finite number > 0 (got " +
+                                  detail::fmt(radius) + ")");
     return Shape(ShapeKind::kDisc, {Vec2::Zero()}, radius);
   }
   /// An axis-aligned box of size length (x) by width (y) [m], centred on the body origin.
   static Shape box(double length, double width) {
     if (!(length > 0.0) || !std::isfinite(length))
-      throw std::invalid_argument("box.length must be a finite number > 0 (got " + detail::fmt(length) + ")");
+      throw std::invalid_argument("box.length must be a finite number > 0 (got " +
+                                  detail::fmt(length) + ")");
     if (!(width > 0.0) || !std::isfinite(width))
-      throw std::invalid_argument("box.width must be a finite number > 0 (got " + detail::fmt(width) + ")");
+      throw std::invalid_argument("box.width must be a finite number > 0 (got " +
+                                  detail::fmt(width) + ")");
     const double hx = 0.5 * length, hy = 0.5 * width;
-    return Shape(ShapeKind::kBox, {Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)}, 0.0);
+    return Shape(ShapeKind::kBox, {Vec2(-hx, -hy), Vec2(hx, -hy), Vec2(hx, hy), Vec2(-hx, hy)},
+                 0.0);
   }
   /// A capsule: the segment from (-length/2, 0) to (length/2, 0) swept by a disc of `radius`.
   static Shape capsule(double length, double radius) {
     if (!(length > 0.0) || !std::isfinite(length))
-      throw std::invalid_argument("capsule.length must be a finite number > 0 (got " + detail::fmt(length) + ")");
+      throw std::invalid_argument("capsule.length must be a finite number > 0 (got " +
+                                  detail::fmt(length) + ")");
     if (!(radius > 0.0) || !std::isfinite(radius))
-      throw std::invalid_argument("capsule.radius must be a finite number > 0 (got " + detail::fmt(radius) + ")");
+      throw std::invalid_argument("capsule.radius must be a finite number > 0 (got " +
+                                  detail::fmt(radius) + ")");
     return Shape(ShapeKind::kCapsule, {Vec2(-0.5 * length, 0.0), Vec2(0.5 * length, 0.0)}, radius);
   }
 
@@ -292,7 +308,8 @@ class Shape {
   }
 
  private:
-  Shape(ShapeKind k, std::vector<Vec2> core, double radius) : kind_(k), core_(std::move(core)), radius_(radius) {
+  Shape(ShapeKind k, std::vector<Vec2> core, double radius)
+      : kind_(k), core_(std::move(core)), radius_(radius) {
     bounding_ = 0.0;
     centre_ = Vec2::Zero();
     for (const Vec2& p : core_) bounding_ = std::max(bounding_, p.norm()), centre_ += p;
@@ -368,8 +385,8 @@ inline Shape footprintFromString(const std::string& text) {
       used = 0;
     }
     if (used != num.size() || !std::isfinite(v))
-      throw std::invalid_argument("footprint: bad number '" + num + "' before character " + std::to_string(pos) +
-                                  " of \"" + text + "\"");
+      throw std::invalid_argument("footprint: bad number '" + num + "' before character " +
+                                  std::to_string(pos) + " of \"" + text + "\"");
     cur.push_back(v);
     num.clear();
   };
@@ -377,48 +394,60 @@ inline Shape footprintFromString(const std::string& text) {
     const char ch = text[i];
     if (ch == '[') {
       ++depth;
-      if (depth > 2) throw std::invalid_argument("footprint: too many '[' at character " + std::to_string(i) + " of \"" + text + "\"");
+      if (depth > 2)
+        throw std::invalid_argument("footprint: too many '[' at character " + std::to_string(i) +
+                                    " of \"" + text + "\"");
       if (depth == 2) cur.clear();
     } else if (ch == ']') {
       flushNum(i);
       if (depth == 2) {
         if (cur.size() != 2)
           throw std::invalid_argument("footprint: point " + std::to_string(pts.size()) + " has " +
-                                      std::to_string(cur.size()) + " coordinates, expected 2 in \"" + text + "\"");
+                                      std::to_string(cur.size()) +
+                                      " coordinates, expected 2 in \"" + text + "\"");
         pts.emplace_back(cur[0], cur[1]);
       }
       --depth;
-      if (depth < 0) throw std::invalid_argument("footprint: unbalanced ']' at character " + std::to_string(i) + " of \"" + text + "\"");
+      if (depth < 0)
+        throw std::invalid_argument("footprint: unbalanced ']' at character " + std::to_string(i) +
+                                    " of \"" + text + "\"");
     } else if (ch == ',') {
       flushNum(i);
     } else if (std::isspace(static_cast<unsigned char>(ch))) {
       flushNum(i);
     } else {
-      if (depth != 2) throw std::invalid_argument("footprint: unexpected '" + std::string(1, ch) + "' at character " + std::to_string(i) + " of \"" + text + "\"");
+      if (depth != 2)
+        throw std::invalid_argument("footprint: unexpected '" + std::string(1, ch) +
+                                    "' at character " + std::to_string(i) + " of \"" + text + "\"");
       num += ch;
     }
   }
   if (depth != 0) throw std::invalid_argument("footprint: unbalanced '[' in \"" + text + "\"");
   if (pts.empty()) throw std::invalid_argument("footprint: empty footprint \"" + text + "\"");
   if (pts.size() < 3)
-    throw std::invalid_argument("footprint: needs at least 3 points (got " + std::to_string(pts.size()) + ") in \"" + text + "\"");
+    throw std::invalid_argument("footprint: needs at least 3 points (got " +
+                                std::to_string(pts.size()) + ") in \"" + text + "\"");
   return Shape::polygon(ConvexPolygon(std::move(pts), "footprint"));
 }
 
 /// The robot's shape from costmap_2d's parameters: `footprint` when non-empty, else a disc of
 /// `robot_radius` [m].
 inline Shape footprintShape(const std::string& footprint, double robot_radius) {
-  const bool blank = std::all_of(footprint.begin(), footprint.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; });
+  const bool blank = std::all_of(footprint.begin(), footprint.end(), [](char c) {
+    return std::isspace(static_cast<unsigned char>(c)) != 0;
+  });
   if (!blank && footprint != "[]") return footprintFromString(footprint);
   if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))
-    throw std::invalid_argument("robot_radius must be a finite number > 0 when no footprint is given (got " +
-                                detail::fmt(robot_radius) + ")");
+    throw std::invalid_argument(
+        "robot_radius must be a finite number > 0 when no footprint is given (got " +
+        detail::fmt(robot_radius) + ")");
   return Shape::disc(robot_radius);
 }
 
 /// All pairwise differences a_i - b_j of two point sets, i outer, j inner: the points whose
 /// convex hull is the Minkowski difference A - B (seed 003's "minkowski points").
-inline std::vector<Vec2> minkowskiDifferencePoints(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+inline std::vector<Vec2> minkowskiDifferencePoints(const std::vector<Vec2>& a,
+                                                   const std::vector<Vec2>& b) {
   std::vector<Vec2> out;
   out.reserve(a.size() * b.size());
   for (const Vec2& p : a)
@@ -427,7 +456,8 @@ inline std::vector<Vec2> minkowskiDifferencePoints(const std::vector<Vec2>& a, c
 }
 /// The Minkowski difference A - B = {a - b} of two convex polygons, as a convex polygon.
 inline ConvexPolygon minkowskiDifference(const ConvexPolygon& a, const ConvexPolygon& b) {
-  return ConvexPolygon::hullOf(minkowskiDifferencePoints(a.vertices(), b.vertices()), "Minkowski difference");
+  return ConvexPolygon::hullOf(minkowskiDifferencePoints(a.vertices(), b.vertices()),
+                               "Minkowski difference");
 }
 
 }  // namespace collision

@@ -43,14 +43,17 @@ class LoopStats {
   /// [Hz] achieved rate, 1 / mean period (0 before two ticks).
   double rate() const { return mean_ > 0.0 && periods_ > 0 ? 1.0 / mean_ : 0.0; }
   /// [s] standard deviation of the period (the jitter; 0 below two periods).
-  double periodStddev() const { return periods_ > 1 ? std::sqrt(m2_ / static_cast<double>(periods_ - 1)) : 0.0; }
+  double periodStddev() const {
+    return periods_ > 1 ? std::sqrt(m2_ / static_cast<double>(periods_ - 1)) : 0.0;
+  }
   double minPeriod() const { return periods_ > 0 ? min_ : 0.0; }
   double maxPeriod() const { return periods_ > 0 ? max_ : 0.0; }
   double meanWork() const { return works_ > 0 ? work_sum_ / static_cast<double>(works_) : 0.0; }
   double maxWork() const { return work_max_; }
   std::string summary() const {
     return std::to_string(rate()) + " Hz over " + std::to_string(periods_) + " periods, jitter " +
-           std::to_string(periodStddev() * 1e3) + " ms, max period " + std::to_string(maxPeriod() * 1e3) + " ms";
+           std::to_string(periodStddev() * 1e3) + " ms, max period " +
+           std::to_string(maxPeriod() * 1e3) + " ms";
   }
 
  private:

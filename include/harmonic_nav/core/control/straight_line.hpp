@@ -29,8 +29,8 @@ struct StraightLineOptions {
   void validate() const {
     auto pos = [](double v, const char* name) {
       if (!(v > 0.0) || !std::isfinite(v))
-        throw std::invalid_argument(std::string("StraightLineOptions.") + name + " must be finite and > 0 (got " +
-                                    std::to_string(v) + ")");
+        throw std::invalid_argument(std::string("StraightLineOptions.") + name +
+                                    " must be finite and > 0 (got " + std::to_string(v) + ")");
     };
     pos(xy_goal_tolerance, "xy_goal_tolerance");
     pos(yaw_goal_tolerance, "yaw_goal_tolerance");
@@ -40,8 +40,9 @@ struct StraightLineOptions {
     pos(distance_gain, "distance_gain");
     pos(turn_in_place_angle, "turn_in_place_angle");
     if (!(min_vel_theta >= 0.0) || !(min_vel_theta <= max_vel_theta))
-      throw std::invalid_argument("StraightLineOptions.min_vel_theta must be in [0, max_vel_theta] (got " +
-                                  std::to_string(min_vel_theta) + ")");
+      throw std::invalid_argument(
+          "StraightLineOptions.min_vel_theta must be in [0, max_vel_theta] (got " +
+          std::to_string(min_vel_theta) + ")");
   }
 };
 
@@ -72,7 +73,9 @@ struct FollowCommand {
 /// until reset() or a new goal.
 class StraightLineFollower {
  public:
-  explicit StraightLineFollower(const StraightLineOptions& o = StraightLineOptions()) : o_(o) { o_.validate(); }
+  explicit StraightLineFollower(const StraightLineOptions& o = StraightLineOptions()) : o_(o) {
+    o_.validate();
+  }
 
   void setGoal(const Pose2D& goal) {
     goal_ = goal;

@@ -58,11 +58,12 @@ class ConvexObstacle {
     if (v.size() < 3) throw std::invalid_argument("ConvexObstacle::polygon: needs >= 3 vertices");
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!std::isfinite(v[i].x()) || !std::isfinite(v[i].y()))
-        throw std::invalid_argument("ConvexObstacle::polygon: vertex " + std::to_string(i) + " is not finite");
+        throw std::invalid_argument("ConvexObstacle::polygon: vertex " + std::to_string(i) +
+                                    " is not finite");
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!((v[(i + 1) % v.size()] - v[i]).norm() > 0.0))
-        throw std::invalid_argument("ConvexObstacle::polygon: vertices " + std::to_string(i) + " and " +
-                                    std::to_string((i + 1) % v.size()) + " coincide");
+        throw std::invalid_argument("ConvexObstacle::polygon: vertices " + std::to_string(i) +
+                                    " and " + std::to_string((i + 1) % v.size()) + " coincide");
     double a2 = 0.0;
     for (std::size_t i = 0; i < v.size(); ++i) a2 += cross(v[i], v[(i + 1) % v.size()]);
     if (!(std::abs(a2) > 0.0)) throw std::invalid_argument("ConvexObstacle::polygon: zero area");
@@ -183,10 +184,12 @@ class AttractiveWell : public Field {
     if (!std::isfinite(goal_.x()) || !std::isfinite(goal_.y()))
       throw std::invalid_argument("AttractiveWell.goal must be finite");
     if (!(K_ > 0.0) || !std::isfinite(K_))
-      throw std::invalid_argument("AttractiveWell.gain must be a finite number > 0 (got " + std::to_string(K_) + ")");
+      throw std::invalid_argument("AttractiveWell.gain must be a finite number > 0 (got " +
+                                  std::to_string(K_) + ")");
     if (kind_ == WellKind::kCombined && (!(ds_ > 0.0) || !std::isfinite(ds_)))
-      throw std::invalid_argument("AttractiveWell.switch_distance must be a finite number > 0 [m] (got " +
-                                  std::to_string(ds_) + ")");
+      throw std::invalid_argument(
+          "AttractiveWell.switch_distance must be a finite number > 0 [m] (got " +
+          std::to_string(ds_) + ")");
   }
   WellKind kind() const { return kind_; }
   const Vec2& goal() const { return goal_; }
@@ -195,7 +198,8 @@ class AttractiveWell : public Field {
     const Vec2 d = q - goal_;
     const double r = d.norm();
     FieldSample s;
-    const bool parabolic = kind_ == WellKind::kParabolic || (kind_ == WellKind::kCombined && r <= ds_);
+    const bool parabolic =
+        kind_ == WellKind::kParabolic || (kind_ == WellKind::kCombined && r <= ds_);
     if (parabolic) {
       s.value = 0.5 * K_ * r * r;
       s.gradient = K_ * d;
@@ -225,17 +229,20 @@ class KhatibRepulsion : public Field {
   struct Options {
     double zeta = 1.0;          ///< gain zeta [m^2 for dimensionless U]
     double rho0 = 1.0;          ///< influence distance [m]; no repulsion beyond it
-    double min_distance = 1e-3; ///< [m]; below it (and inside) the potential continues linearly in rho
+    double min_distance =
+        1e-3;  ///< [m]; below it (and inside) the potential continues linearly in rho
     bool gnron = false;         ///< multiply by rho_goal^n (seed 001, Eq. 3.11)
-    double n = 2.0;             ///< exponent of rho_goal when gnron (> 0; >= 2 keeps H finite at the goal)
+    double n = 2.0;  ///< exponent of rho_goal when gnron (> 0; >= 2 keeps H finite at the goal)
     Vec2 goal = Vec2::Zero();   ///< the goal, used when gnron [m]
     void validate() const {
       if (!(zeta > 0.0) || !std::isfinite(zeta))
         throw std::invalid_argument("KhatibRepulsion::Options.zeta must be a finite number > 0");
       if (!(rho0 > 0.0) || !std::isfinite(rho0))
-        throw std::invalid_argument("KhatibRepulsion::Options.rho0 must be a finite distance > 0 [m]");
+        throw std::invalid_argument(
+            "KhatibRepulsion::Options.rho0 must be a finite distance > 0 [m]");
       if (!(min_distance > 0.0) || !(min_distance < rho0))
-        throw std::invalid_argument("KhatibRepulsion::Options.min_distance must be in (0, rho0) [m]");
+        throw std::invalid_argument(
+            "KhatibRepulsion::Options.min_distance must be in (0, rho0) [m]");
       if (gnron && (!(n > 0.0) || !std::isfinite(n)))
         throw std::invalid_argument("KhatibRepulsion::Options.n must be a finite number > 0");
       if (gnron && (!std::isfinite(goal.x()) || !std::isfinite(goal.y())))
@@ -243,7 +250,8 @@ class KhatibRepulsion : public Field {
     }
   };
 
-  KhatibRepulsion(ConvexObstacle obstacle, const Options& options) : obs_(std::move(obstacle)), o_(options) {
+  KhatibRepulsion(ConvexObstacle obstacle, const Options& options)
+      : obs_(std::move(obstacle)), o_(options) {
     o_.validate();
   }
   const ConvexObstacle& obstacle() const { return obs_; }
@@ -290,7 +298,8 @@ class KhatibRepulsion : public Field {
       P = std::pow(rg, o_.n);
       const double c1 = o_.n * std::pow(rg, o_.n - 2.0);
       gP = c1 * d;
-      HP = c1 * Mat2::Identity() + o_.n * (o_.n - 2.0) * std::pow(rg, o_.n - 4.0) * d * d.transpose();
+      HP = c1 * Mat2::Identity() +
+           o_.n * (o_.n - 2.0) * std::pow(rg, o_.n - 4.0) * d * d.transpose();
     } else if (o_.n == 2.0) {
       HP = 2.0 * Mat2::Identity();
     }
@@ -310,10 +319,13 @@ struct ApfOptions {
   WellKind well = WellKind::kCombined;
   double gain = 1.0;              ///< K [1/m^2] (parabolic) or slope [1/m] (conic)
   double switch_distance = 1.0;   ///< d* of the combined well [m]
-  KhatibRepulsion::Options repulsion;  ///< zeta, rho0, min_distance, gnron, n (goal set by ApfField)
+  KhatibRepulsion::Options
+      repulsion;  ///< zeta, rho0, min_distance, gnron, n (goal set by ApfField)
   void validate() const {
-    if (!(gain > 0.0) || !std::isfinite(gain)) throw std::invalid_argument("ApfOptions.gain must be a finite number > 0");
-    if (well == WellKind::kCombined && (!(switch_distance > 0.0) || !std::isfinite(switch_distance)))
+    if (!(gain > 0.0) || !std::isfinite(gain))
+      throw std::invalid_argument("ApfOptions.gain must be a finite number > 0");
+    if (well == WellKind::kCombined &&
+        (!(switch_distance > 0.0) || !std::isfinite(switch_distance)))
       throw std::invalid_argument("ApfOptions.switch_distance must be a finite number > 0 [m]");
     KhatibRepulsion::Options r = repulsion;
     r.goal = Vec2::Zero();

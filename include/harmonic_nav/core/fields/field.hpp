@@ -59,7 +59,10 @@ class LambdaField : public Field {
   using GradientFn = std::function<Vec2(const Vec2&)>;
   using HessianFn = std::function<Mat2(const Vec2&)>;
   LambdaField(ValueFn value, GradientFn gradient = {}, HessianFn hessian = {}, double h = 1e-4)
-      : value_(std::move(value)), gradient_(std::move(gradient)), hessian_(std::move(hessian)), h_(h) {
+      : value_(std::move(value)),
+        gradient_(std::move(gradient)),
+        hessian_(std::move(hessian)),
+        h_(h) {
     if (!value_) throw std::invalid_argument("LambdaField: the value function must be set");
     if (!(h_ > 0.0) || !std::isfinite(h_))
       throw std::invalid_argument("LambdaField.h must be a finite step > 0 [m]");
@@ -75,7 +78,8 @@ class LambdaField : public Field {
   Vec2 gradient(const Vec2& q) const override {
     if (gradient_) return gradient_(q);
     const Vec2 ex(h_, 0.0), ey(0.0, h_);
-    return Vec2((value_(q + ex) - value_(q - ex)) / (2 * h_), (value_(q + ey) - value_(q - ey)) / (2 * h_));
+    return Vec2((value_(q + ex) - value_(q - ex)) / (2 * h_),
+                (value_(q + ey) - value_(q - ey)) / (2 * h_));
   }
   Mat2 hessian(const Vec2& q) const override {
     if (hessian_) return hessian_(q);
@@ -135,7 +139,8 @@ class SumField : public Field {
 /// Central-difference gradient of a field's value with step h [m]; error O(h^2).
 inline Vec2 numericGradient(const Field& f, const Vec2& q, double h = 1e-5) {
   const Vec2 ex(h, 0.0), ey(0.0, h);
-  return Vec2((f.value(q + ex) - f.value(q - ex)) / (2 * h), (f.value(q + ey) - f.value(q - ey)) / (2 * h));
+  return Vec2((f.value(q + ex) - f.value(q - ex)) / (2 * h),
+              (f.value(q + ey) - f.value(q - ey)) / (2 * h));
 }
 
 /// Central-difference Hessian of a field's analytic gradient with step h [m]; error O(h^2).

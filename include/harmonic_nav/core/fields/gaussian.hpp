@@ -65,8 +65,9 @@ class GaussianRepulsor : public Field {
       throw std::invalid_argument("GaussianRepulsor.sigma must be a finite number > 0 [m] (got " +
                                   std::to_string(sigma_) + ")");
     if (C_ < 1 || C_ > 16)
-      throw std::invalid_argument("GaussianRepulsor.steepness (C) must be an integer in [1, 16] (got " +
-                                  std::to_string(C_) + ")");
+      throw std::invalid_argument(
+          "GaussianRepulsor.steepness (C) must be an integer in [1, 16] (got " +
+          std::to_string(C_) + ")");
     if (!(w_ > 0.0) || !std::isfinite(w_))
       throw std::invalid_argument("GaussianRepulsor.weight must be a finite number > 0");
   }
@@ -84,7 +85,8 @@ class GaussianRepulsor : public Field {
     const double uc2 = C_ == 1 ? 0.0 : (C_ == 2 ? 1.0 : std::pow(u, C_ - 2));
     const double g = std::exp(-uc1 * u);
     const double g1 = -C_ * uc1 * g;
-    const double g2 = (static_cast<double>(C_) * C_ * uc1 * uc1 - static_cast<double>(C_) * (C_ - 1) * uc2) * g;
+    const double g2 =
+        (static_cast<double>(C_) * C_ * uc1 * uc1 - static_cast<double>(C_) * (C_ - 1) * uc2) * g;
     FieldSample s;
     s.value = w_ * g;
     s.gradient = w_ * g1 * gu;

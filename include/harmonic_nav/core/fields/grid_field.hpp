@@ -54,8 +54,8 @@ class GridField : public Field {
     double fx, fy;
     locate(q, i0, j0, fx, fy);
     const int i1 = std::min(i0 + 1, g_.width() - 1), j1 = std::min(j0 + 1, g_.height() - 1);
-    return (1 - fx) * (1 - fy) * at(i0, j0) + fx * (1 - fy) * at(i1, j0) + (1 - fx) * fy * at(i0, j1) +
-           fx * fy * at(i1, j1);
+    return (1 - fx) * (1 - fy) * at(i0, j0) + fx * (1 - fy) * at(i1, j0) +
+           (1 - fx) * fy * at(i0, j1) + fx * fy * at(i1, j1);
   }
 
  private:
@@ -87,7 +87,8 @@ class GridField : public Field {
     if (ok(i + 1, j) && ok(i - 1, j)) H(0, 0) = at(i + 1, j) - 2 * at(i, j) + at(i - 1, j);
     if (ok(i, j + 1) && ok(i, j - 1)) H(1, 1) = at(i, j + 1) - 2 * at(i, j) + at(i, j - 1);
     if (ok(i + 1, j + 1) && ok(i - 1, j - 1) && ok(i + 1, j - 1) && ok(i - 1, j + 1))
-      H(0, 1) = H(1, 0) = 0.25 * (at(i + 1, j + 1) - at(i + 1, j - 1) - at(i - 1, j + 1) + at(i - 1, j - 1));
+      H(0, 1) = H(1, 0) =
+          0.25 * (at(i + 1, j + 1) - at(i + 1, j - 1) - at(i - 1, j + 1) + at(i - 1, j - 1));
     return H;
   }
 

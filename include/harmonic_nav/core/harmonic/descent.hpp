@@ -124,7 +124,8 @@ inline double interpolate(const Grid<double>& lu, double px, double py, double* 
   }
   const double e00 = std::exp(v00 - m), e10 = std::exp(v10 - m), e01 = std::exp(v01 - m),
                e11 = std::exp(v11 - m);
-  const double U = (1 - fx) * (1 - fy) * e00 + fx * (1 - fy) * e10 + (1 - fx) * fy * e01 + fx * fy * e11;
+  const double U =
+      (1 - fx) * (1 - fy) * e00 + fx * (1 - fy) * e10 + (1 - fx) * fy * e01 + fx * fy * e11;
   if (gx) *gx = (1 - fy) * (e10 - e00) + fy * (e11 - e01);
   if (gy) *gy = (1 - fx) * (e01 - e00) + fx * (e11 - e10);
   return U > 0.0 ? m + std::log(U) : kNegInf;
@@ -208,9 +209,10 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
     r.status = DescentStatus::kInvalidStart;
     return r;
   }
-  const long max_steps = options.max_steps > 0
-                             ? options.max_steps
-                             : static_cast<long>(4.0 * static_cast<double>(log_u.size()) / options.step) + 100;
+  const long max_steps =
+      options.max_steps > 0
+          ? options.max_steps
+          : static_cast<long>(4.0 * static_cast<double>(log_u.size()) / options.step) + 100;
   Point2 p = start;
   double best_cell = log_u[c];
   long since_best = 0;
@@ -248,7 +250,8 @@ inline DescentResult followGradient(const Grid<double>& log_u, Cell goal, Point2
     }
     if (since_best > options.stall_window) {
       if (!fallback()) {
-        r.status = options.discrete_fallback ? DescentStatus::kStalled : DescentStatus::kOscillating;
+        r.status =
+            options.discrete_fallback ? DescentStatus::kStalled : DescentStatus::kOscillating;
         return r;
       }
       continue;
@@ -440,7 +443,8 @@ inline ValidDescentResult validDescent(const Grid<double>& log_u, const Grid<std
   auto work = [&](std::size_t begin, std::size_t end, Part& part) {
     for (std::size_t k = begin; k < end; ++k) {
       const Cell s = cells[k];
-      const DescentResult d = followGradient(log_u, goal, Point2{s.x + 0.5, s.y + 0.5}, options.descent);
+      const DescentResult d =
+          followGradient(log_u, goal, Point2{s.x + 0.5, s.y + 0.5}, options.descent);
       part.fallback += d.fallback_steps;
       part.steps += d.steps;
       if (d.reached()) {
@@ -473,7 +477,8 @@ inline ValidDescentResult validDescent(const Grid<double>& log_u, const Grid<std
   r.fallback_steps = a.fallback;
   r.gradient_steps = a.steps;
   r.failures = a.failures;
-  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
@@ -495,7 +500,8 @@ inline PathMetrics pathMetrics(const std::vector<Point2>& pts, double resolution
   bool have_heading = false;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (clearance_m) {
-      const int cx = static_cast<int>(std::floor(pts[i].x)), cy = static_cast<int>(std::floor(pts[i].y));
+      const int cx = static_cast<int>(std::floor(pts[i].x)),
+                cy = static_cast<int>(std::floor(pts[i].y));
       if (clearance_m->inBounds(cx, cy)) {
         const double c = (*clearance_m)(cx, cy);
         m.min_clearance_m = std::min(m.min_clearance_m, c);

@@ -53,8 +53,8 @@ inline Representation representationFromString(const std::string& s) {
   if (s == "linear") return Representation::kLinear;
   if (s == "linear_goal_low") return Representation::kLinearGoalLow;
   if (s == "scaled") return Representation::kScaled;
-  throw std::invalid_argument("representation must be log, linear, linear_goal_low or scaled (got '" +
-                              s + "')");
+  throw std::invalid_argument(
+      "representation must be log, linear, linear_goal_low or scaled (got '" + s + "')");
 }
 
 /// log(e^a + e^b), exact for -inf arguments.

@@ -158,7 +158,10 @@ class QuadtreeField {
         const std::size_t i = forward ? k : n - 1 - k;
         if (leaves_[i].kind != 1) continue;
         const double nv = kernel(i, terms);
-        const double d = nv == v_[i] ? 0.0 : (v_[i] == kNegInf || nv == kNegInf ? std::numeric_limits<double>::infinity() : std::abs(nv - v_[i]));
+        const double d = nv == v_[i] ? 0.0
+                                     : (v_[i] == kNegInf || nv == kNegInf
+                                            ? std::numeric_limits<double>::infinity()
+                                            : std::abs(nv - v_[i]));
         res = std::max(res, d);
         v_[i] = nv;
         r.updates += 1.0;
@@ -170,7 +173,8 @@ class QuadtreeField {
         break;
       }
     }
-    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }
 
@@ -200,7 +204,8 @@ class QuadtreeField {
             if (N.kind != 0 && v_[j] > kNegInf) terms.push_back(v_[j] - std::log(d));
           };
           add(i);
-          for (int k = nbr_begin_[i]; k < nbr_begin_[i + 1]; ++k) add(static_cast<std::size_t>(nbr_[static_cast<std::size_t>(k)]));
+          for (int k = nbr_begin_[i]; k < nbr_begin_[i + 1]; ++k)
+            add(static_cast<std::size_t>(nbr_[static_cast<std::size_t>(k)]));
           out(x, y) = lse(terms) - std::log(wsum);
         }
     }
@@ -221,7 +226,8 @@ class QuadtreeField {
     terms.clear();
     for (int k = nbr_begin_[i]; k < nbr_begin_[i + 1]; ++k) {
       const std::size_t n = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(k)]);
-      if (leaves_[n].kind != 0 && v_[n] > kNegInf) terms.push_back(v_[n] + nbr_logw_[static_cast<std::size_t>(k)]);
+      if (leaves_[n].kind != 0 && v_[n] > kNegInf)
+        terms.push_back(v_[n] + nbr_logw_[static_cast<std::size_t>(k)]);
     }
     return lse(terms) - leaf_logwsum_[i];
   }
@@ -240,7 +246,8 @@ class QuadtreeField {
           uniform = false;
           break;
         }
-    const bool leaf = size == 1 || (uniform && inside && !has_goal && size <= (1 << options_.max_level));
+    const bool leaf =
+        size == 1 || (uniform && inside && !has_goal && size <= (1 << options_.max_level));
     if (!leaf) {
       const int h = size / 2;
       build(cls, x0, y0, h);

@@ -2,10 +2,10 @@
 // solved iteratively (DESIGN.md section 4 and docs/harmonic.md for the numerics and figures).
 //
 //   Grid<std::uint8_t> cls = ...;               // 0 free, anything else blocked (cspace::kFree)
-//   harmonic::SolverOptions opt;                 // scaled storage, multigrid, descent stopping rule
-//   harmonic::HarmonicSolver solver(cls, goal, opt);
-//   harmonic::SolveResult r = solver.solve();    // or solve(budget) repeatedly: anytime
-//   const Grid<double> logu = solver.logField();    // log u, goal 0, -inf on blocked cells
+//   harmonic::SolverOptions opt;                 // scaled storage, multigrid, descent stopping
+//   rule harmonic::HarmonicSolver solver(cls, goal, opt); harmonic::SolveResult r = solver.solve();
+//   // or solve(budget) repeatedly: anytime const Grid<double> logu = solver.logField();    // log
+//   u, goal 0, -inf on blocked cells
 //
 // The unknowns are the free cells 4-connected to the goal (the 5-point stencil's connectivity);
 // other free cells are unreachable and stay at u = 0. Boundary conditions: Dirichlet (obstacles,
@@ -197,8 +197,9 @@ struct CellChange {
 
 using harmonic_nav::kPi;  // core/geometry.hpp
 
-/// Chamfer distance [cells] (unit steps 1 and sqrt 2, two raster passes) from every cell to the nearest blocked cell or the map border
-/// (the cell just outside the grid); blocked cells 0. Used by the guesses and the automatic omega.
+/// Chamfer distance [cells] (unit steps 1 and sqrt 2, two raster passes) from every cell to the
+/// nearest blocked cell or the map border (the cell just outside the grid); blocked cells 0. Used
+/// by the guesses and the automatic omega.
 Grid<float> chamferClearance(const Grid<std::uint8_t>& blocked_mask);
 
 /// The free cell (mask value 0) of largest chamfer clearance, the first in row-major order on
@@ -363,8 +364,10 @@ class HarmonicSolver {
   detail::KrylovState kr_;
   int rebases_ = 0;
   bool deferred_ = false;  // kFastDistance: setup() not yet run
-  std::unique_ptr<std::int32_t[]> fast_dist_;  // kFastDistance while deferred: D [1/5 cell] on kFree cells
-  mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+  std::unique_ptr<std::int32_t[]>
+      fast_dist_;  // kFastDistance while deferred: D [1/5 cell] on kFree cells
+  mutable double res_hist_[3] = {std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::infinity(),
                                  std::numeric_limits<double>::infinity()};
   std::vector<std::size_t> unknowns_;
   std::vector<detail::Run> rows_, cols_;

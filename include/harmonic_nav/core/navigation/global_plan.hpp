@@ -28,7 +28,14 @@
 namespace harmonic_nav {
 namespace navigation {
 
-enum class GlobalMethod { kDijkstra, kAStar, kDistanceTransform, kPathTransform, kWavefront, kVoronoi };
+enum class GlobalMethod {
+  kDijkstra,
+  kAStar,
+  kDistanceTransform,
+  kPathTransform,
+  kWavefront,
+  kVoronoi
+};
 const char* toString(GlobalMethod m);
 /// "dijkstra", "astar", "distance_transform" (or "dt"), "path_transform" (or "pt"),
 /// "wavefront", "voronoi"; throws std::invalid_argument naming the value otherwise.
@@ -66,7 +73,8 @@ struct GlobalPlanStats {
 
 struct GlobalPlanResult {
   planning::GridPlan plan;    ///< status, cells, goal_used, length, cost, expansions, time
-  std::vector<Pose2D> poses;  ///< cell centres in the map frame, start to goal; the last has the goal's yaw
+  std::vector<Pose2D>
+      poses;  ///< cell centres in the map frame, start to goal; the last has the goal's yaw
   GlobalPlanStats stats;
   /// With plan(..., with_field = true): the method's field. Dijkstra and A*: cost from the start
   /// over the cells the search settled; the transforms: value to the goal; wavefront: the

@@ -37,8 +37,9 @@ void forEachCellOnRay(double x0, double y0, double x1, double y1, int width, int
   double t0 = 0.0, t1 = 1.0;
   if (!grid_ray::clip(x0, y0, dx, dy, width, height, t0, t1)) return;
   const Cell end{static_cast<int>(std::floor(x1)), static_cast<int>(std::floor(y1))};
-  grid_ray::walk(x0, y0, dx, dy, grid_ray::entryCell(x0, y0, dx, dy, t0, width, height), t0, t1, width, height,
-                 [&](const Cell& c, double) { return !(c == end) && f(c); });  // the end cell: not passed
+  grid_ray::walk(
+      x0, y0, dx, dy, grid_ray::entryCell(x0, y0, dx, dy, t0, width, height), t0, t1, width, height,
+      [&](const Cell& c, double) { return !(c == end) && f(c); });  // the end cell: not passed
 }
 
 struct HitLayerOptions {
@@ -209,7 +210,8 @@ class HitLayer {
       gi.worldToGrid(origin.x, origin.y, x0, y0);
       gi.worldToGrid(end.x, end.y, x1, y1);
       forEachCellOnRay(x0, y0, x1, y1, gi.width, gi.height, [&](const Cell& c) {
-        if (cls_[c] == cspace::kObstacle && clearance_[c] <= 0.0f) return false;  // a wall: the beam stops
+        if (cls_[c] == cspace::kObstacle && clearance_[c] <= 0.0f)
+          return false;  // a wall: the beam stops
         if (hit_blocked_[c] && scan_stamp_[c] != scan_id_) {
           hit_blocked_[c] = 0;
           freed.push_back(c);

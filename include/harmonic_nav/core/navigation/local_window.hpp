@@ -75,7 +75,7 @@ struct LocalWindowOptions {
   double heading_gain = 2.0;       ///< [1/s] turn rate per heading error, > 0
   double turn_in_place_angle = 0.8;  ///< [rad] larger heading errors turn on the spot, in (0, pi]
   double slowdown_distance = 0.3;  ///< [m] speed ramps down within this of the goal, > 0
-  double min_vel_theta = 0.2;      ///< [rad/s] smallest turn rate when turning to the goal yaw, >= 0
+  double min_vel_theta = 0.2;  ///< [rad/s] smallest turn rate when turning to the goal yaw, >= 0
   KinematicsOptions limits;   ///< max_vel_x, max_vel_theta, acc_lim_* (min_vel_x unused)
   /// kSteepestDescent: the interpolated-gradient follower; kModifiedNewton: the modified-Newton
   /// law rolled out for `lookahead` on phi = -log u (delta in `newton`).
@@ -88,8 +88,10 @@ struct LocalWindowOptions {
   /// [m] approach: open space only where the robot is at least this far beyond the C-space
   /// margin from the static obstacles (the seed's room-to-turn test), >= 0.
   double approach_clearance = 0.05;
-  double cone_margin = 10.0 * harmonic::kPi / 180;  ///< [rad] kept from the equipotentials, [0, pi/2)
-  steering::Preposition bias = steering::Preposition::kNone;  ///< whole-path bias; not with approach
+  double cone_margin =
+      10.0 * harmonic::kPi / 180;  ///< [rad] kept from the equipotentials, [0, pi/2)
+  steering::Preposition bias =
+      steering::Preposition::kNone;  ///< whole-path bias; not with approach
   bool ignore_goal_yaw = false;    ///< reached on position alone (a task command without heading)
   /// approach: a pass beyond the goal along its heading restarts the strategy this many times,
   /// then the law steers without bias (so the goal is still reached), >= 0.
@@ -116,7 +118,8 @@ struct LocalWindowOptions {
       if (!(v > 0.0) || !std::isfinite(v)) bad(f, v, "must be a finite number > 0");
     };
     pos("size", size);
-    if (!(resolution >= 0.0) || !std::isfinite(resolution)) bad("resolution", resolution, "must be 0 or > 0 [m]");
+    if (!(resolution >= 0.0) || !std::isfinite(resolution))
+      bad("resolution", resolution, "must be 0 or > 0 [m]");
     if (!(recentre_margin >= 0.0 && recentre_margin < size / 2))
       bad("recentre_margin", recentre_margin, "must be in [0, size/2) [m]");
     pos("xy_goal_tolerance", xy_goal_tolerance);
@@ -130,8 +133,10 @@ struct LocalWindowOptions {
       bad("turn_in_place_angle", turn_in_place_angle, "must be in (0, pi] [rad]");
     pos("slowdown_distance", slowdown_distance);
     if (!(min_vel_theta >= 0.0)) bad("min_vel_theta", min_vel_theta, "must be >= 0 [rad/s]");
-    if (!(hit_lifetime >= 0.0) || !std::isfinite(hit_lifetime)) bad("hit_lifetime", hit_lifetime, "must be >= 0 [s]");
-    if (!(hit_radius >= 0.0) || !std::isfinite(hit_radius)) bad("hit_radius", hit_radius, "must be >= 0 [m]");
+    if (!(hit_lifetime >= 0.0) || !std::isfinite(hit_lifetime))
+      bad("hit_lifetime", hit_lifetime, "must be >= 0 [s]");
+    if (!(hit_radius >= 0.0) || !std::isfinite(hit_radius))
+      bad("hit_radius", hit_radius, "must be >= 0 [m]");
     pos("turning_radius", turning_radius);
     pos("sensor_range", sensor_range);
     if (!(approach_clearance >= 0.0) || !std::isfinite(approach_clearance))
@@ -139,8 +144,9 @@ struct LocalWindowOptions {
     if (!(cone_margin >= 0.0 && cone_margin < harmonic::kPi / 2))
       bad("cone_margin", cone_margin, "must be in [0, pi/2) [rad]");
     if (approach && bias != steering::Preposition::kNone)
-      throw std::invalid_argument(std::string("LocalWindowOptions.approach and bias exclude each other (bias ") +
-                                  steering::toString(bias) + ")");
+      throw std::invalid_argument(
+          std::string("LocalWindowOptions.approach and bias exclude each other (bias ") +
+          steering::toString(bias) + ")");
     newton.validate();
     if (approach_retries < 0) bad("approach_retries", approach_retries, "must be >= 0");
     limits.validate();
@@ -202,8 +208,9 @@ class LocalWindow {
     o.validate();
     const bool rebuild = o.size != options_.size || o.resolution != options_.resolution ||
                          o.solver.method != options_.solver.method;
-    const bool refilter = o.approach != options_.approach || o.turning_radius != options_.turning_radius ||
-                          o.cone_margin != options_.cone_margin || o.lookahead != options_.lookahead;
+    const bool refilter =
+        o.approach != options_.approach || o.turning_radius != options_.turning_radius ||
+        o.cone_margin != options_.cone_margin || o.lookahead != options_.lookahead;
     options_ = o;
     applyOptions();
     if (rebuild) field_.rebuild();
@@ -278,19 +285,24 @@ class LocalWindow {
       Cell c;
       if (!gi.worldToCell(p.x, p.y, c)) return fail("a point is outside the map");
       if (!cells.empty() && cells.back() == c) continue;
-      if (!cells.empty() && (std::abs(c.x - cells.back().x) > 1 || std::abs(c.y - cells.back().y) > 1))
+      if (!cells.empty() &&
+          (std::abs(c.x - cells.back().x) > 1 || std::abs(c.y - cells.back().y) > 1))
         return fail("not an 8-connected chain of map cells");
       cells.push_back(c);
     }
     const Pose2D first = gi.cellCentre(cells.front()), last = gi.cellCentre(cells.back());
     if (std::hypot(first.x - robot.x, first.y - robot.y) > start_tolerance)
-      return fail("starts " + std::to_string(std::hypot(first.x - robot.x, first.y - robot.y)) + " m from the robot");
+      return fail("starts " + std::to_string(std::hypot(first.x - robot.x, first.y - robot.y)) +
+                  " m from the robot");
     if (std::hypot(last.x - goal_.x, last.y - goal_.y) > options_.xy_goal_tolerance)
-      return fail("ends " + std::to_string(std::hypot(last.x - goal_.x, last.y - goal_.y)) + " m from the goal");
+      return fail("ends " + std::to_string(std::hypot(last.x - goal_.x, last.y - goal_.y)) +
+                  " m from the goal");
     for (const Cell& c : cells) {
       const Pose2D w = gi.cellCentre(c);
-      if (globalBlocked(c) && std::hypot(w.x - robot.x, w.y - robot.y) > hits_.growRadius() + gi.resolution)
-        return fail("crosses a blocked cell at (" + std::to_string(w.x) + ", " + std::to_string(w.y) + ")");
+      if (globalBlocked(c) &&
+          std::hypot(w.x - robot.x, w.y - robot.y) > hits_.growRadius() + gi.resolution)
+        return fail("crosses a blocked cell at (" + std::to_string(w.x) + ", " +
+                    std::to_string(w.y) + ")");
     }
     setPath(cells);
     external_path_ = true;
@@ -332,8 +344,8 @@ class LocalWindow {
   /// (the margin of what is still seen, known obstacles' returns included). The static map's
   /// obstacles and margins are never freed. Freed cells are freed in the window with a warm
   /// start and the global plan is redone at the next step(), as when hits expire.
-  ScanUpdate addScan(const Pose2D& origin, const std::vector<Pose2D>& hits, const std::vector<Pose2D>& misses,
-                     double t = 0.0) {
+  ScanUpdate addScan(const Pose2D& origin, const std::vector<Pose2D>& hits,
+                     const std::vector<Pose2D>& misses, double t = 0.0) {
     ScanUpdate u;
     u.added = addHits(hits, t);
     const std::vector<Cell> freed = hits_.clearAlongBeams(origin, hits, misses);
@@ -402,9 +414,11 @@ class LocalWindow {
       auto wait = [&](const std::string& why) {
         const bool timed_out = ctl_.timedOut(t);
         s.status = timed_out ? NavStatus::kNoProgress : NavStatus::kWaiting;
-        s.summary = (timed_out ? "no progress: blocked for " + std::to_string(options_.progress_timeout) +
-                                     " s by laser hits: "
-                               : std::string("blocked by laser hits, waiting for them to clear: ")) + why;
+        s.summary =
+            (timed_out ? "no progress: blocked for " + std::to_string(options_.progress_timeout) +
+                             " s by laser hits: "
+                       : std::string("blocked by laser hits, waiting for them to clear: ")) +
+            why;
         if (timed_out) {
           has_goal_ = false;
           ctl_.stop();
@@ -437,8 +451,9 @@ class LocalWindow {
     s.remaining = remainingAlongPath(robot);
     if (!ctl_.progress(s.remaining, t)) {
       s.status = NavStatus::kNoProgress;
-      s.summary = "no progress: the remaining path (" + std::to_string(s.remaining) + " m) did not shrink by " +
-                  std::to_string(options_.progress_distance) + " m in " + std::to_string(options_.progress_timeout) + " s";
+      s.summary = "no progress: the remaining path (" + std::to_string(s.remaining) +
+                  " m) did not shrink by " + std::to_string(options_.progress_distance) + " m in " +
+                  std::to_string(options_.progress_timeout) + " s";
       has_goal_ = false;
       ctl_.stop();
       return s;
@@ -468,7 +483,9 @@ class LocalWindow {
   const Grid<std::uint8_t>& windowMap() const { return field_.map(); }  ///< cspace classes
   const GridInfo& windowInfo() const { return field_.info(); }
   bool windowValid() const { return field_.valid(); }
-  const Grid<double>& logField() const { return field_.logField(); }  ///< empty until the first solve
+  const Grid<double>& logField() const {
+    return field_.logField();
+  }  ///< empty until the first solve
   /// Incremented whenever the window's cells change (laser hits in it, expiring hits,
   /// recentring, a rebuild); fieldMapVersion() is the version the field was last solved on
   /// (so a change is in the field once fieldMapVersion() >= the version after it).
@@ -483,7 +500,9 @@ class LocalWindow {
   /// Whether the goal counts as in open space for the approach strategy seen from q (see the
   /// file comment). Once the strategy has started (a bias phase), the clearance test is dropped
   /// (hysteresis: line of sight and range only), so that skirting the margin does not toggle it.
-  bool openSpace(const steering::Vec2& q) const { return has_goal_ && ctl_.openSpace(goal_, q, hits_); }
+  bool openSpace(const steering::Vec2& q) const {
+    return has_goal_ && ctl_.openSpace(goal_, q, hits_);
+  }
   Cell subGoal() const { return field_.subGoal(); }  ///< window cell held at u = 1
   bool subGoalIsGoal() const { return field_.subGoalIsGoal(); }
   const std::vector<Cell>& globalPath() const { return path_; }  ///< global cells, robot to goal
@@ -566,7 +585,8 @@ class LocalWindow {
     Cell r, g;
     const GridInfo& gi = hits_.info();
     if (!gi.worldToCell(robot.x, robot.y, r) || !gi.worldToCell(goal_.x, goal_.y, g)) return false;
-    if (!static_search_) static_search_ = std::make_unique<planning::GridSearch>(hits_.staticMask());
+    if (!static_search_)
+      static_search_ = std::make_unique<planning::GridSearch>(hits_.staticMask());
     planning::GridSearchOptions o;
     o.clear_start = true;
     return static_search_->dijkstra(r, g, o).found();
@@ -591,7 +611,8 @@ class LocalWindow {
       return false;
     }
     if (hits_.staticClasses()[g] != cspace::kFree) {
-      s.summary = "unreachable: the goal is in an obstacle or its margin (C-space radius " + std::to_string(grow) + " m)";
+      s.summary = "unreachable: the goal is in an obstacle or its margin (C-space radius " +
+                  std::to_string(grow) + " m)";
       return false;
     }
     planning::GridSearchOptions o;
@@ -616,8 +637,10 @@ class LocalWindow {
       search_->updateMask(hits_.mask());
     }
     if (!p.found()) {
-      s.summary = std::string("unreachable: the goal is not connected to the robot in the C-space map") +
-                  (hitCells() ? " (with " + std::to_string(hitCells()) + " laser-hit cells)" : "") + ": " + p.summary;
+      s.summary =
+          std::string("unreachable: the goal is not connected to the robot in the C-space map") +
+          (hitCells() ? " (with " + std::to_string(hitCells()) + " laser-hit cells)" : "") + ": " +
+          p.summary;
       return false;
     }
     setPath(p.cells);
@@ -629,7 +652,8 @@ class LocalWindow {
     path_ = cells;
     cum_.assign(path_.size(), 0.0);
     for (std::size_t i = path_.size() - 1; i-- > 0;)
-      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) * hits_.info().resolution;
+      cum_[i] = cum_[i + 1] + std::hypot(path_[i + 1].x - path_[i].x, path_[i + 1].y - path_[i].y) *
+                                  hits_.info().resolution;
     path_index_ = 0;
     path_dirty_ = false;
     shorter_possible_ = false;

@@ -112,7 +112,8 @@ class SteeringController {
     }
     Twist2D c;
     double w = options_.heading_gain * a.yaw_error;
-    if (std::abs(w) < options_.min_vel_theta) w = std::copysign(options_.min_vel_theta, a.yaw_error);
+    if (std::abs(w) < options_.min_vel_theta)
+      w = std::copysign(options_.min_vel_theta, a.yaw_error);
     c.wz = w;
     a.cmd = limit(c, dt);
     return a;
@@ -126,7 +127,9 @@ class SteeringController {
   /// A new path: the best remaining distance is at most `remaining` (the clock runs on).
   void notePath(double remaining) { best_remaining_ = std::min(best_remaining_, remaining); }
   /// Whether progress_timeout has passed at t since the last progress.
-  bool timedOut(double t) const { return options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout; }
+  bool timedOut(double t) const {
+    return options_.progress_timeout > 0.0 && t - best_time_ > options_.progress_timeout;
+  }
   /// The remaining path at t: progress when it shrank by progress_distance; false when it did
   /// not for progress_timeout (no progress).
   bool progress(double remaining, double t) {
@@ -146,7 +149,8 @@ class SteeringController {
   };
   /// The steering heading at the robot from the field toward the sub-goal (with the approach
   /// strategy or the bias), and the command toward it.
-  Steer steer(const Pose2D& goal, const Pose2D& robot, WindowField& field, const HitLayer& hits, double dt) {
+  Steer steer(const Pose2D& goal, const Pose2D& robot, WindowField& field, const HitLayer& hits,
+              double dt) {
     Steer s;
     if (!steeringHeading(goal, robot, field, hits, s)) {
       s.cmd = limit(Twist2D{}, dt);
@@ -158,7 +162,8 @@ class SteeringController {
     Twist2D c;
     c.wz = options_.heading_gain * e;
     if (std::abs(e) < options_.turn_in_place_angle)
-      c.vx = options_.limits.max_vel_x * std::cos(e) * std::min(1.0, dgoal / options_.slowdown_distance);
+      c.vx = options_.limits.max_vel_x * std::cos(e) *
+             std::min(1.0, dgoal / options_.slowdown_distance);
     s.cmd = limit(c, dt);
     return s;
   }
@@ -174,8 +179,11 @@ class SteeringController {
     if (d > options_.sensor_range) return false;
     const GridInfo& gi = hits.info();
     Cell c;
-    const double need = filter_ && filter_->phase() != steering::ApproachPhase::kNoBias ? 0.0 : options_.approach_clearance;
-    if (!gi.worldToCell(q.x(), q.y(), c) || !(hits.clearance()[c] - hits.growRadius() >= need)) return false;
+    const double need = filter_ && filter_->phase() != steering::ApproachPhase::kNoBias
+                            ? 0.0
+                            : options_.approach_clearance;
+    if (!gi.worldToCell(q.x(), q.y(), c) || !(hits.clearance()[c] - hits.growRadius() >= need))
+      return false;
     // Line of sight as the CLI's test has it (steering::lineOfSightOpenSpace), over the cells
     // free with the hits, sampled every half cell.
     auto free = [&gi, &hits](const steering::Vec2& p) {
@@ -188,18 +196,22 @@ class SteeringController {
  private:
   // The heading to steer (map frame) into s.heading; s.approach_phase. False when the field does
   // not reach the robot.
-  bool steeringHeading(const Pose2D& goal, const Pose2D& robot, WindowField& field, const HitLayer& hits, Steer& s) {
-    const double moved = have_last_robot_ ? std::hypot(robot.x - last_robot_.x, robot.y - last_robot_.y) : 0.0;
+  bool steeringHeading(const Pose2D& goal, const Pose2D& robot, WindowField& field,
+                       const HitLayer& hits, Steer& s) {
+    const double moved =
+        have_last_robot_ ? std::hypot(robot.x - last_robot_.x, robot.y - last_robot_.y) : 0.0;
     last_robot_ = robot;
     have_last_robot_ = true;
     double hx = 0.0, hy = 0.0;
     const bool newton = options_.steering_law == steering::Law::kModifiedNewton;
-    if (!(newton ? newtonPoint(robot, field, hx, hy) : steeringPoint(robot, field, hx, hy))) return false;
+    if (!(newton ? newtonPoint(robot, field, hx, hy) : steeringPoint(robot, field, hx, hy)))
+      return false;
     s.heading = std::atan2(hy - robot.y, hx - robot.x);
     if (!options_.approach && options_.bias == steering::Preposition::kNone) return true;
     const fields::GridField* f = field.potentialField();
     const steering::Vec2 q(robot.x, robot.y);
-    if (!f || !field.reaches(robot.x, robot.y)) return true;  // on a margin cell: back onto the field first
+    if (!f || !field.reaches(robot.x, robot.y))
+      return true;  // on a margin cell: back onto the field first
     const steering::Vec2 g = f->sample(q).gradient;
     if (options_.bias != steering::Preposition::kNone) {
       steering::BiasOptions bo;
@@ -210,7 +222,8 @@ class SteeringController {
     }
     if (approach_tries_ > options_.approach_retries) return true;  // given up: the law steers
     if (filter_) s.approach_phase = filter_->phase();
-    if (!openSpace(goal, q, hits)) return true;  // no bias: the law steers (the filter keeps its phase)
+    if (!openSpace(goal, q, hits))
+      return true;  // no bias: the law steers (the filter keeps its phase)
     if (filter_ && (filter_->phase() == steering::ApproachPhase::kTurning ||
                     filter_->phase() == steering::ApproachPhase::kAligned)) {
       // Missed: past the goal along the approach line (more than the xy tolerance) without
@@ -267,7 +280,8 @@ class SteeringController {
       double bd = std::numeric_limits<double>::infinity();
       for (int dy = -3; dy <= 3; ++dy)
         for (int dx = -3; dx <= 3; ++dx)
-          if (harmonic::detail::logAt(lf, cx + dx, cy + dy) > harmonic::kNegInf && std::hypot(dx, dy) < bd) {
+          if (harmonic::detail::logAt(lf, cx + dx, cy + dy) > harmonic::kNegInf &&
+              std::hypot(dx, dy) < bd) {
             bd = std::hypot(dx, dy);
             wi.gridToWorld(cx + dx + 0.5, cy + dy + 0.5, hx, hy);
           }

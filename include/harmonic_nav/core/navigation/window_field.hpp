@@ -149,7 +149,8 @@ class WindowField {
   /// (cells of `gi`, followed from index `from`) leaves the window, on the border ring; the
   /// nearest free cell where that is blocked. (Re)builds the solver when it moved or there is
   /// none.
-  void setSubGoal(const Pose2D& goal, const std::vector<Cell>& path, std::size_t from, const GridInfo& gi) {
+  void setSubGoal(const Pose2D& goal, const std::vector<Cell>& path, std::size_t from,
+                  const GridInfo& gi) {
     const GridInfo& wi = cls_.info();
     Cell target;
     bool is_goal = wi.worldToCell(goal.x, goal.y, target);
@@ -233,7 +234,8 @@ class WindowField {
     if (field_.empty()) return nullptr;
     if (!phi_) {
       Grid<double> phi = field_;
-      for (double& v : phi) v = v > harmonic::kNegInf ? -v : std::numeric_limits<double>::infinity();
+      for (double& v : phi)
+        v = v > harmonic::kNegInf ? -v : std::numeric_limits<double>::infinity();
       phi_ = std::make_unique<fields::GridField>(std::move(phi));
     }
     return phi_.get();
@@ -251,7 +253,8 @@ class WindowField {
     if (field_.empty()) return out;
     double gx = 0.0, gy = 0.0;
     cls_.info().worldToGrid(robot.x, robot.y, gx, gy);
-    const harmonic::DescentResult d = harmonic::followGradient(field_, subgoal_, {gx, gy}, options_.descent);
+    const harmonic::DescentResult d =
+        harmonic::followGradient(field_, subgoal_, {gx, gy}, options_.descent);
     for (const auto& p : d.points) {
       Pose2D q;
       cls_.info().gridToWorld(p.x, p.y, q.x, q.y);

@@ -56,7 +56,7 @@ struct GridPlan {
   std::string summary;        ///< one line: what happened, or why not
   std::vector<Cell> cells;    ///< start ... goal (the goal actually used); empty unless found
   Cell goal_used;             ///< the goal, or the cell chosen within the goal tolerance
-  double length = 0.0;        ///< [cells] octile length of `cells` (planner-specific cost in `cost`)
+  double length = 0.0;  ///< [cells] octile length of `cells` (planner-specific cost in `cost`)
   double length_m = 0.0;      ///< [m] length * resolution
   double cost = 0.0;          ///< the planner's own path cost (= length for uniform grids)
   std::size_t expansions = 0; ///< cells settled / updated (planner specific, see its header)
@@ -110,7 +110,8 @@ struct MoveCounts {
 inline MoveCounts countMoves(const std::vector<Cell>& cells) {
   MoveCounts m;
   for (std::size_t i = 1; i < cells.size(); ++i) {
-    const int ax = std::abs(cells[i].x - cells[i - 1].x), ay = std::abs(cells[i].y - cells[i - 1].y);
+    const int ax = std::abs(cells[i].x - cells[i - 1].x),
+              ay = std::abs(cells[i].y - cells[i - 1].y);
     if (ax + ay == 1) ++m.orthogonal;
     else if (ax == 1 && ay == 1) ++m.diagonal;
   }
@@ -154,7 +155,8 @@ inline Grid<std::uint8_t> maskFromCSpace(const CSpace& cs, bool allow_unknown = 
 
 /// An occupancy grid's cells with 0 <= value < occupied_threshold (unknown -1 blocked unless
 /// `allow_unknown`). MovingAI grids hold 0 / 100, so the default suits them.
-inline Grid<std::uint8_t> maskFromOccupancy(const OccupancyGrid& grid, int occupied_threshold = occupancy::kOccupiedThreshold,
+inline Grid<std::uint8_t> maskFromOccupancy(const OccupancyGrid& grid,
+                                            int occupied_threshold = occupancy::kOccupiedThreshold,
                                             bool allow_unknown = false) {
   return makeMask(grid.info(), [&](int x, int y) {
     const int v = grid(x, y);

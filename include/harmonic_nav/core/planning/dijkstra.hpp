@@ -56,8 +56,9 @@ struct GridSearchOptions {
     if (connectivity != Connectivity::kFour && connectivity != Connectivity::kEight)
       throw std::invalid_argument("GridSearchOptions.connectivity must be 4 or 8");
     if (!(goal_tolerance >= 0.0) || !std::isfinite(goal_tolerance))
-      throw std::invalid_argument("GridSearchOptions.goal_tolerance must be finite and >= 0 [m] (got " +
-                                  std::to_string(goal_tolerance) + ")");
+      throw std::invalid_argument(
+          "GridSearchOptions.goal_tolerance must be finite and >= 0 [m] (got " +
+          std::to_string(goal_tolerance) + ")");
     if (!(weight >= 1.0) || !std::isfinite(weight))
       throw std::invalid_argument("GridSearchOptions.weight must be finite and >= 1 (got " +
                                   std::to_string(weight) + ")");
@@ -124,7 +125,8 @@ class BasicGridSearch {
       throw std::invalid_argument("GridSearch: penalty grid size differs from the mask");
     const std::size_t n = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 2);
     if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-      throw std::invalid_argument("GridSearch: grid of " + std::to_string(w_) + " x " + std::to_string(h_) +
+      throw std::invalid_argument("GridSearch: grid of " + std::to_string(w_) + " x " +
+                                  std::to_string(h_) +
                                   " cells is too large (padded cell indices must fit in 32 bits)");
     mask_.assign(n, 0);
     for (int y = 0; y < h_; ++y)
@@ -243,7 +245,9 @@ class BasicGridSearch {
   // The field value of a padded index: the cost where reached (state 2 settled, 3 tentative),
   // infinity elsewhere. dist_ is only meaningful where state_ says so, which saves filling it.
   double val(std::int64_t p) const {
-    return state_[static_cast<std::size_t>(p)] >= 2 ? static_cast<double>(dist_[static_cast<std::size_t>(p)]) : kInf;
+    return state_[static_cast<std::size_t>(p)] >= 2
+               ? static_cast<double>(dist_[static_cast<std::size_t>(p)])
+               : kInf;
   }
 
   std::int64_t pad(int x, int y) const {
@@ -474,7 +478,8 @@ class BasicGridSearch {
     return count;
   }
 
-  GridPlan query(const Cell& start, const Cell& goal, const GridSearchOptions& opt, bool use_astar) {
+  GridPlan query(const Cell& start, const Cell& goal, const GridSearchOptions& opt,
+                 bool use_astar) {
     opt.validate();
     const auto t0 = std::chrono::steady_clock::now();
     GridPlan r;
@@ -487,7 +492,8 @@ class BasicGridSearch {
     };
     if (!info_.inBounds(start))
       return finish(PlanStatus::kInvalidStart, "start (" + std::to_string(start.x) + ", " +
-                                                   std::to_string(start.y) + ") is outside the grid");
+                                                   std::to_string(start.y) +
+                                                   ") is outside the grid");
     if (!info_.inBounds(goal))
       return finish(PlanStatus::kInvalidGoal, "goal (" + std::to_string(goal.x) + ", " +
                                                   std::to_string(goal.y) + ") is outside the grid");
@@ -539,10 +545,12 @@ class BasicGridSearch {
     if (end < 0) {
       if (cleared) mask_[ps] = 0;
       if (!goal_free)
-        return finish(PlanStatus::kInvalidGoal,
-                      "goal cell is blocked and no reachable traversable cell lies within the tolerance");
+        return finish(
+            PlanStatus::kInvalidGoal,
+            "goal cell is blocked and no reachable traversable cell lies within the tolerance");
       return finish(PlanStatus::kUnreachable, std::string("goal not connected to the start (") +
-                                                  std::to_string(r.expansions) + " cells searched)");
+                                                  std::to_string(r.expansions) +
+                                                  " cells searched)");
     }
     r.goal_used = unpad(end);
     // Dijkstra and A* alike: descent on the field from the end. A*'s values are costs of real

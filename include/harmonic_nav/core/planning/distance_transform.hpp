@@ -47,7 +47,8 @@ inline DistanceMetric distanceMetricFromString(const std::string& s) {
   if (s == "octile") return DistanceMetric::kOctile;
   if (s == "chamfer34") return DistanceMetric::kChamfer34;
   if (s == "chamfer5711") return DistanceMetric::kChamfer5711;
-  throw std::invalid_argument("distance metric must be octile, chamfer34 or chamfer5711 (got '" + s + "')");
+  throw std::invalid_argument("distance metric must be octile, chamfer34 or chamfer5711 (got '" +
+                              s + "')");
 }
 
 struct DistanceTransformOptions {
@@ -60,7 +61,8 @@ struct DistanceTransformOptions {
       throw std::invalid_argument("DistanceTransformOptions.connectivity must be 4 or 8");
     if (metric == DistanceMetric::kChamfer5711 && connectivity != Connectivity::kEight)
       throw std::invalid_argument(
-          "DistanceTransformOptions.metric chamfer5711 needs connectivity 8 (it adds knight moves)");
+          "DistanceTransformOptions.metric chamfer5711 needs connectivity 8 (it adds knight "
+          "moves)");
     if (max_passes <= 0)
       throw std::invalid_argument("DistanceTransformOptions.max_passes must be > 0 (got " +
                                   std::to_string(max_passes) + ")");
@@ -125,7 +127,8 @@ inline bool rasterMoveOk(const Grid<std::uint8_t>& mask, int x, int y, int dx, i
 /// Raster transform: v[goal] = cell_cost[goal]; v[c] = min over moves of v[c + m] + m.w +
 /// cell_cost[c]. cell_cost may be null (all 0). Forward scans read the neighbours that the
 /// scan has already visited (rows below, cells to the left), inverse scans the mirror.
-inline DistanceTransform rasterTransform(const Grid<std::uint8_t>& mask, const std::vector<Cell>& goals,
+inline DistanceTransform rasterTransform(const Grid<std::uint8_t>& mask,
+                                         const std::vector<Cell>& goals,
                                          const DistanceTransformOptions& opt,
                                          const Grid<double>* cell_cost) {
   opt.validate();
@@ -305,7 +308,8 @@ inline GridPlan descendRaster(const DistanceTransform& t, const Grid<std::uint8_
 }  // namespace detail
 
 /// Jarvis's distance transform from `goals` over the traversable cells of `mask`.
-inline DistanceTransform distanceTransform(const Grid<std::uint8_t>& mask, const std::vector<Cell>& goals,
+inline DistanceTransform distanceTransform(const Grid<std::uint8_t>& mask,
+                                           const std::vector<Cell>& goals,
                                            const DistanceTransformOptions& opt = {}) {
   return detail::rasterTransform(mask, goals, opt, nullptr);
 }
@@ -318,8 +322,8 @@ inline GridPlan descendTransform(const DistanceTransform& dt, const Grid<std::ui
 
 /// distanceTransform from the goal, then descent from the start. The goal outside the grid or
 /// blocked is kInvalidGoal; a start on a plateau is kUnreachable.
-inline GridPlan planDistanceTransform(const Grid<std::uint8_t>& mask, const Cell& start, const Cell& goal,
-                                      const DistanceTransformOptions& opt = {}) {
+inline GridPlan planDistanceTransform(const Grid<std::uint8_t>& mask, const Cell& start,
+                                      const Cell& goal, const DistanceTransformOptions& opt = {}) {
   opt.validate();
   if (!mask.inBounds(goal) || !mask[goal]) {
     GridPlan r;

@@ -1,5 +1,6 @@
 // Zelinsky's path transform (seed 003, Eq. 1):
-//   PT(c) = min over paths p from c to the goal of  length(p) + alpha * sum_{c_i in p} obstacle(c_i)
+//   PT(c) = min over paths p from c to the goal of  length(p) + alpha * sum_{c_i in p}
+//   obstacle(c_i)
 // computed with the distance transform's raster scans (each cell's obstacle cost paid once when
 // the path passes it, the goal's included), followed by steepest descent. alpha = 0 is the
 // distance transform exactly.
@@ -40,7 +41,8 @@ inline ObstacleTerm obstacleTermFromString(const std::string& s) {
   if (s == "linear") return ObstacleTerm::kLinear;
   if (s == "quadratic") return ObstacleTerm::kQuadratic;
   if (s == "costmap") return ObstacleTerm::kCostmap;
-  throw std::invalid_argument("obstacle term must be linear, quadratic or costmap (got '" + s + "')");
+  throw std::invalid_argument("obstacle term must be linear, quadratic or costmap (got '" + s +
+                              "')");
 }
 
 struct PathTransformOptions {
@@ -54,8 +56,9 @@ struct PathTransformOptions {
       throw std::invalid_argument("PathTransformOptions.alpha must be finite and >= 0 (got " +
                                   std::to_string(alpha) + ")");
     if (!(influence_distance > 0.0) || !std::isfinite(influence_distance))
-      throw std::invalid_argument("PathTransformOptions.influence_distance must be finite and > 0 [m] (got " +
-                                  std::to_string(influence_distance) + ")");
+      throw std::invalid_argument(
+          "PathTransformOptions.influence_distance must be finite and > 0 [m] (got " +
+          std::to_string(influence_distance) + ")");
     transform.validate();
   }
 };
@@ -86,7 +89,8 @@ inline Grid<double> pathTransformCellCost(const CSpace& cs, const PathTransformO
 
 /// The path transform from `goal`, with per-cell costs from pathTransformCellCost (or any
 /// non-negative grid of the mask's size).
-inline DistanceTransform pathTransform(const Grid<std::uint8_t>& mask, const std::vector<Cell>& goals,
+inline DistanceTransform pathTransform(const Grid<std::uint8_t>& mask,
+                                       const std::vector<Cell>& goals,
                                        const Grid<double>& cell_cost,
                                        const DistanceTransformOptions& opt = {}) {
   if (cell_cost.width() != mask.width() || cell_cost.height() != mask.height())
@@ -105,8 +109,9 @@ inline GridPlan descendPathTransform(const DistanceTransform& pt, const Grid<std
 
 /// Path transform on the C-space's free cells (`mask`, usually maskFromCSpace(cs)) from goal
 /// to start. GridPlan::cost is the PT value of the start, GridPlan::length the octile length.
-inline GridPlan planPathTransform(const CSpace& cs, const Grid<std::uint8_t>& mask, const Cell& start,
-                                  const Cell& goal, const PathTransformOptions& opt = {}) {
+inline GridPlan planPathTransform(const CSpace& cs, const Grid<std::uint8_t>& mask,
+                                  const Cell& start, const Cell& goal,
+                                  const PathTransformOptions& opt = {}) {
   opt.validate();
   GridPlan r;
   if (!mask.inBounds(goal) || !mask[goal]) {

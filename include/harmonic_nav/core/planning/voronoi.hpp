@@ -48,11 +48,13 @@ struct VoronoiOptions {
 
   void validate() const {
     if (!(min_site_separation > 1.0) || !std::isfinite(min_site_separation))
-      throw std::invalid_argument("VoronoiOptions.min_site_separation must be finite and > 1 [cells] (got " +
-                                  std::to_string(min_site_separation) + ")");
+      throw std::invalid_argument(
+          "VoronoiOptions.min_site_separation must be finite and > 1 [cells] (got " +
+          std::to_string(min_site_separation) + ")");
     if (!(min_separation_ratio >= 0.0) || !std::isfinite(min_separation_ratio))
-      throw std::invalid_argument("VoronoiOptions.min_separation_ratio must be finite and >= 0 (got " +
-                                  std::to_string(min_separation_ratio) + ")");
+      throw std::invalid_argument(
+          "VoronoiOptions.min_separation_ratio must be finite and >= 0 (got " +
+          std::to_string(min_separation_ratio) + ")");
     if (!(min_clearance >= 0.0) || !std::isfinite(min_clearance))
       throw std::invalid_argument("VoronoiOptions.min_clearance must be finite and >= 0 [m] (got " +
                                   std::to_string(min_clearance) + ")");
@@ -61,7 +63,7 @@ struct VoronoiOptions {
 
 struct VoronoiRoadmap {
   Grid<std::uint8_t> ridge;        ///< 1 on ridge cells
-  Grid<float> clearance;           ///< [m] distance to the nearest blocked cell (border included if so set)
+  Grid<float> clearance;  ///< [m] distance to the nearest blocked cell (border included if so set)
   WeightedGraph graph;             ///< one node per ridge cell
   Grid<std::int32_t> node;         ///< node id per cell, -1 off the ridge
   std::vector<Cell> cell_of_node;
@@ -69,7 +71,8 @@ struct VoronoiRoadmap {
   double time_ms = 0.0;
 };
 
-inline VoronoiRoadmap buildVoronoiRoadmap(const Grid<std::uint8_t>& mask, const VoronoiOptions& opt = {}) {
+inline VoronoiRoadmap buildVoronoiRoadmap(const Grid<std::uint8_t>& mask,
+                                          const VoronoiOptions& opt = {}) {
   opt.validate();
   const auto t0 = std::chrono::steady_clock::now();
   VoronoiRoadmap rm;
@@ -127,7 +130,8 @@ inline VoronoiRoadmap buildVoronoiRoadmap(const Grid<std::uint8_t>& mask, const 
       if (!rm.ridge(x, y)) continue;
       for (int j = 0; j < 4; ++j) {
         const Cell a{x, y}, n{x + dxs[j], y + dys[j]};
-        if (!mask.inBounds(n) || !rm.ridge[n] || !moveAllowed(mask, a, n, Connectivity::kEight)) continue;
+        if (!mask.inBounds(n) || !rm.ridge[n] || !moveAllowed(mask, a, n, Connectivity::kEight))
+          continue;
         rm.graph.addEdge(rm.node[a], rm.node[n], stepLength(dxs[j], dys[j]));
         ++rm.edges;
       }
@@ -180,8 +184,8 @@ std::vector<Cell> searchUntil(const Grid<std::uint8_t>& mask, const Cell& from, 
 
 }  // namespace detail
 
-inline GridPlan planVoronoi(const VoronoiRoadmap& rm, const Grid<std::uint8_t>& mask, const Cell& start,
-                            const Cell& goal) {
+inline GridPlan planVoronoi(const VoronoiRoadmap& rm, const Grid<std::uint8_t>& mask,
+                            const Cell& start, const Cell& goal) {
   const auto t0 = std::chrono::steady_clock::now();
   GridPlan r;
   r.goal_used = goal;
@@ -191,8 +195,10 @@ inline GridPlan planVoronoi(const VoronoiRoadmap& rm, const Grid<std::uint8_t>& 
     r.time_ms = msSince(t0);
     return r;
   };
-  if (!mask.inBounds(start) || !mask[start]) return fail(PlanStatus::kInvalidStart, "start cell is outside the grid or blocked");
-  if (!mask.inBounds(goal) || !mask[goal]) return fail(PlanStatus::kInvalidGoal, "goal cell is outside the grid or blocked");
+  if (!mask.inBounds(start) || !mask[start])
+    return fail(PlanStatus::kInvalidStart, "start cell is outside the grid or blocked");
+  if (!mask.inBounds(goal) || !mask[goal])
+    return fail(PlanStatus::kInvalidGoal, "goal cell is outside the grid or blocked");
   // Join the start to the ridge; the goal may come first (then the direct path is the plan).
   const std::vector<Cell> head =
       detail::searchUntil(mask, start, [&](const Cell& c) { return rm.ridge[c] || c == goal; });

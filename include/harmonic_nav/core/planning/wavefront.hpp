@@ -68,7 +68,8 @@ inline Wavefront computeWavefront(const Grid<std::uint8_t>& mask, const Cell& go
 }
 
 /// The path down the numbers from `start` (orthogonal moves preferred on ties).
-inline GridPlan descendWavefront(const Wavefront& wf, const Grid<std::uint8_t>& mask, const Cell& start) {
+inline GridPlan descendWavefront(const Wavefront& wf, const Grid<std::uint8_t>& mask,
+                                 const Cell& start) {
   const auto t0 = std::chrono::steady_clock::now();
   GridPlan r;
   r.expansions = wf.numbered;
@@ -95,7 +96,8 @@ inline GridPlan descendWavefront(const Wavefront& wf, const Grid<std::uint8_t>& 
     bool moved = false;
     for (int j = 0; j < nk && !moved; ++j) {
       const Cell n{c.x + kNeighbourDx[j], c.y + kNeighbourDy[j]};
-      if (mask.inBounds(n) && wf.number[n] == wf.number[c] - 1 && moveAllowed(mask, c, n, wf.connectivity)) {
+      if (mask.inBounds(n) && wf.number[n] == wf.number[c] - 1 &&
+          moveAllowed(mask, c, n, wf.connectivity)) {
         c = n;
         moved = true;
       }
@@ -115,7 +117,8 @@ inline GridPlan descendWavefront(const Wavefront& wf, const Grid<std::uint8_t>& 
   r.length_m = r.length * mask.resolution();
   r.time_ms = wf.time_ms + msSince(t0);
   r.summary = std::string("wavefront (") + toString(wf.connectivity) + "-connected): found, " +
-              std::to_string(r.cells.size() - 1) + " moves, length " + std::to_string(r.length_m) + " m";
+              std::to_string(r.cells.size() - 1) + " moves, length " + std::to_string(r.length_m) +
+              " m";
   return r;
 }
 

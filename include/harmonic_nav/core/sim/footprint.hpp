@@ -53,13 +53,15 @@ struct Footprint {
       const Point2D& b = polygon[(i + 1) % n];
       const Point2D& c = polygon[(i + 2) % n];
       if (!std::isfinite(a.x) || !std::isfinite(a.y))
-        throw std::invalid_argument("Footprint.polygon point " + std::to_string(i) + " is not finite");
+        throw std::invalid_argument("Footprint.polygon point " + std::to_string(i) +
+                                    " is not finite");
       const double cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
       if (std::abs(cross) < 1e-12) continue;
       const int s = cross > 0 ? 1 : -1;
       if (sign != 0 && s != sign)
-        throw std::invalid_argument("Footprint.polygon must be convex (turns the other way at point " +
-                                    std::to_string((i + 1) % n) + ")");
+        throw std::invalid_argument(
+            "Footprint.polygon must be convex (turns the other way at point " +
+            std::to_string((i + 1) % n) + ")");
       sign = s;
     }
     if (sign == 0) throw std::invalid_argument("Footprint.polygon has zero area");
@@ -70,7 +72,8 @@ struct Footprint {
     std::vector<Point2D> out;
     out.reserve(polygon.size());
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    for (const Point2D& p : polygon) out.push_back({pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y});
+    for (const Point2D& p : polygon)
+      out.push_back({pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y});
     return out;
   }
 };
@@ -103,8 +106,8 @@ struct CollisionResult {
   std::string summary() const {
     std::string s = toString(status);
     if (!cells.empty())
-      s += " with " + std::to_string(cells.size()) + " cell(s), first (" + std::to_string(cells[0].x) +
-           ", " + std::to_string(cells[0].y) + ")";
+      s += " with " + std::to_string(cells.size()) + " cell(s), first (" +
+           std::to_string(cells[0].x) + ", " + std::to_string(cells[0].y) + ")";
     return s;
   }
 };
@@ -112,7 +115,8 @@ struct CollisionResult {
 namespace detail {
 
 // Interior overlap of the disc (cx, cy, r) and the square [x0, x1] x [y0, y1].
-inline bool discOverlapsBox(double cx, double cy, double r, double x0, double y0, double x1, double y1) {
+inline bool discOverlapsBox(double cx, double cy, double r, double x0, double y0, double x1,
+                            double y1) {
   const double nx = std::clamp(cx, x0, x1), ny = std::clamp(cy, y0, y1);
   const double ddx = cx - nx, ddy = cy - ny;
   return ddx * ddx + ddy * ddy < r * r;
@@ -122,14 +126,16 @@ inline bool discOverlapsBox(double cx, double cy, double r, double x0, double y0
 inline bool polygonOverlapsBox(const std::vector<Point2D>& poly, double x0, double y0, double x1,
                                double y1) {
   constexpr double kEps = 1e-12;
-  double pminx = std::numeric_limits<double>::infinity(), pmaxx = -pminx, pminy = pminx, pmaxy = -pminx;
+  double pminx = std::numeric_limits<double>::infinity(), pmaxx = -pminx, pminy = pminx,
+         pmaxy = -pminx;
   for (const Point2D& p : poly) {
     pminx = std::min(pminx, p.x);
     pmaxx = std::max(pmaxx, p.x);
     pminy = std::min(pminy, p.y);
     pmaxy = std::max(pmaxy, p.y);
   }
-  if (pmaxx <= x0 + kEps || pminx >= x1 - kEps || pmaxy <= y0 + kEps || pminy >= y1 - kEps) return false;
+  if (pmaxx <= x0 + kEps || pminx >= x1 - kEps || pmaxy <= y0 + kEps || pminy >= y1 - kEps)
+    return false;
   const std::size_t n = poly.size();
   const double bx[4] = {x0, x1, x1, x0}, by[4] = {y0, y0, y1, y1};
   for (std::size_t i = 0; i < n; ++i) {
@@ -159,7 +165,8 @@ inline bool polygonOverlapsBox(const std::vector<Point2D>& poly, double x0, doub
 
 /// All cells of a grid frame whose squares overlap the footprint placed at `pose` (whatever
 /// their values), row by row from the bottom; cells outside the grid are left out.
-inline std::vector<Cell> overlappingCells(const GridInfo& info, const Footprint& footprint, const Pose2D& pose) {
+inline std::vector<Cell> overlappingCells(const GridInfo& info, const Footprint& footprint,
+                                          const Pose2D& pose) {
   std::vector<Cell> out;
   if (info.empty()) return out;
   double gx = 0.0, gy = 0.0;
@@ -180,15 +187,19 @@ inline std::vector<Cell> overlappingCells(const GridInfo& info, const Footprint&
       maxy = std::max(maxy, q.y);
     }
   }
-  if (!std::isfinite(minx) || !std::isfinite(maxx) || !std::isfinite(miny) || !std::isfinite(maxy)) return out;
+  if (!std::isfinite(minx) || !std::isfinite(maxx) || !std::isfinite(miny) || !std::isfinite(maxy))
+    return out;
   const int x0 = std::max(0, static_cast<int>(std::floor(std::max(minx, -1.0))));
   const int y0 = std::max(0, static_cast<int>(std::floor(std::max(miny, -1.0))));
-  const int x1 = std::min(info.width - 1, static_cast<int>(std::floor(std::min(maxx, info.width + 1.0))));
-  const int y1 = std::min(info.height - 1, static_cast<int>(std::floor(std::min(maxy, info.height + 1.0))));
+  const int x1 =
+      std::min(info.width - 1, static_cast<int>(std::floor(std::min(maxx, info.width + 1.0))));
+  const int y1 =
+      std::min(info.height - 1, static_cast<int>(std::floor(std::min(maxy, info.height + 1.0))));
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) {
-      const bool hit = footprint.isPolygon() ? detail::polygonOverlapsBox(poly, x, y, x + 1.0, y + 1.0)
-                                             : detail::discOverlapsBox(gx, gy, r, x, y, x + 1.0, y + 1.0);
+      const bool hit = footprint.isPolygon()
+                           ? detail::polygonOverlapsBox(poly, x, y, x + 1.0, y + 1.0)
+                           : detail::discOverlapsBox(gx, gy, r, x, y, x + 1.0, y + 1.0);
       if (hit) out.push_back(Cell{x, y});
     }
   return out;
@@ -197,7 +208,8 @@ inline std::vector<Cell> overlappingCells(const GridInfo& info, const Footprint&
 /// Checks the footprint placed at `pose` (map frame) against the grid. With `all_cells`, every
 /// overlapping blocking cell is listed; otherwise the check stops at the first one.
 inline CollisionResult checkCollision(const OccupancyGrid& grid, const Footprint& footprint,
-                                      const Pose2D& pose, const CollisionOptions& options = CollisionOptions(),
+                                      const Pose2D& pose,
+                                      const CollisionOptions& options = CollisionOptions(),
                                       bool all_cells = false) {
   CollisionResult out;
   const GridInfo& info = grid.info();
@@ -228,7 +240,8 @@ inline CollisionResult checkCollision(const OccupancyGrid& grid, const Footprint
     miny = gy - r;
     maxy = gy + r;
   }
-  if (!std::isfinite(minx) || !std::isfinite(maxx) || !std::isfinite(miny) || !std::isfinite(maxy)) {
+  if (!std::isfinite(minx) || !std::isfinite(maxx) || !std::isfinite(miny) ||
+      !std::isfinite(maxy)) {
     out.status = CollisionStatus::kOutsideMap;
     return out;
   }
@@ -240,8 +253,9 @@ inline CollisionResult checkCollision(const OccupancyGrid& grid, const Footprint
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       if (!options.blocking.blocks(grid(x, y))) continue;
-      const bool hit = footprint.isPolygon() ? detail::polygonOverlapsBox(poly, x, y, x + 1.0, y + 1.0)
-                                             : detail::discOverlapsBox(gx, gy, r, x, y, x + 1.0, y + 1.0);
+      const bool hit = footprint.isPolygon()
+                           ? detail::polygonOverlapsBox(poly, x, y, x + 1.0, y + 1.0)
+                           : detail::discOverlapsBox(gx, gy, r, x, y, x + 1.0, y + 1.0);
       if (!hit) continue;
       out.status = CollisionStatus::kCollision;
       out.cells.push_back(Cell{x, y});

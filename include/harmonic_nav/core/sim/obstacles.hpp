@@ -45,10 +45,11 @@ struct ObstacleMotionOptions {
   std::uint32_t seed = 1;  ///< the generator of the new headings
   void validate() const {
     if (!(patience >= 0.0) || !std::isfinite(patience))
-      throw std::invalid_argument("ObstacleMotionOptions.patience must be >= 0 (got " + std::to_string(patience) + ")");
+      throw std::invalid_argument("ObstacleMotionOptions.patience must be >= 0 (got " +
+                                  std::to_string(patience) + ")");
     if (!(robot_gap >= 0.0) || !std::isfinite(robot_gap))
-      throw std::invalid_argument("ObstacleMotionOptions.robot_gap must be >= 0 (got " + std::to_string(robot_gap) +
-                                  ")");
+      throw std::invalid_argument("ObstacleMotionOptions.robot_gap must be >= 0 (got " +
+                                  std::to_string(robot_gap) + ")");
   }
 };
 
@@ -80,7 +81,8 @@ struct RandomObstacleOptions {
     if (count < 0) throw std::invalid_argument("RandomObstacleOptions.count must be >= 0");
     if (!(radius > 0.0) || !std::isfinite(radius))
       throw std::invalid_argument("RandomObstacleOptions.radius must be > 0");
-    if (!(speed >= 0.0) || !std::isfinite(speed)) throw std::invalid_argument("RandomObstacleOptions.speed must be >= 0");
+    if (!(speed >= 0.0) || !std::isfinite(speed))
+      throw std::invalid_argument("RandomObstacleOptions.speed must be >= 0");
     if (!(clearance >= 0.0) || !std::isfinite(clearance))
       throw std::invalid_argument("RandomObstacleOptions.clearance must be >= 0");
   }
@@ -123,9 +125,11 @@ class ObstacleLayer {
       return ObstacleStatus::kInvalid;
     }
     if (!std::isfinite(o.pose.x) || !std::isfinite(o.pose.y) || !std::isfinite(o.pose.yaw) ||
-        !std::isfinite(o.velocity.vx) || !std::isfinite(o.velocity.vy) || !std::isfinite(o.velocity.wz))
+        !std::isfinite(o.velocity.vx) || !std::isfinite(o.velocity.vy) ||
+        !std::isfinite(o.velocity.wz))
       return ObstacleStatus::kInvalid;
-    if (hasMap() && overlapsRobot(o.shape, o.pose, robot, robot_pose)) return ObstacleStatus::kOverlapsRobot;
+    if (hasMap() && overlapsRobot(o.shape, o.pose, robot, robot_pose))
+      return ObstacleStatus::kOverlapsRobot;
     ObstacleStatus s = ObstacleStatus::kAdded;
     for (MovingObstacle& e : obstacles_)
       if (e.id == o.id) {
@@ -159,7 +163,8 @@ class ObstacleLayer {
     if (!hasMap() || r.count == 0) return 0;
     std::mt19937 rng(r.seed);
     const GridInfo& info = static_.info();
-    std::uniform_real_distribution<double> ux(0.0, info.width), uy(0.0, info.height), ua(-3.14159265358979, 3.14159265358979);
+    std::uniform_real_distribution<double> ux(0.0, info.width), uy(0.0, info.height),
+        ua(-3.14159265358979, 3.14159265358979);
     int placed = 0;
     for (int tries = 0; placed < r.count && tries < 1000 * r.count; ++tries) {
       MovingObstacle o;
@@ -174,7 +179,8 @@ class ObstacleLayer {
       if (!freeOfStatic(o.shape, o.pose)) continue;
       bool apart = true;
       for (const MovingObstacle& e : obstacles_)
-        if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) < r.radius + e.shape.circumscribedRadius() + 0.05)
+        if (std::hypot(e.pose.x - o.pose.x, e.pose.y - o.pose.y) <
+            r.radius + e.shape.circumscribedRadius() + 0.05)
           apart = false;
       if (!apart) continue;
       if (add(o, robot, robot_pose) == ObstacleStatus::kAdded) ++placed;
@@ -183,9 +189,9 @@ class ObstacleLayer {
   }
 
   /// Moves every obstacle by its velocity over `dt`. One that would overlap a static obstacle
-  /// or leave the map bounces (reflect(): the velocity component into the wall flips) and stays; one that would come too close
-  /// to the robot (see ObstacleMotionOptions) waits, and after `patience` seconds of waiting
-  /// turns away (turnAway()). Returns true when any obstacle moved.
+  /// or leave the map bounces (reflect(): the velocity component into the wall flips) and stays;
+  /// one that would come too close to the robot (see ObstacleMotionOptions) waits, and after
+  /// `patience` seconds of waiting turns away (turnAway()). Returns true when any obstacle moved.
   bool step(double dt, const Footprint& robot, const Pose2D& robot_pose) {
     if (!hasMap() || !(dt > 0.0)) return false;
     bool moved = false;
@@ -218,7 +224,8 @@ class ObstacleLayer {
     for (int axis = 0; axis < 2; ++axis) {
       MovingObstacle t = o;
       (axis == 0 ? t.velocity.vx : t.velocity.vy) *= -1.0;
-      if ((axis == 0 ? o.velocity.vx : o.velocity.vy) != 0.0 && freeOfStatic(t.shape, advance(t, dt))) {
+      if ((axis == 0 ? o.velocity.vx : o.velocity.vy) != 0.0 &&
+          freeOfStatic(t.shape, advance(t, dt))) {
         o.velocity = t.velocity;
         return;
       }
@@ -244,7 +251,8 @@ class ObstacleLayer {
     double heading = away;
     for (int k = 0; k < 16; ++k) {
       const double h = away + turn(rng_);
-      const Pose2D probe{o.pose.x + ahead * std::cos(h), o.pose.y + ahead * std::sin(h), o.pose.yaw};
+      const Pose2D probe{o.pose.x + ahead * std::cos(h), o.pose.y + ahead * std::sin(h),
+                         o.pose.yaw};
       if (freeOfStatic(o.shape, probe) && !tooClose(o.shape, probe, robot, robot_pose)) {
         heading = h;
         break;
@@ -254,12 +262,13 @@ class ObstacleLayer {
     o.velocity.vy = speed * std::sin(heading);
   }
 
-  bool tooClose(const Footprint& shape, const Pose2D& pose, const Footprint& robot, const Pose2D& robot_pose) const {
+  bool tooClose(const Footprint& shape, const Pose2D& pose, const Footprint& robot,
+                const Pose2D& robot_pose) const {
     if (overlapsRobot(shape, pose, robot, robot_pose)) return true;
     if (!(motion_.robot_gap > 0.0)) return false;
     // Between the circumscribed discs: exact for discs, no more than the true distance otherwise.
-    const double d = std::hypot(pose.x - robot_pose.x, pose.y - robot_pose.y) - shape.circumscribedRadius() -
-                     robot.circumscribedRadius();
+    const double d = std::hypot(pose.x - robot_pose.x, pose.y - robot_pose.y) -
+                     shape.circumscribedRadius() - robot.circumscribedRadius();
     return d < motion_.robot_gap;
   }
   bool freeOfStatic(const Footprint& shape, const Pose2D& pose) const {
@@ -268,7 +277,8 @@ class ObstacleLayer {
     return !checkCollision(static_, shape, pose, c).collides();
   }
   // At grid resolution, as the obstacles are painted: they share a cell.
-  bool overlapsRobot(const Footprint& shape, const Pose2D& pose, const Footprint& robot, const Pose2D& robot_pose) const {
+  bool overlapsRobot(const Footprint& shape, const Pose2D& pose, const Footprint& robot,
+                     const Pose2D& robot_pose) const {
     if (!hasMap()) return false;
     const GridInfo& info = static_.info();
     const std::vector<Cell> mine = overlappingCells(info, shape, pose);

@@ -23,7 +23,8 @@ namespace sim {
 
 /// Which cells stop a ray or collide with a footprint.
 struct BlockingOptions {
-  int occupied_threshold = occupancy::kOccupiedThreshold;  ///< value >= this [0..100] blocks (map_saver's 0.65)
+  int occupied_threshold =
+      occupancy::kOccupiedThreshold;  ///< value >= this [0..100] blocks (map_saver's 0.65)
   bool unknown_is_obstacle = false;  ///< -1 cells block too
 
   void validate() const {
@@ -67,13 +68,14 @@ inline RayResult castRay(const OccupancyGrid& grid, double x, double y, double a
   double t0 = 0.0, t1 = tmax;
   if (!grid_ray::clip(px, py, dx, dy, info.width, info.height, t0, t1)) return out;
   const Cell start = grid_ray::entryCell(px, py, dx, dy, t0, info.width, info.height);
-  grid_ray::walk(px, py, dx, dy, start, t0, tmax, info.width, info.height, [&](const Cell& c, double t) {
-    if (!blocking.blocks(grid(c.x, c.y))) return true;
-    out.status = RayStatus::kHit;
-    out.range = t * info.resolution;
-    out.cell = c;
-    return false;
-  });
+  grid_ray::walk(px, py, dx, dy, start, t0, tmax, info.width, info.height,
+                 [&](const Cell& c, double t) {
+                   if (!blocking.blocks(grid(c.x, c.y))) return true;
+                   out.status = RayStatus::kHit;
+                   out.range = t * info.resolution;
+                   out.cell = c;
+                   return false;
+                 });
   return out;
 }
 
@@ -116,11 +118,12 @@ struct ScanResult {
 /// Casts every beam of `options` from sensor pose `sensor` (map frame). With noise_stddev > 0,
 /// each finite return gets N(0, noise_stddev) drawn from `rng`.
 template <class Rng>
-ScanResult simulateScan(const OccupancyGrid& grid, const Pose2D& sensor, const LaserOptions& options,
-                        Rng& rng) {
+ScanResult simulateScan(const OccupancyGrid& grid, const Pose2D& sensor,
+                        const LaserOptions& options, Rng& rng) {
   ScanResult out;
   out.ranges.resize(static_cast<std::size_t>(options.num_beams));
-  std::normal_distribution<double> noise(0.0, options.noise_stddev > 0.0 ? options.noise_stddev : 1.0);
+  std::normal_distribution<double> noise(0.0,
+                                         options.noise_stddev > 0.0 ? options.noise_stddev : 1.0);
   const double inc = options.angleIncrement();
   for (int i = 0; i < options.num_beams; ++i) {
     const RayResult r = castRay(grid, sensor.x, sensor.y, sensor.yaw + options.angle_min + i * inc,

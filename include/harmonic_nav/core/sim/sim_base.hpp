@@ -44,7 +44,8 @@ struct DriftOptions {
     auto chk = [](double v, const char* name, bool nonneg) {
       if (!std::isfinite(v) || (nonneg && v < 0.0))
         throw std::invalid_argument(std::string("DriftOptions.") + name + " must be finite" +
-                                    (nonneg ? " and >= 0" : "") + " (got " + std::to_string(v) + ")");
+                                    (nonneg ? " and >= 0" : "") + " (got " + std::to_string(v) +
+                                    ")");
     };
     chk(linear_scale_error, "linear_scale_error", false);
     chk(angular_scale_error, "angular_scale_error", false);
@@ -133,9 +134,13 @@ class SimBase {
   const OccupancyGrid& map() const { return layer_.grid(); }
 
   /// Moving obstacles (see obstacles.hpp).
-  ObstacleStatus addObstacle(const MovingObstacle& o) { return layer_.add(o, options_.footprint, true_pose_); }
+  ObstacleStatus addObstacle(const MovingObstacle& o) {
+    return layer_.add(o, options_.footprint, true_pose_);
+  }
   std::size_t removeObstacle(const std::string& id) { return layer_.remove(id); }
-  int addRandomObstacles(const RandomObstacleOptions& r) { return layer_.addRandom(r, options_.footprint, true_pose_); }
+  int addRandomObstacles(const RandomObstacleOptions& r) {
+    return layer_.addRandom(r, options_.footprint, true_pose_);
+  }
   const std::vector<MovingObstacle>& obstacles() const { return layer_.obstacles(); }
   /// Removes the random obstacles ("random_*") and scatters `r.count` new ones; the obstacles'
   /// heading generator restarts from `motion.seed`. Returns how many were placed.
@@ -196,10 +201,13 @@ class SimBase {
       return r;
     }
     Twist2D want = cmd_;
-    if (!has_cmd_ || (options_.cmd_timeout > 0.0 && now - cmd_time_ > options_.cmd_timeout)) want = Twist2D();
+    if (!has_cmd_ || (options_.cmd_timeout > 0.0 && now - cmd_time_ > options_.cmd_timeout))
+      want = Twist2D();
     const Twist2D v = limitTwist(want, velocity_, options_.kinematics, dt);
-    // Average of the old and new velocity over the step (exact for a linear ramp in a straight line).
-    Twist2D mean{0.5 * (v.vx + velocity_.vx), 0.5 * (v.vy + velocity_.vy), 0.5 * (v.wz + velocity_.wz)};
+    // Average of the old and new velocity over the step (exact for a linear ramp in a straight
+    // line).
+    Twist2D mean{0.5 * (v.vx + velocity_.vx), 0.5 * (v.vy + velocity_.vy),
+                 0.5 * (v.wz + velocity_.wz)};
     const Pose2D next = integrate(true_pose_, mean, dt);
     if (has_map_) {
       const CollisionResult c = checkAt(next);
@@ -217,7 +225,8 @@ class SimBase {
     odom_pose_ = integrate(odom_pose_, driftTwist(mean), dt);
     r.status = has_map_ ? StepStatus::kMoved : StepStatus::kNoMap;
     r.velocity = v;
-    if (options_.relocalization_period > 0.0 && now - last_reloc_ >= options_.relocalization_period) {
+    if (options_.relocalization_period > 0.0 &&
+        now - last_reloc_ >= options_.relocalization_period) {
       relocalize();
       r.relocalized = true;
     }
@@ -248,7 +257,8 @@ class SimBase {
                       std::numeric_limits<float>::infinity());
       return s;
     }
-    return simulateScan(layer_.grid(), compose(true_pose_, options_.laser_pose), options_.laser, laser_rng_);
+    return simulateScan(layer_.grid(), compose(true_pose_, options_.laser_pose), options_.laser,
+                        laser_rng_);
   }
 
   const Pose2D& truePose() const { return true_pose_; }

@@ -36,10 +36,10 @@
 // never leaves the cone and works on any field (analytic, APF, harmonic grid).
 //
 // Task command (seed 000's verb, destination, direction, speed), grammar:
-//   command     := verb WS destination [WS direction] [WS speed]   (direction, speed in either order)
-//   verb        := "goto"                                   (case-insensitive)
-//   destination := X "," Y [ "," YAW_DEG ]                   numbers [m], [m], [deg]
-//   direction   := preposition | "heading=" DEG              N NE E SE S SW W NW LEFT RIGHT NONE
+//   command     := verb WS destination [WS direction] [WS speed]   (direction, speed in either
+//   order) verb        := "goto"                                   (case-insensitive) destination
+//   := X "," Y [ "," YAW_DEG ]                   numbers [m], [m], [deg] direction   := preposition
+//   | "heading=" DEG              N NE E SE S SW W NW LEFT RIGHT NONE
 //                  (also north, north-east/northeast, ..., left, right, steepest)
 //   speed       := NUMBER ["m/s"] | "slow" | "normal" | "fast"
 // A compass direction or heading is the approach heading; a YAW in the destination sets it too
@@ -73,7 +73,9 @@ struct DescendingCone {
   Vec2 gradient = Vec2::Zero();
 
   /// True when heading h lies in the cone (within half_angle of the steepest heading).
-  bool contains(double h) const { return valid && std::abs(wrapAngle(h - steepest)) <= half_angle + 1e-12; }
+  bool contains(double h) const {
+    return valid && std::abs(wrapAngle(h - steepest)) <= half_angle + 1e-12;
+  }
   /// The heading in the cone closest to h.
   double project(double h) const {
     const double dh = wrapAngle(h - steepest);
@@ -136,7 +138,8 @@ inline double compassHeading(Preposition p) {
     case Preposition::kSE: return -kPi / 4;
     default: break;
   }
-  throw std::invalid_argument(std::string("compassHeading: '") + toString(p) + "' is not a compass direction");
+  throw std::invalid_argument(std::string("compassHeading: '") + toString(p) +
+                              "' is not a compass direction");
 }
 /// The compass preposition nearest a heading [rad].
 inline Preposition nearestCompass(double heading) {
@@ -160,13 +163,16 @@ inline std::optional<Preposition> tryParsePreposition(const std::string& text) {
   std::string s = detail::lower(text);
   s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == '-' || c == '_'; }), s.end());
   static const std::pair<const char*, Preposition> names[] = {
-      {"n", Preposition::kN},         {"north", Preposition::kN},         {"ne", Preposition::kNE},
-      {"northeast", Preposition::kNE}, {"e", Preposition::kE},            {"east", Preposition::kE},
-      {"se", Preposition::kSE},       {"southeast", Preposition::kSE},    {"s", Preposition::kS},
-      {"south", Preposition::kS},     {"sw", Preposition::kSW},           {"southwest", Preposition::kSW},
-      {"w", Preposition::kW},         {"west", Preposition::kW},          {"nw", Preposition::kNW},
-      {"northwest", Preposition::kNW}, {"left", Preposition::kLeft},      {"right", Preposition::kRight},
-      {"none", Preposition::kNone},   {"steepest", Preposition::kNone}};
+      {"n", Preposition::kN},       {"north", Preposition::kN},
+      {"ne", Preposition::kNE},     {"northeast", Preposition::kNE},
+      {"e", Preposition::kE},       {"east", Preposition::kE},
+      {"se", Preposition::kSE},     {"southeast", Preposition::kSE},
+      {"s", Preposition::kS},       {"south", Preposition::kS},
+      {"sw", Preposition::kSW},     {"southwest", Preposition::kSW},
+      {"w", Preposition::kW},       {"west", Preposition::kW},
+      {"nw", Preposition::kNW},     {"northwest", Preposition::kNW},
+      {"left", Preposition::kLeft}, {"right", Preposition::kRight},
+      {"none", Preposition::kNone}, {"steepest", Preposition::kNone}};
   for (const auto& n : names)
     if (s == n.first) return n.second;
   return std::nullopt;
@@ -174,12 +180,14 @@ inline std::optional<Preposition> tryParsePreposition(const std::string& text) {
 /// As tryParsePreposition; throws std::invalid_argument naming the text.
 inline Preposition parsePreposition(const std::string& text) {
   if (auto p = tryParsePreposition(text)) return *p;
-  throw std::invalid_argument("'" + text + "' is not a trajectory preposition (N NE E SE S SW W NW LEFT RIGHT NONE)");
+  throw std::invalid_argument(
+      "'" + text + "' is not a trajectory preposition (N NE E SE S SW W NW LEFT RIGHT NONE)");
 }
 
 struct BiasOptions {
   double cone_margin = 10.0 * kPi / 180;    ///< [rad] kept from the equipotential directions
-  double lateral_angle = 45.0 * kPi / 180;  ///< [rad] LEFT / RIGHT offset from the steepest direction
+  double lateral_angle =
+      45.0 * kPi / 180;  ///< [rad] LEFT / RIGHT offset from the steepest direction
   void validate() const {
     if (!(cone_margin >= 0.0) || !(cone_margin < kPi / 2))
       throw std::invalid_argument("BiasOptions.cone_margin must be in [0, pi/2) rad");
@@ -206,15 +214,19 @@ struct ApproachOptions {
   static constexpr double kDefaultTurningRadius = 0.3;
 
   double cone_margin = 10.0 * kPi / 180;       ///< [rad] kept from the equipotential directions
-  double turning_radius = kDefaultTurningRadius;  ///< [m]; the bias turns at most step / radius per step
-  double aligned_tolerance = 15.0 * kPi / 180; ///< [rad] steepest this close to theta_a: no opposite phase
-  double switch_angle = 20.0 * kPi / 180;      ///< [rad] turn at the latest when steepest is this close to theta_a
+  double turning_radius =
+      kDefaultTurningRadius;  ///< [m]; the bias turns at most step / radius per step
+  double aligned_tolerance =
+      15.0 * kPi / 180;  ///< [rad] steepest this close to theta_a: no opposite phase
+  double switch_angle =
+      20.0 * kPi / 180;  ///< [rad] turn at the latest when steepest is this close to theta_a
   double lookahead = kDefaultTurningRadius;    ///< [m] approach-line guidance of the ALIGNED phase
   void validate() const {
     if (!(cone_margin >= 0.0) || !(cone_margin < kPi / 2))
       throw std::invalid_argument("ApproachOptions.cone_margin must be in [0, pi/2) rad");
     if (!(turning_radius > 0.0) || !std::isfinite(turning_radius))
-      throw std::invalid_argument("ApproachOptions.turning_radius must be a finite distance > 0 [m]");
+      throw std::invalid_argument(
+          "ApproachOptions.turning_radius must be a finite distance > 0 [m]");
     if (!(aligned_tolerance >= 0.0) || !(aligned_tolerance < kPi))
       throw std::invalid_argument("ApproachOptions.aligned_tolerance must be in [0, pi) rad");
     if (!(switch_angle > 0.0) || !(switch_angle < kPi))
@@ -240,10 +252,13 @@ using OpenSpaceFn = std::function<bool(const Vec2& q)>;
 
 /// Open space as the seed defines it in general: the goal within `sensor_range` [m] of q and the
 /// straight segment q -> goal free (sampled every `sample_step` [m] with `free`).
-inline OpenSpaceFn lineOfSightOpenSpace(const Vec2& goal, double sensor_range, std::function<bool(const Vec2&)> free,
+inline OpenSpaceFn lineOfSightOpenSpace(const Vec2& goal, double sensor_range,
+                                        std::function<bool(const Vec2&)> free,
                                         double sample_step = 0.05) {
-  if (!(sensor_range > 0.0)) throw std::invalid_argument("lineOfSightOpenSpace: sensor_range must be > 0 [m]");
-  if (!(sample_step > 0.0)) throw std::invalid_argument("lineOfSightOpenSpace: sample_step must be > 0 [m]");
+  if (!(sensor_range > 0.0))
+    throw std::invalid_argument("lineOfSightOpenSpace: sensor_range must be > 0 [m]");
+  if (!(sample_step > 0.0))
+    throw std::invalid_argument("lineOfSightOpenSpace: sample_step must be > 0 [m]");
   return [goal, sensor_range, free, sample_step](const Vec2& q) {
     const double d = (goal - q).norm();
     if (d > sensor_range) return false;
@@ -277,9 +292,13 @@ class ApproachFilter {
   /// `open_space` counts every point as open space.
   ApproachFilter(const Vec2& goal, double approach_heading, const ApproachOptions& options = {},
                  OpenSpaceFn open_space = {})
-      : goal_(goal), theta_a_(wrapAngle(approach_heading)), o_(options), open_(std::move(open_space)) {
+      : goal_(goal),
+        theta_a_(wrapAngle(approach_heading)),
+        o_(options),
+        open_(std::move(open_space)) {
     o_.validate();
-    if (!std::isfinite(approach_heading)) throw std::invalid_argument("ApproachFilter: approach_heading must be finite");
+    if (!std::isfinite(approach_heading))
+      throw std::invalid_argument("ApproachFilter: approach_heading must be finite");
   }
 
   ApproachPhase phase() const { return phase_; }
@@ -323,7 +342,8 @@ class ApproachFilter {
       // line, or the steepest direction has come within switch_angle of theta_a.
       const Vec2 u = unitAt(theta_a_), rel = q - goal_;
       const double along = u.dot(rel), cross = std::abs(u.x() * rel.y() - u.y() * rel.x());
-      double turn = -side_ > 0 ? wrapAngle(theta_a_ - c.edge(side_)) : wrapAngle(c.edge(side_) - theta_a_);
+      double turn =
+          -side_ > 0 ? wrapAngle(theta_a_ - c.edge(side_)) : wrapAngle(c.edge(side_) - theta_a_);
       if (turn < 0) turn += 2 * kPi;
       const bool lands = turn <= kPi && cross <= o_.turning_radius * (1.0 - std::cos(turn));
       if (along < 0 && (lands || std::abs(wrapAngle(c.steepest - theta_a_)) <= o_.switch_angle)) {
@@ -373,7 +393,7 @@ class ApproachFilter {
 struct TaskCommand {
   std::string verb = "goto";
   Pose2D destination;                 ///< x, y [m]; yaw [rad] = approach heading when has_approach
-  bool has_approach = false;          ///< a compass direction, heading= or a destination yaw was given
+  bool has_approach = false;  ///< a compass direction, heading= or a destination yaw was given
   Preposition direction = Preposition::kNone;  ///< the preposition given (NONE when only a heading)
   double speed = 0.0;                 ///< [m/s]; 0 when not given (the caller's default applies)
 };
@@ -393,8 +413,11 @@ inline TaskCommand parseTaskCommand(const std::string& text, const TaskSpeeds& s
     while (in >> t) tok.push_back(t);
   }
   const std::string file = "task command";
-  auto where = [&](std::size_t i) { return "token " + std::to_string(i + 1) + " '" + tok[i] + "'"; };
-  if (tok.empty()) throw InputError(file, "", "empty command; expected: goto X,Y[,YAW_DEG] [DIRECTION] [SPEED]");
+  auto where = [&](std::size_t i) {
+    return "token " + std::to_string(i + 1) + " '" + tok[i] + "'";
+  };
+  if (tok.empty())
+    throw InputError(file, "", "empty command; expected: goto X,Y[,YAW_DEG] [DIRECTION] [SPEED]");
   auto number = [&](const std::string& s, double& v) {
     if (s.empty()) return false;
     try {
@@ -425,7 +448,8 @@ inline TaskCommand parseTaskCommand(const std::string& text, const TaskSpeeds& s
     double x = 0, y = 0, yaw = 0;
     if (parts.size() < 2 || parts.size() > 3 || !number(parts[0], x) || !number(parts[1], y) ||
         (parts.size() == 3 && !number(parts[2], yaw)))
-      throw InputError(file, where(1), "destination must be X,Y or X,Y,YAW_DEG with finite numbers");
+      throw InputError(file, where(1),
+                       "destination must be X,Y or X,Y,YAW_DEG with finite numbers");
     cmd.destination.x = x;
     cmd.destination.y = y;
     if (parts.size() == 3) {
@@ -438,7 +462,8 @@ inline TaskCommand parseTaskCommand(const std::string& text, const TaskSpeeds& s
     const std::string t = detail::lower(tok[i]);
     double v = 0;
     if (!have_direction && t.rfind("heading=", 0) == 0) {
-      if (!number(t.substr(8), v)) throw InputError(file, where(i), "heading= needs a finite number of degrees");
+      if (!number(t.substr(8), v))
+        throw InputError(file, where(i), "heading= needs a finite number of degrees");
       const double h = wrapAngle(rad(v));
       if (cmd.has_approach && std::abs(wrapAngle(h - cmd.destination.yaw)) > rad(1e-9))
         throw InputError(file, where(i), "heading disagrees with the destination's yaw");
@@ -476,8 +501,8 @@ inline TaskCommand parseTaskCommand(const std::string& text, const TaskSpeeds& s
         continue;
       }
     }
-    std::string expected = !have_direction ? "a direction (N NE E SE S SW W NW LEFT RIGHT NONE, heading=DEG) or "
-                                           : "";
+    std::string expected =
+        !have_direction ? "a direction (N NE E SE S SW W NW LEFT RIGHT NONE, heading=DEG) or " : "";
     expected += have_speed ? "nothing more" : "a speed (NUMBER[m/s], slow, normal, fast)";
     throw InputError(file, where(i), "unexpected token; expected " + expected);
   }
@@ -504,7 +529,8 @@ inline TaskGoal taskGoal(const TaskCommand& t) {
     g.clear_bias = true;
   } else {
     g.position_only = true;
-    if (t.direction == Preposition::kLeft || t.direction == Preposition::kRight) g.bias = t.direction;
+    if (t.direction == Preposition::kLeft || t.direction == Preposition::kRight)
+      g.bias = t.direction;
   }
   g.speed_cap = t.speed;
   return g;

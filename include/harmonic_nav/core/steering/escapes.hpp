@@ -84,15 +84,17 @@ inline Escape parseEscape(const std::string& s) {
   if (s == "vortex") return Escape::kVortex;
   if (s == "random_walk" || s == "random") return Escape::kRandomWalk;
   if (s == "backtrack") return Escape::kBacktrack;
-  throw std::invalid_argument("escape '" + s + "' is not one of none, vortex, random_walk, backtrack");
+  throw std::invalid_argument("escape '" + s +
+                              "' is not one of none, vortex, random_walk, backtrack");
 }
 
 struct EscapeOptions {
   Escape escape = Escape::kNone;
-  RolloutOptions rollout;          ///< law, step [m], goal_tolerance [m], max_steps (all modes together)
+  RolloutOptions rollout;  ///< law, step [m], goal_tolerance [m], max_steps (all modes together)
   LocalMinimumOptions detector;
   int max_escapes = 20;            ///< escapes tried before giving up (status kStuck)
-  double vortex_leave_margin = 0.3;  ///< [m] closer to the goal than at the minimum to leave the vortex
+  double vortex_leave_margin =
+      0.3;  ///< [m] closer to the goal than at the minimum to leave the vortex
   int vortex_max_steps = 2000;     ///< steps in one vortex episode
   int walk_steps = 60;             ///< steps of the first random walk; the k-th has k times as many
   unsigned seed = 1;               ///< random walk seed
@@ -103,11 +105,15 @@ struct EscapeOptions {
     rollout.validate();
     detector.validate();
     if (max_escapes < 0) throw std::invalid_argument("EscapeOptions.max_escapes must be >= 0");
-    if (!(vortex_leave_margin >= 0.0)) throw std::invalid_argument("EscapeOptions.vortex_leave_margin must be >= 0 [m]");
-    if (vortex_max_steps < 1) throw std::invalid_argument("EscapeOptions.vortex_max_steps must be >= 1");
+    if (!(vortex_leave_margin >= 0.0))
+      throw std::invalid_argument("EscapeOptions.vortex_leave_margin must be >= 0 [m]");
+    if (vortex_max_steps < 1)
+      throw std::invalid_argument("EscapeOptions.vortex_max_steps must be >= 1");
     if (walk_steps < 1) throw std::invalid_argument("EscapeOptions.walk_steps must be >= 1");
-    if (backtrack_steps < 1) throw std::invalid_argument("EscapeOptions.backtrack_steps must be >= 1");
-    if (!(memory_radius > 0.0)) throw std::invalid_argument("EscapeOptions.memory_radius must be > 0 [m]");
+    if (backtrack_steps < 1)
+      throw std::invalid_argument("EscapeOptions.backtrack_steps must be >= 1");
+    if (!(memory_radius > 0.0))
+      throw std::invalid_argument("EscapeOptions.memory_radius must be > 0 [m]");
     if (!(memory_gain > 0.0)) throw std::invalid_argument("EscapeOptions.memory_gain must be > 0");
   }
 };
@@ -143,8 +149,9 @@ struct NavigationResult {
 /// local minima and escaping them with options.escape. `free` (optional) rejects steps into
 /// obstacles: a rejected descent or vortex step ends with kBlocked, a rejected random step is
 /// redrawn (up to 16 times, then the walk ends).
-inline NavigationResult navigate(const fields::Field& attractive, const fields::Field& repulsive, const Vec2& start,
-                                 const Vec2& goal, const EscapeOptions& options, const FreeFn& free = {}) {
+inline NavigationResult navigate(const fields::Field& attractive, const fields::Field& repulsive,
+                                 const Vec2& start, const Vec2& goal, const EscapeOptions& options,
+                                 const FreeFn& free = {}) {
   options.validate();
   const RolloutOptions& ro = options.rollout;
   NavigationResult r;
@@ -232,7 +239,8 @@ inline NavigationResult navigate(const fields::Field& attractive, const fields::
       mode = Mode::kDescend;
       detector.reset();
     } else if (mode == Mode::kVortex) {
-      if ((q - goal).norm() < stuck_distance - options.vortex_leave_margin || mode_steps >= options.vortex_max_steps) {
+      if ((q - goal).norm() < stuck_distance - options.vortex_leave_margin ||
+          mode_steps >= options.vortex_max_steps) {
         mode = Mode::kDescend;
         detector.reset();
       } else if (detector.update(q)) {
@@ -270,8 +278,10 @@ inline NavigationResult navigate(const fields::Field& attractive, const fields::
         back_index = static_cast<int>(r.path.size()) - 1;
         const double slope = std::max(att.gradient.norm(), 1e-12);
         // Steepest slope of w exp(-d^2/s^2) is w sqrt(2/e) / s.
-        const double w = options.memory_gain * slope * options.memory_radius / std::sqrt(2.0 / std::exp(1.0));
-        memory.push_back(std::make_shared<fields::GaussianRepulsor>(q, options.memory_radius, 1, w));
+        const double w =
+            options.memory_gain * slope * options.memory_radius / std::sqrt(2.0 / std::exp(1.0));
+        memory.push_back(
+            std::make_shared<fields::GaussianRepulsor>(q, options.memory_radius, 1, w));
       }
     }
   }

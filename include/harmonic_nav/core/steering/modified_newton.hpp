@@ -58,7 +58,8 @@ inline Mat2 newtonMatrix(const Mat2& H, double delta) {
 /// Unit modified-Newton direction -B g / |B g|; zero when g is zero or anything is not finite.
 inline Vec2 modifiedNewtonDirection(const Vec2& gradient, const Mat2& hessian,
                                     const ModifiedNewtonOptions& options = {}) {
-  if (!(gradient.norm() > 0.0) || !gradient.allFinite() || !hessian.allFinite()) return Vec2::Zero();
+  if (!(gradient.norm() > 0.0) || !gradient.allFinite() || !hessian.allFinite())
+    return Vec2::Zero();
   const Vec2 d = -(newtonMatrix(hessian, options.delta) * gradient);
   const double n = d.norm();
   if (!(n > 0.0) || !std::isfinite(n)) return Vec2::Zero();

@@ -34,7 +34,8 @@ inline Law parseLaw(const std::string& s) {
 }
 
 /// The direction a law picks from a field sample at q (unit, or zero when it cannot pick one).
-inline Vec2 lawDirection(Law law, const fields::FieldSample& s, const ModifiedNewtonOptions& newton) {
+inline Vec2 lawDirection(Law law, const fields::FieldSample& s,
+                         const ModifiedNewtonOptions& newton) {
   return law == Law::kSteepestDescent ? steepestDescentDirection(s.gradient)
                                       : modifiedNewtonDirection(s.gradient, s.hessian, newton);
 }
@@ -44,7 +45,7 @@ struct PathMetrics {
   int steps = 0;              ///< segments
   double length = 0.0;        ///< [m]
   double total_turning = 0.0; ///< sum of |heading change| between consecutive segments [rad]
-  int zigzag = 0;             ///< sign changes of the heading rate (changes below the deadband skipped)
+  int zigzag = 0;  ///< sign changes of the heading rate (changes below the deadband skipped)
 };
 
 /// Measures a path. Heading changes with |dtheta| <= deadband [rad] count as straight and do not
@@ -96,9 +97,11 @@ struct RolloutOptions {
   int max_steps = 20000;         ///< control intervals before giving up
   void validate() const {
     newton.validate();
-    if (!(step > 0.0) || !std::isfinite(step)) throw std::invalid_argument("RolloutOptions.step must be a finite distance > 0 [m]");
+    if (!(step > 0.0) || !std::isfinite(step))
+      throw std::invalid_argument("RolloutOptions.step must be a finite distance > 0 [m]");
     if (!(goal_tolerance > 0.0) || !std::isfinite(goal_tolerance))
-      throw std::invalid_argument("RolloutOptions.goal_tolerance must be a finite distance > 0 [m]");
+      throw std::invalid_argument(
+          "RolloutOptions.goal_tolerance must be a finite distance > 0 [m]");
     if (max_steps < 1) throw std::invalid_argument("RolloutOptions.max_steps must be >= 1");
   }
 };
@@ -110,8 +113,9 @@ struct RolloutResult {
   double final_distance = 0.0;  ///< |last point - goal| [m]
   std::string summary() const {
     std::ostringstream s;
-    s << toString(status) << ": " << metrics.steps << " steps, length " << metrics.length << " m, turning "
-      << deg(metrics.total_turning) << " deg, zig-zag " << metrics.zigzag << ", final distance " << final_distance << " m";
+    s << toString(status) << ": " << metrics.steps << " steps, length " << metrics.length
+      << " m, turning " << deg(metrics.total_turning) << " deg, zig-zag " << metrics.zigzag
+      << ", final distance " << final_distance << " m";
     return s.str();
   }
 };
@@ -161,9 +165,12 @@ inline RolloutResult rollout(const fields::Field& field, const Vec2& start, cons
                              const RolloutOptions& options, const FreeFn& free = {}) {
   const Law law = options.law;
   const ModifiedNewtonOptions newton = options.newton;
-  return rollout(field, start, goal, options,
-                 [law, newton](const Vec2&, const fields::FieldSample& s) { return lawDirection(law, s, newton); },
-                 free);
+  return rollout(
+      field, start, goal, options,
+      [law, newton](const Vec2&, const fields::FieldSample& s) {
+        return lawDirection(law, s, newton);
+      },
+      free);
 }
 
 }  // namespace steering

@@ -21,7 +21,8 @@ struct MgLevel {
   std::vector<std::uint8_t> act, inc;  // inc: the cell takes part in the next coarser aggregate
   std::vector<double> d, cE, cW, cN, cS, x, b, r, D, rho, id;  // id = 1 / d
   std::size_t pad(int X, int Y) const {
-    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(S) + static_cast<std::size_t>(X + 1);
+    return static_cast<std::size_t>(Y + 1) * static_cast<std::size_t>(S) +
+           static_cast<std::size_t>(X + 1);
   }
   void alloc(int w, int h) {
     W = w;
