@@ -41,8 +41,9 @@ class RvizFramedTest(unittest.TestCase):
         ox, oy, w, h = self.rf.map_extent(yaml_path)
         self.assertAlmostEqual(ox, info.origin.position.x, places=6)
         self.assertAlmostEqual(oy, info.origin.position.y, places=6)
-        self.assertAlmostEqual(w, info.width * info.resolution, places=6)
-        self.assertAlmostEqual(h, info.height * info.resolution, places=6)
+        # MapMetaData.resolution is a float32: 0.05 arrives as 0.0500000007 (9e-7 m over Willow).
+        self.assertAlmostEqual(w, info.width * info.resolution, delta=1e-4)
+        self.assertAlmostEqual(h, info.height * info.resolution, delta=1e-4)
         cfg = self.rf.framed_config(self.config, "map", (ox, oy, w, h))
         view = cfg["Visualization Manager"]["Views"]["Current"]
         self.assertEqual(view["Target Frame"], "map")
