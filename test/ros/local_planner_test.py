@@ -5,23 +5,19 @@ import math
 import os
 import sys
 import time
-import unittest
 
-import actionlib
 import dynamic_reconfigure.client
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool, String
+from move_base_msgs.msg import MoveBaseActionResult
+from std_msgs.msg import String
 from visualization_msgs.msg import Marker, MarkerArray
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at, yaw_of  # noqa: E402
 
 XY_TOL = 0.1  # launch/local_planner.yaml
 
@@ -40,37 +36,29 @@ def travel_heading(track, back=0.3):
     return math.atan2(track[-1][1] - track[i][1], track[-1][0] - track[i][0])
 
 
-class LocalPlannerTest(unittest.TestCase):
+class LocalPlannerTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('local_planner_test')
-        cls.truth = None
         cls.track = None  # (x, y) of ground truth while recording
         cls.max_speed = 0.0
-        cls.collision_seen = False
         cls.diags = []
         cls.windows = []
         cls.gradients = []
         cls.results = []
         cls.task_status = []
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        cls.start('local_planner_test')
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diag)
         rospy.Subscriber('/move_base/window', Marker, cls.windows.append)
         rospy.Subscriber('/move_base/gradient', MarkerArray, cls.gradients.append)
         rospy.Subscriber('/move_base/result', MoveBaseActionResult, cls.results.append)
         rospy.Subscriber('/move_base/task_status', String, cls.task_status.append)
         cls.task_pub = rospy.Publisher('/move_base/task_command', String, queue_size=1)
-        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         cls.reconf = dynamic_reconfigure.client.Client('/move_base', timeout=20)
         rospy.sleep(1.0)  # the planners have the map
 
     @classmethod
     def on_truth(cls, msg):
-        cls.truth = msg
+        SimBaseCase.on_truth.__func__(cls, msg)
         if cls.track is not None:
             p = msg.pose.pose.position
             if not cls.track or math.hypot(p.x - cls.track[-1][0], p.y - cls.track[-1][1]) > 1e-4:
@@ -78,20 +66,11 @@ class LocalPlannerTest(unittest.TestCase):
             cls.max_speed = max(cls.max_speed, abs(msg.twist.twist.linear.x))
 
     @classmethod
-    def on_collision(cls, msg):
-        cls.collision_seen = cls.collision_seen or msg.data
-
-    @classmethod
     def on_diag(cls, msg):
         cls.diags.extend(st for st in msg.status if st.name.endswith('harmonic window'))
 
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
     def place(self, x, y, yaw):
-        if not place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.5):
-            self.fail('could not place the robot')
+        SimBaseCase.place(self, x, y, yaw, settle=0.5)
 
     def drive(self, goal, timeout=40):
         """Sends a goal, records the true track; returns (state, text, track, seconds)."""

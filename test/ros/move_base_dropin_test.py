@@ -11,22 +11,20 @@ import math
 import os
 import sys
 import time
-import unittest
 
 import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal, RecoveryStatus
-from nav_msgs.msg import OccupancyGrid, Odometry
+from geometry_msgs.msg import PoseStamped
+from move_base_msgs.msg import MoveBaseAction, RecoveryStatus
+from nav_msgs.msg import OccupancyGrid
 from nav_msgs.srv import GetPlan
-from std_msgs.msg import Bool
 from std_srvs.srv import Empty
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at, stamped  # noqa: E402
 
 XY_TOL = 0.1  # launch/local_planner.yaml
 # A disc closing the only way into lse_arena's north-east room (the 0.6 m gap between the end of
@@ -34,20 +32,6 @@ XY_TOL = 0.1  # launch/local_planner.yaml
 GATE = (2.0, 2.65, 0.3)
 ROOM_GOAL = (3.4, 1.9)
 MOVE_BASE_ORDER = ['conservative_reset', 'rotate_recovery', 'aggressive_reset', 'rotate_recovery']
-
-
-def stamped(x, y, yaw, frame='map'):
-    p = PoseStamped()
-    p.header.frame_id = frame
-    p.pose.position.x, p.pose.position.y = x, y
-    set_yaw(p.pose.orientation, yaw)
-    return p
-
-
-def goal_at(x, y, yaw):
-    g = MoveBaseGoal()
-    g.target_pose = stamped(x, y, yaw)
-    return g
 
 
 def cells_near(grid, x, y, r):
@@ -63,49 +47,29 @@ def cells_near(grid, x, y, r):
     return out
 
 
-class MoveBaseDropInTest(unittest.TestCase):
+class MoveBaseDropInTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('move_base_dropin_test')
-        cls.truth = None
-        cls.collision_seen = False
         cls.global_costmaps = []
         cls.local_costmaps = []
         cls.recoveries = []
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        cls.start('move_base_dropin_test')
         rospy.Subscriber('/move_base/global_costmap/costmap', OccupancyGrid, cls.global_costmaps.append)
         rospy.Subscriber('/move_base/local_costmap/costmap', OccupancyGrid, cls.local_costmaps.append)
         rospy.Subscriber('/move_base/recovery_status', RecoveryStatus, cls.recoveries.append)
-        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
         cls.simple_pub = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1, latch=True)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
         rospy.wait_for_service('/move_base/make_plan', timeout=20)
         rospy.wait_for_service('/move_base/clear_costmaps', timeout=20)
         cls.make_plan = rospy.ServiceProxy('/move_base/make_plan', GetPlan)
         cls.clear = rospy.ServiceProxy('/move_base/clear_costmaps', Empty)
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         cls.map = rospy.wait_for_message('/map', OccupancyGrid, timeout=20)
         deadline = time.time() + 20
         while time.time() < deadline and not cls.global_costmaps:
             rospy.sleep(0.1)
         assert cls.global_costmaps, 'no /move_base/global_costmap/costmap'
 
-    @classmethod
-    def on_truth(cls, msg):
-        cls.truth = msg
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collision_seen = cls.collision_seen or msg.data
-
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
     def place(self, x, y, yaw):
-        self.assertTrue(place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.5), 'teleport failed')
+        SimBaseCase.place(self, x, y, yaw, settle=0.5)
 
     def test_1_global_costmap_is_the_map_on_costmap_2ds_scale(self):
         g = self.global_costmaps[0]

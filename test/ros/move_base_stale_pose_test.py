@@ -3,34 +3,27 @@
 import os
 import sys
 import threading
-import unittest
 
-import actionlib
 import rosnode
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Twist
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import Odometry
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at  # noqa: E402
 
 TRANSFORM_TOLERANCE, POSE_TIMEOUT = 0.5, 2.0  # as in move_base_stale_pose.test
 
 
 
-class StalePoseTest(unittest.TestCase):
+class StalePoseTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('move_base_stale_pose_test')
         cls.lock = threading.Lock()
         cls.cmds = []  # (wall time, nonzero)
+        cls.start('move_base_stale_pose_test', server_timeout=20)
         rospy.Subscriber('/cmd_vel', Twist, cls.on_cmd)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(20)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         rospy.sleep(0.5)
 
     @classmethod

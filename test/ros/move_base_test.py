@@ -4,56 +4,32 @@ import math
 import os
 import sys
 import time
-import unittest
 
-import actionlib
 import dynamic_reconfigure.client
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult
+from geometry_msgs.msg import PoseStamped
+from move_base_msgs.msg import MoveBaseActionResult
 from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at  # noqa: E402
 
 XY_TOL, YAW_TOL = 0.05, 0.05
 
 
 
-class MoveBaseTest(unittest.TestCase):
+class MoveBaseTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('move_base_test')
-        cls.truth = None
-        cls.collisions = 0
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
-        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
+        cls.start('move_base_test', server_timeout=20)
         cls.simple = rospy.Publisher('/move_base_simple/goal', PoseStamped, queue_size=1, latch=True)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(20)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         rospy.sleep(0.5)
 
-    @classmethod
-    def on_truth(cls, msg):
-        cls.truth = msg
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collisions += int(msg.data)
-
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
     def place(self, x, y, yaw):
-        if not place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.2):
-            self.fail('could not place the robot')
+        SimBaseCase.place(self, x, y, yaw, settle=0.2)
 
     def assert_at(self, x, y, yaw):
         px, py, pa = self.pose()
@@ -89,19 +65,7 @@ class MoveBaseTest(unittest.TestCase):
 
     def test_2_cancel_stops_the_robot(self):
         self.place(0.5, 1.0, 0.0)
-        self.client.send_goal(goal_at(2.5, 1.0, 0.0))
-        rospy.sleep(1.5)
-        x_moving = self.pose()[0]
-        self.assertGreater(x_moving, 0.6)  # it was on its way
-        self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(5)))
-        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
-        rospy.sleep(1.0)  # deceleration
-        x_stopped = self.pose()[0]
-        rospy.sleep(1.0)
-        self.assertAlmostEqual(self.pose()[0], x_stopped, places=6)
-        self.assertEqual(self.truth.twist.twist.linear.x, 0.0)
-        self.assertLess(x_stopped, 2.0)
+        self.assert_cancel_stops(goal_at(2.5, 1.0, 0.0), drive_s=1.5, min_x=0.6, max_x=2.0)
 
     def test_3_goal_in_another_frame_is_transformed(self):
         self.place(1.0, 0.6, math.pi / 2)

@@ -4,20 +4,15 @@ import math
 import os
 import sys
 import time
-import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at  # noqa: E402
 
 # The first seed is the launch file's (obstacle_seed:=2, the obstacles sim_base placed at its
 # start: the case whose obstacle used to park beside the robot for ever, docs/ros.md); before
@@ -34,26 +29,19 @@ ROBOT_RADIUS, OBSTACLE_RADIUS = 0.15, 0.1  # launch/sim_base.yaml, launch/sim.la
 GOAL_TIMEOUT = 50.0
 
 
-class MovingObstaclesTest(unittest.TestCase):
+class MovingObstaclesTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('moving_obstacles_test')
-        cls.truth = None
         cls.obstacles = []       # (x, y) centres of the last marker message
-        cls.collision_seen = False
         cls.closest = float('inf')  # robot-to-obstacle surface distance [m]
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
+        cls.start('moving_obstacles_test')
         rospy.Subscriber('/sim_base/obstacles', MarkerArray, cls.on_obstacles)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         rospy.wait_for_service('/sim_base/reset_random_obstacles', timeout=20)
         rospy.sleep(1.0)  # the planners have the map
 
     @classmethod
     def on_truth(cls, msg):
-        cls.truth = msg
+        SimBaseCase.on_truth.__func__(cls, msg)
         p = msg.pose.pose.position
         for ox, oy in cls.obstacles:
             cls.closest = min(cls.closest, math.hypot(p.x - ox, p.y - oy) - ROBOT_RADIUS - OBSTACLE_RADIUS)
@@ -62,10 +50,6 @@ class MovingObstaclesTest(unittest.TestCase):
     def on_obstacles(cls, msg):
         cls.obstacles = [(m.pose.position.x, m.pose.position.y) for m in msg.markers
                          if m.action == m.ADD and m.ns == 'obstacles']
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collision_seen = cls.collision_seen or msg.data
 
     def test_goals_among_moving_obstacles(self):
         reset = rospy.ServiceProxy('/sim_base/reset_random_obstacles', Trigger)

@@ -4,84 +4,42 @@ import math
 import os
 import sys
 import time
-import unittest
 
-import actionlib
 import rospkg
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
-from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from geometry_msgs.msg import Twist
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from nav_msgs.srv import GetPlan, LoadMap
-from std_msgs.msg import Bool
 from visualization_msgs.msg import Marker
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import place_robot, set_yaw, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at, stamped  # noqa: E402
 
 XY_TOL, YAW_TOL = 0.1, 0.1  # launch/local_planner.yaml
 
 
-def stamped(x, y, yaw, frame='map'):
-    p = PoseStamped()
-    p.header.frame_id = frame
-    p.pose.position.x, p.pose.position.y = x, y
-    set_yaw(p.pose.orientation, yaw)
-    return p
-
-
-def goal_at(x, y, yaw):
-    g = MoveBaseGoal()
-    g.target_pose = stamped(x, y, yaw)
-    return g
-
-
-class NavigationTest(unittest.TestCase):
+class NavigationTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('navigation_test')
-        cls.truth = None
-        cls.collision_seen = False
         cls.plans = []
         cls.potentials = []
         cls.windows = []
         cls.solver_diags = []
+        cls.start('navigation_test')
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diag)
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
         rospy.Subscriber('/global_planner/plan', Path, cls.plans.append)
         rospy.Subscriber('/move_base/potential', OccupancyGrid, cls.potentials.append)
         rospy.Subscriber('/move_base/window', Marker, cls.windows.append)
-        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         rospy.wait_for_service('/global_planner/make_plan', timeout=20)
         rospy.sleep(1.0)  # both planners have the map
 
     @classmethod
-    def on_truth(cls, msg):
-        cls.truth = msg
-
-    @classmethod
     def on_diag(cls, msg):
         cls.solver_diags.extend(st for st in msg.status if st.name.endswith('harmonic window'))
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collision_seen = cls.collision_seen or msg.data
-
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
-    def place(self, x, y, yaw):
-        if not place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.3):
-            self.fail('could not place the robot')
 
     def test_1_reaches_a_goal_across_the_map_without_collision(self):
         self.place(0.5, 0.5, 0.0)
@@ -127,19 +85,7 @@ class NavigationTest(unittest.TestCase):
 
     def test_3_cancel_stops_the_robot(self):
         self.place(0.5, 0.6, 0.0)
-        self.client.send_goal(goal_at(3.5, 0.6, 0.0))
-        rospy.sleep(2.5)
-        self.assertGreater(self.pose()[0], 0.7)  # on its way
-        self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(5)))
-        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
-        rospy.sleep(1.0)  # deceleration
-        x_stopped = self.pose()[0]
-        rospy.sleep(1.0)
-        self.assertAlmostEqual(self.pose()[0], x_stopped, places=6)
-        self.assertEqual(self.truth.twist.twist.linear.x, 0.0)
-        self.assertLess(x_stopped, 3.0)
-        self.assertFalse(self.collision_seen)
+        self.assert_cancel_stops(goal_at(3.5, 0.6, 0.0), drive_s=2.5, min_x=0.7, max_x=3.0)
 
     def test_4_make_plan(self):
         make_plan = rospy.ServiceProxy('/global_planner/make_plan', GetPlan)

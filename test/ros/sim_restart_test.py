@@ -4,64 +4,31 @@ import math
 import os
 import sys
 import time
-import unittest
 import xmlrpc.client
 
-import actionlib
 import rosgraph
 import rosnode
 import rospy
 import rostest
-from actionlib_msgs.msg import GoalStatus
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Bool
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at  # noqa: E402
 
 START = (0.5, 0.5)   # launch/demo.launch: where a (re)started sim_base puts the robot
-XY_TOL = 0.1         # launch/local_planner.yaml
 
 
-
-class SimRestartTest(unittest.TestCase):
+class SimRestartTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('sim_restart_test')
-        cls.truth = None
-        cls.truth_count = 0
         cls.closest_to_start = float('inf')
-        cls.collision_seen = False
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
+        cls.start('sim_restart_test')
         rospy.sleep(1.0)
 
     @classmethod
     def on_truth(cls, msg):
-        cls.truth = msg
-        cls.truth_count += 1
+        SimBaseCase.on_truth.__func__(cls, msg)
         p = msg.pose.pose.position
         cls.closest_to_start = min(cls.closest_to_start, math.hypot(p.x - START[0], p.y - START[1]))
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collision_seen = cls.collision_seen or msg.data
-
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
-    def drive(self, x, y, yaw, timeout=40.0):
-        self.client.send_goal(goal_at(x, y, yaw))
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), 'no result for (%.1f, %.1f)' % (x, y))
-        self.assertEqual(self.client.get_state(), GoalStatus.SUCCEEDED, self.client.get_goal_status_text())
-        px, py, _ = self.pose()
-        self.assertLess(math.hypot(px - x, py - y), XY_TOL + 0.03, 'at (%.3f, %.3f)' % (px, py))
-        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
 
     def restart_sim(self):
         """Kills sim_base, waits for roslaunch to respawn it and for its first messages."""
@@ -93,11 +60,11 @@ class SimRestartTest(unittest.TestCase):
             return None
 
     def test_1_restart_while_standing_then_a_new_goal(self):
-        self.drive(1.5, 0.6, 0.0)
+        self.reach(1.5, 0.6, 0.0)
         self.restart_sim()
         # The odometry restarted at identity and the robot stands at START again; the planners
         # take the jump and plan from there.
-        self.drive(3.4, 0.6, 0.0)
+        self.reach(3.4, 0.6, 0.0)
 
     def test_2_restart_while_driving_then_a_new_goal(self):
         self.client.send_goal(goal_at(3.4, 2.5, math.pi / 2))
@@ -112,7 +79,7 @@ class SimRestartTest(unittest.TestCase):
         if not finished:
             self.client.cancel_goal()
             self.client.wait_for_result(rospy.Duration(5))
-        self.drive(1.5, 2.4, 0.0)
+        self.reach(1.5, 2.4, 0.0)
 
 
 if __name__ == '__main__':

@@ -39,13 +39,10 @@ void HarmonicSolver::gsCorrection(double* e, const double* q, bool fwd) const {
   auto upB = [&](std::size_t p) {
     e[p] = (q[p] + cw[p] * e[p - 1] + cn[p] * e[p + S] + cs[p] * e[p - S]) + ce[p] * e[p + 1];
   };
-  const std::size_t nr = rows_.size();
   if (fwd) {
-    for (std::size_t r = 0; r < nr; ++r)
-      for (int x = rows_[r].a; x < rows_[r].b; ++x) upF(pad(x, rows_[r].line));
+    detail::forEachInSweep(rows_, {true, true}, [&](int x, int y) { upF(pad(x, y)); });
   } else {
-    for (std::size_t r = nr; r-- > 0;)
-      for (int x = rows_[r].b - 1; x >= rows_[r].a; --x) upB(pad(x, rows_[r].line));
+    detail::forEachInSweep(rows_, {false, false}, [&](int x, int y) { upB(pad(x, y)); });
   }
 }
 

@@ -118,19 +118,7 @@ double HarmonicSolver::iterateRep(bool stats) {
     case Method::kGaussSeidel:
     case Method::kSor: {
       const detail::SweepOrder order = detail::sweepOrder(options_.alternate_orderings, it);
-      const bool fx = order.forward_x, fy = order.forward_y;
-      const std::size_t nr = rows_.size();
-      // rows_ is sorted by y then x: reverse the run order for -y, each run's order for -x
-      for (std::size_t r0 = 0; r0 < nr; ++r0) {
-        const detail::Run& run = rows_[fy ? r0 : nr - 1 - r0];
-        if (fx) {
-          for (int x = run.a; x < run.b; ++x) update(pad(x, run.line));
-        } else {
-          for (int x = run.b - 1; x >= run.a; --x) update(pad(x, run.line));
-        }
-      }
-      // with -y and +x the runs of one row come in reverse order: harmless (independent
-      // within a row only through their ends, which are blocked)
+      detail::forEachInSweep(rows_, order, [&](int x, int y) { update(pad(x, y)); });
       break;
     }
     case Method::kRedBlackSor: {

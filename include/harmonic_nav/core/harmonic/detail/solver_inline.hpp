@@ -50,6 +50,22 @@ inline SweepOrder sweepOrder(bool alternate, int iteration) {
   return SweepOrder{ord == 0 || ord == 2, ord == 0 || ord == 3};
 }
 
+// The cells of the row runs in a sweep's order: the runs in +y order or reversed (forward_y),
+// each run's cells in +x or -x order (forward_x); visit(x, y). With -y and +x the runs of one row
+// come in reverse order: harmless (they meet only at their ends, which are blocked).
+template <class Visit>
+inline void forEachInSweep(const std::vector<Run>& rows, SweepOrder order, Visit&& visit) {
+  const std::size_t nr = rows.size();
+  for (std::size_t r0 = 0; r0 < nr; ++r0) {
+    const Run& run = rows[order.forward_y ? r0 : nr - 1 - r0];
+    if (order.forward_x) {
+      for (int x = run.a; x < run.b; ++x) visit(x, run.line);
+    } else {
+      for (int x = run.b - 1; x >= run.a; --x) visit(x, run.line);
+    }
+  }
+}
+
 template <class Pass>
 inline void splitRows(std::size_t rows, bool two_threads, Pass&& pass, double& maxd) {
   if (!two_threads) {
