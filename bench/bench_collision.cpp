@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/collision/collision.hpp"
+#include "harmonic_nav/core/collision/sat.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::collision;
@@ -82,24 +83,6 @@ RawPrism rawOf(const Shape& s, const Pose2D& p, double h) {
   return r;
 }
 
-bool sat(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double* mtd) {
-  double best = 1e300;
-  for (int pass = 0; pass < 2; ++pass) {
-    const auto& p = pass == 0 ? a : b;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec2 e = p[(i + 1) % p.size()] - p[i];
-      const Vec2 n = Vec2(e.y(), -e.x()).normalized();
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const Vec2& q : a) amin = std::min(amin, q.dot(n)), amax = std::max(amax, q.dot(n));
-      for (const Vec2& q : b) bmin = std::min(bmin, q.dot(n)), bmax = std::max(bmax, q.dot(n));
-      if (amax < bmin || bmax < amin) return false;
-      best = std::min(best, std::min(amax - bmin, bmax - amin));
-    }
-  }
-  *mtd = best;
-  return true;
-}
-
 std::vector<Pair> makePairs(int n, bool want_intersecting, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), pos(-1.5, 1.5), ang(-kPi, kPi);
   std::uniform_int_distribution<int> nv(3, 12);
@@ -122,7 +105,7 @@ std::vector<Pair> makePairs(int n, bool want_intersecting, std::mt19937& rng) {
            {},
            false,
            0.0};
-    p.intersecting = sat(p.a.worldCore(p.pa), p.b.worldCore(p.pb), &p.mtd);
+    p.intersecting = satOverlap(p.a.worldCore(p.pa), p.b.worldCore(p.pb), &p.mtd);
     if (p.intersecting != want_intersecting) continue;
     out.push_back(std::move(p));
   }

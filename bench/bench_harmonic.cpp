@@ -475,29 +475,37 @@ void seedFigures() {
                    w_line = 2.0 / (1.0 + std::sqrt(1.0 - rl * rl));
       struct Run {
         Method m;
-        double omega;
+        double omega;  // < 0: the multigrid V-cycle (mg_cycle = 1)
+      };
+      // Largest-change stop at tol from `guess`, one ordering (seed 000's setting); multigrid on
+      // scaled storage, the rest linear.
+      auto flopOptions = [&](const Run& run, InitialGuess guess) {
+        SolverOptions o;
+        o.method = run.m;
+        if (run.omega < 0) o.mg_cycle = 1;
+        o.omega = std::max(0.0, run.omega);
+        o.representation =
+            run.m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
+        o.stop_rule = StopRule::kMaxChange;
+        o.max_change_tolerance = tol;
+        o.initial_guess = guess;
+        o.check_every = 1;
+        o.alternate_orderings = false;
+        return o;
+      };
+      // multigrid: r.updates counts every cell visit of a cycle (sweeps, residual, transfers on
+      // all levels); 8 flops per visit bounds each (GS update 7, residual 8, restriction 2,
+      // prolongation 3, largest-change test 2 per cell per cycle)
+      auto flopsPerUpdate = [](Method m) {
+        return m == Method::kGaussSeidel ? 7.0 : (m == Method::kMultigrid ? 8.0 : 10.0);
       };
       for (const Run& run :
            {Run{Method::kGaussSeidel, 0.0}, Run{Method::kSor, 0.0}, Run{Method::kAdi, 0.0},
             Run{Method::kSor, w_point}, Run{Method::kAdi, w_line}, Run{Method::kMultigrid, 0.0}}) {
         const Method m = run.m;
-        SolverOptions o;
-        o.method = m;
-        o.omega = run.omega;
-        o.representation =
-            m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
-        o.stop_rule = StopRule::kMaxChange;
-        o.max_change_tolerance = tol;
-        o.initial_guess = InitialGuess::kCold;
-        o.check_every = 1;
-        o.alternate_orderings = false;
-        HarmonicSolver s(g, goal, o);
+        HarmonicSolver s(g, goal, flopOptions(run, InitialGuess::kCold));
         const SolveResult r = s.solve();
-        // multigrid: r.updates counts every cell visit of a cycle (sweeps, residual, transfers on
-        // all levels); 8 flops per visit bounds each (GS update 7, residual 8, restriction 2,
-        // prolongation 3, largest-change test 2 per cell per cycle)
-        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kMultigrid ? 8.0 : 10.0);
-        const double mflop = r.updates * per / 1e6;
+        const double mflop = r.updates * flopsPerUpdate(m) / 1e6;
         const std::string label = std::string(toString(m)) +
                                   (m == Method::kMultigrid ? " scaled"
                                    : run.omega > 0 ? " w=" + std::to_string(run.omega).substr(0, 5)
@@ -513,25 +521,12 @@ void seedFigures() {
       // storage: linear exp(-D) 21 per unknown; scaled 4 coefficients exp(D_i - D_n) / deg
       // (4 x 22) + exp(-D) 20 = 108 per unknown. The multigrid hierarchy build is not counted
       // (nor is it in the cold rows above).
-      // (omega -1: the multigrid V-cycle, mg_cycle = 1)
       for (const Run& run : {Run{Method::kAdi, w_line}, Run{Method::kSor, w_point},
                              Run{Method::kMultigrid, 0.0}, Run{Method::kMultigrid, -1.0}}) {
         const Method m = run.m;
-        SolverOptions o;
-        o.method = m;
-        if (run.omega < 0) o.mg_cycle = 1;
-        o.omega = std::max(0.0, run.omega);
-        o.representation =
-            m == Method::kMultigrid ? Representation::kScaled : Representation::kLinear;
-        o.stop_rule = StopRule::kMaxChange;
-        o.max_change_tolerance = tol;
-        o.initial_guess = InitialGuess::kDistanceTransform;
-        o.check_every = 1;
-        o.alternate_orderings = false;
-        HarmonicSolver s(g, goal, o);
+        HarmonicSolver s(g, goal, flopOptions(run, InitialGuess::kDistanceTransform));
         const SolveResult r = s.solve();
-        const double per = m == Method::kGaussSeidel ? 7.0 : (m == Method::kMultigrid ? 8.0 : 10.0);
-        const double it_mflop = r.updates * per / 1e6;
+        const double it_mflop = r.updates * flopsPerUpdate(m) / 1e6;
         const double unk = static_cast<double>(s.unknowns());
         const double guess_mflop =
             (20.0 * n * n + (48.0 + 34.0 + (m == Method::kMultigrid ? 108.0 : 21.0)) * unk) / 1e6;

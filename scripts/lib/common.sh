@@ -191,3 +191,15 @@ hn_ros_env() {
   export PATH="$HN_BUILD/bin:$PATH"
   export PATH="$HN_DEVEL/lib/harmonic_nav:$HN_BUILD/core:$PATH"
 }
+
+# Stop a background roslaunch: SIGINT (roslaunch then stops its nodes), up to SECONDS [20] for it
+# to end, then SIGKILL; reaps the shell's children.   Usage: hn_stop_launch PID [SECONDS]
+hn_stop_launch() {
+  local pid="$1" tries=$(( ${2:-20} * 2 ))
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -INT "$pid" 2>/dev/null
+    for _ in $(seq 1 "$tries"); do kill -0 "$pid" 2>/dev/null || break; sleep 0.5; done
+    kill -KILL "$pid" 2>/dev/null || true
+  fi
+  wait 2>/dev/null || true
+}

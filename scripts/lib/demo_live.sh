@@ -24,12 +24,7 @@ sim_pid=""
 
 stop_all() {
   [[ -n "$sim_pid" ]] && kill -TERM "$sim_pid" 2>/dev/null
-  if kill -0 "$launch_pid" 2>/dev/null; then
-    kill -INT "$launch_pid" 2>/dev/null
-    for _ in $(seq 1 40); do kill -0 "$launch_pid" 2>/dev/null || break; sleep 0.5; done
-    kill -KILL "$launch_pid" 2>/dev/null || true
-  fi
-  wait 2>/dev/null || true
+  hn_stop_launch "$launch_pid" 20
 }
 trap stop_all EXIT
 

@@ -40,14 +40,7 @@ mkdir -p "$ROS_HOME"
 log="${out%.png}.launch.log"
 roslaunch -p "$port" harmonic_nav demo.launch "$@" >"$log" 2>&1 &
 launch_pid=$!
-stop_all() {
-  if kill -0 "$launch_pid" 2>/dev/null; then
-    kill -INT "$launch_pid" 2>/dev/null
-    for _ in $(seq 1 30); do kill -0 "$launch_pid" 2>/dev/null || break; sleep 0.5; done
-    kill -KILL "$launch_pid" 2>/dev/null || true
-  fi
-  wait 2>/dev/null || true
-}
+stop_all() { hn_stop_launch "$launch_pid" 15; }
 trap stop_all EXIT
 
 for (( t = 0; t < secs; ++t )); do

@@ -84,14 +84,8 @@ int main(int argc, char** argv) {
       "(%.2f, %.2f), %.0f %% of the way\n",
       n.metrics.steps, s.metrics.steps, n.metrics.steps, s.path[k].x(), s.path[k].y(),
       100.0 * progress(sc, s, n.metrics.steps));
-  const View v{0, 0, 9, 6, 0.015};
-  RgbImage img = drawScene(sc.field, v, {});
-  drawTrack(img, v, s.path, kRed);
-  drawTrack(img, v, n.path, kWhite);
-  for (const Vec2& o : sc.obstacles) mark(img, v, o, kBlack, 1, 5);
-  mark(img, v, sc.start, kBlue, 1, 6);
-  mark(img, v, sc.goal, kMagenta, 1, 6);
-  mark(img, v, s.path[k], kCyan, 1, 7);  // steepest descent when Newton arrives
+  RgbImage img = drawPaperScene(sc, s.path, n.path);
+  mark(img, kPaperView, s.path[k], kCyan, 1, 7);  // steepest descent when Newton arrives
   save(img, "seed002_figure2.png");
   return 0;
 }

@@ -101,29 +101,12 @@ void sectionNewton() {
                 r.metrics.steps, r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);
   }
 
-  const View v{0, 0, 9, 6, 0.015};
-  RgbImage img = drawScene(sc.field, v, {});
-  drawTrack(img, v, main_s.path, kRed);
-  drawTrack(img, v, main_n.path, kWhite);
-  for (const Vec2& o : sc.obstacles) mark(img, v, o, kBlack, 1, 5);
-  mark(img, v, sc.start, kBlue, 1, 6);
-  mark(img, v, sc.goal, kMagenta, 1, 6);
-  save(img, "newton_vs_steepest.png");
+  save(drawPaperScene(sc, main_s.path, main_n.path), "newton_vs_steepest.png");
 }
 
 // ------------------------------------------------------------------------------------------
 // Seed 001: APF scenarios.
-ApfOptions apfOptions(bool gnron) {
-  ApfOptions o;
-  o.well = WellKind::kCombined;
-  o.gain = 1.0;
-  o.switch_distance = 1.0;
-  o.repulsion.zeta = 0.1;
-  o.repulsion.rho0 = 0.8;
-  o.repulsion.gnron = gnron;
-  o.repulsion.n = 2.0;
-  return o;
-}
+ApfOptions apfOptions(bool gnron) { return ApfOptions::seed001(gnron); }
 
 struct ApfScenario {
   std::string name;

@@ -15,17 +15,7 @@ using namespace harmonic_nav::steering;
 
 namespace {
 
-ApfOptions defaultApf(bool gnron) {
-  ApfOptions o;
-  o.well = WellKind::kCombined;
-  o.gain = 1.0;
-  o.switch_distance = 1.0;
-  o.repulsion.zeta = 0.1;
-  o.repulsion.rho0 = 0.8;
-  o.repulsion.gnron = gnron;
-  o.repulsion.n = 2.0;
-  return o;
-}
+ApfOptions defaultApf(bool gnron) { return ApfOptions::seed001(gnron); }
 
 EscapeOptions escapeOptions(Escape e) {
   EscapeOptions o;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "harmonic_nav/core/collision/collision.hpp"
+#include "harmonic_nav/core/collision/sat.hpp"
 
 using namespace harmonic_nav;
 using namespace harmonic_nav::collision;
@@ -22,21 +23,7 @@ std::vector<Vec2> world(const Shape& s, const Pose2D& p) { return s.worldCore(p)
 
 /// Separating-axis test on closed convex polygons: true when they overlap or touch.
 bool satIntersect(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double* mtd = nullptr) {
-  double best = std::numeric_limits<double>::infinity();
-  for (int pass = 0; pass < 2; ++pass) {
-    const auto& p = pass == 0 ? a : b;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const Vec2 e = p[(i + 1) % p.size()] - p[i];
-      const Vec2 n = Vec2(e.y(), -e.x()).normalized();
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const Vec2& q : a) amin = std::min(amin, q.dot(n)), amax = std::max(amax, q.dot(n));
-      for (const Vec2& q : b) bmin = std::min(bmin, q.dot(n)), bmax = std::max(bmax, q.dot(n));
-      if (amax < bmin || bmax < amin) return false;
-      best = std::min(best, std::min(amax - bmin, bmax - amin));
-    }
-  }
-  if (mtd) *mtd = best;
-  return true;
+  return satOverlap(a, b, mtd);
 }
 
 double pointSegment(const Vec2& p, const Vec2& a, const Vec2& b) {

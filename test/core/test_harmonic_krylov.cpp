@@ -21,18 +21,9 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
+using harmonic_nav_test::maxLogDiff;
 using harmonic_nav_test::randomMap;
 using harmonic_nav_test::rosCSpace;
-
-double maxLogDiff(const Grid<double>& a, const Grid<double>& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == kNegInf && b[i] == kNegInf) continue;
-    if (a[i] == kNegInf || b[i] == kNegInf) return std::numeric_limits<double>::infinity();
-    m = std::max(m, std::abs(a[i] - b[i]));
-  }
-  return m;
-}
 
 // The largest relative residual |mean(u_n) / u_i - 1| (Dirichlet: the mean of the four
 // neighbours, blocked cells and the border 0) over the finite cells of log u except the goal,
@@ -66,13 +57,7 @@ SolverOptions krylovOptions(double tol, int m = 8) {
 }
 
 SolverOptions logSor(double tol) {
-  SolverOptions o;
-  o.method = Method::kSor;
-  o.representation = Representation::kLog;
-  o.stop_rule = StopRule::kResidual;
-  o.residual_tolerance = tol;
-  o.max_iterations = 200000;
-  return o;
+  return harmonic_nav_test::residualOptions(Method::kSor, Representation::kLog, tol);
 }
 
 }  // namespace
@@ -150,12 +135,9 @@ TEST(HarmonicKrylov, WarmStartAfterMapChange) {
   g[goal] = 0;
   HarmonicSolver s(g, goal, krylovOptions(1e-9));
   ASSERT_TRUE(s.solve().converged());
-  std::vector<CellChange> ch;
-  for (int x = 10; x < 80 && ch.empty(); ++x)
-    if (!g(x, 10) && s.connected(Cell{x, 10})) ch.push_back({Cell{x, 10}, true});
+  Grid<std::uint8_t> g2;
+  const std::vector<CellChange> ch = harmonic_nav_test::blockAndClear(g, s, false, g2);
   ASSERT_EQ(ch.size(), 1u);
-  Grid<std::uint8_t> g2 = g;
-  g2[ch[0].cell] = 1;
   s.updateMap(ch);
   const SolveResult warm = s.solve();
   ASSERT_TRUE(warm.converged()) << warm.summary();

@@ -24,40 +24,19 @@ namespace {
 
 using harmonic_nav_test::corridor;
 using harmonic_nav_test::logSinh;
+using harmonic_nav_test::maxLogDiff;
 using harmonic_nav_test::randomMap;
+using harmonic_nav_test::residualOptions;
 
 using harmonic_nav_test::rosCSpace;
 
-// Largest |log u_a - log u_b| over cells finite in both; cells finite in one only count as inf.
-double maxLogDiff(const Grid<double>& a, const Grid<double>& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == kNegInf && b[i] == kNegInf) continue;
-    if (a[i] == kNegInf || b[i] == kNegInf) return std::numeric_limits<double>::infinity();
-    m = std::max(m, std::abs(a[i] - b[i]));
-  }
-  return m;
-}
-
 // The oracle: SOR in log storage (log-sum-exp sweeps), the pre-scaled default.
 SolverOptions logOptions(double tol) {
-  SolverOptions o;
-  o.method = Method::kSor;
-  o.representation = Representation::kLog;
-  o.stop_rule = StopRule::kResidual;
-  o.residual_tolerance = tol;
-  o.max_iterations = 200000;
-  return o;
+  return residualOptions(Method::kSor, Representation::kLog, tol);
 }
 
 SolverOptions scaledOptions(Method m, double tol) {
-  SolverOptions o;
-  o.method = m;
-  o.representation = Representation::kScaled;
-  o.stop_rule = StopRule::kResidual;
-  o.residual_tolerance = tol;
-  o.max_iterations = 200000;
-  return o;
+  return residualOptions(m, Representation::kScaled, tol);
 }
 
 }  // namespace
@@ -85,35 +64,17 @@ TEST(HarmonicScaled, StripMatchesExactSolutionBelowDoubleRange) {
 
 // Annulus with the outer ring as goal region: scaled multigrid gives the log-storage field.
 TEST(HarmonicScaled, AnnulusEqualsLogStorage) {
-  const int R = 24, n = 2 * R + 5;
-  const double c = (n - 1) / 2.0, r1 = 0.25 * R, r2 = R;
-  Grid<std::uint8_t> g(n, n, 1.0, 0);
-  std::vector<Cell> ring;
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const double r = std::hypot(x - c, y - c);
-      if (r <= r1) g(x, y) = 1;
-      else if (r >= r2) ring.push_back(Cell{x, y});
-    }
-  HarmonicSolver log_s(g, ring.front(), logOptions(1e-11), {}, ring);
+  const harmonic_nav_test::Annulus an(24);
+  HarmonicSolver log_s(an.grid, an.ring.front(), logOptions(1e-11), {}, an.ring);
   ASSERT_TRUE(log_s.solve().converged());
-  HarmonicSolver mg(g, ring.front(), scaledOptions(Method::kMultigrid, 1e-11), {}, ring);
+  HarmonicSolver mg(an.grid, an.ring.front(), scaledOptions(Method::kMultigrid, 1e-11), {},
+                    an.ring);
   const SolveResult r = mg.solve();
   ASSERT_TRUE(r.converged()) << r.summary();
   EXPECT_LT(maxLogDiff(mg.logField(), log_s.logField()), 1e-8);
   // and the analytic solution as closely as the log solve does (the staircase boundary's O(h)
   // error: 0.03 at this resolution, test_harmonic_solver shows it falling with resolution)
-  auto analyticError = [&](const Grid<double>& lu) {
-    double err = 0.0;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const double rr = std::hypot(x - c, y - c);
-        if (rr <= r1 + 1.5 || rr >= r2 - 1.5) continue;
-        err = std::max(err, std::abs(std::exp(lu(x, y)) - std::log(rr / r1) / std::log(r2 / r1)));
-      }
-    return err;
-  };
-  const double e_mg = analyticError(mg.logField()), e_log = analyticError(log_s.logField());
+  const double e_mg = an.maxError(mg.logField()), e_log = an.maxError(log_s.logField());
   EXPECT_NEAR(e_mg, e_log, 1e-7);
   EXPECT_LT(e_mg, 0.05);
 }
@@ -187,15 +148,9 @@ TEST(HarmonicScaled, WarmStartAfterMapChange) {
     SolverOptions o = scaledOptions(m, 1e-9);
     HarmonicSolver s(g, goal, o);
     ASSERT_TRUE(s.solve().converged());
-    std::vector<CellChange> ch;
-    for (int x = 10; x < 80 && ch.size() < 2; ++x) {
-      if (ch.empty() && !g(x, 10) && s.connected(Cell{x, 10})) ch.push_back({Cell{x, 10}, true});
-      else if (ch.size() == 1 && g(x, 70)) ch.push_back({Cell{x, 70}, false});
-    }
+    Grid<std::uint8_t> g2;
+    const std::vector<CellChange> ch = harmonic_nav_test::blockAndClear(g, s, true, g2);
     ASSERT_EQ(ch.size(), 2u);
-    Grid<std::uint8_t> g2 = g;
-    g2[ch[0].cell] = 1;
-    g2[ch[1].cell] = 0;
     s.updateMap(ch);
     const SolveResult warm = s.solve();
     ASSERT_TRUE(warm.converged()) << toString(m) << " " << warm.summary();

@@ -72,32 +72,14 @@ TEST(HarmonicSolver, StripGaussSeidelFromColdStart) {
 TEST(HarmonicSolver, AnnulusErrorFallsWithResolution) {
   std::vector<double> errors;
   for (int R : {12, 24, 48}) {
-    const int n = 2 * R + 5;
-    const double c = (n - 1) / 2.0, r1 = 0.25 * R, r2 = R;
-    Grid<std::uint8_t> g(n, n, 1.0, 0);
-    std::vector<Cell> ring;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const double r = std::hypot(x - c, y - c);
-        if (r <= r1) g(x, y) = 1;
-        else if (r >= r2) ring.push_back(Cell{x, y});
-      }
+    const harmonic_nav_test::Annulus an(R);
     SolverOptions o;
     o.stop_rule = StopRule::kResidual;
     o.residual_tolerance = 1e-10;
-    HarmonicSolver s(g, ring.front(), o, {}, ring);
+    HarmonicSolver s(an.grid, an.ring.front(), o, {}, an.ring);
     const SolveResult res = s.solve();
     ASSERT_TRUE(res.converged()) << res.summary();
-    const Grid<double> lu = s.logField();
-    double err = 0.0;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const double r = std::hypot(x - c, y - c);
-        if (r <= r1 + 1.5 || r >= r2 - 1.5) continue;  // away from the staircase boundary
-        const double exact = std::log(r / r1) / std::log(r2 / r1);
-        err = std::max(err, std::abs(std::exp(lu(x, y)) - exact));
-      }
-    errors.push_back(err);
+    errors.push_back(an.maxError(s.logField()));
   }
   EXPECT_LT(errors[1], errors[0]);
   EXPECT_LT(errors[2], errors[1]);
@@ -256,15 +238,9 @@ TEST(HarmonicSolver, WarmStartAndGuessesSaveIterations) {
   HarmonicSolver s(g, goal, o);
   ASSERT_TRUE(s.solve().converged());
   // block one free cell and clear one blocked cell, away from the goal
-  std::vector<CellChange> ch;
-  for (int x = 10; x < 80 && ch.size() < 2; ++x) {
-    if (ch.empty() && !g(x, 10) && s.connected(Cell{x, 10})) ch.push_back({Cell{x, 10}, true});
-    else if (ch.size() == 1 && g(x, 70)) ch.push_back({Cell{x, 70}, false});
-  }
+  Grid<std::uint8_t> g2;
+  const std::vector<CellChange> ch = harmonic_nav_test::blockAndClear(g, s, true, g2);
   ASSERT_EQ(ch.size(), 2u);
-  Grid<std::uint8_t> g2 = g;
-  g2[ch[0].cell] = 1;
-  g2[ch[1].cell] = 0;
   s.updateMap(ch);
   const SolveResult warm = s.solve();
   ASSERT_TRUE(warm.converged()) << warm.summary();

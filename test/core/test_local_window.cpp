@@ -45,6 +45,17 @@ harmonic::SolveResult solveFully(LocalWindow& w) {
   return w.lastSolve();
 }
 
+// The window's field, solved to convergence, at cell k against a fresh solve of the window's
+// map to its sub-goal with the window's solver options (the warm start's oracle).
+void expectFreshFieldAt(LocalWindow& w, const harmonic::SolverOptions& so, const Cell& k) {
+  const harmonic::SolveResult r = solveFully(w);
+  ASSERT_TRUE(r.converged()) << r.summary();
+  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), so);
+  ASSERT_TRUE(fresh.solve().converged());
+  EXPECT_TRUE(std::isfinite(w.logField()[k]));
+  EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
+}
+
 }  // namespace
 
 // --- raytrace clearing (addScan): a beam through a hit cell frees it at once (the layer's
@@ -232,12 +243,7 @@ TEST(LocalWindow, HitsExpireAfterTheirLifetimeAndTheFieldFollows) {
   EXPECT_TRUE(s.replanned);
   EXPECT_EQ(w.windowMap()[k], cspace::kFree);
   // The warm-started field equals a fresh solve of the freed window.
-  const harmonic::SolveResult r = solveFully(w);
-  ASSERT_TRUE(r.converged()) << r.summary();
-  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), o.solver);
-  ASSERT_TRUE(fresh.solve().converged());
-  EXPECT_TRUE(std::isfinite(w.logField()[k]));
-  EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
+  expectFreshFieldAt(w, o.solver, k);
 }
 
 TEST(LocalWindow, ExpiringHitsOnTheGoalAreWaitedForNotAborted) {
@@ -526,12 +532,7 @@ TEST(LocalWindow, ABeamThroughAHitCellFreesItAndTheFieldFollows) {
           gi.worldToCell(c.x, c.y, g) && cs.cls[g] == cspace::kFree;  // outside the map: blocked
       EXPECT_EQ(w.windowMap()(x, y) == cspace::kFree, free) << x << "," << y;
     }
-  const harmonic::SolveResult r = solveFully(w);
-  ASSERT_TRUE(r.converged()) << r.summary();
-  harmonic::HarmonicSolver fresh(w.windowMap(), w.subGoal(), o.solver);
-  ASSERT_TRUE(fresh.solve().converged());
-  EXPECT_TRUE(std::isfinite(w.logField()[k]));
-  EXPECT_NEAR(w.logField()[k], fresh.logField()[k], 1e-3 * (1.0 + std::abs(fresh.logField()[k])));
+  expectFreshFieldAt(w, o.solver, k);
 }
 
 TEST(LocalWindow, BeamsNeverFreeTheStaticMapNorPassThroughWalls) {

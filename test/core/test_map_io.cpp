@@ -6,6 +6,7 @@
 // below); (2) crafted 4 x 2 images written by test/data/maps/make_images.py with zlib and
 // struct only, whose expected cells are worked out by hand from image_loader.cpp's formula in
 // the comments next to them.
+#include "input_error.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 
 #include <gtest/gtest.h>
@@ -73,20 +74,7 @@ hn::OccupancyGrid thresholdFile(const std::string& name, hn::MapMode mode, bool 
   return hn::imageToOccupancy(hn::readImage(crafted(name)), meta(mode, negate), name);
 }
 
-/// Expects `f` to throw InputError whose message contains every one of `parts`.
-template <class F>
-void expectInputError(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown (expected one mentioning '" << parts.front() << "')";
-  } catch (const hn::InputError& e) {
-    const std::string what = e.what();
-    for (const std::string& p : parts)
-      EXPECT_NE(what.find(p), std::string::npos) << "message '" << what << "' lacks '" << p << "'";
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError: " << e.what();
-  }
-}
+using harmonic_nav_test::expectInputError;
 
 // ---- raw PGM oracle --------------------------------------------------------------------
 

@@ -3,6 +3,7 @@
 // (recounted once with /usr/bin/python3, see kMaps); optimal lengths are checked against an
 // independent octile Dijkstra without corner cutting written in this test; bad files give
 // InputErrors naming the file, the line and the value.
+#include "input_error.hpp"
 #include "harmonic_nav/core/movingai.hpp"
 
 #include <gtest/gtest.h>
@@ -48,19 +49,7 @@ bool exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
-template <class F>
-void expectInputError(F&& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError thrown (expected one mentioning '" << parts.front() << "')";
-  } catch (const hn::InputError& e) {
-    const std::string what = e.what();
-    for (const std::string& p : parts)
-      EXPECT_NE(what.find(p), std::string::npos) << "message '" << what << "' lacks '" << p << "'";
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError: " << e.what();
-  }
-}
+using harmonic_nav_test::expectInputError;
 
 /// Octile distance without corner cutting (a diagonal step needs both orthogonal neighbours
 /// free), by Dijkstra on the file's rows: the benchmark's definition of optimal length.

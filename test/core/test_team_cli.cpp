@@ -1,62 +1,32 @@
 // The tool harmonic_nav_team, as a user runs it: usage errors exit 2 naming the option, --help
 // shows the defaults of the options structs, a run prints the JSON keys of docs/team.md and
 // writes the picture, on the open field and on a map_server map, with a fault and a lossy
-// channel. Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives); skipped
-// when it has not been built.
+// channel. Found beside harmonic_nav_plan ($HARMONIC_NAV_CLI, or the path CMake gives; see
+// cli_run.hpp).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "cli_run.hpp"
 #include "harmonic_nav/core/team/simulator.hpp"
 
 namespace {
 
-std::string toolPath() {
-  const char* env = std::getenv("HARMONIC_NAV_CLI");
-#ifdef HARMONIC_NAV_CLI_PATH
-  std::string cli = env ? env : HARMONIC_NAV_CLI_PATH;
-#else
-  std::string cli = env ? env : "";
-#endif
-  const auto slash = cli.rfind('/');
-  return slash == std::string::npos ? std::string() : cli.substr(0, slash) + "/harmonic_nav_team";
-}
+using harmonic_nav_test::slurp;
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
+// harmonic_nav_team with `args` (cli_run.hpp: a tool that is not built fails the test).
 int runTool(const std::string& args, std::string& out, std::string& err) {
-  const std::string base = ::testing::TempDir() + "hn_team_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status =
-      std::system((toolPath() + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
-  out = slurp(base + ".out");
-  err = slurp(base + ".err");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const harmonic_nav_test::CliRun r = harmonic_nav_test::runTool("harmonic_nav_team", args);
+  out = r.out;
+  err = r.err;
+  return r.code;
 }
-
-bool built() {
-  return !toolPath().empty() && ::access(toolPath().c_str(), X_OK) == 0;
-}
-
-#define REQUIRE_TOOL() \
-  if (!built()) GTEST_SKIP() << "harmonic_nav_team not built (looked for '" << toolPath() << "')"
 
 }  // namespace
 
 TEST(TeamTool, UsageErrorsExitTwoNamingTheOption) {
-  REQUIRE_TOOL();
   std::string out, err;
   EXPECT_EQ(runTool("", out, err), 2);
   EXPECT_NE(err.find("exactly one of --field and --map"), std::string::npos) << err;
@@ -85,7 +55,6 @@ TEST(TeamTool, UsageErrorsExitTwoNamingTheOption) {
 }
 
 TEST(TeamTool, HelpShowsTheStructsDefaults) {
-  REQUIRE_TOOL();
   std::string out, err;
   ASSERT_EQ(runTool("--help", out, err), 0);
   const harmonic_nav::team::TeamOptions to;
@@ -98,7 +67,6 @@ TEST(TeamTool, HelpShowsTheStructsDefaults) {
 }
 
 TEST(TeamTool, RunPrintsTheJsonKeysAndWritesThePicture) {
-  REQUIRE_TOOL();
   const std::string png = ::testing::TempDir() + "hn_team_" + std::to_string(::getpid()) + ".png";
   std::string out, err;
   const int code = runTool(
@@ -127,7 +95,6 @@ TEST(TeamTool, RunPrintsTheJsonKeysAndWritesThePicture) {
 }
 
 TEST(TeamTool, ATimeLimitGivesAReasonAndExitThree) {
-  REQUIRE_TOOL();
   const std::string map = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   std::string out, err;
   ASSERT_EQ(runTool("--map " + map + " --robots 3 --time-limit 5 --json -", out, err), 3) << err;

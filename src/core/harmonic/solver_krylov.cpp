@@ -58,14 +58,7 @@ void HarmonicSolver::mgPrecondition(const double* q, double* e) {
       tmp_[k] = q[k] + cE_[k] * e[k + 1] + cW_[k] * e[k - 1] + cN_[k] * e[k + S] +
                 cS_[k] * e[k - S] - e[k];
     mgCoarseSolve();
-    const detail::MgLevel& c = mg_[0];
-    const int W = info_.width, H = info_.height;
-    const double alpha = options_.mg_correction;
-    for (int Y = 0; Y < H; ++Y)
-      for (int X = 0; X < W; ++X) {
-        const std::size_t p = pad(X, Y);
-        if (mg_inc0_[p]) e[p] += alpha * c.x[c.pad(X / 2, Y / 2)];
-      }
+    forEachCoarseCorrection([&](std::size_t p, double de) { e[p] += de; });
   }
   for (int k = 0; k < sm; ++k) gsCorrection(e, q, k % 2 == 1);
 }

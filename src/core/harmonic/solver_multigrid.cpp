@@ -229,19 +229,12 @@ double HarmonicSolver::mgIterate(bool stats) {
   if (!mg_.empty()) {
     for (std::size_t k : unknowns_) tmp_[k] = scaledMean(k) - v_[k];
     mgCoarseSolve();
-    const detail::MgLevel& c = mg_[0];
-    const int W = info_.width, H = info_.height;
-    const double alpha = options_.mg_correction;
-    for (int Y = 0; Y < H; ++Y)
-      for (int X = 0; X < W; ++X) {
-        const std::size_t p = pad(X, Y);
-        if (!mg_inc0_[p]) continue;
-        double e = alpha * c.x[c.pad(X / 2, Y / 2)];
-        const double w = v_[p];
-        if (w > 0.0 && e > 2.0 * w) e = 2.0 * w;
-        if (e < -0.5 * w) e = -0.5 * w;
-        v_[p] = w + e;
-      }
+    forEachCoarseCorrection([&](std::size_t p, double e) {
+      const double w = v_[p];  // limited: the field stays positive and within a factor 3
+      if (w > 0.0 && e > 2.0 * w) e = 2.0 * w;
+      if (e < -0.5 * w) e = -0.5 * w;
+      v_[p] = w + e;
+    });
   }
   for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 1);
   double maxd = 0.0;

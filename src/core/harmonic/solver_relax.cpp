@@ -124,17 +124,13 @@ double HarmonicSolver::iterateRep(bool stats) {
     case Method::kRedBlackSor: {
       for (int colour = 0; colour < 2; ++colour) {
         auto pass = [&](std::size_t r_begin, std::size_t r_end, double& md) {
-          for (std::size_t r = r_begin; r < r_end; ++r) {
-            const detail::Run& run = rows_[r];
-            int x = run.a + ((run.a + run.line + colour) & 1);
-            for (; x < run.b; x += 2) {
-              const std::size_t p = pad(x, run.line);
-              const double g = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
-              const double nv = Rep::relax(v[p], g, om_cell[p]);
-              if (stats) md = std::max(md, Rep::linearDelta(v[p], nv));
-              v[p] = nv;
-            }
-          }
+          detail::forEachOfColour(rows_, r_begin, r_end, colour, [&](int x, int y) {
+            const std::size_t p = pad(x, y);
+            const double g = Rep::mean4(v[p - 1], v[p + 1], v[p - S], v[p + S], w[p]);
+            const double nv = Rep::relax(v[p], g, om_cell[p]);
+            if (stats) md = std::max(md, Rep::linearDelta(v[p], nv));
+            v[p] = nv;
+          });
         };
         detail::splitRows(rows_.size(), twoThreadSweep(), pass, maxd);
       }

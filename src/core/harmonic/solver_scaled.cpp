@@ -155,11 +155,8 @@ double HarmonicSolver::iterateScaled(bool stats) {
     case Method::kRedBlackSor: {
       for (int colour = 0; colour < 2; ++colour) {
         auto pass = [&](std::size_t r_begin, std::size_t r_end, double& md) {
-          for (std::size_t r = r_begin; r < r_end; ++r) {
-            const detail::Run& run = rows_[r];
-            for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2)
-              update(pad(x, run.line), md);
-          }
+          detail::forEachOfColour(rows_, r_begin, r_end, colour,
+                                  [&](int x, int y) { update(pad(x, y), md); });
         };
         detail::splitRows(rows_.size(), twoThreadSweep(), pass, maxd);
       }

@@ -99,6 +99,21 @@ struct PaperScene {
   }
 };
 
+// The scene's picture with the steepest-descent track (red), the Newton track (white), the
+// obstacles (black), the start (blue) and the goal (magenta).
+inline const View kPaperView{0, 0, 9, 6, 0.015};
+inline RgbImage drawPaperScene(const PaperScene& sc, const std::vector<Vec2>& steepest,
+                               const std::vector<Vec2>& newton) {
+  const View& v = kPaperView;
+  RgbImage img = drawScene(sc.field, v, {});
+  drawTrack(img, v, steepest, kRed);
+  drawTrack(img, v, newton, kWhite);
+  for (const Vec2& o : sc.obstacles) mark(img, v, o, kBlack, 1, 5);
+  mark(img, v, sc.start, kBlue, 1, 6);
+  mark(img, v, sc.goal, kMagenta, 1, 6);
+  return img;
+}
+
 inline void printRow(const char* label, const RolloutResult& r) {
   std::printf("| %-26s | %-9s | %6d | %7.2f | %9.0f | %7d |\n", label, toString(r.status),
               r.metrics.steps, r.metrics.length, deg(r.metrics.total_turning), r.metrics.zigzag);

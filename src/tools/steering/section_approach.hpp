@@ -8,18 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "harmonic_nav/core/fields/field.hpp"
-#include "harmonic_nav/core/render.hpp"
 #include "harmonic_nav/core/steering/approach.hpp"
-#include "harmonic_nav/core/steering/rollout.hpp"
 #include "scene.hpp"
 
-namespace steering_tool {
-
-using namespace harmonic_nav;
-using namespace harmonic_nav::fields;
-using namespace harmonic_nav::steering;
-using render::Colour;
+namespace steering_tool {  // scene.hpp's names (harmonic_nav, fields, steering, Colour)
 
 // ------------------------------------------------------------------------------------------
 // Seed 000: the approach direction.

@@ -321,6 +321,20 @@ struct ApfOptions {
   double switch_distance = 1.0;   ///< d* of the combined well [m]
   KhatibRepulsion::Options
       repulsion;  ///< zeta, rho0, min_distance, gnron, n (goal set by ApfField)
+  /// The APF of seed 001's scenarios (harmonic_nav_steering's APF section and test_apf): the
+  /// combined well (gain 1, d* 1 m) and Khatib repulsion with zeta 0.1, rho0 0.8 m, n 2, with
+  /// or without the goal-distance factor.
+  static ApfOptions seed001(bool gnron) {
+    ApfOptions o;
+    o.well = WellKind::kCombined;
+    o.gain = 1.0;
+    o.switch_distance = 1.0;
+    o.repulsion.zeta = 0.1;
+    o.repulsion.rho0 = 0.8;
+    o.repulsion.gnron = gnron;
+    o.repulsion.n = 2.0;
+    return o;
+  }
   void validate() const {
     if (!(gain > 0.0) || !std::isfinite(gain))
       throw std::invalid_argument("ApfOptions.gain must be a finite number > 0");

@@ -333,6 +333,10 @@ class HarmonicSolver {
   /// Restricts the fine residual in tmp_ to the first coarse level and runs mg_cycle cycles
   /// there (the coarse correction is then in mg_[0].x).
   void mgCoarseSolve();
+  /// add(p, e) for each fine unknown p of the hierarchy: mg_correction times the coarse
+  /// correction of p's aggregate (detail/solver_inline.hpp).
+  template <class Add>
+  void forEachCoarseCorrection(Add&& add) const;
   double mgIterate(bool stats);
   // solver_krylov.cpp: FGMRES(mg_krylov) preconditioned by one cycle
   void gsCorrection(double* e, const double* q, bool fwd) const;

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <thread>
 
+#include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
 
@@ -66,6 +67,16 @@ inline void forEachInSweep(const std::vector<Run>& rows, SweepOrder order, Visit
   }
 }
 
+// The cells of one colour ((x + y) % 2 == colour) of the runs [r_begin, r_end); visit(x, y).
+template <class Visit>
+inline void forEachOfColour(const std::vector<Run>& rows, std::size_t r_begin, std::size_t r_end,
+                            int colour, Visit&& visit) {
+  for (std::size_t r = r_begin; r < r_end; ++r) {
+    const Run& run = rows[r];
+    for (int x = run.a + ((run.a + run.line + colour) & 1); x < run.b; x += 2) visit(x, run.line);
+  }
+}
+
 template <class Pass>
 inline void splitRows(std::size_t rows, bool two_threads, Pass&& pass, double& maxd) {
   if (!two_threads) {
@@ -80,6 +91,17 @@ inline void splitRows(std::size_t rows, bool two_threads, Pass&& pass, double& m
   maxd = std::max({maxd, md1, md2});
 }
 }  // namespace detail
+
+template <class Add>
+inline void HarmonicSolver::forEachCoarseCorrection(Add&& add) const {
+  const detail::MgLevel& c = mg_[0];
+  const double alpha = options_.mg_correction;
+  for (int Y = 0; Y < info_.height; ++Y)
+    for (int X = 0; X < info_.width; ++X) {
+      const std::size_t p = pad(X, Y);
+      if (mg_inc0_[p]) add(p, alpha * c.x[c.pad(X / 2, Y / 2)]);
+    }
+}
 
 // Whether a sweep splits its rows over two threads (see splitRows).
 inline bool HarmonicSolver::twoThreadSweep() const {
