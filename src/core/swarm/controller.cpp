@@ -514,13 +514,14 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   }
   v *= std::clamp(alpha, 0.0, 1.0);
 
-  // --- escape: stalled with an obstacle on the way -> trapped ---------------------------------
+  // --- escape: stalled with an obstacle within SB -> trapped ---------------------------------
   if (o.escape && !escaping && !at_goal) {
     const bool stalled = mem.smoothed_velocity.norm() < o.stall_speed;
-    // Blocked by a wall or by a dead end already known (a robot that dithers in front of a
-    // known dead end is as trapped as one pressed against a wall).
-    if (stalled && obstacle_near && wish.norm() > 0.0 &&
-        (corridorBlocked(o, beams, wish) || towardDeadEnd(o, bars, wish)))
+    // The seed's rule (section 5.4): an arena border within SB and the robot's position
+    // unchanged for several steps. The wall need not be in the way: a robot held still in a
+    // passageway by the robots in front of it is as trapped as the first one, pressed against
+    // the passageway's closed end.
+    if (stalled && obstacle_near && wish.norm() > 0.0)
       ++mem.stalled;
     else
       mem.stalled = 0;

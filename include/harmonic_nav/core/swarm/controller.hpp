@@ -38,7 +38,7 @@ struct SwarmOptions {
   bool partition = true;          ///< favourite vectors f_j = w_j / d_j when the way is blocked
   bool escape = true;             ///< leave a dead end after being stalled stall_steps steps
   bool unification = true;        ///< link to robots of another group in A_U
-  int stall_steps = 15;           ///< steps without motion (and an obstacle ahead) = trapped, >= 1
+  int stall_steps = 15;           ///< steps without motion (a wall within SB) = trapped, >= 1
   double stall_speed = 0.1;       ///< [m/s] below this (smoothed odometry) a robot is stalled, > 0
   double escape_time = 6.0;       ///< [s] time spent leaving a dead end, > 0
   double dead_end_angle = 0.87;   ///< [rad] half-angle of the cone a near dead end bars, (0, pi)
