@@ -1,6 +1,6 @@
 // The swarm controller (core/swarm/controller.hpp) as a pure function of one robot's senses:
 // option checks, the local triangle, frame invariance (rotating everything the robot senses
-// rotates its twist), purity.
+// rotates its twist), purity, the trap rule.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -267,4 +267,46 @@ TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
     const sw::Vec2 va(turn.twist.vx, turn.twist.vy), vb(b.twist.vx, b.twist.vy);
     EXPECT_LT((rot(va, ang) - vb).norm(), 1e-6) << shift;
   }
+}
+
+// The seed's trap rule (section 5.4): an arena border within SB and the robot unchanged for
+// several steps. A robot held still in a passageway by the robot in front of it (the walls on
+// both sides, nothing across its way within SB) finds itself trapped after stall_steps steps;
+// the same robot in the open, or moving, does not.
+TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
+  sw::SwarmOptions o;
+  const double sb = o.sensingBoundary();
+  auto run = [&](const std::vector<double>& ranges, const sw::Vec2& odometry) {
+    sw::Perception s;
+    s.ranges = ranges;
+    s.goal_sensed = true;
+    s.goal = sw::Vec2(12.0, 0.0);  // along the passageway, far beyond SB
+    sw::SensedNeighbour ahead;
+    ahead.position = sw::Vec2(0.45, 0.0);  // the robot in front, at rest
+    s.neighbours.push_back(ahead);
+    s.odometry = odometry;
+    sw::RobotMemory m;
+    m.smoothed_velocity = odometry;
+    for (int step = 1; step <= 3 * o.stall_steps; ++step) {
+      const sw::ControlOutput out = sw::control(o, s, m);
+      if (out.trapped_now) return step;
+      m = out.memory;
+    }
+    return -1;
+  };
+  const int n = 90;
+  std::vector<double> passage = wallScan(n, sw::Vec2(0.0, 1.5), sw::Vec2(0.0, 1.0), sb);
+  const std::vector<double> other = wallScan(n, sw::Vec2(0.0, -1.5), sw::Vec2(0.0, -1.0), sb);
+  for (std::size_t k = 0; k < passage.size(); ++k) passage[k] = std::min(passage[k], other[k]);
+  // Nothing across the way within SB: the corridor along the wish is free.
+  for (std::size_t k = 0; k < passage.size(); ++k) {
+    const double a = sw::Perception::beamAngle(k, passage.size());
+    if (std::abs(a) < 0.3) {
+      EXPECT_FALSE(passage[k] < sb) << "beam " << k;
+    }
+  }
+  EXPECT_EQ(run(passage, sw::Vec2::Zero()), o.stall_steps);
+  const std::vector<double> open(n, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(run(open, sw::Vec2::Zero()), -1);
+  EXPECT_EQ(run(passage, sw::Vec2(0.3, 0.0)), -1);  // moving: not stalled
 }
