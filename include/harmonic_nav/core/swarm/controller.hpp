@@ -86,7 +86,7 @@ struct RobotMemory {
   Vec2 course = Vec2::Zero();             ///< a point of the course line (own frame, dead-reckoned)
   double idle = 0.0;                      ///< [s] without the goal and without moving neighbours
   Vec2 smoothed_velocity = Vec2::Zero();  ///< exponential average of the odometry
-  int stalled = 0;                        ///< consecutive stalled steps with an obstacle ahead
+  int stalled = 0;                        ///< consecutive stalled steps with a wall within SB
   double escape_left = 0.0;               ///< [s] > 0 while escaping
   double escape_elapsed = 0.0;            ///< [s] since the escape began
   double last_mark = 0.0;                 ///< [s] escape_elapsed at the last dead-end mark
