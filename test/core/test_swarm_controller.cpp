@@ -272,11 +272,12 @@ TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
 // The seed's trap rule (section 5.4): an arena border within SB and the robot unchanged for
 // several steps. A robot held still in a passageway by the robot in front of it (the walls on
 // both sides, nothing across its way within SB) finds itself trapped after stall_steps steps;
-// the same robot in the open, or moving, does not.
+// the same robot in the open, or moving, does not, unless a dead end it knows lies on its way.
 TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
   sw::SwarmOptions o;
   const double sb = o.sensingBoundary();
-  auto run = [&](const std::vector<double>& ranges, const sw::Vec2& odometry) {
+  auto run = [&](const std::vector<double>& ranges, const sw::Vec2& odometry,
+                 const std::vector<sw::Vec2>& dead_ends = {}) {
     sw::Perception s;
     s.ranges = ranges;
     s.goal_sensed = true;
@@ -287,6 +288,7 @@ TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
     s.odometry = odometry;
     sw::RobotMemory m;
     m.smoothed_velocity = odometry;
+    m.dead_ends = dead_ends;
     for (int step = 1; step <= 3 * o.stall_steps; ++step) {
       const sw::ControlOutput out = sw::control(o, s, m);
       if (out.trapped_now) return step;
@@ -309,4 +311,7 @@ TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
   const std::vector<double> open(n, std::numeric_limits<double>::infinity());
   EXPECT_EQ(run(open, sw::Vec2::Zero()), -1);
   EXPECT_EQ(run(passage, sw::Vec2(0.3, 0.0)), -1);  // moving: not stalled
+  // In the open, a known dead end along the way is a border the robot remembers.
+  EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(3.0, 0.0)}), o.stall_steps);
+  EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(0.0, 3.0)}), -1);  // beside the way: not
 }

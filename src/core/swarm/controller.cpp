@@ -520,8 +520,9 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // The seed's rule (section 5.4): an arena border within SB and the robot's position
     // unchanged for several steps. The wall need not be in the way: a robot held still in a
     // passageway by the robots in front of it is as trapped as the first one, pressed against
-    // the passageway's closed end.
-    if (stalled && obstacle_near && wish.norm() > 0.0)
+    // the passageway's closed end. A known dead end along the wish is a border the robot
+    // remembers (a goal sensor held in the open in front of one stayed there).
+    if (stalled && wish.norm() > 0.0 && (obstacle_near || barred))
       ++mem.stalled;
     else
       mem.stalled = 0;
