@@ -38,7 +38,7 @@ struct SwarmOptions {
   bool partition = true;          ///< favourite vectors f_j = w_j / d_j when the way is blocked
   bool escape = true;             ///< leave a dead end after being stalled stall_steps steps
   bool unification = true;        ///< link to robots of another group in A_U
-  int stall_steps = 15;           ///< steps without motion (and an obstacle ahead) = trapped, >= 1
+  int stall_steps = 15;           ///< steps without motion (a wall within SB) = trapped, >= 1
   double stall_speed = 0.1;       ///< [m/s] below this (smoothed odometry) a robot is stalled, > 0
   double escape_time = 6.0;       ///< [s] time spent leaving a dead end, > 0
   double dead_end_angle = 0.87;   ///< [rad] half-angle of the cone a near dead end bars, (0, pi)
@@ -86,7 +86,7 @@ struct RobotMemory {
   Vec2 course = Vec2::Zero();             ///< a point of the course line (own frame, dead-reckoned)
   double idle = 0.0;                      ///< [s] without the goal and without moving neighbours
   Vec2 smoothed_velocity = Vec2::Zero();  ///< exponential average of the odometry
-  int stalled = 0;                        ///< consecutive stalled steps with an obstacle ahead
+  int stalled = 0;                        ///< consecutive stalled steps with a wall within SB
   double escape_left = 0.0;               ///< [s] > 0 while escaping
   double escape_elapsed = 0.0;            ///< [s] since the escape began
   double last_mark = 0.0;                 ///< [s] escape_elapsed at the last dead-end mark
