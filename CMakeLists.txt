@@ -76,6 +76,7 @@ set(HARMONIC_NAV_CORE_SOURCES
   src/core/swarm/controller.cpp
   src/core/swarm/scenarios.cpp
   src/core/swarm/simulator.cpp
+  src/core/team/agent.cpp
   src/core/team/helpnego.cpp
   src/core/team/simulator.cpp
   src/core/team/team_robot.cpp

@@ -7,6 +7,11 @@ find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS} message_g
 
 # Services of our own (srv/): sim_base's obstacle services.
 add_service_files(DIRECTORY srv FILES AddObstacle.srv RemoveObstacle.srv)
+# Messages of our own (msg/): the robot team's ShareInfo and HelpNego (docs/team.md) and what
+# team_world and team_robot exchange.
+add_message_files(DIRECTORY msg FILES
+  HelpNego.msg ShareInfo.msg TeamAction.msg TeamCommand.msg TeamObstacle.msg TeamPose.msg
+  TeamSense.msg TeamSensedRobot.msg TeamSensedTarget.msg TeamTarget.msg TeamTargetState.msg)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 # dynamic_reconfigure (cfg/*.cfg, one per node that has run-time tunables).

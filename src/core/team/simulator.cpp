@@ -166,6 +166,10 @@ void Impl::stampDisc(OccupancyGrid& g, const Vec2& c, double radius) {
 }
 
 void Impl::send(Message m) {
+  if (outbox) {
+    outbox(m);
+    return;
+  }
   for (std::size_t j = 0; j < robots.size(); ++j) {
     if (static_cast<int>(j) == m.from) continue;
     if (m.type == Message::kNego && m.nego.to >= 0 && m.nego.to != static_cast<int>(j)) continue;
@@ -354,6 +358,12 @@ void Impl::step() {
       switches.push_back(ModeSwitch{r.id, before, specific(r), now()});
     mode_time[static_cast<std::size_t>(r.ms.mode)] += o.dt;
   }
+  stepMotion(cmd, mover);
+  for (Robot& r : robots)
+    if (r.alive) share(r);
+}
+
+void Impl::stepMotion(const std::vector<Vec2>& cmd, const std::vector<char>& mover) {
   // Holonomic, point-mass-like bases: the project's kinematics clamp and integrate each command.
   for (Robot& r : robots) {
     if (!r.alive || !mover[static_cast<std::size_t>(r.id)]) continue;
@@ -388,8 +398,6 @@ void Impl::step() {
     r.last_pos = r.pos;
     if (o.record) r.trajectory.push_back(r.pos);
   }
-  for (Robot& r : robots)
-    if (r.alive) share(r);
   int returned = 0;
   for (const WorldTargetState& t : targets) returned += t.returned;
   if (returned == static_cast<int>(targets.size()) && completed_at < 0) completed_at = now();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <random>
 #include <set>
@@ -94,10 +95,16 @@ struct Impl {
   std::array<double, kGenericModes> mode_time{};
   std::vector<std::uint8_t> pair_contact;
   std::vector<ModeSwitch> switches;
+  /// When set, send() hands every message here instead of the channel (team/agent.hpp: a
+  /// robot's own layers in a node of its own, whose messages leave over ROS topics).
+  std::function<void(const Message&)> outbox;
 
   double now() const { return steps * o.dt; }
   static void stampDisc(OccupancyGrid& g, const Vec2& c, double radius);
   void step();
+  /// The motion part of a step (after every robot decided): kinematics, collisions, figures,
+  /// completion. The headless step and team/agent.hpp's TeamWorld share it.
+  void stepMotion(const std::vector<Vec2>& cmd, const std::vector<char>& mover);
   bool done() const;
   TeamResult result(double wall) const;
   KinematicsOptions kinematics() const;
