@@ -17,10 +17,11 @@ using tm_::Vec2;
 
 namespace {
 
-struct Run {
+struct SplitRun {
   tm_::TeamResult result;
   int refused = 0;
   int dropped = 0;
+  std::vector<bool> alive;
 };
 
 tm_::TeamScenario turtlebot(const tm_::TeamOptions& to, std::uint32_t seed) {
@@ -36,14 +37,14 @@ tm_::TeamScenario turtlebot(const tm_::TeamOptions& to, std::uint32_t seed) {
 
 /// Runs the split team; robot `fail` (>= 0) stops answering at `fail_at` seconds; each receiver
 /// drops a ShareInfo with probability `drop`.
-Run runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int fail, double fail_at,
+SplitRun runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int fail, double fail_at,
              double drop) {
   tm_::TeamWorld world(sc, to);
   std::vector<std::unique_ptr<tm_::TeamAgent>> agents;
   for (int i = 0; i < to.robots; ++i) agents.push_back(std::make_unique<tm_::TeamAgent>(sc, to, i));
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Run run;
+  SplitRun run;
   const std::size_t n = static_cast<std::size_t>(to.robots);
   while (!world.done()) {
     std::vector<Vec2> cmd(n, Vec2::Zero());
@@ -79,6 +80,7 @@ Run runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int fail, 
   }
   run.result = world.result();
   run.refused = world.refused();
+  for (int i = 0; i < to.robots; ++i) run.alive.push_back(world.alive(i));
   return run;
 }
 
@@ -94,11 +96,13 @@ tm_::TeamOptions teamOptions() {
 
 TEST(TeamAgent, SplitTeamCompletesOnARealMap) {
   const tm_::TeamOptions to = teamOptions();
-  for (std::uint32_t seed : {1u, 2u}) {
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     const tm_::TeamScenario sc = turtlebot(to, seed);
-    const Run run = runSplit(sc, to, -1, 0.0, 0.0);
-    EXPECT_EQ(run.result.status, tm_::TeamStatus::kCompleted) << run.result.summary();
+    const SplitRun run = runSplit(sc, to, -1, 0.0, 0.0);
+    EXPECT_EQ(run.result.status, tm_::TeamStatus::kCompleted) << "seed " << seed << ": "
+                                                               << run.result.summary();
     EXPECT_EQ(run.result.targets_returned, 3) << run.result.summary();
+    EXPECT_LT(run.refused, 3) << "seed " << seed;
     EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
     EXPECT_GT(run.result.mode_time[static_cast<int>(tm_::GenericMode::kTransportBObject)], 0.0)
         << "the big target was carried by a bonded pair";
@@ -108,15 +112,20 @@ TEST(TeamAgent, SplitTeamCompletesOnARealMap) {
 TEST(TeamAgent, OthersCompleteWhenARobotStops) {
   const tm_::TeamOptions to = teamOptions();
   const tm_::TeamScenario sc = turtlebot(to, 1);
-  const Run run = runSplit(sc, to, 1, 20.0, 0.0);
-  EXPECT_EQ(run.result.targets_returned, 3) << run.result.summary();
-  EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
+  for (double at : {10.0, 20.0, 40.0}) {
+    const SplitRun run = runSplit(sc, to, 1, at, 0.0);
+    EXPECT_FALSE(run.alive[1]);
+    EXPECT_TRUE(run.alive[0] && run.alive[2]);
+    EXPECT_EQ(run.result.targets_returned, 3) << "robot 1 stops at " << at << " s: "
+                                              << run.result.summary();
+    EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
+  }
 }
 
 TEST(TeamAgent, CompletesWithAFifthOfShareInfoLost) {
   const tm_::TeamOptions to = teamOptions();
   const tm_::TeamScenario sc = turtlebot(to, 1);
-  const Run run = runSplit(sc, to, -1, 0.0, 0.2);
+  const SplitRun run = runSplit(sc, to, -1, 0.0, 0.2);
   EXPECT_GT(run.dropped, 0);
   EXPECT_EQ(run.result.status, tm_::TeamStatus::kCompleted) << run.result.summary();
 }

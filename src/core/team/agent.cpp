@@ -122,12 +122,7 @@ AgentOutput TeamAgent::step(const Perception& p) {
   for (const SensedTarget& s : p.targets) {
     if (s.id < 0) continue;
     const auto k = static_cast<std::size_t>(s.id);
-    if (k >= w.targets.size()) {
-      const std::size_t old = w.targets.size();
-      w.targets.resize(k + 1);
-      known_.targets.resize(k + 1);
-      for (std::size_t j = old; j < w.targets.size(); ++j) w.targets[j].position = far(0);
-    }
+    ensureTargets(k + 1);
     known_.targets[k] = WorldTarget{s.found, s.big};
     WorldTargetState& t = w.targets[k];
     t.position = s.position;
@@ -152,6 +147,7 @@ AgentOutput TeamAgent::step(const Perception& p) {
   // Events of the world.
   if (p.bonded_target >= 0 && r.ms.mode == GenericMode::kAssignmentInitiate) {
     const int tid = p.bonded_target;
+    ensureTargets(static_cast<std::size_t>(tid) + 1);
     r.carrying = tid;
     r.bond = p.bonded_helper;
     r.task = tid;
@@ -196,6 +192,15 @@ AgentOutput TeamAgent::step(const Perception& p) {
   shares_in_.clear();
   negos_in_.clear();
   w.deliver();
+  // Every target the robot may refer to (its KBase's, its negotiation's) has a place in the view.
+  int top = r.nego.target();
+  for (const auto& t : r.kb.targets) top = std::max(top, t.first);
+  for (const auto& t : r.kb.states) top = std::max(top, t.first);
+  if (top >= 0) ensureTargets(static_cast<std::size_t>(top) + 1);
+  for (const auto& t : r.kb.targets) {
+    WorldTarget& k = known_.targets[static_cast<std::size_t>(t.first)];
+    if (k.position.x() > 1e5) k = WorldTarget{t.second.position, t.second.big};
+  }
   w.sense(r);
   const std::vector<WorldTargetState> before = w.targets;
   bool moves = false;
@@ -222,6 +227,15 @@ AgentOutput TeamAgent::step(const Perception& p) {
   w.switches.clear();
   out.mode = r.ms.mode;
   return out;
+}
+
+void TeamAgent::ensureTargets(std::size_t n) {
+  Impl& w = *impl_;
+  if (n <= w.targets.size()) return;
+  const std::size_t old = w.targets.size();
+  w.targets.resize(n);
+  known_.targets.resize(n, WorldTarget{far(0), false});
+  for (std::size_t j = old; j < n; ++j) w.targets[j].position = far(0);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -99,6 +99,8 @@ class TeamAgent {
   int sector() const;
 
  private:
+  void ensureTargets(std::size_t n);
+
   int self_;
   TeamScenario known_;
   detail::Impl* impl_;
