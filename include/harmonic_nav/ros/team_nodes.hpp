@@ -221,7 +221,7 @@ class TeamWorldNode {
       finished_ = true;
       publishStatus(true);
       publishMarkers();
-      ROS_INFO_STREAM("team_world: " << world_->result().summary());
+      ROS_INFO_STREAM("team_world: done: " << statusJson(true));
       return;
     }
     if (world_->time() - last_status_ >= 1.0 - 1e-9) {
