@@ -5,6 +5,7 @@
        roslaunch harmonic_nav team.launch robots:=3 map:=$(rospack find harmonic_nav)/maps/...yaml
          [small:=2] [big:=1] [obstacles:=2] [seed:=1] [rviz:=false] [drop_share:=0.2]
      /team_world/status (JSON, latched) says targets returned, collisions, and done.
+     first_robot:=K last_robot:=L start robots K..L only (the others elsewhere).
      robot_machine:=NAME runs every team_robot on the launch <machine> NAME (declare it in a
      launch file of your own that includes this one; see docs/team.md). -->
 <launch>
@@ -23,6 +24,7 @@
   <arg name="drop_share" default="0.0"/>
   <arg name="robot_machine" default=""/>
   <arg name="first_robot" default="0"/>
+  <arg name="last_robot" default="$(eval arg('robots') - 1)"/>
   <arg name="rviz" default="true"/>
   <arg name="world" default="true"/>
 
@@ -42,8 +44,9 @@
     <param name="fail_timeout" value="$(arg fail_timeout)"/>
   </node>
   <include file="$(find harmonic_nav)/launch/team_robots.launch"
-           if="$(eval arg('first_robot') &lt; arg('robots'))">
+           if="$(eval arg('first_robot') &lt;= arg('last_robot'))">
     <arg name="index" value="$(arg first_robot)"/>
+    <arg name="last" value="$(arg last_robot)"/>
     <arg name="robots" value="$(arg robots)"/>
     <arg name="map" value="$(arg map)"/>
     <arg name="seed" value="$(arg seed)"/>
