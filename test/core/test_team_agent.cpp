@@ -30,15 +30,14 @@ tm_::TeamScenario turtlebot(const tm_::TeamOptions& to, std::uint32_t seed) {
   so.big = 1;
   so.obstacles = 2;
   so.seed = seed;
-  const std::string path =
-      std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
+  const std::string path = std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/turtlebot3_world/map.yaml";
   return tm_::onMap(harmonic_nav::loadMap(path).grid, "turtlebot3_world", so, to);
 }
 
 /// Runs the split team; robot `fail` (>= 0) stops answering at `fail_at` seconds; each receiver
 /// drops a ShareInfo with probability `drop`.
 SplitRun runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int fail, double fail_at,
-             double drop) {
+                  double drop) {
   tm_::TeamWorld world(sc, to);
   std::vector<std::unique_ptr<tm_::TeamAgent>> agents;
   for (int i = 0; i < to.robots; ++i) agents.push_back(std::make_unique<tm_::TeamAgent>(sc, to, i));
@@ -99,8 +98,8 @@ TEST(TeamAgent, SplitTeamCompletesOnARealMap) {
   for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     const tm_::TeamScenario sc = turtlebot(to, seed);
     const SplitRun run = runSplit(sc, to, -1, 0.0, 0.0);
-    EXPECT_EQ(run.result.status, tm_::TeamStatus::kCompleted) << "seed " << seed << ": "
-                                                               << run.result.summary();
+    EXPECT_EQ(run.result.status, tm_::TeamStatus::kCompleted)
+        << "seed " << seed << ": " << run.result.summary();
     EXPECT_EQ(run.result.targets_returned, 3) << run.result.summary();
     EXPECT_LT(run.refused, 3) << "seed " << seed;
     EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
@@ -116,8 +115,8 @@ TEST(TeamAgent, OthersCompleteWhenARobotStops) {
     const SplitRun run = runSplit(sc, to, 1, at, 0.0);
     EXPECT_FALSE(run.alive[1]);
     EXPECT_TRUE(run.alive[0] && run.alive[2]);
-    EXPECT_EQ(run.result.targets_returned, 3) << "robot 1 stops at " << at << " s: "
-                                              << run.result.summary();
+    EXPECT_EQ(run.result.targets_returned, 3)
+        << "robot 1 stops at " << at << " s: " << run.result.summary();
     EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
   }
 }

@@ -80,9 +80,9 @@ inline void TeamWorldNode::publishMarkers() {
     Marker m = mk::base("targets", ti, Marker::SPHERE);
     m.pose.position = mk::point(p.x(), p.y(), 0.15);
     m.scale.x = m.scale.y = m.scale.z = sc.targets[t].big ? 0.2 : 0.1;
-    m.color = world_->targetReturned(ti)  ? mk::rgba(0.1f, 0.9f, 0.1f, 1.0f)
-              : sc.targets[t].big ? mk::rgba(1.0f, 0.5f, 0.0f, 1.0f)
-                                  : mk::rgba(1.0f, 0.9f, 0.0f, 1.0f);
+    m.color = world_->targetReturned(ti) ? mk::rgba(0.1f, 0.9f, 0.1f, 1.0f)
+              : sc.targets[t].big        ? mk::rgba(1.0f, 0.5f, 0.0f, 1.0f)
+                                         : mk::rgba(1.0f, 0.9f, 0.0f, 1.0f);
     arr.markers.push_back(m);
   }
   Marker bonds = mk::base("bonds", 0, Marker::LINE_LIST);

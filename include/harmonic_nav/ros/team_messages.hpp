@@ -168,13 +168,14 @@ struct TeamParams {
 inline void readTeamParams(const ros::NodeHandle& nh, TeamParams& p, tm::ScenarioOptions& so,
                            tm::TeamOptions& to, bool world) {
   auto bad = [&](const std::string& name, const std::string& rule, const std::string& got) {
-    throw std::invalid_argument("parameter " + nh.resolveName(name) + " " + rule + " (got " +
-                                got + ")");
+    throw std::invalid_argument("parameter " + nh.resolveName(name) + " " + rule + " (got " + got +
+                                ")");
   };
   readParam(nh, "map", p.map);
   if (p.map.empty()) bad("map", "must name a map_server YAML file", "''");
   readParam(nh, "robots", to.robots);
-  if (to.robots < 1 || to.robots > 16) bad("robots", "must be in 1 .. 16", std::to_string(to.robots));
+  if (to.robots < 1 || to.robots > 16)
+    bad("robots", "must be in 1 .. 16", std::to_string(to.robots));
   readParam(nh, "sector", so.sector_size);
   readParam(nh, "time_limit", to.time_limit);
   std::string law = tm::toString(to.nav.law), field = tm::toString(to.nav.field_model);

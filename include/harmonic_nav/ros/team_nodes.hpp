@@ -135,14 +135,14 @@ class TeamWorldNode {
     for (int d : dropped_) dropped += d;
     const double wall = (ros::WallTime::now() - t0_).toSec();
     std::ostringstream js;
-    js << "{\"robots\": " << r.robots << ", \"completed\": "
-       << (r.status == tm::TeamStatus::kCompleted ? "true" : "false")
+    js << "{\"robots\": " << r.robots
+       << ", \"completed\": " << (r.status == tm::TeamStatus::kCompleted ? "true" : "false")
        << ", \"targets_total\": " << r.targets_total
        << ", \"targets_returned\": " << r.targets_returned
        << ", \"sectors_total\": " << r.sectors_total
        << ", \"sectors_searched\": " << searched_.size() << ", \"time_s\": " << r.time
-       << ", \"steps\": " << r.steps << ", \"collisions_robot_robot\": "
-       << r.collisions_robot_robot << ", \"collisions_obstacle\": " << r.collisions_obstacle
+       << ", \"steps\": " << r.steps << ", \"collisions_robot_robot\": " << r.collisions_robot_robot
+       << ", \"collisions_obstacle\": " << r.collisions_obstacle
        << ", \"collisions\": " << r.collisions_robot_robot + r.collisions_obstacle
        << ", \"min_separation_m\": " << r.min_separation << ", \"share_info_sent\": " << shares_
        << ", \"help_nego_sent\": " << negos_ << ", \"shares_dropped\": " << dropped
@@ -185,8 +185,8 @@ class TeamWorldNode {
       // A robot whose node ended (no publisher left) or that stayed silent has failed.
       if (cmd_subs_[i].getNumPublishers() == 0 || waited > p_.fail_timeout) {
         failed_[i] = 1;
-        ROS_WARN_STREAM("team_world: robot " << i << " failed (silent at step "
-                                             << world_->steps() << ")");
+        ROS_WARN_STREAM("team_world: robot " << i << " failed (silent at step " << world_->steps()
+                                             << ")");
         continue;
       }
       all = false;

@@ -376,8 +376,8 @@ void TeamWorld::step(const std::vector<Vec2>& command, const std::vector<char>& 
           }
           break;
         case ActionKind::kHold:
-          ok = big && ground && (t.holder < 0 || t.holder == r.id) &&
-               d <= w.o.bondDistance() + 0.05;
+          ok =
+              big && ground && (t.holder < 0 || t.holder == r.id) && d <= w.o.bondDistance() + 0.05;
           if (ok) t.holder = r.id;
           break;
         case ActionKind::kUnhold:
@@ -390,8 +390,7 @@ void TeamWorld::step(const std::vector<Vec2>& command, const std::vector<char>& 
                                w.robots[static_cast<std::size_t>(a.partner)].alive &&
                                w.robots[static_cast<std::size_t>(a.partner)].ms.mode ==
                                    GenericMode::kAssignmentInitiate;
-          ok = big && ground && lead_ok && t.holder == a.partner &&
-               d <= w.o.bondDistance() + eps;
+          ok = big && ground && lead_ok && t.holder == a.partner && d <= w.o.bondDistance() + eps;
           if (ok) {
             Robot& lead = w.robots[static_cast<std::size_t>(a.partner)];
             t.holder = -1;
