@@ -4,7 +4,8 @@ pair and addresses of its own (10.213.N.1 outside, 10.213.N.2 inside), starts a 
 team_world with robots 0 and 1 outside (ROS_HOSTNAME 10.213.N.1) and robot 2's team_robot
 inside (its own ROS_IP 10.213.N.2), and the team returns every target without a collision.
 Only the namespace's addresses and loopback are used; everything is removed at the end.
-Skipped, with a message, where the test is not root or `ip netns` is not available."""
+Skipped, with a message, where the test is not root, `ip netns` is not available, or it runs
+in a network namespace with interfaces besides loopback (it runs in hn_isolated's)."""
 import json
 import os
 import shutil
@@ -29,6 +30,14 @@ def run(*cmd):
 def can_netns():
     if os.geteuid() != 0 or shutil.which('ip') is None:
         return 'not root or no ip(8)'
+    # The veth pair's outer end is made in the current network namespace: only in one with
+    # nothing but loopback (hn_isolated's, as scripts/test runs the rostests), never on a
+    # network of the host's.
+    links = subprocess.run(['ip', '-o', 'link', 'show'], capture_output=True, text=True).stdout
+    names = [l.split(':')[1].strip().split('@')[0] for l in links.splitlines() if ':' in l]
+    if [n for n in names if n != 'lo']:
+        return 'the network namespace has interfaces besides lo (%s): run it through hn_isolated' \
+            % ', '.join(n for n in names if n != 'lo')
     name = 'hn_probe_%d' % os.getpid()
     try:
         run('ip', 'netns', 'add', name)

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """rostest: the ROS robot team (team_world + one team_robot node per robot) returns every target
 without a collision. Private parameters: robots, targets (expected counts), kill_robot (kill that
-robot's team_robot node once the simulated time passes kill_at seconds; -1: none),
+robot's team_robot node once the simulated time passes kill_at seconds; -1: none), max_time_s
+(the simulated time the team must complete within),
 expect_dropped (some ShareInfo must have been dropped), wait (wall seconds for the final
 status)."""
 import json
@@ -23,6 +24,7 @@ class TeamTest(unittest.TestCase):
         kill_at = rospy.get_param('~kill_at', 20.0)
         expect_dropped = rospy.get_param('~expect_dropped', False)
         wait = rospy.get_param('~wait', 100.0)
+        max_time = rospy.get_param('~max_time_s', 400.0)
         done = threading.Event()
         last = {}
         killed = []
@@ -45,6 +47,7 @@ class TeamTest(unittest.TestCase):
         self.assertEqual(last['collisions'], 0, last)
         self.assertTrue(last['completed'], last)
         self.assertEqual(last['status'], 'completed', last)
+        self.assertLessEqual(last['time_s'], max_time, last)
         if kill_robot >= 0:
             self.assertTrue(killed, last)
             self.assertEqual(last['robots_failed'], 1, last)
