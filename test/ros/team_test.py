@@ -3,7 +3,8 @@
 without a collision. Private parameters: robots, targets (expected counts), kill_robot (kill that
 robot's team_robot node once the simulated time passes kill_at seconds; -1: none), max_time_s
 (the simulated time the team must complete within),
-expect_dropped (some ShareInfo must have been dropped), wait (wall seconds for the final
+expect_dropped (some ShareInfo must have been dropped), check_markers (the rviz markers show
+sectors, targets, robots, mode text, the goal and a bond), wait (wall seconds for the final
 status)."""
 import json
 import threading
@@ -13,6 +14,7 @@ import rosnode
 import rospy
 import rostest
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 
 
 class TeamTest(unittest.TestCase):
@@ -25,6 +27,7 @@ class TeamTest(unittest.TestCase):
         expect_dropped = rospy.get_param('~expect_dropped', False)
         wait = rospy.get_param('~wait', 100.0)
         max_time = rospy.get_param('~max_time_s', 400.0)
+        check_markers = rospy.get_param('~check_markers', False)
         done = threading.Event()
         last = {}
         killed = []
@@ -39,6 +42,17 @@ class TeamTest(unittest.TestCase):
             if last.get('done'):
                 done.set()
 
+        seen = {'ns': set(), 'bond_points': 0, 'modes': set()}
+
+        def on_markers(msg):
+            for m in msg.markers:
+                seen['ns'].add(m.ns)
+                if m.ns == 'bonds':
+                    seen['bond_points'] = max(seen['bond_points'], len(m.points))
+                if m.ns == 'modes':
+                    seen['modes'].add(m.text.split(' ', 1)[-1])
+
+        rospy.Subscriber('/team_world/markers', MarkerArray, on_markers)
         rospy.Subscriber('/team_world/status', String, on_status)
         self.assertTrue(done.wait(wait), 'no final status within %g s (last: %s)' % (wait, last))
         self.assertEqual(last['robots'], robots, last)
@@ -55,6 +69,11 @@ class TeamTest(unittest.TestCase):
             self.assertEqual(last['robots_failed'], 0, last)
         if expect_dropped:
             self.assertGreater(last['shares_dropped'], 0, last)
+        if check_markers:
+            for ns in ('sectors', 'targets', 'robots', 'modes', 'goal', 'bonds'):
+                self.assertIn(ns, seen['ns'], seen)
+            self.assertEqual(seen['bond_points'], 2, 'a bond was drawn: %s' % seen)
+            self.assertIn('TransportBObject', seen['modes'], seen)
         rospy.loginfo('team_test: %s', json.dumps(last))
 
 
