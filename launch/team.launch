@@ -58,6 +58,6 @@
   </include>
   <group if="$(arg rviz)">
     <node pkg="harmonic_nav" type="map_server" name="map_server" args="$(arg map)"/>
-    <node pkg="rviz" type="rviz" name="rviz" args="-f map"/>
+    <node pkg="rviz" type="rviz" name="rviz" args="-d $(find harmonic_nav)/rviz/team.rviz"/>
   </group>
 </launch>

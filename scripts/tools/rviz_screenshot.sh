@@ -6,7 +6,8 @@
 #   e.g. scripts/tools/rviz_screenshot.sh /tmp/willow.png 20 map:=$PWD/maps/willow_full/willow-full-0.05.yaml x:=12 y:=10.5
 #
 # SECONDS (default 15): how long after roslaunch starts the picture is taken. HN_SHOT_GOAL=X,Y
-# sends that goal on /move_base_simple/goal 5 s after the start. Runs in a network namespace of
+# sends that goal on /move_base_simple/goal 5 s after the start. HN_SHOT_LAUNCH=team.launch
+# shoots another launch file of the package (default demo.launch). Runs in a network namespace of
 # its own where the machine allows it, with a ROS master of its own (port HN_SHOT_PORT, 11611),
 # and stops everything it started on exit. Needs the catkin build (scripts/test or scripts/demo).
 set -euo pipefail
@@ -38,7 +39,7 @@ export ROS_MASTER_URI="http://localhost:$port"
 export ROS_HOME="$HN_BUILD/ros_home"
 mkdir -p "$ROS_HOME"
 log="${out%.png}.launch.log"
-roslaunch -p "$port" harmonic_nav demo.launch "$@" >"$log" 2>&1 &
+roslaunch -p "$port" harmonic_nav "${HN_SHOT_LAUNCH:-demo.launch}" "$@" >"$log" 2>&1 &
 launch_pid=$!
 stop_all() {
   if kill -0 "$launch_pid" 2>/dev/null; then
