@@ -1,12 +1,14 @@
 // core/team/agent.hpp: the team split at the robot's boundary (what the ROS nodes run). A
 // TeamWorld and one TeamAgent per robot, exchanging nothing but perceptions, commands, actions
 // and messages (delivered one step later, as over a network), complete the search-and-carry-back
-// on a real map: every target returned, no collision; also with a robot that stops for good and
-// with 20 % of ShareInfo messages lost. The world refuses actions it does not allow.
+// on a real map: every target returned, no collision; also with a robot that stops for good (at
+// fixed times, and the leader or the helper of a bonded pair while it carries) and with 20 % of
+// ShareInfo messages lost. The world refuses actions it does not allow.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "harmonic_nav/core/map_io.hpp"
@@ -22,6 +24,7 @@ struct SplitRun {
   int refused = 0;
   int dropped = 0;
   std::vector<bool> alive;
+  int failed = -1;
 };
 
 tm_::TeamScenario turtlebot(const tm_::TeamOptions& to, std::uint32_t seed) {
@@ -34,10 +37,13 @@ tm_::TeamScenario turtlebot(const tm_::TeamOptions& to, std::uint32_t seed) {
   return tm_::onMap(harmonic_nav::loadMap(path).grid, "turtlebot3_world", so, to);
 }
 
-/// Runs the split team; robot `fail` (>= 0) stops answering at `fail_at` seconds; each receiver
-/// drops a ShareInfo with probability `drop`.
+enum class BondFault { kNone, kLeader, kHelper };
+
+/// Runs the split team; robot `fail` (>= 0) stops answering at `fail_at` seconds; with
+/// `bond_fault`, the leader or the helper of the first bonded pair stops 2 s after the bond
+/// instead; each receiver drops a ShareInfo with probability `drop`.
 SplitRun runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int fail, double fail_at,
-                  double drop) {
+                  double drop, BondFault bond_fault = BondFault::kNone) {
   tm_::TeamWorld world(sc, to);
   std::vector<std::unique_ptr<tm_::TeamAgent>> agents;
   for (int i = 0; i < to.robots; ++i) agents.push_back(std::make_unique<tm_::TeamAgent>(sc, to, i));
@@ -46,6 +52,11 @@ SplitRun runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int f
   SplitRun run;
   const std::size_t n = static_cast<std::size_t>(to.robots);
   while (!world.done()) {
+    for (int i = 0; i < to.robots && bond_fault != BondFault::kNone && fail < 0; ++i)
+      if (world.bond(i) >= 0) {
+        fail = bond_fault == BondFault::kLeader ? i : world.bond(i);
+        fail_at = world.time() + 2.0;
+      }
     std::vector<Vec2> cmd(n, Vec2::Zero());
     std::vector<char> moves(n, 0), failed(n, 0);
     std::vector<tm_::GenericMode> modes(n, tm_::GenericMode::kSearch);
@@ -79,6 +90,7 @@ SplitRun runSplit(const tm_::TeamScenario& sc, const tm_::TeamOptions& to, int f
   }
   run.result = world.result();
   run.refused = world.refused();
+  run.failed = fail;
   for (int i = 0; i < to.robots; ++i) run.alive.push_back(world.alive(i));
   return run;
 }
@@ -117,6 +129,28 @@ TEST(TeamAgent, OthersCompleteWhenARobotStops) {
     EXPECT_TRUE(run.alive[0] && run.alive[2]);
     EXPECT_EQ(run.result.targets_returned, 3)
         << "robot 1 stops at " << at << " s: " << run.result.summary();
+    EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
+  }
+}
+
+TEST(TeamAgent, OthersCompleteWhenALeaderOrHelperStopsWhileBonded) {
+  // Not seed 1 with the helper stopping: beside a pillar the failed helper and the leader leave
+  // no room for a new helper, and the headless simulator (the same decisions) does not complete
+  // either (docs/team.md, known limits).
+  const tm_::TeamOptions to = teamOptions();
+  const std::pair<std::uint32_t, BondFault> cases[] = {{1u, BondFault::kLeader},
+                                                       {2u, BondFault::kLeader},
+                                                       {3u, BondFault::kLeader},
+                                                       {2u, BondFault::kHelper},
+                                                       {3u, BondFault::kHelper}};
+  for (const auto& c : cases) {
+    const tm_::TeamScenario sc = turtlebot(to, c.first);
+    const SplitRun run = runSplit(sc, to, -1, 0.0, 0.0, c.second);
+    ASSERT_GE(run.failed, 0) << "seed " << c.first << ": no pair was ever bonded";
+    EXPECT_FALSE(run.alive[static_cast<std::size_t>(run.failed)]);
+    EXPECT_EQ(run.result.targets_returned, 3)
+        << "seed " << c.first << (c.second == BondFault::kLeader ? ", leader" : ", helper")
+        << " stopped while bonded: " << run.result.summary();
     EXPECT_EQ(run.result.collisions_robot_robot + run.result.collisions_obstacle, 0);
   }
 }
