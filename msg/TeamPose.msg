@@ -3,4 +3,4 @@ int32 robot
 int64 stamp     # its control step
 float64 x
 float64 y
-uint8 mode      # its generic mode (core/team/modes.hpp GenericMode: 0 Search ... 4 TransportBObject)
+uint8 mode      # its generic mode (core/team/modes.hpp: 0 Search ... 4 TransportBObject)
