@@ -187,4 +187,20 @@ sensor_msgs::LaserScan toRos(const harmonic_nav::sim::ScanResult& scan,
   return m;
 }
 
+void scanPoints(const sensor_msgs::LaserScan& scan, const Pose2D& laser,
+                std::vector<Pose2D>& hits, std::vector<Pose2D>& misses) {
+  hits.clear();
+  misses.clear();
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    double r = scan.ranges[i];
+    if (std::isnan(r) || r < scan.range_min) continue;
+    const bool miss = r >= scan.range_max;  // +inf included
+    if (miss) r = scan.range_max;
+    if (!std::isfinite(r) || !(r > 0.0)) continue;
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    (miss ? misses : hits)
+        .push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
+  }
+}
+
 }  // namespace harmonic_nav_ros

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "harmonic_nav/ros/conversions.hpp"
+#include "harmonic_nav/ros/costmap.hpp"
 #include "harmonic_nav/ros/markers.hpp"
 #include "harmonic_nav/ros/params.hpp"
 
@@ -18,9 +19,13 @@ namespace nav = harmonic_nav::navigation;
 
 
 GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), listener_(tf_) {
+    : nh_(nh), pnh_(pnh), listener_(tf_), start_(ros::WallTime::now()) {
   readParams(pnh_, options_);
   readParams(pnh_, cspace_options_);
+  nav::HitLayerOptions hit_options;
+  readParams(pnh_, hit_options);
+  hits_.setOptions(hit_options);
+  readParam(pnh_, "use_scan", use_scan_);
   readParam(pnh_, "global_frame", global_frame_);
   readParam(pnh_, "robot_base_frame", robot_base_frame_);
   plan_pub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
@@ -30,6 +35,13 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   readParam(pnh_, "goal_topic", goal_topic);
   goal_sub_ = nh_.subscribe(goal_topic, 1, &GlobalPlannerNode::onGoal, this);
   make_plan_srv_ = pnh_.advertiseService("make_plan", &GlobalPlannerNode::onMakePlan, this);
+  costmap_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("costmap", 1, true);
+  costmap_timer_ =
+      pnh_.createWallTimer(ros::WallDuration(0.5), &GlobalPlannerNode::onCostmapTimer, this);
+  if (use_scan_) scan_sub_ = nh_.subscribe("scan", 5, &GlobalPlannerNode::onScan, this);
+  std::string replan_topic = "move_base/global_replan";
+  readParam(pnh_, "replan_topic", replan_topic);
+  replan_sub_ = nh_.subscribe(replan_topic, 5, &GlobalPlannerNode::onReplanRequest, this);
   double hz = planner_frequency_;
   readParam(pnh_, "planner_frequency", hz);
   setPlannerFrequency(hz);
@@ -47,7 +59,81 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   });
   ROS_INFO_STREAM("global_planner: " << nav::toString(options_.method) << ", default_tolerance "
                                      << options_.default_tolerance << " m, robot_radius "
-                                     << cspace_options_.robot_radius);
+                                     << cspace_options_.robot_radius << " m, obstacle layer "
+                                     << (use_scan_ ? "on the scan" : "off"));
+}
+
+void GlobalPlannerNode::resetHitsLocked(const harmonic_nav::CSpace& cs, bool keep_hits) {
+  if (!keep_hits || hits_.info().width != cs.cls.info().width ||
+      hits_.info().height != cs.cls.info().height) {
+    hits_.setMap(cs);
+    plan_cells_ = harmonic_nav::Grid<std::uint8_t>(cs.cls.info(), 0);
+  }
+  hits_dirty_ = true;
+}
+
+void GlobalPlannerNode::applyHitsLocked() {
+  if (!hits_dirty_ || !planner_) return;
+  planner_->setMask(hits_.mask());
+  hits_dirty_ = false;
+}
+
+void GlobalPlannerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+  Pose2D laser;
+  try {
+    laser = fromRos(
+        tf_.lookupTransform(global_frame_, msg->header.frame_id, msg->header.stamp,
+                            ros::Duration(0.1))
+            .transform);
+  } catch (const std::exception& e) {
+    ROS_WARN_STREAM_THROTTLE(5.0, "global_planner: scan dropped: " << e.what());
+    return;
+  }
+  std::vector<Pose2D> returns, misses;
+  scanPoints(*msg, laser, returns, misses);
+  const double t = (ros::WallTime::now() - start_).toSec();
+  bool blocked = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!planner_) return;
+    const std::uint64_t before = hits_.version();
+    hits_.expireDue(t);
+    const nav::HitLayer::Added a = hits_.add(returns, t);
+    hits_.clearAlongBeams(laser, returns, misses);
+    if (hits_.version() != before) hits_dirty_ = true;
+    // New hits on the last plan, away from the laser (the robot may stand in their margin):
+    // the plan is blocked.
+    const harmonic_nav::GridInfo& gi = hits_.info();
+    for (const harmonic_nav::Cell& c : a.cells) {
+      const Pose2D w = gi.cellCentre(c);
+      if (plan_cells_[c] && std::hypot(w.x - laser.x, w.y - laser.y) > 2.0 * hits_.hitRadius())
+        blocked = true;
+    }
+    plan_blocked_ = (plan_blocked_ || blocked) && has_goal_;
+    blocked = plan_blocked_ && t - last_blocked_replan_ >= 0.25;
+    if (blocked) last_blocked_replan_ = t, plan_blocked_ = false;
+  }
+  if (blocked) {
+    ROS_INFO("global_planner: laser hits block the plan: replanning");
+    planAndPublish();
+  }
+}
+
+void GlobalPlannerNode::onReplanRequest(const std_msgs::Empty::ConstPtr&) {
+  ROS_INFO("global_planner: replan requested");
+  planAndPublish();
+}
+
+void GlobalPlannerNode::onCostmapTimer(const ros::WallTimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!planner_ || costmap_pub_.getNumSubscribers() == 0) return;
+  if (hits_.version() == costmap_version_) return;
+  costmap_version_ = hits_.version();
+  const harmonic_nav::CSpace& cs = planner_->cspace();
+  costmap_pub_.publish(
+      costmapGrid(layeredCosts(cs.cost, cs.cls.info(),
+                               [this](const harmonic_nav::Cell& c) { return hits_.isHit(c); }),
+                  global_frame_, ros::Time::now()));
 }
 
 void GlobalPlannerNode::currentConfig(harmonic_nav::GlobalPlannerConfig& c) const {
@@ -97,6 +183,7 @@ void GlobalPlannerNode::onReconfigure(harmonic_nav::GlobalPlannerConfig& config,
                                                ? harmonic_nav::buildCSpace(fromRos(*last_map_), cs)
                                                : planner_->cspace();
         planner_ = std::make_unique<nav::GlobalPlanner>(space, o);
+        resetHitsLocked(space, !rebuild);
       }
       options_ = o;
       cspace_options_ = cs;
@@ -130,6 +217,8 @@ void GlobalPlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
         planner_->setMap(cs);
       else
         planner_ = std::make_unique<nav::GlobalPlanner>(cs, options_);
+      resetHitsLocked(cs, false);  // a new map: the hits are dropped
+      costmap_version_ = ~std::uint64_t{0};
     }
     ROS_INFO_STREAM("global_planner: map " << msg->info.width << " x " << msg->info.height << ": "
                                            << cs.summary());
@@ -195,8 +284,13 @@ void GlobalPlannerNode::planAndPublish() {
   nav::GlobalPlanResult r;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    applyHitsLocked();
     r = planner_->plan(start, goal);
     publishPotentialLocked(r, goal);
+    if (plan_cells_.info().width == planner_->cspace().cls.info().width) {
+      plan_cells_.fill(0);
+      for (const harmonic_nav::Cell& c : r.plan.cells) plan_cells_[c] = 1;
+    }
   }
   if (!r.found()) ROS_WARN_STREAM("global_planner: no plan: " << r.summary());
   plan_pub_.publish(toRos(r.poses, global_frame_, ros::Time::now()));  // empty when none
@@ -230,6 +324,7 @@ bool GlobalPlannerNode::onMakePlan(nav_msgs::GetPlan::Request& req,
     ROS_WARN("global_planner: make_plan before any map");
     return true;
   }
+  applyHitsLocked();
   const nav::GlobalPlanResult r =
       planner_->plan(start, goal, req.tolerance > 0.0f ? req.tolerance : -1.0);
   publishPotentialLocked(r, goal);

@@ -178,10 +178,15 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
         if (hopeless()) return fail(s.summary);
         recovery_.planFailed(t, s.summary);
         next_retry_ = t + kRetryPeriod;
+        plan_failed_ = true;
         handled = true;
         out.message = "planning failed, retrying: " + s.summary;
       } else {
         replanning_ = false;
+        // A retry that found a path (after a recovery, or hits that left): global_planner's plan
+        // for the goal was made before; ask for a new one to follow.
+        if (plan_failed_) replan_wanted_ = true;
+        plan_failed_ = false;
         if (s.blocked_by_hits)
           recovery_.planFailed(t, s.summary);  // the window waits for them
         else

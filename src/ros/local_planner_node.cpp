@@ -11,6 +11,7 @@
 #include <map_msgs/OccupancyGridUpdate.h>
 #include <move_base_msgs/MoveBaseActionGoal.h>
 #include <move_base_msgs/RecoveryStatus.h>
+#include <std_msgs/Empty.h>
 
 #include "harmonic_nav/core/error.hpp"
 
@@ -106,8 +107,10 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   map_sub_ = nh_.subscribe("map", 1, &HarmonicController::onMap, this);
   if (options_.use_scan) scan_sub_ = nh_.subscribe("scan", 5, &HarmonicController::onScan, this);
   task_sub_ = pnh_.subscribe("task_command", 5, &HarmonicController::onTaskCommand, this);
-  if (options_.use_global_plan)
+  if (options_.use_global_plan) {
     plan_sub_ = nh_.subscribe("global_planner/plan", 1, &HarmonicController::onGlobalPlan, this);
+    replan_pub_ = pnh_.advertise<std_msgs::Empty>("global_replan", 5);
+  }
   // Start the reconfigure server from the options read, so that cfg/LocalPlanner.cfg's
   // defaults never apply; a value outside the .cfg's range is refused, not clamped.
   harmonic_nav::LocalPlannerConfig c;
@@ -247,20 +250,10 @@ void HarmonicController::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     ROS_WARN_STREAM_THROTTLE(5.0, "local_planner: scan dropped: " << e.what());
     return;
   }
-  // Returns are hits; beams without one (+inf or >= range_max) clear up to range_max (NaN and
-  // readings under range_min say nothing). Every beam clears the hit cells it passes through.
+  // Returns are hits; beams without one clear up to range_max. Every beam clears the hit cells
+  // it passes through.
   std::vector<Pose2D> hits, misses;
-  for (std::size_t i = 0; i < msg->ranges.size(); ++i) {
-    double r = msg->ranges[i];
-    if (std::isnan(r) || r < msg->range_min) continue;
-    const bool miss = r >= msg->range_max;  // +inf included
-    if (miss) r = msg->range_max;
-    if (!std::isfinite(r) || !(r > 0.0)) continue;
-    const double a = msg->angle_min + static_cast<double>(i) * msg->angle_increment;
-    (miss ? misses : hits)
-        .push_back(
-            harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
-  }
+  scanPoints(*msg, laser, hits, misses);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!window_) return;
   const std::uint64_t before = window_->windowMapVersion();
@@ -303,6 +296,7 @@ void HarmonicController::startGoalLocked(const Pose2D& goal) {
   hit_pending_ = false;
   blocked_ = false;
   plan_new_ = false;
+  replan_wanted_ = false;
   goal_started_ = ros::Time::now();
   if (window_) window_->cancel();
 }
@@ -344,19 +338,36 @@ ControlStep HarmonicController::update(const Pose2D& pose) {
       recovery_.start(t, pose.x, pose.y);
       rotating_ = false;
       replanning_ = true;
+      plan_failed_ = false;
       next_retry_ = t;
     }
     if (plan_new_ && window_->hasGoal()) {
       plan_new_ = false;
       std::string why;
-      if (window_->setGlobalPath(plan_, pose, why))
+      if (window_->setGlobalPath(plan_, pose, why)) {
         ROS_INFO_STREAM("local_planner: following global_planner/plan (" << plan_.size()
                                                                          << " poses)");
-      else
+      } else {
         ROS_WARN_STREAM("local_planner: global_planner/plan not used ("
                         << why << "); the window's own Dijkstra path stays");
+        // A plan through hits the global planner had not seen yet: ask again (below).
+        if (why.rfind("crosses a blocked cell", 0) == 0) replan_wanted_ = true;
+      }
     }
-    if (!recoveryStepLocked(pose, t, dt, s, out)) return out;  // planning, a recovery, or the abort
+    const bool was_external = window_->externalPath() && window_->hasGoal();
+    const bool stepped = recoveryStepLocked(pose, t, dt, s, out);
+    // The window dropped the global plan for its own path: laser hits block the plan.
+    if (was_external && window_->hasGoal() && !window_->externalPath()) {
+      ROS_INFO_STREAM("local_planner: laser hits block global_planner/plan: asking for a new "
+                      "plan, following the window's own path meanwhile");
+      replan_wanted_ = true;
+    }
+    if (replan_wanted_ && options_.use_global_plan && t - last_replan_request_ >= 0.5) {
+      replan_wanted_ = false;
+      last_replan_request_ = t;
+      replan_pub_.publish(std_msgs::Empty());
+    }
+    if (!stepped) return out;  // planning, a recovery, or the abort
     phase_ = s.approach_phase;
     // The command returned now goes out on cmd_vel right after (MoveBaseServer::execute).
     // A wait for expiring hits reacts without the field: the step that starts it (the command

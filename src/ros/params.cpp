@@ -299,6 +299,13 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::GlobalPlann
   o.validate();
 }
 
+void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::HitLayerOptions& o) {
+  readParam(nh, "hit_lifetime", o.hit_lifetime);
+  readParam(nh, "hit_radius", o.hit_radius);
+  readParam(nh, "scan_clearing", o.scan_clearing);
+  o.validate();
+}
+
 void readParams(const ros::NodeHandle& nh, harmonic_nav::CSpaceOptions& o) {
   readParam(nh, "robot_radius", o.robot_radius);
   readParam(nh, "cspace_tolerance", o.tolerance);

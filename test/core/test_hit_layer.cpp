@@ -250,3 +250,26 @@ TEST(HitLayer, ClearOutsideKeepsTheSquareAroundTheRobot) {
   h.clear();
   EXPECT_GT(h.version(), v1);
 }
+
+TEST(HitLayer, OptionsRefuseNegativeOrNonFiniteValuesNamingTheField) {
+  HitLayerOptions o;
+  EXPECT_NO_THROW(o.validate());
+  o.hit_lifetime = -1.0;
+  try {
+    o.validate();
+    FAIL() << "hit_lifetime -1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hit_lifetime"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
+  }
+  o.hit_lifetime = 3.0;
+  o.hit_radius = std::nan("");
+  try {
+    o.validate();
+    FAIL() << "hit_radius NaN accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hit_radius"), std::string::npos) << e.what();
+  }
+  o.hit_radius = 0.16;
+  EXPECT_NO_THROW(o.validate());
+}

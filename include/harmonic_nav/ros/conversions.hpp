@@ -73,5 +73,10 @@ sensor_msgs::LaserScan toRos(const harmonic_nav::sim::ScanResult& scan,
                              const harmonic_nav::sim::LaserOptions& options,
                              const std::string& frame_id, const ros::Time& stamp,
                              double scan_time = 0.0);
+/// A scan's beams in the map frame, the laser at `laser` (map frame): the returns into `hits`,
+/// the ends of the beams without one (+inf or >= range_max, put at range_max) into `misses`;
+/// NaN and readings under range_min say nothing and are dropped. Both vectors are replaced.
+void scanPoints(const sensor_msgs::LaserScan& scan, const Pose2D& laser,
+                std::vector<Pose2D>& hits, std::vector<Pose2D>& misses);
 
 }  // namespace harmonic_nav_ros

@@ -24,7 +24,8 @@
 // tolerance, an empty start frame = the robot's pose), `~clear_costmaps` (std_srvs/Empty: the
 // laser hits), `~global_costmap/costmap` and `~local_costmap/costmap` (nav_msgs/OccupancyGrid on
 // costmap_2d's value scale, harmonic_nav/ros/costmap.hpp) with their `costmap_updates`
-// (map_msgs/OccupancyGridUpdate), and `~recovery_status` (move_base_msgs/RecoveryStatus) for
+// (map_msgs/OccupancyGridUpdate), `~global_replan` (std_msgs/Empty: with use_global_plan, the
+// window found global_planner/plan blocked by laser hits), and `~recovery_status` (move_base_msgs/RecoveryStatus) for
 // the recovery behaviours (core/navigation/recovery.hpp) run before a goal is aborted.
 #pragma once
 
@@ -72,8 +73,10 @@ struct HarmonicControllerOptions {
   int gradient_spacing = 4;          ///< [cells] between the ~gradient arrows, >= 1
   bool use_scan = true;              ///< enter the laser's hits into the window
   /// Follow global_planner/plan (when one for the current goal arrives and is valid) instead of
-  /// the window's own Dijkstra path; the window replans itself when laser hits block it.
-  bool use_global_plan = false;
+  /// the window's own Dijkstra path. When laser hits block it, the window replans itself (its
+  /// Dijkstra with the hits, to keep going) and asks the global planner for a new plan
+  /// (`~global_replan`), which it follows once it comes; false: the window's own path only.
+  bool use_global_plan = true;
   std::string global_frame = "map";
   /// [Hz] ~global_costmap/costmap and ~local_costmap/costmap (and their updates) while someone
   /// listens, > 0 (costmap_2d's publish_frequency).
@@ -189,6 +192,8 @@ class HarmonicController : public GoalController {
   // global_planner/plan (use_global_plan): the latest, and whether it still has to be offered.
   std::vector<harmonic_nav::Pose2D> plan_;
   bool plan_new_ = false;
+  bool replan_wanted_ = false;  // ask global_planner for a new plan (mutex_ held to set it)
+  double last_replan_request_ = -1e9;  // [s] since start_
   ros::Time goal_started_;
   // move_base's interface: make_plan's planner on the C-space (with the hits at each request),
   // the costmaps as last published, the recovery machine and a rotation in progress.
@@ -201,6 +206,7 @@ class HarmonicController : public GoalController {
   harmonic_nav::navigation::RecoveryOptions recovery_options_;
   harmonic_nav::navigation::RecoveryMachine recovery_;
   bool replanning_ = false;  // the window dropped the goal: set it again (a planning retry)
+  bool plan_failed_ = false;  // a planning retry of this goal failed (a success asks for a replan)
   double next_retry_ = 0.0;  // [s] when to retry planning
   bool rotating_ = false;    // a rotate_recovery runs
   double rotated_ = 0.0, last_yaw_ = 0.0;
@@ -210,7 +216,7 @@ class HarmonicController : public GoalController {
   ros::WallTimer costmap_timer_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_,
-      diag_pub_, task_status_pub_;
+      diag_pub_, task_status_pub_, replan_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
   // Made after the parameters are read: its constructor writes the .cfg's defaults to the
   // parameter server, so made first it would overwrite every unset parameter with them.

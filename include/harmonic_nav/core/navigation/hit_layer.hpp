@@ -5,7 +5,8 @@
 // and margins are never freed. blocked(c) / mask() is the global map with the hits.
 //
 // The layer only keeps the cells: what the hits mean for the window's field and the global path
-// is the caller's (LocalWindow), which gets the cells each call blocked or freed.
+// is the caller's (LocalWindow; the global_planner node's obstacle layer, which plans on mask()),
+// which gets the cells each call blocked or freed.
 //
 //   navigation::HitLayer hits(cspace, {hit_lifetime, hit_radius, scan_clearing});
 //   HitLayer::Added a = hits.add(points, t);            // a.cells: newly blocked free cells
@@ -17,6 +18,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
@@ -49,6 +52,18 @@ struct HitLayerOptions {
   double hit_radius = 0.0;
   /// clearAlongBeams frees the hit cells the beams pass through; false = it frees nothing.
   bool scan_clearing = true;
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const {
+    auto check = [](const char* f, double v) {
+      if (!(v >= 0.0) || !std::isfinite(v))
+        throw std::invalid_argument(std::string("HitLayerOptions.") + f +
+                                    " must be a finite number >= 0 (got " + std::to_string(v) +
+                                    ")");
+    };
+    check("hit_lifetime", hit_lifetime);
+    check("hit_radius", hit_radius);
+  }
 };
 
 class HitLayer {
