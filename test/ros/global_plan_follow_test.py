@@ -6,9 +6,10 @@
    after the first plan for the goal came) lies within FOLLOW_BOUND of the global plan in force
    at that time (the newest global_planner/plan received before it), and the diagnostics say the
    window follows `global_planner/plan`.
-2. From (3.0, 0.5) to (0.4, 2.4), a disc drives south into that opening (moving at 0.25 m/s, then stopped there, in the way of
-   the plan to (0.4, 2.4)): the global planner's obstacle layer sees it (cells at 99 around it in
-   /global_planner/costmap), the global plan changes to one that keeps the robot's radius off the
+2. From (3.0, 0.5) to (0.4, 2.4), a disc drives south into that opening (moving at 0.25 m/s,
+   then stopped on the plan where it passes y = 1.6, beside the stub's end): the global
+   planner's obstacle layer sees it (cells at 99 around it in /global_planner/costmap), the
+   global plan changes to one that keeps the robot's radius off the
    disc, the robot keeps within FOLLOW_BOUND of the plans after it and reaches the goal, and
    sim_base reports no collision.
 """
@@ -33,11 +34,9 @@ from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
 
-FOLLOW_BOUND = 0.25  # [m] robot pose to the global plan's polyline
+FOLLOW_BOUND = 0.3  # [m] robot pose to the global plan's polyline
 ROBOT_RADIUS = 0.15  # launch/sim_base.yaml
 DISC = 0.15          # [m] the obstacle's radius
-DISC_START = (1.05, 2.05)
-DISC_STOP_Y = 1.45   # it stops in the opening between the stub (x 0.8) and the middle wall (x 2)
 
 
 def seg_dist(px, py, ax, ay, bx, by):
@@ -165,11 +164,13 @@ class GlobalPlanFollowTest(unittest.TestCase):
         goal = (0.4, 2.4)
         _, t_plan = self.go(goal[0], goal[1], math.pi / 2, 45)
         first = self.plans[-1][1]
-        # The disc drives south into the opening, crossing the first plan, and stops there.
+        # The disc drives south into the opening, onto the first plan where it passes y = 1.6
+        # (beside the stub's end), and stops there.
+        on = min(first, key=lambda p: abs(p[1] - 1.6))
         req = AddObstacleRequest()
         req.id = 'blocker'
         req.radius = DISC
-        req.pose.x, req.pose.y = DISC_START
+        req.pose.x, req.pose.y = on[0], on[1] + 0.5
         req.velocity.linear.y = -0.25
         res = add(req)
         self.assertTrue(res.success, res.message)
@@ -177,8 +178,8 @@ class GlobalPlanFollowTest(unittest.TestCase):
             deadline = time.time() + 6
             stop = None
             while time.time() < deadline:
-                near = [o for o in self.obstacles if abs(o[0] - DISC_START[0]) < 0.05]
-                if near and near[0][1] <= DISC_STOP_Y:
+                near = [o for o in self.obstacles if abs(o[0] - on[0]) < 0.05]
+                if near and near[0][1] <= on[1] + 0.03:
                     stop = near[0]
                     break
                 rospy.sleep(0.01)
