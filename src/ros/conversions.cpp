@@ -198,8 +198,8 @@ void scanPoints(const sensor_msgs::LaserScan& scan, const Pose2D& laser,
     if (miss) r = scan.range_max;
     if (!std::isfinite(r) || !(r > 0.0)) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    (miss ? misses : hits)
-        .push_back(harmonic_nav::sim::compose(laser, Pose2D{r * std::cos(a), r * std::sin(a), 0.0}));
+    const Pose2D beam{r * std::cos(a), r * std::sin(a), 0.0};
+    (miss ? misses : hits).push_back(harmonic_nav::sim::compose(laser, beam));
   }
 }
 

@@ -25,8 +25,9 @@
 // laser hits), `~global_costmap/costmap` and `~local_costmap/costmap` (nav_msgs/OccupancyGrid on
 // costmap_2d's value scale, harmonic_nav/ros/costmap.hpp) with their `costmap_updates`
 // (map_msgs/OccupancyGridUpdate), `~global_replan` (std_msgs/Empty: with use_global_plan, the
-// window found global_planner/plan blocked by laser hits), and `~recovery_status` (move_base_msgs/RecoveryStatus) for
-// the recovery behaviours (core/navigation/recovery.hpp) run before a goal is aborted.
+// window found global_planner/plan blocked by laser hits), and `~recovery_status`
+// (move_base_msgs/RecoveryStatus) for the recovery behaviours (core/navigation/recovery.hpp) run
+// before a goal is aborted.
 #pragma once
 
 #include <atomic>
