@@ -2,7 +2,8 @@
 // are grown by the hit radius (known obstacles' returns ignored), expire after hit_lifetime when
 // not seen again, and beams free the hit cells they pass through but not those near this scan's
 // returns nor the cell a beam ends in; scan_clearing off frees nothing; the ray traversal
-// against a brute-force oracle.
+// against a brute-force oracle; the global planner on the layer's mask (global_planner's
+// obstacle layer) goes around hits and back to the static plan once beams clear them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/navigation/global_plan.hpp"
 #include "harmonic_nav/core/navigation/hit_layer.hpp"
 #include "local_window_test_maps.hpp"
 
@@ -272,4 +274,43 @@ TEST(HitLayer, OptionsRefuseNegativeOrNonFiniteValuesNamingTheField) {
   }
   o.hit_radius = 0.16;
   EXPECT_NO_THROW(o.validate());
+}
+
+// What the global_planner node does with its obstacle layer: plans on the C-space with the hits.
+TEST(HitLayer, TheGlobalPlannerOnTheMaskGoesAroundHitsAndBackOnceBeamsClearThem) {
+  const CSpace cs = cspaceOf(0.15, 0.05);
+  HitLayerOptions o;
+  o.hit_radius = 0.16;
+  HitLayer h(cs, o);
+  navigation::GlobalPlanner gp(cs);
+  const Pose2D start{0.5, 0.5, 0.0}, goal{3.5, 0.5, 0.0};
+  const navigation::GlobalPlanResult free_run = gp.plan(start, goal);
+  ASSERT_TRUE(free_run.found()) << free_run.summary();
+  // The west face of a disc of 0.2 m at (2.2, 0.5) across the straight way.
+  std::vector<Pose2D> face;
+  for (int k = -6; k <= 6; ++k) {
+    const double a = kPi + k * 0.12;
+    face.push_back(Pose2D{2.2 + 0.2 * std::cos(a), 0.5 + 0.2 * std::sin(a), 0.0});
+  }
+  ASSERT_GT(h.add(face, 0.0).cells.size(), 0u);
+  gp.setMask(h.mask());
+  const navigation::GlobalPlanResult around = gp.plan(start, goal);
+  ASSERT_TRUE(around.found()) << around.summary();
+  const GridInfo& gi = cs.cls.info();
+  for (const Cell& c : around.plan.cells) {
+    EXPECT_FALSE(h.blocked(c)) << c.x << "," << c.y;
+    const Pose2D w = gi.cellCentre(c);
+    for (const Pose2D& p : face)  // no cell centre within the hit radius of a return
+      EXPECT_GT(std::hypot(w.x - p.x, w.y - p.y), 0.16 - gi.resolution) << c.x << "," << c.y;
+  }
+  EXPECT_GT(around.plan.length, free_run.plan.length + 0.05);
+  // The disc left: a scan from (1.0, 0.5) with no returns, its beams through the hits.
+  std::vector<Pose2D> ends;
+  for (int k = -20; k <= 20; ++k) ends.push_back(Pose2D{3.0, 0.5 + k * 0.04, 0.0});
+  EXPECT_GT(h.clearAlongBeams(Pose2D{1.0, 0.5, 0.0}, {}, ends).size(), 0u);
+  EXPECT_EQ(h.count(), 0u);
+  gp.setMask(h.mask());
+  const navigation::GlobalPlanResult back = gp.plan(start, goal);
+  ASSERT_TRUE(back.found());
+  EXPECT_NEAR(back.plan.length, free_run.plan.length, 1e-9);
 }
