@@ -1,5 +1,6 @@
 #include "harmonic_nav/ros/global_planner_node.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -42,6 +43,9 @@ GlobalPlannerNode::GlobalPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   std::string replan_topic = "move_base/global_replan";
   readParam(pnh_, "replan_topic", replan_topic);
   replan_sub_ = nh_.subscribe(replan_topic, 5, &GlobalPlannerNode::onReplanRequest, this);
+  std::string cleared_topic = "move_base/costmaps_cleared";
+  readParam(pnh_, "cleared_topic", cleared_topic);
+  cleared_sub_ = nh_.subscribe(cleared_topic, 5, &GlobalPlannerNode::onCleared, this);
   double hz = planner_frequency_;
   readParam(pnh_, "planner_frequency", hz);
   setPlannerFrequency(hz);
@@ -122,6 +126,25 @@ void GlobalPlannerNode::onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
 void GlobalPlannerNode::onReplanRequest(const std_msgs::Empty::ConstPtr&) {
   ROS_INFO("global_planner: replan requested");
   planAndPublish();
+}
+
+void GlobalPlannerNode::onCleared(const geometry_msgs::PolygonStamped::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!planner_) return;
+  const std::size_t before = hits_.count();
+  if (msg->polygon.points.empty()) {
+    hits_.clear();
+  } else {  // the square kept: its centre and side from the corners
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    for (const geometry_msgs::Point32& p : msg->polygon.points) {
+      x0 = std::min(x0, double(p.x)), x1 = std::max(x1, double(p.x));
+      y0 = std::min(y0, double(p.y)), y1 = std::max(y1, double(p.y));
+    }
+    hits_.clearOutside(0.5 * (x0 + x1), 0.5 * (y0 + y1), std::max(x1 - x0, y1 - y0));
+  }
+  hits_dirty_ = true;
+  ROS_INFO_STREAM("global_planner: the local planner cleared its costmaps: "
+                  << before - hits_.count() << " laser-hit cells cleared");
 }
 
 void GlobalPlannerNode::onCostmapTimer(const ros::WallTimerEvent&) {

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
+#include <geometry_msgs/PolygonStamped.h>
 #include <map_msgs/OccupancyGridUpdate.h>
 #include <move_base_msgs/RecoveryStatus.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -81,7 +83,24 @@ bool HarmonicController::onClearCostmaps(std_srvs::Empty::Request&, std_srvs::Em
   window_->clearHits();
   ROS_INFO_STREAM("local_planner: clear_costmaps: " << n << " laser-hit cells cleared");
   publishCostmapsLocked(true);
+  publishCleared(nullptr, 0.0);
   return true;
+}
+
+void HarmonicController::publishCleared(const Pose2D* centre, double side) {
+  geometry_msgs::PolygonStamped m;
+  m.header.frame_id = options_.global_frame;
+  m.header.stamp = ros::Time::now();
+  if (centre) {
+    for (const auto& d : {std::make_pair(-1, -1), std::make_pair(1, -1), std::make_pair(1, 1),
+                          std::make_pair(-1, 1)}) {
+      geometry_msgs::Point32 p;
+      p.x = static_cast<float>(centre->x + 0.5 * side * d.first);
+      p.y = static_cast<float>(centre->y + 0.5 * side * d.second);
+      m.polygon.points.push_back(p);
+    }
+  }
+  cleared_pub_.publish(m);
 }
 
 void HarmonicController::onCostmapTimer(const ros::WallTimerEvent&) {
@@ -262,6 +281,7 @@ bool HarmonicController::recoveryStepLocked(const Pose2D& pose, double t, double
                                   ? window_->clearHitsOutside(pose, d.behavior.reset_distance)
                                   : window_->hitCells();
   if (!(d.behavior.reset_distance > 0.0)) window_->clearHits();
+  publishCleared(d.behavior.reset_distance > 0.0 ? &pose : nullptr, d.behavior.reset_distance);
   ROS_INFO_STREAM("local_planner: " << d.behavior.name << ": " << cleared
                                     << " laser-hit cells cleared outside "
                                     << d.behavior.reset_distance << " m around the robot");

@@ -95,6 +95,7 @@ HarmonicController::HarmonicController(ros::NodeHandle nh, ros::NodeHandle pnh)
   local_costmap_updates_pub_ =
       pnh_.advertise<map_msgs::OccupancyGridUpdate>("local_costmap/costmap_updates", 5);
   recovery_status_pub_ = pnh_.advertise<move_base_msgs::RecoveryStatus>("recovery_status", 5);
+  cleared_pub_ = pnh_.advertise<geometry_msgs::PolygonStamped>("costmaps_cleared", 5);
   costmap_timer_ = pnh_.createWallTimer(ros::WallDuration(1.0 / options_.costmap_publish_frequency),
                                         &HarmonicController::onCostmapTimer, this);
   potential_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("potential", 1);

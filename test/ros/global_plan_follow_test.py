@@ -12,6 +12,9 @@
    global plan changes to one that keeps the robot's radius off the
    disc, the robot keeps within FOLLOW_BOUND of the plans after it and reaches the goal, and
    sim_base reports no collision.
+3. move_base's clear_costmaps clears global_planner's obstacle layer too: a disc seen from
+   (2.4, 0.8), the robot moved out of its sight, the call clears it in /global_planner/costmap
+   within 1.5 s (its hit_lifetime, 3 s, would take longer).
 """
 import math
 import os
@@ -28,6 +31,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Bool
+from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
@@ -231,6 +235,51 @@ class GlobalPlanFollowTest(unittest.TestCase):
             seen = max(seen, n)
         self.assertGreater(seen, 10, 'the disc never showed in /global_planner/costmap')
         self.assertFalse(self.collision, 'sim_base reported a collision')
+
+    def disc_cells(self, g, x, y):
+        """Cells at 99 within DISC + 0.1 m of (x, y) in a costmap."""
+        i0, r, n = g.info, g.info.resolution, 0
+        for j in range(i0.height):
+            for i in range(i0.width):
+                cx = i0.origin.position.x + (i + 0.5) * r
+                cy = i0.origin.position.y + (j + 0.5) * r
+                if math.hypot(cx - x, cy - y) <= DISC + 0.1 and g.data[j * i0.width + i] == 99:
+                    n += 1
+        return n
+
+    def test_3_clear_costmaps_clears_the_global_planners_layer_too(self):
+        add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
+        remove = rospy.ServiceProxy('/sim_base/remove_obstacle', RemoveObstacle)
+        clear = rospy.ServiceProxy('/move_base/clear_costmaps', Empty)
+        self.place(2.4, 0.8, 0.0)
+        req = AddObstacleRequest()
+        req.id = 'seen'
+        req.radius = DISC
+        req.pose.x, req.pose.y = 3.0, 0.8
+        self.assertTrue(add(req).success)
+        try:
+            deadline = time.time() + 5
+            while time.time() < deadline and not (
+                    self.costmaps and self.disc_cells(self.costmaps[-1], 3.0, 0.8) > 10):
+                rospy.sleep(0.1)
+            self.assertGreater(self.disc_cells(self.costmaps[-1], 3.0, 0.8), 10,
+                               'the disc is not in /global_planner/costmap')
+            # Out of the laser's sight (the north-east room), its hits would stay for
+            # hit_lifetime (3 s); move_base's clear_costmaps clears them in both planners.
+            self.place(3.0, 2.3, 0.0)
+            n = len(self.costmaps)
+            t0 = time.time()
+            clear()
+            deadline = t0 + 1.5
+            while time.time() < deadline and not any(
+                    self.disc_cells(g, 3.0, 0.8) <= 2 for g in self.costmaps[n:]):
+                rospy.sleep(0.05)
+            took = time.time() - t0
+        finally:
+            remove('seen')
+        self.assertTrue(any(self.disc_cells(g, 3.0, 0.8) <= 2 for g in self.costmaps[n:]),
+                        'clear_costmaps left the hits in /global_planner/costmap')
+        rospy.loginfo('clear_costmaps: global_planner\'s layer cleared within %.2f s', took)
 
 
 if __name__ == '__main__':

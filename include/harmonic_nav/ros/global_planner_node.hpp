@@ -15,6 +15,8 @@
 // hit_lifetime), and every plan is made on the C-space with those hits. When new hits fall on
 // the last plan, the goal is replanned at once (at most every 0.25 s); so is it when the local
 // planner asks (`move_base/global_replan`, std_msgs/Empty: its window found the plan blocked).
+// `move_base/costmaps_cleared` (geometry_msgs/PolygonStamped: all, or outside the square of its
+// corners) clears the hits as the local planner's clear_costmaps and clearing recoveries did.
 // `~costmap` (nav_msgs/OccupancyGrid on costmap_2d's scale, harmonic_nav/ros/costmap.hpp) shows
 // what it plans on: the C-space's costs with the hits, at 2 Hz while it changes.
 #pragma once
@@ -27,6 +29,7 @@
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <harmonic_nav/GlobalPlannerConfig.h>
 #include <nav_msgs/GetPlan.h>
@@ -63,6 +66,8 @@ class GlobalPlannerNode {
   /// block the last plan.
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
   void onReplanRequest(const std_msgs::Empty::ConstPtr&);
+  /// The local planner cleared its hits (clear_costmaps, a clearing recovery): the same here.
+  void onCleared(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   /// The planner's mask from the C-space with the hits, when they changed (mutex_ held).
   void applyHitsLocked();
   /// A new planner or map (mutex_ held): the hits on `cs`, the planner to plan with them.
@@ -108,7 +113,7 @@ class GlobalPlannerNode {
   std::uint64_t costmap_version_ = ~std::uint64_t{0};
   ros::WallTime start_;
   ros::WallTimer costmap_timer_;
-  ros::Subscriber map_sub_, goal_sub_, scan_sub_, replan_sub_;
+  ros::Subscriber map_sub_, goal_sub_, scan_sub_, replan_sub_, cleared_sub_;
   ros::Publisher plan_pub_, potential_pub_, costmap_pub_;
   ros::ServiceServer make_plan_srv_;
 };

@@ -25,7 +25,8 @@
 // laser hits), `~global_costmap/costmap` and `~local_costmap/costmap` (nav_msgs/OccupancyGrid on
 // costmap_2d's value scale, harmonic_nav/ros/costmap.hpp) with their `costmap_updates`
 // (map_msgs/OccupancyGridUpdate), `~global_replan` (std_msgs/Empty: with use_global_plan, the
-// window found global_planner/plan blocked by laser hits), and `~recovery_status`
+// window found global_planner/plan blocked by laser hits), `~costmaps_cleared` (what
+// clear_costmaps or a clearing recovery freed, for global_planner's layer), and `~recovery_status`
 // (move_base_msgs/RecoveryStatus) for the recovery behaviours (core/navigation/recovery.hpp) run
 // before a goal is aborted.
 #pragma once
@@ -140,6 +141,10 @@ class HarmonicController : public GoalController {
   /// Both costmaps (mutex_ held); `force`: the whole grids, whoever listens.
   void publishCostmapsLocked(bool force);
   void onCostmapTimer(const ros::WallTimerEvent&);
+  /// `~costmaps_cleared` (geometry_msgs/PolygonStamped): the laser hits were cleared, all of
+  /// them (an empty polygon) or those outside the square kept (its corners), so that
+  /// global_planner's obstacle layer clears the same.
+  void publishCleared(const harmonic_nav::Pose2D* centre, double side);
   bool poseInGlobal(const geometry_msgs::PoseStamped& in, harmonic_nav::Pose2D& out,
                     std::string& error);
   /// The recovery behaviours around window_->step (mutex_ held): feeds the machine with the
@@ -217,7 +222,7 @@ class HarmonicController : public GoalController {
   ros::WallTimer costmap_timer_;
   ros::Subscriber map_sub_, scan_sub_, task_sub_, plan_sub_;
   ros::Publisher potential_pub_, local_plan_pub_, global_plan_pub_, window_pub_, gradient_pub_,
-      diag_pub_, task_status_pub_, replan_pub_;
+      diag_pub_, task_status_pub_, replan_pub_, cleared_pub_;
   boost::recursive_mutex reconfigure_mutex_;  // the server's; declared before it
   // Made after the parameters are read: its constructor writes the .cfg's defaults to the
   // parameter server, so made first it would overwrite every unset parameter with them.
