@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <ros/ros.h>
@@ -168,6 +169,32 @@ TEST(Conversions, PathsTwistsFootprintsAndScans) {
   EXPECT_FLOAT_EQ(scan.angle_min + 4 * scan.angle_increment, scan.angle_max);
   EXPECT_EQ(scan.ranges, s.ranges);
   EXPECT_FLOAT_EQ(scan.scan_time, 0.1f);
+}
+
+TEST(Conversions, ScanPointsSplitReturnsAndBeamEndsInTheMapFrame) {
+  // Oracle: each beam's point by hand, the laser at (1, 2) facing +y.
+  sensor_msgs::LaserScan scan;
+  scan.angle_min = -0.5f * static_cast<float>(M_PI);
+  scan.angle_increment = 0.25f * static_cast<float>(M_PI);
+  scan.range_min = 0.05f;
+  scan.range_max = 6.0f;
+  const float inf = std::numeric_limits<float>::infinity();
+  // beams at -90, -45, 0, 45, 90, 135 degrees (laser frame)
+  scan.ranges = {1.0f, inf, std::nanf(""), 0.01f, 7.0f, 2.0f};
+  std::vector<Pose2D> hits{Pose2D{9, 9, 0}}, misses;
+  scanPoints(scan, Pose2D{1.0, 2.0, 0.5 * M_PI}, hits, misses);
+  ASSERT_EQ(hits.size(), 2u);    // 1 m at -90, 2 m at 135 (the old content replaced)
+  ASSERT_EQ(misses.size(), 2u);  // +inf at -45 and 7 m at 90: at range_max
+  // -90 in the laser = 0 in the map: (2, 2); 135 -> 225: (1 - sqrt 2, 2 - sqrt 2).
+  EXPECT_NEAR(hits[0].x, 2.0, 1e-6);
+  EXPECT_NEAR(hits[0].y, 2.0, 1e-6);
+  EXPECT_NEAR(hits[1].x, 1.0 - std::sqrt(2.0), 1e-6);
+  EXPECT_NEAR(hits[1].y, 2.0 - std::sqrt(2.0), 1e-6);
+  // -45 -> 45: 6 m along (1, 1)/sqrt 2; 90 -> 180: (-5, 2).
+  EXPECT_NEAR(misses[0].x, 1.0 + 6.0 / std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(misses[0].y, 2.0 + 6.0 / std::sqrt(2.0), 1e-5);
+  EXPECT_NEAR(misses[1].x, -5.0, 1e-5);
+  EXPECT_NEAR(misses[1].y, 2.0, 1e-5);
 }
 
 TEST(Params, FootprintStringAsCostmap2dWritesIt) {
