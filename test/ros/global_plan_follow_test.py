@@ -20,23 +20,18 @@ import math
 import os
 import sys
 import time
-import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseWithCovarianceStamped
-from move_base_msgs.msg import MoveBaseAction
-from nav_msgs.msg import OccupancyGrid, Odometry, Path
-from std_msgs.msg import Bool
+from nav_msgs.msg import OccupancyGrid, Path
 from std_srvs.srv import Empty
 from visualization_msgs.msg import MarkerArray
 from harmonic_nav.srv import AddObstacle, AddObstacleRequest, RemoveObstacle
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from sim_helpers import goal_at, place_robot, yaw_of  # noqa: E402
+from sim_helpers import SimBaseCase, goal_at  # noqa: E402
 
 FOLLOW_BOUND = 0.3  # [m] robot pose to the global plan's polyline
 ROBOT_RADIUS = 0.15  # launch/sim_base.yaml
@@ -56,40 +51,27 @@ def dist_to_path(x, y, pts):
     return min(seg_dist(x, y, a[0], a[1], b[0], b[1]) for a, b in zip(pts, pts[1:]))
 
 
-class GlobalPlanFollowTest(unittest.TestCase):
+class GlobalPlanFollowTest(SimBaseCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node('global_plan_follow_test')
-        cls.truth = None
-        cls.collision = False
         cls.plans = []      # (wall time received, [(x, y)])
         cls.poses = []      # (wall time, x, y)
         cls.sources = []
         cls.obstacles = []
         cls.costmaps = []
-        rospy.Subscriber('/sim_base/ground_truth', Odometry, cls.on_truth)
-        rospy.Subscriber('/collision', Bool, cls.on_collision)
+        cls.start('global_plan_follow_test')
         rospy.Subscriber('/global_planner/plan', Path, cls.on_plan)
         rospy.Subscriber('/global_planner/costmap', OccupancyGrid, cls.costmaps.append)
         rospy.Subscriber('/sim_base/obstacles', MarkerArray, cls.on_obstacles)
         rospy.Subscriber('/diagnostics', DiagnosticArray, cls.on_diag)
-        cls.pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1,
-                                       latch=True)
-        cls.client = actionlib.SimpleActionClient('move_base', MoveBaseAction)
-        assert cls.client.wait_for_server(rospy.Duration(30)), 'no move_base action server'
-        rospy.wait_for_message('/sim_base/ground_truth', Odometry, timeout=20)
         rospy.wait_for_service('/sim_base/add_obstacle', timeout=20)
         rospy.sleep(1.0)
 
     @classmethod
     def on_truth(cls, msg):
-        cls.truth = msg
+        SimBaseCase.on_truth.__func__(cls, msg)
         p = msg.pose.pose.position
         cls.poses.append((time.time(), p.x, p.y))
-
-    @classmethod
-    def on_collision(cls, msg):
-        cls.collision = cls.collision or msg.data
 
     @classmethod
     def on_plan(cls, msg):
@@ -106,13 +88,8 @@ class GlobalPlanFollowTest(unittest.TestCase):
             if st.name.endswith('harmonic window'):
                 cls.sources.append({kv.key: kv.value for kv in st.values}.get('global path source'))
 
-    def pose(self):
-        p = self.truth.pose.pose
-        return p.position.x, p.position.y, yaw_of(p.orientation)
-
     def place(self, x, y, yaw):
-        self.assertTrue(place_robot(self.pose_pub, self.pose, x, y, yaw, settle=0.5),
-                        'teleport failed')
+        SimBaseCase.place(self, x, y, yaw, settle=0.5)
 
     def deviation(self, t0, t1, plans_from):
         """The largest distance of a robot pose in [t0, t1] from the plan in force then (the
@@ -159,7 +136,7 @@ class GlobalPlanFollowTest(unittest.TestCase):
         self.assertLess(worst, FOLLOW_BOUND, 'the robot left the global plan at %s' % (at,))
         srcs = [s for s in self.sources if s]
         self.assertTrue(srcs and srcs.count('global_planner/plan') >= 0.8 * len(srcs), srcs)
-        self.assertFalse(self.collision, 'sim_base reported a collision')
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
 
     def test_2_blocked_plan_replanned_and_followed(self):
         add = rospy.ServiceProxy('/sim_base/add_obstacle', AddObstacle)
@@ -234,7 +211,7 @@ class GlobalPlanFollowTest(unittest.TestCase):
                         n += 1
             seen = max(seen, n)
         self.assertGreater(seen, 10, 'the disc never showed in /global_planner/costmap')
-        self.assertFalse(self.collision, 'sim_base reported a collision')
+        self.assertFalse(self.collision_seen, 'sim_base reported a collision')
 
     def disc_cells(self, g, x, y):
         """Cells at 99 within DISC + 0.1 m of (x, y) in a costmap."""
