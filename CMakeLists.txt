@@ -89,6 +89,7 @@ set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
   src/core/harmonic/solver_multigrid.cpp
   src/core/harmonic/solver_krylov.cpp
   src/core/harmonic/solver_options.cpp
+  src/core/harmonic/solver_quadtree.cpp
   src/core/harmonic/solver_relax.cpp
   src/core/harmonic/solver_scaled.cpp
   src/core/harmonic/solver_setup.cpp)

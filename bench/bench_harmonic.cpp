@@ -156,8 +156,9 @@ struct MethodSpec {
   SolverOptions mg;  // the multigrid settings (defaults unless the name gives /kN /sN /aX /cN)
 };
 
-// name[:storage][/kN][/sN][/aX][/cN]: multigrid with mg_krylov N, mg_smoothing N, mg_correction X,
-// mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0).
+// name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
+// mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
+// (Kernel::kQuadtree) with /lN quadtree_max_level N and /mX quadtree_margin X (multigrid/q/l4).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -177,12 +178,19 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
             (m.rep == Representation::kLog ? "" : std::string(":") + toString(m.rep));
   for (std::size_t i = 1; i < parts.size(); ++i) {
     const std::string& t = parts[i];
+    if (t == "q") {
+      m.mg.kernel = Kernel::kQuadtree;
+      m.label += "/q";
+      continue;
+    }
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
     const std::string v = t.substr(1);
     if (t[0] == 'k') m.mg.mg_krylov = std::stoi(v);
     else if (t[0] == 's') m.mg.mg_smoothing = std::stoi(v);
     else if (t[0] == 'a') m.mg.mg_correction = std::stod(v);
     else if (t[0] == 'c') m.mg.mg_cycle = std::stoi(v);
+    else if (t[0] == 'l') m.mg.quadtree_max_level = std::stoi(v);
+    else if (t[0] == 'm') m.mg.quadtree_margin = std::stod(v);
     else throw std::invalid_argument("bad method suffix /" + t);
     m.label += "/" + t;
   }
@@ -191,7 +199,8 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
 
 struct Row {
   std::string map, method;
-  std::size_t unknowns = 0;
+  std::size_t unknowns = 0, cells = 0;  // unknowns: the leaves with the quadtree kernel
+  std::vector<double> paths;            // follower path lengths [cells] from pathStarts()
   int it_cert = -1, it_conv = -1;
   double ms_cert = 0, ms_conv = 0, ns_update = 0, residual = 0, cpu_cert = 0, cpu_conv = 0;
   std::string status;
@@ -199,6 +208,19 @@ struct Row {
   std::size_t tested = 0;
 };
 
+
+// kPathStarts start cells for the path-length comparison: evenly spaced (row-major) over the
+// goal-connected cells (the same cells for every kernel and method).
+constexpr int kPathStarts = 16;
+std::vector<Cell> pathStarts(const Grid<double>& field) {
+  std::vector<Cell> all, out;
+  for (int y = 0; y < field.height(); ++y)
+    for (int x = 0; x < field.width(); ++x)
+      if (std::isfinite(field(x, y))) all.push_back(Cell{x, y});
+  for (int k = 1; k <= kPathStarts && !all.empty(); ++k)
+    out.push_back(all[all.size() * static_cast<std::size_t>(k) / (kPathStarts + 1)]);
+  return out;
+}
 
 Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
   const Method method = spec.method;
@@ -218,6 +240,9 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.mg_smoothing = spec.mg.mg_smoothing;
     o.mg_correction = spec.mg.mg_correction;
     o.mg_cycle = spec.mg.mg_cycle;
+    o.kernel = spec.mg.kernel;
+    o.quadtree_max_level = spec.mg.quadtree_max_level;
+    o.quadtree_margin = spec.mg.quadtree_margin;
     const bool history = a.history && rep == 0;
     if (history)
       std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(),
@@ -226,7 +251,8 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     HarmonicSolver s(m.cls, m.goal, o);  // includes the distance-transform guess
     double solve_ms = now_ms() - t0;
     double excluded_cpu = 0.0;  // CPU time of the extra certificate checks (not part of the solve)
-    row.unknowns = s.unknowns();
+    row.unknowns = o.kernel == Kernel::kQuadtree ? s.leaves() : s.unknowns();
+    row.cells = s.unknowns();
     // iterate in chunks of check_every, noting when the certificate first holds (it may hold
     // for the initial guess itself: iteration 0)
     bool certified = false;
@@ -298,6 +324,10 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     row.vd_pure = vd.pureFraction();
     row.vd_disc = vd.discreteFraction();
     row.tested = vd.cells_tested;
+  }
+  for (const Cell& c : pathStarts(field)) {
+    const DescentResult d = followGradient(field, m.goal, Point2{c.x + 0.5, c.y + 0.5}, {});
+    row.paths.push_back(d.reached() ? pathMetrics(d.points, 1.0).length_m : -1.0);
   }
   return row;
 }
@@ -676,6 +706,8 @@ int main(int argc, char** argv) {
   for (const BenchMap& m : maps) {
     if (fast) fastFigures(m, std::max(11, a.reps), a.samples, a.threads);
     double ref_ms = 0.0;
+    std::vector<double> ref_paths;
+    std::size_t ref_unknowns = 0;
     if (dijkstra && !specs.empty())
     {
       const auto dj = dijkstraMs(m, std::max(3, a.reps));
@@ -692,9 +724,34 @@ int main(int argc, char** argv) {
           r.map.c_str(), r.method.c_str(), r.unknowns, r.it_cert, r.ms_cert, r.it_conv, r.ms_conv,
           r.ns_update, r.residual, r.status.c_str(), r.vd, r.vd_pure, r.vd_disc, r.tested,
           r.cpu_cert, r.cpu_conv);
-      if (&spec == &specs.front()) ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
-      else if (ref_ms > 0 && r.it_conv > 0)
-        std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
+      if (&spec == &specs.front()) {
+        ref_ms = r.it_conv > 0 ? r.ms_conv : 0.0;
+        ref_paths = r.paths;
+        ref_unknowns = r.unknowns;
+      } else {
+        if (ref_ms > 0 && r.it_conv > 0)
+          std::printf("  %.2fx vs %s", ref_ms / r.ms_conv, specs.front().label.c_str());
+        if (r.unknowns != r.cells || ref_unknowns != r.unknowns)
+          std::printf("  cells %zu: %.2fx fewer unknowns than %s", r.cells,
+                      static_cast<double>(ref_unknowns) / std::max<std::size_t>(1, r.unknowns),
+                      specs.front().label.c_str());
+        // path lengths from the same starts: the mean and the largest relative difference
+        double sum = 0.0, worst = 0.0, rs = 0.0;
+        int n = 0, failed = 0;
+        for (std::size_t i = 0; i < r.paths.size() && i < ref_paths.size(); ++i) {
+          if (r.paths[i] < 0 || ref_paths[i] < 0) {
+            ++failed;
+            continue;
+          }
+          sum += r.paths[i];
+          rs += ref_paths[i];
+          worst = std::max(worst, std::abs(r.paths[i] / ref_paths[i] - 1.0));
+          ++n;
+        }
+        if (n > 0)
+          std::printf("  paths (%d starts, %d failed): total %+.2f%%, worst %.2f%% vs %s", n,
+                      failed, 100.0 * (sum / rs - 1.0), 100.0 * worst, specs.front().label.c_str());
+      }
       std::printf("\n");
       std::fflush(stdout);
     }

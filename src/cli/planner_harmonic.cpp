@@ -264,6 +264,9 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
     opt.mg_krylov = a.getInt("mg-krylov", opt.mg_krylov);
+    if (a.has("kernel")) opt.kernel = hh::kernelFromString(a.get("kernel"));
+    opt.quadtree_max_level = a.getInt("quadtree-max-level", opt.quadtree_max_level);
+    opt.quadtree_margin = a.getDouble("quadtree-margin", opt.quadtree_margin);
     // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000
     // sweeps
     opt.max_iterations =
@@ -307,6 +310,13 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
   nlohmann::json& j = ctx.json;
   j["method"] = hh::toString(opt.method);
   j["mg_krylov"] = opt.mg_krylov;
+  j["kernel"] = hh::toString(opt.kernel);
+  if (opt.kernel == hh::Kernel::kQuadtree) {
+    j["leaves"] = solver.leaves();
+    j["quadtree_max_level"] = opt.quadtree_max_level;
+    j["quadtree_margin"] = opt.quadtree_margin;
+    j["repaired_cells"] = solver.repairedCells();
+  }
   j["representation"] = hh::toString(opt.representation);
   j["boundary"] = hh::toString(opt.boundary);
   j["stop_rule"] = hh::toString(opt.stop_rule);
@@ -450,6 +460,15 @@ const cli::PlannerRegistrar kRegistrar(
           "multigrid: FGMRES restart length, the cycle as its preconditioner; 0 = plain cycles "
           "(default " +
               cli::showDefault(hh::SolverOptions{}.mg_krylov) + ")"},
+         {"kernel", true,
+          "uniform|quadtree iteration kernel: the 5-point stencil on every cell, or seed 000's "
+          "Eq. 3 on quadtree leaves (default uniform)"},
+         {"quadtree-max-level", true,
+          "with --kernel quadtree: largest leaf 2^N cells a side, 0..12 (default " +
+              cli::showDefault(hh::SolverOptions{}.quadtree_max_level) + ")"},
+         {"quadtree-margin", true,
+          "with --kernel quadtree: free cells a leaf of side s keeps around it, times s (default " +
+              cli::showDefault(hh::SolverOptions{}.quadtree_margin) + ")"},
          {"max-iterations", true,
           "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
               cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},

@@ -332,6 +332,9 @@ void readParams(const ros::NodeHandle& nh, harmonic_nav::navigation::LocalWindow
   std::string method = harmonic_nav::harmonic::toString(o.solver.method);
   readParam(nh, "solver_method", method);
   o.solver.method = harmonic_nav::harmonic::methodFromString(method);
+  std::string kernel = harmonic_nav::harmonic::toString(o.solver.kernel);
+  readParam(nh, "kernel", kernel);  // uniform | quadtree (docs/harmonic.md "Quadtree kernel")
+  o.solver.kernel = harmonic_nav::harmonic::kernelFromString(kernel);
   readParam(nh, "residual_tolerance", o.solver.residual_tolerance);
   std::string law = harmonic_nav::steering::toString(o.steering_law);
   readParam(nh, "steering_law", law);

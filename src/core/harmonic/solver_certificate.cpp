@@ -12,6 +12,7 @@ namespace harmonic_nav {
 namespace harmonic {
 
 SolveResult HarmonicSolver::evaluate() {
+  if (qt_) return qtEvaluate();
   ensureSetup();
   SolveResult r = resultHeader();
   if (!goal_valid_) {
@@ -24,6 +25,7 @@ SolveResult HarmonicSolver::evaluate() {
 }
 
 SolveResult HarmonicSolver::certificate() const {
+  if (qt_) qtField();
   SolveResult r = resultHeader();
   if (!goal_valid_) {
     r.status = SolveStatus::kInvalidGoal;

@@ -82,6 +82,13 @@ const char* toString(SolveStatus s) {
   return "?";
 }
 
+const char* toString(Kernel k) { return k == Kernel::kUniform ? "uniform" : "quadtree"; }
+Kernel kernelFromString(const std::string& s) {
+  if (s == "uniform") return Kernel::kUniform;
+  if (s == "quadtree") return Kernel::kQuadtree;
+  throw std::invalid_argument("kernel must be uniform or quadtree (got '" + s + "')");
+}
+
 void SolverOptions::validate() const {
   auto bad = [](const std::string& field, double v, const std::string& why) {
     std::ostringstream s;
@@ -108,6 +115,25 @@ void SolverOptions::validate() const {
     throw std::invalid_argument(
         std::string("SolverOptions.method multigrid needs representation scaled (got ") +
         toString(representation) + ")");
+  if (quadtree_max_level < 0 || quadtree_max_level > 12)
+    bad("quadtree_max_level", quadtree_max_level, "must be in 0 .. 12");
+  if (!(quadtree_margin >= 0.0 && quadtree_margin <= 4.0))
+    bad("quadtree_margin", quadtree_margin, "must be in [0, 4]");
+  if (kernel == Kernel::kQuadtree) {
+    const Method m = resolvedMethod();
+    if (representation != Representation::kScaled)
+      throw std::invalid_argument(
+          std::string("SolverOptions.kernel quadtree needs representation scaled (got ") +
+          toString(representation) + ")");
+    if (boundary != Boundary::kDirichlet)
+      throw std::invalid_argument(
+          "SolverOptions.kernel quadtree needs boundary dirichlet (got neumann)");
+    if (m != Method::kMultigrid && m != Method::kGaussSeidel && m != Method::kSor)
+      throw std::invalid_argument(
+          std::string("SolverOptions.kernel quadtree needs method multigrid, gauss_seidel or sor "
+                      "(got ") +
+          toString(m) + ")");
+  }
   if (boundary == Boundary::kNeumann && representation == Representation::kLinearGoalLow)
     throw std::invalid_argument(
         "SolverOptions.boundary neumann needs representation log or linear (goal-low storage "
@@ -120,6 +146,7 @@ std::string SolveResult::summary() const {
     << " total), residual " << residual << ", max change " << max_change << ", " << unreached
     << " of " << unknowns << " unknowns unreached, " << no_descent
     << " without descent, omega " << omega << ", " << time_ms << " ms";
+  if (leaves > 0) s << ", quadtree kernel: " << leaves << " leaves";
   return s.str();
 }
 

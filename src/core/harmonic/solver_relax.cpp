@@ -15,6 +15,7 @@ namespace harmonic_nav {
 namespace harmonic {
 
 SolveResult HarmonicSolver::solve(const Budget& budget) {
+  if (qt_) return qtSolve(budget);
   ensureSetup();
   SolveResult r;
   r.unknowns = unknowns_.size();

@@ -29,7 +29,10 @@ HarmonicSolver::HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal,
   options_.validate();
   blocked_.assign(cls.size(), 0);
   for (std::size_t i = 0; i < cls.size(); ++i) blocked_[i] = cls[i] != 0;
-  if (options_.initial_guess == InitialGuess::kFastDistance) {
+  if (options_.kernel == Kernel::kQuadtree) {
+    fastSetup();  // the unknowns and the goal-connectivity; the uniform setup is never run
+    qtBuild();
+  } else if (options_.initial_guess == InitialGuess::kFastDistance) {
     fastSetup();  // the usable field now, the rest at the first call that needs it
   } else {
     setup();
@@ -39,6 +42,15 @@ HarmonicSolver::HarmonicSolver(const Grid<std::uint8_t>& cls, Cell goal,
 
 Grid<double> HarmonicSolver::logField() const {
   Grid<double> out(info_, kNegInf);
+  if (qt_) {
+    qtField();
+    for (int y = 0; y < info_.height; ++y)
+      for (int x = 0; x < info_.width; ++x) {
+        const std::size_t p = pad(x, y);
+        if (kind_[p] == kFree || kind_[p] == kGoal) out(x, y) = logValueAt(p);
+      }
+    return out;
+  }
   if (deferred_) {  // the fast guess: log u = -kFastDecay * D
     const double c = -kFastDecay * 0.2;
     for (int y = 0; y < info_.height; ++y) {
@@ -65,6 +77,9 @@ void HarmonicSolver::setLogField(const Grid<double>& log_u) {
   if (!log_u.info().sameFrame(info_) &&
       (log_u.width() != info_.width || log_u.height() != info_.height))
     throw std::invalid_argument("HarmonicSolver::setLogField: grid size differs from the map");
+  if (qt_)
+    throw std::invalid_argument(
+        "HarmonicSolver::setLogField: not available with SolverOptions.kernel quadtree");
   ensureSetup();
   if (scaled() && sD_.size() != v_.size()) initScale();
   for (std::size_t k : unknowns_) {
@@ -83,6 +98,10 @@ void HarmonicSolver::setLogField(const Grid<double>& log_u) {
 }
 
 void HarmonicSolver::applyInitialGuess(InitialGuess g) {
+  if (qt_) {  // the leaves restart from their own scale
+    qtBuild();
+    return;
+  }
   ensureSetup();
   if (g == InitialGuess::kFastDistance) {
     for (std::size_t k : unknowns_) v_[k] = lowValue();
@@ -102,6 +121,13 @@ void HarmonicSolver::applyInitialGuess(InitialGuess g) {
 }
 
 void HarmonicSolver::updateMap(const std::vector<CellChange>& changes) {
+  if (qt_) {  // the leaves are rebuilt for the new map (a cold start of the leaf problem)
+    for (const CellChange& ch : changes)
+      if (info_.inBounds(ch.cell)) blocked_[info_.index(ch.cell)] = ch.blocked ? 1 : 0;
+    fastSetup();
+    qtBuild();
+    return;
+  }
   ensureSetup();
   std::vector<double> old_log(v_.size(), kNegInf);
   for (std::size_t p = 0; p < v_.size(); ++p)

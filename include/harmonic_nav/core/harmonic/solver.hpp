@@ -64,6 +64,7 @@
 
 #include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/harmonic/detail/leaf_kernel.hpp"
 #include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
 #include "harmonic_nav/core/harmonic/field.hpp"
@@ -75,6 +76,11 @@ namespace harmonic {
 /// others (HarmonicSolver::options() reports the resolved method).
 enum class Method { kJacobi, kGaussSeidel, kSor, kRedBlackSor, kAdi, kMultigrid, kAuto };
 enum class Boundary { kDirichlet, kNeumann };
+/// The iteration kernel: the 5-point stencil on every cell, or seed 000's variable kernel
+/// (Eq. 3) on the leaves of a quadtree of the free space (leaves merged over free space,
+/// refined next to obstacles and the goal; the field interpolated back to the cells;
+/// docs/harmonic.md "Quadtree kernel").
+enum class Kernel { kUniform, kQuadtree };
 enum class StopRule { kMaxChange, kResidual, kDescent, kCertificate };
 enum class InitialGuess {
   kCold,               ///< u = 0 everywhere but the goal
@@ -109,6 +115,9 @@ const char* toString(InitialGuess g);
 /// Throws std::invalid_argument on an unknown name.
 InitialGuess initialGuessFromString(const std::string& s);
 const char* toString(SolveStatus s);
+const char* toString(Kernel k);
+/// Accepts uniform and quadtree; throws std::invalid_argument.
+Kernel kernelFromString(const std::string& s);
 
 struct SolverOptions {
   /// Defaults chosen by measurement (docs/harmonic.md "Measurements"): the scaled storage (the
@@ -151,6 +160,16 @@ struct SolverOptions {
   /// cycles once the residual is below 1e-2 (measured: docs/harmonic.md "Multigrid convergence:
   /// what was tried"); one iteration is still one cycle.
   int mg_krylov = 0;
+  /// The iteration kernel (default uniform). kQuadtree needs the scaled storage, Dirichlet
+  /// boundaries and method multigrid (kAuto), gauss_seidel or sor (on the leaf graph; sor with
+  /// omega 0 uses 1.9); mg_krylov is ignored there.
+  Kernel kernel = Kernel::kUniform;
+  /// kQuadtree: the largest leaf is 2^quadtree_max_level cells a side (0..12; 0 = every cell
+  /// its own leaf, exactly the 5-point stencil).
+  int quadtree_max_level = 5;
+  /// kQuadtree: a leaf of side s keeps ceil(quadtree_margin * s) free cells between itself and
+  /// any blocked cell, goal cell or the map border ([0, 4]; > 0 makes only 1x1 leaves touch them).
+  double quadtree_margin = 0.5;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -184,6 +203,7 @@ struct SolveResult {
   double time_ms = 0.0;        ///< this call
   double updates = 0.0;        ///< cell updates in this call (for flop counts)
   int rebases = 0;             ///< kScaled: rebases of the scale D since construction
+  std::size_t leaves = 0;      ///< kQuadtree: free leaves, the unknowns of the leaf problem
 
   bool converged() const { return status == SolveStatus::kConverged; }
   std::string summary() const;
@@ -225,6 +245,10 @@ class HarmonicSolver {
   Cell goal() const { return goal_; }
   bool goalValid() const { return goal_valid_; }
   std::size_t unknowns() const { return unknowns_.size(); }
+  /// Kernel::kQuadtree: the free leaves (the unknowns of the leaf problem); 0 otherwise.
+  std::size_t leaves() const { return qt_ ? qt_->leaves() : 0; }
+  /// Kernel::kQuadtree: cells relaxed by the last interpolation's certificate repair.
+  std::size_t repairedCells() const { return qt_ ? qt_repaired_ : 0; }
   double omega() const { return omega_; }
   int totalIterations() const { return total_iterations_; }
   /// Whether the cell is free and 4-connected to the goal (an unknown of the problem).
@@ -292,6 +316,7 @@ class HarmonicSolver {
   /// log u of padded cell p (goal 0; for kScaled log w - D).
   double logValueAt(std::size_t p) const {
     if (kind_[p] == kGoal) return 0.0;
+    if (qt_) return kind_[p] == kFree ? qt_log_[p] : kNegInf;
     if (deferred_) return kind_[p] == kFree ? -kFastDecay * 0.2 * fast_dist_[p] : kNegInf;
     if (!scaled()) return toLogValue(v_[p]);
     return v_[p] > 0.0 ? std::log(v_[p]) - sD_[p] : kNegInf;
@@ -340,6 +365,13 @@ class HarmonicSolver {
   double krylovIterate(bool stats);
   bool twoThreadSweep() const;       // detail/solver_inline.hpp
   SolveResult resultHeader() const;  // detail/solver_inline.hpp
+  // solver_quadtree.cpp: Kernel::kQuadtree
+  void qtBuild();
+  void qtField() const;
+  SolveResult qtResult() const;
+  bool qtConverged(SolveResult& r) const;
+  SolveResult qtSolve(const Budget& budget);
+  SolveResult qtEvaluate() const;
   // solver_certificate.cpp
   bool converged(SolveResult& r);
   void residualPass(SolveResult& r) const;
@@ -363,6 +395,10 @@ class HarmonicSolver {
   std::vector<detail::MgLevel> mg_, mg_spare_;
   detail::KrylovState kr_;
   int rebases_ = 0;
+  std::unique_ptr<detail::LeafKernel> qt_;  // Kernel::kQuadtree
+  mutable std::vector<double> qt_log_;      // its cell field (padded log u)
+  mutable bool qt_stale_ = true;
+  mutable std::size_t qt_repaired_ = 0;
   bool deferred_ = false;  // kFastDistance: setup() not yet run
   std::unique_ptr<std::int32_t[]>
       fast_dist_;  // kFastDistance while deferred: D [1/5 cell] on kFree cells

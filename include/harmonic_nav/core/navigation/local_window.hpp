@@ -207,7 +207,8 @@ class LocalWindow {
   void setOptions(const LocalWindowOptions& o) {
     o.validate();
     const bool rebuild = o.size != options_.size || o.resolution != options_.resolution ||
-                         o.solver.method != options_.solver.method;
+                         o.solver.method != options_.solver.method ||
+                         o.solver.kernel != options_.solver.kernel;
     const bool refilter =
         o.approach != options_.approach || o.turning_radius != options_.turning_radius ||
         o.cone_margin != options_.cone_margin || o.lookahead != options_.lookahead;

@@ -1,0 +1,150 @@
+// SolverOptions::kernel = Kernel::kQuadtree (seed 000's Eq. 3 on quadtree leaves, on the solver
+// path): against the uniform 5-point solver as the oracle. With 1x1 leaves the leaf problem is
+// the 5-point stencil, so the fields agree to the solver tolerance; with leaves up to 32 cells
+// the fields agree within a stated tolerance on log u; the converged leaf field carries the
+// descent certificate and the follower reaches the goal from every cell; options are checked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+#include "harmonic_test_maps.hpp"
+
+using namespace harmonic_nav;
+using namespace harmonic_nav::harmonic;
+
+namespace {
+
+// An office-like map: 128 x 96, three rooms per row with doors, some furniture.
+Grid<std::uint8_t> office() {
+  Grid<std::uint8_t> g(128, 96, 1.0, 0);
+  for (int y = 0; y < 96; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 1;
+  for (int x = 0; x < 128; ++x) g(x, 48) = g(x, 49) = 1;
+  for (int y = 20; y < 26; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;
+  for (int y = 70; y < 76; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;
+  for (int x = 10; x < 16; ++x) g(x, 48) = g(x, 49) = 0;
+  for (int x = 100; x < 106; ++x) g(x, 48) = g(x, 49) = 0;
+  for (int y = 60; y < 66; ++y)
+    for (int x = 55; x < 70; ++x) g(x, y) = 1;
+  for (int y = 10; y < 18; ++y)
+    for (int x = 100; x < 108; ++x) g(x, y) = 1;
+  return g;
+}
+
+SolverOptions quadtree(int max_level = 5) {
+  SolverOptions o;
+  o.kernel = Kernel::kQuadtree;
+  o.quadtree_max_level = max_level;
+  o.max_iterations = 300;
+  return o;
+}
+
+template <class F>
+std::string thrown(F f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(HarmonicKernel, OptionsAreValidated) {
+  EXPECT_EQ(SolverOptions{}.kernel, Kernel::kUniform);
+  EXPECT_EQ(kernelFromString("quadtree"), Kernel::kQuadtree);
+  EXPECT_EQ(kernelFromString("uniform"), Kernel::kUniform);
+  EXPECT_NE(thrown([] { kernelFromString("octree"); }).find("octree"), std::string::npos);
+  SolverOptions o = quadtree();
+  EXPECT_NO_THROW(o.validate());
+  o.representation = Representation::kLog;
+  EXPECT_NE(thrown([&] { o.validate(); }).find("kernel quadtree"), std::string::npos);
+  o = quadtree();
+  o.boundary = Boundary::kNeumann;
+  EXPECT_NE(thrown([&] { o.validate(); }).find("boundary"), std::string::npos);
+  o = quadtree();
+  o.method = Method::kAdi;
+  EXPECT_NE(thrown([&] { o.validate(); }).find("adi"), std::string::npos);
+  o = quadtree(13);
+  EXPECT_NE(thrown([&] { o.validate(); }).find("quadtree_max_level"), std::string::npos);
+  o = quadtree();
+  o.quadtree_margin = -1.0;
+  EXPECT_NE(thrown([&] { o.validate(); }).find("quadtree_margin"), std::string::npos);
+  // the solver refuses a warm start by field with the quadtree kernel
+  const Grid<std::uint8_t> g = office();
+  HarmonicSolver s(g, Cell{20, 20}, quadtree());
+  EXPECT_NE(thrown([&] { s.setLogField(s.logField()); }).find("quadtree"), std::string::npos);
+}
+
+TEST(HarmonicKernel, UnitLeavesGiveTheUniformField) {
+  const Grid<std::uint8_t> g = harmonic_nav_test::randomMap(48, 40, 0.2, 7);
+  const Cell goal = widestFreeCell(g);
+  for (const Method m : {Method::kMultigrid, Method::kGaussSeidel}) {
+    SolverOptions q = quadtree(0);
+    q.method = m;
+    q.max_iterations = m == Method::kMultigrid ? 300 : 200000;
+    q.residual_tolerance = 1e-10;
+    HarmonicSolver sq(g, goal, q);
+    const SolveResult rq = sq.solve();
+    ASSERT_TRUE(rq.converged()) << rq.summary();
+    EXPECT_EQ(sq.leaves(), sq.unknowns());
+    SolverOptions u;
+    u.residual_tolerance = 1e-10;
+    HarmonicSolver su(g, goal, u);
+    ASSERT_TRUE(su.solve().converged());
+    const Grid<double> a = sq.logField(), b = su.logField();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+      if (std::isfinite(a[i])) {
+        ASSERT_NEAR(a[i], b[i], 1e-6 * (1.0 + std::abs(b[i]))) << i;
+      }
+    }
+  }
+}
+
+// The leaf field against the uniform field on the office: >= 4x fewer unknowns; log u within
+// 8% (relative to the uniform log u, plus 0.1 absolute) on every connected cell; certified, and
+// the follower reaches the goal from every cell.
+TEST(HarmonicKernel, LeafFieldAgreesWithTheUniformFieldAndDescends) {
+  const Grid<std::uint8_t> g = office();
+  const Cell goal{20, 20};
+  HarmonicSolver sq(g, goal, quadtree());
+  const SolveResult rq = sq.solve();
+  ASSERT_TRUE(rq.converged()) << rq.summary();
+  EXPECT_TRUE(rq.descent_certified);
+  EXPECT_GE(static_cast<double>(sq.unknowns()) / static_cast<double>(sq.leaves()), 4.0)
+      << sq.leaves() << " leaves for " << sq.unknowns() << " cells";
+  HarmonicSolver su(g, goal, SolverOptions{});
+  ASSERT_TRUE(su.solve().converged());
+  const Grid<double> a = sq.logField(), b = su.logField();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+    if (!std::isfinite(a[i])) continue;
+    worst = std::max(worst, std::abs(a[i] - b[i]) / (0.1 + std::abs(b[i])));
+  }
+  EXPECT_LE(worst, 0.08);
+  ValidDescentOptions vo;
+  const ValidDescentResult vd = validDescent(a, g, goal, vo);
+  EXPECT_EQ(vd.fraction(), 1.0);
+  EXPECT_EQ(vd.discreteFraction(), 1.0);
+  const DescentResult d = followGradient(a, goal, Point2{120.5, 90.5}, {});
+  EXPECT_TRUE(d.reached()) << d.summary();
+}
+
+TEST(HarmonicKernel, WarmStartAfterAMapChangeRebuildsTheLeaves) {
+  const Grid<std::uint8_t> g = office();
+  const Cell goal{20, 20};
+  HarmonicSolver s(g, goal, quadtree());
+  ASSERT_TRUE(s.solve().converged());
+  const std::size_t before = s.unknowns();
+  s.updateMap({{Cell{64, 30}, true}});
+  const SolveResult r = s.solve();
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_EQ(s.unknowns(), before - 1);
+  EXPECT_FALSE(std::isfinite(s.logField()(64, 30)));
+  EXPECT_TRUE(r.descent_certified);
+}
