@@ -140,7 +140,10 @@ void LeafKernel::build(const std::vector<std::uint8_t>& kind) {
     }
     const long m = static_cast<long>(std::ceil(o_.margin * s));
     const long e = s + 2 * m;
-    if (x0 + s <= W_ && y0 + s <= H_ && count(sf, x0, y0, x0 + s, y0 + s) == long(s) * s &&
+    const int gdx = std::max({0, x0 - o_.goal.x, o_.goal.x - (x0 + s - 1)});
+    const int gdy = std::max({0, y0 - o_.goal.y, o_.goal.y - (y0 + s - 1)});
+    const bool near_goal = std::max(gdx, gdy) < o_.goal_margin * s;
+    if (!near_goal && x0 + s <= W_ && y0 + s <= H_ && count(sf, x0, y0, x0 + s, y0 + s) == long(s) * s &&
         count(sf, static_cast<int>(x0 - m), static_cast<int>(y0 - m), static_cast<int>(x0 + s + m),
               static_cast<int>(y0 + s + m)) == e * e) {
       const int id = static_cast<int>(leaf_.size());
@@ -574,7 +577,6 @@ void LeafKernel::cellField(std::vector<double>& out) const {
     const double c00 = corner(L.x0, L.y0), c10 = corner(L.x0 + L.size, L.y0),
                  c01 = corner(L.x0, L.y0 + L.size), c11 = corner(L.x0 + L.size, L.y0 + L.size);
     const bool ok = c00 > -kInf && c10 > -kInf && c01 > -kInf && c11 > -kInf;
-    const double lift = lv[i] - 0.25 * (c00 + c10 + c01 + c11);
     const double inv = 1.0 / L.size;
     for (int y = L.y0; y < L.y0 + L.size; ++y) {
       const double eta = (y + 0.5 - L.y0) * inv;
@@ -582,7 +584,7 @@ void LeafKernel::cellField(std::vector<double>& out) const {
         const double xi = (x + 0.5 - L.x0) * inv;
         out[pad(x, y)] =
             ok ? (1 - xi) * (1 - eta) * c00 + xi * (1 - eta) * c10 + (1 - xi) * eta * c01 +
-                     xi * eta * c11 + lift * 16.0 * xi * (1 - xi) * eta * (1 - eta)
+                     xi * eta * c11
                : lv[i];
       }
     }
@@ -597,6 +599,7 @@ void HarmonicSolver::qtBuild() {
   detail::LeafKernelOptions o;
   o.max_level = options_.quadtree_max_level;
   o.margin = options_.quadtree_margin;
+  o.goal = goal_;
   o.multigrid = options_.method == Method::kMultigrid;
   o.omega = options_.method == Method::kSor ? (options_.omega > 0.0 ? options_.omega : 1.9) : 1.0;
   o.smoothing = options_.mg_smoothing;

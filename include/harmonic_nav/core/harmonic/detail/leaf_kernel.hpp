@@ -29,6 +29,8 @@ struct LeafLevel {
 struct LeafKernelOptions {
   int max_level = 5;     // largest leaf 2^max_level cells a side
   double margin = 0.5;   // a leaf of side s keeps ceil(margin s) free cells around it
+  Cell goal{-1, -1};     // the goal: a leaf of side s stays goal_margin s cells away from it
+  double goal_margin = 2.0;
   bool multigrid = true; // else Gauss-Seidel / SOR over the leaves
   double omega = 1.0;    // relaxation (not multigrid)
   int smoothing = 2;
@@ -56,8 +58,7 @@ class LeafKernel {
   double residual(std::size_t& unreached) const;
   /// log u of every cell (padded, stride W + 2) from the leaves: a 1x1 leaf its own value; a
   /// larger leaf bilinear in log u between its corners (each corner the Eq. 3 mean of the
-  /// leaves around it) plus a bubble that restores the leaf's own value at its centre; goal
-  /// cells 0; others -inf.
+  /// leaves around it), which has no interior extremum; goal cells 0; others -inf.
   void cellField(std::vector<double>& out) const;
 
  private:
