@@ -48,7 +48,8 @@
 // solver_relax.cpp (solve() and the relaxations of the log and linear storages),
 // solver_scaled.cpp (the scaled storage), solver_multigrid.cpp (the multigrid hierarchy and
 // cycle), solver_krylov.cpp (FGMRES around the cycle, mg_krylov), solver_certificate.cpp
-// (residual, stopping rules, descent certificate) and
+// (residual, stopping rules, descent certificate), solver_quadtree.cpp (Kernel::kQuadtree: the
+// leaves, their multigrid and the cell field; detail/leaf_kernel.hpp) and
 // solver_options.cpp (names, validate()). Internal headers in harmonic/detail/: storage.hpp
 // (the storage policies), multigrid.hpp (the levels), solver_inline.hpp (inline helpers).
 #pragma once
