@@ -88,6 +88,7 @@ set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
   src/core/harmonic/solver_guess.cpp
   src/core/harmonic/solver_multigrid.cpp
   src/core/harmonic/solver_krylov.cpp
+  src/core/harmonic/solver_leaf_kernel.cpp
   src/core/harmonic/solver_options.cpp
   src/core/harmonic/solver_quadtree.cpp
   src/core/harmonic/solver_relax.cpp

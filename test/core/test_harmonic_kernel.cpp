@@ -132,7 +132,8 @@ TEST(HarmonicKernel, LeafFieldAgreesWithTheUniformFieldAndDescends) {
   for (const Point2 p : {Point2{120.5, 90.5}, Point2{120.5, 5.5}, Point2{5.5, 90.5}}) {
     const DescentResult dq = followGradient(a, goal, p, {}), du = followGradient(b, goal, p, {});
     ASSERT_TRUE(dq.reached() && du.reached()) << dq.summary() << " / " << du.summary();
-    const double lq = pathMetrics(dq.points, 1.0).length_m, lu = pathMetrics(du.points, 1.0).length_m;
+    const double lq = pathMetrics(dq.points, 1.0).length_m,
+                 lu = pathMetrics(du.points, 1.0).length_m;
     EXPECT_NEAR(lq / lu, 1.0, 0.05) << p.x << "," << p.y << ": " << lq << " against " << lu;
   }
   ValidDescentOptions vo;

@@ -2,7 +2,8 @@
 // seed 000's Eq. 3 on the leaves of a quadtree of the free space, in the scaled storage
 // u = exp(-D) w, relaxed by Gauss-Seidel / SOR on the leaf graph or by an aggregation multigrid
 // on it, and interpolated back to the cells. Internal: HarmonicSolver owns one; the
-// implementation is src/core/harmonic/solver_quadtree.cpp. docs/harmonic.md "Quadtree kernel".
+// implementation is src/core/harmonic/solver_leaf_kernel.cpp (the solver's side:
+// solver_quadtree.cpp). docs/harmonic.md "Quadtree kernel".
 #pragma once
 
 #include <cstddef>
