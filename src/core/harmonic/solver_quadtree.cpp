@@ -1,0 +1,184 @@
+// HarmonicSolver (harmonic/solver.hpp), Kernel::kQuadtree: the solver's side of the leaf problem
+// (harmonic/detail/leaf_kernel.hpp, solver_leaf_kernel.cpp): building it, solve / evaluate on
+// the leaves, the field interpolated back to the cells and the cells' descent certificate, with
+// the repair of the cells without a strictly better neighbour (docs/harmonic.md "Quadtree
+// kernel").
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "harmonic_nav/core/harmonic/detail/leaf_kernel.hpp"
+#include "harmonic_nav/core/harmonic/detail/solver_inline.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
+
+namespace harmonic_nav {
+namespace harmonic {
+
+void HarmonicSolver::qtBuild() {
+  detail::LeafKernelOptions o;
+  o.max_level = options_.quadtree_max_level;
+  o.margin = options_.quadtree_margin;
+  o.goal = goal_;
+  o.multigrid = options_.method == Method::kMultigrid;
+  o.omega = options_.method == Method::kSor ? (options_.omega > 0.0 ? options_.omega : 1.9) : 1.0;
+  o.smoothing = options_.mg_smoothing;
+  o.correction = options_.mg_correction;
+  o.cycle = options_.mg_cycle;
+  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o);
+  qt_stale_ = true;
+  omega_ = o.omega;
+}
+
+// The cell field from the leaves, then the cells without a strictly better allowed
+// 8-neighbour relaxed by the 5-point mean (which is below the largest neighbour unless all four
+// are equal), their neighbours re-checked, until none is left (or 64 rounds).
+void HarmonicSolver::qtField() const {
+  if (!qt_stale_) return;
+  qt_stale_ = false;
+  qt_->cellField(qt_log_);
+  const long S = static_cast<long>(stride_);
+  auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
+  auto lvAt = [&](std::size_t p) {
+    return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? qt_log_[p] : kNegInf);
+  };
+  auto ok = [&](std::size_t p) {
+    const double here = lvAt(p);
+    for (int k = 0; k < 8; ++k) {
+      const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+      const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
+      if (!open(q)) continue;
+      if (dx != 0 && dy != 0 &&
+          (!open(static_cast<std::size_t>(static_cast<long>(p) + dx)) ||
+           !open(static_cast<std::size_t>(static_cast<long>(p) + dy * S))))
+        continue;
+      if (lvAt(q) > here) return true;
+    }
+    return false;
+  };
+  std::vector<std::size_t> cand, next;
+  for (std::size_t p : unknowns_)
+    if (!ok(p)) cand.push_back(p);
+  qt_repaired_ = 0;
+  std::vector<std::uint8_t> mark;
+  for (int round = 0; round < 64 && !cand.empty(); ++round) {
+    next.clear();
+    for (std::size_t p : cand) {
+      if (kind_[p] != kFree || ok(p)) continue;
+      double t[4];
+      const long off[4] = {1, -1, S, -S};
+      for (int k = 0; k < 4; ++k)
+        t[k] = lvAt(static_cast<std::size_t>(static_cast<long>(p) + off[k]));
+      double m = std::max({t[0], t[1], t[2], t[3]});
+      if (m == kNegInf) continue;
+      double s = 0.0;
+      for (double v : t) s += std::exp(v - m);
+      qt_log_[p] = m + std::log(s / 4.0);
+      ++qt_repaired_;
+      for (int k = 0; k < 8; ++k)
+        next.push_back(
+            static_cast<std::size_t>(static_cast<long>(p) + kNeighbourDx[k] + kNeighbourDy[k] * S));
+      next.push_back(p);
+    }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    cand.swap(next);
+  }
+}
+
+SolveResult HarmonicSolver::qtResult() const {
+  SolveResult r = resultHeader();
+  r.leaves = qt_->leaves();
+  r.rebases = qt_->rebases();
+  return r;
+}
+
+// Residual over the leaves, then the stop rule with the certificate on the cell field.
+bool HarmonicSolver::qtConverged(SolveResult& r) const {
+  r.max_change = last_max_change_;
+  std::size_t unreached = 0;
+  r.residual = qt_->residual(unreached);
+  r.unreached = unreached;
+  if (options_.stop_rule == StopRule::kMaxChange)
+    return last_max_change_ <= options_.max_change_tolerance;
+  if (options_.stop_rule == StopRule::kCertificate) {
+    qtField();
+    return r.unreached == 0 && certify(r);
+  }
+  if (r.unreached > 0 || !(r.residual <= options_.residual_tolerance)) return false;
+  if (options_.stop_rule == StopRule::kResidual) return true;
+  qtField();
+  return certify(r);
+}
+
+SolveResult HarmonicSolver::qtSolve(const Budget& budget) {
+  SolveResult r = qtResult();
+  if (!goal_valid_) {
+    r.status = SolveStatus::kInvalidGoal;
+    return r;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (unknowns_.empty() || qt_->leaves() == 0) {
+    r.status = SolveStatus::kConverged;
+    r.residual = 0.0;
+    r.max_change = 0.0;
+    r.descent_certified = true;
+    return r;
+  }
+  const bool mg = options_.method == Method::kMultigrid;
+  for (;;) {
+    if (total_iterations_ >= options_.max_iterations ||
+        (budget.iterations > 0 && r.iterations >= budget.iterations)) {
+      r.status = SolveStatus::kIterationBudget;
+      break;
+    }
+    if (budget.time_ms > 0.0 && elapsed() >= budget.time_ms) {
+      r.status = SolveStatus::kTimeBudget;
+      break;
+    }
+    const bool regular = (total_iterations_ + 1) % options_.check_every == 0;
+    const bool check = mg || regular;
+    const bool stats = regular || (check && options_.stop_rule == StopRule::kMaxChange);
+    const double mc = qt_->iterate(stats);
+    qt_stale_ = true;
+    ++total_iterations_;
+    ++r.iterations;
+    r.updates += qt_->updatesPerIteration();
+    if (check) {
+      if (stats) last_max_change_ = mc;
+      if (qtConverged(r)) {
+        r.status = SolveStatus::kConverged;
+        break;
+      }
+      if (!std::isfinite(r.residual) && r.unreached == 0) {
+        r.status = SolveStatus::kDiverged;
+        break;
+      }
+    }
+  }
+  r.total_iterations = total_iterations_;
+  r.time_ms = elapsed();
+  r.rebases = qt_->rebases();
+  return r;
+}
+
+SolveResult HarmonicSolver::qtEvaluate() const {
+  SolveResult r = qtResult();
+  if (!goal_valid_) {
+    r.status = SolveStatus::kInvalidGoal;
+    return r;
+  }
+  r.status = qtConverged(r) ? SolveStatus::kConverged : SolveStatus::kIterationBudget;
+  qtField();
+  certify(r);
+  return r;
+}
+
+}  // namespace harmonic
+}  // namespace harmonic_nav
