@@ -126,18 +126,9 @@ int run(int argc, char** argv) {
       "field",     "map",    "goal",       "robots", "small",       "big",
       "obstacles", "sector", "seed",       "law",    "field-model", "drop",
       "delay-ms",  "fail",   "time-limit", "out",    "json"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << usage();
-      return 0;
-    }
-    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
-    const std::string key = a.substr(2);
-    if (std::find(known.begin(), known.end(), key) == known.end())
-      throw UsageError("unknown option " + a);
-    if (i + 1 >= argc) throw UsageError(a + " needs a value");
-    opt[key] = argv[++i];
+  if (!harmonic_nav::tools::parseKeyValues(argc, argv, known, opt)) {
+    std::cout << usage();
+    return 0;
   }
   if (opt.count("field") == opt.count("map"))
     throw UsageError("give exactly one of --field and --map");

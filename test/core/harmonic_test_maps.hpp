@@ -131,4 +131,20 @@ struct Annulus {
   }
 };
 
+/// An office-like map: 128 x 96, three rooms per row with doors, some furniture (1 blocked).
+inline harmonic_nav::Grid<std::uint8_t> office() {
+  harmonic_nav::Grid<std::uint8_t> g(128, 96, 1.0, 0);
+  for (int y = 0; y < 96; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 1;
+  for (int x = 0; x < 128; ++x) g(x, 48) = g(x, 49) = 1;
+  for (int y = 20; y < 26; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;  // doors
+  for (int y = 70; y < 76; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;
+  for (int x = 10; x < 16; ++x) g(x, 48) = g(x, 49) = 0;
+  for (int x = 100; x < 106; ++x) g(x, 48) = g(x, 49) = 0;
+  for (int y = 60; y < 66; ++y)  // furniture
+    for (int x = 55; x < 70; ++x) g(x, y) = 1;
+  for (int y = 10; y < 18; ++y)
+    for (int x = 100; x < 108; ++x) g(x, y) = 1;
+  return g;
+}
+
 }  // namespace harmonic_nav_test

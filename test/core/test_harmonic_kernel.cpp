@@ -17,21 +17,7 @@ using namespace harmonic_nav::harmonic;
 
 namespace {
 
-// An office-like map: 128 x 96, three rooms per row with doors, some furniture.
-Grid<std::uint8_t> office() {
-  Grid<std::uint8_t> g(128, 96, 1.0, 0);
-  for (int y = 0; y < 96; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 1;
-  for (int x = 0; x < 128; ++x) g(x, 48) = g(x, 49) = 1;
-  for (int y = 20; y < 26; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;
-  for (int y = 70; y < 76; ++y) g(42, y) = g(43, y) = g(86, y) = g(87, y) = 0;
-  for (int x = 10; x < 16; ++x) g(x, 48) = g(x, 49) = 0;
-  for (int x = 100; x < 106; ++x) g(x, 48) = g(x, 49) = 0;
-  for (int y = 60; y < 66; ++y)
-    for (int x = 55; x < 70; ++x) g(x, y) = 1;
-  for (int y = 10; y < 18; ++y)
-    for (int x = 100; x < 108; ++x) g(x, y) = 1;
-  return g;
-}
+using harmonic_nav_test::office;
 
 SolverOptions quadtree(int max_level = 5) {
   SolverOptions o;

@@ -91,7 +91,6 @@ void HarmonicSolver::residualPass(SolveResult& r) const {
 // a strictly larger value (the goal counts; sinks and blocked cells do not).
 bool HarmonicSolver::certify(SolveResult& r) const {
   std::size_t bad = 0;
-  const long S = static_cast<long>(stride_);
   const bool sc = scaled() || deferred_;  // deferred: the field lives in fast_dist_
   if (sc) {
     lg_.resize(kind_.size());
@@ -101,22 +100,8 @@ bool HarmonicSolver::certify(SolveResult& r) const {
     return kind_[p] == kGoal ? 0.0
                              : (kind_[p] == kFree ? (sc ? lg_[p] : toLogValue(v_[p])) : kNegInf);
   };
-  auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
-  for (std::size_t p : unknowns_) {
-    const double here = lv(p);
-    bool ok = false;
-    for (int k = 0; k < 8 && !ok; ++k) {
-      const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
-      const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
-      if (!open(q)) continue;
-      if (dx != 0 && dy != 0 &&
-          (!open(static_cast<std::size_t>(static_cast<long>(p) + dx)) ||
-           !open(static_cast<std::size_t>(static_cast<long>(p) + dy * S))))
-        continue;
-      if (lv(q) > here) ok = true;
-    }
-    if (!ok) ++bad;
-  }
+  for (std::size_t p : unknowns_)
+    if (!hasBetterNeighbour(p, lv)) ++bad;
   r.no_descent = bad;
   r.descent_certified = bad == 0;
   return bad == 0;

@@ -41,24 +41,10 @@ void HarmonicSolver::qtField() const {
   qt_stale_ = false;
   qt_->cellField(qt_log_);
   const long S = static_cast<long>(stride_);
-  auto open = [&](std::size_t p) { return kind_[p] == kFree || kind_[p] == kGoal; };
   auto lvAt = [&](std::size_t p) {
     return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? qt_log_[p] : kNegInf);
   };
-  auto ok = [&](std::size_t p) {
-    const double here = lvAt(p);
-    for (int k = 0; k < 8; ++k) {
-      const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
-      const std::size_t q = static_cast<std::size_t>(static_cast<long>(p) + dx + dy * S);
-      if (!open(q)) continue;
-      if (dx != 0 && dy != 0 &&
-          (!open(static_cast<std::size_t>(static_cast<long>(p) + dx)) ||
-           !open(static_cast<std::size_t>(static_cast<long>(p) + dy * S))))
-        continue;
-      if (lvAt(q) > here) return true;
-    }
-    return false;
-  };
+  auto ok = [&](std::size_t p) { return hasBetterNeighbour(p, lvAt); };
   std::vector<std::size_t> cand, next;
   for (std::size_t p : unknowns_)
     if (!ok(p)) cand.push_back(p);
@@ -133,15 +119,7 @@ SolveResult HarmonicSolver::qtSolve(const Budget& budget) {
   }
   const bool mg = options_.method == Method::kMultigrid;
   for (;;) {
-    if (total_iterations_ >= options_.max_iterations ||
-        (budget.iterations > 0 && r.iterations >= budget.iterations)) {
-      r.status = SolveStatus::kIterationBudget;
-      break;
-    }
-    if (budget.time_ms > 0.0 && elapsed() >= budget.time_ms) {
-      r.status = SolveStatus::kTimeBudget;
-      break;
-    }
+    if (outOfBudget(budget, elapsed, r)) break;
     const bool regular = (total_iterations_ + 1) % options_.check_every == 0;
     const bool check = mg || regular;
     const bool stats = regular || (check && options_.stop_rule == StopRule::kMaxChange);

@@ -41,15 +41,7 @@ SolveResult HarmonicSolver::solve(const Budget& budget) {
     return r;
   }
   for (;;) {
-    if (total_iterations_ >= options_.max_iterations ||
-        (budget.iterations > 0 && r.iterations >= budget.iterations)) {
-      r.status = SolveStatus::kIterationBudget;
-      break;
-    }
-    if (budget.time_ms > 0.0 && elapsed() >= budget.time_ms) {
-      r.status = SolveStatus::kTimeBudget;
-      break;
-    }
+    if (outOfBudget(budget, elapsed, r)) break;
     // a multigrid cycle costs about as much as 8 sweeps: its stop rule is checked every cycle
     const bool regular = (total_iterations_ + 1) % options_.check_every == 0;
     const bool check = options_.method == Method::kMultigrid || regular;

@@ -3,11 +3,14 @@
 // tools exit 2 on it).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace harmonic_nav {
 namespace tools {
@@ -57,6 +60,23 @@ inline std::pair<double, double> parseXY(const std::string& key, const std::stri
   const auto c = v.find(',');
   if (c == std::string::npos) throw UsageError("--" + key + ": expected X,Y (got '" + v + "')");
   return {parseDouble(key, v.substr(0, c)), parseDouble(key, v.substr(c + 1))};
+}
+
+/// The "--key value" pairs of argv, each key one of `known`; false when --help or -h asks for the
+/// usage instead. Refuses a bare argument, an unknown option and an option without its value.
+inline bool parseKeyValues(int argc, char** argv, const std::vector<std::string>& known,
+                           std::map<std::string, std::string>& opt) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") return false;
+    if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+    const std::string key = a.substr(2);
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw UsageError("unknown option " + a);
+    if (i + 1 >= argc) throw UsageError(a + " needs a value");
+    opt[key] = argv[++i];
+  }
+  return true;
 }
 
 }  // namespace tools

@@ -369,6 +369,14 @@ class HarmonicSolver {
   void mgPrecondition(const double* q, double* e);
   double krylovIterate(bool stats);
   bool twoThreadSweep() const;       // detail/solver_inline.hpp
+  /// Whether unknown p has an allowed 8-neighbour move (no corner cut past a blocked cell) to
+  /// an open cell of strictly larger lv(q) (detail/solver_inline.hpp).
+  template <class LogValue>
+  bool hasBetterNeighbour(std::size_t p, const LogValue& lv) const;
+  /// Sets r.status and returns true when the next iteration would pass the iteration budget
+  /// (max_iterations or budget.iterations) or the time budget (elapsed() in ms).
+  template <class Elapsed>
+  bool outOfBudget(const Budget& budget, const Elapsed& elapsed, SolveResult& r) const;
   SolveResult resultHeader() const;  // detail/solver_inline.hpp
   // solver_quadtree.cpp: Kernel::kQuadtree
   void qtBuild();

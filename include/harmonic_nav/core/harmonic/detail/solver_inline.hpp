@@ -103,6 +103,37 @@ inline void HarmonicSolver::forEachCoarseCorrection(Add&& add) const {
     }
 }
 
+template <class LogValue>
+inline bool HarmonicSolver::hasBetterNeighbour(std::size_t p, const LogValue& lv) const {
+  const long S = static_cast<long>(stride_);
+  auto open = [&](std::size_t q) { return kind_[q] == kFree || kind_[q] == kGoal; };
+  auto at = [&](long off) { return static_cast<std::size_t>(static_cast<long>(p) + off); };
+  const double here = lv(p);
+  for (int k = 0; k < 8; ++k) {
+    const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+    const std::size_t q = at(dx + dy * S);
+    if (!open(q)) continue;
+    if (dx != 0 && dy != 0 && (!open(at(dx)) || !open(at(dy * S)))) continue;
+    if (lv(q) > here) return true;
+  }
+  return false;
+}
+
+template <class Elapsed>
+inline bool HarmonicSolver::outOfBudget(const Budget& budget, const Elapsed& elapsed,
+                                        SolveResult& r) const {
+  if (total_iterations_ >= options_.max_iterations ||
+      (budget.iterations > 0 && r.iterations >= budget.iterations)) {
+    r.status = SolveStatus::kIterationBudget;
+    return true;
+  }
+  if (budget.time_ms > 0.0 && elapsed() >= budget.time_ms) {
+    r.status = SolveStatus::kTimeBudget;
+    return true;
+  }
+  return false;
+}
+
 // Whether a sweep splits its rows over two threads (see splitRows).
 inline bool HarmonicSolver::twoThreadSweep() const {
   return options_.threads == 2 && unknowns_.size() > 50000;
