@@ -42,6 +42,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>diagnostic_msgs</depend>
   <depend>map_msgs</depend>
+  <depend>roslib</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>

@@ -2,7 +2,7 @@
 set(HARMONIC_NAV_ROS_COMPONENTS
   roscpp rosconsole std_msgs std_srvs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs dynamic_reconfigure
-  diagnostic_msgs map_msgs)
+  diagnostic_msgs map_msgs roslib)
 find_package(catkin REQUIRED COMPONENTS ${HARMONIC_NAV_ROS_COMPONENTS} message_generation)
 
 # Services of our own (srv/): sim_base's obstacle services.

@@ -1,11 +1,12 @@
 <!-- team.launch's robots: team_robot in namespace robot_<index>, then this file again for
      index + 1 while index + 1 < robots. machine: the launch <machine> to run them on ("": this
-     one). Include it directly to start only some robots: index:=K last:=K runs robot_K alone. -->
+     one). Include it directly to start only some robots: index:=K last:=K runs robot_K alone; the
+     defaults (robots 0..2 of 3 on the package's turtlebot3_world) are team.launch's. -->
 <launch>
-  <arg name="index"/>
-  <arg name="robots"/>
+  <arg name="index" default="0"/>
+  <arg name="robots" default="3"/>
   <arg name="last" default="$(eval arg('robots') - 1)"/>
-  <arg name="map"/>
+  <arg name="map" default="$(find harmonic_nav)/maps/turtlebot3_world/map.yaml"/>
   <arg name="seed" default="1"/>
   <arg name="sector" default="1.0"/>
   <arg name="law" default="newton"/>

@@ -8,6 +8,7 @@
 #include <harmonic_nav/ShareInfo.h>
 #include <harmonic_nav/TeamCommand.h>
 #include <harmonic_nav/TeamSense.h>
+#include <ros/package.h>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -171,6 +172,9 @@ inline void readTeamParams(const ros::NodeHandle& nh, TeamParams& p, tm::Scenari
     throw std::invalid_argument("parameter " + nh.resolveName(name) + " " + rule + " (got " + got +
                                 ")");
   };
+  // default: team.launch's map, the package's turtlebot3_world
+  if (p.map.empty())
+    p.map = ros::package::getPath("harmonic_nav") + "/maps/turtlebot3_world/map.yaml";
   readParam(nh, "map", p.map);
   if (p.map.empty()) bad("map", "must name a map_server YAML file", "''");
   readParam(nh, "robots", to.robots);
