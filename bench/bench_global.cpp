@@ -1,7 +1,15 @@
 // bench_global: the project's grid planners against the peer, ros-planning/navigation's navfn
 // and global_planner (noetic-devel 9ad644198e13), measured in the same run.
 //
-//   bench_global [--runs N | N] [--peer-src DIR] [--peer-build DIR]
+//   bench_global [--runs N | N] [--peer-src DIR] [--peer-build DIR] [--harmonic]
+//                [--harmonic-runs N] [--samples N] [--cases willow,willow_query,willow2x,...]
+//
+// --harmonic: also the project's harmonic field (harmonic::HarmonicSolver) on the same grid with
+// navfn's goal, in the first --harmonic-runs rounds (default 3): the fast usable field and the
+// converged field (sound stop rule) with the uniform multigrid, FGMRES(8) and the quadtree
+// kernel, each with its CPU ratio to navfn, cycles, residual, certificate and the sampled
+// valid-descent fraction (--samples cells, default 2000; see HarmonicSeries below).
+// --cases: the inputs to run (default all: willow, willow_query, willow2x, maze1024, maze512x2).
 //
 // --peer-src DIR: a checkout (or `git archive`) of ros-planning/navigation holding navfn/ and
 // global_planner/. Their sources navfn/src/navfn.cpp and global_planner/src/{dijkstra, astar,
@@ -48,12 +56,15 @@
 #include <vector>
 
 #include "harmonic_nav/core/cspace.hpp"
+#include "harmonic_nav/core/harmonic/descent.hpp"
+#include "harmonic_nav/core/harmonic/solver.hpp"
 #include "harmonic_nav/core/map_io.hpp"
 #include "harmonic_nav/core/movingai.hpp"
 #include "harmonic_nav/core/planning/dijkstra.hpp"
 
 namespace hn = harmonic_nav;
 namespace pl = harmonic_nav::planning;
+namespace hh = harmonic_nav::harmonic;
 
 namespace {
 
@@ -196,9 +207,104 @@ void timeOnce(Series& s, F&& f) {
   s.wall.push_back(pl::msSince(t0));
 }
 
+// ---- The project's harmonic field on the same grid (--harmonic). ----------------------------
+// Variants: the usable field alone (InitialGuess::kFastDistance, no refinement: the CLI's
+// --guess fast_distance --time-budget-ms 0) and the converged field by the sound stop rule
+// (StopRule::kDescent: relative residual <= 1e-6 and the descent certificate) with the default
+// multigrid (W-cycles), with FGMRES(8) around the cycle (mg_krylov 8) and with the quadtree
+// kernel. Timed: construction + solve() + logField() (the field handed to the follower), thread
+// CPU. Untimed, after the last round: certificate() (fast field), the valid-descent fraction of
+// the follower over --samples sampled goal-connected cells, the follower's path from the start.
+struct HarmonicSeries : Series {
+  HarmonicSeries(std::string n, hh::SolverOptions o, bool fast_field)
+      : Series(std::move(n)), opt(o), fast(fast_field) {}
+  hh::SolverOptions opt;
+  bool fast = false;
+  hh::SolveResult result;
+  std::size_t unknowns = 0, leaves = 0;
+  hn::Grid<double> logu;
+};
+
+std::vector<HarmonicSeries> harmonicVariants() {
+  std::vector<HarmonicSeries> v;
+  hh::SolverOptions fast;
+  fast.initial_guess = hh::InitialGuess::kFastDistance;
+  hh::SolverOptions mg;  // defaults: scaled storage, multigrid W-cycle, kDescent, residual 1e-6
+  mg.max_iterations = 300;  // the CLI's cap (a stalled solve shows as not converged)
+  hh::SolverOptions kr = mg;
+  kr.mg_krylov = 8;
+  hh::SolverOptions qt = mg;
+  qt.kernel = hh::Kernel::kQuadtree;
+  v.emplace_back("harmonic fast field (no refinement)", fast, true);
+  v.emplace_back("harmonic converged, multigrid", mg, false);
+  v.emplace_back("harmonic converged, multigrid+FGMRES(8)", kr, false);
+  v.emplace_back("harmonic converged, quadtree kernel", qt, false);
+  return v;
+}
+
+void timeHarmonic(HarmonicSeries& h, const hn::Grid<std::uint8_t>& cls, const hn::Cell& goal) {
+  h.logu = hn::Grid<double>();  // the previous round's field freed outside the timing
+  std::unique_ptr<hh::HarmonicSolver> solver;
+  timeOnce(h, [&](Series&) {
+    solver = std::make_unique<hh::HarmonicSolver>(cls, goal, h.opt);
+    if (!h.fast) h.result = solver->solve();
+    h.logu = solver->logField();
+  });
+  if (h.fast) h.result = solver->certificate();  // certified by construction; checked here
+  h.found = h.fast ? h.result.descent_certified && h.result.unreached == 0 : h.result.converged();
+  h.unknowns = solver->unknowns();
+  h.leaves = solver->leaves();
+  solver.reset();  // freed outside the timing
+}
+
+void printHarmonic(std::vector<HarmonicSeries>& hs, const hn::Grid<std::uint8_t>& cls,
+                   const hn::Cell& start, const hn::Cell& goal, int hruns, int runs, long samples,
+                   double nav_c, double nav_len) {
+  std::printf(
+      "  harmonic field, same grid and goal as navfn (first %d of the %d rounds; construction + "
+      "solve + logField, medians;
+  ratio: CPU median against navfn's CPU median of all %d "
+      "rounds; valid descent over %ld sampled cells, untimed):
+",
+      hruns, runs, runs, samples);
+  for (HarmonicSeries& h : hs) {
+    if (h.cpu.empty()) continue;
+    const double w = median(h.wall), c = median(h.cpu);
+    hh::ValidDescentOptions vo;
+    vo.samples = samples;
+    vo.threads = 2;
+    const hh::ValidDescentResult vd = hh::validDescent(h.logu, cls, goal, vo);
+    const hh::DescentResult path =
+        hh::followGradient(h.logu, goal, hh::Point2{start.x + 0.5, start.y + 0.5});
+    std::printf("  %-40s %8.2f / %8.2f ms", h.name.c_str(), w, c);
+    if (nav_c > 0) std::printf("  CPU ratio %6.2fx navfn", c / nav_c);
+    if (h.fast)
+      std::printf("  no cycles, residual -, ");
+    else
+      std::printf("  %3d cycles (%s), residual %.2e, ", h.result.iterations,
+                  hh::toString(h.result.status), h.result.residual);
+    std::printf("%s (unreached %zu, no descent %zu), %zu unknowns",
+                h.result.descent_certified ? "certified" : "NOT certified", h.result.unreached,
+                h.result.no_descent, h.unknowns);
+    if (h.leaves) std::printf(" (%zu leaves)", h.leaves);
+    std::printf(", valid descent %.6f (pure %.6f) of %zu, follower path %.1f cells%s", vd.fraction(),
+                vd.pureFraction(), vd.cells_tested, path.length,
+                path.reached() ? "" : " (NOT reached)");
+    if (nav_len > 0) std::printf(" (%.3fx navfn's)", path.length / nav_len);
+    std::printf("\n");
+  }
+}
+
+struct Config {
+  int runs = 15;
+  int harmonic_runs = 0;  // 0: no harmonic rows
+  long samples = 2000;
+  Peer peer;
+};
+
 // start, goal: given, or (x < 0) the approximate diameter from `seed`.
-void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed, int runs,
-             const Peer& peer, hn::Cell start = {-1, -1}, hn::Cell goal = {-1, -1}) {
+void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed,
+             const Config& cfg, hn::Cell start = {-1, -1}, hn::Cell goal = {-1, -1}) {
   // The peer treats the map's outermost cells as obstacles (navfn's setCostmap,
   // global_planner's outlineMap): they are blocked for every planner.
   for (int x = 0; x < mask.width(); ++x) mask(x, 0) = mask(x, mask.height() - 1) = 0;
@@ -213,6 +319,12 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
   for (std::size_t i = 0; i < mask.size(); ++i) costs[i] = mask.data()[i] ? 0 : 254;
   const int nx = mask.width(), ny = mask.height();
 
+  const int runs = cfg.runs;
+  const Peer& peer = cfg.peer;
+  hn::Grid<std::uint8_t> cls(mask.info(), 1);  // the solver's convention: 0 free, 1 blocked
+  for (std::size_t i = 0; i < mask.size(); ++i) cls[i] = mask[i] ? 0 : 1;
+  std::vector<HarmonicSeries> hs;
+  if (cfg.harmonic_runs > 0) hs = harmonicVariants();
   pl::GridSearch gs(mask);
   pl::GridSearchF gsf(mask);
   pl::GridSearchOptions wopt;
@@ -252,6 +364,8 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
     });
     timeOnce(ast, [&](Series& s) { project(s, 1); });
     timeOnce(wa, [&](Series& s) { project(s, 2); });
+    if (r < cfg.harmonic_runs)
+      for (HarmonicSeries& h : hs) timeHarmonic(h, cls, goal);
   }
   std::printf(
       "\n%s: %d x %d, %zu free cells, start (%d, %d) goal (%d, %d), %d rounds (medians; wall ms / "
@@ -272,6 +386,9 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
     std::printf(" %.2fx project Dijkstra\n", c / dij_c);
   }
   if (!peer.ok()) std::printf("  (no --peer-src: peer planners not measured)\n");
+  if (!hs.empty())
+    printHarmonic(hs, cls, start, goal, std::min(cfg.harmonic_runs, runs), runs, cfg.samples,
+                  nav_c, peer.ok() ? navfn.length : 0.0);
   if (wa.length > 1.5 * dij.length + 1e-9 || std::fabs(ast.length - dij.length) > 1e-6 * dij.length)
     std::printf("  WARNING: A* length %.6f / weighted %.6f against Dijkstra %.6f\n", ast.length,
                 wa.length, dij.length);
@@ -318,45 +435,77 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
 }  // namespace
 
 int main(int argc, char** argv) {
-  int runs = 15;
+  Config cfg;
+  int harmonic_runs = 3;
+  bool harmonic = false;
   std::string peer_src, peer_build;
+  const std::vector<std::string> all_cases = {"willow", "willow_query", "willow2x", "maze1024",
+                                              "maze512x2"};
+  std::vector<std::string> cases = all_cases;
+  auto usage = [](const std::string& why) {
+    std::fprintf(stderr,
+                 "bench_global: %s\nusage: bench_global [--runs N] [--peer-src DIR] [--peer-build "
+                 "DIR] [--harmonic] [--harmonic-runs N] [--samples N] [--cases LIST]\n",
+                 why.c_str());
+    std::exit(2);
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_global: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
+      if (i + 1 >= argc) usage(a + " needs a value");
       return argv[++i];
     };
+    auto count = [&](long lo) {
+      const std::string v = value();
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < lo)
+        usage(a + " must be an integer >= " + std::to_string(lo) + " (got '" + v + "')");
+      return n;
+    };
     if (a == "--runs") {
-      runs = std::atoi(value().c_str());
-      if (runs < 1) {
-        std::fprintf(stderr, "bench_global: --runs must be >= 1 (got %d)\n", runs);
-        return 2;
-      }
+      cfg.runs = static_cast<int>(count(1));
     } else if (a == "--peer-src") {
       peer_src = value();
     } else if (a == "--peer-build") {
       peer_build = value();
+    } else if (a == "--harmonic") {
+      harmonic = true;
+    } else if (a == "--harmonic-runs") {
+      harmonic_runs = static_cast<int>(count(1));
+      harmonic = true;
+    } else if (a == "--samples") {
+      cfg.samples = count(0);
+    } else if (a == "--cases") {
+      cases.clear();
+      const std::string v = value();
+      std::size_t b = 0;
+      while (b <= v.size()) {
+        const std::size_t e = std::min(v.find(',', b), v.size());
+        const std::string c = v.substr(b, e - b);
+        if (std::find(all_cases.begin(), all_cases.end(), c) == all_cases.end())
+          usage("--cases: unknown case '" + c +
+                "' (willow, willow_query, willow2x, maze1024, maze512x2)");
+        cases.push_back(c);
+        b = e + 1;
+      }
     } else if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos) {
-      runs = std::max(1, std::atoi(a.c_str()));  // the older form: bench_global N
+      cfg.runs = std::max(1, std::atoi(a.c_str()));  // the older form: bench_global N
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_global [--runs N] [--peer-src DIR] [--peer-build DIR] (unknown "
-                   "option '%s')\n",
-                   a.c_str());
-      return 2;
+      usage("unknown option '" + a + "'");
     }
   }
-  Peer peer;
+  cfg.harmonic_runs = harmonic ? std::min(harmonic_runs, cfg.runs) : 0;
+  auto wanted = [&](const char* c) {
+    return std::find(cases.begin(), cases.end(), c) != cases.end();
+  };
   if (peer_src.empty())
     std::printf(
         "bench_global: no --peer-src given: the peer (ros-planning/navigation navfn, "
         "global_planner) is not "
         "measured; project figures only\n");
   else
-    peer = loadPeer(peer_src, peer_build);
+    cfg.peer = loadPeer(peer_src, peer_build);
 
   const std::string yaml =
       std::string(HARMONIC_NAV_SOURCE_DIR) + "/maps/willow_full/willow-full-0.05.yaml";
@@ -368,22 +517,28 @@ int main(int argc, char** argv) {
   for (int y = 0; y < wmask.height(); ++y)
     for (int x = 0; x < wmask.width(); ++x)
       if (wmask(x, y) && cs.clearance(x, y) > cs.clearance[wseed]) wseed = hn::Cell{x, y};
-  runCase("willow_full (C-space, r = 0.2 m)", wmask, wseed, runs, peer);
-  runCase("willow_full, docs/global_planning.md's query", wmask, wseed, runs, peer,
-          hn::Cell{39, 225}, hn::Cell{1116, 215});
-  runCase("willow_full 2x (mask upsampled 2 x 2)", upsample2(wmask),
-          hn::Cell{2 * wseed.x, 2 * wseed.y}, runs, peer);
-  runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", makeMaze(64, 8, 8, 42), hn::Cell{1, 1},
-          runs, peer);
-  const hn::MovingAiMap mz = hn::loadMovingAiMap(std::string(HARMONIC_NAV_SOURCE_DIR) +
-                                                 "/test/data/movingai/maze512-4-0.map");
-  const hn::Grid<std::uint8_t> mzmask = upsample2(pl::maskFromOccupancy(mz.grid));
-  hn::Cell mseed{0, 0};
-  for (std::size_t i = 0; i < mzmask.size(); ++i)
-    if (mzmask.data()[i]) {
-      mseed = hn::Cell{static_cast<int>(i % mzmask.width()), static_cast<int>(i / mzmask.width())};
-      break;
-    }
-  runCase("MovingAI maze512-4-0 2x (1024 x 1024)", mzmask, mseed, runs, peer);
+  if (wanted("willow")) runCase("willow_full (C-space, r = 0.2 m)", wmask, wseed, cfg);
+  if (wanted("willow_query"))
+    runCase("willow_full, docs/global_planning.md's query", wmask, wseed, cfg, hn::Cell{39, 225},
+            hn::Cell{1116, 215});
+  if (wanted("willow2x"))
+    runCase("willow_full 2x (mask upsampled 2 x 2)", upsample2(wmask),
+            hn::Cell{2 * wseed.x, 2 * wseed.y}, cfg);
+  if (wanted("maze1024"))
+    runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", makeMaze(64, 8, 8, 42),
+            hn::Cell{1, 1}, cfg);
+  if (wanted("maze512x2")) {
+    const hn::MovingAiMap mz = hn::loadMovingAiMap(std::string(HARMONIC_NAV_SOURCE_DIR) +
+                                                   "/test/data/movingai/maze512-4-0.map");
+    const hn::Grid<std::uint8_t> mzmask = upsample2(pl::maskFromOccupancy(mz.grid));
+    hn::Cell mseed{0, 0};
+    for (std::size_t i = 0; i < mzmask.size(); ++i)
+      if (mzmask.data()[i]) {
+        mseed =
+            hn::Cell{static_cast<int>(i % mzmask.width()), static_cast<int>(i / mzmask.width())};
+        break;
+      }
+    runCase("MovingAI maze512-4-0 2x (1024 x 1024)", mzmask, mseed, cfg);
+  }
   return 0;
 }

@@ -4,7 +4,12 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast] [--history]
+//                  [--fast] [--history] [--window-sizes 128,256,512]
+//                  [--window-methods multigrid,multigrid/k8,multigrid/q]
+//
+// --windows: the local planner's windows (localWindows below) with the --window-methods (same
+// syntax as --methods; default uniform multigrid, FGMRES(8), quadtree kernel) and sizes; use
+// --methods none to print only those.
 //
 // --history: the relative residual after every iteration (multigrid: every cycle), first rep.
 // Multigrid variants: multigrid/k8 (mg_krylov 8), /s3 (mg_smoothing), /a1.0 (mg_correction),
@@ -576,74 +581,102 @@ void seedFigures() {
   }
 }
 
-// The local window of the planner node: crops of a map (128^2, 256^2) around its widest cell,
-// converged from the guess, then re-solved warm after one cell is blocked; against the 50 ms
-// period of a 20 Hz controller. Median of `reps`.
-void localWindows(const std::vector<BenchMap>& maps, int reps,
+// The local window of the planner node: crops of a map (`sides`, default 128^2, 256^2, 512^2)
+// around its widest cell (a map smaller than the window in a direction is taken whole in that
+// direction, and the line says so), for each method: the certified field (the certificate alone,
+// checked every iteration), the cold converged solve by the sound rule (residual 1e-6 +
+// certificate; construction included) and the warm re-solve after one cell about 20 cells from
+// the goal is blocked; against the 50 ms period of a 20 Hz controller, CPU time (process; the
+// solver is single-threaded). Median of `reps`. Last, per window size and method, the worst cold
+// fraction over the maps against issue 16's targets (256^2 <= 0.5 period, 512^2 <= 1 period).
+void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector<int>& sides,
                   const std::vector<MethodSpec>& specs) {
-  for (const BenchMap& m : maps) {
-    for (int side : {128, 256})
-    for (const MethodSpec& spec : specs) {
-      if (m.cls.width() < side || m.cls.height() < side) continue;
-      const int x0 = std::clamp(m.goal.x - side / 2, 0, m.cls.width() - side);
-      const int y0 = std::clamp(m.goal.y - side / 2, 0, m.cls.height() - side);
-      Grid<std::uint8_t> w(side, side, m.cls.resolution(), 1);
-      for (int y = 0; y < side; ++y)
-        for (int x = 0; x < side; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
-      const Cell goal{m.goal.x - x0, m.goal.y - y0};
-      std::vector<double> cold_ms, warm_ms, cert_ms, cold_cpu, warm_cpu;
-      int cold_it = 0, warm_it = 0, cert_it = 0;
-      for (int r = 0; r < reps; ++r) {
-        {  // a usable field: the certificate alone (residual bound off), check every iteration
-          SolverOptions oc;
-          oc.method = spec.method;
-          oc.representation = spec.rep;
-          oc.max_iterations = 20000;  // a stalled solve shows as not converged instead of hanging
-          oc.residual_tolerance = 1e300;
-          oc.check_every = 1;
-          const double tc = now_ms();
-          HarmonicSolver sc(w, goal, oc);
-          const SolveResult rcert = sc.solve();
-          cert_ms.push_back(now_ms() - tc);
-          cert_it = rcert.iterations;
-        }
-        SolverOptions o;
-        o.method = spec.method;
-        o.representation = spec.rep;
-        o.max_iterations = 20000;
-        const double t0 = now_ms(), c0 = cpu_ms();
-        HarmonicSolver s(w, goal, o);
-        const SolveResult rc = s.solve();
-        cold_ms.push_back(now_ms() - t0);
-        cold_cpu.push_back(cpu_ms() - c0);
-        cold_it = rc.iterations;
-        // block a connected cell about 20 cells from the goal
-        Cell c = goal;
-        for (int d = 20; d < side; ++d) {
-          const Cell t{std::min(side - 1, goal.x + d), goal.y};
-          if (s.connected(t)) {
-            c = t;
-            break;
+  constexpr double kPeriod = 50.0;
+  std::map<std::pair<int, std::string>, std::pair<double, std::string>> worst;  // cold fraction
+  std::map<std::pair<int, std::string>, int> not_converged;
+  std::printf(
+      "local windows: fractions of a %.0f ms period, CPU time (wall in brackets), median of %d\n",
+      kPeriod, reps);
+  for (const BenchMap& m : maps)
+    for (int side : sides)
+      for (const MethodSpec& spec : specs) {
+        const int ww = std::min(side, m.cls.width()), wh = std::min(side, m.cls.height());
+        const int x0 = std::clamp(m.goal.x - ww / 2, 0, m.cls.width() - ww);
+        const int y0 = std::clamp(m.goal.y - wh / 2, 0, m.cls.height() - wh);
+        Grid<std::uint8_t> w(ww, wh, m.cls.resolution(), 1);
+        for (int y = 0; y < wh; ++y)
+          for (int x = 0; x < ww; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
+        const Cell goal{m.goal.x - x0, m.goal.y - y0};
+        std::vector<double> cold_ms, warm_ms, cert_cpu, cold_cpu, warm_cpu;
+        SolveResult rcert, rc, rw;
+        std::size_t unknowns = 0, leaves = 0;
+        for (int r = 0; r < reps; ++r) {
+          SolverOptions base = spec.mg;
+          base.method = spec.method;
+          base.representation = spec.rep;
+          base.max_iterations = 20000;  // a stalled solve shows as not converged, not a hang
+          {  // a usable field: the certificate alone (residual bound off), every iteration
+            SolverOptions oc = base;
+            oc.residual_tolerance = 1e300;
+            oc.check_every = 1;
+            const double c0 = cpu_ms();
+            HarmonicSolver sc(w, goal, oc);
+            rcert = sc.solve();
+            cert_cpu.push_back(cpu_ms() - c0);
           }
+          const double t0 = now_ms(), c0 = cpu_ms();
+          HarmonicSolver s(w, goal, base);
+          rc = s.solve();
+          cold_ms.push_back(now_ms() - t0);
+          cold_cpu.push_back(cpu_ms() - c0);
+          unknowns = s.unknowns();
+          leaves = s.leaves();
+          // block a connected cell about 20 cells from the goal
+          Cell c = goal;
+          for (int d = 20; d < ww; ++d) {
+            const Cell t{std::min(ww - 1, goal.x + d), goal.y};
+            if (s.connected(t)) {
+              c = t;
+              break;
+            }
+          }
+          const double t1 = now_ms(), c1 = cpu_ms();
+          s.updateMap({{c, true}});
+          rw = s.solve();
+          warm_ms.push_back(now_ms() - t1);
+          warm_cpu.push_back(cpu_ms() - c1);
         }
-        const double t1 = now_ms(), c1 = cpu_ms();
-        s.updateMap({{c, true}});
-        const SolveResult rw = s.solve();
-        warm_ms.push_back(now_ms() - t1);
-        warm_cpu.push_back(cpu_ms() - c1);
-        warm_it = rw.iterations;
+        const std::string size = std::to_string(side) + "^2";
+        const std::string crop =
+            ww == side && wh == side
+                ? size
+                : size + " = " + std::to_string(ww) + "x" + std::to_string(wh) +
+                      (ww == m.cls.width() && wh == m.cls.height() ? " (whole map)"
+                                                                   : " (map smaller)");
+        const double cold = median(cold_cpu) / kPeriod;
+        std::printf(
+            "%-18s window %-26s %-20s %7zu unknowns%s: certified %d it %.3f; cold converged %3d it "
+            "%.3f [%.3f] %s%s; warm %3d it %.3f [%.3f] %s\n",
+            m.name.c_str(), crop.c_str(), spec.label.c_str(), unknowns,
+            leaves ? (" (" + std::to_string(leaves) + " leaves)").c_str() : "",
+            rcert.iterations, median(cert_cpu) / kPeriod, rc.iterations, cold,
+            median(cold_ms) / kPeriod, toString(rc.status),
+            rc.descent_certified ? " certified" : " NOT certified", rw.iterations,
+            median(warm_cpu) / kPeriod, median(warm_ms) / kPeriod, toString(rw.status));
+        std::fflush(stdout);
+        auto& wv = worst[{side, spec.label}];
+        if (cold >= wv.first) wv = {cold, m.name};
+        if (!rc.converged()) ++not_converged[{side, spec.label}];
       }
-      std::printf(
-          "%-18s window %dx%d %-16s: certified (guess + %d it) %.1f ms = %.2f of a 50 ms period; "
-          "converged (residual 1e-6) %d it %.1f ms = %.2f (cpu %.1f ms = %.2f); warm after a "
-          "one-cell change %d it "
-          "%.1f ms = %.2f (cpu %.1f ms = %.2f)\n",
-          m.name.c_str(), side, side, spec.label.c_str(), cert_it, median(cert_ms),
-          median(cert_ms) / 50.0, cold_it, median(cold_ms), median(cold_ms) / 50.0,
-          median(cold_cpu), median(cold_cpu) / 50.0, warm_it, median(warm_ms),
-          median(warm_ms) / 50.0, median(warm_cpu), median(warm_cpu) / 50.0);
-      std::fflush(stdout);
-    }
+  std::printf("local windows, worst cold converged fraction over the %zu maps:\n", maps.size());
+  for (const auto& [key, v] : worst) {
+    const double target = key.first <= 256 ? 0.5 : key.first <= 512 ? 1.0 : 0.0;
+    std::printf("  %d^2 %-20s worst %.3f (%s), %d not converged", key.first, key.second.c_str(),
+                v.first, v.second.c_str(), not_converged[key]);
+    if (key.first == 256 || key.first == 512)
+      std::printf("; issue 16 target <= %.1f period: %s", target,
+                  v.first <= target && not_converged[key] == 0 ? "met" : "NOT met");
+    std::printf("\n");
   }
 }
 
@@ -654,6 +687,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> only,
       methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
+  std::vector<std::string> window_methods = {"multigrid", "multigrid/k8", "multigrid/q"};
+  std::vector<int> window_sides = {128, 256, 512};
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -675,6 +710,18 @@ int main(int argc, char** argv) {
     else if (k == "--history") a.history = true;
     else if (k == "--no-seed") seed = false;
     else if (k == "--windows") windows = true;
+    else if (k == "--window-methods") window_methods = split(val());
+    else if (k == "--window-sizes") {
+      window_sides.clear();
+      for (const std::string& t : split(val())) {
+        const int n = std::atoi(t.c_str());
+        if (n < 8 || t.find_first_not_of("0123456789") != std::string::npos) {
+          std::fprintf(stderr, "--window-sizes: bad size '%s' (integers >= 8)\n", t.c_str());
+          return 2;
+        }
+        window_sides.push_back(n);
+      }
+    }
     else if (k == "--central-gradient") a.central = true;
     else if (k == "--representation") rep = representationFromString(val());
     else if (k == "--no-dijkstra") dijkstra = false;
@@ -760,9 +807,11 @@ int main(int argc, char** argv) {
         m.name.c_str(), gbs, n, 32.0 / gbs);
     if (sweeps) sweepFigures(m, gbs);
   }
-  if (windows)
-    localWindows(maps, a.reps,
-                 {parseMethod("sor", Representation::kLog), parseMethod("multigrid", rep)});
+  if (windows) {
+    std::vector<MethodSpec> wspecs;
+    for (const std::string& mn : window_methods) wspecs.push_back(parseMethod(mn, rep));
+    localWindows(maps, a.reps, window_sides, wspecs);
+  }
   if (seed) seedFigures();
   return 0;
 }
