@@ -229,7 +229,7 @@ std::vector<HarmonicSeries> harmonicVariants() {
   std::vector<HarmonicSeries> v;
   hh::SolverOptions fast;
   fast.initial_guess = hh::InitialGuess::kFastDistance;
-  hh::SolverOptions mg;  // defaults: scaled storage, multigrid W-cycle, kDescent, residual 1e-6
+  hh::SolverOptions mg;     // defaults: scaled storage, multigrid W-cycle, kDescent, residual 1e-6
   mg.max_iterations = 300;  // the CLI's cap (a stalled solve shows as not converged)
   hh::SolverOptions kr = mg;
   kr.mg_krylov = 8;
@@ -262,10 +262,8 @@ void printHarmonic(std::vector<HarmonicSeries>& hs, const hn::Grid<std::uint8_t>
                    double nav_c, double nav_len) {
   std::printf(
       "  harmonic field, same grid and goal as navfn (first %d of the %d rounds; construction + "
-      "solve + logField, medians;
-  ratio: CPU median against navfn's CPU median of all %d "
-      "rounds; valid descent over %ld sampled cells, untimed):
-",
+      "solve + logField, medians;\n  ratio: CPU median against navfn's CPU median of all %d "
+      "rounds; valid descent over %ld sampled cells, untimed):\n",
       hruns, runs, runs, samples);
   for (HarmonicSeries& h : hs) {
     if (h.cpu.empty()) continue;
@@ -287,8 +285,8 @@ void printHarmonic(std::vector<HarmonicSeries>& hs, const hn::Grid<std::uint8_t>
                 h.result.descent_certified ? "certified" : "NOT certified", h.result.unreached,
                 h.result.no_descent, h.unknowns);
     if (h.leaves) std::printf(" (%zu leaves)", h.leaves);
-    std::printf(", valid descent %.6f (pure %.6f) of %zu, follower path %.1f cells%s", vd.fraction(),
-                vd.pureFraction(), vd.cells_tested, path.length,
+    std::printf(", valid descent %.6f (pure %.6f) of %zu, follower path %.1f cells%s",
+                vd.fraction(), vd.pureFraction(), vd.cells_tested, path.length,
                 path.reached() ? "" : " (NOT reached)");
     if (nav_len > 0) std::printf(" (%.3fx navfn's)", path.length / nav_len);
     std::printf("\n");
@@ -303,8 +301,8 @@ struct Config {
 };
 
 // start, goal: given, or (x < 0) the approximate diameter from `seed`.
-void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed,
-             const Config& cfg, hn::Cell start = {-1, -1}, hn::Cell goal = {-1, -1}) {
+void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed, const Config& cfg,
+             hn::Cell start = {-1, -1}, hn::Cell goal = {-1, -1}) {
   // The peer treats the map's outermost cells as obstacles (navfn's setCostmap,
   // global_planner's outlineMap): they are blocked for every planner.
   for (int x = 0; x < mask.width(); ++x) mask(x, 0) = mask(x, mask.height() - 1) = 0;
@@ -387,8 +385,8 @@ void runCase(const char* name, hn::Grid<std::uint8_t> mask, const hn::Cell& seed
   }
   if (!peer.ok()) std::printf("  (no --peer-src: peer planners not measured)\n");
   if (!hs.empty())
-    printHarmonic(hs, cls, start, goal, std::min(cfg.harmonic_runs, runs), runs, cfg.samples,
-                  nav_c, peer.ok() ? navfn.length : 0.0);
+    printHarmonic(hs, cls, start, goal, std::min(cfg.harmonic_runs, runs), runs, cfg.samples, nav_c,
+                  peer.ok() ? navfn.length : 0.0);
   if (wa.length > 1.5 * dij.length + 1e-9 || std::fabs(ast.length - dij.length) > 1e-6 * dij.length)
     std::printf("  WARNING: A* length %.6f / weighted %.6f against Dijkstra %.6f\n", ast.length,
                 wa.length, dij.length);
@@ -525,8 +523,8 @@ int main(int argc, char** argv) {
     runCase("willow_full 2x (mask upsampled 2 x 2)", upsample2(wmask),
             hn::Cell{2 * wseed.x, 2 * wseed.y}, cfg);
   if (wanted("maze1024"))
-    runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", makeMaze(64, 8, 8, 42),
-            hn::Cell{1, 1}, cfg);
+    runCase("maze 1024 x 1024, 8-cell corridors (seed 42)", makeMaze(64, 8, 8, 42), hn::Cell{1, 1},
+            cfg);
   if (wanted("maze512x2")) {
     const hn::MovingAiMap mz = hn::loadMovingAiMap(std::string(HARMONIC_NAV_SOURCE_DIR) +
                                                    "/test/data/movingai/maze512-4-0.map");
