@@ -213,7 +213,7 @@ void timeOnce(Series& s, F&& f) {
 // (StopRule::kDescent: relative residual <= 1e-6 and the descent certificate) with the default
 // multigrid (W-cycles), with FGMRES(8) around the cycle (mg_krylov 8) and with the quadtree
 // kernel. Timed: construction + solve() + logField() (the field handed to the follower), thread
-// CPU. Untimed, after the last round: certificate() (fast field), the valid-descent fraction of
+// CPU (construction and solve() also apart). Untimed, after the last round: certificate() (fast field), the valid-descent fraction of
 // the follower over --samples sampled goal-connected cells, the follower's path from the start.
 struct HarmonicSeries : Series {
   HarmonicSeries(std::string n, hh::SolverOptions o, bool fast_field)
@@ -222,6 +222,7 @@ struct HarmonicSeries : Series {
   bool fast = false;
   hh::SolveResult result;
   std::size_t unknowns = 0, leaves = 0;
+  std::vector<double> construct_cpu, solve_cpu;  // [ms] thread CPU of the two parts
   hn::Grid<double> logu;
 };
 
@@ -246,9 +247,14 @@ void timeHarmonic(HarmonicSeries& h, const hn::Grid<std::uint8_t>& cls, const hn
   h.logu = hn::Grid<double>();  // the previous round's field freed outside the timing
   std::unique_ptr<hh::HarmonicSolver> solver;
   timeOnce(h, [&](Series&) {
+    const double c0 = threadCpuMs();
     solver = std::make_unique<hh::HarmonicSolver>(cls, goal, h.opt);
+    const double c1 = threadCpuMs();
     if (!h.fast) h.result = solver->solve();
+    const double c2 = threadCpuMs();
     h.logu = solver->logField();
+    h.construct_cpu.push_back(c1 - c0);
+    h.solve_cpu.push_back(c2 - c1);
   });
   if (h.fast) h.result = solver->certificate();  // certified by construction; checked here
   h.found = h.fast ? h.result.descent_certified && h.result.unreached == 0 : h.result.converged();
@@ -276,6 +282,8 @@ void printHarmonic(std::vector<HarmonicSeries>& hs, const hn::Grid<std::uint8_t>
         hh::followGradient(h.logu, goal, hh::Point2{start.x + 0.5, start.y + 0.5});
     std::printf("  %-40s %8.2f / %8.2f ms", h.name.c_str(), w, c);
     if (nav_c > 0) std::printf("  CPU ratio %6.2fx navfn", c / nav_c);
+    std::printf(" (construction %.1f + solve %.1f ms CPU)", median(h.construct_cpu),
+                median(h.solve_cpu));
     if (h.fast)
       std::printf("  no cycles, residual -, ");
     else
