@@ -594,6 +594,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
   constexpr double kPeriod = 50.0;
   std::map<std::pair<int, std::string>, std::pair<double, std::string>> worst;  // cold fraction
   std::map<std::pair<int, std::string>, int> not_converged;
+  std::map<std::pair<int, std::string>, std::string> missed;  // maps over the target
   std::printf(
       "local windows: fractions of a %.0f ms period, CPU time (wall in brackets), median of %d\n",
       kPeriod, reps);
@@ -607,7 +608,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
         for (int y = 0; y < wh; ++y)
           for (int x = 0; x < ww; ++x) w(x, y) = m.cls(x0 + x, y0 + y);
         const Cell goal{m.goal.x - x0, m.goal.y - y0};
-        std::vector<double> cold_ms, warm_ms, cert_cpu, cold_cpu, warm_cpu;
+        std::vector<double> cold_ms, warm_ms, cert_cpu, cold_cpu, warm_cpu, setup_cpu;
         SolveResult rcert, rc, rw;
         std::size_t unknowns = 0, leaves = 0;
         for (int r = 0; r < reps; ++r) {
@@ -626,6 +627,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
           }
           const double t0 = now_ms(), c0 = cpu_ms();
           HarmonicSolver s(w, goal, base);
+          setup_cpu.push_back(cpu_ms() - c0);
           rc = s.solve();
           cold_ms.push_back(now_ms() - t0);
           cold_cpu.push_back(cpu_ms() - c0);
@@ -656,17 +658,20 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
         const double cold = median(cold_cpu) / kPeriod;
         std::printf(
             "%-18s window %-26s %-20s %7zu unknowns%s: certified %d it %.3f; cold converged %3d it "
-            "%.3f [%.3f] %s%s; warm %3d it %.3f [%.3f] %s\n",
+            "%.3f [%.3f] (construction %.3f) %s%s; warm %3d it %.3f [%.3f] %s\n",
             m.name.c_str(), crop.c_str(), spec.label.c_str(), unknowns,
             leaves ? (" (" + std::to_string(leaves) + " leaves)").c_str() : "",
             rcert.iterations, median(cert_cpu) / kPeriod, rc.iterations, cold,
-            median(cold_ms) / kPeriod, toString(rc.status),
+            median(cold_ms) / kPeriod, median(setup_cpu) / kPeriod, toString(rc.status),
             rc.descent_certified ? " certified" : " NOT certified", rw.iterations,
             median(warm_cpu) / kPeriod, median(warm_ms) / kPeriod, toString(rw.status));
         std::fflush(stdout);
         auto& wv = worst[{side, spec.label}];
         if (cold >= wv.first) wv = {cold, m.name};
         if (!rc.converged()) ++not_converged[{side, spec.label}];
+        const double target = side <= 256 ? 0.5 : 1.0;
+        if ((side == 256 || side == 512) && (cold > target || !rc.converged()))
+          missed[{side, spec.label}] += " " + m.name;
       }
   std::printf("local windows, worst cold converged fraction over the %zu maps:\n", maps.size());
   for (const auto& [key, v] : worst) {
@@ -674,8 +679,9 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
     std::printf("  %d^2 %-20s worst %.3f (%s), %d not converged", key.first, key.second.c_str(),
                 v.first, v.second.c_str(), not_converged[key]);
     if (key.first == 256 || key.first == 512)
-      std::printf("; issue 16 target <= %.1f period: %s", target,
-                  v.first <= target && not_converged[key] == 0 ? "met" : "NOT met");
+      std::printf("; issue 16 target <= %.1f period: %s%s", target,
+                  missed[key].empty() ? "met on every map" : "NOT met on",
+                  missed[key].c_str());
     std::printf("\n");
   }
 }
