@@ -660,9 +660,9 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
             "%-18s window %-26s %-20s %7zu unknowns%s: certified %d it %.3f; cold converged %3d it "
             "%.3f [%.3f] (construction %.3f) %s%s; warm %3d it %.3f [%.3f] %s\n",
             m.name.c_str(), crop.c_str(), spec.label.c_str(), unknowns,
-            leaves ? (" (" + std::to_string(leaves) + " leaves)").c_str() : "",
-            rcert.iterations, median(cert_cpu) / kPeriod, rc.iterations, cold,
-            median(cold_ms) / kPeriod, median(setup_cpu) / kPeriod, toString(rc.status),
+            leaves ? (" (" + std::to_string(leaves) + " leaves)").c_str() : "", rcert.iterations,
+            median(cert_cpu) / kPeriod, rc.iterations, cold, median(cold_ms) / kPeriod,
+            median(setup_cpu) / kPeriod, toString(rc.status),
             rc.descent_certified ? " certified" : " NOT certified", rw.iterations,
             median(warm_cpu) / kPeriod, median(warm_ms) / kPeriod, toString(rw.status));
         std::fflush(stdout);
@@ -680,8 +680,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
                 v.first, v.second.c_str(), not_converged[key]);
     if (key.first == 256 || key.first == 512)
       std::printf("; issue 16 target <= %.1f period: %s%s", target,
-                  missed[key].empty() ? "met on every map" : "NOT met on",
-                  missed[key].c_str());
+                  missed[key].empty() ? "met on every map" : "NOT met on", missed[key].c_str());
     std::printf("\n");
   }
 }
