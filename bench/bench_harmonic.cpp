@@ -158,7 +158,8 @@ struct MethodSpec {
 
 // name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
 // mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
-// (Kernel::kQuadtree) with /lN quadtree_max_level N and /mX quadtree_margin X (multigrid/q/l4).
+// (Kernel::kQuadtree) with /lN quadtree_max_level N, /mX quadtree_margin X and /dN
+// quadtree_scale N (multigrid/q/l4).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -191,6 +192,7 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
     else if (t[0] == 'c') m.mg.mg_cycle = std::stoi(v);
     else if (t[0] == 'l') m.mg.quadtree_max_level = std::stoi(v);
     else if (t[0] == 'm') m.mg.quadtree_margin = std::stod(v);
+    else if (t[0] == 'd') m.mg.quadtree_scale = std::stoi(v);
     else throw std::invalid_argument("bad method suffix /" + t);
     m.label += "/" + t;
   }
@@ -243,6 +245,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.kernel = spec.mg.kernel;
     o.quadtree_max_level = spec.mg.quadtree_max_level;
     o.quadtree_margin = spec.mg.quadtree_margin;
+    o.quadtree_scale = spec.mg.quadtree_scale;
     const bool history = a.history && rep == 0;
     if (history)
       std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(),

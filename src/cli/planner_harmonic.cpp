@@ -264,7 +264,13 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     opt.max_change_tolerance = a.getDouble("max-change-tolerance", opt.max_change_tolerance);
     opt.omega = a.getDouble("omega", opt.omega);
     opt.mg_krylov = a.getInt("mg-krylov", opt.mg_krylov);
-    if (a.has("kernel")) opt.kernel = hh::kernelFromString(a.get("kernel"));
+    if (a.has("kernel")) {
+      try {
+        opt.kernel = hh::kernelFromString(a.get("kernel"));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--") + e.what());  // "--kernel must be ..."
+      }
+    }
     opt.quadtree_max_level = a.getInt("quadtree-max-level", opt.quadtree_max_level);
     opt.quadtree_margin = a.getDouble("quadtree-margin", opt.quadtree_margin);
     // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000

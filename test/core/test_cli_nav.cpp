@@ -1,5 +1,6 @@
 // harmonic_nav_plan's planners of issue 17 parts 3, 4, 6 as a user runs them: --world ...
 // --planner navfunction, --planner apf, and the harmonic planner's --figure/--contours/--starts.
+// Also --kernel quadtree (issue 16).
 // The binary: $HARMONIC_NAV_CLI when set, else the one built beside this test.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -164,4 +165,44 @@ TEST(CliHarmonicKrylov, ConvergesInFewerCyclesAndBadValuesAreNamed) {
   CliRun bad = runCli(q + " --mg-krylov 51");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("mg_krylov"), std::string::npos) << bad.err;
+}
+
+// --kernel (issue 16): the quadtree kernel from the CLI on a real map (the package's
+// turtlebot3_world), against the uniform kernel's run of the same query.
+TEST(CliKernel, QuadtreeIsConvergedCertifiedWithFewerUnknownsAndItsPathReachesTheGoal) {
+  const std::string map = kSrc + "/maps/turtlebot3_world/map.yaml";
+  const std::string q = "--map " + map + " --start -1.9,-0.5 --goal 1.9,0.5 --planner harmonic";
+  const CliRun rq = runCli(q + " --kernel quadtree --valid-descent --json -");
+  ASSERT_EQ(rq.code, 0) << rq.err;
+  const CliRun ru = runCli(q + " --json -");
+  ASSERT_EQ(ru.code, 0) << ru.err;
+  const nlohmann::json jq = rq.json(), ju = ru.json();
+  EXPECT_EQ(jq["status"], "found");
+  EXPECT_EQ(jq["kernel"], "quadtree");
+  EXPECT_EQ(ju["kernel"], "uniform");
+  EXPECT_EQ(jq["solver_status"], "converged");
+  EXPECT_TRUE(jq["descent_certified"].get<bool>());
+  EXPECT_EQ(jq["cells_without_descent"], 0);
+  // the unknowns are the goal-connected cells for both kernels; the leaves are fewer
+  EXPECT_EQ(jq["unknowns"], ju["unknowns"]);
+  EXPECT_GT(jq["leaves"].get<std::size_t>(), 0u);
+  EXPECT_LT(2 * jq["leaves"].get<std::size_t>(), jq["unknowns"].get<std::size_t>());
+  EXPECT_EQ(jq["valid_descent_fraction"].get<double>(), 1.0);
+  EXPECT_GT(jq["cells_tested"].get<long>(), 1000);
+  // the path ends at the goal and is as long as the uniform kernel's within 5%
+  ASSERT_GE(jq["path"].size(), 2u);
+  const auto& last = jq["path"].back();
+  EXPECT_NEAR(last[0].get<double>(), 1.9, 0.1);
+  EXPECT_NEAR(last[1].get<double>(), 0.5, 0.1);
+  EXPECT_NEAR(jq["path_length_m"].get<double>(), ju["path_length_m"].get<double>(),
+              0.05 * ju["path_length_m"].get<double>());
+}
+
+TEST(CliKernel, UnknownKernelIsABadCommandLine) {
+  const std::string map = kSrc + "/maps/turtlebot3_world/map.yaml";
+  const CliRun r = runCli("--map " + map +
+                          " --start -1.9,-0.5 --goal 1.9,0.5 --planner harmonic --kernel bogus");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--kernel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
 }

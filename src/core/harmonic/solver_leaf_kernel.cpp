@@ -81,11 +81,11 @@ void LeafLevel::residual() {
 }
 
 LeafKernel::LeafKernel(const std::vector<std::uint8_t>& kind, const GridInfo& info,
-                       const LeafKernelOptions& o)
+                       const LeafKernelOptions& o, const std::vector<double>* cell_guess)
     : o_(o), info_(info), W_(info.width), H_(info.height) {
   res_hist_[0] = res_hist_[1] = res_hist_[2] = kInf;
   build(kind);
-  initScale(kind);
+  initScale(kind, cell_guess);
   coefficients();
   hierarchy();
 }
@@ -221,8 +221,34 @@ void LeafKernel::build(const std::vector<std::uint8_t>& kind) {
 
 // D: Dijkstra over the leaf graph from the goal cells, an edge of length R costing R times the
 // mean strip decay acosh(2 - cos(pi / (2h))) of its ends, h = clearance + 1/2 at the leaf centre.
-void LeafKernel::initScale(const std::vector<std::uint8_t>& kind) {
+void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
+                           const std::vector<double>* cell_guess) {
   const std::size_t S = static_cast<std::size_t>(W_) + 2;
+  std::vector<double> D(n_, kInf);
+  if (cell_guess && o_.scale != 0) {
+    const std::vector<double>& g = *cell_guess;
+    auto at = [&](int x, int y) {
+      return g[static_cast<std::size_t>(y + 1) * S + static_cast<std::size_t>(x + 1)];
+    };
+    bool ok = true;
+    for (std::size_t i = 0; i < n_ && ok; ++i) {
+      const Leaf& L = leaf_[i];
+      if (o_.scale == 1) {
+        D[i] = -at(L.x0 + L.size / 2, L.y0 + L.size / 2);
+      } else {
+        double s = 0.0;
+        for (int y = L.y0; y < L.y0 + L.size; ++y)
+          for (int x = L.x0; x < L.x0 + L.size; ++x) s += at(x, y);
+        D[i] = -s / (static_cast<double>(L.size) * L.size);
+      }
+      ok = std::isfinite(D[i]);
+    }
+    if (ok) {
+      scaleFinish(std::move(D));
+      return;
+    }
+    std::fill(D.begin(), D.end(), kInf);
+  }
   Grid<std::uint8_t> mask(info_, 1);
   for (int y = 0; y < H_; ++y)
     for (int x = 0; x < W_; ++x) {
@@ -238,7 +264,6 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind) {
     const double c = cl(L.x0 + L.size / 2, L.y0 + L.size / 2);
     rate[i] = decay(std::max(1.0, c + 0.5));
   }
-  std::vector<double> D(n_, kInf);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
   for (std::size_t i = 0; i < n_; ++i)
@@ -265,6 +290,10 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind) {
       }
     }
   }
+  scaleFinish(std::move(D));
+}
+
+void LeafKernel::scaleFinish(std::vector<double> D) {
   lv_.assign(1, LeafLevel{});
   LeafLevel& z = lv_[0];
   z.n = n_;

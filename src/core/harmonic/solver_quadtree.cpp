@@ -18,7 +18,7 @@
 namespace harmonic_nav {
 namespace harmonic {
 
-void HarmonicSolver::qtBuild() {
+void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
   detail::LeafKernelOptions o;
   o.max_level = options_.quadtree_max_level;
   o.margin = options_.quadtree_margin;
@@ -28,7 +28,37 @@ void HarmonicSolver::qtBuild() {
   o.smoothing = options_.mg_smoothing;
   o.correction = options_.mg_correction;
   o.cycle = options_.mg_cycle;
-  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o);
+  o.scale = std::min(2, options_.quadtree_scale);
+  std::vector<double> guess;
+  if (goal_valid_ && (warm || o.scale != 0)) {
+    if (warm) o.scale = 2;
+    guess.assign(kind_.size(), kNegInf);
+    bool holes = !warm;
+    if (warm)
+      for (std::size_t p : unknowns_) {
+        guess[p] = (*warm)[p];
+        holes = holes || !std::isfinite(guess[p]);
+      }
+    if (holes) {  // cold, or cells the old field did not reach: the uniform guess
+      Grid<double> g;
+      if (options_.quadtree_scale > 2 && !warm) {
+        SolverOptions u = options_;
+        u.kernel = Kernel::kUniform;
+        u.max_iterations = options_.quadtree_scale - 2;
+        HarmonicSolver us(blockedGrid(), goal_, u, sinks_, goal_region_);
+        us.solve();
+        g = us.logField();
+      } else {
+        g = distanceTransformGuess();
+      }
+      for (std::size_t p : unknowns_)
+        if (!std::isfinite(guess[p])) {
+          const Cell c = unpad(p);
+          guess[p] = g(c.x, c.y);
+        }
+    }
+  }
+  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o, guess.empty() ? nullptr : &guess);
   qt_stale_ = true;
   omega_ = o.omega;
 }

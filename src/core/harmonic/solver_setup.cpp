@@ -121,11 +121,13 @@ void HarmonicSolver::applyInitialGuess(InitialGuess g) {
 }
 
 void HarmonicSolver::updateMap(const std::vector<CellChange>& changes) {
-  if (qt_) {  // the leaves are rebuilt for the new map (a cold start of the leaf problem)
+  if (qt_) {  // the leaves are rebuilt for the new map, their scale the old cell field
+    qtField();
+    const std::vector<double> old = qt_log_;
     for (const CellChange& ch : changes)
       if (info_.inBounds(ch.cell)) blocked_[info_.index(ch.cell)] = ch.blocked ? 1 : 0;
     fastSetup();
-    qtBuild();
+    qtBuild(&old);
     return;
   }
   ensureSetup();

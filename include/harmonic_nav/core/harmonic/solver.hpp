@@ -171,6 +171,11 @@ struct SolverOptions {
   /// kQuadtree: a leaf of side s keeps ceil(quadtree_margin * s) free cells between itself and
   /// any blocked cell, goal cell or the map border ([0, 4]; > 0 makes only 1x1 leaves touch them).
   double quadtree_margin = 0.5;
+  /// kQuadtree: the leaf problem's starting scale (measuring, docs/harmonic.md "Quadtree
+  /// kernel"): 0 the leaf-graph distance, 1 the uniform guess at the leaf's centre cell, 2 the
+  /// uniform guess's mean over the leaf, 2 + N (N >= 1): the uniform solver's field after N
+  /// multigrid cycles from its guess, its mean over the leaf.
+  int quadtree_scale = 0;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -379,7 +384,7 @@ class HarmonicSolver {
   bool outOfBudget(const Budget& budget, const Elapsed& elapsed, SolveResult& r) const;
   SolveResult resultHeader() const;  // detail/solver_inline.hpp
   // solver_quadtree.cpp: Kernel::kQuadtree
-  void qtBuild();
+  void qtBuild(const std::vector<double>* warm = nullptr);  // warm: the old cell field
   void qtField() const;
   SolveResult qtResult() const;
   bool qtConverged(SolveResult& r) const;

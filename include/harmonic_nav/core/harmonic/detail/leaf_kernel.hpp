@@ -37,14 +37,19 @@ struct LeafKernelOptions {
   int smoothing = 2;
   double correction = 1.5;
   int cycle = 2;
+  /// The starting scale D: 0 the leaf-graph Dijkstra distance, 1 the cell guess at the leaf's
+  /// centre cell, 2 the mean of the cell guess over the leaf's cells (1, 2 need `cell_guess`).
+  int scale = 0;
 };
 
 class LeafKernel {
  public:
   /// `kind`: the solver's padded kind array (stride W + 2): 1 a free goal-connected cell (an
   /// unknown), 2 a goal cell (u = 1), anything else blocked (u = 0).
+  /// `cell_guess`: a log u guess per cell (padded like `kind`), the source of the starting
+  /// scale for LeafKernelOptions::scale 1 and 2 (null: the leaf-graph distance).
   LeafKernel(const std::vector<std::uint8_t>& kind, const GridInfo& info,
-             const LeafKernelOptions& o);
+             const LeafKernelOptions& o, const std::vector<double>* cell_guess = nullptr);
 
   std::size_t leaves() const { return n_; }
   std::size_t goalLeaves() const { return ngoal_; }
@@ -69,7 +74,8 @@ class LeafKernel {
   double cx(std::size_t i) const { return leaf_[i].x0 + 0.5 * leaf_[i].size; }
   double cy(std::size_t i) const { return leaf_[i].y0 + 0.5 * leaf_[i].size; }
   void build(const std::vector<std::uint8_t>& kind);
-  void initScale(const std::vector<std::uint8_t>& kind);
+  void initScale(const std::vector<std::uint8_t>& kind, const std::vector<double>* cell_guess);
+  void scaleFinish(std::vector<double> D);  // level 0 from the scale D (w = 1)
   void coefficients();  // level 0's a = g exp(D_i - D_n), b = gb exp(D_i)
   void rebase();
   void hierarchy();
