@@ -203,6 +203,7 @@ TEST(CliKernel, UnknownKernelIsABadCommandLine) {
   const CliRun r = runCli("--map " + map +
                           " --start -1.9,-0.5 --goal 1.9,0.5 --planner harmonic --kernel bogus");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--kernel"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("bogus"), std::string::npos) << r.err;
+  const std::string first = r.err.substr(0, r.err.find('\n'));  // the message, not the usage
+  EXPECT_NE(first.find("--kernel"), std::string::npos) << r.err;
+  EXPECT_NE(first.find("'bogus'"), std::string::npos) << r.err;
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "harmonic_nav/core/harmonic/descent.hpp"
@@ -128,16 +129,39 @@ TEST(HarmonicKernel, LeafFieldAgreesWithTheUniformFieldAndDescends) {
   EXPECT_EQ(vd.discreteFraction(), 1.0);
 }
 
+// updateMap rebuilds the leaves and starts the new leaf problem from the old cell field
+// (restricted to the new leaves): converged and certified, the field a cold solve's on the
+// changed map (to the solver tolerance), in fewer cycles than the cold solve.
 TEST(HarmonicKernel, WarmStartAfterAMapChangeRebuildsTheLeaves) {
   const Grid<std::uint8_t> g = office();
   const Cell goal{20, 20};
-  HarmonicSolver s(g, goal, quadtree());
-  ASSERT_TRUE(s.solve().converged());
-  const std::size_t before = s.unknowns();
-  s.updateMap({{Cell{64, 30}, true}});
-  const SolveResult r = s.solve();
-  ASSERT_TRUE(r.converged()) << r.summary();
-  EXPECT_EQ(s.unknowns(), before - 1);
-  EXPECT_FALSE(std::isfinite(s.logField()(64, 30)));
-  EXPECT_TRUE(r.descent_certified);
+  for (const Cell c : {Cell{64, 30}, Cell{100, 70}}) {
+    SolverOptions o = quadtree();
+    o.residual_tolerance = 1e-9;
+    HarmonicSolver s(g, goal, o);
+    ASSERT_TRUE(s.solve().converged());
+    const std::size_t before = s.unknowns();
+    s.updateMap({{c, true}});
+    const SolveResult r = s.solve();
+    ASSERT_TRUE(r.converged()) << r.summary();
+    EXPECT_EQ(s.unknowns(), before - 1);
+    EXPECT_FALSE(std::isfinite(s.logField()(c.x, c.y)));
+    EXPECT_TRUE(r.descent_certified);
+    Grid<std::uint8_t> changed = g;
+    changed(c.x, c.y) = 1;
+    HarmonicSolver cold(changed, goal, o);
+    const SolveResult rc = cold.solve();
+    ASSERT_TRUE(rc.converged()) << rc.summary();
+    EXPECT_EQ(cold.leaves(), s.leaves());
+    const Grid<double> a = s.logField(), b = cold.logField();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+      if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]));
+    }
+    std::printf("change at %d,%d: warm %d cycles, cold %d, largest |log u difference| %.2e\n", c.x,
+                c.y, r.iterations, rc.iterations, worst);
+    EXPECT_LE(worst, 1e-6);
+    EXPECT_LT(r.iterations, rc.iterations);
+  }
 }

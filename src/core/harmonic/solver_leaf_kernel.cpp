@@ -81,11 +81,12 @@ void LeafLevel::residual() {
 }
 
 LeafKernel::LeafKernel(const std::vector<std::uint8_t>& kind, const GridInfo& info,
-                       const LeafKernelOptions& o, const std::vector<double>* cell_guess)
+                       const LeafKernelOptions& o, const std::vector<double>* cell_guess,
+                       const LeafKernel* old)
     : o_(o), info_(info), W_(info.width), H_(info.height) {
   res_hist_[0] = res_hist_[1] = res_hist_[2] = kInf;
   build(kind);
-  initScale(kind, cell_guess);
+  initScale(kind, cell_guess, old);
   coefficients();
   hierarchy();
 }
@@ -222,10 +223,10 @@ void LeafKernel::build(const std::vector<std::uint8_t>& kind) {
 // D: Dijkstra over the leaf graph from the goal cells, an edge of length R costing R times the
 // mean strip decay acosh(2 - cos(pi / (2h))) of its ends, h = clearance + 1/2 at the leaf centre.
 void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
-                           const std::vector<double>* cell_guess) {
+                           const std::vector<double>* cell_guess, const LeafKernel* old) {
   const std::size_t S = static_cast<std::size_t>(W_) + 2;
   std::vector<double> D(n_, kInf);
-  if (cell_guess && o_.scale != 0) {
+  if (cell_guess && (old || o_.scale == 1 || o_.scale == 2)) {
     const std::vector<double>& g = *cell_guess;
     auto at = [&](int x, int y) {
       return g[static_cast<std::size_t>(y + 1) * S + static_cast<std::size_t>(x + 1)];
@@ -233,7 +234,15 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
     bool ok = true;
     for (std::size_t i = 0; i < n_ && ok; ++i) {
       const Leaf& L = leaf_[i];
-      if (o_.scale == 1) {
+      const int j =
+          old && old->W_ == W_ && old->H_ == H_ ? old->node_[info_.index(L.x0, L.y0)] : -1;
+      if (j >= 0 && old->leaf_[static_cast<std::size_t>(j)].x0 == L.x0 &&
+          old->leaf_[static_cast<std::size_t>(j)].y0 == L.y0 &&
+          old->leaf_[static_cast<std::size_t>(j)].size == L.size &&
+          old->lv_[0].x[static_cast<std::size_t>(j)] > 0.0) {  // the same leaf: its old value
+        const LeafLevel& oz = old->lv_[0];
+        D[i] = oz.D[static_cast<std::size_t>(j)] - std::log(oz.x[static_cast<std::size_t>(j)]);
+      } else if (o_.scale == 1 && !old) {
         D[i] = -at(L.x0 + L.size / 2, L.y0 + L.size / 2);
       } else {
         double s = 0.0;
@@ -257,12 +266,26 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
       mask(x, y) = (k == 1 || k == 2) ? 0 : 1;
     }
   const Grid<float> cl = chamferClearance(mask);
+  // scale 3: the half-width also bounded by the shorter run of open cells through the centre
+  // cell, (run + 1) / 2, as the uniform guess does (exact across axis-aligned corridors)
+  // (cells up to `lim` away are looked at: a longer run does not bound the half-width)
+  auto run = [&](int x, int y, int lim) {
+    int a = x, b = x, c = y, d = y;
+    while (a > 0 && x - a < lim && !mask(a - 1, y)) --a;
+    while (b + 1 < W_ && b - x < lim && !mask(b + 1, y)) ++b;
+    while (c > 0 && y - c < lim && !mask(x, c - 1)) --c;
+    while (d + 1 < H_ && d - y < lim && !mask(x, d + 1)) ++d;
+    return std::min(b - a + 1, d - c + 1);
+  };
   std::vector<double> rate(n_);
   auto decay = [](double h) { return std::acosh(2.0 - std::cos(kPi / (2.0 * h))); };
   for (std::size_t i = 0; i < n_; ++i) {
     const Leaf& L = leaf_[i];
-    const double c = cl(L.x0 + L.size / 2, L.y0 + L.size / 2);
-    rate[i] = decay(std::max(1.0, c + 0.5));
+    const int x = L.x0 + L.size / 2, y = L.y0 + L.size / 2;
+    double h = cl(x, y) + 0.5;
+    if (o_.scale == 3 && h > 1.0)
+      h = std::min(h, 0.5 * (run(x, y, static_cast<int>(2 * h)) + 1));
+    rate[i] = decay(std::max(1.0, h));
   }
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;

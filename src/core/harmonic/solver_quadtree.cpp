@@ -28,10 +28,9 @@ void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
   o.smoothing = options_.mg_smoothing;
   o.correction = options_.mg_correction;
   o.cycle = options_.mg_cycle;
-  o.scale = std::min(2, options_.quadtree_scale);
+  o.scale = options_.quadtree_scale;
   std::vector<double> guess;
-  if (goal_valid_ && (warm || o.scale != 0)) {
-    if (warm) o.scale = 2;
+  if (goal_valid_ && (warm || o.scale == 1 || o.scale == 2)) {
     guess.assign(kind_.size(), kNegInf);
     bool holes = !warm;
     if (warm)
@@ -40,17 +39,7 @@ void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
         holes = holes || !std::isfinite(guess[p]);
       }
     if (holes) {  // cold, or cells the old field did not reach: the uniform guess
-      Grid<double> g;
-      if (options_.quadtree_scale > 2 && !warm) {
-        SolverOptions u = options_;
-        u.kernel = Kernel::kUniform;
-        u.max_iterations = options_.quadtree_scale - 2;
-        HarmonicSolver us(blockedGrid(), goal_, u, sinks_, goal_region_);
-        us.solve();
-        g = us.logField();
-      } else {
-        g = distanceTransformGuess();
-      }
+      const Grid<double> g = distanceTransformGuess();
       for (std::size_t p : unknowns_)
         if (!std::isfinite(guess[p])) {
           const Cell c = unpad(p);
@@ -58,7 +47,8 @@ void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
         }
     }
   }
-  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o, guess.empty() ? nullptr : &guess);
+  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o, guess.empty() ? nullptr : &guess,
+                                              warm ? qt_.get() : nullptr);
   qt_stale_ = true;
   omega_ = o.omega;
 }

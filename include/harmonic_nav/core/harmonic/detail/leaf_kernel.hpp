@@ -38,7 +38,8 @@ struct LeafKernelOptions {
   double correction = 1.5;
   int cycle = 2;
   /// The starting scale D: 0 the leaf-graph Dijkstra distance, 1 the cell guess at the leaf's
-  /// centre cell, 2 the mean of the cell guess over the leaf's cells (1, 2 need `cell_guess`).
+  /// centre cell, 2 the mean of the cell guess over the leaf's cells (1, 2 need `cell_guess`),
+  /// 3 the leaf-graph distance with the half-width also bounded by the runs through the centre.
   int scale = 0;
 };
 
@@ -48,8 +49,12 @@ class LeafKernel {
   /// unknown), 2 a goal cell (u = 1), anything else blocked (u = 0).
   /// `cell_guess`: a log u guess per cell (padded like `kind`), the source of the starting
   /// scale for LeafKernelOptions::scale 1 and 2 (null: the leaf-graph distance).
+  /// `old`: a warm start after a map change, the leaf problem of the old map (same grid): a
+  /// leaf that is one of its leaves starts from that leaf's value, the others from the mean of
+  /// `cell_guess` (then required: the old cell field, holes filled) over the leaf.
   LeafKernel(const std::vector<std::uint8_t>& kind, const GridInfo& info,
-             const LeafKernelOptions& o, const std::vector<double>* cell_guess = nullptr);
+             const LeafKernelOptions& o, const std::vector<double>* cell_guess = nullptr,
+             const LeafKernel* old = nullptr);
 
   std::size_t leaves() const { return n_; }
   std::size_t goalLeaves() const { return ngoal_; }
@@ -74,7 +79,8 @@ class LeafKernel {
   double cx(std::size_t i) const { return leaf_[i].x0 + 0.5 * leaf_[i].size; }
   double cy(std::size_t i) const { return leaf_[i].y0 + 0.5 * leaf_[i].size; }
   void build(const std::vector<std::uint8_t>& kind);
-  void initScale(const std::vector<std::uint8_t>& kind, const std::vector<double>* cell_guess);
+  void initScale(const std::vector<std::uint8_t>& kind, const std::vector<double>* cell_guess,
+                 const LeafKernel* old);
   void scaleFinish(std::vector<double> D);  // level 0 from the scale D (w = 1)
   void coefficients();  // level 0's a = g exp(D_i - D_n), b = gb exp(D_i)
   void rebase();
