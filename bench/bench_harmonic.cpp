@@ -158,8 +158,8 @@ struct MethodSpec {
 
 // name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
 // mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
-// (Kernel::kQuadtree) with /lN quadtree_max_level N, /mX quadtree_margin X and /dN
-// quadtree_scale N (multigrid/q/l4).
+// (Kernel::kQuadtree) with /lN quadtree_max_level N, /mX quadtree_margin X and /u
+// quadtree_uniform_scale (multigrid/q/l4, multigrid/q/u).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -184,6 +184,11 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
       m.label += "/q";
       continue;
     }
+    if (t == "u") {
+      m.mg.quadtree_uniform_scale = true;
+      m.label += "/u";
+      continue;
+    }
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
     const std::string v = t.substr(1);
     if (t[0] == 'k') m.mg.mg_krylov = std::stoi(v);
@@ -192,7 +197,6 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
     else if (t[0] == 'c') m.mg.mg_cycle = std::stoi(v);
     else if (t[0] == 'l') m.mg.quadtree_max_level = std::stoi(v);
     else if (t[0] == 'm') m.mg.quadtree_margin = std::stod(v);
-    else if (t[0] == 'd') m.mg.quadtree_scale = std::stoi(v);
     else throw std::invalid_argument("bad method suffix /" + t);
     m.label += "/" + t;
   }
@@ -245,7 +249,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.kernel = spec.mg.kernel;
     o.quadtree_max_level = spec.mg.quadtree_max_level;
     o.quadtree_margin = spec.mg.quadtree_margin;
-    o.quadtree_scale = spec.mg.quadtree_scale;
+    o.quadtree_uniform_scale = spec.mg.quadtree_uniform_scale;
     const bool history = a.history && rep == 0;
     if (history)
       std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(),
@@ -598,7 +602,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps,
       int cold_it = 0, warm_it = 0, cert_it = 0;
       for (int r = 0; r < reps; ++r) {
         {  // a usable field: the certificate alone (residual bound off), check every iteration
-          SolverOptions oc;
+          SolverOptions oc = spec.mg;  // the kernel and multigrid settings of the spec
           oc.method = spec.method;
           oc.representation = spec.rep;
           oc.max_iterations = 20000;  // a stalled solve shows as not converged instead of hanging
@@ -610,7 +614,7 @@ void localWindows(const std::vector<BenchMap>& maps, int reps,
           cert_ms.push_back(now_ms() - tc);
           cert_it = rcert.iterations;
         }
-        SolverOptions o;
+        SolverOptions o = spec.mg;
         o.method = spec.method;
         o.representation = spec.rep;
         o.max_iterations = 20000;
@@ -657,6 +661,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only,
       methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
+  bool methods_given = false;
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -668,7 +673,10 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (k == "--maps") only = split(val());
-    else if (k == "--methods") methods = split(val());
+    else if (k == "--methods") {
+      methods = split(val());
+      methods_given = true;  // --windows then runs these too (default: sor and multigrid)
+    }
     else if (k == "--max-iterations") a.max_iterations = std::stoi(val());
     else if (k == "--residual-tolerance") a.residual_tolerance = std::stod(val());
     else if (k == "--reps") a.reps = std::stoi(val());
@@ -765,7 +773,9 @@ int main(int argc, char** argv) {
   }
   if (windows)
     localWindows(maps, a.reps,
-                 {parseMethod("sor", Representation::kLog), parseMethod("multigrid", rep)});
+                 methods_given ? specs
+                               : std::vector<MethodSpec>{parseMethod("sor", Representation::kLog),
+                                                         parseMethod("multigrid", rep)});
   if (seed) seedFigures();
   return 0;
 }

@@ -273,6 +273,7 @@ cli::PlanResult solveAndDescend(cli::PlanContext& ctx, std::optional<hn::Grid<do
     }
     opt.quadtree_max_level = a.getInt("quadtree-max-level", opt.quadtree_max_level);
     opt.quadtree_margin = a.getDouble("quadtree-margin", opt.quadtree_margin);
+    if (a.has("quadtree-uniform-scale")) opt.quadtree_uniform_scale = true;
     // the CLI caps (the field is anytime): 300 multigrid cycles (Willow converges in 23-30), 2000
     // sweeps
     opt.max_iterations =
@@ -475,6 +476,9 @@ const cli::PlannerRegistrar kRegistrar(
          {"quadtree-margin", true,
           "with --kernel quadtree: free cells a leaf of side s keeps around it, times s (default " +
               cli::showDefault(hh::SolverOptions{}.quadtree_margin) + ")"},
+         {"quadtree-uniform-scale", false,
+          "with --kernel quadtree: start the leaves from the uniform guess, not the leaf-graph "
+          "distance (fewer cycles on mazes, more on rooms; docs/harmonic.md)"},
          {"max-iterations", true,
           "iteration limit (default " + cli::showDefault(kMaxCycles) + " multigrid cycles, " +
               cli::showDefault(kMaxSweeps) + " sweeps otherwise; the field is used as it is then)"},

@@ -221,12 +221,14 @@ void LeafKernel::build(const std::vector<std::uint8_t>& kind) {
 }
 
 // D: Dijkstra over the leaf graph from the goal cells, an edge of length R costing R times the
-// mean strip decay acosh(2 - cos(pi / (2h))) of its ends, h = clearance + 1/2 at the leaf centre.
+// mean strip decay acosh(2 - cos(pi / (2h))) of its ends, h = clearance + 1/2 at the leaf centre
+// (the default); or (from_guess, or a warm start) -log u of `cell_guess` averaged over the leaf,
+// a leaf of the old map's tree (`old`) its old value.
 void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
                            const std::vector<double>* cell_guess, const LeafKernel* old) {
   const std::size_t S = static_cast<std::size_t>(W_) + 2;
   std::vector<double> D(n_, kInf);
-  if (cell_guess && (old || o_.scale == 1 || o_.scale == 2)) {
+  if (cell_guess && (old || o_.from_guess)) {
     const std::vector<double>& g = *cell_guess;
     auto at = [&](int x, int y) {
       return g[static_cast<std::size_t>(y + 1) * S + static_cast<std::size_t>(x + 1)];
@@ -242,9 +244,7 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
           old->lv_[0].x[static_cast<std::size_t>(j)] > 0.0) {  // the same leaf: its old value
         const LeafLevel& oz = old->lv_[0];
         D[i] = oz.D[static_cast<std::size_t>(j)] - std::log(oz.x[static_cast<std::size_t>(j)]);
-      } else if (o_.scale == 1 && !old) {
-        D[i] = -at(L.x0 + L.size / 2, L.y0 + L.size / 2);
-      } else {
+      } else {  // the mean of log u over the leaf
         double s = 0.0;
         for (int y = L.y0; y < L.y0 + L.size; ++y)
           for (int x = L.x0; x < L.x0 + L.size; ++x) s += at(x, y);
@@ -266,26 +266,12 @@ void LeafKernel::initScale(const std::vector<std::uint8_t>& kind,
       mask(x, y) = (k == 1 || k == 2) ? 0 : 1;
     }
   const Grid<float> cl = chamferClearance(mask);
-  // scale 3: the half-width also bounded by the shorter run of open cells through the centre
-  // cell, (run + 1) / 2, as the uniform guess does (exact across axis-aligned corridors)
-  // (cells up to `lim` away are looked at: a longer run does not bound the half-width)
-  auto run = [&](int x, int y, int lim) {
-    int a = x, b = x, c = y, d = y;
-    while (a > 0 && x - a < lim && !mask(a - 1, y)) --a;
-    while (b + 1 < W_ && b - x < lim && !mask(b + 1, y)) ++b;
-    while (c > 0 && y - c < lim && !mask(x, c - 1)) --c;
-    while (d + 1 < H_ && d - y < lim && !mask(x, d + 1)) ++d;
-    return std::min(b - a + 1, d - c + 1);
-  };
   std::vector<double> rate(n_);
   auto decay = [](double h) { return std::acosh(2.0 - std::cos(kPi / (2.0 * h))); };
   for (std::size_t i = 0; i < n_; ++i) {
     const Leaf& L = leaf_[i];
-    const int x = L.x0 + L.size / 2, y = L.y0 + L.size / 2;
-    double h = cl(x, y) + 0.5;
-    if (o_.scale == 3 && h > 1.0)
-      h = std::min(h, 0.5 * (run(x, y, static_cast<int>(2 * h)) + 1));
-    rate[i] = decay(std::max(1.0, h));
+    const double c = cl(L.x0 + L.size / 2, L.y0 + L.size / 2);
+    rate[i] = decay(std::max(1.0, c + 0.5));
   }
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;

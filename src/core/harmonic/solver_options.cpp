@@ -119,8 +119,6 @@ void SolverOptions::validate() const {
     bad("quadtree_max_level", quadtree_max_level, "must be in 0 .. 12");
   if (!(quadtree_margin >= 0.0 && quadtree_margin <= 4.0))
     bad("quadtree_margin", quadtree_margin, "must be in [0, 4]");
-  if (quadtree_scale < 0 || quadtree_scale > 3)
-    bad("quadtree_scale", quadtree_scale, "must be in 0 .. 3");
   if (kernel == Kernel::kQuadtree) {
     const Method m = resolvedMethod();
     if (representation != Representation::kScaled)

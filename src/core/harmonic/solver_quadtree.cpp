@@ -28,9 +28,11 @@ void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
   o.smoothing = options_.mg_smoothing;
   o.correction = options_.mg_correction;
   o.cycle = options_.mg_cycle;
-  o.scale = options_.quadtree_scale;
+  o.from_guess = options_.quadtree_uniform_scale;
+  // the starting scale's source per cell: the old field (warm, holes from the uniform guess)
+  // or the uniform guess
   std::vector<double> guess;
-  if (goal_valid_ && (warm || o.scale == 1 || o.scale == 2)) {
+  if (goal_valid_ && (warm || o.from_guess)) {
     guess.assign(kind_.size(), kNegInf);
     bool holes = !warm;
     if (warm)

@@ -171,11 +171,11 @@ struct SolverOptions {
   /// kQuadtree: a leaf of side s keeps ceil(quadtree_margin * s) free cells between itself and
   /// any blocked cell, goal cell or the map border ([0, 4]; > 0 makes only 1x1 leaves touch them).
   double quadtree_margin = 0.5;
-  /// kQuadtree: the leaf problem's starting scale (measuring, docs/harmonic.md "Quadtree
-  /// kernel"): 0 the leaf-graph distance, 1 the uniform guess at the leaf's centre cell, 2 the
-  /// uniform guess's mean over the leaf, 2 + N (N >= 1): the uniform solver's field after N
-  /// multigrid cycles from its guess, its mean over the leaf.
-  int quadtree_scale = 0;
+  /// kQuadtree: start the leaf problem from the uniform solver's guess (the clearance-weighted
+  /// distance of InitialGuess::kDistanceTransform, its mean over each leaf) instead of the
+  /// leaf-graph distance (default). Measured (docs/harmonic.md "Quadtree kernel"): 189 -> 101
+  /// cycles on the maze, 1.5-3x more cycles on the rooms maps and Willow.
+  bool quadtree_uniform_scale = false;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;

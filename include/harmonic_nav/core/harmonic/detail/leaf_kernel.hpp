@@ -37,10 +37,9 @@ struct LeafKernelOptions {
   int smoothing = 2;
   double correction = 1.5;
   int cycle = 2;
-  /// The starting scale D: 0 the leaf-graph Dijkstra distance, 1 the cell guess at the leaf's
-  /// centre cell, 2 the mean of the cell guess over the leaf's cells (1, 2 need `cell_guess`),
-  /// 3 the leaf-graph distance with the half-width also bounded by the runs through the centre.
-  int scale = 0;
+  /// The starting scale D: false the leaf-graph Dijkstra distance, true the mean of
+  /// `cell_guess` (the uniform guess) over the leaf's cells.
+  bool from_guess = false;
 };
 
 class LeafKernel {
@@ -48,7 +47,7 @@ class LeafKernel {
   /// `kind`: the solver's padded kind array (stride W + 2): 1 a free goal-connected cell (an
   /// unknown), 2 a goal cell (u = 1), anything else blocked (u = 0).
   /// `cell_guess`: a log u guess per cell (padded like `kind`), the source of the starting
-  /// scale for LeafKernelOptions::scale 1 and 2 (null: the leaf-graph distance).
+  /// scale with LeafKernelOptions::from_guess or `old` (null: the leaf-graph distance).
   /// `old`: a warm start after a map change, the leaf problem of the old map (same grid): a
   /// leaf that is one of its leaves starts from that leaf's value, the others from the mean of
   /// `cell_guess` (then required: the old cell field, holes filled) over the leaf.
