@@ -50,7 +50,7 @@ void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
     }
   }
   qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o, guess.empty() ? nullptr : &guess,
-                                              warm ? qt_.get() : nullptr);
+                                             warm ? qt_.get() : nullptr);
   qt_stale_ = true;
   omega_ = o.omega;
 }
