@@ -2,7 +2,8 @@
 // path): against the uniform 5-point solver as the oracle. With 1x1 leaves the leaf problem is
 // the 5-point stencil, so the fields agree to the solver tolerance; with leaves up to 32 cells
 // the fields agree within a stated tolerance on log u; the converged leaf field carries the
-// descent certificate and the follower reaches the goal from every cell; options are checked.
+// descent certificate and the follower reaches the goal from every cell; options are checked;
+// warm starts after a map change and the uniform-guess scale reach the same field as a cold solve.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -178,4 +179,31 @@ TEST(HarmonicKernel, WarmStartAfterAMapChangeRebuildsTheLeaves) {
     // from the cold start's; the warm start is no slower
     EXPECT_LE(r.iterations, rc.iterations);
   }
+}
+
+// quadtree_uniform_scale starts the same leaf problem from another scale (the uniform guess's
+// mean over each leaf): the same leaves, converged and certified, the same field to the
+// solver tolerance.
+TEST(HarmonicKernel, UniformScaleConvergesToTheSameLeafField) {
+  const Grid<std::uint8_t> g = office();
+  const Cell goal{20, 20};
+  SolverOptions o = quadtree();
+  o.residual_tolerance = 1e-9;
+  HarmonicSolver sd(g, goal, o);
+  const SolveResult rd = sd.solve();
+  o.quadtree_uniform_scale = true;
+  HarmonicSolver su(g, goal, o);
+  const SolveResult ru = su.solve();
+  ASSERT_TRUE(rd.converged() && ru.converged()) << rd.summary() << " / " << ru.summary();
+  EXPECT_TRUE(ru.descent_certified);
+  EXPECT_EQ(su.leaves(), sd.leaves());
+  const Grid<double> a = su.logField(), b = sd.logField();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+    if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]));
+  }
+  std::printf("default scale %d cycles, uniform scale %d, largest |log u difference| %.2e\n",
+              rd.iterations, ru.iterations, worst);
+  EXPECT_LE(worst, 1e-6);
 }
