@@ -284,7 +284,9 @@ class HarmonicSolver {
   void applyInitialGuess(InitialGuess g);
 
   /// Warm start after a map change: the changed cells become blocked or free; the rest of the
-  /// field is kept. Newly connected cells start from the mean of their neighbours.
+  /// field is kept. Newly connected cells start from the mean of their neighbours. kQuadtree:
+  /// the leaves are rebuilt; a leaf of the old tree keeps its value, a new one starts from the
+  /// old cell field's mean over it (newly connected cells: the uniform guess).
   void updateMap(const std::vector<CellChange>& changes);
 
   /// The guess log u = -D, D the geodesic distance to the goal (8-neighbour Dijkstra over the
