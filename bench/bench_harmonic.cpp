@@ -4,8 +4,11 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast] [--history]
+//                  [--fast] [--history] [--map-change]
 //
+// --windows: the local planner's windows (128^2, 256^2 crops), cold and warm after a one-cell
+// change, for the --methods given (default sor and multigrid). --map-change: the same change on
+// the whole map, warm (updateMap) against a cold solve of the changed map, for the --methods.
 // --history: the relative residual after every iteration (multigrid: every cycle), first rep.
 // Multigrid variants: multigrid/k8 (mg_krylov 8), /s3 (mg_smoothing), /a1.0 (mg_correction),
 // /c1 (mg_cycle), combinable: multigrid/k8/a1.0.
@@ -654,6 +657,54 @@ void localWindows(const std::vector<BenchMap>& maps, int reps,
   }
 }
 
+// A map change on the whole map: converged, then one connected cell about 20 cells east of the
+// goal blocked and solved warm (updateMap), against a cold solve of the changed map. Median of
+// `reps` (CPU ms; cycles are deterministic).
+void mapChange(const std::vector<BenchMap>& maps, int reps, const std::vector<MethodSpec>& specs) {
+  for (const BenchMap& m : maps)
+    for (const MethodSpec& spec : specs) {
+      SolverOptions o = spec.mg;
+      o.method = spec.method;
+      o.representation = spec.rep;
+      o.max_iterations = 20000;
+      std::vector<double> warm_cpu, cold_cpu;
+      int warm_it = 0, cold_it = 0, first_it = 0;
+      bool ok = true;
+      Cell c = m.goal;
+      for (int r = 0; r < reps; ++r) {
+        HarmonicSolver s(m.cls, m.goal, o);
+        const SolveResult r0 = s.solve();
+        first_it = r0.iterations;
+        for (int d = 20; d < m.cls.width(); ++d) {
+          const Cell t{std::min(m.cls.width() - 1, m.goal.x + d), m.goal.y};
+          if (s.connected(t)) {
+            c = t;
+            break;
+          }
+        }
+        const double c1 = cpu_ms();
+        s.updateMap({{c, true}});
+        const SolveResult rw = s.solve();
+        warm_cpu.push_back(cpu_ms() - c1);
+        warm_it = rw.iterations;
+        Grid<std::uint8_t> changed = m.cls;
+        changed(c.x, c.y) = 1;
+        const double c2 = cpu_ms();
+        HarmonicSolver sc(changed, m.goal, o);
+        const SolveResult rc = sc.solve();
+        cold_cpu.push_back(cpu_ms() - c2);
+        cold_it = rc.iterations;
+        ok = ok && r0.converged() && rw.converged() && rc.converged() && rw.descent_certified;
+      }
+      std::printf("%-18s map change %-16s: first solve %d it; cell %d,%d blocked: warm %d it "
+                  "cpu %.1f ms, cold on the changed map %d it cpu %.1f ms (%s)\n",
+                  m.name.c_str(), spec.label.c_str(), first_it, c.x, c.y, warm_it,
+                  median(warm_cpu), cold_it, median(cold_cpu),
+                  ok ? "all converged, warm certified" : "NOT all converged");
+      std::fflush(stdout);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -661,7 +712,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only,
       methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
-  bool methods_given = false;
+  bool methods_given = false, map_change = false;
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -686,6 +737,7 @@ int main(int argc, char** argv) {
     else if (k == "--history") a.history = true;
     else if (k == "--no-seed") seed = false;
     else if (k == "--windows") windows = true;
+    else if (k == "--map-change") map_change = true;
     else if (k == "--central-gradient") a.central = true;
     else if (k == "--representation") rep = representationFromString(val());
     else if (k == "--no-dijkstra") dijkstra = false;
@@ -776,6 +828,7 @@ int main(int argc, char** argv) {
                  methods_given ? specs
                                : std::vector<MethodSpec>{parseMethod("sor", Representation::kLog),
                                                          parseMethod("multigrid", rep)});
+  if (map_change) mapChange(maps, a.reps, specs);
   if (seed) seedFigures();
   return 0;
 }
