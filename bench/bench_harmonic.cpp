@@ -4,13 +4,15 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast] [--history] [--window-sizes 128,256,512]
+//                  [--fast] [--history] [--map-change] [--window-sizes 128,256,512]
 //                  [--window-methods multigrid,multigrid/k8,multigrid/q]
 //
 // --windows: the local planner's windows (localWindows below) with the --window-methods (same
 // syntax as --methods; default uniform multigrid, FGMRES(8), quadtree kernel) and sizes; use
 // --methods none to print only those.
 //
+// --map-change: a one-cell change on the whole map, warm (updateMap) against a cold solve of the
+// changed map, for the --methods.
 // --history: the relative residual after every iteration (multigrid: every cycle), first rep.
 // Multigrid variants: multigrid/k8 (mg_krylov 8), /s3 (mg_smoothing), /a1.0 (mg_correction),
 // /c1 (mg_cycle), combinable: multigrid/k8/a1.0.
@@ -80,7 +82,8 @@ std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
   std::string t;
-  while (std::getline(ss, t, ',')) if (!t.empty()) out.push_back(t);
+  while (std::getline(ss, t, ','))
+    if (!t.empty()) out.push_back(t);
   return out;
 }
 
@@ -89,7 +92,6 @@ struct BenchMap {
   Grid<std::uint8_t> cls;
   Cell goal;
 };
-
 
 std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
   std::vector<BenchMap> maps;
@@ -163,7 +165,8 @@ struct MethodSpec {
 
 // name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
 // mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
-// (Kernel::kQuadtree) with /lN quadtree_max_level N and /mX quadtree_margin X (multigrid/q/l4).
+// (Kernel::kQuadtree) with /lN quadtree_max_level N, /mX quadtree_margin X and /u
+// quadtree_uniform_scale (multigrid/q/l4, multigrid/q/u).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -188,15 +191,27 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
       m.label += "/q";
       continue;
     }
+    if (t == "u") {
+      m.mg.quadtree_uniform_scale = true;
+      m.label += "/u";
+      continue;
+    }
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
     const std::string v = t.substr(1);
-    if (t[0] == 'k') m.mg.mg_krylov = std::stoi(v);
-    else if (t[0] == 's') m.mg.mg_smoothing = std::stoi(v);
-    else if (t[0] == 'a') m.mg.mg_correction = std::stod(v);
-    else if (t[0] == 'c') m.mg.mg_cycle = std::stoi(v);
-    else if (t[0] == 'l') m.mg.quadtree_max_level = std::stoi(v);
-    else if (t[0] == 'm') m.mg.quadtree_margin = std::stod(v);
-    else throw std::invalid_argument("bad method suffix /" + t);
+    if (t[0] == 'k')
+      m.mg.mg_krylov = std::stoi(v);
+    else if (t[0] == 's')
+      m.mg.mg_smoothing = std::stoi(v);
+    else if (t[0] == 'a')
+      m.mg.mg_correction = std::stod(v);
+    else if (t[0] == 'c')
+      m.mg.mg_cycle = std::stoi(v);
+    else if (t[0] == 'l')
+      m.mg.quadtree_max_level = std::stoi(v);
+    else if (t[0] == 'm')
+      m.mg.quadtree_margin = std::stod(v);
+    else
+      throw std::invalid_argument("bad method suffix /" + t);
     m.label += "/" + t;
   }
   return m;
@@ -212,7 +227,6 @@ struct Row {
   double vd = -1, vd_pure = -1, vd_disc = -1;
   std::size_t tested = 0;
 };
-
 
 // kPathStarts start cells for the path-length comparison: evenly spaced (row-major) over the
 // goal-connected cells (the same cells for every kernel and method).
@@ -248,6 +262,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.kernel = spec.mg.kernel;
     o.quadtree_max_level = spec.mg.quadtree_max_level;
     o.quadtree_margin = spec.mg.quadtree_margin;
+    o.quadtree_uniform_scale = spec.mg.quadtree_uniform_scale;
     const bool history = a.history && rep == 0;
     if (history)
       std::printf("%-18s %-13s history (iteration: relative residual, rebases):", m.name.c_str(),
@@ -685,6 +700,54 @@ void localWindows(const std::vector<BenchMap>& maps, int reps, const std::vector
   }
 }
 
+// A map change on the whole map: converged, then one connected cell about 20 cells east of the
+// goal blocked and solved warm (updateMap), against a cold solve of the changed map. Median of
+// `reps` (CPU ms; cycles are deterministic).
+void mapChange(const std::vector<BenchMap>& maps, int reps, const std::vector<MethodSpec>& specs) {
+  for (const BenchMap& m : maps)
+    for (const MethodSpec& spec : specs) {
+      SolverOptions o = spec.mg;
+      o.method = spec.method;
+      o.representation = spec.rep;
+      o.max_iterations = 20000;
+      std::vector<double> warm_cpu, cold_cpu;
+      int warm_it = 0, cold_it = 0, first_it = 0;
+      bool ok = true;
+      Cell c = m.goal;
+      for (int r = 0; r < reps; ++r) {
+        HarmonicSolver s(m.cls, m.goal, o);
+        const SolveResult r0 = s.solve();
+        first_it = r0.iterations;
+        for (int d = 20; d < m.cls.width(); ++d) {
+          const Cell t{std::min(m.cls.width() - 1, m.goal.x + d), m.goal.y};
+          if (s.connected(t)) {
+            c = t;
+            break;
+          }
+        }
+        const double c1 = cpu_ms();
+        s.updateMap({{c, true}});
+        const SolveResult rw = s.solve();
+        warm_cpu.push_back(cpu_ms() - c1);
+        warm_it = rw.iterations;
+        Grid<std::uint8_t> changed = m.cls;
+        changed(c.x, c.y) = 1;
+        const double c2 = cpu_ms();
+        HarmonicSolver sc(changed, m.goal, o);
+        const SolveResult rc = sc.solve();
+        cold_cpu.push_back(cpu_ms() - c2);
+        cold_it = rc.iterations;
+        ok = ok && r0.converged() && rw.converged() && rc.converged() && rw.descent_certified;
+      }
+      std::printf(
+          "%-18s map change %-16s: first solve %d it; cell %d,%d blocked: warm %d it "
+          "cpu %.1f ms, cold on the changed map %d it cpu %.1f ms (%s)\n",
+          m.name.c_str(), spec.label.c_str(), first_it, c.x, c.y, warm_it, median(warm_cpu),
+          cold_it, median(cold_cpu), ok ? "all converged, warm certified" : "NOT all converged");
+      std::fflush(stdout);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -694,6 +757,7 @@ int main(int argc, char** argv) {
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
   std::vector<std::string> window_methods = {"multigrid", "multigrid/k8", "multigrid/q"};
   std::vector<int> window_sides = {128, 256, 512};
+  bool map_change = false;
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -704,18 +768,30 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (k == "--maps") only = split(val());
-    else if (k == "--methods") methods = split(val());
-    else if (k == "--max-iterations") a.max_iterations = std::stoi(val());
-    else if (k == "--residual-tolerance") a.residual_tolerance = std::stod(val());
-    else if (k == "--reps") a.reps = std::stoi(val());
-    else if (k == "--threads") a.threads = std::stoi(val());
-    else if (k == "--samples") a.samples = std::stol(val());
-    else if (k == "--no-descent") a.descent = false;
-    else if (k == "--history") a.history = true;
-    else if (k == "--no-seed") seed = false;
-    else if (k == "--windows") windows = true;
-    else if (k == "--window-methods") window_methods = split(val());
+    if (k == "--maps")
+      only = split(val());
+    else if (k == "--methods")
+      methods = split(val());
+    else if (k == "--max-iterations")
+      a.max_iterations = std::stoi(val());
+    else if (k == "--residual-tolerance")
+      a.residual_tolerance = std::stod(val());
+    else if (k == "--reps")
+      a.reps = std::stoi(val());
+    else if (k == "--threads")
+      a.threads = std::stoi(val());
+    else if (k == "--samples")
+      a.samples = std::stol(val());
+    else if (k == "--no-descent")
+      a.descent = false;
+    else if (k == "--history")
+      a.history = true;
+    else if (k == "--no-seed")
+      seed = false;
+    else if (k == "--windows")
+      windows = true;
+    else if (k == "--window-methods")
+      window_methods = split(val());
     else if (k == "--window-sizes") {
       window_sides.clear();
       for (const std::string& t : split(val())) {
@@ -726,12 +802,18 @@ int main(int argc, char** argv) {
         }
         window_sides.push_back(n);
       }
-    }
-    else if (k == "--central-gradient") a.central = true;
-    else if (k == "--representation") rep = representationFromString(val());
-    else if (k == "--no-dijkstra") dijkstra = false;
-    else if (k == "--no-sweep") sweeps = false;
-    else if (k == "--fast") fast = true;
+    } else if (k == "--map-change")
+      map_change = true;
+    else if (k == "--central-gradient")
+      a.central = true;
+    else if (k == "--representation")
+      rep = representationFromString(val());
+    else if (k == "--no-dijkstra")
+      dijkstra = false;
+    else if (k == "--no-sweep")
+      sweeps = false;
+    else if (k == "--fast")
+      fast = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -755,8 +837,7 @@ int main(int argc, char** argv) {
     double ref_ms = 0.0;
     std::vector<double> ref_paths;
     std::size_t ref_unknowns = 0;
-    if (dijkstra && !specs.empty())
-    {
+    if (dijkstra && !specs.empty()) {
       const auto dj = dijkstraMs(m, std::max(3, a.reps));
       std::printf(
           "%-18s dijkstra (planning::GridSearch::potential, whole map) %.1f ms wall, %.1f ms cpu, "
@@ -817,6 +898,7 @@ int main(int argc, char** argv) {
     for (const std::string& mn : window_methods) wspecs.push_back(parseMethod(mn, rep));
     localWindows(maps, a.reps, window_sides, wspecs);
   }
+  if (map_change) mapChange(maps, a.reps, specs);
   if (seed) seedFigures();
   return 0;
 }

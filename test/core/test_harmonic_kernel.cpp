@@ -2,10 +2,12 @@
 // path): against the uniform 5-point solver as the oracle. With 1x1 leaves the leaf problem is
 // the 5-point stencil, so the fields agree to the solver tolerance; with leaves up to 32 cells
 // the fields agree within a stated tolerance on log u; the converged leaf field carries the
-// descent certificate and the follower reaches the goal from every cell; options are checked.
+// descent certificate and the follower reaches the goal from every cell; options are checked;
+// warm starts after a map change and the uniform-guess scale reach the same field as a cold solve.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "harmonic_nav/core/harmonic/descent.hpp"
@@ -128,16 +130,80 @@ TEST(HarmonicKernel, LeafFieldAgreesWithTheUniformFieldAndDescends) {
   EXPECT_EQ(vd.discreteFraction(), 1.0);
 }
 
+// updateMap rebuilds the leaves and starts the new leaf problem from the old field (a leaf of
+// the old tree its old value, others the old cell field's mean): with no change it is converged
+// at once; after a one-cell change converged and certified, the field a cold solve's on the
+// changed map (to the solver tolerance), in no more cycles than the cold solve.
 TEST(HarmonicKernel, WarmStartAfterAMapChangeRebuildsTheLeaves) {
   const Grid<std::uint8_t> g = office();
   const Cell goal{20, 20};
-  HarmonicSolver s(g, goal, quadtree());
-  ASSERT_TRUE(s.solve().converged());
-  const std::size_t before = s.unknowns();
-  s.updateMap({{Cell{64, 30}, true}});
-  const SolveResult r = s.solve();
-  ASSERT_TRUE(r.converged()) << r.summary();
-  EXPECT_EQ(s.unknowns(), before - 1);
-  EXPECT_FALSE(std::isfinite(s.logField()(64, 30)));
-  EXPECT_TRUE(r.descent_certified);
+  {  // no change: the rebuilt leaves start at the converged field (measured 1 cycle, cold 14)
+    SolverOptions o = quadtree();
+    o.residual_tolerance = 1e-9;
+    HarmonicSolver s(g, goal, o);
+    ASSERT_TRUE(s.solve().converged());
+    s.updateMap({});
+    const SolveResult r = s.solve();
+    ASSERT_TRUE(r.converged()) << r.summary();
+    EXPECT_LE(r.iterations, 2);
+  }
+  for (const Cell c : {Cell{64, 30}, Cell{100, 70}}) {
+    SolverOptions o = quadtree();
+    o.residual_tolerance = 1e-9;
+    HarmonicSolver s(g, goal, o);
+    ASSERT_TRUE(s.solve().converged());
+    const std::size_t before = s.unknowns();
+    s.updateMap({{c, true}});
+    const SolveResult r = s.solve();
+    ASSERT_TRUE(r.converged()) << r.summary();
+    EXPECT_EQ(s.unknowns(), before - 1);
+    EXPECT_FALSE(std::isfinite(s.logField()(c.x, c.y)));
+    EXPECT_TRUE(r.descent_certified);
+    Grid<std::uint8_t> changed = g;
+    changed(c.x, c.y) = 1;
+    HarmonicSolver cold(changed, goal, o);
+    const SolveResult rc = cold.solve();
+    ASSERT_TRUE(rc.converged()) << rc.summary();
+    EXPECT_EQ(cold.leaves(), s.leaves());
+    const Grid<double> a = s.logField(), b = cold.logField();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+      if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]));
+    }
+    std::printf("change at %d,%d: warm %d cycles, cold %d, largest |log u difference| %.2e\n", c.x,
+                c.y, r.iterations, rc.iterations, worst);
+    EXPECT_LE(worst, 1e-6);
+    // measured 14 / 14 and 13 / 14: the cells around the change are re-split into new leaves
+    // and the relative residual there starts at O(1), from which the cycles take as long as
+    // from the cold start's; the warm start is no slower
+    EXPECT_LE(r.iterations, rc.iterations);
+  }
+}
+
+// quadtree_uniform_scale starts the same leaf problem from another scale (the uniform guess's
+// mean over each leaf): the same leaves, converged and certified, the same field to the
+// solver tolerance.
+TEST(HarmonicKernel, UniformScaleConvergesToTheSameLeafField) {
+  const Grid<std::uint8_t> g = office();
+  const Cell goal{20, 20};
+  SolverOptions o = quadtree();
+  o.residual_tolerance = 1e-9;
+  HarmonicSolver sd(g, goal, o);
+  const SolveResult rd = sd.solve();
+  o.quadtree_uniform_scale = true;
+  HarmonicSolver su(g, goal, o);
+  const SolveResult ru = su.solve();
+  ASSERT_TRUE(rd.converged() && ru.converged()) << rd.summary() << " / " << ru.summary();
+  EXPECT_TRUE(ru.descent_certified);
+  EXPECT_EQ(su.leaves(), sd.leaves());
+  const Grid<double> a = su.logField(), b = sd.logField();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::isfinite(a[i]), std::isfinite(b[i])) << i;
+    if (std::isfinite(a[i])) worst = std::max(worst, std::abs(a[i] - b[i]));
+  }
+  std::printf("default scale %d cycles, uniform scale %d, largest |log u difference| %.2e\n",
+              rd.iterations, ru.iterations, worst);
+  EXPECT_LE(worst, 1e-6);
 }

@@ -18,7 +18,7 @@
 namespace harmonic_nav {
 namespace harmonic {
 
-void HarmonicSolver::qtBuild() {
+void HarmonicSolver::qtBuild(const std::vector<double>* warm) {
   detail::LeafKernelOptions o;
   o.max_level = options_.quadtree_max_level;
   o.margin = options_.quadtree_margin;
@@ -28,7 +28,29 @@ void HarmonicSolver::qtBuild() {
   o.smoothing = options_.mg_smoothing;
   o.correction = options_.mg_correction;
   o.cycle = options_.mg_cycle;
-  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o);
+  o.from_guess = options_.quadtree_uniform_scale;
+  // the starting scale's source per cell: the old field (warm, holes from the uniform guess)
+  // or the uniform guess
+  std::vector<double> guess;
+  if (goal_valid_ && (warm || o.from_guess)) {
+    guess.assign(kind_.size(), kNegInf);
+    bool holes = !warm;
+    if (warm)
+      for (std::size_t p : unknowns_) {
+        guess[p] = (*warm)[p];
+        holes = holes || !std::isfinite(guess[p]);
+      }
+    if (holes) {  // cold, or cells the old field did not reach: the uniform guess
+      const Grid<double> g = distanceTransformGuess();
+      for (std::size_t p : unknowns_)
+        if (!std::isfinite(guess[p])) {
+          const Cell c = unpad(p);
+          guess[p] = g(c.x, c.y);
+        }
+    }
+  }
+  qt_ = std::make_unique<detail::LeafKernel>(kind_, info_, o, guess.empty() ? nullptr : &guess,
+                                             warm ? qt_.get() : nullptr);
   qt_stale_ = true;
   omega_ = o.omega;
 }

@@ -171,6 +171,11 @@ struct SolverOptions {
   /// kQuadtree: a leaf of side s keeps ceil(quadtree_margin * s) free cells between itself and
   /// any blocked cell, goal cell or the map border ([0, 4]; > 0 makes only 1x1 leaves touch them).
   double quadtree_margin = 0.5;
+  /// kQuadtree: start the leaf problem from the uniform solver's guess (the clearance-weighted
+  /// distance of InitialGuess::kDistanceTransform, its mean over each leaf) instead of the
+  /// leaf-graph distance (default). Measured (docs/harmonic.md "Quadtree kernel"): 189 -> 101
+  /// cycles on the maze, 1.5-3x more cycles on the rooms maps and Willow.
+  bool quadtree_uniform_scale = false;
 
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
@@ -279,7 +284,9 @@ class HarmonicSolver {
   void applyInitialGuess(InitialGuess g);
 
   /// Warm start after a map change: the changed cells become blocked or free; the rest of the
-  /// field is kept. Newly connected cells start from the mean of their neighbours.
+  /// field is kept. Newly connected cells start from the mean of their neighbours. kQuadtree:
+  /// the leaves are rebuilt; a leaf of the old tree keeps its value, a new one starts from the
+  /// old cell field's mean over it (newly connected cells: the uniform guess).
   void updateMap(const std::vector<CellChange>& changes);
 
   /// The guess log u = -D, D the geodesic distance to the goal (8-neighbour Dijkstra over the
@@ -379,7 +386,7 @@ class HarmonicSolver {
   bool outOfBudget(const Budget& budget, const Elapsed& elapsed, SolveResult& r) const;
   SolveResult resultHeader() const;  // detail/solver_inline.hpp
   // solver_quadtree.cpp: Kernel::kQuadtree
-  void qtBuild();
+  void qtBuild(const std::vector<double>* warm = nullptr);  // warm: the old cell field
   void qtField() const;
   SolveResult qtResult() const;
   bool qtConverged(SolveResult& r) const;

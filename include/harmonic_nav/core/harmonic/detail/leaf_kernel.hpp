@@ -37,14 +37,23 @@ struct LeafKernelOptions {
   int smoothing = 2;
   double correction = 1.5;
   int cycle = 2;
+  /// The starting scale D: false the leaf-graph Dijkstra distance, true the mean of
+  /// `cell_guess` (the uniform guess) over the leaf's cells.
+  bool from_guess = false;
 };
 
 class LeafKernel {
  public:
   /// `kind`: the solver's padded kind array (stride W + 2): 1 a free goal-connected cell (an
   /// unknown), 2 a goal cell (u = 1), anything else blocked (u = 0).
+  /// `cell_guess`: a log u guess per cell (padded like `kind`), the source of the starting
+  /// scale with LeafKernelOptions::from_guess or `old` (null: the leaf-graph distance).
+  /// `old`: a warm start after a map change, the leaf problem of the old map (same grid): a
+  /// leaf that is one of its leaves starts from that leaf's value, the others from the mean of
+  /// `cell_guess` (then required: the old cell field, holes filled) over the leaf.
   LeafKernel(const std::vector<std::uint8_t>& kind, const GridInfo& info,
-             const LeafKernelOptions& o);
+             const LeafKernelOptions& o, const std::vector<double>* cell_guess = nullptr,
+             const LeafKernel* old = nullptr);
 
   std::size_t leaves() const { return n_; }
   std::size_t goalLeaves() const { return ngoal_; }
@@ -69,7 +78,9 @@ class LeafKernel {
   double cx(std::size_t i) const { return leaf_[i].x0 + 0.5 * leaf_[i].size; }
   double cy(std::size_t i) const { return leaf_[i].y0 + 0.5 * leaf_[i].size; }
   void build(const std::vector<std::uint8_t>& kind);
-  void initScale(const std::vector<std::uint8_t>& kind);
+  void initScale(const std::vector<std::uint8_t>& kind, const std::vector<double>* cell_guess,
+                 const LeafKernel* old);
+  void scaleFinish(std::vector<double> D);  // level 0 from the scale D (w = 1)
   void coefficients();  // level 0's a = g exp(D_i - D_n), b = gb exp(D_i)
   void rebase();
   void hierarchy();
