@@ -3,10 +3,13 @@
 // the same N, d_u and initial distribution, then the simulator's cost for N = 10 ... 100.
 //
 //   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--both-only]
-//               [--threads T]
+//               [--threads T] [--time-limit S] [--misses]
 //
 // --both-only: only the partition + escape rows, with the seeds that miss a robot and the
 // robots reached summed over the seeds (the attempts table of docs/swarm.md).
+// --time-limit: the simulated limit of every run of the table (default the simulator's, 300 s).
+// --misses: with --both-only, each seed that misses is run again and every robot outside the
+// goal region is printed in its end state (where, how far from the goal, its memory).
 //
 // Prints markdown tables; never fails.
 #include <algorithm>
@@ -45,11 +48,36 @@ std::vector<sw::SimResult> runSeeds(const sw::Scenario& sc, sw::SimOptions so, i
   return out;
 }
 
+/// The end state of every robot outside the goal region on one seed (the misses' analysis).
+void printMisses(const sw::Scenario& sc, sw::SimOptions so, int seed) {
+  so.record = false;
+  so.seed = static_cast<std::uint32_t>(seed);
+  sw::Simulator sim(sc, so);
+  sim.run();
+  const double rg = so.goalRadius(), sb = so.robot.sensingBoundary();
+  for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+    const sw::RobotState& r = sim.robots()[i];
+    const double d = (sw::Vec2(r.pose.x, r.pose.y) - sc.goal).norm();
+    if (d <= rg) continue;
+    const sw::Perception p = sim.sense(i);
+    double wall = sb;
+    for (double x : p.ranges) wall = std::min(wall, x);
+    std::printf(
+        "  seed %d robot %zu: at (%.1f, %.1f), %.1f m from the goal, %s, speed %.2f m/s, "
+        "mode %s, neighbours %zu, nearest wall %s, traps %d, sweeps %d, idle %.0f s, strays %d\n",
+        seed, i, r.pose.x, r.pose.y, d, r.senses_goal ? "goal sensor" : "follower",
+        r.velocity.norm(), sw::toString(r.mode), p.neighbours.size(),
+        wall < sb ? (std::to_string(wall).substr(0, 4) + " m").c_str() : "none within SB",
+        r.memory.traps, r.memory.sweeps, r.memory.idle, r.memory.strays);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int seeds = 20, robots = 20, threads = 2;
-  bool table = true, scale = true, both_only = false;
+  bool table = true, scale = true, both_only = false, misses = false;
+  double time_limit = sw::SimOptions().time_limit;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc)
@@ -64,16 +92,21 @@ int main(int argc, char** argv) {
       scale = false;
     else if (a == "--both-only")
       scale = false, both_only = true;
+    else if (a == "--time-limit" && i + 1 < argc && std::atof(argv[i + 1]) > 0.0)
+      time_limit = std::atof(argv[++i]);
+    else if (a == "--misses")
+      misses = true;
     else {
       std::fprintf(stderr,
                    "usage: bench_swarm [--seeds K] [--robots N] [--threads T] "
-                   "[--scale-only|--table-only|--both-only]\n");
+                   "[--time-limit S] [--misses] [--scale-only|--table-only|--both-only]\n");
       return 2;
     }
   }
   if (table) {
-    std::printf("## Three-way comparison: N = %d, d_u = 1 m, SB = 2.5 m, seeds 1..%d\n\n", robots,
-                seeds);
+    std::printf(
+        "## Three-way comparison: N = %d, d_u = 1 m, SB = 2.5 m, seeds 1..%d, time limit %.0f s\n\n",
+        robots, seeds, time_limit);
     std::printf(
         "| scenario | functions | reached median [range] | trapped median [range] | all reached | "
         "collisions (sum) | min separation [m] | spacing error median [m] | groups max median | "
@@ -92,6 +125,8 @@ int main(int argc, char** argv) {
         if (both_only && !c.escape) continue;
         sw::SimOptions so;
         so.robots = robots;
+        so.time_limit = time_limit;
+        if (const char* e = std::getenv("HN_STRAY")) so.robot.stray_time = std::atof(e);  // TEMP
         so.robot.partition = c.partition;
         so.robot.escape = c.escape;
         const auto res = runSeeds(sc, so, seeds, threads);
@@ -120,6 +155,9 @@ int main(int argc, char** argv) {
           for (std::size_t k = 0; k < res.size(); ++k)
             if (res[k].reached != res[k].robots) std::printf(" %zu (%d)", k + 1, res[k].reached);
           std::printf("\n");
+          if (misses)
+            for (std::size_t k = 0; k < res.size(); ++k)
+              if (res[k].reached != res[k].robots) printMisses(sc, so, static_cast<int>(k + 1));
         }
         std::fflush(stdout);
       }

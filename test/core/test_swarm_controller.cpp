@@ -315,3 +315,66 @@ TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
   EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(3.0, 0.0)}), o.stall_steps);
   EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(0.0, 3.0)}), -1);  // beside the way: not
 }
+
+namespace {
+
+/// Three lost followers (out of a dead end) in the open, no goal sensed, their courses pointing
+/// apart (outward, 120 degrees between them), started on a triangle of side d_u: each robot's
+/// control() on what it senses (the others' positions and velocities, an empty scan), its
+/// twist integrated by the test. Returns the smallest pairwise distance after `seconds`, and
+/// the largest speed in the last second.
+std::pair<double, double> threeLostApart(const sw::SwarmOptions& o, double seconds) {
+  std::vector<sw::Vec2> p, v(3, sw::Vec2::Zero());
+  std::vector<sw::RobotMemory> mem(3);
+  for (int i = 0; i < 3; ++i) {
+    const sw::Vec2 out = rot(sw::Vec2(1.0, 0.0), 2.0 * hn::kPi * i / 3.0);
+    p.push_back(o.spacing / std::sqrt(3.0) * out);
+    mem[static_cast<std::size_t>(i)].heading = 0.9 * out;
+    mem[static_cast<std::size_t>(i)].course_fixed = true;
+    mem[static_cast<std::size_t>(i)].travel = out;
+    mem[static_cast<std::size_t>(i)].traps = 1;
+  }
+  double fastest = 0.0;
+  const int steps = static_cast<int>(std::lround(seconds / o.dt));
+  for (int k = 0; k < steps; ++k) {
+    std::vector<sw::Vec2> next(3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      sw::Perception s;
+      s.ranges.assign(90, std::numeric_limits<double>::infinity());
+      s.odometry = v[i];
+      for (std::size_t j = 0; j < 3; ++j)
+        if (j != i && (p[j] - p[i]).norm() <= o.sensingBoundary())
+          s.neighbours.push_back({p[j] - p[i], v[j]});
+      const sw::ControlOutput c = sw::control(o, s, mem[i]);
+      mem[i] = c.memory;
+      next[i] = sw::Vec2(c.twist.vx, c.twist.vy);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[i] = next[i];
+      p[i] += o.dt * v[i];
+      if (k >= steps - static_cast<int>(1.0 / o.dt)) fastest = std::max(fastest, v[i].norm());
+    }
+  }
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = i + 1; j < 3; ++j) closest = std::min(closest, (p[i] - p[j]).norm());
+  return {closest, fastest};
+}
+
+}  // namespace
+
+// Seed 18 of fig11 (docs/swarm.md): three lost followers whose courses point apart, each held by
+// the others' triangle pull, come to rest in the open (no wall within SB: not trapped). Without
+// the stray rule they stay together at rest for good; with it each leaves along its own course
+// within stray_time + stray_duration and they are out of each other's sensing boundary.
+TEST(SwarmController, ThreeLostFollowersAtRestInTheOpenStrayApart) {
+  sw::SwarmOptions off;
+  off.stray_time = 0.0;  // the rule off
+  const auto held = threeLostApart(off, 60.0);
+  EXPECT_LT(held.first, off.sensingBoundary());  // still each other's neighbours
+  EXPECT_LT(held.second, off.stall_speed);       // and at rest
+  const sw::SwarmOptions on;
+  const auto gone = threeLostApart(on, on.stray_time + on.stray_duration + 5.0);
+  EXPECT_GT(gone.first, on.sensingBoundary());
+  EXPECT_GT(gone.second, 0.8 * on.travel_speed);  // each on its course
+}

@@ -166,6 +166,9 @@ void SwarmOptions::validate() const {
   require(fin(search_distance) && search_distance > 0.0, "search_distance", search_distance,
           "must be > 0");
   require(fin(search_offset) && search_offset > 0.0, "search_offset", search_offset, "must be > 0");
+  require(fin(stray_time) && stray_time >= 0.0, "stray_time", stray_time, "must be >= 0");
+  require(fin(stray_duration) && stray_duration > 0.0, "stray_duration", stray_duration,
+          "must be > 0");
 }
 
 double Perception::beamAngle(std::size_t k, std::size_t n) {
@@ -262,6 +265,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   double speed = 0.0;
   bool at_goal = false;
   bool on_course = false;  // T is the robot's own course (a lost follower)
+  bool straying = false;   // a lost robot leaving its resting group (no triangle pull)
   const bool escaping = o.escape && mem.escape_left > 0.0;
   if (escaping) {
     // Steer out along the freest beam within 60 degrees of the escape direction.
@@ -313,9 +317,13 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // (faster than its own course speed), so that lost ones do not hold each other up.
     const bool lost = cand.empty() || mem.traps > 0 || mem.idle >= o.lost_time;
     const double follow_min = (lost ? 0.75 : 0.2) * o.travel_speed;
+    // A lost robot at rest in the open (no goal, no wall within SB: not trapped) for
+    // stray_time is held by its resting group as a trapped one is by walls: it strays, along
+    // its own course for stray_duration, without the group's triangle pull.
+    straying = lost && mem.stray_left > 0.0;
     // A searching robot follows nobody: two lost ones each following the other's motion
     // chased each other in front of a wall.
-    const bool follows = mean.norm() > follow_min && !(lost && mem.sweeps > 0);
+    const bool follows = mean.norm() > follow_min && !(lost && mem.sweeps > 0) && !straying;
     if (follows) {
       T = unit(mean);
       speed = std::min(0.85 * mean.norm(), o.travel_speed);
@@ -369,7 +377,20 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
     // Idle: no group to follow, or one that goes nowhere (the robot itself makes no headway).
     const bool headway = mem.smoothed_velocity.norm() >= o.stall_speed;
     mem.idle = mean.norm() > follow_min && headway ? 0.0 : mem.idle + dt;
+    if (straying) {
+      mem.stray_left = std::max(0.0, mem.stray_left - dt);
+      mem.at_rest = 0.0;
+    } else {
+      mem.stray_left = 0.0;
+      mem.at_rest = lost && on_course && !headway && !obstacle_near ? mem.at_rest + dt : 0.0;
+      if (o.stray_time > 0.0 && mem.at_rest >= o.stray_time - 1e-9) {
+        mem.stray_left = o.stray_duration;
+        mem.at_rest = 0.0;
+        ++mem.strays;
+      }
+    }
   }
+  if (s.goal_sensed || escaping) mem.at_rest = mem.stray_left = 0.0;
   if (s.goal_sensed) mem.idle = 0.0, mem.progress = 0.0;
 
   // --- the way blocked? partition -------------------------------------------------------------
@@ -477,7 +498,7 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
   // (it would hold the last ones out of the goal region behind a loose packing).
   Vec2 pull = target;
   if (at_goal && T.norm() > 0.0) pull -= std::min(0.0, pull.dot(T)) * T;
-  if (have_p1 && (n1 >= 0 || n2 >= 0)) v += o.gain * pull;
+  if (have_p1 && (n1 >= 0 || n2 >= 0) && !straying) v += o.gain * pull;
   out.target = target;
 
   // Keep off every robot closer than 0.8 d_u, and off obstacles closer than d_u / 2.

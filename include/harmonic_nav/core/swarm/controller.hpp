@@ -48,6 +48,8 @@ struct SwarmOptions {
   int max_dead_ends = 16;            ///< dead ends remembered, >= 1
   double search_distance = 4.0;  ///< lost and this * SB along its course: a wall turns it back, > 0
   double search_offset = 2.0;    ///< the line back is this * SB to the side of the last one, > 0
+  double stray_time = 10.0;      ///< [s] lost, at rest, no wall within SB this long: strays, >= 0
+  double stray_duration = 10.0;  ///< [s] a stray keeps its own course, no triangle pull, > 0
 
   double sensingBoundary() const { return sensing_factor * spacing; }
   double virtualDistance() const { return virtual_factor * spacing; }
@@ -97,6 +99,9 @@ struct RobotMemory {
   Vec2 home = Vec2::Zero();               ///< where the robot started (dead-reckoned)
   Vec2 sweep_side = Vec2::Zero();         ///< the search's side (unit, across the heading) or 0
   int sweeps = 0;                         ///< how often the search has turned the robot back
+  double at_rest = 0.0;    ///< [s] lost, without headway, no goal and no wall within SB
+  double stray_left = 0.0; ///< [s] > 0 while it leaves a resting group along its own course
+  int strays = 0;          ///< how often it has left a resting group
 };
 
 struct ControlOutput {
