@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -352,7 +353,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
                           (round.norm() == 0.0 || angleBetween(round, h) > kPi / 3.0);
       // Walls on both sides make it a passageway's closed end: escape's business.
       const bool passage = corridorBlocked(o, beams, left) && corridorBlocked(o, beams, -left);
-      if (across && !passage && !towardDeadEnd(o, bars, h)) {
+      // A line back toward where the robot started ends without a wall: the swarm set off
+      // from there toward the goal, so the search stays in the far part of the room.
+      const bool homeward = mem.sweeps > 0 && mem.home.dot(h) > 0.0;
+      if ((across || homeward) && !passage && !towardDeadEnd(o, bars, h)) {
         Vec2 side = mem.sweep_side - mem.sweep_side.dot(h) * h;
         if (side.norm() < 0.5) {
           const Vec2 off = mem.home - mem.home.dot(h) * h;
@@ -362,10 +366,20 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
                  : free_left >= -1e-6 * sb ? left
                                            : Vec2(-left);
         }
-        side = unit(side);
+        // The way back: away from the wall across, along its normal (the nearest hit ahead),
+        // so that the sweep's lines run square to the walls and move on across the room.
+        Vec2 back = -h;
+        static const bool kNormal = std::getenv("HN_NORMAL") != nullptr;  // TEMP
+        if (kNormal) {
+          double nearest = std::numeric_limits<double>::infinity();
+          for (const Beam& b : beams)
+            if (!b.free && b.dir.dot(h) > 0.0 && b.range < nearest) nearest = b.range, back = -b.dir;
+        }
+        side = unit(side - side.dot(back) * back);
+        if (side.norm() < 0.5) side = Vec2(-back.y(), back.x());
         if (corridorBlocked(o, beams, side)) side = -side;
         mem.sweep_side = side;
-        mem.heading = -mem.heading;
+        mem.heading = mem.heading.norm() * back;
         mem.course = o.search_offset * sb * side;
         mem.course_fixed = true;
         mem.progress = 0.0;
