@@ -126,7 +126,6 @@ int main(int argc, char** argv) {
         sw::SimOptions so;
         so.robots = robots;
         so.time_limit = time_limit;
-        if (const char* e = std::getenv("HN_STRAY")) so.robot.stray_time = std::atof(e);  // TEMP
         so.robot.partition = c.partition;
         so.robot.escape = c.escape;
         const auto res = runSeeds(sc, so, seeds, threads);

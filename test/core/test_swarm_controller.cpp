@@ -269,6 +269,42 @@ TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
   }
 }
 
+// The search's line back toward where the robot started (the swarm set off from there toward
+// the goal) ends after search_distance * SB without a wall: the robot turns again, a line
+// further aside, and so stays in the far part of the room. Going away from its start, in the
+// open, it keeps on; before its first sweep (its course, not a line back) it keeps on too.
+TEST(SwarmController, ASweepBackTowardTheStartEndsWithoutAWall) {
+  const sw::SwarmOptions o;
+  const double sb = o.sensingBoundary();
+  sw::Perception s;  // alone (so lost), nothing within SB
+  s.ranges.assign(90, std::numeric_limits<double>::infinity());
+  sw::RobotMemory mem;
+  mem.heading = sw::Vec2(-0.9, 0.0);  // back west, toward its start
+  mem.course_fixed = true;
+  mem.travel = sw::Vec2(-1.0, 0.0);
+  mem.home = sw::Vec2(-25.0, 3.0);
+  mem.sweeps = 1;
+  mem.sweep_side = sw::Vec2(0.0, 1.0);
+  mem.course = sw::Vec2(0.0, 0.0);
+  mem.progress = o.search_distance * sb - 1.0;
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 1);  // short of the distance: on
+  mem.progress = o.search_distance * sb;
+  const sw::ControlOutput turn = sw::control(o, s, mem);
+  EXPECT_EQ(turn.memory.sweeps, 2);
+  EXPECT_NEAR(turn.memory.heading.x(), 0.9, 1e-9);  // east again
+  EXPECT_NEAR(turn.memory.sweep_side.y(), 1.0, 1e-9);  // the same side: the sweep moves on
+  EXPECT_NEAR(turn.memory.course.y(), o.search_offset * sb, 1e-9);
+  EXPECT_GT(turn.twist.vx, 0.1);
+  // Away from its start: no wall across, no turn.
+  mem.home = sw::Vec2(25.0, 3.0);
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 1);
+  // Before any sweep (its course toward the goal) it does not turn in the open either.
+  mem.home = sw::Vec2(-25.0, 3.0);
+  mem.sweeps = 0;
+  mem.sweep_side = sw::Vec2::Zero();
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 0);
+}
+
 // The seed's trap rule (section 5.4): an arena border within SB and the robot unchanged for
 // several steps. A robot held still in a passageway by the robot in front of it (the walls on
 // both sides, nothing across its way within SB) finds itself trapped after stall_steps steps;

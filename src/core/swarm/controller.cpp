@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -366,20 +365,10 @@ ControlOutput control(const SwarmOptions& o, const Perception& s, const RobotMem
                  : free_left >= -1e-6 * sb ? left
                                            : Vec2(-left);
         }
-        // The way back: away from the wall across, along its normal (the nearest hit ahead),
-        // so that the sweep's lines run square to the walls and move on across the room.
-        Vec2 back = -h;
-        static const bool kNormal = std::getenv("HN_NORMAL") != nullptr;  // TEMP
-        if (kNormal) {
-          double nearest = std::numeric_limits<double>::infinity();
-          for (const Beam& b : beams)
-            if (!b.free && b.dir.dot(h) > 0.0 && b.range < nearest) nearest = b.range, back = -b.dir;
-        }
-        side = unit(side - side.dot(back) * back);
-        if (side.norm() < 0.5) side = Vec2(-back.y(), back.x());
+        side = unit(side);
         if (corridorBlocked(o, beams, side)) side = -side;
         mem.sweep_side = side;
-        mem.heading = mem.heading.norm() * back;
+        mem.heading = -mem.heading;
         mem.course = o.search_offset * sb * side;
         mem.course_fixed = true;
         mem.progress = 0.0;
