@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
   }
   if (table) {
     std::printf(
-        "## Three-way comparison: N = %d, d_u = 1 m, SB = 2.5 m, seeds 1..%d, time limit %.0f s\n\n",
+        "## Three-way comparison: N = %d, d_u = 1 m, SB = 2.5 m, seeds 1..%d, time limit %.0f "
+        "s\n\n",
         robots, seeds, time_limit);
     std::printf(
         "| scenario | functions | reached median [range] | trapped median [range] | all reached | "

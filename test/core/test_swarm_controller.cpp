@@ -291,7 +291,7 @@ TEST(SwarmController, ASweepBackTowardTheStartEndsWithoutAWall) {
   mem.progress = o.search_distance * sb;
   const sw::ControlOutput turn = sw::control(o, s, mem);
   EXPECT_EQ(turn.memory.sweeps, 2);
-  EXPECT_NEAR(turn.memory.heading.x(), 0.9, 1e-9);  // east again
+  EXPECT_NEAR(turn.memory.heading.x(), 0.9, 1e-9);     // east again
   EXPECT_NEAR(turn.memory.sweep_side.y(), 1.0, 1e-9);  // the same side: the sweep moves on
   EXPECT_NEAR(turn.memory.course.y(), o.search_offset * sb, 1e-9);
   EXPECT_GT(turn.twist.vx, 0.1);

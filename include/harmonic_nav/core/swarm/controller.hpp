@@ -99,9 +99,9 @@ struct RobotMemory {
   Vec2 home = Vec2::Zero();               ///< where the robot started (dead-reckoned)
   Vec2 sweep_side = Vec2::Zero();         ///< the search's side (unit, across the heading) or 0
   int sweeps = 0;                         ///< how often the search has turned the robot back
-  double at_rest = 0.0;    ///< [s] lost, without headway, no goal and no wall within SB
-  double stray_left = 0.0; ///< [s] > 0 while it leaves a resting group along its own course
-  int strays = 0;          ///< how often it has left a resting group
+  double at_rest = 0.0;     ///< [s] lost, without headway, no goal and no wall within SB
+  double stray_left = 0.0;  ///< [s] > 0 while it leaves a resting group along its own course
+  int strays = 0;           ///< how often it has left a resting group
 };
 
 struct ControlOutput {
