@@ -269,6 +269,42 @@ TEST(SwarmController, ALostFollowerPastItsGoalSweepsBackAside) {
   }
 }
 
+// The search's line back toward where the robot started (the swarm set off from there toward
+// the goal) ends after search_distance * SB without a wall: the robot turns again, a line
+// further aside, and so stays in the far part of the room. Going away from its start, in the
+// open, it keeps on; before its first sweep (its course, not a line back) it keeps on too.
+TEST(SwarmController, ASweepBackTowardTheStartEndsWithoutAWall) {
+  const sw::SwarmOptions o;
+  const double sb = o.sensingBoundary();
+  sw::Perception s;  // alone (so lost), nothing within SB
+  s.ranges.assign(90, std::numeric_limits<double>::infinity());
+  sw::RobotMemory mem;
+  mem.heading = sw::Vec2(-0.9, 0.0);  // back west, toward its start
+  mem.course_fixed = true;
+  mem.travel = sw::Vec2(-1.0, 0.0);
+  mem.home = sw::Vec2(-25.0, 3.0);
+  mem.sweeps = 1;
+  mem.sweep_side = sw::Vec2(0.0, 1.0);
+  mem.course = sw::Vec2(0.0, 0.0);
+  mem.progress = o.search_distance * sb - 1.0;
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 1);  // short of the distance: on
+  mem.progress = o.search_distance * sb;
+  const sw::ControlOutput turn = sw::control(o, s, mem);
+  EXPECT_EQ(turn.memory.sweeps, 2);
+  EXPECT_NEAR(turn.memory.heading.x(), 0.9, 1e-9);     // east again
+  EXPECT_NEAR(turn.memory.sweep_side.y(), 1.0, 1e-9);  // the same side: the sweep moves on
+  EXPECT_NEAR(turn.memory.course.y(), o.search_offset * sb, 1e-9);
+  EXPECT_GT(turn.twist.vx, 0.1);
+  // Away from its start: no wall across, no turn.
+  mem.home = sw::Vec2(25.0, 3.0);
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 1);
+  // Before any sweep (its course toward the goal) it does not turn in the open either.
+  mem.home = sw::Vec2(-25.0, 3.0);
+  mem.sweeps = 0;
+  mem.sweep_side = sw::Vec2::Zero();
+  EXPECT_EQ(sw::control(o, s, mem).memory.sweeps, 0);
+}
+
 // The seed's trap rule (section 5.4): an arena border within SB and the robot unchanged for
 // several steps. A robot held still in a passageway by the robot in front of it (the walls on
 // both sides, nothing across its way within SB) finds itself trapped after stall_steps steps;
@@ -314,4 +350,67 @@ TEST(SwarmController, HeldStillInAPassagewayIsTrappedInTheOpenIsNot) {
   // In the open, a known dead end along the way is a border the robot remembers.
   EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(3.0, 0.0)}), o.stall_steps);
   EXPECT_EQ(run(open, sw::Vec2::Zero(), {sw::Vec2(0.0, 3.0)}), -1);  // beside the way: not
+}
+
+namespace {
+
+/// Three lost followers (out of a dead end) in the open, no goal sensed, their courses pointing
+/// apart (outward, 120 degrees between them), started on a triangle of side d_u: each robot's
+/// control() on what it senses (the others' positions and velocities, an empty scan), its
+/// twist integrated by the test. Returns the smallest pairwise distance after `seconds`, and
+/// the largest speed in the last second.
+std::pair<double, double> threeLostApart(const sw::SwarmOptions& o, double seconds) {
+  std::vector<sw::Vec2> p, v(3, sw::Vec2::Zero());
+  std::vector<sw::RobotMemory> mem(3);
+  for (int i = 0; i < 3; ++i) {
+    const sw::Vec2 out = rot(sw::Vec2(1.0, 0.0), 2.0 * hn::kPi * i / 3.0);
+    p.push_back(o.spacing / std::sqrt(3.0) * out);
+    mem[static_cast<std::size_t>(i)].heading = 0.9 * out;
+    mem[static_cast<std::size_t>(i)].course_fixed = true;
+    mem[static_cast<std::size_t>(i)].travel = out;
+    mem[static_cast<std::size_t>(i)].traps = 1;
+  }
+  double fastest = 0.0;
+  const int steps = static_cast<int>(std::lround(seconds / o.dt));
+  for (int k = 0; k < steps; ++k) {
+    std::vector<sw::Vec2> next(3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      sw::Perception s;
+      s.ranges.assign(90, std::numeric_limits<double>::infinity());
+      s.odometry = v[i];
+      for (std::size_t j = 0; j < 3; ++j)
+        if (j != i && (p[j] - p[i]).norm() <= o.sensingBoundary())
+          s.neighbours.push_back({p[j] - p[i], v[j]});
+      const sw::ControlOutput c = sw::control(o, s, mem[i]);
+      mem[i] = c.memory;
+      next[i] = sw::Vec2(c.twist.vx, c.twist.vy);
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[i] = next[i];
+      p[i] += o.dt * v[i];
+      if (k >= steps - static_cast<int>(1.0 / o.dt)) fastest = std::max(fastest, v[i].norm());
+    }
+  }
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = i + 1; j < 3; ++j) closest = std::min(closest, (p[i] - p[j]).norm());
+  return {closest, fastest};
+}
+
+}  // namespace
+
+// Seed 18 of fig11 (docs/swarm.md): three lost followers whose courses point apart, each held by
+// the others' triangle pull, come to rest in the open (no wall within SB: not trapped). Without
+// the stray rule they stay together at rest for good; with it each leaves along its own course
+// within stray_time + stray_duration and they are out of each other's sensing boundary.
+TEST(SwarmController, ThreeLostFollowersAtRestInTheOpenStrayApart) {
+  sw::SwarmOptions off;
+  off.stray_time = 0.0;  // the rule off
+  const auto held = threeLostApart(off, 60.0);
+  EXPECT_LT(held.first, off.sensingBoundary());  // still each other's neighbours
+  EXPECT_LT(held.second, off.stall_speed);       // and at rest
+  const sw::SwarmOptions on;
+  const auto gone = threeLostApart(on, on.stray_time + on.stray_duration + 5.0);
+  EXPECT_GT(gone.first, on.sensingBoundary());
+  EXPECT_GT(gone.second, 0.8 * on.travel_speed);  // each on its course
 }
