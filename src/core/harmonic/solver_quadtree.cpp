@@ -9,8 +9,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
+#include "harmonic_nav/core/harmonic/detail/certificate_repair.hpp"
 #include "harmonic_nav/core/harmonic/detail/leaf_kernel.hpp"
 #include "harmonic_nav/core/harmonic/detail/solver_inline.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -33,46 +35,24 @@ void HarmonicSolver::qtBuild() {
   omega_ = o.omega;
 }
 
-// The cell field from the leaves, then the cells without a strictly better allowed
-// 8-neighbour relaxed by the 5-point mean (which is below the largest neighbour unless all four
-// are equal), their neighbours re-checked, until none is left (or 64 rounds).
+// The cell field from the leaves, then the certificate repair (harmonic/detail/
+// certificate_repair.hpp): the cells without a strictly better allowed 8-neighbour relaxed by
+// the 5-point mean, their neighbours re-checked, up to 64 rounds; the cells left (humps of the
+// bilinear interpolation) lowered by a priority flood from the goal, so every goal-connected
+// cell is certified.
 void HarmonicSolver::qtField() const {
   if (!qt_stale_) return;
   qt_stale_ = false;
   qt_->cellField(qt_log_);
-  const long S = static_cast<long>(stride_);
+  static_assert(kFree == detail::kRepairFree && kGoal == detail::kRepairGoal,
+                "the repair's kinds are the solver's");
   auto lvAt = [&](std::size_t p) {
     return kind_[p] == kGoal ? 0.0 : (kind_[p] == kFree ? qt_log_[p] : kNegInf);
   };
-  auto ok = [&](std::size_t p) { return hasBetterNeighbour(p, lvAt); };
-  std::vector<std::size_t> cand, next;
+  std::vector<std::size_t> cand;
   for (std::size_t p : unknowns_)
-    if (!ok(p)) cand.push_back(p);
-  qt_repaired_ = 0;
-  std::vector<std::uint8_t> mark;
-  for (int round = 0; round < 64 && !cand.empty(); ++round) {
-    next.clear();
-    for (std::size_t p : cand) {
-      if (kind_[p] != kFree || ok(p)) continue;
-      double t[4];
-      const long off[4] = {1, -1, S, -S};
-      for (int k = 0; k < 4; ++k)
-        t[k] = lvAt(static_cast<std::size_t>(static_cast<long>(p) + off[k]));
-      double m = std::max({t[0], t[1], t[2], t[3]});
-      if (m == kNegInf) continue;
-      double s = 0.0;
-      for (double v : t) s += std::exp(v - m);
-      qt_log_[p] = m + std::log(s / 4.0);
-      ++qt_repaired_;
-      for (int k = 0; k < 8; ++k)
-        next.push_back(
-            static_cast<std::size_t>(static_cast<long>(p) + kNeighbourDx[k] + kNeighbourDy[k] * S));
-      next.push_back(p);
-    }
-    std::sort(next.begin(), next.end());
-    next.erase(std::unique(next.begin(), next.end()), next.end());
-    cand.swap(next);
-  }
+    if (!hasBetterNeighbour(p, lvAt)) cand.push_back(p);
+  qt_repaired_ = detail::repairCertificate(kind_, stride_, qt_log_, std::move(cand)).changed();
 }
 
 SolveResult HarmonicSolver::qtResult() const {

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <thread>
 
+#include "harmonic_nav/core/harmonic/detail/certificate_repair.hpp"
 #include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
 #include "harmonic_nav/core/harmonic/solver.hpp"
@@ -105,18 +106,8 @@ inline void HarmonicSolver::forEachCoarseCorrection(Add&& add) const {
 
 template <class LogValue>
 inline bool HarmonicSolver::hasBetterNeighbour(std::size_t p, const LogValue& lv) const {
-  const long S = static_cast<long>(stride_);
   auto open = [&](std::size_t q) { return kind_[q] == kFree || kind_[q] == kGoal; };
-  auto at = [&](long off) { return static_cast<std::size_t>(static_cast<long>(p) + off); };
-  const double here = lv(p);
-  for (int k = 0; k < 8; ++k) {
-    const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
-    const std::size_t q = at(dx + dy * S);
-    if (!open(q)) continue;
-    if (dx != 0 && dy != 0 && (!open(at(dx)) || !open(at(dy * S)))) continue;
-    if (lv(q) > here) return true;
-  }
-  return false;
+  return detail::hasStrictlyBetterNeighbour(p, static_cast<long>(stride_), open, lv);
 }
 
 template <class Elapsed>
