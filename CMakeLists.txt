@@ -85,6 +85,7 @@ set(HARMONIC_NAV_CORE_SOURCES
 # The harmonic solver's implementation (include/harmonic_nav/core/harmonic/solver.hpp is its API),
 # one file per concern. Library sources are listed, not globbed, so that a file is added on purpose.
 set(HARMONIC_NAV_CORE_HARMONIC_SOURCES
+  src/core/harmonic/compact.cpp
   src/core/harmonic/solver_certificate.cpp
   src/core/harmonic/solver_guess.cpp
   src/core/harmonic/solver_multigrid.cpp

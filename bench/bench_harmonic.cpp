@@ -4,7 +4,9 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast] [--history]
+//                  [--fast] [--history] [--sweep-only]
+//
+// --sweep-only: per map only the triad and the sweep figures (padded and compact layouts).
 //
 // --history: the relative residual after every iteration (multigrid: every cycle), first rep.
 // Multigrid variants: multigrid/k8 (mg_krylov 8), /s3 (mg_smoothing), /a1.0 (mg_correction),
@@ -125,17 +127,21 @@ std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
   return maps;
 }
 
-// Triad a = b + s c over `n` doubles: GB/s (median of 5).
-double triadGBs(std::size_t n) {
+// Triad a = b + s c over `n` doubles: GB/s by wall time (median of 11); `cpu_gbs`, if given,
+// receives the rate by process CPU time (the machine is shared: the sweeps compare CPU to CPU).
+double triadGBs(std::size_t n, double* cpu_gbs = nullptr) {
   std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
-  std::vector<double> t;
-  for (int r = 0; r < 5; ++r) {
-    const double t0 = now_ms();
+  std::vector<double> t, tc;
+  for (int r = 0; r < 11; ++r) {
+    const double t0 = now_ms(), c0 = cpu_ms();
     for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 1.0001 * c[i];
     t.push_back(now_ms() - t0);
+    tc.push_back(cpu_ms() - c0);
     b[r % n] = a[(r * 7) % n];
   }
-  return 3.0 * 8.0 * static_cast<double>(n) / (median(t) * 1e6);
+  const double bytes = 3.0 * 8.0 * static_cast<double>(n);
+  if (cpu_gbs) *cpu_gbs = bytes / (std::max(median(tc), 1e-6) * 1e6);
+  return bytes / (median(t) * 1e6);
 }
 
 struct Argsish {
@@ -445,7 +451,8 @@ void fastFigures(const BenchMap& m, int reps, long samples, int threads) {
 // The bare sweep in scaled storage: Gauss-Seidel (40 bytes per update: 4 coefficients + w; the
 // neighbours come from cache) and SOR (+ omega: 48 bytes), timed over `sweeps` sweeps with the
 // stop rule evaluated only at the end; ns per cell update, median of 3.
-void sweepFigures(const BenchMap& m, double gbs) {
+void sweepFigures(const BenchMap& m, double gbs, double cpu_gbs = 0.0) {
+  if (cpu_gbs <= 0.0) cpu_gbs = gbs;  // the CPU-time ratio against the CPU-time triad
   for (Method method : {Method::kGaussSeidel, Method::kSor, Method::kRedBlackSor}) {
     SolverOptions o;
     o.method = method;
@@ -469,10 +476,68 @@ void sweepFigures(const BenchMap& m, double gbs) {
     std::printf(
         "%-18s sweep %-13s scaled: %.2f ns per update wall, %.2f cpu; bandwidth bound (%.0f B at "
         "%.1f GB/s) %.2f ns; "
-        "ratio %.2f (cpu %.2f)\n",
+        "ratio %.2f (cpu %.2f against %.2f ns at the cpu triad's %.1f GB/s)\n",
         m.name.c_str(), toString(method), median(ns), median(nsc), bytes, gbs, bound,
-        median(ns) / bound, median(nsc) / bound);
+        median(ns) / bound, median(nsc) * cpu_gbs / bytes, bytes / cpu_gbs, cpu_gbs);
   }
+}
+
+// The compact layout (harmonic/detail/compact.hpp, issue 16 item 2): the unknowns only, row-major
+// (Gauss-Seidel) or red cells then black (red-black), coefficients in double or float, int32
+// vertical neighbours. Bytes per update as the layout counts them (CompactScaled::
+// bytesPerUpdate: coefficients, indices, w; red-black + the other colour's w); the padded sweep
+// above counts 40-48 B per unknown but streams its lines over padded cells (cells per unknown
+// printed). Red-black also on two std::threads (wall and process CPU time). Median of 3.
+void compactSweepFigures(const BenchMap& m, double gbs, double cpu_gbs) {
+  using detail::CompactOrder;
+  using detail::CompactScaled;
+  SolverOptions o;
+  o.method = Method::kGaussSeidel;
+  o.representation = Representation::kScaled;
+  o.alternate_orderings = false;
+  HarmonicSolver s(m.cls, m.goal, o);
+  const detail::ScaledView view = s.scaledView();
+  if (view.kind == nullptr || s.unknowns() == 0) return;
+  const double padded_per_unknown =
+      static_cast<double>(view.stride * (view.height + 2)) / static_cast<double>(s.unknowns());
+  std::printf("%-18s compact: %zu unknowns, %.2f padded cells per unknown\n", m.name.c_str(),
+              s.unknowns(), padded_per_unknown);
+  const int sweeps = std::max(5, static_cast<int>(2e7 / static_cast<double>(s.unknowns())));
+  auto timeIt = [&](const char* label, double bytes, std::size_t cells, auto&& sweep) {
+    std::vector<double> ns, nsc;
+    for (int r = 0; r < 3; ++r) {
+      const double t0 = now_ms(), c0 = cpu_ms();
+      for (int i = 0; i < sweeps; ++i) sweep();
+      const double upd = static_cast<double>(sweeps) * static_cast<double>(cells);
+      ns.push_back((now_ms() - t0) * 1e6 / upd);
+      nsc.push_back((cpu_ms() - c0) * 1e6 / upd);
+    }
+    const double bound = bytes / gbs, cbound = bytes / cpu_gbs;
+    std::printf(
+        "%-18s compact %-16s %.2f ns per update wall, %.2f cpu; %.0f B per update: bound %.2f ns "
+        "wall (%.1f GB/s), %.2f cpu (%.1f GB/s); ratio wall %.2f, cpu %.2f\n",
+        m.name.c_str(), label, median(ns), median(nsc), bytes, bound, gbs, cbound, cpu_gbs,
+        median(ns) / bound, median(nsc) / cbound);
+  };
+  {
+    CompactScaled<double> d(view, CompactOrder::kLexicographic);
+    timeIt("gs/double", d.bytesPerUpdate(), d.cells(), [&] { d.gaussSeidel(); });
+    CompactScaled<float> f(view, CompactOrder::kLexicographic);
+    timeIt("gs/float", f.bytesPerUpdate(), f.cells(), [&] { f.gaussSeidel(); });
+  }
+  {
+    CompactScaled<double> d(view, CompactOrder::kRedBlack);
+    CompactScaled<float> f(view, CompactOrder::kRedBlack);
+    std::printf("%-18s compact red-black: %zu segments, %.1f cells per segment\n", m.name.c_str(),
+                d.segments(), static_cast<double>(d.cells()) / std::max<std::size_t>(1, d.segments()));
+    timeIt("rb-idx/double", d.bytesPerUpdate(true), d.cells(), [&] { d.redBlack(1.0, 1, true); });
+    timeIt("rb-idx/float", f.bytesPerUpdate(true), f.cells(), [&] { f.redBlack(1.0, 1, true); });
+    timeIt("rb-seg/double", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 1); });
+    timeIt("rb-seg/float", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 1); });
+    timeIt("rb-seg/float/2thr", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 2); });
+    timeIt("rb-seg/double/2thr", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 2); });
+  }
+  std::fflush(stdout);
 }
 
 // The seed's Figure 1 setting as far as the text allows: a square room (border walls), two
@@ -654,6 +719,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only,
       methods = {"gauss_seidel", "sor", "red_black_sor", "adi", "sor:scaled", "multigrid"};
   bool seed = true, windows = false, dijkstra = true, sweeps = true, fast = false;
+  bool sweep_only = false;  // per map only the triad and the sweep figures
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -680,6 +746,7 @@ int main(int argc, char** argv) {
     else if (k == "--no-dijkstra") dijkstra = false;
     else if (k == "--no-sweep") sweeps = false;
     else if (k == "--fast") fast = true;
+    else if (k == "--sweep-only") sweep_only = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -699,6 +766,15 @@ int main(int argc, char** argv) {
               "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual",
               "status", "vd_follow", "vd_pure", "vd_discr", "tested");
   for (const BenchMap& m : maps) {
+    if (sweep_only) {
+      double cpu_gbs = 0.0;
+      const double gbs = triadGBs(m.cls.size(), &cpu_gbs);
+      std::printf("%-18s triad %.1f GB/s wall, %.1f GB/s cpu over %zu cells\n", m.name.c_str(), gbs,
+                  cpu_gbs, m.cls.size());
+      sweepFigures(m, gbs, cpu_gbs);
+      compactSweepFigures(m, gbs, cpu_gbs);
+      continue;
+    }
     if (fast) fastFigures(m, std::max(11, a.reps), a.samples, a.threads);
     double ref_ms = 0.0;
     std::vector<double> ref_paths;
@@ -759,6 +835,7 @@ int main(int argc, char** argv) {
         "%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update (32 B)\n",
         m.name.c_str(), gbs, n, 32.0 / gbs);
     if (sweeps) sweepFigures(m, gbs);
+    if (sweeps) compactSweepFigures(m, gbs, gbs);
   }
   if (windows)
     localWindows(maps, a.reps,

@@ -86,6 +86,22 @@ void HarmonicSolver::rebaseScale() {
   kr_.reset();  // a diagonal similarity of the system: GMRES restarts
 }
 
+detail::ScaledView HarmonicSolver::scaledView() const {
+  static_assert(kFree == 1 && kGoal == 2, "detail::ScaledView's kind codes");
+  detail::ScaledView view;
+  if (!scaled() || deferred_ || qt_ || cE_.size() != v_.size()) return view;
+  view.width = info_.width;
+  view.height = info_.height;
+  view.stride = stride_;
+  view.kind = kind_.data();
+  view.v = v_.data();
+  view.cE = cE_.data();
+  view.cW = cW_.data();
+  view.cN = cN_.data();
+  view.cS = cS_.data();
+  return view;
+}
+
 bool HarmonicSolver::needsRebase(double lo, double hi) const {
   for (std::size_t k : unknowns_)
     if (v_[k] > 0.0 && (v_[k] < lo || v_[k] > hi)) return true;

@@ -65,6 +65,7 @@
 
 #include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/harmonic/detail/compact.hpp"
 #include "harmonic_nav/core/harmonic/detail/leaf_kernel.hpp"
 #include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
@@ -290,6 +291,11 @@ class HarmonicSolver {
   /// The fast guess as log u (see InitialGuess::kFastDistance): -kFastDecay * D, D the 5/7
   /// chamfer geodesic distance [cells] over the unknowns (no corner cutting).
   Grid<double> fastDistanceGuess() const;
+
+  /// kScaled on the uniform kernel, set up: the padded scaled state (w, the coefficients, the
+  /// cell kinds) for the compact layout (detail/compact.hpp); an empty view otherwise. Valid
+  /// until the solver changes.
+  detail::ScaledView scaledView() const;
 
   /// The seed's classical summed potential (Khatib 1986) as a guess: a conic attractive well
   /// k_att * |x - goal| plus the repulsion eta/2 (1/rho - 1/rho0)^2 within rho0 of obstacles;
