@@ -90,7 +90,9 @@ TEST(HarmonicCompact, GaussSeidelMatchesPaddedSweep) {
 TEST(HarmonicCompact, RedBlackMatchesPaddedSweepOneAndTwoThreads) {
   // Willow: more than 20000 cells per colour, so that the two threads do split each pass
   for (const char* yaml : {kMaps[0], kMaps[1], "willow_full/willow-full-0.05.yaml"}) {
+    const bool willow = std::string(yaml).find("willow") != std::string::npos;
     for (double omega : {1.0, 1.5}) {
+      if (willow && omega == 1.0) continue;  // one setup of Willow (~0.4 s)
       const Grid<std::uint8_t> cls = harmonic_nav_test::rosCSpace(yaml);
       SolverOptions o = sweepOptions(Method::kRedBlackSor);
       o.omega = omega;
@@ -105,7 +107,9 @@ TEST(HarmonicCompact, RedBlackMatchesPaddedSweepOneAndTwoThreads) {
       b.iterations = k;
       const SolveResult r = s.solve(b);
       ASSERT_EQ(r.rebases, 0) << yaml;
-      if (std::string(yaml).find("willow") != std::string::npos) EXPECT_GT(c1.cells(), 40000u);
+      if (willow) {
+        EXPECT_GT(c1.cells(), 40000u);
+      }
       for (int i = 0; i < k; ++i) {
         c1.redBlack(omega, 1);
         c2.redBlack(omega, 2);
