@@ -164,7 +164,8 @@ struct MethodSpec {
 
 // name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
 // mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
-// (Kernel::kQuadtree) with /lN quadtree_max_level N and /mX quadtree_margin X (multigrid/q/l4).
+// (Kernel::kQuadtree) with /lN quadtree_max_level N and /mX quadtree_margin X (multigrid/q/l4);
+// /x the finest level's smoothing on the compact layout (SolverOptions::mg_compact).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -187,6 +188,11 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
     if (t == "q") {
       m.mg.kernel = Kernel::kQuadtree;
       m.label += "/q";
+      continue;
+    }
+    if (t == "x") {  // the finest level's smoothing on the compact layout (mg_compact)
+      m.mg.mg_compact = true;
+      m.label += "/x";
       continue;
     }
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
@@ -246,6 +252,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.mg_smoothing = spec.mg.mg_smoothing;
     o.mg_correction = spec.mg.mg_correction;
     o.mg_cycle = spec.mg.mg_cycle;
+    o.mg_compact = spec.mg.mg_compact;
     o.kernel = spec.mg.kernel;
     o.quadtree_max_level = spec.mg.quadtree_max_level;
     o.quadtree_margin = spec.mg.quadtree_margin;

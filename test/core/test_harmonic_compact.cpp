@@ -160,3 +160,53 @@ TEST(HarmonicCompact, NeedsTheScaledState) {
   EXPECT_THROW(CompactScaled<double>(s.scaledView(), CompactOrder::kLexicographic),
                std::invalid_argument);
 }
+
+// SolverOptions::mg_compact: the multigrid's finest-level smoothing on the compact layout gives
+// the padded cycles' field (the same operations in the same order) and the same cycle count,
+// also after a map change (the layout rebuilt on the new coefficients).
+TEST(HarmonicCompact, MultigridWithCompactSmootherGivesThePaddedField) {
+  for (const char* yaml : kMaps) {
+    const Grid<std::uint8_t> cls = harmonic_nav_test::rosCSpace(yaml);
+    SolverOptions o = harmonic_nav_test::residualOptions(Method::kMultigrid,
+                                                         Representation::kScaled, 1e-8);
+    HarmonicSolver a(cls, widestFreeCell(cls), o);
+    o.mg_compact = true;
+    HarmonicSolver b(cls, widestFreeCell(cls), o);
+    const SolveResult ra = a.solve(), rb = b.solve();
+    ASSERT_TRUE(ra.converged()) << ra.summary();
+    ASSERT_TRUE(rb.converged()) << rb.summary();
+    EXPECT_EQ(ra.iterations, rb.iterations) << yaml;
+    EXPECT_EQ(ra.rebases, rb.rebases) << yaml;
+    EXPECT_LE(harmonic_nav_test::maxLogDiff(a.logField(), b.logField()), 1e-12) << yaml;
+    // a map change rebuilds the coefficients: the compact layout must follow (warm re-solve)
+    std::vector<CellChange> ch;  // block the first goal-connected cell from a third of the map
+    const Cell goal = widestFreeCell(cls);
+    for (int y = cls.height() / 3; y < cls.height() && ch.empty(); ++y)
+      for (int x = cls.width() / 3; x < cls.width() && ch.empty(); ++x)
+        if (a.connected(Cell{x, y}) && !(x == goal.x && y == goal.y))
+          ch.push_back({Cell{x, y}, true});
+    ASSERT_FALSE(ch.empty()) << yaml;
+    a.updateMap(ch);
+    b.updateMap(ch);
+    const SolveResult wa = a.solve(), wb = b.solve();
+    ASSERT_TRUE(wa.converged()) << wa.summary();
+    ASSERT_TRUE(wb.converged()) << wb.summary();
+    EXPECT_GT(wa.iterations, 0) << yaml;
+    EXPECT_EQ(wa.iterations, wb.iterations) << yaml;
+    EXPECT_LE(harmonic_nav_test::maxLogDiff(a.logField(), b.logField()), 1e-12) << yaml;
+  }
+}
+
+TEST(HarmonicCompact, MgCompactOptionIsValidated) {
+  SolverOptions o;
+  o.mg_compact = true;
+  EXPECT_NO_THROW(o.validate());  // kAuto on scaled storage = multigrid
+  o.method = Method::kSor;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.method = Method::kMultigrid;
+  o.mg_krylov = 8;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.mg_krylov = 0;
+  o.kernel = Kernel::kQuadtree;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}

@@ -148,7 +148,7 @@ double CompactScaled<C>::bytesPerUpdate(bool indexed) const {
 }
 
 template <class C>
-void CompactScaled<C>::gaussSeidel() {
+void CompactScaled<C>::gaussSeidel(bool forward) {
   if (order_ != CompactOrder::kLexicographic)
     throw std::logic_error("CompactScaled::gaussSeidel needs the lexicographic order");
   double* ws = w_.data();
@@ -156,14 +156,59 @@ void CompactScaled<C>::gaussSeidel() {
   const C *cw = cw_.data(), *ce = ce_.data(), *cn = cn_.data(), *cs = cs_.data();
   const std::int32_t *in = in_.data(), *is = is_.data();
   const std::size_t m = cell_.size();
-  // the west neighbour (just updated) enters last: the loop-carried chain is one multiply-add,
-  // and the order of the additions is the padded sweep's (solver_scaled.cpp), so that in double
-  // the two give the same bits
-  for (std::size_t i = 0; i < m; ++i) {
-    const double rest = static_cast<double>(ce[i]) * w[i + 1] +
-                        static_cast<double>(cn[i]) * ws[in[i]] +
-                        static_cast<double>(cs[i]) * ws[is[i]];
-    w[i] = rest + static_cast<double>(cw[i]) * w[i - 1];
+  // the neighbour just updated enters last: the loop-carried chain is one multiply-add, and the
+  // order of the additions is the padded sweep's (solver_scaled.cpp, solver_multigrid.cpp), so
+  // that in double the two give the same bits
+  if (forward) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const double rest = static_cast<double>(ce[i]) * w[i + 1] +
+                          static_cast<double>(cn[i]) * ws[in[i]] +
+                          static_cast<double>(cs[i]) * ws[is[i]];
+      w[i] = rest + static_cast<double>(cw[i]) * w[i - 1];
+    }
+  } else {
+    for (std::size_t i = m; i-- > 0;) {
+      const double rest = static_cast<double>(cw[i]) * w[i - 1] +
+                          static_cast<double>(cn[i]) * ws[in[i]] +
+                          static_cast<double>(cs[i]) * ws[is[i]];
+      w[i] = rest + static_cast<double>(ce[i]) * w[i + 1];
+    }
+  }
+}
+
+template <class C>
+bool CompactScaled<C>::isGoal(std::size_t i) const {
+  return in_[i] == static_cast<std::int32_t>(w_.size() - 1);
+}
+
+template <class C>
+void CompactScaled<C>::gather(const double* padded) {
+  for (std::size_t i = 0; i < cell_.size(); ++i)
+    if (!isGoal(i)) w_[slotOf(i)] = padded[cell_[i]];
+}
+
+template <class C>
+void CompactScaled<C>::scatter(double* padded) const {
+  for (std::size_t i = 0; i < cell_.size(); ++i)
+    if (!isGoal(i)) padded[cell_[i]] = w_[slotOf(i)];
+}
+
+// The padded residual's order of operations (HarmonicSolver::scaledMean: E, W, N, S).
+template <class C>
+void CompactScaled<C>::residual(double* padded) const {
+  const double* ws = w_.data();
+  for (std::size_t i = 0; i < cell_.size(); ++i) {
+    if (isGoal(i)) continue;
+    const std::size_t s = slotOf(i);
+    const std::size_t e = order_ == CompactOrder::kLexicographic ? s + 1
+                                                                   : static_cast<std::size_t>(iw_[i]) + 1;
+    const std::size_t wst = order_ == CompactOrder::kLexicographic
+                                ? s - 1
+                                : static_cast<std::size_t>(iw_[i]);
+    const double g = static_cast<double>(ce_[i]) * ws[e] + static_cast<double>(cw_[i]) * ws[wst] +
+                     static_cast<double>(cn_[i]) * ws[in_[i]] +
+                     static_cast<double>(cs_[i]) * ws[is_[i]];
+    padded[cell_[i]] = g - ws[s];
   }
 }
 

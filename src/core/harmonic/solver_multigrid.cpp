@@ -225,9 +225,23 @@ void HarmonicSolver::mgCoarseSolve() {
 double HarmonicSolver::mgIterate(bool stats) {
   if (stats) std::copy(v_.begin(), v_.end(), tmp2_.begin());
   const int sm = options_.mg_smoothing;
-  for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 0);
+  // mg_compact: the same sweeps and residual on the compact layout (w copied in and out)
+  const bool cmp = options_.mg_compact && !qt_;
+  if (cmp && cmp_stale_) {
+    cmp_ = detail::CompactScaled<double>(scaledView(), detail::CompactOrder::kLexicographic);
+    cmp_stale_ = false;
+  }
+  if (cmp) {
+    cmp_.gather(v_.data());
+    for (int k = 0; k < sm; ++k) cmp_.gaussSeidel(k % 2 == 0);
+    if (!mg_.empty()) cmp_.residual(tmp_.data());
+    cmp_.scatter(v_.data());
+  } else {
+    for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 0);
+    if (!mg_.empty())
+      for (std::size_t k : unknowns_) tmp_[k] = scaledMean(k) - v_[k];
+  }
   if (!mg_.empty()) {
-    for (std::size_t k : unknowns_) tmp_[k] = scaledMean(k) - v_[k];
     mgCoarseSolve();
     forEachCoarseCorrection([&](std::size_t p, double e) {
       const double w = v_[p];  // limited: the field stays positive and within a factor 3
@@ -236,7 +250,13 @@ double HarmonicSolver::mgIterate(bool stats) {
       v_[p] = w + e;
     });
   }
-  for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 1);
+  if (cmp) {
+    cmp_.gather(v_.data());
+    for (int k = 0; k < sm; ++k) cmp_.gaussSeidel(k % 2 == 1);
+    cmp_.scatter(v_.data());
+  } else {
+    for (int k = 0; k < sm; ++k) gsScaled(k % 2 == 1);
+  }
   double maxd = 0.0;
   if (stats)
     for (std::size_t k : unknowns_) maxd = std::max(maxd, std::abs(v_[k] - tmp2_[k]) * sU_[k]);

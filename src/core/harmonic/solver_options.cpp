@@ -109,6 +109,11 @@ void SolverOptions::validate() const {
     bad("mg_cycle", mg_cycle, "must be 1 (V-cycle) or 2 (W-cycle)");
   if (mg_krylov < 0 || mg_krylov > 50)
     bad("mg_krylov", mg_krylov, "must be in 0 .. 50 (0: plain cycles)");
+  if (mg_compact && (resolvedMethod() != Method::kMultigrid || mg_krylov != 0 ||
+                     kernel != Kernel::kUniform || representation != Representation::kScaled))
+    bad("mg_compact", 1,
+        "needs method multigrid on scaled storage, plain cycles (mg_krylov 0) and the uniform "
+        "kernel");
   if (!(mg_correction > 0.0 && mg_correction <= 2.0))
     bad("mg_correction", mg_correction, "must be in (0, 2]");
   if (method == Method::kMultigrid && representation != Representation::kScaled)

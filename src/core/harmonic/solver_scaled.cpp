@@ -56,6 +56,7 @@ void HarmonicSolver::buildScaled() {
     sU_[k] = std::exp(-sD_[k]);
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  cmp_stale_ = true;
   kr_.restartFromPlain();  // a new scale or field: GMRES starts over after a plain cycle
 }
 
@@ -83,6 +84,7 @@ void HarmonicSolver::rebaseScale() {
     sU_[k] *= f[k];
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  cmp_stale_ = true;
   kr_.reset();  // a diagonal similarity of the system: GMRES restarts
 }
 

@@ -162,6 +162,11 @@ struct SolverOptions {
   /// cycles once the residual is below 1e-2 (measured: docs/harmonic.md "Multigrid convergence:
   /// what was tried"); one iteration is still one cycle.
   int mg_krylov = 0;
+  /// kMultigrid (plain cycles, uniform kernel): the finest level's smoothing sweeps and residual
+  /// on the compact layout (detail/compact.hpp: the unknowns only, double coefficients; the same
+  /// values as the padded sweeps), w copied in and out around them (issue 16 item 2; measured
+  /// in docs/harmonic.md "Compact layout").
+  bool mg_compact = false;
   /// The iteration kernel (default uniform). kQuadtree needs the scaled storage, Dirichlet
   /// boundaries and method multigrid (kAuto), gauss_seidel or sor (on the leaf graph; sor with
   /// omega 0 uses 1.9); mg_krylov is ignored there.
@@ -413,6 +418,8 @@ class HarmonicSolver {
   std::vector<double> mg_rho0_;
   std::vector<detail::MgLevel> mg_, mg_spare_;
   detail::KrylovState kr_;
+  detail::CompactScaled<double> cmp_;  // mg_compact: the finest level, compact
+  bool cmp_stale_ = true;              // the coefficients changed since cmp_ was built
   int rebases_ = 0;
   std::unique_ptr<detail::LeafKernel> qt_;  // Kernel::kQuadtree
   mutable std::vector<double> qt_log_;      // its cell field (padded log u)

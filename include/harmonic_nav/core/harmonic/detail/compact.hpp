@@ -59,8 +59,14 @@ class CompactScaled {
   /// kRedBlack: the segments (mean cells per segment = cells() / segments()).
   std::size_t segments() const { return segs_.size(); }
 
-  /// One Gauss-Seidel sweep in the layout's order (kLexicographic: forward in x and y).
-  void gaussSeidel();
+  /// One Gauss-Seidel sweep in the layout's order (kLexicographic only), forward (+x +y) or
+  /// backward (-x -y), in the padded sweeps' order of operations (HarmonicSolver::gsScaled).
+  void gaussSeidel(bool forward = true);
+  /// w of the unknowns from / to a padded array (the view's layout); goal cells keep 1.
+  void gather(const double* padded);
+  void scatter(double* padded) const;
+  /// r_p = g_p - w_p (g: the weighted mean of the neighbours) into a padded array, unknowns only.
+  void residual(double* padded) const;
   /// One red-black sweep (kRedBlack only): w <- w + omega (g - w), unrelaxed where that would
   /// be negative; each colour split over `threads` (1 or 2) std::threads.
   /// `indexed`: neighbours by the per-cell indices, else by the segments (the same values).
@@ -80,6 +86,7 @@ class CompactScaled {
   void colourPass(std::size_t begin, std::size_t end, double omega);
   void segmentPass(std::size_t s_begin, std::size_t s_end, double omega);
   void buildSegments();
+  bool isGoal(std::size_t i) const;
 
   CompactOrder order_ = CompactOrder::kLexicographic;
   std::size_t unknowns_ = 0;
