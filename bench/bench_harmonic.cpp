@@ -531,6 +531,10 @@ void compactSweepFigures(const BenchMap& m, double gbs, double cpu_gbs) {
     timeIt("gs/double", d.bytesPerUpdate(), d.cells(), [&] { d.gaussSeidel(); });
     CompactScaled<float> f(view, CompactOrder::kLexicographic);
     timeIt("gs/float", f.bytesPerUpdate(), f.cells(), [&] { f.gaussSeidel(); });
+    if (CompactScaled<double>::fusedAvailable()) {
+      timeIt("gs/double/fma", d.bytesPerUpdate(), d.cells(), [&] { d.gaussSeidelFused(); });
+      timeIt("gs/float/fma", f.bytesPerUpdate(), f.cells(), [&] { f.gaussSeidelFused(); });
+    }
   }
   {
     CompactScaled<double> d(view, CompactOrder::kRedBlack);

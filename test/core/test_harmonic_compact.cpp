@@ -82,6 +82,14 @@ TEST(HarmonicCompact, GaussSeidelMatchesPaddedSweep) {
     EXPECT_LE(maxRelDiff(c.unknownValues(), ref), 1e-12) << yaml;
     // the sweeps did move w (the comparison is not of two untouched copies)
     EXPECT_GT(maxRelDiff(w0, ref), 1e-6) << yaml;
+    if (CompactScaled<double>::fusedAvailable()) {  // the fused sweep: the same to rounding
+      CompactScaled<double> fz(HarmonicSolver(cls, widestFreeCell(cls),
+                                              sweepOptions(Method::kGaussSeidel))
+                                   .scaledView(),
+                               CompactOrder::kLexicographic);
+      for (int i = 0; i < k; ++i) fz.gaussSeidelFused();
+      EXPECT_LE(maxRelDiff(fz.unknownValues(), ref), 1e-12) << yaml;
+    }
   }
 }
 

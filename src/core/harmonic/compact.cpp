@@ -147,6 +147,41 @@ double CompactScaled<C>::bytesPerUpdate(bool indexed) const {
              static_cast<double>(std::max<std::size_t>(1, cell_.size()));
 }
 
+namespace {
+
+// The forward sweep with the loop-carried multiply-add fused (one rounding fewer per cell, so
+// not the padded sweep's bits): the chain's latency is one FMA instead of a multiply and an add.
+// Compiled for FMA whatever the build flags; called only where the CPU has it.
+template <class C>
+__attribute__((target("fma"))) void forwardFused(double* ws, const C* cw, const C* ce,
+                                                 const C* cn, const C* cs, const std::int32_t* in,
+                                                 const std::int32_t* is, std::size_t m) {
+  double* w = ws + 1;
+  double prev = w[-1];
+  for (std::size_t i = 0; i < m; ++i) {
+    const double rest = static_cast<double>(ce[i]) * w[i + 1] +
+                        static_cast<double>(cn[i]) * ws[in[i]] +
+                        static_cast<double>(cs[i]) * ws[is[i]];
+    prev = __builtin_fma(static_cast<double>(cw[i]), prev, rest);
+    w[i] = prev;
+  }
+}
+
+}  // namespace
+
+template <class C>
+bool CompactScaled<C>::fusedAvailable() {
+  return __builtin_cpu_supports("fma");
+}
+
+template <class C>
+void CompactScaled<C>::gaussSeidelFused() {
+  if (order_ != CompactOrder::kLexicographic || !fusedAvailable())
+    throw std::logic_error("CompactScaled::gaussSeidelFused needs the lexicographic order and FMA");
+  forwardFused(w_.data(), cw_.data(), ce_.data(), cn_.data(), cs_.data(), in_.data(), is_.data(),
+               cell_.size());
+}
+
 template <class C>
 void CompactScaled<C>::gaussSeidel(bool forward) {
   if (order_ != CompactOrder::kLexicographic)

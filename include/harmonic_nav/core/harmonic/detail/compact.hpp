@@ -62,6 +62,10 @@ class CompactScaled {
   /// One Gauss-Seidel sweep in the layout's order (kLexicographic only), forward (+x +y) or
   /// backward (-x -y), in the padded sweeps' order of operations (HarmonicSolver::gsScaled).
   void gaussSeidel(bool forward = true);
+  /// The forward sweep with the west term fused (FMA; a different rounding, the same iteration);
+  /// only where fusedAvailable() (x86 CPUs with FMA).
+  void gaussSeidelFused();
+  static bool fusedAvailable();
   /// w of the unknowns from / to a padded array (the view's layout); goal cells keep 1.
   void gather(const double* padded);
   void scatter(double* padded) const;
