@@ -540,7 +540,8 @@ void compactSweepFigures(const BenchMap& m, double gbs, double cpu_gbs) {
     CompactScaled<double> d(view, CompactOrder::kRedBlack);
     CompactScaled<float> f(view, CompactOrder::kRedBlack);
     std::printf("%-18s compact red-black: %zu segments, %.1f cells per segment\n", m.name.c_str(),
-                d.segments(), static_cast<double>(d.cells()) / std::max<std::size_t>(1, d.segments()));
+                d.segments(),
+                static_cast<double>(d.cells()) / std::max<std::size_t>(1, d.segments()));
     timeIt("rb-idx/double", d.bytesPerUpdate(true), d.cells(), [&] { d.redBlack(1.0, 1, true); });
     timeIt("rb-idx/float", f.bytesPerUpdate(true), f.cells(), [&] { f.redBlack(1.0, 1, true); });
     timeIt("rb-seg/double", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 1); });

@@ -235,11 +235,9 @@ void CompactScaled<C>::residual(double* padded) const {
   for (std::size_t i = 0; i < cell_.size(); ++i) {
     if (isGoal(i)) continue;
     const std::size_t s = slotOf(i);
-    const std::size_t e = order_ == CompactOrder::kLexicographic ? s + 1
-                                                                   : static_cast<std::size_t>(iw_[i]) + 1;
-    const std::size_t wst = order_ == CompactOrder::kLexicographic
-                                ? s - 1
-                                : static_cast<std::size_t>(iw_[i]);
+    const bool lex = order_ == CompactOrder::kLexicographic;
+    const std::size_t wst = lex ? s - 1 : static_cast<std::size_t>(iw_[i]);
+    const std::size_t e = lex ? s + 1 : wst + 1;
     const double g = static_cast<double>(ce_[i]) * ws[e] + static_cast<double>(cw_[i]) * ws[wst] +
                      static_cast<double>(cn_[i]) * ws[in_[i]] +
                      static_cast<double>(cs_[i]) * ws[is_[i]];
