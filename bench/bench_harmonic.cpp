@@ -544,18 +544,8 @@ void compactSweepFigures(const BenchMap& m, double gbs, double cpu_gbs) {
                 static_cast<double>(d.cells()) / std::max<std::size_t>(1, d.segments()));
     timeIt("rb-idx/double", d.bytesPerUpdate(true), d.cells(), [&] { d.redBlack(1.0, 1, true); });
     timeIt("rb-idx/float", f.bytesPerUpdate(true), f.cells(), [&] { f.redBlack(1.0, 1, true); });
-    d.useAvx2(false);
-    f.useAvx2(false);
     timeIt("rb-seg/double", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 1); });
     timeIt("rb-seg/float", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 1); });
-    if (CompactScaled<double>::avx2Available()) {
-      d.useAvx2(true);
-      f.useAvx2(true);
-      timeIt("rb-seg/double/avx2", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 1); });
-      timeIt("rb-seg/float/avx2", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 1); });
-    }
-    d.useAvx2(false);
-    f.useAvx2(false);
     timeIt("rb-seg/float/2thr", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 2); });
     timeIt("rb-seg/double/2thr", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 2); });
   }

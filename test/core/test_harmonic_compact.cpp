@@ -108,8 +108,6 @@ TEST(HarmonicCompact, RedBlackMatchesPaddedSweepOneAndTwoThreads) {
       CompactScaled<double> c1(s.scaledView(), CompactOrder::kRedBlack);
       CompactScaled<double> c2(s.scaledView(), CompactOrder::kRedBlack);
       CompactScaled<double> ci(s.scaledView(), CompactOrder::kRedBlack);
-      CompactScaled<double> cg(s.scaledView(), CompactOrder::kRedBlack);
-      cg.useAvx2(false);  // the generic segment loop (c1 takes the AVX2 copy where there is one)
       EXPECT_LT(c1.segments(), c1.cells() / 2) << yaml;  // segments of several cells
       const std::vector<double> w0 = c1.unknownValues();
       const int k = 25;
@@ -124,12 +122,10 @@ TEST(HarmonicCompact, RedBlackMatchesPaddedSweepOneAndTwoThreads) {
         c1.redBlack(omega, 1);
         c2.redBlack(omega, 2);
         ci.redBlack(omega, 2, true);  // by the per-cell indices
-        cg.redBlack(omega, 1);
       }
       const std::vector<double> ref = paddedUnknowns(s.scaledView());
       EXPECT_LE(maxRelDiff(c1.unknownValues(), ref), 1e-12) << yaml << " omega " << omega;
       EXPECT_EQ(c1.unknownValues(), c2.unknownValues()) << yaml << " omega " << omega;
-      EXPECT_EQ(c1.unknownValues(), cg.unknownValues()) << yaml << " omega " << omega;
       EXPECT_LE(maxRelDiff(ci.unknownValues(), ref), 1e-12) << yaml << " omega " << omega;
       EXPECT_GT(maxRelDiff(w0, ref), 1e-6) << yaml;
     }

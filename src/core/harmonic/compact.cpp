@@ -263,29 +263,23 @@ void CompactScaled<C>::colourPass(std::size_t begin, std::size_t end, double ome
   }
 }
 
-namespace {
-
-// The segment loop (all pointers start at a segment's first cell; the reads never alias the
-// writes). Inlined into a generic and an AVX2 copy: the AVX2 one vectorises 4 cells per step;
-// both do the same operations per cell (no reassociation, no fusion: the same bits).
 template <class C>
-__attribute__((always_inline)) inline void segmentLoop(double* ws, const CompactSegment* segs,
-                                                       std::size_t s_begin, std::size_t s_end,
-                                                       const C* cw, const C* ce, const C* cn,
-                                                       const C* cs, std::size_t red,
-                                                       std::size_t shift, double omega) {
+void CompactScaled<C>::segmentPass(std::size_t s_begin, std::size_t s_end, double omega) {
+  double* ws = w_.data();
+  const C* __restrict cw = cw_.data();
+  const C* __restrict ce = ce_.data();
+  const C* __restrict cn = cn_.data();
+  const C* __restrict cs = cs_.data();
   for (std::size_t k = s_begin; k < s_end; ++k) {
-    const CompactSegment& sg = segs[k];
+    const Segment& sg = segs_[k];
     const std::size_t b = static_cast<std::size_t>(sg.begin);
     const std::size_t len = static_cast<std::size_t>(sg.end - sg.begin);
-    double* __restrict own = ws + b + 1 + (b >= red ? shift : 0);
+    // all pointers start at the segment's first cell; the reads never alias the writes
+    double* __restrict own = ws + slotOf(b);
     const double* __restrict pw = ws + (static_cast<long>(b) + sg.dw);
     const double* __restrict pn = ws + (static_cast<long>(b) + sg.dn);
     const double* __restrict ps = ws + (static_cast<long>(b) + sg.ds);
-    const C* __restrict sw = cw + b;
-    const C* __restrict se = ce + b;
-    const C* __restrict sn = cn + b;
-    const C* __restrict ss = cs + b;
+    const C *sw = cw + b, *se = ce + b, *sn = cn + b, *ss = cs + b;
     for (std::size_t t = 0; t < len; ++t) {
       const double g = static_cast<double>(se[t]) * pw[t + 1] +
                        static_cast<double>(sw[t]) * pw[t] +
@@ -295,39 +289,6 @@ __attribute__((always_inline)) inline void segmentLoop(double* ws, const Compact
       own[t] = nv < 0.0 ? g : nv;
     }
   }
-}
-
-template <class C>
-void segmentLoopGeneric(double* ws, const CompactSegment* segs, std::size_t s_begin,
-                        std::size_t s_end, const C* cw, const C* ce, const C* cn, const C* cs,
-                        std::size_t red, std::size_t shift, double omega) {
-  segmentLoop(ws, segs, s_begin, s_end, cw, ce, cn, cs, red, shift, omega);
-}
-
-template <class C>
-__attribute__((target("avx2"))) void segmentLoopAvx2(double* ws, const CompactSegment* segs,
-                                                      std::size_t s_begin, std::size_t s_end,
-                                                      const C* cw, const C* ce, const C* cn,
-                                                      const C* cs, std::size_t red,
-                                                      std::size_t shift, double omega) {
-  segmentLoop(ws, segs, s_begin, s_end, cw, ce, cn, cs, red, shift, omega);
-}
-
-}  // namespace
-
-template <class C>
-bool CompactScaled<C>::avx2Available() {
-  return __builtin_cpu_supports("avx2");
-}
-
-template <class C>
-void CompactScaled<C>::segmentPass(std::size_t s_begin, std::size_t s_end, double omega) {
-  if (avx2_ && avx2Available())
-    segmentLoopAvx2(w_.data(), segs_.data(), s_begin, s_end, cw_.data(), ce_.data(), cn_.data(),
-                    cs_.data(), red_, shift_, omega);
-  else
-    segmentLoopGeneric(w_.data(), segs_.data(), s_begin, s_end, cw_.data(), ce_.data(),
-                       cn_.data(), cs_.data(), red_, shift_, omega);
 }
 
 template <class C>

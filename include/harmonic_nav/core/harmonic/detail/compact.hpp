@@ -41,12 +41,6 @@ struct ScaledView {
 
 enum class CompactOrder { kLexicographic, kRedBlack };
 
-/// kRedBlack: a run of cells of one colour whose open neighbours lie at constant offsets.
-struct CompactSegment {
-  std::int32_t begin, end;  // cells [begin, end)
-  std::int32_t dw, dn, ds;  // cell i reads slots i + dw, i + dw + 1 (east), i + dn, i + ds
-};
-
 template <class C>
 class CompactScaled {
  public:
@@ -72,10 +66,6 @@ class CompactScaled {
   /// only where fusedAvailable() (x86 CPUs with FMA).
   void gaussSeidelFused();
   static bool fusedAvailable();
-  /// The segment loop of redBlack() in an AVX2 copy where the CPU has AVX2 (the same bits);
-  /// off: the build's generic code.
-  void useAvx2(bool on) { avx2_ = on; }
-  static bool avx2Available();
   /// w of the unknowns from / to a padded array (the view's layout); goal cells keep 1.
   void gather(const double* padded);
   void scatter(double* padded) const;
@@ -92,7 +82,10 @@ class CompactScaled {
   const std::vector<std::size_t>& paddedCells() const { return cell_; }
 
  private:
-  using Segment = CompactSegment;
+  struct Segment {
+    std::int32_t begin, end;    // cells [begin, end) of one colour
+    std::int32_t dw, dn, ds;    // cell i reads slots i + dw, i + dw + 1 (east), i + dn, i + ds
+  };
   std::size_t slotOf(std::size_t i) const { return i + 1 + (i >= red_ ? shift_ : 0); }
   void colourPass(std::size_t begin, std::size_t end, double omega);
   void segmentPass(std::size_t s_begin, std::size_t s_end, double omega);
@@ -105,7 +98,6 @@ class CompactScaled {
   std::size_t shift_ = 0;           // kRedBlack: 1 (the 0 slot between the colours)
   std::size_t red_segs_ = 0;        // segments [0, red_segs_) are red
   std::vector<Segment> segs_;
-  bool avx2_ = true;
   std::vector<double> w_;           // slots, see above
   std::vector<C> cw_, ce_, cn_, cs_;  // per cell
   std::vector<std::int32_t> iw_, in_, is_;  // slot indices (iw_ only for kRedBlack)
