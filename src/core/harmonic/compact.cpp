@@ -2,6 +2,7 @@
 #include "harmonic_nav/core/harmonic/detail/compact.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <thread>
@@ -152,8 +153,16 @@ namespace {
 // The forward sweep with the loop-carried multiply-add fused (one rounding fewer per cell, so
 // not the padded sweep's bits): the chain's latency is one FMA instead of a multiply and an add.
 // Compiled for FMA whatever the build flags; called only where the CPU has it.
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define HARMONIC_NAV_COMPACT_FMA 1
+#define HARMONIC_NAV_TARGET_FMA __attribute__((target("fma")))
+#else
+#define HARMONIC_NAV_COMPACT_FMA 0
+#define HARMONIC_NAV_TARGET_FMA
+#endif
+
 template <class C>
-__attribute__((target("fma"))) void forwardFused(double* ws, const C* cw, const C* ce,
+HARMONIC_NAV_TARGET_FMA void forwardFused(double* ws, const C* cw, const C* ce,
                                                  const C* cn, const C* cs, const std::int32_t* in,
                                                  const std::int32_t* is, std::size_t m) {
   double* w = ws + 1;
@@ -162,7 +171,7 @@ __attribute__((target("fma"))) void forwardFused(double* ws, const C* cw, const 
     const double rest = static_cast<double>(ce[i]) * w[i + 1] +
                         static_cast<double>(cn[i]) * ws[in[i]] +
                         static_cast<double>(cs[i]) * ws[is[i]];
-    prev = __builtin_fma(static_cast<double>(cw[i]), prev, rest);
+    prev = std::fma(static_cast<double>(cw[i]), prev, rest);
     w[i] = prev;
   }
 }
@@ -171,7 +180,11 @@ __attribute__((target("fma"))) void forwardFused(double* ws, const C* cw, const 
 
 template <class C>
 bool CompactScaled<C>::fusedAvailable() {
+#if HARMONIC_NAV_COMPACT_FMA
   return __builtin_cpu_supports("fma");
+#else
+  return false;  // no run-time dispatch outside x86 with GCC/Clang
+#endif
 }
 
 template <class C>
