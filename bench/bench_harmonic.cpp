@@ -4,8 +4,11 @@
 //                  [--representation log|scaled|linear] [--max-iterations N]
 //                  [--residual-tolerance T] [--reps N] [--threads N] [--samples N] [--no-seed]
 //                  [--no-descent] [--windows] [--central-gradient] [--no-dijkstra] [--no-sweep]
-//                  [--fast] [--history] [--map-change] [--window-sizes 128,256,512]
+//                  [--fast] [--history] [--map-change] [--sweep-only]
+//                  [--window-sizes 128,256,512]
 //                  [--window-methods multigrid,multigrid/k8,multigrid/q]
+//
+// --sweep-only: per map only the triad and the sweep figures (padded and compact layouts).
 //
 // --windows: the local planner's windows (localWindows below) with the --window-methods (same
 // syntax as --methods; default uniform multigrid, FGMRES(8), quadtree kernel) and sizes; use
@@ -132,17 +135,21 @@ std::vector<BenchMap> loadMaps(const std::vector<std::string>& only) {
   return maps;
 }
 
-// Triad a = b + s c over `n` doubles: GB/s (median of 5).
-double triadGBs(std::size_t n) {
+// Triad a = b + s c over `n` doubles: GB/s by wall time (median of 11); `cpu_gbs`, if given,
+// receives the rate by process CPU time (the machine is shared: the sweeps compare CPU to CPU).
+double triadGBs(std::size_t n, double* cpu_gbs = nullptr) {
   std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
-  std::vector<double> t;
-  for (int r = 0; r < 5; ++r) {
-    const double t0 = now_ms();
+  std::vector<double> t, tc;
+  for (int r = 0; r < 11; ++r) {
+    const double t0 = now_ms(), c0 = cpu_ms();
     for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 1.0001 * c[i];
     t.push_back(now_ms() - t0);
+    tc.push_back(cpu_ms() - c0);
     b[r % n] = a[(r * 7) % n];
   }
-  return 3.0 * 8.0 * static_cast<double>(n) / (median(t) * 1e6);
+  const double bytes = 3.0 * 8.0 * static_cast<double>(n);
+  if (cpu_gbs) *cpu_gbs = bytes / (std::max(median(tc), 1e-6) * 1e6);
+  return bytes / (median(t) * 1e6);
 }
 
 struct Argsish {
@@ -166,7 +173,8 @@ struct MethodSpec {
 // name[:storage][/kN][/sN][/aX][/cN][/q][/lN][/mX]: multigrid with mg_krylov N, mg_smoothing N,
 // mg_correction X, mg_cycle N (e.g. multigrid/k8, multigrid/s3/a1.0); /q the quadtree kernel
 // (Kernel::kQuadtree) with /lN quadtree_max_level N, /mX quadtree_margin X and /u
-// quadtree_uniform_scale (multigrid/q/l4, multigrid/q/u).
+// quadtree_uniform_scale (multigrid/q/l4, multigrid/q/u); /x the finest level's smoothing
+// on the compact layout (SolverOptions::mg_compact).
 MethodSpec parseMethod(const std::string& full, Representation dflt) {
   MethodSpec m;
   const std::vector<std::string> parts = [&] {
@@ -194,6 +202,11 @@ MethodSpec parseMethod(const std::string& full, Representation dflt) {
     if (t == "u") {
       m.mg.quadtree_uniform_scale = true;
       m.label += "/u";
+      continue;
+    }
+    if (t == "x") {  // the finest level's smoothing on the compact layout (mg_compact)
+      m.mg.mg_compact = true;
+      m.label += "/x";
       continue;
     }
     if (t.size() < 2) throw std::invalid_argument("bad method suffix /" + t);
@@ -259,6 +272,7 @@ Row runOne(const BenchMap& m, const MethodSpec& spec, const Argsish& a) {
     o.mg_smoothing = spec.mg.mg_smoothing;
     o.mg_correction = spec.mg.mg_correction;
     o.mg_cycle = spec.mg.mg_cycle;
+    o.mg_compact = spec.mg.mg_compact;
     o.kernel = spec.mg.kernel;
     o.quadtree_max_level = spec.mg.quadtree_max_level;
     o.quadtree_margin = spec.mg.quadtree_margin;
@@ -465,7 +479,8 @@ void fastFigures(const BenchMap& m, int reps, long samples, int threads) {
 // The bare sweep in scaled storage: Gauss-Seidel (40 bytes per update: 4 coefficients + w; the
 // neighbours come from cache) and SOR (+ omega: 48 bytes), timed over `sweeps` sweeps with the
 // stop rule evaluated only at the end; ns per cell update, median of 3.
-void sweepFigures(const BenchMap& m, double gbs) {
+void sweepFigures(const BenchMap& m, double gbs, double cpu_gbs = 0.0) {
+  if (cpu_gbs <= 0.0) cpu_gbs = gbs;  // the CPU-time ratio against the CPU-time triad
   for (Method method : {Method::kGaussSeidel, Method::kSor, Method::kRedBlackSor}) {
     SolverOptions o;
     o.method = method;
@@ -489,10 +504,73 @@ void sweepFigures(const BenchMap& m, double gbs) {
     std::printf(
         "%-18s sweep %-13s scaled: %.2f ns per update wall, %.2f cpu; bandwidth bound (%.0f B at "
         "%.1f GB/s) %.2f ns; "
-        "ratio %.2f (cpu %.2f)\n",
+        "ratio %.2f (cpu %.2f against %.2f ns at the cpu triad's %.1f GB/s)\n",
         m.name.c_str(), toString(method), median(ns), median(nsc), bytes, gbs, bound,
-        median(ns) / bound, median(nsc) / bound);
+        median(ns) / bound, median(nsc) * cpu_gbs / bytes, bytes / cpu_gbs, cpu_gbs);
   }
+}
+
+// The compact layout (harmonic/detail/compact.hpp, issue 16 item 2): the unknowns only, row-major
+// (Gauss-Seidel) or red cells then black (red-black), coefficients in double or float, int32
+// vertical neighbours. Bytes per update as the layout counts them (CompactScaled::
+// bytesPerUpdate: coefficients, indices, w; red-black + the other colour's w); the padded sweep
+// above counts 40-48 B per unknown but streams its lines over padded cells (cells per unknown
+// printed). Red-black also on two std::threads (wall and process CPU time). Median of 3.
+void compactSweepFigures(const BenchMap& m, double gbs, double cpu_gbs) {
+  using detail::CompactOrder;
+  using detail::CompactScaled;
+  SolverOptions o;
+  o.method = Method::kGaussSeidel;
+  o.representation = Representation::kScaled;
+  o.alternate_orderings = false;
+  HarmonicSolver s(m.cls, m.goal, o);
+  const detail::ScaledView view = s.scaledView();
+  if (view.kind == nullptr || s.unknowns() == 0) return;
+  const double padded_per_unknown =
+      static_cast<double>(view.stride * (view.height + 2)) / static_cast<double>(s.unknowns());
+  std::printf("%-18s compact: %zu unknowns, %.2f padded cells per unknown\n", m.name.c_str(),
+              s.unknowns(), padded_per_unknown);
+  const int sweeps = std::max(5, static_cast<int>(2e7 / static_cast<double>(s.unknowns())));
+  auto timeIt = [&](const char* label, double bytes, std::size_t cells, auto&& sweep) {
+    std::vector<double> ns, nsc;
+    for (int r = 0; r < 3; ++r) {
+      const double t0 = now_ms(), c0 = cpu_ms();
+      for (int i = 0; i < sweeps; ++i) sweep();
+      const double upd = static_cast<double>(sweeps) * static_cast<double>(cells);
+      ns.push_back((now_ms() - t0) * 1e6 / upd);
+      nsc.push_back((cpu_ms() - c0) * 1e6 / upd);
+    }
+    const double bound = bytes / gbs, cbound = bytes / cpu_gbs;
+    std::printf(
+        "%-18s compact %-16s %.2f ns per update wall, %.2f cpu; %.0f B per update: bound %.2f ns "
+        "wall (%.1f GB/s), %.2f cpu (%.1f GB/s); ratio wall %.2f, cpu %.2f\n",
+        m.name.c_str(), label, median(ns), median(nsc), bytes, bound, gbs, cbound, cpu_gbs,
+        median(ns) / bound, median(nsc) / cbound);
+  };
+  {
+    CompactScaled<double> d(view, CompactOrder::kLexicographic);
+    timeIt("gs/double", d.bytesPerUpdate(), d.cells(), [&] { d.gaussSeidel(); });
+    CompactScaled<float> f(view, CompactOrder::kLexicographic);
+    timeIt("gs/float", f.bytesPerUpdate(), f.cells(), [&] { f.gaussSeidel(); });
+    if (CompactScaled<double>::fusedAvailable()) {
+      timeIt("gs/double/fma", d.bytesPerUpdate(), d.cells(), [&] { d.gaussSeidelFused(); });
+      timeIt("gs/float/fma", f.bytesPerUpdate(), f.cells(), [&] { f.gaussSeidelFused(); });
+    }
+  }
+  {
+    CompactScaled<double> d(view, CompactOrder::kRedBlack);
+    CompactScaled<float> f(view, CompactOrder::kRedBlack);
+    std::printf("%-18s compact red-black: %zu segments, %.1f cells per segment\n", m.name.c_str(),
+                d.segments(),
+                static_cast<double>(d.cells()) / std::max<std::size_t>(1, d.segments()));
+    timeIt("rb-idx/double", d.bytesPerUpdate(true), d.cells(), [&] { d.redBlack(1.0, 1, true); });
+    timeIt("rb-idx/float", f.bytesPerUpdate(true), f.cells(), [&] { f.redBlack(1.0, 1, true); });
+    timeIt("rb-seg/double", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 1); });
+    timeIt("rb-seg/float", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 1); });
+    timeIt("rb-seg/float/2thr", f.bytesPerUpdate(false), f.cells(), [&] { f.redBlack(1.0, 2); });
+    timeIt("rb-seg/double/2thr", d.bytesPerUpdate(false), d.cells(), [&] { d.redBlack(1.0, 2); });
+  }
+  std::fflush(stdout);
 }
 
 // The seed's Figure 1 setting as far as the text allows: a square room (border walls), two
@@ -758,6 +836,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> window_methods = {"multigrid", "multigrid/k8", "multigrid/q"};
   std::vector<int> window_sides = {128, 256, 512};
   bool map_change = false;
+  bool sweep_only = false;  // per map only the triad and the sweep figures
   Representation rep = Representation::kLog;
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
@@ -768,30 +847,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (k == "--maps")
-      only = split(val());
-    else if (k == "--methods")
-      methods = split(val());
-    else if (k == "--max-iterations")
-      a.max_iterations = std::stoi(val());
-    else if (k == "--residual-tolerance")
-      a.residual_tolerance = std::stod(val());
-    else if (k == "--reps")
-      a.reps = std::stoi(val());
-    else if (k == "--threads")
-      a.threads = std::stoi(val());
-    else if (k == "--samples")
-      a.samples = std::stol(val());
-    else if (k == "--no-descent")
-      a.descent = false;
-    else if (k == "--history")
-      a.history = true;
-    else if (k == "--no-seed")
-      seed = false;
-    else if (k == "--windows")
-      windows = true;
-    else if (k == "--window-methods")
-      window_methods = split(val());
+    if (k == "--maps") only = split(val());
+    else if (k == "--methods") methods = split(val());
+    else if (k == "--max-iterations") a.max_iterations = std::stoi(val());
+    else if (k == "--residual-tolerance") a.residual_tolerance = std::stod(val());
+    else if (k == "--reps") a.reps = std::stoi(val());
+    else if (k == "--threads") a.threads = std::stoi(val());
+    else if (k == "--samples") a.samples = std::stol(val());
+    else if (k == "--no-descent") a.descent = false;
+    else if (k == "--history") a.history = true;
+    else if (k == "--no-seed") seed = false;
+    else if (k == "--windows") windows = true;
+    else if (k == "--window-methods") window_methods = split(val());
     else if (k == "--window-sizes") {
       window_sides.clear();
       for (const std::string& t : split(val())) {
@@ -802,18 +869,13 @@ int main(int argc, char** argv) {
         }
         window_sides.push_back(n);
       }
-    } else if (k == "--map-change")
-      map_change = true;
-    else if (k == "--central-gradient")
-      a.central = true;
-    else if (k == "--representation")
-      rep = representationFromString(val());
-    else if (k == "--no-dijkstra")
-      dijkstra = false;
-    else if (k == "--no-sweep")
-      sweeps = false;
-    else if (k == "--fast")
-      fast = true;
+    } else if (k == "--map-change") map_change = true;
+    else if (k == "--central-gradient") a.central = true;
+    else if (k == "--representation") rep = representationFromString(val());
+    else if (k == "--no-dijkstra") dijkstra = false;
+    else if (k == "--no-sweep") sweeps = false;
+    else if (k == "--fast") fast = true;
+    else if (k == "--sweep-only") sweep_only = true;
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -833,6 +895,15 @@ int main(int argc, char** argv) {
               "unknowns", "it_cert", "ms_cert", "it_conv", "ms_conv", "ns/upd", "residual",
               "status", "vd_follow", "vd_pure", "vd_discr", "tested");
   for (const BenchMap& m : maps) {
+    if (sweep_only) {
+      double cpu_gbs = 0.0;
+      const double gbs = triadGBs(m.cls.size(), &cpu_gbs);
+      std::printf("%-18s triad %.1f GB/s wall, %.1f GB/s cpu over %zu cells\n", m.name.c_str(), gbs,
+                  cpu_gbs, m.cls.size());
+      sweepFigures(m, gbs, cpu_gbs);
+      compactSweepFigures(m, gbs, cpu_gbs);
+      continue;
+    }
     if (fast) fastFigures(m, std::max(11, a.reps), a.samples, a.threads);
     double ref_ms = 0.0;
     std::vector<double> ref_paths;
@@ -892,6 +963,7 @@ int main(int argc, char** argv) {
         "%-18s triad %.1f GB/s over %zu cells: bandwidth bound %.2f ns per cell update (32 B)\n",
         m.name.c_str(), gbs, n, 32.0 / gbs);
     if (sweeps) sweepFigures(m, gbs);
+    if (sweeps) compactSweepFigures(m, gbs, gbs);
   }
   if (windows) {
     std::vector<MethodSpec> wspecs;

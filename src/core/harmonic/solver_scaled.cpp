@@ -56,6 +56,7 @@ void HarmonicSolver::buildScaled() {
     sU_[k] = std::exp(-sD_[k]);
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  cmp_stale_ = true;
   kr_.restartFromPlain();  // a new scale or field: GMRES starts over after a plain cycle
 }
 
@@ -83,7 +84,24 @@ void HarmonicSolver::rebaseScale() {
     sU_[k] *= f[k];
   }
   if (options_.method == Method::kMultigrid) mgBuild();
+  cmp_stale_ = true;
   kr_.reset();  // a diagonal similarity of the system: GMRES restarts
+}
+
+detail::ScaledView HarmonicSolver::scaledView() const {
+  static_assert(kFree == 1 && kGoal == 2, "detail::ScaledView's kind codes");
+  detail::ScaledView view;
+  if (!scaled() || deferred_ || qt_ || cE_.size() != v_.size()) return view;
+  view.width = info_.width;
+  view.height = info_.height;
+  view.stride = stride_;
+  view.kind = kind_.data();
+  view.v = v_.data();
+  view.cE = cE_.data();
+  view.cW = cW_.data();
+  view.cN = cN_.data();
+  view.cS = cS_.data();
+  return view;
 }
 
 bool HarmonicSolver::needsRebase(double lo, double hi) const {

@@ -65,6 +65,7 @@
 
 #include "harmonic_nav/core/geometry.hpp"
 #include "harmonic_nav/core/grid.hpp"
+#include "harmonic_nav/core/harmonic/detail/compact.hpp"
 #include "harmonic_nav/core/harmonic/detail/leaf_kernel.hpp"
 #include "harmonic_nav/core/harmonic/detail/multigrid.hpp"
 #include "harmonic_nav/core/harmonic/detail/storage.hpp"
@@ -161,6 +162,11 @@ struct SolverOptions {
   /// cycles once the residual is below 1e-2 (measured: docs/harmonic.md "Multigrid convergence:
   /// what was tried"); one iteration is still one cycle.
   int mg_krylov = 0;
+  /// kMultigrid (plain cycles, uniform kernel): the finest level's smoothing sweeps and residual
+  /// on the compact layout (detail/compact.hpp: the unknowns only, double coefficients; the same
+  /// values as the padded sweeps), w copied in and out around them (issue 16 item 2; measured
+  /// in docs/harmonic.md "Compact layout").
+  bool mg_compact = false;
   /// The iteration kernel (default uniform). kQuadtree needs the scaled storage, Dirichlet
   /// boundaries and method multigrid (kAuto), gauss_seidel or sor (on the leaf graph; sor with
   /// omega 0 uses 1.9); mg_krylov is ignored there.
@@ -298,6 +304,11 @@ class HarmonicSolver {
   /// chamfer geodesic distance [cells] over the unknowns (no corner cutting).
   Grid<double> fastDistanceGuess() const;
 
+  /// kScaled on the uniform kernel, set up: the padded scaled state (w, the coefficients, the
+  /// cell kinds) for the compact layout (detail/compact.hpp); an empty view otherwise. Valid
+  /// until the solver changes.
+  detail::ScaledView scaledView() const;
+
   /// The seed's classical summed potential (Khatib 1986) as a guess: a conic attractive well
   /// k_att * |x - goal| plus the repulsion eta/2 (1/rho - 1/rho0)^2 within rho0 of obstacles;
   /// log u = -(that). It ignores walls between cell and goal, so it is poor in mazes (measured).
@@ -414,6 +425,8 @@ class HarmonicSolver {
   std::vector<double> mg_rho0_;
   std::vector<detail::MgLevel> mg_, mg_spare_;
   detail::KrylovState kr_;
+  detail::CompactScaled<double> cmp_;  // mg_compact: the finest level, compact
+  bool cmp_stale_ = true;              // the coefficients changed since cmp_ was built
   int rebases_ = 0;
   std::unique_ptr<detail::LeafKernel> qt_;  // Kernel::kQuadtree
   mutable std::vector<double> qt_log_;      // its cell field (padded log u)
