@@ -3,13 +3,16 @@
 // the same N, d_u and initial distribution, then the simulator's cost for N = 10 ... 100.
 //
 //   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--both-only]
-//               [--threads T] [--time-limit S] [--misses]
+//               [--threads T] [--time-limit S] [--misses] [--only fig11|fig13]
+//               [--fig11-depth D]
 //
 // --both-only: only the partition + escape rows, with the seeds that miss a robot and the
 // robots reached summed over the seeds (the attempts table of docs/swarm.md).
 // --time-limit: the simulated limit of every run of the table (default the simulator's, 300 s).
 // --misses: with --both-only, each seed that misses is run again and every robot outside the
 // goal region is printed in its end state (where, how far from the goal, its memory).
+// --only: one course of the two. --fig11-depth D: fig11 with its dead-end passageway D m deep
+// instead of 7 m (a documented variant of the layout, reported beside the default).
 //
 // Prints markdown tables; never fails.
 #include <algorithm>
@@ -78,6 +81,8 @@ int main(int argc, char** argv) {
   int seeds = 20, robots = 20, threads = 2;
   bool table = true, scale = true, both_only = false, misses = false;
   double time_limit = sw::SimOptions().time_limit;
+  double fig11_depth = 7.0;
+  std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--seeds" && i + 1 < argc)
@@ -96,10 +101,15 @@ int main(int argc, char** argv) {
       time_limit = std::atof(argv[++i]);
     else if (a == "--misses")
       misses = true;
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else if (a == "--fig11-depth" && i + 1 < argc && std::atof(argv[i + 1]) > 0.0)
+      fig11_depth = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
                    "usage: bench_swarm [--seeds K] [--robots N] [--threads T] "
-                   "[--time-limit S] [--misses] [--scale-only|--table-only|--both-only]\n");
+                   "[--time-limit S] [--misses] [--only fig11|fig13] [--fig11-depth D] "
+                   "[--scale-only|--table-only|--both-only]\n");
       return 2;
     }
   }
@@ -120,8 +130,13 @@ int main(int argc, char** argv) {
     const Cfg cfgs[] = {{"neither", false, false},
                         {"partition only", true, false},
                         {"partition + escape", true, true}};
+    if (fig11_depth != 7.0)
+      std::printf("(fig11 variant: the dead-end passageway %.1f m deep instead of 7 m)\n\n",
+                  fig11_depth);
     for (const char* name : {"fig11", "fig13"}) {
-      const sw::Scenario sc = sw::scenarioByName(name);
+      if (!only.empty() && only != name) continue;
+      const sw::Scenario sc = std::string(name) == "fig11" ? sw::scenarioFig11(fig11_depth)
+                                                           : sw::scenarioByName(name);
       for (const Cfg& c : cfgs) {
         if (both_only && !c.escape) continue;
         sw::SimOptions so;

@@ -78,12 +78,15 @@ void addCup(Scenario& s, double x0, double y0, double x1, double y1) {
 
 }  // namespace
 
-Scenario scenarioFig11() {
+Scenario scenarioFig11(double passage_depth) {
+  if (!(std::isfinite(passage_depth) && passage_depth > 0.0 && passage_depth <= 20.0))
+    throw InputError("scenario fig11", "passage_depth " + std::to_string(passage_depth),
+                     "must be in (0, 20] m");
   Scenario s = arena("fig11", 48.0, 26.0);
   s.start = Vec2(6.0, 13.0);
   s.goal = Vec2(40.0, 12.5);
   addPolygon(s, {Vec2(16.0, 9.5), Vec2(23.0, 5.0), Vec2(23.0, 11.5)});  // apex toward the swarm
-  addCup(s, 17.0, 13.4, 24.0, 18.0);  // the dead-end passageway above it
+  addCup(s, 17.0, 13.4, 17.0 + passage_depth, 18.0);  // the dead-end passageway above it
   return s;
 }
 

@@ -38,8 +38,10 @@ struct Scenario {
   std::vector<std::array<Vec2, 2>> obstacle_segments;  ///< outlines, for pictures only
 };
 
-/// Seed 003's Fig. 11: a triangular obstacle with a dead-end passageway beside it.
-Scenario scenarioFig11();
+/// Seed 003's Fig. 11: a triangular obstacle with a dead-end passageway beside it. The
+/// passageway is `passage_depth` m deep (inside its walls; the default layout: 7 m, deeper than
+/// SB); another depth is a documented variant (docs/swarm.md), in (0, 20], else InputError.
+Scenario scenarioFig11(double passage_depth = 7.0);
 /// Seed 003's Fig. 13: the two-obstacle course (a rectangle, then a cup-shaped dead end).
 Scenario scenarioFig13();
 /// "fig11" or "fig13"; throws InputError naming the name otherwise.
