@@ -4,7 +4,7 @@
 //
 //   bench_swarm [--seeds K] [--robots N] [--scale-only] [--table-only] [--both-only]
 //               [--threads T] [--time-limit S] [--misses] [--only fig11|fig13]
-//               [--fig11-depth D]
+//               [--fig11-depth D] [--fig11-shift DY]
 //
 // --both-only: only the partition + escape rows, with the seeds that miss a robot and the
 // robots reached summed over the seeds (the attempts table of docs/swarm.md).
@@ -12,7 +12,9 @@
 // --misses: with --both-only, each seed that misses is run again and every robot outside the
 // goal region is printed in its end state (where, how far from the goal, its memory).
 // --only: one course of the two. --fig11-depth D: fig11 with its dead-end passageway D m deep
-// instead of 7 m (a documented variant of the layout, reported beside the default).
+// instead of 7 m; --fig11-shift DY: fig11 with the start and the goal moved DY m north (-3.5:
+// the swarm's line meets the triangle's apex). Documented variants of the layout, reported
+// beside the default.
 //
 // Prints markdown tables; never fails.
 #include <algorithm>
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
   int seeds = 20, robots = 20, threads = 2;
   bool table = true, scale = true, both_only = false, misses = false;
   double time_limit = sw::SimOptions().time_limit;
-  double fig11_depth = 7.0;
+  double fig11_depth = 7.0, fig11_shift = 0.0;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -105,10 +107,13 @@ int main(int argc, char** argv) {
       only = argv[++i];
     else if (a == "--fig11-depth" && i + 1 < argc && std::atof(argv[i + 1]) > 0.0)
       fig11_depth = std::atof(argv[++i]);
+    else if (a == "--fig11-shift" && i + 1 < argc)
+      fig11_shift = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
                    "usage: bench_swarm [--seeds K] [--robots N] [--threads T] "
                    "[--time-limit S] [--misses] [--only fig11|fig13] [--fig11-depth D] "
+                   "[--fig11-shift DY] "
                    "[--scale-only|--table-only|--both-only]\n");
       return 2;
     }
@@ -133,10 +138,16 @@ int main(int argc, char** argv) {
     if (fig11_depth != 7.0)
       std::printf("(fig11 variant: the dead-end passageway %.1f m deep instead of 7 m)\n\n",
                   fig11_depth);
+    if (fig11_shift != 0.0)
+      std::printf("(fig11 variant: start and goal moved %.1f m north)\n\n", fig11_shift);
     for (const char* name : {"fig11", "fig13"}) {
       if (!only.empty() && only != name) continue;
-      const sw::Scenario sc = std::string(name) == "fig11" ? sw::scenarioFig11(fig11_depth)
-                                                           : sw::scenarioByName(name);
+      sw::Scenario sc = std::string(name) == "fig11" ? sw::scenarioFig11(fig11_depth)
+                                                     : sw::scenarioByName(name);
+      if (std::string(name) == "fig11") {
+        sc.start.y() += fig11_shift;
+        sc.goal.y() += fig11_shift;
+      }
       for (const Cfg& c : cfgs) {
         if (both_only && !c.escape) continue;
         sw::SimOptions so;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "harmonic_nav/core/error.hpp"
 #include "harmonic_nav/core/geometry.hpp"
@@ -55,6 +56,27 @@ TEST(SwarmScenarios, MapsAndNamesAreTheSeedsEnvironments) {
   ASSERT_TRUE(a.map.info().worldToCell(21.0, 8.5, c));
   EXPECT_EQ(a.map(c.x, c.y), hn::occupancy::kOccupied);
   EXPECT_THROW(sw::scenarioByName("fig12"), hn::InputError);
+}
+
+TEST(SwarmScenarios, Fig11PassagewayDepthIsAVariantOfTheLayout) {
+  // The default is 7 m deep: the closed end at x = 24 (inside its walls), its box [17, 24].
+  const sw::Scenario deep = sw::scenarioFig11(), shallow = sw::scenarioFig11(2.0);
+  ASSERT_EQ(deep.dead_ends.size(), 1u);
+  ASSERT_EQ(shallow.dead_ends.size(), 1u);
+  EXPECT_DOUBLE_EQ(deep.dead_ends[0].x1, 24.0);
+  EXPECT_DOUBLE_EQ(shallow.dead_ends[0].x1, 19.0);
+  // A point 1 m inside the closed end of the shallow one is free in the default (inside it).
+  hn::Cell c;
+  ASSERT_TRUE(deep.map.info().worldToCell(19.2, 15.5, c));
+  EXPECT_EQ(deep.map(c.x, c.y), hn::occupancy::kFree);
+  EXPECT_EQ(shallow.map(c.x, c.y), hn::occupancy::kOccupied);
+  try {
+    sw::scenarioFig11(0.0);
+    FAIL() << "no error for depth 0";
+  } catch (const hn::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("passage_depth"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sw::scenarioFig11(25.0), hn::InputError);
 }
 
 TEST(SwarmSim, MaintenanceConvergesThreeRobotsToTheSpacing) {
