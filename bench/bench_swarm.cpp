@@ -124,10 +124,11 @@ int main(int argc, char** argv) {
         "s\n\n",
         robots, seeds, time_limit);
     std::printf(
-        "| scenario | functions | reached median [range] | trapped median [range] | all reached | "
+        "| scenario | functions | reached median [range] | trapped median [range] | trapped (sum) | "
+        "all reached | "
         "collisions (sum) | min separation [m] | spacing error median [m] | groups max median | "
         "traps median | time median [s] |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     struct Cfg {
       const char* name;
       bool partition, escape;
@@ -170,10 +171,11 @@ int main(int argc, char** argv) {
           all += r.reached == r.robots ? 1 : 0;
         }
         std::printf(
-            "| %s | %s | %.0f [%.0f, %.0f] | %.0f [%.0f, %.0f] | %d/%d | %.0f | %.3f | %.3f | %.0f "
+            "| %s | %s | %.0f [%.0f, %.0f] | %.0f [%.0f, %.0f] | %.0f | %d/%d | %.0f | %.3f | %.3f | "
+            "%.0f "
             "| %.0f | %.1f |\n",
             name, c.name, reached.median(), reached.lo(), reached.hi(), trapped.median(),
-            trapped.lo(), trapped.hi(), all, seeds, coll.sum(), sep.lo(), err.median(),
+            trapped.lo(), trapped.hi(), trapped.sum(), all, seeds, coll.sum(), sep.lo(), err.median(),
             groups.median(), traps.median(), time.median());
         if (both_only) {
           std::printf("%s: robots reached summed %.0f / %d; seeds that miss:", name, reached.sum(),
