@@ -124,10 +124,9 @@ int main(int argc, char** argv) {
         "s\n\n",
         robots, seeds, time_limit);
     std::printf(
-        "| scenario | functions | reached median [range] | trapped median [range] | trapped (sum) | "
-        "all reached | "
-        "collisions (sum) | min separation [m] | spacing error median [m] | groups max median | "
-        "traps median | time median [s] |\n");
+        "| scenario | functions | reached median [range] | trapped median [range] | "
+        "trapped (sum) | all reached | collisions (sum) | min separation [m] | "
+        "spacing error median [m] | groups max median | traps median | time median [s] |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     struct Cfg {
       const char* name;
@@ -143,8 +142,8 @@ int main(int argc, char** argv) {
       std::printf("(fig11 variant: start and goal moved %.1f m north)\n\n", fig11_shift);
     for (const char* name : {"fig11", "fig13"}) {
       if (!only.empty() && only != name) continue;
-      sw::Scenario sc = std::string(name) == "fig11" ? sw::scenarioFig11(fig11_depth)
-                                                     : sw::scenarioByName(name);
+      sw::Scenario sc =
+          std::string(name) == "fig11" ? sw::scenarioFig11(fig11_depth) : sw::scenarioByName(name);
       if (std::string(name) == "fig11") {
         sc.start.y() += fig11_shift;
         sc.goal.y() += fig11_shift;
@@ -171,12 +170,11 @@ int main(int argc, char** argv) {
           all += r.reached == r.robots ? 1 : 0;
         }
         std::printf(
-            "| %s | %s | %.0f [%.0f, %.0f] | %.0f [%.0f, %.0f] | %.0f | %d/%d | %.0f | %.3f | %.3f | "
-            "%.0f "
-            "| %.0f | %.1f |\n",
+            "| %s | %s | %.0f [%.0f, %.0f] | %.0f [%.0f, %.0f] | %.0f | %d/%d | %.0f | %.3f | "
+            "%.3f | %.0f | %.0f | %.1f |\n",
             name, c.name, reached.median(), reached.lo(), reached.hi(), trapped.median(),
-            trapped.lo(), trapped.hi(), trapped.sum(), all, seeds, coll.sum(), sep.lo(), err.median(),
-            groups.median(), traps.median(), time.median());
+            trapped.lo(), trapped.hi(), trapped.sum(), all, seeds, coll.sum(), sep.lo(),
+            err.median(), groups.median(), traps.median(), time.median());
         if (both_only) {
           std::printf("%s: robots reached summed %.0f / %d; seeds that miss:", name, reached.sum(),
                       robots * seeds);
